@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.22)
+project(octoguard VERSION 0.1.0 DESCRIPTION "Real-time robot arm collision monitor (N-objects octree)" LANGUAGES CXX)
+
+set(OCTOGUARD_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(OCTOGUARD_TOP_LEVEL ON)
+endif()
+
+option(OCTOGUARD_BUILD_TESTS "Build unit tests, properties and fuzz replays" ${OCTOGUARD_TOP_LEVEL})
+option(OCTOGUARD_BUILD_CLI "Build the octoguard command" ${OCTOGUARD_TOP_LEVEL})
+option(OCTOGUARD_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(OCTOGUARD_WERROR "Treat warnings as errors (CI)" OFF)
+option(OCTOGUARD_SANITIZE "Build everything with ASan + UBSan, no recovery" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Testing must be enabled before find_package(CGAL), which otherwise declares
+# BUILD_TESTING OFF (see docs/conventions.md, "Build traps").
+if(OCTOGUARD_TOP_LEVEL AND OCTOGUARD_BUILD_TESTS)
+  include(CTest)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Flags live on an interface target that our own targets link privately;
+# nothing touches the global CMAKE_CXX_FLAGS.
+add_library(octoguard_warnings INTERFACE)
+target_compile_options(octoguard_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<BOOL:${OCTOGUARD_WERROR}>:-Werror>)
+add_library(octoguard_sanitize INTERFACE)
+if(OCTOGUARD_SANITIZE)
+  target_compile_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+add_subdirectory(src/core)
+if(OCTOGUARD_BUILD_CLI)
+  add_subdirectory(src/cli)
+endif()
+
+if(OCTOGUARD_TOP_LEVEL AND OCTOGUARD_BUILD_TESTS)
+  add_subdirectory(tests)
+  add_subdirectory(properties)
+  add_subdirectory(fuzz)
+endif()
+
+# --- install / export: find_package(octoguard) gives octoguard::core --------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS octoguard_core EXPORT octoguardTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/octoguard DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT octoguardTargets NAMESPACE octoguard:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/octoguard)
+configure_package_config_file(src/core/octoguardConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/octoguardConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/octoguard)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/octoguardConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/octoguardConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/octoguardConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/octoguard)

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs every Debian package octoguard needs to build and test.
+# Idempotent: packages already installed are skipped; apt-get update runs only
+# when something is missing. Safe to run repeatedly (the README commands do).
+set -euo pipefail
+
+PACKAGES=(
+  cmake ninja-build ccache g++ pkg-config
+  libeigen3-dev          # core: linear algebra
+  libcgal-dev            # oracle: exact geometry (pulls GMP, MPFR, Boost)
+  librapidcheck-dev      # properties
+  catch2                 # unit tests (v2)
+  clang libclang-rt-14-dev  # libFuzzer targets
+  nlohmann-json3-dev     # scene files, reports
+  libcli11-dev           # command line
+  libbenchmark-dev       # benchmarks
+  libz3-dev              # machine-checked proof obligations
+  gcovr                  # coverage
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"

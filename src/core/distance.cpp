@@ -1,0 +1,359 @@
+// Core-to-core distances for the six pair types, with a certified interval.
+//
+// How an answer is made (proofs/distance-bounds.md has the derivations):
+//  1. A closed-form search picks witness points p in A and q in B. Each search
+//     enumerates a finite candidate set that contains the exact minimiser, so
+//     it has no iteration that can stop early (point-point, point-segment,
+//     point-box: one candidate; segment-segment: Ericson's clamped solution
+//     plus the four end-point projections; segment-box: the minimum of a
+//     convex piecewise quadratic over at most seven pieces; box-box: every
+//     edge of each box against the other box).
+//  2. upper = |p - q| plus a rounding allowance: p and q are (up to rounding)
+//     points of A and B, so the exact distance cannot exceed it.
+//  3. lower = the support-function gap along n = (q - p)/|q - p|:
+//     min_{y in B} n.y - max_{x in A} n.x, minus its rounding allowance,
+//     divided by an upper bound of |n|. By Cauchy-Schwarz this is a lower
+//     bound of the distance for ANY vector n, so its soundness does not
+//     depend on step 1 being accurate; step 1's accuracy only makes it tight.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "octoguard/geometry.h"
+
+namespace octoguard {
+namespace {
+
+constexpr double u = kUnitRoundoff;
+
+double Clamp01(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
+
+// --- Closed-form witness searches -------------------------------------------
+
+struct Witness {
+  Vec3 p, q;
+  double d2;
+};
+
+Witness PointPoint(const Vec3& p, const Vec3& q) { return {p, q, (p - q).squaredNorm()}; }
+
+// Closest point of segment [a, b] to point p.
+Vec3 ClosestOnSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double dd = d.squaredNorm();
+  if (dd == 0.0) return a;
+  const double t = Clamp01((p - a).dot(d) / dd);
+  return a + t * d;
+}
+
+Witness PointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 q = ClosestOnSegment(p, a, b);
+  return {p, q, (p - q).squaredNorm()};
+}
+
+// Ericson, Real-Time Collision Detection, 5.1.9, then the four end-point
+// projections; the minimum over the candidates (which include the exact
+// minimiser in exact arithmetic) is kept, so near-parallel segments, where the
+// 2x2 system is ill-conditioned, are answered by an end-point candidate.
+Witness SegmentSegment(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) {
+  const Vec3 d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a == 0.0 && e == 0.0) {
+    s = t = 0.0;
+  } else if (a == 0.0) {
+    t = Clamp01(f / e);
+  } else {
+    const double c = d1.dot(r);
+    if (e == 0.0) {
+      s = Clamp01(-c / a);
+    } else {
+      const double bb = d1.dot(d2);
+      const double denom = a * e - bb * bb;
+      s = denom > 0.0 ? Clamp01((bb * f - c * e) / denom) : 0.0;
+      t = (bb * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = Clamp01(-c / a);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = Clamp01((bb - c) / a);
+      }
+    }
+  }
+  Witness best{a0 + s * d1, b0 + t * d2, 0.0};
+  best.d2 = (best.p - best.q).squaredNorm();
+  const auto consider = [&best](const Witness& w) {
+    if (w.d2 < best.d2) best = w;
+  };
+  consider(PointSegment(a0, b0, b1));
+  consider(PointSegment(a1, b0, b1));
+  Witness w = PointSegment(b0, a0, a1);
+  consider({w.q, w.p, w.d2});
+  w = PointSegment(b1, a0, a1);
+  consider({w.q, w.p, w.d2});
+  return best;
+}
+
+// Box frame helpers: local coordinates u = R^T (p - c); the box is |u_j| <= h_j.
+Vec3 ClampToBox(const Vec3& u_local, const Vec3& h) {
+  return u_local.cwiseMax(-h).cwiseMin(h);
+}
+
+Witness PointBox(const Vec3& p, const Vec3& c, const Mat3& R, const Vec3& h) {
+  const Vec3 ul = R.transpose() * (p - c);
+  const Vec3 cl = ClampToBox(ul, h);
+  if (cl == ul) return {p, p, 0.0};  // inside (or on) the box
+  const Vec3 q = c + R * cl;
+  return {p, q, (p - q).squaredNorm()};
+}
+
+// Segment [a, b] against box (c, R, h). In the box frame the squared distance
+// g(s) = sum_j dist(a'_j + s d'_j, [-h_j, h_j])^2 is convex and piecewise
+// quadratic in s, with breaks where a coordinate crosses +-h_j (at most six).
+// Its minimum over [0, 1] is at 0, 1, a break, or the stationary point of a
+// piece: all of these are candidates.
+Witness SegmentBox(const Vec3& a, const Vec3& b, const Vec3& c, const Mat3& R, const Vec3& h) {
+  const Vec3 al = R.transpose() * (a - c);
+  const Vec3 bl = R.transpose() * (b - c);
+  const Vec3 dl = bl - al;
+
+  std::array<double, 8> knots{};
+  int nk = 0;
+  knots[nk++] = 0.0;
+  knots[nk++] = 1.0;
+  for (int j = 0; j < 3; ++j) {
+    if (dl[j] == 0.0) continue;
+    for (double bound : {-h[j], h[j]}) {
+      const double s = (bound - al[j]) / dl[j];
+      if (s > 0.0 && s < 1.0) knots[nk++] = s;
+    }
+  }
+  // Insertion sort: at most 8 values, no library call on a partial range.
+  for (int i = 1; i < nk; ++i) {
+    const double key = knots[i];
+    int j = i - 1;
+    for (; j >= 0 && knots[j] > key; --j) knots[j + 1] = knots[j];
+    knots[j + 1] = key;
+  }
+
+  double best_s = 0.0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  const auto eval = [&](double s) {
+    const Vec3 pl = al + s * dl;
+    const double d2 = (pl - ClampToBox(pl, h)).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best_s = s;
+    }
+  };
+  for (int k = 0; k < nk; ++k) eval(knots[k]);
+  for (int k = 0; k + 1 < nk; ++k) {
+    const double s0 = knots[k], s1 = knots[k + 1];
+    if (!(s1 > s0)) continue;
+    const double sm = 0.5 * (s0 + s1);
+    double A = 0.0, B = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      const double x = al[j] + sm * dl[j];
+      double target;
+      if (x < -h[j]) target = -h[j];
+      else if (x > h[j]) target = h[j];
+      else continue;
+      A += dl[j] * dl[j];
+      B += dl[j] * (al[j] - target);
+    }
+    if (A > 0.0) eval(std::clamp(-B / A, s0, s1));
+  }
+  const Vec3 p = a + best_s * (b - a);
+  Witness w = PointBox(p, c, R, h);
+  return w;
+}
+
+// The 8 vertices of a box, index bit j set means +h_j.
+std::array<Vec3, 8> BoxVertices(const Vec3& c, const Mat3& R, const Vec3& h) {
+  std::array<Vec3, 8> v;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 s((i & 1) ? h[0] : -h[0], (i & 2) ? h[1] : -h[1], (i & 4) ? h[2] : -h[2]);
+    v[i] = c + R * s;
+  }
+  return v;
+}
+
+// The 12 edges as vertex index pairs (differing in one bit).
+constexpr std::array<std::array<int, 2>, 12> kBoxEdges = {{
+    {0, 1}, {2, 3}, {4, 5}, {6, 7},  // along x
+    {0, 2}, {1, 3}, {4, 6}, {5, 7},  // along y
+    {0, 4}, {1, 5}, {2, 6}, {3, 7},  // along z
+}};
+
+// Two boxes: if they meet, an edge of one meets the other (a vertex of their
+// intersection lies on an edge of one of them); if not, the closest pair is a
+// vertex-face or edge-edge pair, and each such pair lies on an edge of one box
+// against the other box. So the minimum over 24 segment-box distances is the
+// box-box distance.
+Witness BoxBox(const Primitive& A, const Primitive& B) {
+  Witness best{A.a, B.a, std::numeric_limits<double>::infinity()};
+  const auto va = BoxVertices(A.a, A.R, A.half);
+  for (const auto& e : kBoxEdges) {
+    const Witness w = SegmentBox(va[e[0]], va[e[1]], B.a, B.R, B.half);
+    if (w.d2 < best.d2) best = w;
+    if (best.d2 == 0.0) return best;
+  }
+  const auto vb = BoxVertices(B.a, B.R, B.half);
+  for (const auto& e : kBoxEdges) {
+    const Witness w = SegmentBox(vb[e[0]], vb[e[1]], A.a, A.R, A.half);
+    if (w.d2 < best.d2) best = {w.q, w.p, w.d2};
+    if (best.d2 == 0.0) return best;
+  }
+  return best;
+}
+
+// --- Certificate: support functions with rounding magnitudes ----------------
+
+// max_{x in core} n.x and min_{x in core} n.x, and M >= the sum of absolute
+// values of every product in them (so that the rounding error of each is at
+// most gamma_7 * M; see proofs/distance-bounds.md).
+struct Support {
+  double max, min, mag;
+};
+
+Support SupportOf(const Primitive& p, const Vec3& n) {
+  const Vec3 an = n.cwiseAbs();
+  switch (p.kind) {
+    case CoreKind::kPoint: {
+      const double s = n.dot(p.a);
+      return {s, s, an.dot(p.a.cwiseAbs())};
+    }
+    case CoreKind::kSegment: {
+      const double s0 = n.dot(p.a), s1 = n.dot(p.b);
+      return {std::max(s0, s1), std::min(s0, s1),
+              an.dot(p.a.cwiseAbs()) + an.dot(p.b.cwiseAbs())};
+    }
+    case CoreKind::kBox: {
+      const double centre = n.dot(p.a);
+      double ext = 0.0, mag = an.dot(p.a.cwiseAbs());
+      for (int j = 0; j < 3; ++j) {
+        ext += p.half[j] * std::abs(n.dot(p.R.col(j)));
+        mag += p.half[j] * an.dot(p.R.col(j).cwiseAbs());
+      }
+      return {centre + ext, centre - ext, mag};
+    }
+  }
+  return {0, 0, 0};
+}
+
+// Sum of the magnitudes of every coordinate that defines the core, an upper
+// bound of the rounding scale of any point computed on it.
+double Scale(const Primitive& p) {
+  double s = p.a.cwiseAbs().sum();
+  if (p.kind == CoreKind::kSegment) s += p.b.cwiseAbs().sum();
+  if (p.kind == CoreKind::kBox) s += (p.R.cwiseAbs() * p.half).sum();
+  return s;
+}
+
+Witness Search(const Primitive& A, const Primitive& B) {
+  using K = CoreKind;
+  const auto swap = [](Witness w) { return Witness{w.q, w.p, w.d2}; };
+  switch (A.kind) {
+    case K::kPoint:
+      switch (B.kind) {
+        case K::kPoint: return PointPoint(A.a, B.a);
+        case K::kSegment: return PointSegment(A.a, B.a, B.b);
+        case K::kBox: return PointBox(A.a, B.a, B.R, B.half);
+      }
+      break;
+    case K::kSegment:
+      switch (B.kind) {
+        case K::kPoint: return swap(PointSegment(B.a, A.a, A.b));
+        case K::kSegment: return SegmentSegment(A.a, A.b, B.a, B.b);
+        case K::kBox: return SegmentBox(A.a, A.b, B.a, B.R, B.half);
+      }
+      break;
+    case K::kBox:
+      switch (B.kind) {
+        case K::kPoint: return swap(PointBox(B.a, A.a, A.R, A.half));
+        case K::kSegment: return swap(SegmentBox(B.a, B.b, A.a, A.R, A.half));
+        case K::kBox: return BoxBox(A, B);
+      }
+      break;
+  }
+  return PointPoint(A.a, B.a);
+}
+
+}  // namespace
+
+DistanceResult CoreDistance(const Primitive& A, const Primitive& B) noexcept {
+  // Canonical order (kind, then lexicographic data) makes the answer exactly
+  // symmetric (G1): the same arithmetic runs for (A, B) and (B, A).
+  const auto key = [](const Primitive& p) {
+    std::array<double, 20> k{};
+    k[0] = static_cast<double>(p.kind);
+    for (int i = 0; i < 3; ++i) {
+      k[1 + i] = p.a[i];
+      k[4 + i] = p.b[i];
+      k[7 + i] = p.half[i];
+    }
+    for (int i = 0; i < 9; ++i) k[10 + i] = p.R.data()[i];
+    k[19] = p.radius;
+    return k;
+  };
+  if (key(B) < key(A)) {
+    DistanceResult r = CoreDistance(B, A);
+    std::swap(r.p_WA, r.p_WB);
+    return r;
+  }
+
+  const Witness w = Search(A, B);
+  DistanceResult r;
+  r.p_WA = w.p;
+  r.p_WB = w.q;
+  r.distance = std::sqrt(w.d2);
+
+  // Upper bound: the witnesses are points of A and B up to rounding of at
+  // most 16u * scale each; sqrt and the sum add at most 4u relative.
+  const double scale = Scale(A) + Scale(B);
+  r.upper = r.distance * (1.0 + 8.0 * u) + 32.0 * u * scale;
+
+  // Lower bound: support gap along the witness direction.
+  if (w.d2 == 0.0) {
+    r.lower = 0.0;
+  } else {
+    const Vec3 n = (w.q - w.p) / r.distance;  // |n| <= 1 + 8u
+    const Support sa = SupportOf(A, n);
+    const Support sb = SupportOf(B, n);
+    const double gap = sb.min - sa.max;
+    const double err = 16.0 * u * (sa.mag + sb.mag);
+    const double lo = (gap - err) * (1.0 - 16.0 * u);
+    r.lower = lo > 0.0 ? std::min(lo, r.distance) : 0.0;
+  }
+  return r;
+}
+
+double Distance(const Primitive& a, const Primitive& b) noexcept {
+  return CoreDistance(a, b).distance - a.radius - b.radius;
+}
+
+bool MayBeWithin(const Primitive& a, const Primitive& b, double threshold_m) noexcept {
+  // The exact sum ra + rb + t is at most the rounded sum times (1 + 4u).
+  const double reach = (a.radius + b.radius + threshold_m) * (1.0 + 4.0 * u);
+  // Cheap certified rejection first: the conservative bounds are apart by
+  // more than the threshold along an axis. The axis gap is a lower bound of
+  // the distance; its computed value is within relative u of the exact one.
+  const Aabb ba = BoundsOf(a), bb = BoundsOf(b);
+  const double gap = (ba.lo - bb.hi).cwiseMax(bb.lo - ba.hi).maxCoeff();
+  if (gap * (1.0 - 2.0 * u) > threshold_m) return false;
+  return CoreDistance(a, b).lower <= reach;
+}
+
+bool MayIntersectCell(const Primitive& p, const Cell& cell) noexcept {
+  const Aabb bp = BoundsOf(p);
+  const Vec3 hi = cell.hi();
+  if ((bp.hi.array() < cell.lo.array()).any() || (bp.lo.array() > hi.array()).any()) {
+    return false;  // conservative bounds miss the closed cell
+  }
+  if (AabbInsideCell(bp, cell)) return true;
+  const DistanceResult d = CoreDistance(p, CellAsBox(cell));
+  return d.lower <= p.radius * (1.0 + 2.0 * u);
+}
+
+}  // namespace octoguard

@@ -1,0 +1,269 @@
+// Hand-computed cases for every core pair, the predicates and the factories.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "octoguard/geometry.h"
+
+using namespace octoguard;
+
+namespace {
+
+Primitive S(double x, double y, double z, double r = 0) {
+  return Primitive::Sphere(Vec3(x, y, z), r).value();
+}
+Primitive C(const Vec3& a, const Vec3& b, double r = 0) { return Primitive::Capsule(a, b, r).value(); }
+Primitive B(const Vec3& c, const Vec3& h, const Mat3& R = Mat3::Identity(), double r = 0) {
+  return Primitive::Box(c, R, h, r).value();
+}
+Mat3 Rz(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+Mat3 Rx(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
+Mat3 Ry(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
+
+// Checks the interval and the estimate, in both argument orders.
+void CheckDistance(const Primitive& a, const Primitive& b, double expected, double tol = 1e-12) {
+  for (int order = 0; order < 2; ++order) {
+    const DistanceResult r = order == 0 ? CoreDistance(a, b) : CoreDistance(b, a);
+    INFO("order " << order << " distance " << r.distance << " lower " << r.lower << " upper " << r.upper);
+    CHECK(r.distance == Approx(expected).margin(tol));
+    CHECK(r.lower <= expected + 1e-15);
+    CHECK(r.upper >= expected - 1e-15);
+    CHECK(r.lower >= 0.0);
+    CHECK(r.lower <= r.distance);
+    CHECK(r.distance <= r.upper);
+    // The witnesses realize the estimate.
+    CHECK((r.p_WA - r.p_WB).norm() == Approx(r.distance).margin(1e-15));
+  }
+}
+
+const Vec3 kUnit(1, 1, 1);
+
+}  // namespace
+
+TEST_CASE("point-point", "[geometry][distance]") {
+  CheckDistance(S(0, 0, 0), S(3, 4, 0), 5.0);
+  CheckDistance(S(1, 2, 3), S(1, 2, 3), 0.0);  // coincident
+  CHECK(Distance(S(0, 0, 0, 1), S(3, 4, 0, 1.5)) == Approx(2.5));
+}
+
+TEST_CASE("point-segment", "[geometry][distance]") {
+  const Primitive seg = C(Vec3(-1, 0, 0), Vec3(1, 0, 0));
+  CheckDistance(S(0, 1, 0), seg, 1.0);           // interior
+  CheckDistance(S(3, 0, 0), seg, 2.0);           // beyond an end
+  CheckDistance(S(-2, 1, 0), seg, std::sqrt(2.0));
+  CheckDistance(S(0.5, 0, 0), seg, 0.0);         // on it
+  // Zero-length segment: a point.
+  CheckDistance(S(0, 3, 4), C(Vec3(0, 0, 0), Vec3(0, 0, 0)), 5.0);
+}
+
+TEST_CASE("segment-segment", "[geometry][distance]") {
+  SECTION("crossing at a right angle, one above the other") {
+    CheckDistance(C(Vec3(-1, 0, 0), Vec3(1, 0, 0)), C(Vec3(0, -1, 1), Vec3(0, 1, 1)), 1.0);
+  }
+  SECTION("intersecting") {
+    CheckDistance(C(Vec3(-1, 0, 0), Vec3(1, 0, 0)), C(Vec3(0, -1, 0), Vec3(0, 1, 0)), 0.0);
+  }
+  SECTION("parallel, overlapping in projection") {
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(2, 0, 0)), C(Vec3(1, 1, 0), Vec3(3, 1, 0)), 1.0);
+  }
+  SECTION("parallel, disjoint in projection") {
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(1, 0, 0)), C(Vec3(2, 1, 0), Vec3(3, 1, 0)), std::sqrt(2.0));
+  }
+  SECTION("collinear with a gap") {
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(1, 0, 0)), C(Vec3(2, 0, 0), Vec3(3, 0, 0)), 1.0);
+  }
+  SECTION("anti-parallel") {
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(2, 0, 0)), C(Vec3(3, 1, 0), Vec3(1, 1, 0)), 1.0);
+  }
+  SECTION("nearly parallel: 1e-9 rad, 1 m long, 0.25 m apart") {
+    const double t = 1e-9;
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(1, 0, 0)),
+                  C(Vec3(0, 0.25, 0), Vec3(std::cos(t), 0.25 + std::sin(t), 0)), 0.25, 1e-12);
+  }
+  SECTION("end touching interior") {
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(2, 0, 0)), C(Vec3(1, 0, 0), Vec3(1, 5, 0)), 0.0);
+  }
+  SECTION("capsule radii") {
+    CHECK(Distance(C(Vec3(-1, 0, 0), Vec3(1, 0, 0), 0.25), C(Vec3(0, -1, 1), Vec3(0, 1, 1), 0.5)) ==
+          Approx(0.25));
+  }
+}
+
+TEST_CASE("point-box", "[geometry][distance]") {
+  const Primitive box = B(Vec3(0, 0, 0), kUnit);
+  CheckDistance(S(3, 0, 0), box, 2.0);                  // face region
+  CheckDistance(S(2, 2, 0), box, std::sqrt(2.0));       // edge region
+  CheckDistance(S(2, 2, 2), box, std::sqrt(3.0));       // vertex region
+  CheckDistance(S(0.5, -0.25, 0.9), box, 0.0);          // inside
+  CheckDistance(S(1, 0, 0), box, 0.0);                  // on a face
+  // Rotated 45 degrees about z: the vertex (sqrt 2, 0) faces +x.
+  CheckDistance(S(3, 0, 0), B(Vec3(0, 0, 0), kUnit, Rz(M_PI / 4)), 3.0 - std::sqrt(2.0));
+  // Zero half-extents: a point.
+  CheckDistance(S(0, 3, 4), B(Vec3(0, 0, 0), Vec3::Zero()), 5.0);
+  // Zero z half-extent: a rectangle.
+  CheckDistance(S(0.5, 0.5, 2), B(Vec3(0, 0, 0), Vec3(1, 1, 0)), 2.0);
+}
+
+TEST_CASE("segment-box", "[geometry][distance]") {
+  const Primitive box = B(Vec3(0, 0, 0), kUnit);
+  SECTION("a segment ending exactly on a face") {
+    CheckDistance(C(Vec3(1, 0, 0), Vec3(3, 0, 0)), box, 0.0);
+  }
+  SECTION("parallel to a face, above it") {
+    CheckDistance(C(Vec3(-5, 0, 2), Vec3(5, 0, 2)), box, 1.0);
+  }
+  SECTION("parallel to a face and lying in its plane, outside it") {
+    CheckDistance(C(Vec3(-5, 3, 1), Vec3(5, 3, 1)), box, 2.0);
+  }
+  SECTION("passing through") {
+    CheckDistance(C(Vec3(-5, 0, 0), Vec3(5, 0, 0)), box, 0.0);
+  }
+  SECTION("diagonal past a vertical edge") {
+    // Line x + y = 3 in z = 0; the edge (1, 1, z) is 1/sqrt(2) away.
+    CheckDistance(C(Vec3(3, 0, 0), Vec3(0, 3, 0)), box, 1.0 / std::sqrt(2.0));
+  }
+  SECTION("skew past an edge, above the box") {
+    // Segment along y at x = 2, z = 2: the closest box point is the edge (1, y, 1).
+    CheckDistance(C(Vec3(2, -5, 2), Vec3(2, 5, 2)), box, std::sqrt(2.0));
+  }
+  SECTION("entirely inside") {
+    CheckDistance(C(Vec3(-0.5, 0, 0), Vec3(0.5, 0.2, 0)), box, 0.0);
+  }
+  SECTION("zero-length segment is a point") {
+    CheckDistance(C(Vec3(3, 0, 0), Vec3(3, 0, 0)), box, 2.0);
+  }
+  SECTION("FCL #568: a 10 mm capsule-box penetration is seen") {
+    const Primitive b = B(Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.5));
+    const Primitive cap = C(Vec3(-1, 0, 0.51), Vec3(1, 0, 0.51), 0.02);
+    CheckDistance(cap, b, 0.01);
+    CHECK(Distance(cap, b) == Approx(-0.01).margin(1e-12));
+    CHECK(MayBeWithin(cap, b, 0.0));
+  }
+  SECTION("rotated box, segment through its vertex region") {
+    // Box rotated 45 deg about z: vertex at (sqrt2, 0, z). Vertical segment at x = 2.
+    CheckDistance(C(Vec3(2, 0, -3), Vec3(2, 0, 3)), B(Vec3(0, 0, 0), kUnit, Rz(M_PI / 4)),
+                  2.0 - std::sqrt(2.0));
+  }
+}
+
+TEST_CASE("box-box", "[geometry][distance]") {
+  const Primitive a = B(Vec3(0, 0, 0), kUnit);
+  SECTION("face to face, touching") { CheckDistance(a, B(Vec3(2, 0, 0), kUnit), 0.0); }
+  SECTION("face to face, apart") { CheckDistance(a, B(Vec3(3, 0.5, 0.25), kUnit), 1.0); }
+  SECTION("edge to edge, touching") { CheckDistance(a, B(Vec3(2, 2, 0), kUnit), 0.0); }
+  SECTION("edge to edge, 1 nm apart") {
+    CheckDistance(a, B(Vec3(2, 2 + 1e-9, 0), kUnit), 1e-9, 1e-15);
+  }
+  SECTION("vertex to vertex") { CheckDistance(a, B(Vec3(3, 3, 3), kUnit), std::sqrt(3.0)); }
+  SECTION("crossing edges of two rotated boxes") {
+    const double d = 0.125;
+    const Primitive ra = B(Vec3(0, 0, 0), kUnit, Rx(M_PI / 4));  // top edge along x at z = sqrt2
+    const Primitive rb = B(Vec3(0, 0, 2 * std::sqrt(2.0) + d), kUnit, Ry(M_PI / 4));  // bottom edge along y
+    CheckDistance(ra, rb, d, 1e-12);
+  }
+  SECTION("edge of a rotated box against a face") {
+    // Rotated 45 deg about z, its vertical edge at x = c - sqrt2 faces A's face x = 1.
+    CheckDistance(a, B(Vec3(1.5 + std::sqrt(2.0), 0, 0), kUnit, Rz(M_PI / 4)), 0.5);
+  }
+  SECTION("deep penetration: one inside the other") {
+    CheckDistance(a, B(Vec3(0.1, 0, 0), Vec3(0.25, 0.25, 0.25)), 0.0);
+  }
+  SECTION("a cross: no vertex of either inside the other") {
+    CheckDistance(B(Vec3(0, 0, 0), Vec3(5, 0.5, 0.5)), B(Vec3(0, 0, 0), Vec3(0.5, 5, 0.5)), 0.0);
+  }
+  SECTION("flat boxes (zero half-extent) stacked") {
+    CheckDistance(B(Vec3(0, 0, 0), Vec3(1, 1, 0)), B(Vec3(0, 0, 0.5), Vec3(1, 1, 0)), 0.5);
+  }
+}
+
+TEST_CASE("MayBeWithin is conservative at the threshold", "[geometry][predicate]") {
+  // Spheres exactly touching at threshold 0.
+  CHECK(MayBeWithin(S(0, 0, 0, 0.5), S(1, 0, 0, 0.5), 0.0));
+  // 1 m apart, threshold exactly 1 (0.5 + 0.5 radii = 1, gap 1).
+  CHECK(MayBeWithin(S(0, 0, 0, 0.5), S(2, 0, 0, 0.5), 1.0));
+  CHECK_FALSE(MayBeWithin(S(0, 0, 0, 0.5), S(2, 0, 0, 0.5), 0.999));
+  // Box and capsule at exactly the buffer.
+  CHECK(MayBeWithin(C(Vec3(-5, 0, 2), Vec3(5, 0, 2), 0.25), B(Vec3(0, 0, 0), kUnit), 0.75));
+  CHECK_FALSE(MayBeWithin(C(Vec3(-5, 0, 2), Vec3(5, 0, 2), 0.25), B(Vec3(0, 0, 0), kUnit), 0.7));
+}
+
+TEST_CASE("cell tests", "[geometry][cell]") {
+  const Cell cell{Vec3(0, 0, 0), 1.0};
+  SECTION("sphere touching a face") {
+    CHECK(MayIntersectCell(S(1.5, 0.5, 0.5, 0.5), cell));
+    CHECK_FALSE(MayIntersectCell(S(1.5, 0.5, 0.5, 0.49), cell));
+  }
+  SECTION("sphere near a corner: the bounding box overlaps, the sphere does not") {
+    const double touch = std::sqrt(0.75);
+    CHECK(MayIntersectCell(S(1.5, 1.5, 1.5, touch + 1e-12), cell));
+    CHECK_FALSE(MayIntersectCell(S(1.5, 1.5, 1.5, 0.86), cell));
+  }
+  SECTION("capsule passing a cell edge") {
+    // Line x + y = 2.5 in z = 0.5, edge (1, 1, z): distance 0.5/sqrt2.
+    const double d = 0.5 / std::sqrt(2.0);
+    CHECK(MayIntersectCell(C(Vec3(2.5, 0, 0.5), Vec3(0, 2.5, 0.5), d + 1e-12), cell));
+    CHECK_FALSE(MayIntersectCell(C(Vec3(2.5, 0, 0.5), Vec3(0, 2.5, 0.5), d - 1e-9), cell));
+  }
+  SECTION("box rotated 45 degrees, vertex just touching") {
+    // Centre at x = 1 + sqrt2 * 0.25 + gap; half 0.25; the vertex faces -x.
+    const double h = 0.25, c = 1.0 + std::sqrt(2.0) * h;
+    CHECK(MayIntersectCell(B(Vec3(c, 0.5, 0.5), Vec3(h, h, h), Rz(M_PI / 4)), cell));
+    CHECK_FALSE(MayIntersectCell(B(Vec3(c + 1e-9, 0.5, 0.5), Vec3(h, h, h), Rz(M_PI / 4)), cell));
+  }
+  SECTION("a primitive containing the cell") {
+    CHECK(MayIntersectCell(B(Vec3(0.5, 0.5, 0.5), Vec3(5, 5, 5)), cell));
+    CHECK(MayIntersectCell(S(0.5, 0.5, 0.5, 10), cell));
+  }
+  SECTION("inside test") {
+    CHECK(AabbInsideCell(BoundsOf(S(0.5, 0.5, 0.5, 0.25)), cell));
+    CHECK_FALSE(AabbInsideCell(BoundsOf(S(0.5, 0.5, 0.5, 0.5)), cell));  // touches the boundary: padding
+    CHECK_FALSE(AabbInsideCell(BoundsOf(S(0.9, 0.5, 0.5, 0.25)), cell));
+  }
+}
+
+TEST_CASE("bounds contain the primitive", "[geometry][bounds]") {
+  const Aabb b = BoundsOf(B(Vec3(1, 2, 3), Vec3(1, 0.5, 0.25), Rz(M_PI / 4), 0.1));
+  const double ex = (1 + 0.5) / std::sqrt(2.0) + 0.1;
+  CHECK(b.lo.x() <= 1 - ex);
+  CHECK(b.hi.x() >= 1 + ex);
+  CHECK(b.lo.x() == Approx(1 - ex));
+  CHECK(b.lo.z() == Approx(3 - 0.35));
+}
+
+TEST_CASE("factories reject bad input with a clear error", "[geometry][errors]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto r1 = Primitive::Sphere(Vec3(nan, 0, 0), 1);
+  REQUIRE_FALSE(r1.ok());
+  CHECK_THAT(r1.error().message, Catch::Contains("sphere centre must be finite"));
+  auto r2 = Primitive::Capsule(Vec3(0, 0, 0), Vec3(inf, 0, 0), 1);
+  REQUIRE_FALSE(r2.ok());
+  CHECK_THAT(r2.error().message, Catch::Contains("capsule end points must be finite"));
+  auto r3 = Primitive::Sphere(Vec3(0, 0, 0), -0.1);
+  REQUIRE_FALSE(r3.ok());
+  CHECK_THAT(r3.error().message, Catch::Contains("radius must be >= 0"));
+  auto r4 = Primitive::Box(Vec3(0, 0, 0), Mat3::Identity() * 2.0, kUnit);
+  REQUIRE_FALSE(r4.ok());
+  CHECK_THAT(r4.error().message, Catch::Contains("rotation matrix"));
+  auto r5 = Primitive::Box(Vec3(0, 0, 0), Mat3::Identity(), Vec3(1, -1, 1));
+  REQUIRE_FALSE(r5.ok());
+  CHECK_THAT(r5.error().message, Catch::Contains("half-extents"));
+  Mat3 reflect = Mat3::Identity();
+  reflect(2, 2) = -1;
+  CHECK_FALSE(Primitive::Box(Vec3(0, 0, 0), reflect, kUnit).ok());
+  CHECK_FALSE(Primitive::Sphere(Vec3(0, 0, 0), nan).ok());
+  CHECK_FALSE(Primitive::Sphere(Vec3(2e6, 0, 0), 1).ok());
+  CHECK(Primitive::Sphere(Vec3(0, 0, 0), 0).ok());  // zero radius is defined
+}
+
+TEST_CASE("inflation rounds up and keeps the core", "[geometry]") {
+  const Primitive p = C(Vec3(0, 0, 0), Vec3(1, 0, 0), 0.1);
+  const Primitive q = p.Inflated(0.2);
+  CHECK(q.radius >= 0.1 + 0.2);
+  CHECK(q.radius == Approx(0.3));
+  CHECK(q.a == p.a);
+  CHECK(q.b == p.b);
+  CHECK(p.Inflated(0.0).radius == p.radius);
+  CHECK(q.IsWellFormed());
+}
