@@ -1,5 +1,3 @@
-find_package(Catch2 2 REQUIRED)
-include(Catch)
 
 # Catch's main, compiled once and shared by every test executable.
 add_library(octoguard_catch_main OBJECT catch_main.cpp)
