@@ -39,6 +39,12 @@ if(OCTOGUARD_SANITIZE)
   target_link_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
+if(OCTOGUARD_BUILD_FUZZERS)
+  # Coverage instrumentation of the code under test, plus ASan + UBSan.
+  target_compile_options(octoguard_sanitize INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+  target_link_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src/core)
 if(OCTOGUARD_BUILD_CLI)
   add_subdirectory(src/cli)
@@ -51,6 +57,7 @@ if(OCTOGUARD_TOP_LEVEL AND OCTOGUARD_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(properties)
   add_subdirectory(fuzz)
+  add_subdirectory(proofs)
 endif()
 
 # --- install / export: find_package(octoguard) gives octoguard::core --------

@@ -4,7 +4,7 @@ add_executable(octoguard_properties
 )
 target_link_libraries(octoguard_properties PRIVATE octoguard::core octoguard_catch_main rapidcheck rapidcheck_catch
   Catch2::Catch2 octoguard_warnings)
-target_include_directories(octoguard_properties PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(octoguard_properties PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 # Campaign size comes from RC_PARAMS in the environment; the default run is small.
 catch_discover_tests(octoguard_properties TEST_PREFIX "property:" PROPERTIES LABELS property
   ENVIRONMENT "RC_PARAMS=max_success=300")

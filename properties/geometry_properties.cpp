@@ -10,94 +10,18 @@
 #include <vector>
 
 #include "generators.h"
+#include "support/reference_geometry.h"
 #include "octoguard/geometry.h"
 
 using namespace octoguard;
 
 namespace {
 
-// --- An independent, slow reference: dense samples of one core against a
-// plain closed-form point distance to the other (written separately from the
-// core's code).
-
-double RefPointToCore(const Vec3& x, const Primitive& p) {
-  switch (p.kind) {
-    case CoreKind::kPoint: return (x - p.a).norm();
-    case CoreKind::kSegment: {
-      const Vec3 d = p.b - p.a;
-      double t = d.squaredNorm() > 0 ? (x - p.a).dot(d) / d.squaredNorm() : 0.0;
-      t = std::min(1.0, std::max(0.0, t));
-      return (x - (p.a + t * d)).norm();
-    }
-    case CoreKind::kBox: {
-      const Vec3 l = p.R.transpose() * (x - p.a);
-      Vec3 out;
-      for (int i = 0; i < 3; ++i) out[i] = std::max(0.0, std::abs(l[i]) - p.half[i]);
-      return out.norm();
-    }
-  }
-  return 0;
-}
-
-// Samples of a core and the covering radius: every core point is within
-// `cover` of a sample.
-struct Samples {
-  std::vector<Vec3> pts;
-  double cover = 0;
-};
-
-Samples SampleCore(const Primitive& p) {
-  Samples s;
-  if (p.kind == CoreKind::kPoint) {
-    s.pts.push_back(p.a);
-  } else if (p.kind == CoreKind::kSegment) {
-    const int n = 257;
-    for (int i = 0; i < n; ++i) s.pts.push_back(p.a + (double(i) / (n - 1)) * (p.b - p.a));
-    s.cover = (p.b - p.a).norm() / (2.0 * (n - 1));
-  } else {
-    // The box surface is enough when the other core is outside; the centre
-    // grid covers the inside coarsely (containment gives distance 0 anyway).
-    const int m = 13;
-    for (int f = 0; f < 3; ++f) {
-      const int g = (f + 1) % 3, k = (f + 2) % 3;
-      for (double side : {-1.0, 1.0}) {
-        for (int i = 0; i < m; ++i) {
-          for (int j = 0; j < m; ++j) {
-            Vec3 u;
-            u[f] = side * p.half[f];
-            u[g] = (-1.0 + 2.0 * i / (m - 1)) * p.half[g];
-            u[k] = (-1.0 + 2.0 * j / (m - 1)) * p.half[k];
-            s.pts.push_back(p.a + p.R * u);
-          }
-        }
-      }
-    }
-    const Vec3 step = 2.0 * p.half / (m - 1);
-    s.cover = 0.5 * step.norm();
-  }
-  return s;
-}
-
-// min over samples of A and of B of the reference point distance: an upper
-// bound of the exact distance, and at most `cover` above it.
-struct Reference {
-  double d;      // sampled minimum (>= exact, up to rounding)
-  double cover;  // exact >= d - cover
-};
-
-Reference SampledDistance(const Primitive& a, const Primitive& b) {
-  Reference best{std::numeric_limits<double>::infinity(), 0};
-  const Samples sa = SampleCore(a), sb = SampleCore(b);
-  double da = best.d, db = best.d;
-  for (const Vec3& x : sa.pts) da = std::min(da, RefPointToCore(x, b));
-  for (const Vec3& x : sb.pts) db = std::min(db, RefPointToCore(x, a));
-  best.d = std::min(da, db);
-  best.cover = std::min(sa.cover, sb.cover);
-  // Inside containment gives 0 from the other side's samples; keep the cover
-  // of whichever side produced the minimum.
-  best.cover = da <= db ? sa.cover : sb.cover;
-  return best;
-}
+using reference::PointToCore;
+using reference::SampleCore;
+using Reference = reference::Sampled;
+Reference SampledDistance(const Primitive& a, const Primitive& b) { return reference::SampledDistance(a, b); }
+inline double RefPointToCore(const Vec3& x, const Primitive& p) { return PointToCore(x, p); }
 
 constexpr double kTiny = 1e-12;  // rounding slack of the reference itself
 

@@ -14,7 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev     # scene files, reports
   libcli11-dev           # command line
   libbenchmark-dev       # benchmarks
-  libz3-dev              # machine-checked proof obligations
+  libz3-dev z3           # machine-checked proof obligations
   gcovr                  # coverage
 )
 

@@ -25,6 +25,10 @@ namespace octoguard {
 namespace {
 
 constexpr double u = kUnitRoundoff;
+// Absolute allowance for gradual underflow: each of the at most ~40 operations
+// in a support gap can lose at most 2^-1075 absolutely when a product is
+// subnormal; 1e-300 covers them many times over and is invisible otherwise.
+constexpr double kUnderflowAllowance = 1e-300;
 
 double Clamp01(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
 
@@ -312,7 +316,7 @@ DistanceResult CoreDistance(const Primitive& A, const Primitive& B) noexcept {
   // Upper bound: the witnesses are points of A and B up to rounding of at
   // most 16u * scale each; sqrt and the sum add at most 4u relative.
   const double scale = Scale(A) + Scale(B);
-  r.upper = r.distance * (1.0 + 8.0 * u) + 32.0 * u * scale;
+  r.upper = r.distance * (1.0 + 8.0 * u) + 32.0 * u * scale + kUnderflowAllowance;
 
   // Lower bound: support gap along the witness direction.
   if (w.d2 == 0.0) {
@@ -322,7 +326,7 @@ DistanceResult CoreDistance(const Primitive& A, const Primitive& B) noexcept {
     const Support sa = SupportOf(A, n);
     const Support sb = SupportOf(B, n);
     const double gap = sb.min - sa.max;
-    const double err = 16.0 * u * (sa.mag + sb.mag);
+    const double err = 16.0 * u * (sa.mag + sb.mag) + kUnderflowAllowance;
     const double lo = (gap - err) * (1.0 - 16.0 * u);
     r.lower = lo > 0.0 ? std::min(lo, r.distance) : 0.0;
   }

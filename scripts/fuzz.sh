@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Runs the libFuzzer targets for a time budget.
+#   scripts/fuzz.sh [--minutes M] [--target NAME] [--jobs J]
+# Builds the 'fuzz' preset (clang, ASan + UBSan), copies the committed seed
+# corpus into build/fuzz-work/NAME (new inputs stay there, out of git), and
+# runs each target. A finding is written as build/fuzz-work/crash-* and the
+# script exits non-zero. Prints libFuzzer's final stats (executions per second).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+minutes=10
+targets=(geometry)
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --minutes) minutes="$2"; shift 2 ;;
+    --target) targets=("$2"); shift 2 ;;
+    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
+    *) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+bash scripts/setup.sh
+cmake --preset fuzz >/dev/null
+for t in "${targets[@]}"; do
+  cmake --build --preset fuzz --target "octoguard_fuzz_$t"
+  work="build/fuzz-work/$t"
+  mkdir -p "$work"
+  cp -n "fuzz/corpus/$t/"* "$work/" 2>/dev/null || true
+  seconds=$(( minutes * 60 ))
+  echo "fuzz: $t for $minutes min ($(nproc) cores, clang $(clang++ --version | head -1 | sed 's/.*version //'))"
+  "build/fuzz/fuzz/octoguard_fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 \
+      -artifact_prefix="build/fuzz-work/crash-$t-" "$work" 2>&1 | grep -E "^#[0-9]+.*(DONE|pulse)|^stat::|^Done|ERROR|SUMMARY|geometry_fuzz:" || true
+  if ls build/fuzz-work/crash-"$t"-* >/dev/null 2>&1; then
+    echo "fuzz: $t FOUND a failing input: $(ls build/fuzz-work/crash-"$t"-*)"; exit 1
+  fi
+  echo "fuzz: $t no finding in $minutes min"
+done
