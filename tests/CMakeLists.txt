@@ -5,9 +5,16 @@ target_link_libraries(octoguard_catch_main PUBLIC Catch2::Catch2 PRIVATE octogua
 
 add_executable(octoguard_unit_tests
   geometry_test.cpp
+  index_test.cpp
 )
 target_link_libraries(octoguard_unit_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+target_include_directories(octoguard_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
+
+# Replaces global operator new: its own executable.
+add_executable(octoguard_alloc_tests alloc_test.cpp)
+target_link_libraries(octoguard_alloc_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+catch_discover_tests(octoguard_alloc_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
 
 # find_package(octoguard) from a separate project against the installed tree.
 add_test(NAME consumer:install

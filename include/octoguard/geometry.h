@@ -123,13 +123,32 @@ struct DistanceResult {
 /// Conservative proximity: false only if the exact distance between the
 /// primitives is certainly greater than threshold_m (G6).
 /// @pre threshold_m >= 0 and finite.
+/// With bbox_prefilter false the bounding-box shortcut is skipped (same
+/// answer, more work: for the benchmarks' ablation).
 [[nodiscard]] bool MayBeWithin(const Primitive& a, const Primitive& b,
-                               double threshold_m) noexcept;
+                               double threshold_m, bool bbox_prefilter = true) noexcept;
+
+/// MayBeWithin's answer together with the estimated distance between the
+/// primitives (core distance minus both radii), from one distance query.
+struct Proximity {
+  bool may_be_within = false;
+  double distance_m = 0.0;
+};
+[[nodiscard]] Proximity ProximityOf(const Primitive& a, const Primitive& b, double threshold_m,
+                                    bool bbox_prefilter = true) noexcept;
+
+/// How far any point of `to` can be from its corresponding point of `from`
+/// (same core parameters, the affine correspondence of a rigid or scaled
+/// motion): the largest displacement of a core vertex plus the change of
+/// radius. Infinite when the kinds differ. By convexity of the displacement
+/// norm over an affine map, the vertices bound every point (see
+/// proofs/octree-completeness.md).
+[[nodiscard]] double Displacement(const Primitive& from, const Primitive& to) noexcept;
 
 /// Conservative primitive-versus-cell test: false only if the primitive
 /// (core swept by its radius) certainly does not meet the closed cell (G7).
-[[nodiscard]] bool MayIntersectCell(const Primitive& p,
-                                    const Cell& cell) noexcept;
+[[nodiscard]] bool MayIntersectCell(const Primitive& p, const Cell& cell,
+                                    bool bbox_prefilter = true) noexcept;
 
 /// Quick test used by the update: is the box wholly inside the closed cell?
 [[nodiscard]] bool AabbInsideCell(const Aabb& box, const Cell& cell) noexcept;

@@ -2,6 +2,10 @@
 add_library(octoguard_core STATIC
   primitive.cpp
   distance.cpp
+  octree.cpp
+  grid.cpp
+  index.cpp
+  region_octree.cpp
 )
 add_library(octoguard::core ALIAS octoguard_core)
 set_target_properties(octoguard_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)

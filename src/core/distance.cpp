@@ -337,25 +337,52 @@ double Distance(const Primitive& a, const Primitive& b) noexcept {
   return CoreDistance(a, b).distance - a.radius - b.radius;
 }
 
-bool MayBeWithin(const Primitive& a, const Primitive& b, double threshold_m) noexcept {
+Proximity ProximityOf(const Primitive& a, const Primitive& b, double threshold_m, bool bbox_prefilter) noexcept {
   // The exact sum ra + rb + t is at most the rounded sum times (1 + 4u).
   const double reach = (a.radius + b.radius + threshold_m) * (1.0 + 4.0 * u);
   // Cheap certified rejection first: the conservative bounds are apart by
   // more than the threshold along an axis. The axis gap is a lower bound of
   // the distance; its computed value is within relative u of the exact one.
-  const Aabb ba = BoundsOf(a), bb = BoundsOf(b);
-  const double gap = (ba.lo - bb.hi).cwiseMax(bb.lo - ba.hi).maxCoeff();
-  if (gap * (1.0 - 2.0 * u) > threshold_m) return false;
-  return CoreDistance(a, b).lower <= reach;
+  if (bbox_prefilter) {
+    const Aabb ba = BoundsOf(a), bb = BoundsOf(b);
+    const double gap = (ba.lo - bb.hi).cwiseMax(bb.lo - ba.hi).maxCoeff();
+    if (gap * (1.0 - 2.0 * u) > threshold_m) return {false, gap};
+  }
+  const DistanceResult d = CoreDistance(a, b);
+  return {d.lower <= reach, d.distance - a.radius - b.radius};
 }
 
-bool MayIntersectCell(const Primitive& p, const Cell& cell) noexcept {
-  const Aabb bp = BoundsOf(p);
-  const Vec3 hi = cell.hi();
-  if ((bp.hi.array() < cell.lo.array()).any() || (bp.lo.array() > hi.array()).any()) {
-    return false;  // conservative bounds miss the closed cell
+bool MayBeWithin(const Primitive& a, const Primitive& b, double threshold_m, bool bbox_prefilter) noexcept {
+  return ProximityOf(a, b, threshold_m, bbox_prefilter).may_be_within;
+}
+
+double Displacement(const Primitive& from, const Primitive& to) noexcept {
+  if (from.kind != to.kind) return std::numeric_limits<double>::infinity();
+  double core = 0.0;
+  switch (from.kind) {
+    case CoreKind::kPoint: core = (to.a - from.a).norm(); break;
+    case CoreKind::kSegment: core = std::max((to.a - from.a).norm(), (to.b - from.b).norm()); break;
+    case CoreKind::kBox: {
+      const auto vf = BoxVertices(from.a, from.R, from.half);
+      const auto vt = BoxVertices(to.a, to.R, to.half);
+      for (int i = 0; i < 8; ++i) core = std::max(core, (vt[i] - vf[i]).norm());
+      break;
+    }
   }
-  if (AabbInsideCell(bp, cell)) return true;
+  // Rounding of the norms and vertices is below 1e-12 relative; the guard
+  // that uses this value keeps a relative margin for it.
+  return core + std::abs(to.radius - from.radius);
+}
+
+bool MayIntersectCell(const Primitive& p, const Cell& cell, bool bbox_prefilter) noexcept {
+  if (bbox_prefilter) {
+    const Aabb bp = BoundsOf(p);
+    const Vec3 hi = cell.hi();
+    if ((bp.hi.array() < cell.lo.array()).any() || (bp.lo.array() > hi.array()).any()) {
+      return false;  // conservative bounds miss the closed cell
+    }
+    if (AabbInsideCell(bp, cell)) return true;
+  }
   const DistanceResult d = CoreDistance(p, CellAsBox(cell));
   return d.lower <= p.radius * (1.0 + 2.0 * u);
 }

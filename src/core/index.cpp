@@ -1,0 +1,429 @@
+// octoguard::Index: the strategies behind one interface, the shared narrow
+// phase, the speed-bound guard and the step report.
+#include "octoguard/index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "grid.h"
+#include "octree.h"
+#include "table.h"
+
+namespace octoguard {
+
+const char* ToString(Strategy s) noexcept {
+  switch (s) {
+    case Strategy::kOctree: return "octree";
+    case Strategy::kRebuild: return "rebuild";
+    case Strategy::kReinsert: return "reinsert";
+    case Strategy::kNaive: return "naive";
+    case Strategy::kGrid: return "grid";
+  }
+  return "?";
+}
+
+Result<Strategy> ParseStrategy(std::string_view name) {
+  for (Strategy s : kAllStrategies)
+    if (name == ToString(s)) return s;
+  return Error{"unknown index strategy '" + std::string(name) +
+               "': expected one of octree, rebuild, reinsert, naive, grid"};
+}
+
+const char* ToString(EventKind k) noexcept {
+  switch (k) {
+    case EventKind::kSpeedBound: return "speed-bound";
+    case EventKind::kOutsideWorkspace: return "outside-workspace";
+    case EventKind::kBadInput: return "bad-input";
+  }
+  return "?";
+}
+
+void Counters::Add(const Counters& o) noexcept {
+  prim_node_tests += o.prim_node_tests;
+  prim_prim_tests += o.prim_prim_tests;
+  bbox_rejections += o.bbox_rejections;
+  neighbours += o.neighbours;
+  splits += o.splits;
+  merges += o.merges;
+  reinsertions += o.reinsertions;
+  capacity_growths += o.capacity_growths;
+}
+
+namespace {
+
+bool IsPowerOfTwo(double x) {
+  int e = 0;
+  return x > 0 && std::isfinite(x) && std::frexp(x, &e) == 0.5;
+}
+
+// A key for an unordered pair.
+std::uint64_t PairKey(PrimId a, PrimId b) {
+  const auto lo = static_cast<std::uint32_t>(std::min(a, b)), hi = static_cast<std::uint32_t>(std::max(a, b));
+  return (std::uint64_t{lo} << 32) | hi;
+}
+
+}  // namespace
+
+/// Compatible pairs as a sorted array of keys: O(log n) lookups, memory in
+/// proportion to the pairs named (scales to many thousands of primitives,
+/// unlike the paper's dense matrix).
+class CompatibleSet {
+ public:
+  void Add(PrimId a, PrimId b) {
+    const std::uint64_t k = PairKey(a, b);
+    const auto it = std::lower_bound(keys_.begin(), keys_.end(), k);
+    if (it == keys_.end() || *it != k) keys_.insert(it, k);
+  }
+  [[nodiscard]] bool Contains(PrimId a, PrimId b) const {
+    return std::binary_search(keys_.begin(), keys_.end(), PairKey(a, b));
+  }
+
+ private:
+  std::vector<std::uint64_t> keys_;
+};
+
+struct Index::Impl {
+  IndexConfig cfg;
+  detail::Table table;
+  detail::Octree tree;
+  detail::Grid grid;
+  CompatibleSet compatible;
+  Cell root;
+  int max_depth = 0;
+  std::vector<PairHit> pairs;
+  std::vector<IndexEvent> events;
+  // A validated move, committed to the table only when its own structure
+  // update runs, so that each update sees every other primitive where the
+  // structure has it (the paper's sequential UpdateObj).
+  struct Mover {
+    PrimId id;
+    double displacement;
+    Primitive shape;  // extended
+  };
+  std::vector<Mover> movers;
+  Counters step, totals;
+  std::uint64_t step_no = 0;
+  std::uint64_t test_mark = 0;
+
+  bool UsesTree() const {
+    return cfg.strategy == Strategy::kOctree || cfg.strategy == Strategy::kRebuild ||
+           cfg.strategy == Strategy::kReinsert;
+  }
+
+  template <typename T>
+  void Push(std::vector<T>& v, const T& x) {
+    if (v.size() == v.capacity()) ++step.capacity_growths;
+    v.push_back(x);
+  }
+
+  void InsertIntoStructure(PrimId id) {
+    if (UsesTree()) tree.Insert(id);
+    else if (cfg.strategy == Strategy::kGrid) grid.Insert(id);
+  }
+  void RemoveFromStructure(PrimId id) {
+    if (UsesTree()) tree.Remove(id);
+    else if (cfg.strategy == Strategy::kGrid) grid.Remove(id);
+  }
+
+  // The shared narrow phase: one incompatible pair, at most once per mover
+  // turn (and once per step for two movers) with redundant-test elimination.
+  void TestCandidate(PrimId m, PrimId o, std::uint64_t mark) {
+    if (o == m) return;
+    detail::PrimRecord& ro = table.prims[o];
+    const detail::PrimRecord& rm = table.prims[m];
+    const bool elim = cfg.optimizations.redundant_test_elimination;
+    if (elim) {
+      if (ro.moved_step == step_no && o < m) return;  // tested in o's turn
+      if (ro.tested_mark == mark) return;
+      ro.tested_mark = mark;
+    }
+    if (compatible.Contains(m, o)) return;
+    ++step.prim_prim_tests;
+    const bool prefilter = cfg.optimizations.bbox_prefilter;
+    if (prefilter && !rm.box.Overlaps(ro.box)) {
+      ++step.bbox_rejections;
+      return;
+    }
+    const Proximity p = ProximityOf(rm.shape, ro.shape, 0.0, prefilter);
+    if (p.may_be_within) Push(pairs, PairHit{std::min(m, o), std::max(m, o), p.distance_m});
+  }
+
+  void CollectPairs() {
+    for (const Mover& mv : movers) {
+      const PrimId m = mv.id;
+      const std::uint64_t mark = ++test_mark;
+      if (cfg.strategy == Strategy::kNaive) {
+        for (PrimId o = 0; o < static_cast<PrimId>(table.prims.size()); ++o)
+          if (table.prims[o].active) TestCandidate(m, o, mark);
+        continue;
+      }
+      const detail::Membership& links = UsesTree() ? tree.links() : grid.links();
+      for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
+        for (std::int32_t f = links.FirstIn(links.At(e).container); f != detail::kNull; f = links.At(f).next_c)
+          TestCandidate(m, links.At(f).prim, mark);
+    }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const PairHit& x, const PairHit& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+    pairs.erase(std::unique(pairs.begin(), pairs.end(),
+                            [](const PairHit& x, const PairHit& y) { return x.a == y.a && x.b == y.b; }),
+                pairs.end());
+  }
+};
+
+Index::Index(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Index::Index(Index&&) noexcept = default;
+Index& Index::operator=(Index&&) noexcept = default;
+Index::~Index() = default;
+
+Result<Index> Index::Create(const IndexConfig& c) {
+  if (!c.origin_m.allFinite()) return Error{"index origin_m must be finite"};
+  if (!IsPowerOfTwo(c.root_edge_m)) return Error{"index root_edge_m must be a power of two (m), got " + std::to_string(c.root_edge_m)};
+  if (!(c.min_edge_m > 0) || !std::isfinite(c.min_edge_m) || c.min_edge_m > c.root_edge_m)
+    return Error{"index min_edge_m must be in (0, root_edge_m]"};
+  const double ratio = c.root_edge_m / c.min_edge_m;
+  if (!IsPowerOfTwo(ratio) || ratio > double(1 << 24))
+    return Error{"index min_edge_m must be root_edge_m / 2^k with k <= 24, got " + std::to_string(c.min_edge_m)};
+  for (int a = 0; a < 3; ++a) {
+    const double q = c.origin_m[a] / c.min_edge_m;
+    if (q != std::floor(q) || std::abs(q) > 9.0e15)
+      return Error{"index origin_m must be a multiple of min_edge_m (so every cell boundary is exact)"};
+  }
+  if (c.split_threshold < 1) return Error{"index split_threshold (N) must be >= 1"};
+  if (c.grid_cells < 1 || c.grid_cells > 512) return Error{"index grid_cells (G) must be in [1, 512]"};
+  if (!(c.buffer_m >= 0) || !std::isfinite(c.buffer_m)) return Error{"index buffer_m must be finite and >= 0"};
+  if (c.reserve_primitives < 0 || c.reserve_nodes < 0 || c.reserve_entries < 0 || c.reserve_pairs < 0)
+    return Error{"index reserve_* must be >= 0"};
+
+  auto impl = std::make_unique<Impl>();
+  impl->cfg = c;
+  impl->root = Cell{c.origin_m, c.root_edge_m};
+  impl->max_depth = static_cast<int>(std::lround(std::log2(ratio)));
+  impl->table.counters = &impl->step;
+  impl->table.opt = c.optimizations;
+  impl->table.prims.reserve(c.reserve_primitives);
+  impl->pairs.reserve(c.reserve_pairs);
+  impl->events.reserve(c.reserve_primitives + 16);
+  impl->movers.reserve(c.reserve_primitives);
+  impl->tree.Init(&impl->table, c.origin_m, c.root_edge_m, impl->max_depth, c.split_threshold, c.reserve_nodes,
+                  c.reserve_entries, c.reserve_primitives);
+  // Grid cells: root / G rounded up to a multiple of 2^-20 m, so that every
+  // boundary origin + i * edge is an exact double.
+  const double ge = std::ldexp(std::ceil(std::ldexp(c.root_edge_m / c.grid_cells, 20)), -20);
+  impl->grid.Init(&impl->table, c.origin_m, ge, c.grid_cells, c.reserve_entries, c.reserve_primitives);
+  return Index(std::move(impl));
+}
+
+Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
+  Impl& s = *impl_;
+  if (!shape.IsWellFormed()) return Error{"primitive is malformed (use the Primitive factories)"};
+  detail::PrimRecord r;
+  r.moving = mobility == Mobility::kMoving;
+  r.shape = r.moving ? shape.Inflated(s.cfg.buffer_m) : shape;
+  r.box = BoundsOf(r.shape);
+  r.active = true;
+  if (!AabbInsideCell(r.box, s.root))
+    return Error{"primitive (extended) is not inside the workspace cube: enlarge root_edge_m or move origin_m"};
+  const auto id = static_cast<PrimId>(s.table.prims.size());
+  s.step = Counters{};
+  s.table.prims.push_back(r);
+  s.tree.EnsurePrims(id + 1);
+  s.grid.EnsurePrims(id + 1);
+  s.InsertIntoStructure(id);
+  s.totals.Add(s.step);
+  return id;
+}
+
+Result<bool> Index::SetCompatible(PrimId a, PrimId b) {
+  const int n = NumPrimitives();
+  if (a < 0 || b < 0 || a >= n || b >= n || a == b) return Error{"compatible pair names an unknown primitive"};
+  impl_->compatible.Add(a, b);
+  return true;
+}
+
+Result<bool> Index::Remove(PrimId id) {
+  Impl& s = *impl_;
+  if (id < 0 || id >= NumPrimitives() || !s.table.prims[id].active) return Error{"no such primitive to remove"};
+  s.step = Counters{};
+  s.RemoveFromStructure(id);
+  s.table.prims[id].active = false;
+  s.totals.Add(s.step);
+  return true;
+}
+
+Result<bool> Index::SetSplitThreshold(int n) {
+  Impl& s = *impl_;
+  if (n < 1) return Error{"split_threshold (N) must be >= 1"};
+  s.cfg.split_threshold = n;
+  s.tree.SetSplitThreshold(n);
+  if (s.UsesTree()) {
+    s.tree.Clear();
+    for (PrimId id = 0; id < NumPrimitives(); ++id)
+      if (s.table.prims[id].active) s.tree.Insert(id);
+  }
+  return true;
+}
+
+StepReport Index::Step(std::span<const Move> moves) noexcept {
+  Impl& s = *impl_;
+  ++s.step_no;
+  s.step = Counters{};
+  s.pairs.clear();
+  s.events.clear();
+  s.movers.clear();
+  const double bound = s.cfg.min_edge_m * (1.0 - 1e-12);
+
+  // 1. New shapes, with the input checks and the speed-bound guard.
+  for (const Move& mv : moves) {
+    const PrimId id = mv.id;
+    if (id < 0 || id >= NumPrimitives() || !s.table.prims[id].active || !s.table.prims[id].moving ||
+        s.table.prims[id].moved_step == s.step_no || !mv.shape.IsWellFormed() ||
+        mv.shape.kind != s.table.prims[id].shape.kind) {
+      s.Push(s.events, IndexEvent{EventKind::kBadInput, id, 0.0, 0.0});
+      continue;
+    }
+    detail::PrimRecord& r = s.table.prims[id];
+    const Primitive ext = mv.shape.Inflated(s.cfg.buffer_m);
+    const double disp = Displacement(r.shape, ext);
+    r.moved_step = s.step_no;
+    if (disp > bound && s.cfg.speed_guard)
+      s.Push(s.events, IndexEvent{EventKind::kSpeedBound, id, disp, s.cfg.min_edge_m});
+    if (!AabbInsideCell(BoundsOf(ext), s.root))
+      s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});
+    s.Push(s.movers, Impl::Mover{id, disp, ext});
+  }
+  const auto commit = [&s](const Impl::Mover& mv) {
+    detail::PrimRecord& r = s.table.prims[mv.id];
+    r.shape = mv.shape;
+    r.box = BoundsOf(mv.shape);
+  };
+
+  // 2. The structure.
+  switch (s.cfg.strategy) {
+    case Strategy::kOctree:
+      for (const auto& mv : s.movers) {
+        commit(mv);
+        if (mv.displacement > bound && s.cfg.speed_guard) {
+          s.tree.Remove(mv.id);
+          s.tree.Insert(mv.id);
+          ++s.step.reinsertions;
+        } else {
+          s.tree.Update(mv.id);
+        }
+      }
+      break;
+    case Strategy::kRebuild:
+      for (const auto& mv : s.movers) commit(mv);
+      s.tree.Clear();
+      for (PrimId id = 0; id < NumPrimitives(); ++id)
+        if (s.table.prims[id].active) s.tree.Insert(id);
+      break;
+    case Strategy::kReinsert:
+      for (const auto& mv : s.movers) {
+        s.tree.Remove(mv.id);  // removal walks the old shape's leaves
+        commit(mv);
+        s.tree.Insert(mv.id);
+        ++s.step.reinsertions;
+      }
+      break;
+    case Strategy::kNaive:
+      for (const auto& mv : s.movers) commit(mv);
+      break;
+    case Strategy::kGrid: {
+      const double gb = s.grid.cell_edge() * (1.0 - 1e-12);
+      for (const auto& mv : s.movers) {
+        commit(mv);
+        if (mv.displacement > gb && s.cfg.speed_guard) {
+          s.grid.Remove(mv.id);
+          s.grid.Insert(mv.id);
+          ++s.step.reinsertions;
+        } else {
+          s.grid.Update(mv.id);
+        }
+      }
+      break;
+    }
+  }
+
+  // 3. The pairs.
+  s.CollectPairs();
+  s.totals.Add(s.step);
+  return StepReport{std::span<const PairHit>(s.pairs), std::span<const IndexEvent>(s.events), s.step};
+}
+
+bool Index::Validate(std::string* why) const {
+  const Impl& s = *impl_;
+  for (PrimId id = 0; id < NumPrimitives(); ++id) {
+    const auto& r = s.table.prims[id];
+    if (r.active && !r.shape.IsWellFormed()) {
+      if (why) *why = "primitive " + std::to_string(id) + " is malformed";
+      return false;
+    }
+  }
+  if (s.UsesTree()) return s.tree.Validate(why);
+  if (s.cfg.strategy == Strategy::kGrid) return s.grid.Validate(why);
+  return true;
+}
+
+TreeStats Index::Stats() const {
+  const Impl& s = *impl_;
+  if (s.UsesTree()) return s.tree.Stats();
+  TreeStats t;
+  if (s.cfg.strategy == Strategy::kGrid) {
+    long members = 0;
+    int nonempty = 0;
+    t.nodes = t.leaves = s.grid.NumCells();
+    for (int c = 0; c < s.grid.NumCells(); ++c) {
+      const int k = s.grid.links().CountIn(c);
+      members += k;
+      if (k) ++nonempty;
+      else ++t.empty_leaves;
+    }
+    int active = 0;
+    for (const auto& r : s.table.prims) active += r.active;
+    t.mean_prims_per_nonempty_leaf = nonempty ? double(members) / nonempty : 0;
+    t.mean_leaves_per_prim = active ? double(members) / active : 0;
+  }
+  return t;
+}
+
+const Counters& Index::Totals() const noexcept { return impl_->totals; }
+const IndexConfig& Index::Config() const noexcept { return impl_->cfg; }
+int Index::NumPrimitives() const noexcept { return static_cast<int>(impl_->table.prims.size()); }
+const Primitive& Index::Shape(PrimId id) const { return impl_->table.prims.at(id).shape; }
+bool Index::IsCompatible(PrimId a, PrimId b) const { return impl_->compatible.Contains(a, b); }
+
+std::vector<Cell> Index::LocationsOf(PrimId id) const {
+  const Impl& s = *impl_;
+  std::vector<Cell> out;
+  if (s.cfg.strategy == Strategy::kNaive) return out;
+  const detail::Membership& links = s.UsesTree() ? s.tree.links() : s.grid.links();
+  for (std::int32_t e = links.FirstOf(id); e != detail::kNull; e = links.At(e).next_p) {
+    const std::int32_t c = links.At(e).container;
+    out.push_back(s.UsesTree() ? s.tree.node(c).cell() : s.grid.CellOf(c));
+  }
+  return out;
+}
+
+std::vector<std::pair<Cell, std::vector<PrimId>>> Index::Leaves() const {
+  const Impl& s = *impl_;
+  std::vector<std::pair<Cell, std::vector<PrimId>>> out;
+  const auto members = [](const detail::Membership& links, std::int32_t c) {
+    std::vector<PrimId> v;
+    for (std::int32_t e = links.FirstIn(c); e != detail::kNull; e = links.At(e).next_c) v.push_back(links.At(e).prim);
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  if (s.UsesTree()) {
+    for (int i = 0; i < s.tree.NumNodeSlots(); ++i)
+      if (s.tree.node(i).in_use && !s.tree.node(i).IsSplit())
+        out.emplace_back(s.tree.node(i).cell(), members(s.tree.links(), i));
+  } else if (s.cfg.strategy == Strategy::kGrid) {
+    for (int c = 0; c < s.grid.NumCells(); ++c) out.emplace_back(s.grid.CellOf(c), members(s.grid.links(), c));
+  }
+  return out;
+}
+
+void Index::SetCheckCounterForTest(std::uint64_t value) { impl_->tree.SetCheckCounter(value); }
+
+}  // namespace octoguard

@@ -1,0 +1,126 @@
+// Location links (paper, Section III): each (primitive, container) membership
+// is one entry of a pool, threaded on two intrusive lists: the container's
+// object list and the primitive's location list. Indices, not pointers; a free
+// list through the entries; O(1) insert and erase; no allocation once reserved.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace octoguard::detail {
+
+inline constexpr std::int32_t kNull = -1;
+
+class Membership {
+ public:
+  struct Entry {
+    std::int32_t prim = kNull, container = kNull;
+    std::int32_t next_c = kNull, prev_c = kNull;  // container's list
+    std::int32_t next_p = kNull, prev_p = kNull;  // primitive's list
+  };
+
+  void Reserve(int containers, int prims, int entries) {
+    c_.reserve(containers);
+    p_.reserve(prims);
+    e_.reserve(entries);
+  }
+  /// Grows the heads; returns true if that allocated (slow path).
+  bool EnsureContainers(int n) { return Ensure(c_, n); }
+  bool EnsurePrims(int n) { return Ensure(p_, n); }
+
+  /// Appends the membership at the tail of both lists. Sets `grew` when the
+  /// entry pool had to grow.
+  std::int32_t Add(std::int32_t container, std::int32_t prim, bool* grew) {
+    std::int32_t e;
+    if (free_ != kNull) {
+      e = free_;
+      free_ = e_[e].next_c;
+    } else {
+      if (e_.size() == e_.capacity() && grew) *grew = true;
+      e = static_cast<std::int32_t>(e_.size());
+      e_.emplace_back();
+    }
+    Entry& x = e_[e];
+    x = Entry{prim, container, kNull, c_[container].tail, kNull, p_[prim].tail};
+    Link(c_[container], e, true);
+    Link(p_[prim], e, false);
+    return e;
+  }
+
+  void Erase(std::int32_t e) {
+    Entry& x = e_[e];
+    Unlink(c_[x.container], x.prev_c, x.next_c, true);
+    Unlink(p_[x.prim], x.prev_p, x.next_p, false);
+    x.prim = x.container = kNull;
+    x.next_c = free_;
+    free_ = e;
+  }
+
+  std::int32_t FirstIn(std::int32_t container) const { return c_[container].head; }
+  std::int32_t FirstOf(std::int32_t prim) const { return p_[prim].head; }
+  std::int32_t CountIn(std::int32_t container) const { return c_[container].count; }
+  std::int32_t CountOf(std::int32_t prim) const { return p_[prim].count; }
+  const Entry& At(std::int32_t e) const { return e_[e]; }
+
+  /// Finds the entry of prim in container (walks the shorter list).
+  std::int32_t Find(std::int32_t container, std::int32_t prim) const {
+    if (c_[container].count <= p_[prim].count) {
+      for (std::int32_t e = c_[container].head; e != kNull; e = e_[e].next_c)
+        if (e_[e].prim == prim) return e;
+    } else {
+      for (std::int32_t e = p_[prim].head; e != kNull; e = e_[e].next_p)
+        if (e_[e].container == container) return e;
+    }
+    return kNull;
+  }
+
+  void ClearAll() {
+    for (auto& h : c_) h = Head{};
+    for (auto& h : p_) h = Head{};
+    e_.clear();
+    free_ = kNull;
+  }
+
+ private:
+  struct Head {
+    std::int32_t head = kNull, tail = kNull, count = 0;
+  };
+  template <typename V>
+  static bool Ensure(V& v, int n) {
+    if (static_cast<int>(v.size()) >= n) return false;
+    const bool grew = static_cast<std::size_t>(n) > v.capacity();
+    v.resize(n);
+    return grew;
+  }
+  void Link(Head& h, std::int32_t e, bool container_list) {
+    if (h.tail != kNull) {
+      if (container_list) e_[h.tail].next_c = e;
+      else e_[h.tail].next_p = e;
+    } else {
+      h.head = e;
+    }
+    h.tail = e;
+    ++h.count;
+  }
+  void Unlink(Head& h, std::int32_t prev, std::int32_t next, bool container_list) {
+    if (prev != kNull) {
+      if (container_list) e_[prev].next_c = next;
+      else e_[prev].next_p = next;
+    } else {
+      h.head = next;
+    }
+    if (next != kNull) {
+      if (container_list) e_[next].prev_c = prev;
+      else e_[next].prev_p = prev;
+    } else {
+      h.tail = prev;
+    }
+    --h.count;
+  }
+
+  std::vector<Head> c_, p_;
+  std::vector<Entry> e_;
+  std::int32_t free_ = kNull;
+};
+
+}  // namespace octoguard::detail

@@ -1,0 +1,392 @@
+// The N-objects octree: see octree.h and docs/architecture.md.
+#include "octree.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstdio>
+#include <limits>
+
+namespace octoguard::detail {
+namespace {
+
+// Is child c (bit k set: high half along axis k) on the boundary of its
+// parent that faces direction -d (the side a neighbour at +d came from)?
+bool OnCommonBoundary(int c, const int d[3]) {
+  for (int k = 0; k < 3; ++k) {
+    const bool high = (c >> k) & 1;
+    if (d[k] > 0 && high) return false;
+    if (d[k] < 0 && !high) return false;
+  }
+  return true;
+}
+
+void Note(std::string* why, const char* fmt, long a, long b = 0) {
+  if (why && why->empty()) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, fmt, a, b);
+    *why = buf;
+  }
+}
+
+}  // namespace
+
+void Octree::Init(Table* table, const Vec3& origin, double root_edge, int max_depth, int n, int reserve_nodes,
+                  int reserve_entries, int reserve_prims) {
+  t_ = table;
+  max_depth_ = max_depth;
+  n_ = n;
+  nodes_.reserve(static_cast<std::size_t>(reserve_nodes) + 8);
+  m_.Reserve(reserve_nodes + 8, reserve_prims, reserve_entries);
+  left_.reserve(1024);
+  touched_.reserve(1024);
+  Node root;
+  root.lo = origin;
+  root.edge = root_edge;
+  root.in_use = true;
+  root_ = root;
+  Clear();
+}
+
+void Octree::EnsurePrims(int n) {
+  if (m_.EnsurePrims(n)) ++t_->counters->capacity_growths;
+}
+
+void Octree::Clear() {
+  nodes_.clear();
+  free_block_ = kNull;
+  m_.ClearAll();
+  nodes_.push_back(root_);
+  m_.EnsureContainers(1);
+}
+
+std::int32_t Octree::AllocBlock() {
+  if (free_block_ != kNull) {
+    const std::int32_t first = free_block_;
+    free_block_ = nodes_[first].parent;  // the free list runs through `parent`
+    return first;
+  }
+  if (nodes_.size() + 8 > nodes_.capacity()) ++t_->counters->capacity_growths;
+  const auto first = static_cast<std::int32_t>(nodes_.size());
+  nodes_.resize(nodes_.size() + 8);
+  if (m_.EnsureContainers(static_cast<int>(nodes_.size()))) ++t_->counters->capacity_growths;
+  return first;
+}
+
+void Octree::FreeBlock(std::int32_t first) {
+  for (int c = 0; c < 8; ++c) nodes_[first + c].in_use = false;
+  nodes_[first].parent = free_block_;
+  free_block_ = first;
+}
+
+void Octree::Split(std::int32_t node) {
+  const std::int32_t first = AllocBlock();
+  const Node p = nodes_[node];
+  const double half = 0.5 * p.edge;  // exact: halving a dyadic
+  for (int c = 0; c < 8; ++c) {
+    Node& ch = nodes_[first + c];
+    const int bx = c & 1, by = (c >> 1) & 1, bz = (c >> 2) & 1;
+    ch = Node{};
+    ch.lo = p.lo + Vec3(bx * half, by * half, bz * half);  // exact for dyadic cells
+    ch.edge = half;
+    ch.parent = node;
+    ch.ix = 2 * p.ix + bx;
+    ch.iy = 2 * p.iy + by;
+    ch.iz = 2 * p.iz + bz;
+    ch.depth = static_cast<std::uint8_t>(p.depth + 1);
+    ch.child_no = static_cast<std::uint8_t>(c);
+    ch.in_use = true;
+  }
+  nodes_[node].first_child = first;
+  ++t_->counters->splits;
+}
+
+void Octree::AddToLeaf(std::int32_t node, std::int32_t id) {
+  bool grew = false;
+  m_.Add(node, id, &grew);
+  if (grew) ++t_->counters->capacity_growths;
+}
+
+void Octree::Insert(std::int32_t id) { InsertAt(id, 0); }
+
+// InsertObj (paper): a leaf with fewer than N primitives (or at the minimum
+// edge) takes it; a full leaf is split first.
+void Octree::InsertAt(std::int32_t id, std::int32_t node) {
+  if (!Meets(id, node)) return;
+  if (nodes_[node].IsSplit()) {
+    const std::int32_t first = nodes_[node].first_child;
+    for (int c = 0; c < 8; ++c) InsertAt(id, first + c);
+  } else if (m_.CountIn(node) < n_ || AtMinSize(nodes_[node])) {
+    AddToLeaf(node, id);
+  } else {
+    SplitInsert(id, node);
+  }
+}
+
+// SplitInsert / UpdateSplitInsert (paper): split, hand the members down to the
+// children they meet, then insert the new primitive into the children. The
+// children are marked visited for the current update (harmless otherwise).
+void Octree::SplitInsert(std::int32_t id, std::int32_t node) {
+  Split(node);
+  const std::int32_t first = nodes_[node].first_child;
+  for (std::int32_t e = m_.FirstIn(node); e != kNull;) {
+    const std::int32_t next = m_.At(e).next_c;
+    const std::int32_t p = m_.At(e).prim;
+    for (int c = 0; c < 8; ++c)
+      if (Meets(p, first + c)) AddToLeaf(first + c, p);
+    m_.Erase(e);
+    e = next;
+  }
+  for (int c = 0; c < 8; ++c) {
+    const std::int32_t child = first + c;
+    nodes_[child].last_check = check_no_;
+    if (!Meets(id, child)) continue;
+    if (m_.CountIn(child) < n_ || AtMinSize(nodes_[child])) AddToLeaf(child, id);
+    else SplitInsert(id, child);
+  }
+}
+
+void Octree::Remove(std::int32_t id) {
+  touched_.clear();
+  for (std::int32_t e = m_.FirstOf(id); e != kNull;) {
+    const std::int32_t next = m_.At(e).next_p;
+    if (touched_.size() == touched_.capacity()) ++t_->counters->capacity_growths;
+    touched_.push_back(m_.At(e).container);
+    m_.Erase(e);
+    e = next;
+  }
+  for (const std::int32_t leaf : touched_) TryMergeUpFrom(leaf);
+}
+
+// Merge siblings whose union holds no more than N, as far up as it goes.
+void Octree::TryMergeUpFrom(std::int32_t node) {
+  std::int32_t cur = node;
+  while (nodes_[cur].in_use && nodes_[cur].parent != kNull) {
+    const std::int32_t p = nodes_[cur].parent;
+    const std::int32_t first = nodes_[p].first_child;
+    if (first == kNull) return;  // already merged by another walk
+    const std::uint64_t mark = ++count_no_;
+    int distinct = 0;
+    for (int c = 0; c < 8; ++c) {
+      if (nodes_[first + c].IsSplit()) return;  // a sibling subtree first
+      for (std::int32_t e = m_.FirstIn(first + c); e != kNull; e = m_.At(e).next_c) {
+        PrimRecord& r = t_->prims[m_.At(e).prim];
+        if (r.count_mark != mark) {
+          r.count_mark = mark;
+          ++distinct;
+        }
+      }
+    }
+    if (distinct > n_) return;
+    const std::uint64_t add = ++count_no_;
+    for (int c = 0; c < 8; ++c) {
+      for (std::int32_t e = m_.FirstIn(first + c); e != kNull;) {
+        const std::int32_t next = m_.At(e).next_c;
+        const std::int32_t prim = m_.At(e).prim;
+        PrimRecord& r = t_->prims[prim];
+        if (r.count_mark != add) {
+          r.count_mark = add;
+          if (Meets(prim, p)) AddToLeaf(p, prim);
+        }
+        m_.Erase(e);
+        e = next;
+      }
+    }
+    FreeBlock(first);
+    nodes_[p].first_child = kNull;
+    ++t_->counters->merges;
+    cur = p;
+  }
+}
+
+// Samet's neighbour finding in integer form: climb to the nearest common
+// ancestor of the node and its equal-size neighbour at +d, then descend along
+// the neighbour's path, stopping at a leaf. Returns the equal-size neighbour
+// (leaf or split) or the larger leaf containing it; kNull outside the root.
+std::int32_t Octree::Neighbour(std::int32_t node, const int d[3]) const {
+  const Node& n = nodes_[node];
+  const std::int64_t size = std::int64_t{1} << n.depth;
+  const std::int64_t jx = std::int64_t{n.ix} + d[0], jy = std::int64_t{n.iy} + d[1], jz = std::int64_t{n.iz} + d[2];
+  if (jx < 0 || jy < 0 || jz < 0 || jx >= size || jy >= size || jz >= size) return kNull;
+  const auto ux = static_cast<std::uint32_t>(jx), uy = static_cast<std::uint32_t>(jy),
+             uz = static_cast<std::uint32_t>(jz);
+  const std::uint32_t diff = (n.ix ^ ux) | (n.iy ^ uy) | (n.iz ^ uz);
+  const int up = std::bit_width(diff);
+  std::int32_t cur = node;
+  for (int i = 0; i < up; ++i) cur = nodes_[cur].parent;
+  for (int level = up - 1; level >= 0; --level) {
+    if (!nodes_[cur].IsSplit()) break;
+    const int c = static_cast<int>(((ux >> level) & 1u) | (((uy >> level) & 1u) << 1) | (((uz >> level) & 1u) << 2));
+    cur = nodes_[cur].first_child + c;
+  }
+  return cur;
+}
+
+// UpdateNbr (paper): enter a neighbour the primitive meets; where it is split,
+// only the children on the common face, edge or corner.
+void Octree::UpdateNbr(std::int32_t id, std::int32_t nbr, const int d[3]) {
+  if (nodes_[nbr].last_check == check_no_) return;
+  if (nodes_[nbr].IsSplit()) {
+    const std::int32_t first = nodes_[nbr].first_child;
+    for (int c = 0; c < 8; ++c) {
+      if (!OnCommonBoundary(c, d)) continue;
+      const std::int32_t child = first + c;
+      if (nodes_[child].last_check == check_no_) continue;
+      if (Meets(id, child)) UpdateNbr(id, child, d);
+      else if (!nodes_[child].IsSplit()) nodes_[child].last_check = check_no_;
+    }
+    return;
+  }
+  nodes_[nbr].last_check = check_no_;
+  if (m_.CountIn(nbr) < n_ || AtMinSize(nodes_[nbr])) AddToLeaf(nbr, id);
+  else SplitInsert(id, nbr);
+}
+
+// UpdateObj (paper), with deletions and merges deferred until every old
+// location has been processed, so that no node is freed while it is visited.
+void Octree::Update(std::int32_t id) {
+  if (check_no_ == std::numeric_limits<std::uint64_t>::max()) {
+    // The wrap the paper describes: reset every mark, then count again.
+    for (Node& n : nodes_) n.last_check = 0;
+    check_no_ = 0;
+  }
+  ++check_no_;
+  const int old = m_.CountOf(id);
+  if (old == 0) {  // nowhere before (e.g. it was outside the root): insert
+    Insert(id);
+    return;
+  }
+  const PrimRecord& rec = t_->prims[id];
+  const Optimizations& opt = t_->opt;
+  std::int32_t e = m_.FirstOf(id);
+  for (int i = 0; i < old; ++i, e = m_.At(e).next_p) nodes_[m_.At(e).container].last_check = check_no_;
+
+  left_.clear();
+  e = m_.FirstOf(id);
+  for (int i = 0; i < old; ++i) {
+    const std::int32_t next = m_.At(e).next_p;  // entries appended meanwhile come after the old ones
+    const std::int32_t loc = m_.At(e).container;
+    const Cell cell = nodes_[loc].cell();
+    if (!(opt.inside_node_check && StrictlyInside(rec.box, cell))) {
+      for (const auto& d : kDirections.d) {
+        if (opt.direction_filter && !Reaches(rec.box, cell, d)) continue;
+        const std::int32_t nb = Neighbour(loc, d);
+        if (nb == kNull) continue;
+        ++t_->counters->neighbours;
+        if (nodes_[nb].last_check == check_no_) continue;
+        if (Meets(id, nb)) UpdateNbr(id, nb, d);
+        else if (!nodes_[nb].IsSplit()) nodes_[nb].last_check = check_no_;
+      }
+    }
+    if (!Meets(id, loc)) {
+      if (left_.size() == left_.capacity()) ++t_->counters->capacity_growths;
+      left_.push_back(e);
+    }
+    e = next;
+  }
+  if (left_.empty()) return;
+  touched_.clear();
+  for (const std::int32_t x : left_) {
+    if (touched_.size() == touched_.capacity()) ++t_->counters->capacity_growths;
+    touched_.push_back(m_.At(x).container);
+    m_.Erase(x);
+  }
+  for (const std::int32_t leaf : touched_) TryMergeUpFrom(leaf);
+}
+
+bool Octree::Validate(std::string* why) const {
+  const auto fail = [&](const char* fmt, long a, long b = 0) {
+    Note(why, fmt, a, b);
+    return false;
+  };
+  const int np = static_cast<int>(t_->prims.size());
+  if (!nodes_[0].in_use || nodes_[0].parent != kNull) return fail("root not in use%ld%ld", 0);
+  std::vector<std::uint64_t> seen(np, 0);
+  std::uint64_t stamp = 0;
+  for (int i = 0; i < static_cast<int>(nodes_.size()); ++i) {
+    const Node& n = nodes_[i];
+    if (!n.in_use) continue;
+    if (n.IsSplit()) {
+      if (m_.CountIn(i) != 0) return fail("internal node %ld holds %ld primitives", i, m_.CountIn(i));
+      const double half = 0.5 * n.edge;
+      bool all_leaves = true;
+      ++stamp;
+      int distinct = 0;
+      for (int c = 0; c < 8; ++c) {
+        const Node& ch = nodes_[n.first_child + c];
+        const Vec3 lo = n.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half);
+        if (!ch.in_use || ch.parent != i || ch.child_no != c || ch.depth != n.depth + 1 || ch.edge != half ||
+            ch.lo != lo || ch.ix != 2 * n.ix + (c & 1) || ch.iy != 2 * n.iy + ((c >> 1) & 1) ||
+            ch.iz != 2 * n.iz + ((c >> 2) & 1))
+          return fail("children of node %ld do not tile it (child %ld)", i, c);
+        if (ch.IsSplit()) all_leaves = false;
+        for (std::int32_t e = m_.FirstIn(n.first_child + c); e != kNull; e = m_.At(e).next_c) {
+          const int p = m_.At(e).prim;
+          if (seen[p] != stamp) {
+            seen[p] = stamp;
+            ++distinct;
+          }
+        }
+      }
+      if (all_leaves && distinct <= n_) return fail("node %ld is mergeable: its children hold %ld", i, distinct);
+    } else {
+      if (m_.CountIn(i) > n_ && !AtMinSize(n))
+        return fail("leaf %ld holds %ld > N primitives above the minimum edge", i, m_.CountIn(i));
+      ++stamp;
+      int count = 0;
+      for (std::int32_t e = m_.FirstIn(i); e != kNull; e = m_.At(e).next_c) {
+        const int p = m_.At(e).prim;
+        if (m_.At(e).container != i) return fail("entry %ld in the wrong leaf list %ld", e, i);
+        if (p < 0 || p >= np || !t_->prims[p].active) return fail("leaf %ld holds a removed primitive %ld", i, p);
+        if (seen[p] == stamp) return fail("leaf %ld holds primitive %ld twice", i, p);
+        seen[p] = stamp;
+        ++count;
+        if (!MeetsQuiet(t_->prims[p], n.cell(), t_->opt.bbox_prefilter))
+          return fail("leaf %ld holds primitive %ld that does not meet it", i, p);
+      }
+      if (count != m_.CountIn(i)) return fail("leaf %ld count mismatch %ld", i, count);
+      for (int p = 0; p < np; ++p) {
+        if (!t_->prims[p].active || seen[p] == stamp) continue;
+        if (CertainlyMeets(t_->prims[p], n.cell()))
+          return fail("primitive %ld meets leaf %ld but is not in it", p, i);
+      }
+    }
+  }
+  // Location links: each primitive's list names leaves whose lists hold it.
+  for (int p = 0; p < np; ++p) {
+    int count = 0;
+    for (std::int32_t e = m_.FirstOf(p); e != kNull; e = m_.At(e).next_p) {
+      const std::int32_t c = m_.At(e).container;
+      if (m_.At(e).prim != p) return fail("location link of %ld names another primitive (%ld)", p, e);
+      if (c < 0 || c >= static_cast<int>(nodes_.size()) || !nodes_[c].in_use || nodes_[c].IsSplit())
+        return fail("location link of %ld names a node %ld that is not a leaf", p, c);
+      ++count;
+    }
+    if (count != m_.CountOf(p)) return fail("location count of %ld is wrong (%ld)", p, count);
+  }
+  return true;
+}
+
+TreeStats Octree::Stats() const {
+  TreeStats s;
+  long members = 0;
+  int nonempty = 0;
+  for (int i = 0; i < static_cast<int>(nodes_.size()); ++i) {
+    const Node& n = nodes_[i];
+    if (!n.in_use) continue;
+    ++s.nodes;
+    s.depth = std::max(s.depth, static_cast<int>(n.depth));
+    if (n.IsSplit()) continue;
+    ++s.leaves;
+    const int k = m_.CountIn(i);
+    if (k == 0) ++s.empty_leaves;
+    else ++nonempty;
+    members += k;
+  }
+  int active = 0;
+  for (const auto& r : t_->prims) active += r.active ? 1 : 0;
+  s.mean_prims_per_nonempty_leaf = nonempty ? double(members) / nonempty : 0.0;
+  s.mean_leaves_per_prim = active ? double(members) / active : 0.0;
+  return s;
+}
+
+}  // namespace octoguard::detail

@@ -1,0 +1,83 @@
+// The N-objects octree (paper, Section III): node pool, insertion
+// (InsertObj/SplitInsert), deletion with merging, and the incremental update
+// (UpdateObj/UpdateNbr/UpdateSplitInsert) with Samet-style neighbour finding
+// and visit marks. Internal to the core; the public face is octoguard::Index.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "membership.h"
+#include "table.h"
+
+namespace octoguard::detail {
+
+class Octree {
+ public:
+  struct Node {
+    Vec3 lo = Vec3::Zero();
+    double edge = 0.0;
+    std::int32_t parent = kNull;
+    std::int32_t first_child = kNull;  ///< children are first_child + 0..7
+    std::uint64_t last_check = 0;      ///< visit mark (paper: lastCheckNo)
+    std::uint32_t ix = 0, iy = 0, iz = 0;  ///< integer position at its depth
+    std::uint8_t depth = 0;
+    std::uint8_t child_no = 0;
+    bool in_use = false;
+    [[nodiscard]] bool IsSplit() const { return first_child != kNull; }
+    [[nodiscard]] Cell cell() const { return Cell{lo, edge}; }
+  };
+
+  void Init(Table* table, const Vec3& origin, double root_edge, int max_depth, int n, int reserve_nodes,
+            int reserve_entries, int reserve_prims);
+  void EnsurePrims(int n);
+  void SetSplitThreshold(int n) { n_ = n; }
+
+  /// Removes every primitive and every node below the root.
+  void Clear();
+  /// InsertObj from the root.
+  void Insert(std::int32_t id);
+  /// Deletes the primitive from every leaf, then merges.
+  void Remove(std::int32_t id);
+  /// UpdateObj: the primitive's shape in the table has changed by at most the
+  /// minimum edge since its last insertion or update.
+  void Update(std::int32_t id);
+
+  [[nodiscard]] const Membership& links() const { return m_; }
+  [[nodiscard]] const Node& node(std::int32_t i) const { return nodes_[i]; }
+  [[nodiscard]] int NumNodeSlots() const { return static_cast<int>(nodes_.size()); }
+  [[nodiscard]] bool Validate(std::string* why) const;
+  [[nodiscard]] TreeStats Stats() const;
+  void SetCheckCounter(std::uint64_t v) { check_no_ = v; }
+  /// Samet-style neighbour at direction d (components -1, 0, +1): the
+  /// equal-size neighbour, or the larger leaf that contains it; kNull outside.
+  std::int32_t Neighbour(std::int32_t node, const int d[3]) const;
+  [[nodiscard]] std::uint64_t CheckCounter() const { return check_no_; }
+
+ private:
+  bool AtMinSize(const Node& n) const { return n.depth >= max_depth_; }
+  void AddToLeaf(std::int32_t node, std::int32_t id);
+  void InsertAt(std::int32_t id, std::int32_t node);
+  void SplitInsert(std::int32_t id, std::int32_t node);
+  void Split(std::int32_t node);
+  void TryMergeUpFrom(std::int32_t node);
+  std::int32_t AllocBlock();
+  void FreeBlock(std::int32_t first);
+  void UpdateNbr(std::int32_t id, std::int32_t nbr, const int d[3]);
+  bool Meets(std::int32_t id, std::int32_t node) { return detail::Meets(*t_, id, nodes_[node].cell()); }
+
+  Table* t_ = nullptr;
+  Node root_;
+  Membership m_;
+  std::vector<Node> nodes_;
+  std::int32_t free_block_ = kNull;
+  int n_ = 10;
+  int max_depth_ = 0;
+  std::uint64_t check_no_ = 0;  ///< paper: ThisCheckNo (64-bit: no wrap in practice)
+  std::uint64_t count_no_ = 0;
+  std::vector<std::int32_t> left_;     ///< scratch: entries a moving primitive left
+  std::vector<std::int32_t> touched_;  ///< scratch: leaves to try merging from
+};
+
+}  // namespace octoguard::detail

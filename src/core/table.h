@@ -1,0 +1,94 @@
+// The primitive table shared by every strategy: extended shapes, bounds and
+// per-step marks, addressed by PrimId.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "octoguard/geometry.h"
+#include "octoguard/index.h"
+
+namespace octoguard::detail {
+
+struct PrimRecord {
+  Primitive shape;        ///< extended shape (moving: + buffer)
+  Aabb box;               ///< conservative bounds of `shape`
+  bool moving = false;
+  bool active = false;    ///< false once removed
+  std::uint64_t moved_step = 0;    ///< step in which it last moved
+  std::uint64_t tested_mark = 0;   ///< redundant-test elimination
+  std::uint64_t count_mark = 0;    ///< distinct counting (merges, validation)
+};
+
+struct Table {
+  std::vector<PrimRecord> prims;
+  Counters* counters = nullptr;  ///< the current step's counters
+  Optimizations opt;
+};
+
+/// The cell test with the bounding-box prefilter as configured (uncounted).
+/// Sets *rejected when the bounding boxes decided "outside".
+inline bool MeetsQuiet(const PrimRecord& r, const Cell& cell, bool prefilter, bool* rejected = nullptr) {
+  if (prefilter) {
+    const Vec3 hi = cell.hi();
+    if ((r.box.hi.array() < cell.lo.array()).any() || (r.box.lo.array() > hi.array()).any()) {
+      if (rejected) *rejected = true;
+      return false;
+    }
+    if (AabbInsideCell(r.box, cell)) return true;
+  }
+  return MayIntersectCell(r.shape, cell, false);
+}
+
+/// The cell test, counted.
+inline bool Meets(const Table& t, std::int32_t id, const Cell& cell) {
+  ++t.counters->prim_node_tests;
+  bool rejected = false;
+  const bool meets = MeetsQuiet(t.prims[id], cell, t.opt.bbox_prefilter, &rejected);
+  if (rejected) ++t.counters->bbox_rejections;
+  return meets;
+}
+
+/// Certainly meets (used by Validate only): the certified upper bound of the
+/// core-to-cell distance is within the radius.
+inline bool CertainlyMeets(const PrimRecord& r, const Cell& cell) {
+  const Vec3 hi = cell.hi();
+  if ((r.box.hi.array() < cell.lo.array()).any() || (r.box.lo.array() > hi.array()).any()) return false;
+  return CoreDistance(r.shape, CellAsBox(cell)).upper <= r.shape.radius;
+}
+
+/// The 26 neighbour directions, in a fixed order.
+struct Directions {
+  int d[26][3];
+  constexpr Directions() : d{} {
+    int n = 0;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x)
+          if (x != 0 || y != 0 || z != 0) {
+            d[n][0] = x;
+            d[n][1] = y;
+            d[n][2] = z;
+            ++n;
+          }
+  }
+};
+inline constexpr Directions kDirections{};
+
+/// Strictly inside the open cell: then the primitive meets no other closed cell.
+inline bool StrictlyInside(const Aabb& box, const Cell& cell) {
+  return (box.lo.array() > cell.lo.array()).all() && (box.hi.array() < cell.hi().array()).all();
+}
+
+/// Does the box reach across the cell's boundary towards direction d (each
+/// component -1, 0, +1)? A neighbour beyond that boundary can only be met if so.
+inline bool Reaches(const Aabb& box, const Cell& cell, const int d[3]) {
+  const Vec3 hi = cell.hi();
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] > 0 && box.hi[k] < hi[k]) return false;
+    if (d[k] < 0 && box.lo[k] > cell.lo[k]) return false;
+  }
+  return true;
+}
+
+}  // namespace octoguard::detail

@@ -1,0 +1,97 @@
+// X6: a steady-state step allocates nothing. Global operator new is replaced
+// in this executable (and only here) by a counting one.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "octoguard/index.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace octoguard;
+
+namespace {
+
+// Two 7-link arms (capsules) swinging over 21 static boxes, like the paper's
+// workspace: 35 primitives. Link j of arm s at step t.
+void Arms(int t, std::vector<Move>& moves, const std::vector<PrimId>& ids) {
+  moves.clear();
+  for (int s = 0; s < 2; ++s) {
+    Vec3 p(s == 0 ? -0.6 : 0.6, 0.0, 0.0);
+    double yaw = 0.3 * std::sin(0.002 * t + s), pitch = 0.4;
+    for (int j = 0; j < 7; ++j) {
+      pitch += 0.25 * std::sin(0.003 * t + 0.7 * j + s);
+      const Vec3 d = 0.22 * Vec3(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+      moves.push_back({ids[s * 7 + j], Primitive::Capsule(p, p + d, 0.05).value()});
+      p += d;
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("X6: zero heap allocations over 10 000 steady-state steps, every strategy", "[index][alloc]") {
+  for (Strategy strategy : kAllStrategies) {
+    IndexConfig cfg;
+    cfg.strategy = strategy;
+    cfg.buffer_m = 0.03;
+    cfg.min_edge_m = 1.0 / 16;
+    auto ix = Index::Create(cfg).value();
+    std::vector<PrimId> ids;
+    std::vector<Move> moves;
+    moves.reserve(14);
+    for (int i = 0; i < 14; ++i) ids.push_back(ix.Add(Primitive::Sphere(Vec3(0, 0, 0), 0.05).value(), Mobility::kMoving).value());
+    Arms(0, moves, ids);
+    for (const Move& m : moves) {  // start the links where step 0 puts them
+      (void)ix.Remove(m.id);
+    }
+    ids.clear();
+    for (const Move& m : moves) ids.push_back(ix.Add(m.shape, Mobility::kMoving).value());
+    for (int i = 0; i < 21; ++i) {
+      const double x = -2.0 + 0.2 * i, y = (i % 3 - 1) * 0.8, z = -0.3 - 0.1 * (i % 2);
+      (void)ix.Add(Primitive::Box(Vec3(x, y, z), Mat3::Identity(), Vec3(0.3, 0.2, 0.05)).value(), Mobility::kStatic).value();
+    }
+    for (int a = 0; a < 2; ++a)
+      for (int j = 1; j < 7; ++j) (void)ix.SetCompatible(ids[a * 7 + j - 1], ids[a * 7 + j]);
+    for (int t = 1; t <= 500; ++t) {  // warm-up: pools reach their working size
+      Arms(t, moves, ids);
+      (void)ix.Step(moves);
+    }
+    const std::uint64_t growths_before = ix.Totals().capacity_growths;
+    std::uint64_t pairs = 0, splits_merges = 0;
+    const long before = g_allocations.load();
+    for (int t = 501; t <= 10500; ++t) {
+      Arms(t, moves, ids);  // building the moves allocates nothing either
+      const StepReport r = ix.Step(moves);
+      pairs += r.pairs.size();
+      splits_merges += r.counters.splits + r.counters.merges;
+    }
+    const long allocations = g_allocations.load() - before;
+    INFO(ToString(strategy) << ": " << pairs << " pairs, " << splits_merges << " splits+merges");
+    CHECK(allocations == 0);
+    CHECK(ix.Totals().capacity_growths == growths_before);
+    CHECK(pairs > 0);  // the arms do come close to the boxes
+    if (strategy == Strategy::kOctree) CHECK(splits_merges > 0);  // the structure does change
+  }
+}

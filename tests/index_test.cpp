@@ -1,0 +1,459 @@
+// The N-objects octree and its rivals: unit tests of insertion, split, merge,
+// neighbour finding, visit marks, location links, compatibility and the
+// extension rule; seeded differential tests of every strategy against naive.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <set>
+#include <string>
+
+#include "../src/core/octree.h"
+#include "octoguard/index.h"
+#include "support/random_world.h"
+
+using namespace octoguard;
+
+namespace {
+
+Primitive Sph(double x, double y, double z, double r) { return Primitive::Sphere(Vec3(x, y, z), r).value(); }
+
+IndexConfig SmallConfig(Strategy s = Strategy::kOctree, int n = 2) {
+  IndexConfig c;
+  c.strategy = s;
+  c.origin_m = Vec3(0, 0, 0);
+  c.root_edge_m = 8;
+  c.min_edge_m = 0.5;
+  c.split_threshold = n;
+  c.grid_cells = 8;
+  return c;
+}
+
+std::string Why(const Index& ix) {
+  std::string why;
+  (void)ix.Validate(&why);
+  return why;
+}
+
+std::vector<std::pair<PrimId, PrimId>> Pairs(const StepReport& r) {
+  std::vector<std::pair<PrimId, PrimId>> v;
+  for (const PairHit& h : r.pairs) v.emplace_back(h.a, h.b);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("configuration errors are clear", "[index][errors]") {
+  IndexConfig c = SmallConfig();
+  c.root_edge_m = 6.35;
+  auto r = Index::Create(c);
+  REQUIRE_FALSE(r.ok());
+  CHECK_THAT(r.error().message, Catch::Contains("power of two"));
+  c = SmallConfig();
+  c.min_edge_m = 0.3;
+  REQUIRE_FALSE(Index::Create(c).ok());
+  CHECK_THAT(Index::Create(c).error().message, Catch::Contains("root_edge_m / 2^k"));
+  c = SmallConfig();
+  c.origin_m = Vec3(0.1, 0, 0);
+  CHECK_THAT(Index::Create(c).error().message, Catch::Contains("multiple of min_edge_m"));
+  c = SmallConfig();
+  c.split_threshold = 0;
+  CHECK_FALSE(Index::Create(c).ok());
+  CHECK_FALSE(ParseStrategy("quadtree").ok());
+  CHECK(ParseStrategy("grid").value() == Strategy::kGrid);
+  auto ix = Index::Create(SmallConfig()).value();
+  CHECK_THAT(ix.Add(Sph(9, 1, 1, 0.1), Mobility::kStatic).error().message, Catch::Contains("workspace"));
+}
+
+TEST_CASE("insertion splits a leaf holding more than N, merge undoes it", "[index][octree]") {
+  auto ix = Index::Create(SmallConfig(Strategy::kOctree, 2)).value();
+  CHECK(ix.Stats().nodes == 1);
+  const PrimId a = ix.Add(Sph(1, 1, 1, 0.25), Mobility::kStatic).value();
+  const PrimId b = ix.Add(Sph(1.5, 1, 1, 0.25), Mobility::kStatic).value();
+  CHECK(ix.Stats().nodes == 1);  // two fit in the root (N = 2)
+  REQUIRE(ix.Validate());
+  const PrimId c = ix.Add(Sph(1, 1.5, 1, 0.25), Mobility::kStatic).value();
+  // Three in one octant: the root splits, then octant 0 (edge 4), then its
+  // child (edge 2), then that child (edge 1) which still holds three: the
+  // spheres sit near (1, 1, 1), a corner of the 1 m cells, so they spread.
+  const TreeStats s = ix.Stats();
+  INFO("nodes " << s.nodes << " leaves " << s.leaves << " depth " << s.depth);
+  CHECK(s.nodes > 1);
+  CHECK(s.leaves == s.nodes - (s.nodes - 1) / 8);
+  CHECK(ix.Totals().splits >= 1);
+  REQUIRE(ix.Validate());
+  // Every leaf above the minimum edge holds at most N.
+  for (const auto& [cell, members] : ix.Leaves())
+    if (cell.edge > 0.5) CHECK(members.size() <= 2);
+  REQUIRE(ix.Remove(c).ok());
+  CHECK(ix.Validate());
+  CHECK(ix.Stats().nodes == 1);  // merged all the way back
+  (void)a;
+  (void)b;
+}
+
+TEST_CASE("a leaf at the minimum edge keeps any number", "[index][octree]") {
+  IndexConfig cfg = SmallConfig(Strategy::kOctree, 1);
+  cfg.min_edge_m = 2;
+  auto ix = Index::Create(cfg).value();
+  for (int i = 0; i < 5; ++i) (void)ix.Add(Sph(0.5 + 0.1 * i, 0.5, 0.5, 0.05), Mobility::kStatic).value();
+  REQUIRE(ix.Validate());
+  const auto leaves = ix.Leaves();
+  const auto full = std::find_if(leaves.begin(), leaves.end(), [](const auto& l) { return l.second.size() == 5; });
+  REQUIRE(full != leaves.end());
+  CHECK(full->first.edge == 2.0);
+}
+
+TEST_CASE("location links name exactly the leaves that hold the primitive", "[index][octree]") {
+  auto ix = Index::Create(SmallConfig(Strategy::kOctree, 1)).value();
+  (void)ix.Add(Sph(2, 2, 2, 0.1), Mobility::kStatic).value();  // a cell corner: 8 leaves once split
+  const PrimId b = ix.Add(Sph(6, 6, 6, 0.1), Mobility::kStatic).value();
+  const PrimId a = ix.Add(Sph(4, 4, 4, 0.2), Mobility::kStatic).value();  // the centre: meets 8 octants
+  REQUIRE(ix.Validate());
+  const auto locs = ix.LocationsOf(a);
+  CHECK(locs.size() >= 8);
+  for (const Cell& c : locs) CHECK(MayIntersectCell(ix.Shape(a), c));
+  std::set<std::tuple<double, double, double, double>> from_leaves;
+  for (const auto& [cell, members] : ix.Leaves())
+    if (std::count(members.begin(), members.end(), a))
+      from_leaves.insert({cell.lo.x(), cell.lo.y(), cell.lo.z(), cell.edge});
+  CHECK(from_leaves.size() == locs.size());
+  (void)b;
+}
+
+TEST_CASE("neighbour finding: all 26 directions, neighbours of different sizes", "[index][octree]") {
+  // A tree with cells of three sizes around node X, checked against a brute
+  // force search: the deepest node no deeper than X that contains the centre
+  // of X's equal-size neighbour.
+  detail::Table table;
+  Counters counters;
+  table.counters = &counters;
+  detail::Octree tree;
+  tree.Init(&table, Vec3(0, 0, 0), 8, 5, 1, 512, 4096, 64);
+  // Scatter small spheres so that some regions split deeper than others.
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 24; ++i) {
+    detail::PrimRecord r;
+    const Vec3 c = i < 16 ? Vec3(testing::D(rng, 0.2, 3.8), testing::D(rng, 0.2, 3.8), testing::D(rng, 0.2, 3.8))
+                          : Vec3(testing::D(rng, 4.2, 7.8), testing::D(rng, 0.2, 7.8), testing::D(rng, 0.2, 7.8));
+    r.shape = Sph(c.x(), c.y(), c.z(), 0.05);
+    r.box = BoundsOf(r.shape);
+    r.active = true;
+    table.prims.push_back(r);
+    tree.EnsurePrims(i + 1);
+    tree.Insert(i);
+  }
+  std::string why;
+  REQUIRE(tree.Validate(&why));
+  int checked = 0, larger = 0, smaller_split = 0, equal_leaf = 0;
+  std::set<int> depths;
+  for (int i = 0; i < tree.NumNodeSlots(); ++i) {
+    const auto& n = tree.node(i);
+    if (!n.in_use) continue;
+    depths.insert(n.depth);
+    for (const auto& d : detail::kDirections.d) {
+      const Vec3 centre = n.lo + n.edge * (Vec3(d[0], d[1], d[2]) + Vec3::Constant(0.5));
+      int expected = -1;
+      const bool inside = (centre.array() > 0).all() && (centre.array() < 8).all();
+      if (inside) {
+        for (int j = 0; j < tree.NumNodeSlots(); ++j) {
+          const auto& m = tree.node(j);
+          if (!m.in_use || m.depth > n.depth) continue;
+          if ((centre.array() > m.lo.array()).all() && (centre.array() < (m.lo.array() + m.edge)).all())
+            if (expected < 0 || m.depth > tree.node(expected).depth) expected = j;
+        }
+      }
+      const int got = tree.Neighbour(i, d);
+      INFO("node " << i << " depth " << int(n.depth) << " dir " << d[0] << d[1] << d[2]);
+      REQUIRE(got == expected);
+      ++checked;
+      if (got >= 0) {
+        if (tree.node(got).depth < n.depth) ++larger;
+        else if (tree.node(got).IsSplit()) ++smaller_split;
+        else ++equal_leaf;
+      }
+    }
+  }
+  CHECK(depths.size() >= 3);
+  CHECK(checked > 26 * 20);
+  CHECK(larger > 0);         // a larger leaf neighbour
+  CHECK(smaller_split > 0);  // an equal-size neighbour that is split (smaller leaves)
+  CHECK(equal_leaf > 0);
+}
+
+TEST_CASE("a primitive moving into each of the 26 neighbours is found there", "[index][octree]") {
+  for (const auto& d : detail::kDirections.d) {
+    auto ix = Index::Create(SmallConfig(Strategy::kOctree, 1)).value();
+    // Split the region around cell [2,4]^3 by crowding it.
+    (void)ix.Add(Sph(3, 3, 3, 0.05), Mobility::kStatic).value();
+    (void)ix.Add(Sph(3.2, 3.1, 2.9, 0.05), Mobility::kStatic).value();
+    (void)ix.Add(Sph(1.3, 1.2, 1.1, 0.05), Mobility::kStatic).value();
+    const PrimId m = ix.Add(Sph(3, 3, 3, 0.1), Mobility::kMoving).value();
+    Primitive p = ix.Shape(m);
+    for (int step = 0; step < 30; ++step) {  // 30 steps of 0.1 m towards d
+      p.a = p.b = p.a + 0.1 * Vec3(d[0], d[1], d[2]).normalized() * 0.999;
+      const Move mv{m, p};
+      (void)ix.Step({&mv, 1});
+      INFO("direction " << d[0] << d[1] << d[2] << " step " << step << ": " << Why(ix));
+      REQUIRE(ix.Validate());
+    }
+  }
+}
+
+TEST_CASE("visit marks survive the counter's wrap", "[index][octree]") {
+  IndexConfig c = SmallConfig(Strategy::kOctree, 2);
+  c.origin_m = Vec3::Constant(-4);
+  auto ix = Index::Create(c).value();
+  c.strategy = Strategy::kNaive;
+  auto naive = Index::Create(c).value();
+  std::mt19937_64 rng(11);
+  testing::WorldSpec w{3, 6, 2.5, 0.6};
+  std::vector<Primitive> shapes;
+  for (int i = 0; i < 9; ++i) {
+    shapes.push_back(testing::RandomPrimitive(rng, w));
+    const Primitive& p = shapes.back();
+    const Mobility mob = i < 3 ? Mobility::kMoving : Mobility::kStatic;
+    (void)ix.Add(p, mob).value();
+    (void)naive.Add(p, mob).value();
+  }
+  ix.SetCheckCounterForTest(std::numeric_limits<std::uint64_t>::max() - 4);
+  for (int step = 0; step < 40; ++step) {  // 3 updates a step: wraps at the second step
+    std::vector<Move> moves;
+    for (int i = 0; i < 3; ++i) {
+      shapes[i] = testing::Step(rng, shapes[i], 0.45, 2.5);
+      moves.push_back({i, shapes[i]});
+    }
+    const auto p1 = Pairs(ix.Step(moves));
+    const auto p2 = Pairs(naive.Step(moves));
+    INFO("step " << step << ": " << Why(ix));
+    REQUIRE(ix.Validate());
+    REQUIRE(p1 == p2);
+  }
+}
+
+TEST_CASE("extension rule: moving primitives carry the full buffer, static ones none", "[index]") {
+  for (Strategy s : kAllStrategies) {
+    IndexConfig cfg = SmallConfig(s, 10);
+    cfg.buffer_m = 0.05;
+    auto ix = Index::Create(cfg).value();
+    const PrimId st = ix.Add(Sph(2, 2, 2, 0.1), Mobility::kStatic).value();
+    const PrimId mv = ix.Add(Sph(4, 4, 4, 0.1), Mobility::kMoving).value();
+    const PrimId mv2 = ix.Add(Sph(6, 6, 6, 0.1), Mobility::kMoving).value();
+    CHECK(ix.Shape(st).radius == 0.1);
+    CHECK(ix.Shape(mv).radius == Approx(0.15));
+    // Moving 0.04 m from the static sphere's surface: inside the buffer.
+    std::vector<Move> moves{{mv, Sph(2.24, 2, 2, 0.1)}, {mv2, Sph(6, 6, 6, 0.1)}};
+    INFO(ToString(s));
+    auto r = ix.Step(moves);
+    REQUIRE(r.pairs.size() == 1);
+    CHECK(r.pairs[0].a == st);
+    CHECK(r.pairs[0].b == mv);
+    CHECK(r.pairs[0].distance_m == Approx(-0.01));
+    // 0.06 m: outside the buffer (steps of at most min_edge 0.5 m).
+    moves = {{mv, Sph(2.26, 2, 2, 0.1)}, {mv2, Sph(6, 6, 6, 0.1)}};
+    CHECK(ix.Step(moves).pairs.empty());
+    // Two moving spheres 0.09 m apart: within two buffers (mv2 jumps there:
+    // a speed-bound event, and still exact).
+    moves = {{mv, Sph(2.26, 2.4, 2, 0.1)}, {mv2, Sph(2.26 + 0.29, 2.4, 2, 0.1)}};
+    r = ix.Step(moves);
+    REQUIRE(r.pairs.size() == 1);
+    CHECK(r.pairs[0].a == mv);
+    CHECK(r.pairs[0].b == mv2);
+  }
+}
+
+TEST_CASE("compatible pairs never warn; static-static pairs never warn", "[index]") {
+  for (Strategy s : kAllStrategies) {
+    auto ix = Index::Create(SmallConfig(s, 10)).value();
+    const PrimId a = ix.Add(Sph(2, 2, 2, 0.5), Mobility::kStatic).value();
+    const PrimId b = ix.Add(Sph(2.5, 2, 2, 0.5), Mobility::kStatic).value();  // overlapping statics
+    const PrimId m = ix.Add(Sph(2, 2.5, 2, 0.5), Mobility::kMoving).value();
+    REQUIRE(ix.SetCompatible(a, m).ok());
+    CHECK(ix.IsCompatible(m, a));
+    const Move mv{m, Sph(2, 2.5, 2, 0.5)};
+    const auto r = ix.Step({&mv, 1});
+    INFO(ToString(s));
+    REQUIRE(r.pairs.size() == 1);
+    CHECK(r.pairs[0].a == b);
+    CHECK(r.pairs[0].b == m);
+  }
+}
+
+TEST_CASE("bad input in a step becomes an event and changes nothing", "[index][errors]") {
+  auto ix = Index::Create(SmallConfig()).value();
+  const PrimId s = ix.Add(Sph(2, 2, 2, 0.5), Mobility::kStatic).value();
+  const PrimId m = ix.Add(Sph(4, 4, 4, 0.5), Mobility::kMoving).value();
+  Primitive nan = Sph(4, 4, 4, 0.5);
+  nan.a.x() = std::numeric_limits<double>::quiet_NaN();
+  const Primitive cap = Primitive::Capsule(Vec3(4, 4, 4), Vec3(4, 4, 5), 0.1).value();
+  std::vector<Move> moves{{99, Sph(4, 4, 4, 0.5)}, {s, Sph(2, 2, 2, 0.5)}, {m, nan}, {m, cap}};
+  const auto r = ix.Step(moves);
+  REQUIRE(r.events.size() == 4);
+  for (const auto& e : r.events) CHECK(e.kind == EventKind::kBadInput);
+  CHECK(ix.Shape(m).a == Vec3(4, 4, 4));
+  CHECK(ix.Validate());
+}
+
+// --- Differential: every strategy against naive, Validate after each step ---
+
+namespace {
+
+struct Run {
+  std::vector<std::vector<std::pair<PrimId, PrimId>>> pairs;  // per strategy, last step
+  int steps = 0;
+  long total_pairs = 0;
+  long speed_events = 0;
+};
+
+// Builds one seeded world in every strategy, drives them with the same moves,
+// and checks agreement and validity at every step.
+void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* total_pairs, long* events) {
+  std::mt19937_64 rng(seed);
+  IndexConfig base;
+  base.origin_m = Vec3::Constant(-4);
+  base.root_edge_m = 8;
+  const int k = 3 + static_cast<int>(rng() % 4);  // min edge 1 .. 1/8 m
+  base.min_edge_m = std::ldexp(8.0, -k);
+  base.split_threshold = 1 + static_cast<int>(rng() % 12);
+  base.grid_cells = 4 + static_cast<int>(rng() % 12);
+  base.buffer_m = testing::D(rng, 0, 0.1);
+  testing::WorldSpec w;
+  w.moving = 2 + static_cast<int>(rng() % 6);
+  w.statics = static_cast<int>(rng() % 20);
+  w.extent_m = 1.25;
+  w.size_m = 0.3 + testing::U(rng, 0, 0.6);
+  std::vector<Index> ix;
+  for (Strategy s : kAllStrategies) {
+    IndexConfig c = base;
+    c.strategy = s;
+    ix.push_back(Index::Create(c).value());
+  }
+  std::vector<Primitive> shapes;
+  for (int i = 0; i < w.moving + w.statics; ++i) {
+    shapes.push_back(testing::RandomPrimitive(rng, w));
+    const Mobility mob = i < w.moving ? Mobility::kMoving : Mobility::kStatic;
+    for (auto& x : ix) REQUIRE(x.Add(shapes.back(), mob).ok());
+  }
+  // Consecutive movers are compatible, like consecutive links of an arm.
+  for (int i = 1; i < w.moving; i += 2)
+    for (auto& x : ix) REQUIRE(x.SetCompatible(i - 1, i).ok());
+  for (int t = 0; t < steps; ++t) {
+    std::vector<Move> moves;
+    for (int i = 0; i < w.moving; ++i) {
+      if (rng() % 5 == 0) continue;  // not every primitive moves every step
+      shapes[i] = testing::Step(rng, shapes[i], base.min_edge_m * step_scale, w.extent_m);
+      moves.push_back({i, shapes[i]});
+    }
+    std::vector<std::pair<PrimId, PrimId>> ref;
+    for (std::size_t s = 0; s < ix.size(); ++s) {
+      const StepReport r = ix[s].Step(moves);
+      const auto got = Pairs(r);
+      std::string why;
+      const bool valid = ix[s].Validate(&why);
+      INFO("seed " << seed << " step " << t << " strategy " << ToString(kAllStrategies[s]) << ": " << why);
+      REQUIRE(valid);
+      if (s == 3) {  // naive is the reference
+        for (const auto& e : r.events) *events += e.kind == EventKind::kSpeedBound;
+      }
+      if (s == 0) ref = got;
+      else REQUIRE(got == ref);
+    }
+    *total_pairs += static_cast<long>(ref.size());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("X1 X2: every strategy reports the same pairs as naive; Validate after every step", "[index][differential]") {
+  long pairs = 0, events = 0;
+  int cycles = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    DifferentialRun(seed, 150, 1.0, &pairs, &events);
+    cycles += 150;
+  }
+  WARN("differential: " << cycles << " cycles x 5 strategies, " << pairs << " imminent pairs, " << events << " speed events");
+  CHECK(cycles >= 6000);
+  CHECK(pairs > 2000);  // the worlds are not trivially empty
+  CHECK(events == 0);  // within the bound: no speed events
+}
+
+TEST_CASE("X4: beyond the speed bound the violation is reported and nothing is missed", "[index][differential]") {
+  long pairs = 0, events = 0;
+  for (std::uint64_t seed = 101; seed <= 112; ++seed) DifferentialRun(seed, 60, 3.0, &pairs, &events);
+  WARN("beyond the bound: 720 cycles x 5 strategies, " << pairs << " imminent pairs, " << events << " speed events");
+  CHECK(events > 0);
+  CHECK(pairs > 20);
+}
+
+TEST_CASE("X5: the same input gives the same report stream", "[index]") {
+  const auto stream = [](std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    IndexConfig c;
+    c.buffer_m = 0.05;
+    auto ix = Index::Create(c).value();
+    testing::WorldSpec w;
+    w.extent_m = 1.0;
+    std::vector<Primitive> shapes;
+    for (int i = 0; i < 12; ++i) {
+      shapes.push_back(testing::RandomPrimitive(rng, w));
+      (void)ix.Add(shapes.back(), i < 5 ? Mobility::kMoving : Mobility::kStatic).value();
+    }
+    std::vector<PairHit> all;
+    for (int t = 0; t < 200; ++t) {
+      std::vector<Move> moves;
+      for (int i = 0; i < 5; ++i) {
+        shapes[i] = testing::Step(rng, shapes[i], 1.0 / 32, 2.0);
+        moves.push_back({i, shapes[i]});
+      }
+      const auto r = ix.Step(moves);
+      all.insert(all.end(), r.pairs.begin(), r.pairs.end());
+    }
+    return all;
+  };
+  const auto a = stream(5), b = stream(5);
+  CHECK(!a.empty());
+  CHECK(a == b);  // bit-identical distances too (PairHit compares doubles exactly)
+}
+
+TEST_CASE("speed guard off: a jump past the minimum edge corrupts the index (negative control)", "[index][negative]") {
+  // The guard is what keeps the incremental update exact when its assumption
+  // breaks. With it switched off, a primitive that jumps several cells is not
+  // found in the leaves it jumped into, and Validate catches it.
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.min_edge_m = 0.5;
+  c.speed_guard = false;
+  // A row of small statics along x splits the region down to 0.5 m leaves.
+  const auto build = [](Index& ix) {
+    for (int k = 0; k < 12; ++k) (void)ix.Add(Sph(0.25 + 0.5 * k, 0.25, 0.25, 0.05), Mobility::kStatic).value();
+    return ix.Add(Sph(0.25, 0.75, 0.25, 0.1), Mobility::kMoving).value();
+  };
+  auto ix = Index::Create(c).value();
+  const PrimId m = build(ix);
+  REQUIRE(ix.Validate());
+  const Move mv{m, Sph(3.25, 0.75, 0.25, 0.1)};  // 3 m: six leaves in one step
+  const auto r = ix.Step({&mv, 1});
+  CHECK(r.events.empty());  // nothing reported
+  std::string why;
+  CHECK_FALSE(ix.Validate(&why));
+  CHECK_THAT(why, Catch::Contains("but is not in it"));
+  // The same jump with the guard on: reported, repaired.
+  c.speed_guard = true;
+  auto guarded = Index::Create(c).value();
+  (void)build(guarded);
+  const auto g = guarded.Step({&mv, 1});
+  REQUIRE(g.events.size() == 1);
+  CHECK(g.events[0].kind == EventKind::kSpeedBound);
+  CHECK(g.events[0].value_m == Approx(3.0));
+  CHECK(guarded.Validate());
+}
+
+TEST_CASE("region octree leaf count", "[index][region]") {
+  CHECK(RegionOctreeLeafCount({}, Vec3::Zero(), 2, 1) == 1);
+  const Primitive big = Primitive::Box(Vec3(1, 1, 1), Mat3::Identity(), Vec3::Constant(5)).value();
+  CHECK(RegionOctreeLeafCount({&big, 1}, Vec3::Zero(), 2, 0.25) == 1);  // full
+  const Primitive s = Sph(0.5, 0.5, 0.5, 0.1);
+  CHECK(RegionOctreeLeafCount({&s, 1}, Vec3::Zero(), 2, 1) == 8);  // one mixed child at the resolution
+  CHECK(RegionOctreeLeafCount({&s, 1}, Vec3::Zero(), 2, 0.5) == 15);
+}
