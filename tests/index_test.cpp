@@ -324,10 +324,18 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
   w.statics = static_cast<int>(rng() % 20);
   w.extent_m = 1.25;
   w.size_m = 0.3 + testing::U(rng, 0, 0.6);
+  // Every optimization switch, on or off at random per strategy: none may
+  // change the result.
   std::vector<Index> ix;
   for (Strategy s : kAllStrategies) {
     IndexConfig c = base;
     c.strategy = s;
+    if (seed % 2 == 0) {
+      c.optimizations.redundant_test_elimination = rng() % 2;
+      c.optimizations.direction_filter = rng() % 2;
+      c.optimizations.inside_node_check = rng() % 2;
+      c.optimizations.bbox_prefilter = rng() % 2;
+    }
     ix.push_back(Index::Create(c).value());
   }
   std::vector<Primitive> shapes;
