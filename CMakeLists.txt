@@ -31,7 +31,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Flags live on an interface target that our own targets link privately;
 # nothing touches the global CMAKE_CXX_FLAGS.
 add_library(octoguard_warnings INTERFACE)
+# -Wno-restrict: GCC 12 reports a false positive on std::string concatenation
+# at -O3 (GCC bug 105329); it is not a finding in our code.
 target_compile_options(octoguard_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${OCTOGUARD_WERROR}>:-Werror>)
 add_library(octoguard_sanitize INTERFACE)
 if(OCTOGUARD_SANITIZE)

@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
-add_executable(octoguard_cli main.cpp selfcheck.cpp)
+add_executable(octoguard_cli main.cpp selfcheck.cpp run.cpp interpolate.cpp)
 set_target_properties(octoguard_cli PROPERTIES OUTPUT_NAME octoguard)
 target_link_libraries(octoguard_cli PRIVATE octoguard::core CLI11::CLI11 octoguard_warnings)
 install(TARGETS octoguard_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,10 +1,27 @@
-// Subcommands of the octoguard command line.
+// Subcommands of the octoguard command line. Each returns the process exit
+// code: 0 clean, 1 an imminent collision or a fault was seen (run) or a check
+// failed, 2 bad usage or bad input (with a message on stderr).
 #pragma once
+
+#include <string>
 
 namespace octoguard::cli {
 
-/// Geometry self-check: the paper's primitive pairs on hand-computed cases.
-/// Returns the process exit code (0: all agree).
 int RunSelfCheck(bool verbose);
+
+struct RunOptions {
+  std::string scene, trace;
+  std::string index = "octree";
+  std::string format = "text";
+  bool stop_at_first = false;
+  bool quiet = false;  ///< summary only
+};
+int RunTrace(const RunOptions& o);
+
+struct InterpolateOptions {
+  std::string scene, waypoints, out;
+  int cycles = 0;  ///< pad or cut to this many rows (0: as many as the motion takes)
+};
+int RunInterpolate(const InterpolateOptions& o);
 
 }  // namespace octoguard::cli

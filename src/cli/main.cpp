@@ -6,10 +6,39 @@
 int main(int argc, char** argv) {
   CLI::App app{"octoguard: real-time robot arm collision monitor (Shaffer & Herb's N-objects octree)"};
   app.require_subcommand(1);
+
   bool verbose = false;
   auto* selfcheck = app.add_subcommand("selfcheck", "Check the geometry core on hand-computed cases of every primitive pair");
   selfcheck->add_flag("-v,--verbose", verbose, "Print every case");
-  CLI11_PARSE(app, argc, argv);
+
+  octoguard::cli::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "Replay a joint-angle trace through the monitor and report every event");
+  run_cmd->add_option("scene", run.scene, "Scene file (JSON, docs/formats.md)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("trace", run.trace, "Trace file (CSV, docs/formats.md)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--index", run.index, "Spatial index: octree (the paper's incremental update), rebuild, reinsert, naive, grid")
+      ->check(CLI::IsMember({"octree", "rebuild", "reinsert", "naive", "grid"}));
+  run_cmd->add_option("--format", run.format, "Output: text (for people) or jsonl (JSON Lines, for programs)")
+      ->check(CLI::IsMember({"text", "jsonl"}));
+  run_cmd->add_flag("--stop-at-first", run.stop_at_first, "Stop at the first imminent collision, as the paper's program did");
+  run_cmd->add_flag("-q,--quiet", run.quiet, "Print the summary only");
+  run_cmd->footer("Exit code: 0 no event, 1 an imminent collision or a fault was seen, 2 bad usage or input.");
+
+  octoguard::cli::InterpolateOptions ip;
+  auto* ip_cmd = app.add_subcommand("interpolate", "Make a trace from waypoints by joint-space interpolation within the speed bound");
+  ip_cmd->add_option("scene", ip.scene, "Scene file")->required()->check(CLI::ExistingFile);
+  ip_cmd->add_option("waypoints", ip.waypoints, "Waypoints (CSV: the trace's joint columns, optional hold_s)")
+      ->required()->check(CLI::ExistingFile);
+  ip_cmd->add_option("-o,--out", ip.out, "Trace file to write")->required();
+  ip_cmd->add_option("--cycles", ip.cycles, "Pad (holding the last pose) or cut to this many cycles")->check(CLI::NonNegativeNumber);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
   if (*selfcheck) return octoguard::cli::RunSelfCheck(verbose);
+  if (*run_cmd) return octoguard::cli::RunTrace(run);
+  if (*ip_cmd) return octoguard::cli::RunInterpolate(ip);
   return 2;
 }

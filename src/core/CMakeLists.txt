@@ -6,6 +6,12 @@ add_library(octoguard_core STATIC
   grid.cpp
   index.cpp
   region_octree.cpp
+  json.cpp
+  robot.cpp
+  scene.cpp
+  trace.cpp
+  monitor.cpp
+  report.cpp
 )
 add_library(octoguard::core ALIAS octoguard_core)
 set_target_properties(octoguard_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)

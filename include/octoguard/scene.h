@@ -1,0 +1,83 @@
+// Scene files (JSON, SI units; docs/formats.md) and the safety buffer and
+// minimum node edge derived from speed and latency (docs/safety-buffer.md).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "octoguard/geometry.h"
+#include "octoguard/result.h"
+#include "octoguard/robot.h"
+
+namespace octoguard {
+
+/// The loop's timing (ISO/TS 15066 speed-and-separation terms, robot side).
+struct Timing {
+  double cycle_s = 0.03;                  ///< monitor cycle (sampling period)
+  double latency_s = 0.0;                 ///< controller -> monitor delay of a sample
+  double stop_issue_s = 0.0;              ///< monitor decision -> stop command at the robot
+  double braking_s = 0.0;                 ///< stop command -> standstill (stopping time T_s)
+  double position_uncertainty_m = 0.0;    ///< Z_r: error of the modelled position
+  double time_tolerance = 0.5;            ///< a time step off the cycle by more than this share is a fault
+};
+
+struct SceneObject {
+  std::string name;
+  Primitive shape_O;          ///< in the object's own frame
+  Pose X_WO = Pose::Identity();
+  bool movable = false;       ///< moved by the input or attachable: indexed as moving
+  double max_speed_mps = 0.0; ///< movable objects: speed bound (0: the robots' largest)
+};
+
+struct Attachment {
+  std::string object, robot, link;
+};
+
+struct Scene {
+  std::string source;  ///< file name, for messages
+  Vec3 origin_m = Vec3::Constant(-4);
+  double edge_m = 8.0;
+  int split_threshold = 10;
+  std::optional<double> min_edge_m;  ///< fixed by hand; else derived
+  std::optional<double> buffer_m;    ///< fixed by hand; else derived
+  Timing timing;
+  std::vector<RobotSpec> robots;
+  std::vector<SceneObject> objects;
+  std::vector<Attachment> attachments;
+  std::vector<std::pair<std::string, std::string>> compatible;  ///< primitive names
+};
+
+/// The derived quantities of docs/safety-buffer.md, with each term.
+struct SafetyBudget {
+  struct PerRobot {
+    std::string name;
+    double speed_mps = 0;         ///< v_r (given or derived)
+    double derived_speed_mps = 0; ///< from joint velocity limits (K2)
+    double reaction_m = 0;        ///< S_r = v_r * (latency + cycle + stop issue)
+    double stopping_m = 0;        ///< S_s = v_r * braking time
+    double uncertainty_m = 0;     ///< Z_r
+    double buffer_m = 0;          ///< S_r + S_s + Z_r
+  };
+  std::vector<PerRobot> robots;
+  double derived_buffer_m = 0;    ///< the largest per-robot buffer
+  double buffer_m = 0;            ///< the buffer in use (derived, or fixed and >= derived)
+  double max_step_m = 0;          ///< largest displacement in one cycle
+  double min_edge_m = 0;          ///< smallest root/2^k >= max_step_m (or fixed)
+  double max_speed_mps = 0;       ///< the largest speed bound of anything that moves
+};
+
+/// Parses and validates a scene. Errors name the file, the JSON path, the line
+/// and what was expected.
+Result<Scene> ParseScene(std::string_view text, const std::string& source);
+Result<Scene> LoadScene(const std::string& path);
+
+/// Derives the safety buffer and minimum node edge; an error when a fixed
+/// buffer is below the derived one, or a fixed edge below the largest step.
+Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene);
+
+/// Reads a whole file; the error names it.
+Result<std::string> ReadFile(const std::string& path);
+
+}  // namespace octoguard

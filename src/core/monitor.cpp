@@ -1,0 +1,330 @@
+// The safety monitor: see include/octoguard/monitor.h.
+#include "octoguard/monitor.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace octoguard {
+
+const char* ToString(MonitorEventKind k) noexcept {
+  switch (k) {
+    case MonitorEventKind::kImminentCollision: return "imminent-collision";
+    case MonitorEventKind::kSpeedBound: return "speed-bound";
+    case MonitorEventKind::kInputFault: return "input-fault";
+    case MonitorEventKind::kOutsideWorkspace: return "outside-workspace";
+  }
+  return "?";
+}
+
+struct Monitor::Impl {
+  Scene scene;
+  SafetyBudget budget;
+  Index index;
+  struct Robot {
+    int q_offset = 0;
+    std::vector<double> q;
+    std::vector<Pose> X_WL;
+    double speed_mps = 0;
+  };
+  struct Prim {
+    std::string name;
+    int robot = -1, link = -1, object = -1;
+    Primitive shape_L;  // link or object frame
+    Primitive shape_W;  // current, world
+    bool moving = false;
+    double speed_mps = 0;
+    double extension_m = 0;
+  };
+  struct Object {
+    int prim = -1;
+    bool movable = false;
+    int robot = -1, link = -1;  // attached to
+    Pose X_LO = Pose::Identity();
+    Pose X_WO = Pose::Identity();
+  };
+  std::vector<Robot> robots;
+  std::vector<Prim> prims;
+  std::vector<Object> objects;
+  std::vector<std::string> joint_names, prim_names;
+  std::vector<Move> moves;
+  std::vector<MonitorEvent> events;
+  std::vector<std::uint64_t> speed_flag;  // cycle in which a primitive got a speed event
+  std::uint64_t cycle = 0;
+  bool started = false;
+  double prev_time = std::numeric_limits<double>::quiet_NaN();
+
+  explicit Impl(Index ix) : index(std::move(ix)) {}
+
+  void Push(const MonitorEvent& e) { events.push_back(e); }  // capacity reserved at Create
+
+  int FindLink(int r, const std::string& link) const {
+    const auto& links = scene.robots[r].links;
+    for (std::size_t i = 0; i < links.size(); ++i)
+      if (links[i].name == link) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+Monitor::Monitor(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Monitor::Monitor(Monitor&&) noexcept = default;
+Monitor& Monitor::operator=(Monitor&&) noexcept = default;
+Monitor::~Monitor() = default;
+
+Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& options) {
+  auto budget = DeriveSafetyBudget(scene);
+  if (!budget) return budget.error();
+  int e = 0;
+  if (std::frexp(scene.edge_m, &e) != 0.5)
+    return Error{scene.source + ": workspace.edge_m must be a power of two (e.g. 8 for a 6.35 m workspace), got " +
+                 std::to_string(scene.edge_m)};
+  std::size_t nprims = scene.objects.size(), njoints = 0;
+  for (const auto& r : scene.robots) {
+    njoints += r.joints.size();
+    for (const auto& l : r.links) nprims += l.primitives.size();
+  }
+  IndexConfig ic;
+  ic.strategy = options.strategy;
+  ic.optimizations = options.optimizations;
+  ic.origin_m = scene.origin_m;
+  ic.root_edge_m = scene.edge_m;
+  ic.min_edge_m = budget.value().min_edge_m;
+  ic.split_threshold = scene.split_threshold;
+  ic.buffer_m = budget.value().buffer_m;
+  ic.reserve_primitives = static_cast<int>(nprims) + 8;
+  ic.reserve_nodes = std::max<int>(4096, static_cast<int>(nprims) * 64);
+  ic.reserve_entries = std::max<int>(16384, static_cast<int>(nprims) * 256);
+  ic.reserve_pairs = std::max<int>(1024, static_cast<int>(nprims * nprims / 2));
+  auto ix = Index::Create(ic);
+  if (!ix) return Error{scene.source + ": " + ix.error().message};
+
+  auto s = std::make_unique<Impl>(std::move(ix).value());
+  s->scene = scene;
+  s->budget = budget.value();
+  // Robots at their home configuration (every joint at 0, clamped to its limits).
+  int offset = 0;
+  for (std::size_t r = 0; r < scene.robots.size(); ++r) {
+    const RobotSpec& spec = scene.robots[r];
+    Impl::Robot rb;
+    rb.q_offset = offset;
+    rb.q.resize(spec.joints.size());
+    for (std::size_t j = 0; j < spec.joints.size(); ++j) {
+      rb.q[j] = std::clamp(0.0, spec.joints[j].lower, spec.joints[j].upper);
+      s->joint_names.push_back(spec.name + "/" + spec.joints[j].name);
+    }
+    offset += static_cast<int>(spec.joints.size());
+    rb.X_WL.resize(spec.links.size());
+    Forward(spec, rb.q, rb.X_WL);
+    rb.speed_mps = s->budget.robots[r].speed_mps;
+    for (std::size_t l = 0; l < spec.links.size(); ++l) {
+      for (const LinkPrimitive& lp : spec.links[l].primitives) {
+        Impl::Prim p;
+        p.name = lp.name;
+        p.robot = static_cast<int>(r);
+        p.link = static_cast<int>(l);
+        p.shape_L = lp.shape_L;
+        p.shape_W = Transformed(lp.shape_L, rb.X_WL[l]);
+        p.moving = l > 0;  // the base link does not move
+        p.speed_mps = rb.speed_mps;
+        s->prims.push_back(p);
+      }
+    }
+    s->robots.push_back(std::move(rb));
+  }
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const SceneObject& so = scene.objects[o];
+    Impl::Prim p;
+    p.name = so.name;
+    p.object = static_cast<int>(o);
+    p.shape_L = so.shape_O;
+    p.shape_W = Transformed(so.shape_O, so.X_WO);
+    p.moving = so.movable;
+    p.speed_mps = so.max_speed_mps > 0 ? so.max_speed_mps : s->budget.max_speed_mps;
+    Impl::Object ob;
+    ob.prim = static_cast<int>(s->prims.size());
+    ob.movable = so.movable;
+    ob.X_WO = so.X_WO;
+    s->prims.push_back(p);
+    s->objects.push_back(ob);
+  }
+  for (auto& p : s->prims) {
+    p.extension_m = p.moving ? s->budget.buffer_m : 0.0;
+    auto id = s->index.Add(p.shape_W, p.moving ? Mobility::kMoving : Mobility::kStatic);
+    if (!id) return Error{scene.source + ": primitive \"" + p.name + "\": " + id.error().message};
+    s->prim_names.push_back(p.name);
+  }
+  // Compatibility: primitives of one link, and of consecutive links.
+  for (std::size_t a = 0; a < s->prims.size(); ++a)
+    for (std::size_t b = a + 1; b < s->prims.size(); ++b) {
+      const auto& pa = s->prims[a];
+      const auto& pb = s->prims[b];
+      if (pa.robot >= 0 && pa.robot == pb.robot && std::abs(pa.link - pb.link) <= 1)
+        (void)s->index.SetCompatible(static_cast<PrimId>(a), static_cast<PrimId>(b));
+    }
+  const auto id_of = [&](const std::string& n) {
+    return static_cast<int>(std::find(s->prim_names.begin(), s->prim_names.end(), n) - s->prim_names.begin());
+  };
+  for (const auto& [a, b] : scene.compatible) (void)s->index.SetCompatible(id_of(a), id_of(b));
+  s->moves.reserve(s->prims.size());
+  s->events.reserve(s->prims.size() * s->prims.size() / 2 + 2 * s->prims.size() + njoints + 16);
+  s->speed_flag.assign(s->prims.size(), ~std::uint64_t{0});
+  Monitor m(std::move(s));
+  for (const Attachment& a : scene.attachments) {
+    auto r = m.Attach(a.object, a.robot, a.link);
+    if (!r) return Error{scene.source + ": attachment of \"" + a.object + "\": " + r.error().message};
+  }
+  return m;
+}
+
+Result<bool> Monitor::Attach(const std::string& object, const std::string& robot, const std::string& link) {
+  Impl& s = *impl_;
+  int o = -1, r = -1;
+  for (std::size_t i = 0; i < s.scene.objects.size(); ++i)
+    if (s.scene.objects[i].name == object) o = static_cast<int>(i);
+  for (std::size_t i = 0; i < s.scene.robots.size(); ++i)
+    if (s.scene.robots[i].name == robot) r = static_cast<int>(i);
+  if (o < 0) return Error{"no object named \"" + object + "\""};
+  if (r < 0) return Error{"no robot named \"" + robot + "\""};
+  if (!s.objects[o].movable) return Error{"object \"" + object + "\" is not movable (set \"movable\": true in the scene)"};
+  const int l = s.FindLink(r, link);
+  if (l < 0) return Error{"robot \"" + robot + "\" has no link named \"" + link + "\""};
+  Impl::Object& ob = s.objects[o];
+  ob.robot = r;
+  ob.link = l;
+  ob.X_LO = s.robots[r].X_WL[l].inverse() * ob.X_WO;
+  for (std::size_t p = 0; p < s.prims.size(); ++p)
+    if (s.prims[p].robot == r && s.prims[p].link == l)
+      (void)s.index.SetCompatible(ob.prim, static_cast<PrimId>(p));
+  return true;
+}
+
+Result<bool> Monitor::Detach(const std::string& object) {
+  Impl& s = *impl_;
+  for (std::size_t i = 0; i < s.scene.objects.size(); ++i)
+    if (s.scene.objects[i].name == object) {
+      s.objects[i].robot = s.objects[i].link = -1;
+      return true;
+    }
+  return Error{"no object named \"" + object + "\""};
+}
+
+CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose> poses, double time_s) noexcept {
+  Impl& s = *impl_;
+  s.events.clear();
+  s.moves.clear();
+  const bool first = !s.started;
+  const std::uint64_t cycle = first ? 0 : s.cycle + 1;
+  s.cycle = cycle;
+  s.started = true;
+  const Timing& timing = s.scene.timing;
+
+  // Time step.
+  double dt = timing.cycle_s;
+  if (!std::isnan(time_s)) {
+    if (!std::isfinite(time_s)) {
+      s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, time_s, 0, "time stamp is not finite"});
+    } else {
+      if (!std::isnan(s.prev_time)) {
+        const double step = time_s - s.prev_time;
+        if (!(std::abs(step - timing.cycle_s) <= timing.time_tolerance * timing.cycle_s))
+          s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, step, timing.cycle_s,
+                  "time step far from the configured cycle"});
+        if (step > 0) dt = step;
+      }
+      s.prev_time = time_s;
+    }
+  }
+  if (q.size() != s.joint_names.size()) {
+    s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, static_cast<double>(q.size()),
+            static_cast<double>(s.joint_names.size()), "wrong number of joint positions"});
+    return CycleReport{cycle, s.events, Counters{}};
+  }
+
+  // Joints and kinematics. A robot with a non-finite joint keeps its pose.
+  for (std::size_t r = 0; r < s.robots.size(); ++r) {
+    Impl::Robot& rb = s.robots[r];
+    const RobotSpec& spec = s.scene.robots[r];
+    bool finite = true;
+    for (std::size_t j = 0; j < spec.joints.size(); ++j) {
+      const int g = rb.q_offset + static_cast<int>(j);
+      const double v = q[g];
+      if (!std::isfinite(v)) {
+        finite = false;
+        s.Push({MonitorEventKind::kInputFault, -1, -1, g, 0, 0, v, 0, "joint position is not finite"});
+      } else if (v < spec.joints[j].lower - 1e-9 || v > spec.joints[j].upper + 1e-9) {
+        s.Push({MonitorEventKind::kInputFault, -1, -1, g, 0, 0, v,
+                v < spec.joints[j].lower ? spec.joints[j].lower : spec.joints[j].upper, "joint beyond its limit"});
+      }
+    }
+    if (!finite) continue;
+    for (std::size_t j = 0; j < spec.joints.size(); ++j) rb.q[j] = q[rb.q_offset + j];
+    Forward(spec, rb.q, rb.X_WL);
+  }
+  // Objects: attached ones follow their link; movable ones take the input pose.
+  for (const ObjectPose& op : poses) {
+    if (op.object < 0 || op.object >= static_cast<int>(s.objects.size()) || !s.objects[op.object].movable ||
+        !op.X_WO.matrix().allFinite()) {
+      s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, static_cast<double>(op.object), 0,
+              "object pose for an unknown or fixed object, or not finite"});
+      continue;
+    }
+    if (s.objects[op.object].robot < 0) s.objects[op.object].X_WO = op.X_WO;
+  }
+  for (Impl::Object& ob : s.objects)
+    if (ob.robot >= 0) ob.X_WO = s.robots[ob.robot].X_WL[ob.link] * ob.X_LO;
+
+  // New shapes, the speed check, and the moves.
+  for (std::size_t i = 0; i < s.prims.size(); ++i) {
+    Impl::Prim& p = s.prims[i];
+    if (!p.moving) continue;
+    const Pose& X = p.robot >= 0 ? s.robots[p.robot].X_WL[p.link] : s.objects[p.object].X_WO;
+    const Primitive next = Transformed(p.shape_L, X);
+    if (!first) {
+      const double disp = Displacement(p.shape_W, next);
+      if (disp > p.speed_mps * dt * (1 + 1e-6) + 1e-12) {
+        s.Push({MonitorEventKind::kSpeedBound, static_cast<int>(i), -1, -1, 0, 0, disp / dt, p.speed_mps,
+                "moved faster than the speed bound"});
+        s.speed_flag[i] = cycle;
+      }
+    }
+    p.shape_W = next;
+    s.moves.push_back(Move{static_cast<PrimId>(i), next});
+  }
+
+  const StepReport r = s.index.Step(s.moves);
+  for (const IndexEvent& e : r.events) {
+    switch (e.kind) {
+      case EventKind::kOutsideWorkspace:
+        s.Push({MonitorEventKind::kOutsideWorkspace, e.id, -1, -1, 0, 0, 0, e.bound_m, "left the workspace cube"});
+        break;
+      case EventKind::kSpeedBound:
+        if (!first && s.speed_flag[e.id] != cycle)
+          s.Push({MonitorEventKind::kSpeedBound, e.id, -1, -1, 0, 0, e.value_m, e.bound_m,
+                  "moved farther than the minimum node edge in one cycle"});
+        break;
+      case EventKind::kBadInput:
+        s.Push({MonitorEventKind::kInputFault, e.id, -1, -1, 0, 0, 0, 0, "malformed primitive"});
+        break;
+    }
+  }
+  for (const PairHit& h : r.pairs) {
+    const double ext = s.prims[h.a].extension_m + s.prims[h.b].extension_m;
+    s.Push({MonitorEventKind::kImminentCollision, h.a, h.b, -1, h.distance_m + ext, ext, 0, 0, ""});
+  }
+  return CycleReport{cycle, s.events, r.counters};
+}
+
+const std::vector<std::string>& Monitor::JointNames() const noexcept { return impl_->joint_names; }
+const std::vector<std::string>& Monitor::PrimitiveNames() const noexcept { return impl_->prim_names; }
+const std::string& Monitor::PrimitiveName(int id) const { return impl_->prim_names.at(id); }
+std::vector<std::pair<std::string, int>> Monitor::MovableObjects() const {
+  std::vector<std::pair<std::string, int>> out;
+  for (std::size_t o = 0; o < impl_->objects.size(); ++o)
+    if (impl_->objects[o].movable) out.emplace_back(impl_->scene.objects[o].name, static_cast<int>(o));
+  return out;
+}
+const SafetyBudget& Monitor::Budget() const noexcept { return impl_->budget; }
+const Index& Monitor::index() const noexcept { return impl_->index; }
+const Primitive& Monitor::ShapeOf(int id) const { return impl_->prims.at(id).shape_W; }
+const Pose& Monitor::LinkPose(int robot, int link) const { return impl_->robots.at(robot).X_WL.at(link); }
+
+}  // namespace octoguard

@@ -1,0 +1,90 @@
+// Forward kinematics and the speed bound of a serial arm.
+#include "octoguard/robot.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace octoguard {
+
+Pose PoseFromXyzRpy(const Vec3& xyz_m, const Vec3& rpy_rad) {
+  Pose X = Pose::Identity();
+  X.linear() = (Eigen::AngleAxisd(rpy_rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy_rad.y(), Vec3::UnitY()) *
+                Eigen::AngleAxisd(rpy_rad.x(), Vec3::UnitX()))
+                   .toRotationMatrix();
+  X.translation() = xyz_m;
+  return X;
+}
+
+void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> X_WL) noexcept {
+  X_WL[0] = robot.X_WB;
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    const JointSpec& j = robot.joints[i];
+    Pose M = Pose::Identity();
+    if (j.type == JointType::kRevolute) M.linear() = Eigen::AngleAxisd(q[i], j.axis_J).toRotationMatrix();
+    else M.translation() = q[i] * j.axis_J;
+    X_WL[i + 1] = X_WL[i] * j.X_PJ * M;
+  }
+}
+
+Primitive Transformed(const Primitive& p_L, const Pose& X_WL) noexcept {
+  Primitive p = p_L;
+  p.a = X_WL * p_L.a;
+  p.b = X_WL * p_L.b;
+  if (p_L.kind == CoreKind::kBox) {
+    p.R = X_WL.linear() * p_L.R;
+    p.b = p.a;
+  }
+  return p;
+}
+
+namespace {
+
+// The farthest any point of the primitive (core and radius) is from the
+// frame's origin.
+double Extent(const Primitive& p) {
+  double e = std::max(p.a.norm(), p.b.norm());
+  if (p.kind == CoreKind::kBox) e = p.a.norm() + p.half.norm();
+  return e + p.radius;
+}
+
+}  // namespace
+
+// For revolute joint i (origin o_i, the origin of link i+1), a point p of a
+// link m > i moves at |w_i| dist(p, axis) <= v_i |p - o_i|, and
+// |p - o_i| <= sum_{k=i+1}^{m-1} (|t_k| + travel_k) + extent_m, where t_k is
+// joint k's origin offset and travel_k a prismatic joint's largest extension.
+// A prismatic joint adds v_i. Summing over the joints above the point bounds
+// its speed (triangle inequality on the sum of joint contributions).
+std::vector<double> JointReach(const RobotSpec& robot, std::span<const std::pair<int, Primitive>> attached_L) {
+  const std::size_t n = robot.joints.size();
+  std::vector<double> extent(robot.links.size(), 0.0);
+  for (std::size_t m = 0; m < robot.links.size(); ++m)
+    for (const auto& lp : robot.links[m].primitives) extent[m] = std::max(extent[m], Extent(lp.shape_L));
+  for (const auto& [link, prim] : attached_L)
+    if (link >= 0 && static_cast<std::size_t>(link) < extent.size())
+      extent[link] = std::max(extent[link], Extent(prim));
+  std::vector<double> reach(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (robot.joints[i].type == JointType::kPrismatic) continue;
+    for (std::size_t m = i + 1; m < robot.links.size(); ++m) {
+      double r = extent[m];
+      for (std::size_t k = i + 1; k < m; ++k) {
+        r += robot.joints[k].X_PJ.translation().norm();
+        if (robot.joints[k].type == JointType::kPrismatic)
+          r += std::max(std::abs(robot.joints[k].lower), std::abs(robot.joints[k].upper));
+      }
+      reach[i] = std::max(reach[i], r);
+    }
+  }
+  return reach;
+}
+
+double DerivedSpeedBound(const RobotSpec& robot, std::span<const std::pair<int, Primitive>> attached_L) {
+  const std::vector<double> reach = JointReach(robot, attached_L);
+  double v = 0.0;
+  for (std::size_t i = 0; i < robot.joints.size(); ++i)
+    v += robot.joints[i].velocity * (robot.joints[i].type == JointType::kPrismatic ? 1.0 : reach[i]);
+  return v;
+}
+
+}  // namespace octoguard
