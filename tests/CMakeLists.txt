@@ -6,14 +6,17 @@ target_link_libraries(octoguard_catch_main PUBLIC Catch2::Catch2 PRIVATE octogua
 add_executable(octoguard_unit_tests
   geometry_test.cpp
   index_test.cpp
+  monitor_test.cpp
 )
 target_link_libraries(octoguard_unit_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2 octoguard_warnings)
 target_include_directories(octoguard_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
 
 # Replaces global operator new: its own executable.
 add_executable(octoguard_alloc_tests alloc_test.cpp)
 target_link_libraries(octoguard_alloc_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+target_compile_definitions(octoguard_alloc_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(octoguard_alloc_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
 
 # find_package(octoguard) from a separate project against the installed tree.
@@ -34,4 +37,35 @@ if(OCTOGUARD_SANITIZE)
   # The installed static library carries sanitizer objects; the consumer
   # would need the same flags. The consumer check runs in the plain build.
   set_tests_properties(consumer:install consumer:configure consumer:build consumer:run PROPERTIES DISABLED TRUE)
+endif()
+
+# The command line, end to end.
+if(TARGET octoguard_cli)
+  set(paper ${PROJECT_SOURCE_DIR}/scenarios/paper)
+  add_test(NAME cli:run:task1 COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task1.csv)
+  add_test(NAME cli:run:task2 COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task2.csv --stop-at-first)
+  set_tests_properties(cli:run:task2 PROPERTIES
+    PASS_REGULAR_EXPRESSION "first imminent collision: cycle 133 .*left/link7 <-> table_front/top")
+  add_test(NAME cli:run:task3:jsonl COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task3.csv --format jsonl -q --index grid)
+  set_tests_properties(cli:run:task3:jsonl PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"first_collision_cycle\":302,.*\"report_hash\":\"3cab858b210e2135\"")
+  add_test(NAME cli:run:bad-trace COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task1.waypoints.csv)
+  set_tests_properties(cli:run:bad-trace PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli:run:bad-trace-message COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task1.waypoints.csv)
+  set_tests_properties(cli:run:bad-trace-message PROPERTIES
+    PASS_REGULAR_EXPRESSION "task1.waypoints.csv:2: column \"time_s\"|task1.waypoints.csv:2: column \"hold_s\": the scene has no joint")
+  add_test(NAME cli:selfcheck COMMAND octoguard_cli selfcheck)
+  set_tests_properties(cli:selfcheck PROPERTIES PASS_REGULAR_EXPRESSION "selfcheck: 12 passed, 0 failed")
+  # The committed traces are what the committed generator makes.
+  foreach(t IN ITEMS 1:1000 2:150 3:2000)
+    string(REPLACE ":" ";" tc ${t})
+    list(GET tc 0 n)
+    list(GET tc 1 cycles)
+    add_test(NAME cli:interpolate:task${n}
+      COMMAND ${CMAKE_COMMAND} -DOG=$<TARGET_FILE:octoguard_cli> -DSCENE=${paper}/scene.json
+              -DWAYPOINTS=${paper}/task${n}.waypoints.csv -DOUT=${CMAKE_CURRENT_BINARY_DIR}/task${n}.csv
+              -DCYCLES=${cycles} -DEXPECTED=${paper}/task${n}.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/interpolate_check.cmake)
+  endforeach()
+  set_tests_properties(cli:run:task1 cli:run:task2 cli:run:task3:jsonl cli:run:bad-trace cli:run:bad-trace-message
+    cli:selfcheck cli:interpolate:task1 cli:interpolate:task2 cli:interpolate:task3 PROPERTIES LABELS cli)
 endif()

@@ -95,3 +95,24 @@ TEST_CASE("X6: zero heap allocations over 10 000 steady-state steps, every strat
     if (strategy == Strategy::kOctree) CHECK(splits_merges > 0);  // the structure does change
   }
 }
+
+#include "octoguard/monitor.h"
+#include "octoguard/scene.h"
+#include "octoguard/trace.h"
+
+TEST_CASE("M1: zero heap allocations in Monitor::Step over a whole task", "[monitor][alloc]") {
+  const std::string dir = std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/paper/";
+  auto scene = LoadScene(dir + "scene.json");
+  REQUIRE(scene.ok());
+  for (const char* task : {"task1", "task2", "task3"}) {
+    auto m = Monitor::Create(scene.value()).value();
+    auto t = LoadTrace(dir + task + ".csv", m.JointNames(), m.MovableObjects()).value();
+    long events = 0;
+    const long before = g_allocations.load();
+    for (std::size_t row = 0; row < t.rows(); ++row)
+      events += static_cast<long>(m.Step(t.joints[row], {}, t.time_s[row]).events.size());
+    const long allocations = g_allocations.load() - before;
+    INFO(task << ": " << t.rows() << " cycles, " << events << " events");
+    CHECK(allocations == 0);
+  }
+}

@@ -1,0 +1,354 @@
+// The monitor: kinematics, the speed bound, attachments, scene and trace
+// errors, input faults, the paper's three tasks and the golden report hash.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+
+#include "octoguard/monitor.h"
+#include "octoguard/report.h"
+#include "octoguard/scene.h"
+#include "octoguard/trace.h"
+
+using namespace octoguard;
+
+namespace {
+
+const std::string kPaper = std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/paper/";
+
+// A two-link arm: base at (1, 0, 0) turned 90 degrees about z; j1 about z at
+// height 0.5; j2 about y at 1 m along link1's x; link2 1 m along x.
+const char* kTwoLink = R"({
+  "format": "octoguard-scene/1",
+  "workspace": {"origin_m": [-4, -4, -4], "edge_m": 8},
+  "timing": {"cycle_s": 0.01, "latency_s": 0.01, "braking_s": 0.02},
+  "robots": [{
+    "name": "arm", "base": {"xyz_m": [1, 0, 0], "rpy_rad": [0, 0, 1.5707963267948966]},
+    "links": [{"name": "base"},
+              {"name": "l1", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [1, 0, 0], "radius_m": 0.05}]},
+              {"name": "l2", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [1, 0, 0], "radius_m": 0.05}]}],
+    "joints": [{"name": "j1", "type": "revolute", "parent": "base", "child": "l1", "origin": {"xyz_m": [0, 0, 0.5]},
+                "axis": [0, 0, 1], "lower": -3, "upper": 3, "velocity": 1},
+               {"name": "j2", "type": "revolute", "parent": "l1", "child": "l2", "origin": {"xyz_m": [1, 0, 0]},
+                "axis": [0, 1, 0], "lower": -3, "upper": 3, "velocity": 2}]
+  }],
+  "objects": [{"name": "crate", "movable": true, "pose": {"xyz_m": [1.5, 1.0, 0.5]},
+               "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}},
+              {"name": "wall", "pose": {"xyz_m": [-3, 0, 0]}, "shape": {"type": "box", "half_extents_m": [0.1, 2, 2]}}]
+})";
+
+Scene Parse(const std::string& text) {
+  auto s = ParseScene(text, "test.json");
+  INFO((s.ok() ? std::string() : s.error().message));
+  REQUIRE(s.ok());
+  return s.value();
+}
+
+std::string SceneError(const std::string& text) {
+  auto s = ParseScene(text, "bad.json");
+  if (s.ok()) {
+    auto b = DeriveSafetyBudget(s.value());
+    if (b.ok()) return "(no error)";
+    return b.error().message;
+  }
+  return s.error().message;
+}
+
+// Replaces the first occurrence of `from` in kTwoLink.
+std::string Mutated(const std::string& from, const std::string& to) {
+  std::string s = kTwoLink;
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+void CheckPose(const Pose& X, const Vec3& p, const Mat3& R) {
+  CHECK((X.translation() - p).norm() < 1e-12);
+  CHECK((X.linear() - R).norm() < 1e-12);
+}
+
+}  // namespace
+
+TEST_CASE("K1: forward kinematics matches hand-computed poses", "[monitor][kinematics]") {
+  const Scene s = Parse(kTwoLink);
+  const RobotSpec& arm = s.robots[0];
+  std::vector<Pose> X(3);
+  const Mat3 Rz90 = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix();
+  SECTION("zero configuration") {
+    const double q[2] = {0, 0};
+    Forward(arm, q, X);
+    CheckPose(X[0], Vec3(1, 0, 0), Rz90);
+    CheckPose(X[1], Vec3(1, 0, 0.5), Rz90);
+    CheckPose(X[2], Vec3(1, 1, 0.5), Rz90);  // link1's x is world +y
+  }
+  SECTION("j1 = 90 deg, j2 = 90 deg") {
+    const double q[2] = {M_PI / 2, M_PI / 2};
+    Forward(arm, q, X);
+    // Link1 now points along world -x; link2's frame is pitched down 90 deg about its y.
+    const Mat3 R1 = Eigen::AngleAxisd(M_PI, Vec3::UnitZ()).toRotationMatrix();
+    CheckPose(X[1], Vec3(1, 0, 0.5), R1);
+    const Mat3 R2 = R1 * Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();
+    CheckPose(X[2], Vec3(0, 0, 0.5), R2);
+    // The tip of link2 (1 m along its x) points straight down.
+    const Primitive tip = Transformed(arm.links[2].primitives[0].shape_L, X[2]);
+    CHECK((tip.b - Vec3(0, 0, -0.5)).norm() < 1e-12);
+  }
+  SECTION("prismatic joint translates along its axis") {
+    RobotSpec slide = arm;
+    slide.joints[1].type = JointType::kPrismatic;
+    slide.joints[1].axis_J = Vec3::UnitX();
+    const double q[2] = {0, 0.25};
+    Forward(slide, q, X);
+    CheckPose(X[2], Vec3(1, 1.25, 0.5), Rz90);
+  }
+}
+
+TEST_CASE("K2: the derived speed bound holds under finite differences", "[monitor][kinematics]") {
+  auto scene = LoadScene(kPaper + "scene.json");
+  REQUIRE(scene.ok());
+  std::mt19937_64 rng(3);
+  for (const RobotSpec& robot : scene.value().robots) {
+    const double bound = DerivedSpeedBound(robot);
+    const std::size_t n = robot.joints.size();
+    std::vector<Pose> X0(robot.links.size()), X1(robot.links.size());
+    double worst = 0.0;
+    for (int trial = 0; trial < 2000; ++trial) {
+      std::vector<double> q(n), dq(n), q1(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        const JointSpec& js = robot.joints[j];
+        q[j] = std::uniform_real_distribution<double>(js.lower, js.upper)(rng);
+        // Joint speeds at their limits, random signs: the worst case for the bound.
+        dq[j] = (rng() % 2 ? 1.0 : -1.0) * js.velocity * (trial % 2 ? 1.0 : std::uniform_real_distribution<double>(0, 1)(rng));
+      }
+      const double h = 1e-7;
+      for (std::size_t j = 0; j < n; ++j) q1[j] = q[j] + h * dq[j];
+      Forward(robot, q, X0);
+      Forward(robot, q1, X1);
+      for (std::size_t l = 1; l < robot.links.size(); ++l) {
+        for (const auto& lp : robot.links[l].primitives) {
+          // The core end points, and points on the swept surface.
+          for (const Vec3& p : {lp.shape_L.a, lp.shape_L.b, Vec3(lp.shape_L.b + lp.shape_L.radius * Vec3::UnitY()),
+                                Vec3(lp.shape_L.b + lp.shape_L.radius * Vec3::UnitZ())}) {
+            const double v = (X1[l] * p - X0[l] * p).norm() / h;
+            worst = std::max(worst, v / bound);
+          }
+        }
+      }
+    }
+    WARN(robot.name << ": derived bound " << bound << " m/s, worst finite-difference speed " << worst * bound << " m/s");
+    CHECK(worst <= 1.0 + 1e-6);
+    CHECK(worst > 0.3);  // the bound is not vacuous
+  }
+}
+
+TEST_CASE("attached objects follow their link; detached ones stay", "[monitor]") {
+  Scene s = Parse(kTwoLink);
+  auto m = Monitor::Create(s).value();
+  const int crate = static_cast<int>(std::find(m.PrimitiveNames().begin(), m.PrimitiveNames().end(), "crate") -
+                                     m.PrimitiveNames().begin());
+  REQUIRE(m.Attach("crate", "arm", "l2").ok());
+  std::vector<double> q{0.0, 0.0};
+  (void)m.Step(q);
+  const Vec3 c0 = m.ShapeOf(crate).a;
+  CHECK((c0 - Vec3(1.5, 1.0, 0.5)).norm() < 1e-12);
+  const Pose X_WL0 = m.LinkPose(0, 2);
+  // In l2's frame the crate is at (0, -0.5, 0): l2's x is world +y at q = 0.
+  CHECK(((X_WL0.inverse() * c0) - Vec3(0, -0.5, 0)).norm() < 1e-12);
+  // Turn j1 by 0.005 rad a cycle (0.5 rad/s, under its 1 rad/s limit), 20 cycles.
+  for (int k = 1; k <= 20; ++k) {
+    q[0] = 0.005 * k;
+    const CycleReport r = m.Step(q);
+    CHECK_FALSE(r.Any(MonitorEventKind::kInputFault));
+  }
+  const Pose& X2 = m.LinkPose(0, 2);
+  // The crate keeps its pose relative to l2.
+  CHECK((m.ShapeOf(crate).a - X2 * Vec3(0, -0.5, 0)).norm() < 1e-12);
+  CHECK((m.ShapeOf(crate).R - X2.linear() * X_WL0.linear().transpose()).norm() < 1e-12);
+  CHECK((m.ShapeOf(crate).a - c0).norm() > 0.05);  // it did move
+  REQUIRE(m.Detach("crate").ok());
+  const Vec3 held = m.ShapeOf(crate).a;
+  q[0] = 0.0;
+  for (int k = 0; k < 20; ++k) (void)m.Step(q);
+  CHECK((m.ShapeOf(crate).a - held).norm() < 1e-12);
+  CHECK_FALSE(m.Attach("wall", "arm", "l2").ok());  // not movable
+  CHECK_THAT(m.Attach("wall", "arm", "l2").error().message, Catch::Contains("not movable"));
+}
+
+TEST_CASE("safety budget follows docs/safety-buffer.md", "[monitor][buffer]") {
+  auto scene = LoadScene(kPaper + "scene.json");
+  REQUIRE(scene.ok());
+  const auto b = DeriveSafetyBudget(scene.value()).value();
+  // 24 in/s over latency 5 ms + cycle 30 ms + braking 15 ms = the paper's 1.2 in.
+  CHECK(b.robots[0].speed_mps == Approx(24 * 0.0254));
+  CHECK(b.buffer_m == Approx(1.2 * 0.0254).epsilon(1e-9));
+  CHECK(b.robots[0].reaction_m == Approx(0.6096 * 0.035));
+  CHECK(b.robots[0].stopping_m == Approx(0.6096 * 0.015));
+  CHECK(b.max_step_m == Approx(0.6096 * 0.03));
+  CHECK(b.min_edge_m == 8.0 / 256);  // the smallest 8 m / 2^k >= 18.3 mm
+  // Fixed by hand: at least the derived value, or a clear error.
+  Scene fixed = scene.value();
+  fixed.buffer_m = 0.02;
+  auto bad = DeriveSafetyBudget(fixed);
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error().message, Catch::Contains("buffer_m 0.02 m is below the 0.03048 m"));
+  fixed.buffer_m = 0.05;
+  CHECK(DeriveSafetyBudget(fixed).value().buffer_m == 0.05);
+  fixed.min_edge_m = 0.01;
+  CHECK_THAT(DeriveSafetyBudget(fixed).error().message, Catch::Contains("below the largest step"));
+}
+
+TEST_CASE("bad scene input gets a clear, located error", "[monitor][errors]") {
+  CHECK_THAT(SceneError(Mutated(R"("timing")", R"("timeing")")),
+             Catch::Contains("bad.json: scene.timeing (line 4): unknown key \"timeing\""));
+  CHECK_THAT(SceneError(Mutated(R"("type": "revolute", "parent": "base")", R"("parent": "base")")),
+             Catch::Contains("robots[0].joints[0] (line 10): missing field \"type\""));
+  CHECK_THAT(SceneError(Mutated(R"("radius_m": 0.05)", R"("radius_m": 500)")),
+             Catch::Contains("robots[0].links[1].primitives[0].radius_m (line 8): 500 is outside [0, 10]: a radius is in metres"));
+  CHECK_THAT(SceneError(Mutated(R"("rpy_rad": [0, 0, 1.5707963267948966])", R"("rpy_rad": [0, 0, 90])")),
+             Catch::Contains("robots[0].base.rpy_rad[2] (line 6): 90 is outside [-6.283185307, 6.283185307]: angles are in radians"));
+  CHECK_THAT(SceneError(Mutated(R"("velocity": 2)", R"("velocity": "fast")")),
+             Catch::Contains("robots[0].joints[1].velocity (line 13): expected a number, got a string"));
+  CHECK_THAT(SceneError(Mutated(R"("child": "l2")", R"("child": "l3")")),
+             Catch::Contains("robots[0].joints[1].child (line 12): expected \"l2\""));
+  CHECK_THAT(SceneError(Mutated(R"("cycle_s": 0.01)", R"("cycle_s": 10.5)")),
+             Catch::Contains("timing.cycle_s (line 4): 10.5 is outside [1e-05, 10]: times are in seconds"));
+  CHECK_THAT(SceneError(Mutated(R"("edge_m": 8})", R"("edge_m": 8,})")),
+             Catch::Contains("bad.json: line 3, column"));
+  CHECK_THAT(SceneError(Mutated(R"("type": "box", "half_extents_m": [0.1, 2, 2])", R"("type": "cone", "half_extents_m": [0.1, 2, 2])")),
+             Catch::Contains("objects[1].shape.type (line 17): unknown primitive type \"cone\""));
+  CHECK_THAT(SceneError(Mutated(R"("name": "wall")", R"("name": "crate")")), Catch::Contains("duplicate name \"crate\""));
+  CHECK_THAT(SceneError(Mutated(R"("half_extents_m": [0.1, 0.1, 0.1])", R"("half_extents_m": [0.1, -0.1, 0.1])")),
+             Catch::Contains("objects[0].shape.half_extents_m[1] (line 16): -0.1 is outside [0, 100]"));
+  CHECK_THAT(LoadScene("/no/such/scene.json").error().message, Catch::Contains("/no/such/scene.json: cannot open the file"));
+}
+
+TEST_CASE("bad trace input gets a clear, located error", "[monitor][errors]") {
+  const std::vector<std::string> joints{"arm/j1", "arm/j2"};
+  const std::vector<std::pair<std::string, int>> objects{{"crate", 0}};
+  const auto err = [&](const std::string& text) {
+    auto t = ParseTrace(text, "t.csv", joints, objects);
+    return t.ok() ? std::string("(no error)") : t.error().message;
+  };
+  CHECK(ParseTrace("time_s,arm/j1,arm/j2\n0,0.1,0.2\n0.01,0.1,0.3\n", "t.csv", joints, objects).value().rows() == 2);
+  CHECK_THAT(err("time_s,arm/j1,arm/j3\n0,0,0\n"), Catch::Contains("t.csv:1: column \"arm/j3\": the scene has no joint of that name"));
+  CHECK_THAT(err("time_s,arm/j1\n0,0\n"), Catch::Contains("t.csv:1: no column for joint \"arm/j2\""));
+  CHECK_THAT(err("time_s,arm/j1,arm/j2\n0,0,0\n0.01,0\n"), Catch::Contains("t.csv:3: expected 3 columns, got 2"));
+  CHECK_THAT(err("time_s,arm/j1,arm/j2\n0,nan,0\n"), Catch::Contains("t.csv:2: column \"arm/j1\": nan is not a position (NaN or infinite)"));
+  CHECK_THAT(err("time_s,arm/j1,arm/j2\n0,0.1x,0\n"), Catch::Contains("t.csv:2: column \"arm/j1\": \"0.1x\" is not a number"));
+  CHECK_THAT(err("arm/j1,arm/j2,crate.x_m\n0,0,0\n"), Catch::Contains("object \"crate\" needs all six pose columns; missing .y_m"));
+  CHECK_THAT(err("arm/j1,arm/j2,box.x_m\n0,0,0\n"), Catch::Contains("the scene has no movable object \"box\""));
+  CHECK_THAT(err(""), Catch::Contains("empty trace"));
+  CHECK_THAT(err("arm/j1,arm/j2\n"), Catch::Contains("has a header but no rows"));
+  // Object poses are read.
+  auto t = ParseTrace("arm/j1,arm/j2,crate.x_m,crate.y_m,crate.z_m,crate.roll_rad,crate.pitch_rad,crate.yaw_rad\n0,0,1,2,3,0,0,0.5\n",
+                      "t.csv", joints, objects);
+  REQUIRE(t.ok());
+  CHECK(t.value().object_poses[0][0][1] == 2.0);
+}
+
+TEST_CASE("M3: input faults are reported and never corrupt the index", "[monitor][faults]") {
+  auto m = Monitor::Create(Parse(kTwoLink)).value();
+  std::vector<double> q{0.0, 0.0};
+  (void)m.Step(q, {}, 0.0);
+  const Vec3 tip = m.ShapeOf(1).b;
+  SECTION("NaN joint: fault, the robot keeps its pose") {
+    q[1] = std::numeric_limits<double>::quiet_NaN();
+    const CycleReport r = m.Step(q, {}, 0.01);
+    REQUIRE(r.Any(MonitorEventKind::kInputFault));
+    CHECK(std::string(r.events[0].detail) == "joint position is not finite");
+    CHECK(m.JointNames()[r.events[0].joint] == "arm/j2");
+    CHECK(m.ShapeOf(1).b == tip);
+    CHECK(m.index().Validate());
+  }
+  SECTION("a joint beyond its limit") {
+    q[0] = 3.2;
+    const CycleReport r = m.Step(q, {}, 0.01);
+    REQUIRE(r.Any(MonitorEventKind::kInputFault));
+    CHECK_THAT(FormatEventText(m, r.cycle, r.events[0]), Catch::Contains("arm/j1  joint beyond its limit (3.2"));
+  }
+  SECTION("a time step far from the cycle") {
+    const CycleReport r = m.Step(q, {}, 0.05);
+    REQUIRE(r.Any(MonitorEventKind::kInputFault));
+    CHECK(std::string(r.events[0].detail) == "time step far from the configured cycle");
+  }
+  SECTION("a wrong number of joints") {
+    const std::vector<double> short_q{0.0};
+    const CycleReport r = m.Step(short_q, {}, 0.01);
+    REQUIRE(r.events.size() == 1);
+    CHECK(std::string(r.events[0].detail) == "wrong number of joint positions");
+  }
+  SECTION("a jump faster than the speed bound") {
+    q[0] = 0.5;  // 0.5 rad in 10 ms
+    const CycleReport r = m.Step(q, {}, 0.01);
+    REQUIRE(r.Any(MonitorEventKind::kSpeedBound));
+    CHECK(m.index().Validate());
+  }
+}
+
+TEST_CASE("the paper's three tasks: the collisions, and the same pairs under every index", "[monitor][paper]") {
+  auto scene = LoadScene(kPaper + "scene.json");
+  REQUIRE(scene.ok());
+  struct Expect {
+    const char* task;
+    long cycles;
+    long first_collision;  // -1: none
+  };
+  for (const Expect& e : {Expect{"task1", 1000, -1}, Expect{"task2", 150, 133}, Expect{"task3", 2000, 302}}) {
+    std::uint64_t reference = 0;
+    for (Strategy s : kAllStrategies) {
+      MonitorOptions mo;
+      mo.strategy = s;
+      auto m = Monitor::Create(scene.value(), mo).value();
+      auto t = LoadTrace(kPaper + e.task + ".csv", m.JointNames(), m.MovableObjects());
+      REQUIRE(t.ok());
+      REQUIRE(static_cast<long>(t.value().rows()) == e.cycles);
+      StreamHash hash;
+      long first = -1;
+      std::string first_pair;
+      long faults = 0;
+      for (std::size_t row = 0; row < t.value().rows(); ++row) {
+        const CycleReport r = m.Step(t.value().joints[row], {}, t.value().time_s[row]);
+        for (const MonitorEvent& ev : r.events) {
+          hash.Update(FormatEventText(m, r.cycle, ev));
+          hash.Update("\n");
+          if (ev.kind != MonitorEventKind::kImminentCollision) ++faults;
+          if (ev.kind == MonitorEventKind::kImminentCollision && first < 0) {
+            first = static_cast<long>(r.cycle);
+            first_pair = m.PrimitiveName(ev.a) + " <-> " + m.PrimitiveName(ev.b);
+          }
+        }
+      }
+      INFO(e.task << " under " << ToString(s) << ": first collision " << first << " " << first_pair);
+      CHECK(faults == 0);
+      CHECK(first == e.first_collision);
+      if (first >= 0) CHECK_THAT(first_pair, Catch::EndsWith("table_front/top"));
+      if (s == Strategy::kOctree) reference = hash.value();
+      else CHECK(hash.value() == reference);
+    }
+  }
+}
+
+TEST_CASE("M2: task 3's report stream has a pinned golden hash", "[monitor][paper][golden]") {
+  // FNV-1a over every event line of `octoguard run` (text form) for task 3;
+  // `octoguard run scenarios/paper/scene.json scenarios/paper/task3.csv`
+  // prints the same value as its report hash. A change here is a change in
+  // behaviour: explain it in the commit that updates the constant.
+  auto scene = LoadScene(kPaper + "scene.json");
+  REQUIRE(scene.ok());
+  auto m = Monitor::Create(scene.value()).value();
+  auto t = LoadTrace(kPaper + "task3.csv", m.JointNames(), m.MovableObjects()).value();
+  StreamHash hash;
+  std::size_t events = 0;
+  for (std::size_t row = 0; row < t.rows(); ++row) {
+    const CycleReport r = m.Step(t.joints[row], {}, t.time_s[row]);
+    for (const MonitorEvent& ev : r.events) {
+      hash.Update(FormatEventText(m, r.cycle, ev));
+      hash.Update("\n");
+      ++events;
+    }
+  }
+  CHECK(events == 3396);
+  CHECK(hash.value() == 0x3cab858b210e2135ULL);
+}
