@@ -13,6 +13,11 @@ target_include_directories(octoguard_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_D
 target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
 
+# The exact oracle's self-tests (CGAL is compiled in src/oracle only).
+add_executable(octoguard_oracle_tests oracle_test.cpp)
+target_link_libraries(octoguard_oracle_tests PRIVATE octoguard::oracle octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+catch_discover_tests(octoguard_oracle_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
+
 # Replaces global operator new: its own executable.
 add_executable(octoguard_alloc_tests alloc_test.cpp)
 target_link_libraries(octoguard_alloc_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2 octoguard_warnings)

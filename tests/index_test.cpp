@@ -264,7 +264,7 @@ TEST_CASE("extension rule: moving primitives carry the full buffer, static ones 
   }
 }
 
-TEST_CASE("compatible pairs never warn; static-static pairs never warn", "[index]") {
+TEST_CASE("compatible pairs never warn, nor static-static pairs", "[index]") {
   for (Strategy s : kAllStrategies) {
     auto ix = Index::Create(SmallConfig(s, 10)).value();
     const PrimId a = ix.Add(Sph(2, 2, 2, 0.5), Mobility::kStatic).value();
@@ -374,7 +374,7 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
 
 }  // namespace
 
-TEST_CASE("X1 X2: every strategy reports the same pairs as naive; Validate after every step", "[index][differential]") {
+TEST_CASE("X1 X2: every strategy reports the same pairs as naive, Validate after every step", "[index][differential]") {
   long pairs = 0, events = 0;
   int cycles = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {

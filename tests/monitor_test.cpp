@@ -143,7 +143,7 @@ TEST_CASE("K2: the derived speed bound holds under finite differences", "[monito
   }
 }
 
-TEST_CASE("attached objects follow their link; detached ones stay", "[monitor]") {
+TEST_CASE("attached objects follow their link, detached ones stay", "[monitor]") {
   Scene s = Parse(kTwoLink);
   auto m = Monitor::Create(s).value();
   const int crate = static_cast<int>(std::find(m.PrimitiveNames().begin(), m.PrimitiveNames().end(), "crate") -
@@ -351,4 +351,34 @@ TEST_CASE("M2: task 3's report stream has a pinned golden hash", "[monitor][pape
   }
   CHECK(events == 3396);
   CHECK(hash.value() == 0x3cab858b210e2135ULL);
+}
+
+TEST_CASE("a movable object moved by the input is tracked and warned about", "[monitor]") {
+  // "If somebody walks into the robot's work area and moves a box, its new
+  // position must be made available" (paper, Section VI).
+  auto m = Monitor::Create(Parse(kTwoLink)).value();
+  const auto names = m.PrimitiveNames();
+  const int crate = static_cast<int>(std::find(names.begin(), names.end(), "crate") - names.begin());
+  const int l2 = static_cast<int>(std::find(names.begin(), names.end(), "arm/l2") - names.begin());
+  std::vector<double> q{0.0, 0.0};
+  CHECK(m.Step(q).events.empty());  // the crate at (1.5, 1, 0.5) is 0.35 m from l2's axis
+  // Move the crate 5 mm a cycle (0.5 m/s, under its speed bound) towards l2,
+  // which runs from (1, 1, 0.5) to (1, 2, 0.5).
+  bool warned = false;
+  int cycles = 0;
+  for (int k = 1; k <= 60 && !warned; ++k, ++cycles) {
+    const ObjectPose pose{0, PoseFromXyzRpy(Vec3(1.5 - 0.005 * k, 1.0, 0.5), Vec3::Zero())};
+    const CycleReport r = m.Step(q, {&pose, 1});
+    CHECK_FALSE(r.Any(MonitorEventKind::kInputFault));
+    CHECK_FALSE(r.Any(MonitorEventKind::kSpeedBound));
+    CHECK((m.ShapeOf(crate).a - Vec3(1.5 - 0.005 * k, 1.0, 0.5)).norm() < 1e-12);
+    for (const auto& e : r.events)
+      if (e.kind == MonitorEventKind::kImminentCollision && e.a == l2 && e.b == crate) warned = true;
+  }
+  CHECK(warned);
+  CHECK(cycles > 1);  // not at once: the crate had to come closer
+  // A pose for the fixed wall is an input fault, and the wall stays put.
+  const ObjectPose wall{1, PoseFromXyzRpy(Vec3(0, 0, 0), Vec3::Zero())};
+  const CycleReport r = m.Step(q, {&wall, 1});
+  REQUIRE(r.Any(MonitorEventKind::kInputFault));
 }
