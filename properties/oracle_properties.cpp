@@ -9,11 +9,19 @@
 //   P6  REQ-IDX-4      beyond the speed bound the violation is reported and
 //                      P3 and P4 still hold.
 //   P7  REQ-IDX-5      determinism: the same input gives the same stream.
+//   P2  REQ-IDX-2      state machine (insert, move, remove, change N, cycle):
+//                      after every command Validate holds and the leaf
+//                      membership equals the exact one up to the band.
+//   P5  REQ-MON-2      the buffer is enough: along continuous motion at the
+//                      speed bound, with the stop taking effect only after the
+//                      reaction and braking times, nothing touches.
 // Each has a negative control that breaks its precondition or injects a bug
 // and must be falsified (and shrunk) by rapidcheck.
 #include <catch2/catch.hpp>
 #include <rapidcheck/catch.h>
+#include <rapidcheck/state.h>
 
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -139,14 +147,25 @@ Stream RunWorld(const WorldParams& p, Check&& check) {
   return out;
 }
 
+// Filtered oracle (the pattern of s2's predicates): the core's certified
+// interval, itself checked against the oracle by P1, settles the clear-cut
+// cases; the exact oracle decides everything closer than that.
+bool CertainlyApartFromCell(const Primitive& s, const Cell& cell) {
+  return CoreDistance(s, CellAsBox(cell)).lower > s.radius * (1 + 1e-12) + 1e-12;
+}
+bool CertainlyMeetsCell(const Primitive& s, const Cell& cell) {
+  return CoreDistance(s, CellAsBox(cell)).upper < s.radius - 1e-12;
+}
+
 // P3: no leaf that a primitive meets (exactly) lacks it.
 void CheckCompleteness(const Index& ix) {
   for (const auto& [cell, members] : ix.Leaves()) {
     for (int id = 0; id < ix.NumPrimitives(); ++id) {
-      if (std::binary_search(members.begin(), members.end(), id)) continue;
+      if (!ix.IsActive(id) || std::binary_search(members.begin(), members.end(), id)) continue;
       const Primitive& s = ix.Shape(id);
       const Aabb b = BoundsOf(s);
       if ((b.hi.array() < cell.lo.array()).any() || (b.lo.array() > cell.hi().array()).any()) continue;
+      if (CertainlyApartFromCell(s, cell)) continue;
       RC_ASSERT(!oracle::MeetsCell(s, cell));
     }
   }
@@ -224,6 +243,224 @@ void P7Determinism(WorldParams p, double nudge) {
   RC_ASSERT(a == b);
 }
 
+// --- P2: the index as a state machine ---------------------------------------
+
+struct Model {
+  struct P {
+    Primitive shape;
+    bool moving = false, active = true;
+  };
+  std::vector<P> prims;
+  double step_scale = 1.0;  // the negative control jumps further than the edge
+  bool guard = true;
+};
+
+constexpr double kP2Edge = 0.25;
+
+IndexConfig P2Config(const Model& m) {
+  IndexConfig c;
+  c.origin_m = Vec3::Constant(-4);
+  c.min_edge_m = kP2Edge;
+  c.split_threshold = 2;
+  c.buffer_m = 0.0;
+  c.speed_guard = m.guard;
+  return c;
+}
+
+// Exact membership, up to the band: a leaf holds every primitive that meets it
+// exactly, and only primitives within 1e-9 m of it.
+void CheckMembership(const Index& ix) {
+  std::string why;
+  RC_ASSERT(ix.Validate(&why));
+  for (const auto& [cell, members] : ix.Leaves()) {
+    for (const PrimId id : members) {
+      if (CertainlyMeetsCell(ix.Shape(id), cell)) continue;
+      RC_ASSERT(oracle::MeetsCell(ix.Shape(id).Inflated(1e-9), cell));
+    }
+  }
+  CheckCompleteness(ix);
+}
+
+using Cmd = rc::state::Command<Model, Index>;
+
+struct Insert : Cmd {
+  Primitive shape;
+  bool moving;
+  explicit Insert(const Model&) : shape(*gen::AnyPrimitive(1.5, 0.5)), moving(*gen::Uniform(0, 2) == 1) {}
+  void apply(Model& m) const override { m.prims.push_back({shape, moving, true}); }
+  void run(const Model&, Index& ix) const override {
+    RC_ASSERT(ix.Add(shape, moving ? Mobility::kMoving : Mobility::kStatic).ok());
+    CheckMembership(ix);
+  }
+  void show(std::ostream& os) const override {
+    os << "Insert(" << (moving ? "moving " : "static ");
+    showValue(shape, os);
+    os << ")";
+  }
+};
+
+int PickActive(const Model& m, bool moving_only) {
+  std::vector<int> ids;
+  for (int i = 0; i < static_cast<int>(m.prims.size()); ++i)
+    if (m.prims[i].active && (!moving_only || m.prims[i].moving)) ids.push_back(i);
+  RC_PRE(!ids.empty());
+  return ids[*gen::Uniform(0, static_cast<int>(ids.size()))];
+}
+
+struct MoveOne : Cmd {
+  int id;
+  Primitive to;
+  explicit MoveOne(const Model& m) : id(PickActive(m, true)) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(*gen::Uniform(0, 1 << 30)));
+    to = testing::Step(rng, m.prims[id].shape, kP2Edge * m.step_scale, 1.5);
+  }
+  void checkPreconditions(const Model& m) const override {
+    // Separate statements: RC_PRE's expression capture evaluates both sides of &&.
+    const bool ok = id < static_cast<int>(m.prims.size()) && m.prims[id].active && m.prims[id].moving;
+    RC_PRE(ok);
+  }
+  void apply(Model& m) const override { m.prims[id].shape = to; }
+  void run(const Model&, Index& ix) const override {
+    const Move mv{id, to};
+    (void)ix.Step({&mv, 1});
+    CheckMembership(ix);
+  }
+  void show(std::ostream& os) const override {
+    os << "Move(" << id << " -> ";
+    showValue(to, os);
+    os << ")";
+  }
+};
+
+struct RemoveOne : Cmd {
+  int id;
+  explicit RemoveOne(const Model& m) : id(PickActive(m, false)) {}
+  void checkPreconditions(const Model& m) const override {
+    const bool ok = id < static_cast<int>(m.prims.size()) && m.prims[id].active;
+    RC_PRE(ok);
+  }
+  void apply(Model& m) const override { m.prims[id].active = false; }
+  void run(const Model&, Index& ix) const override {
+    RC_ASSERT(ix.Remove(id).ok());
+    CheckMembership(ix);
+  }
+  void show(std::ostream& os) const override { os << "Remove(" << id << ")"; }
+};
+
+struct ChangeN : Cmd {
+  int n = *gen::Uniform(1, 9);
+  void run(const Model&, Index& ix) const override {
+    RC_ASSERT(ix.SetSplitThreshold(n).ok());
+    CheckMembership(ix);
+  }
+  void show(std::ostream& os) const override { os << "ChangeN(" << n << ")"; }
+};
+
+struct CycleAll : Cmd {
+  std::vector<Move> moves;
+  explicit CycleAll(const Model& m) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(*gen::Uniform(0, 1 << 30)));
+    for (int i = 0; i < static_cast<int>(m.prims.size()); ++i)
+      if (m.prims[i].active && m.prims[i].moving)
+        moves.push_back({i, testing::Step(rng, m.prims[i].shape, kP2Edge * m.step_scale, 1.5)});
+  }
+  void checkPreconditions(const Model& m) const override {
+    for (const Move& mv : moves) {
+      const bool ok = mv.id < static_cast<int>(m.prims.size()) && m.prims[mv.id].active;
+      RC_PRE(ok);
+    }
+  }
+  void apply(Model& m) const override {
+    for (const Move& mv : moves) m.prims[mv.id].shape = mv.shape;
+  }
+  void run(const Model&, Index& ix) const override {
+    (void)ix.Step(moves);
+    CheckMembership(ix);
+  }
+  void show(std::ostream& os) const override { os << "Cycle(" << moves.size() << " moves)"; }
+};
+
+void P2StateMachine(double step_scale, bool guard) {
+  Model m;
+  m.step_scale = step_scale;
+  m.guard = guard;
+  auto ix = Index::Create(P2Config(m)).value();
+  rc::state::check(m, ix, rc::state::gen::execOneOfWithArgs<Insert, Insert, MoveOne, MoveOne, RemoveOne, ChangeN, CycleAll>());
+}
+
+// --- P5: the buffer is enough ------------------------------------------------
+//
+// One moving primitive travels in a straight line at the speed bound v toward
+// static boxes. The monitor samples it every cycle T; the first sample whose
+// extended shape meets a box is the warning; the primitive keeps full speed
+// for latency + stop issue + braking after that sample (no credit for
+// deceleration), then stops. Between fine sub-samples dt apart the distance
+// changes by at most v dt, so an exact distance above v dt / 2 at every
+// sub-sample proves that the unextended shapes never touch before the stop.
+
+void P5BufferEnough(double buffer_share) {
+  const double v = 0.5, T = 0.02, latency = 0.01, stop_issue = 0.004, braking = 0.016;
+  const double buffer = v * (latency + T + stop_issue + braking);  // docs/safety-buffer.md
+  IndexConfig c;
+  c.origin_m = Vec3::Constant(-4);
+  c.min_edge_m = 1.0 / 64;  // >= v T = 0.01 m
+  c.buffer_m = buffer * buffer_share;
+  auto ix = Index::Create(c).value();
+  const Primitive start = *gen::AnyPrimitive(0.25, 0.3);
+  const int nboxes = *gen::Uniform(1, 4);
+  std::vector<Primitive> boxes;
+  for (int i = 0; i < nboxes; ++i) {
+    const Vec3 centre = *gen::Point(1.0);
+    const Vec3 half = (*gen::Point(0.4)).cwiseAbs() + Vec3::Constant(0.05);
+    boxes.push_back(Primitive::Box(centre, *gen::Rotation(), half).value());
+  }
+  // Start clear of every box by more than a buffer plus a step.
+  for (const Primitive& b : boxes) RC_PRE(!oracle::Within(start, b, buffer + v * T));
+  const PrimId id = ix.Add(start, Mobility::kMoving).value();
+  for (const Primitive& b : boxes) (void)ix.Add(b, Mobility::kStatic).value();
+  // Head for the first box's centre.
+  Vec3 dir = boxes[0].a - 0.5 * (start.a + start.b);
+  RC_PRE(dir.norm() > 1e-6);
+  dir.normalize();
+  const auto at = [&](double t) {
+    Primitive p = start;
+    p.a += v * t * dir;
+    p.b += v * t * dir;
+    return p;
+  };
+  double stop = -1;  // time at which the motion ends
+  int cycles = 0;
+  for (int k = 1; k < 400 && stop < 0; ++k, ++cycles) {
+    const Move mv{id, at(k * T)};
+    const StepReport r = ix.Step({&mv, 1});
+    if (!r.pairs.empty()) stop = k * T + latency + stop_issue + braking;
+  }
+  RC_PRE(stop > 0);  // the straight line may pass every box: nothing to check
+  RC_CLASSIFY(nboxes > 1, "several boxes");
+  // Conservative advancement: where the core's certified lower bound L of the
+  // distance exceeds v dt, nothing can touch for the next L / (2 v); closer
+  // than that, the exact oracle decides at steps of dt.
+  const double dt = 0.001;
+  int exact_checks = 0;
+  double closest = std::numeric_limits<double>::infinity();
+  for (double t = 0; t <= stop + 1e-12;) {
+    double clear = std::numeric_limits<double>::infinity();
+    for (const Primitive& b : boxes) clear = std::min(clear, CoreDistance(at(t), b).lower - at(t).radius);
+    closest = std::min(closest, clear);
+    if (clear > 2 * v * dt) {
+      t += clear / (2 * v);
+      continue;
+    }
+    for (const Primitive& b : boxes) RC_ASSERT(!oracle::Within(at(t), b, v * dt / 2));
+    ++exact_checks;
+    t += dt;
+  }
+  // At standstill the unextended shapes are apart, exactly.
+  for (const Primitive& b : boxes) RC_ASSERT(!oracle::Within(at(stop), b, 0.0));
+  RC_CLASSIFY(exact_checks > 0, "decided by the oracle near contact");
+  RC_CLASSIFY(closest < 0.004, "closest approach under 4 mm (buffer 15 mm)");
+}
+
 }  // namespace
 
 TEST_CASE("P1 REQ-GEO-1 REQ-GEO-2 REQ-GEO-3: geometry against the exact oracle", "[property][oracle]") {
@@ -246,7 +483,19 @@ TEST_CASE("P7 REQ-IDX-5: the same input gives the same report stream", "[propert
   rc::prop("P7: two runs, identical pairs, distances and events", [] { P7Determinism(*GenWorld(1.5, true), 0.0); });
 }
 
+TEST_CASE("P2 REQ-IDX-2: the index as a state machine keeps exact membership", "[property][oracle]") {
+  rc::prop("P2: insert, move, remove, change N, cycle; Validate and exact membership after each", [] {
+    P2StateMachine(1.0, true);
+  });
+}
+
+TEST_CASE("P5 REQ-MON-2: the derived buffer is enough for continuous motion and a delayed stop", "[property][oracle]") {
+  rc::prop("P5: warned in time, stopped before contact", [] { P5BufferEnough(1.0); });
+}
+
 TEST_CASE("negative controls: every oracle property can fail", "[property][oracle][negative]") {
+  CHECK_FALSE(rc::check("negative P2 (guard off, moves of 4 minimum edges)", [] { P2StateMachine(4.0, false); }));
+  CHECK_FALSE(rc::check("negative P5 (a buffer of 40 % of the derived one)", [] { P5BufferEnough(0.4); }));
   CHECK_FALSE(rc::check("negative P1 (a lower bound forged by 1e-12 m)", [] { P1Geometry(Forged); }));
   CHECK_FALSE(rc::check("negative P3 (guard off, steps of 4 minimum edges)", [] { P3Completeness(*GenWorld(4.0, false)); }));
   CHECK_FALSE(rc::check("negative P4 (guard off, steps of 4 minimum edges)", [] { P4MonitorVsOracle(*GenWorld(4.0, false)); }));

@@ -169,6 +169,8 @@ class Index {
   /// The indexed (extended) shape.
   [[nodiscard]] const Primitive& Shape(PrimId id) const;
   [[nodiscard]] bool IsCompatible(PrimId a, PrimId b) const;
+  /// False once removed (ids are not reused).
+  [[nodiscard]] bool IsActive(PrimId id) const;
   /// The cells (leaves or grid cells) holding the primitive: its location links.
   [[nodiscard]] std::vector<Cell> LocationsOf(PrimId id) const;
   /// Every leaf (or grid cell) with its members, for tests and the oracle.

@@ -392,6 +392,9 @@ const IndexConfig& Index::Config() const noexcept { return impl_->cfg; }
 int Index::NumPrimitives() const noexcept { return static_cast<int>(impl_->table.prims.size()); }
 const Primitive& Index::Shape(PrimId id) const { return impl_->table.prims.at(id).shape; }
 bool Index::IsCompatible(PrimId a, PrimId b) const { return impl_->compatible.Contains(a, b); }
+bool Index::IsActive(PrimId id) const {
+  return id >= 0 && id < NumPrimitives() && impl_->table.prims[id].active;
+}
 
 std::vector<Cell> Index::LocationsOf(PrimId id) const {
   const Impl& s = *impl_;
