@@ -21,6 +21,9 @@
 #include <rapidcheck/catch.h>
 #include <rapidcheck/state.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <string>
@@ -28,6 +31,7 @@
 
 #include "generators.h"
 #include "octoguard/index.h"
+#include "case_file.h"
 #include "oracle.h"
 #include "support/random_world.h"
 
@@ -95,19 +99,19 @@ struct Stream {
   bool operator==(const Stream&) const = default;
 };
 
-// Runs the world through an octree index (every optimization on), calling
-// check(index, report, moved ids, displacements) after every step.
-template <typename Check>
-Stream RunWorld(const WorldParams& p, Check&& check) {
+// The world of the parameters as a self-contained case: primitives, the
+// index configuration (every optimization on) and the motion.
+oracle::Case BuildCase(const WorldParams& p, const char* property) {
   std::mt19937_64 rng(p.seed);
-  IndexConfig c;
-  c.origin_m = Vec3::Constant(-4);
-  c.root_edge_m = 8;
-  c.min_edge_m = std::ldexp(8.0, -p.k);
-  c.split_threshold = p.n;
-  c.buffer_m = 0.03 + p.buffer_nudge;
-  c.speed_guard = p.guard;
-  auto ix = Index::Create(c).value();
+  oracle::Case c;
+  c.property = property;
+  c.seed = p.seed;
+  c.config.origin_m = Vec3::Constant(-4);
+  c.config.root_edge_m = 8;
+  c.config.min_edge_m = std::ldexp(8.0, -p.k);
+  c.config.split_threshold = p.n;
+  c.config.buffer_m = 0.03 + p.buffer_nudge;
+  c.config.speed_guard = p.guard;
   testing::WorldSpec w;
   w.moving = p.moving;
   w.statics = p.statics;
@@ -116,35 +120,47 @@ Stream RunWorld(const WorldParams& p, Check&& check) {
   std::vector<Primitive> shapes;
   for (int i = 0; i < p.moving + p.statics; ++i) {
     shapes.push_back(testing::RandomPrimitive(rng, w));
-    (void)ix.Add(shapes.back(), i < p.moving ? Mobility::kMoving : Mobility::kStatic).value();
+    c.prims.emplace_back(shapes.back(), i < p.moving);
   }
-  for (int i = 1; i < p.moving; i += 2) (void)ix.SetCompatible(i - 1, i);
-  Stream out;
+  for (int i = 1; i < p.moving; i += 2) c.compatible.emplace_back(i - 1, i);
   for (int t = 0; t < p.steps; ++t) {
     std::vector<Move> moves;
-    std::vector<double> disp;
     for (int i = 0; i < p.moving; ++i) {
       if (rng() % 5 == 0) continue;
-      const Primitive before = shapes[i];
-      shapes[i] = testing::Step(rng, shapes[i], c.min_edge_m * p.step_scale, w.extent_m);
-      // Independent displacement: the largest vertex move (the radius is fixed).
-      double d = std::max((shapes[i].a - before.a).norm(), (shapes[i].b - before.b).norm());
-      if (before.kind == CoreKind::kBox) {
-        for (int v = 0; v < 8; ++v) {
-          const Vec3 s((v & 1) ? 1 : -1, (v & 2) ? 1 : -1, (v & 4) ? 1 : -1);
-          d = std::max(d, (shapes[i].a + shapes[i].R * s.cwiseProduct(shapes[i].half) - before.a -
-                           before.R * s.cwiseProduct(before.half)).norm());
-        }
-      }
+      shapes[i] = testing::Step(rng, shapes[i], c.config.min_edge_m * p.step_scale, w.extent_m);
       moves.push_back({i, shapes[i]});
-      disp.push_back(d);
     }
+    c.steps.push_back(moves);
+  }
+  return c;
+}
+
+// The report stream of a case through the core alone.
+Stream RunCase(const oracle::Case& c) {
+  auto ix = Index::Create(c.config).value();
+  for (const auto& [shape, moving] : c.prims) (void)ix.Add(shape, moving ? Mobility::kMoving : Mobility::kStatic).value();
+  for (const auto& [a, b] : c.compatible) (void)ix.SetCompatible(a, b);
+  Stream out;
+  for (const auto& moves : c.steps) {
     const StepReport r = ix.Step(moves);
     out.pairs.insert(out.pairs.end(), r.pairs.begin(), r.pairs.end());
     for (const auto& e : r.events) out.events.emplace_back(static_cast<int>(e.kind), e.id);
-    check(ix, r, moves, disp);
   }
   return out;
+}
+
+// Replays the case against the oracle; on a divergence, writes the case file
+// (to $OCTOGUARD_CASE_DIR, default ./octoguard-cases/<property>-last.json, so
+// the last one written is rapidcheck's final, shrunk counterexample) and fails.
+void CheckCase(const oracle::Case& c) {
+  const auto d = oracle::Replay(c);
+  if (!d) return;
+  const char* dir = std::getenv("OCTOGUARD_CASE_DIR");
+  const std::string folder = dir ? dir : "octoguard-cases";
+  std::filesystem::create_directories(folder);
+  const std::string path = folder + "/" + c.property + "-last.json";
+  std::ofstream(path) << oracle::WriteCase(c);
+  RC_FAIL("cycle " + std::to_string(d->cycle) + ": " + d->what + "\n  case written to " + path);
 }
 
 // Filtered oracle (the pattern of s2's predicates): the core's certified
@@ -171,74 +187,24 @@ void CheckCompleteness(const Index& ix) {
   }
 }
 
-// P4: reported pairs contain every exact imminent pair involving a mover of
-// this step; every reported pair is within the band.
-void CheckPairs(const Index& ix, const StepReport& r, const std::vector<Move>& moves, int n_moving) {
-  std::vector<Primitive> shapes;
-  std::vector<char> moving;
-  for (int id = 0; id < ix.NumPrimitives(); ++id) {
-    shapes.push_back(ix.Shape(id));
-    moving.push_back(id < n_moving);
-  }
-  std::vector<char> moved(ix.NumPrimitives(), 0);
-  for (const Move& m : moves) moved[m.id] = 1;
-  std::vector<bool> mv(moving.begin(), moving.end());
-  std::unique_ptr<bool[]> flags(new bool[mv.size()]);
-  for (std::size_t i = 0; i < mv.size(); ++i) flags[i] = mv[i];
-  const auto exact = oracle::ImminentPairs(shapes, std::span<const bool>(flags.get(), mv.size()),
-                                           [&](int a, int b) { return ix.IsCompatible(a, b); });
-  for (const auto& [a, b] : exact) {
-    if (!moved[a] && !moved[b]) continue;
-    const bool found = std::any_of(r.pairs.begin(), r.pairs.end(), [&](const PairHit& h) { return h.a == a && h.b == b; });
-    RC_ASSERT(found);
-  }
-  for (const PairHit& h : r.pairs) RC_ASSERT(oracle::Within(shapes[h.a], shapes[h.b], 1e-9));
-}
-
-void P3Completeness(const WorldParams& p) {
-  int max_leaves = 0;
-  RunWorld(p, [&](const Index& ix, const StepReport&, const std::vector<Move>&, const std::vector<double>&) {
-    CheckCompleteness(ix);
-    max_leaves = std::max(max_leaves, ix.Stats().leaves);
-  });
-  RC_CLASSIFY(max_leaves > 1, "the tree split");
-  RC_CLASSIFY(max_leaves > 64, "more than 64 leaves");
-}
+void P3Completeness(const WorldParams& p) { CheckCase(BuildCase(p, "P3")); }
 
 void P4MonitorVsOracle(const WorldParams& p) {
-  long pairs = 0;
-  RunWorld(p, [&](const Index& ix, const StepReport& r, const std::vector<Move>& moves, const std::vector<double>&) {
-    CheckPairs(ix, r, moves, p.moving);
-    pairs += static_cast<long>(r.pairs.size());
-  });
-  RC_CLASSIFY(pairs > 0, "imminent pairs seen");
+  const oracle::Case c = BuildCase(p, "P4");
+  RC_CLASSIFY(!RunCase(c).pairs.empty(), "imminent pairs seen");
+  CheckCase(c);
 }
 
 void P6BeyondBound(const WorldParams& p) {
-  const double e = std::ldexp(8.0, -p.k);
-  long violations = 0;
-  RunWorld(p, [&](const Index& ix, const StepReport& r, const std::vector<Move>& moves, const std::vector<double>& disp) {
-    for (std::size_t i = 0; i < moves.size(); ++i) {
-      const bool reported = std::any_of(r.events.begin(), r.events.end(), [&](const IndexEvent& ev) {
-        return ev.kind == EventKind::kSpeedBound && ev.id == moves[i].id;
-      });
-      if (disp[i] > e * (1 + 1e-9)) {
-        RC_ASSERT(reported);
-        ++violations;
-      }
-      if (disp[i] < e * (1 - 1e-9)) RC_ASSERT(!reported);
-    }
-    CheckCompleteness(ix);
-    CheckPairs(ix, r, moves, p.moving);
-  });
-  RC_CLASSIFY(violations > 0, "violations");
+  const oracle::Case c = BuildCase(p, "P6");
+  RC_CLASSIFY(!RunCase(c).events.empty(), "violations");
+  CheckCase(c);
 }
 
 void P7Determinism(WorldParams p, double nudge) {
-  const auto none = [](const Index&, const StepReport&, const std::vector<Move>&, const std::vector<double>&) {};
-  const Stream a = RunWorld(p, none);
+  const Stream a = RunCase(BuildCase(p, "P7"));
   p.buffer_nudge = nudge;
-  const Stream b = RunWorld(p, none);
+  const Stream b = RunCase(BuildCase(p, "P7"));
   RC_CLASSIFY(!a.pairs.empty(), "imminent pairs seen");
   RC_ASSERT(a == b);
 }

@@ -74,3 +74,20 @@ if(TARGET octoguard_cli)
   set_tests_properties(cli:run:task1 cli:run:task2 cli:run:task3:jsonl cli:run:bad-trace cli:run:bad-trace-message
     cli:selfcheck cli:interpolate:task1 cli:interpolate:task2 cli:interpolate:task3 PROPERTIES LABELS cli)
 endif()
+
+# Fixed counterexamples: each must replay with the core and the oracle agreeing.
+if(TARGET octoguard_cli AND TARGET octoguard_oracle)
+  file(GLOB regression_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.json)
+  foreach(f IN LISTS regression_cases)
+    get_filename_component(name ${f} NAME_WE)
+    add_test(NAME regression:${name} COMMAND octoguard_cli reproduce ${f})
+    set_tests_properties(regression:${name} PROPERTIES LABELS regression PASS_REGULAR_EXPRESSION "^.*agree: ")
+  endforeach()
+  # The same case with the guard off diverges: reproduce names the cycle and exits 1.
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/regression/guard-off-P6-with-guard.json p6)
+  string(REPLACE "\"speed_guard\": true" "\"speed_guard\": false" p6 "${p6}")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/guard-off-P6.json "${p6}")
+  add_test(NAME cli:reproduce:diverges COMMAND octoguard_cli reproduce ${CMAKE_CURRENT_BINARY_DIR}/guard-off-P6.json)
+  set_tests_properties(cli:reproduce:diverges PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "first divergence at cycle 0: primitive 0 moved .* no speed-bound event was reported")
+endif()

@@ -24,4 +24,8 @@ struct InterpolateOptions {
 };
 int RunInterpolate(const InterpolateOptions& o);
 
+/// Replays a case file with the core and the exact oracle side by side;
+/// with `shrink_out`, minimizes it and writes the smaller case.
+int RunReproduce(const std::string& case_path, const std::string& shrink_out);
+
 }  // namespace octoguard::cli

@@ -31,6 +31,14 @@ int main(int argc, char** argv) {
   ip_cmd->add_option("-o,--out", ip.out, "Trace file to write")->required();
   ip_cmd->add_option("--cycles", ip.cycles, "Pad (holding the last pose) or cut to this many cycles")->check(CLI::NonNegativeNumber);
 
+#ifdef OCTOGUARD_HAVE_ORACLE
+  std::string case_path, shrink_out;
+  auto* rp_cmd = app.add_subcommand("reproduce", "Replay a counterexample case file with the core and the exact oracle side by side");
+  rp_cmd->add_option("case", case_path, "Case file (JSON, docs/formats.md)")->required()->check(CLI::ExistingFile);
+  rp_cmd->add_option("--shrink", shrink_out, "Minimize the case while it still diverges and write it here");
+  rp_cmd->footer("Exit code: 0 the core and the oracle agree, 1 they diverge, 2 bad usage or input.");
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -40,5 +48,8 @@ int main(int argc, char** argv) {
   if (*selfcheck) return octoguard::cli::RunSelfCheck(verbose);
   if (*run_cmd) return octoguard::cli::RunTrace(run);
   if (*ip_cmd) return octoguard::cli::RunInterpolate(ip);
+#ifdef OCTOGUARD_HAVE_ORACLE
+  if (*rp_cmd) return octoguard::cli::RunReproduce(case_path, shrink_out);
+#endif
   return 2;
 }

@@ -1,6 +1,6 @@
 # The exact oracle: the only code that includes CGAL. Its header is plain C++.
 find_package(CGAL REQUIRED)
-add_library(octoguard_oracle STATIC oracle.cpp)
+add_library(octoguard_oracle STATIC oracle.cpp case_file.cpp)
 add_library(octoguard::oracle ALIAS octoguard_oracle)
 target_include_directories(octoguard_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(octoguard_oracle PUBLIC octoguard::core PRIVATE CGAL::CGAL octoguard_warnings)

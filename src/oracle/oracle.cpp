@@ -74,10 +74,17 @@ Fraction Squared(const Primitive& a, const Primitive& b) {
   return {pd.squared_distance_numerator(), pd.squared_distance_denominator()};
 }
 
-std::string Text(const ET& x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
+// Gmpzf is man * 2^exp; as an exact rational.
+Q ToQ(const ET& x) {
+  mpq_t q;
+  mpq_init(q);
+  mpq_set_z(q, x.man());
+  const long e = x.exp();
+  if (e > 0) mpq_mul_2exp(q, q, static_cast<mp_bitcnt_t>(e));
+  else if (e < 0) mpq_div_2exp(q, q, static_cast<mp_bitcnt_t>(-e));
+  Q out(q);
+  mpq_clear(q);
+  return out;
 }
 
 // sign(num/den - x^2) for x >= 0.
@@ -92,7 +99,10 @@ int CompareSquared(const Fraction& f, const ET& x) {
 
 SquaredDistance CoreSquaredDistance(const Primitive& a, const Primitive& b) {
   const Fraction f = Squared(a, b);
-  return {CGAL::to_double(f.num) / CGAL::to_double(f.den), Text(f.num) + "/" + Text(f.den)};
+  const Q q = ToQ(f.num) / ToQ(f.den);
+  std::ostringstream text;
+  text << q;  // exact: numerator/denominator in lowest terms
+  return {CGAL::to_double(q), text.str()};
 }
 
 int CompareCoreDistance(const Primitive& a, const Primitive& b, double x) {
