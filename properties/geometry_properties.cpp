@@ -108,6 +108,7 @@ bool CoreOnlyCell(const Primitive& p, const Cell& c) {
 void G1Symmetry(const Impl& impl) {
   const auto [a, b] = *gen::NearPair(0.35);
   const DistanceResult ab = impl.dist(a, b), ba = impl.dist(b, a);
+  RC_TAG(std::string(ToString(a.kind)) + "-" + ToString(b.kind));
   RC_ASSERT(ab.distance == ba.distance);
   RC_ASSERT(ab.lower == ba.lower);
   RC_ASSERT(ab.upper == ba.upper);
@@ -153,6 +154,7 @@ void G3ZeroIfOverlapping(const Impl& impl) {
   const Primitive a = Through(x, *gen::Uniform(0, 3));
   const Primitive b = Through(x, *gen::Uniform(0, 3));
   const DistanceResult r = impl.dist(a, b);
+  RC_TAG(std::string(ToString(a.kind)) + "-" + ToString(b.kind));
   RC_ASSERT(r.distance <= 1e-12);
   RC_ASSERT(r.lower == 0.0);
   RC_ASSERT(RefPointToCore(r.p_WA, a) <= 1e-12);
@@ -163,6 +165,7 @@ void G3PositiveIfApart(const Impl& impl) {
   const auto [a, b] = *gen::NearPair(0.5);
   const Reference ref = SampledDistance(a, b);
   RC_PRE(ref.d - ref.cover > 1e-6);
+  RC_TAG(std::string(ToString(a.kind)) + "-" + ToString(b.kind));
   RC_ASSERT(impl.dist(a, b).lower > 0.0);
 }
 
@@ -172,6 +175,7 @@ void G4RigidMotion(const Impl& impl) {
   const Vec3 t = *gen::Point(4.0);
   const DistanceResult r0 = impl.dist(a, b);
   const DistanceResult r1 = impl.dist(Moved(a, Q, t), Moved(b, Q, t));
+  RC_TAG(std::string(ToString(a.kind)) + "-" + ToString(b.kind));
   RC_ASSERT(std::abs(r0.distance - r1.distance) <= 1e-9);
   RC_ASSERT(r1.lower <= r0.upper + 1e-9);
   RC_ASSERT(r0.lower <= r1.upper + 1e-9);
@@ -183,6 +187,7 @@ void G5CapsuleIsSphere(const Impl& impl) {
   const Primitive other = *gen::AnyPrimitive();
   const Primitive cap = Primitive::Capsule(c, c, r).value();
   const Primitive sph = Primitive::Sphere(c, r).value();
+  RC_TAG(std::string("against ") + ToString(other.kind));
   RC_ASSERT(std::abs(impl.dist(cap, other).distance - impl.dist(sph, other).distance) <= 1e-12);
   RC_ASSERT(impl.within(cap, other, 0.05) == impl.within(sph, other, 0.05));
 }
@@ -194,6 +199,8 @@ void G5BoxIsSegment(const Impl& impl) {
   const Primitive other = *gen::AnyPrimitive();
   const Primitive box = Primitive::Box(c, R, Vec3(hx, 0, 0), 0).value();
   const Primitive seg = Primitive::Capsule(c - hx * R.col(0), c + hx * R.col(0), 0).value();
+  RC_TAG(std::string("against ") + ToString(other.kind));
+  RC_CLASSIFY(hx == 0.0, "zero length");
   RC_ASSERT(std::abs(impl.dist(box, other).distance - impl.dist(seg, other).distance) <= 1e-12);
 }
 
@@ -208,6 +215,7 @@ void G5BoxIsRectangle(const Impl& impl) {
   const Vec3 l = R.transpose() * (p - c);
   const double dx = std::max(0.0, std::abs(l.x()) - hx), dy = std::max(0.0, std::abs(l.y()) - hy);
   const double expected = std::sqrt(l.z() * l.z() + dx * dx + dy * dy);
+  RC_CLASSIFY(dx == 0.0 && dy == 0.0, "above the rectangle");
   RC_ASSERT(std::abs(impl.dist(box, Primitive::Sphere(p, 0).value()).distance - expected) <= 1e-12);
 }
 

@@ -187,7 +187,13 @@ void CheckCompleteness(const Index& ix) {
   }
 }
 
-void P3Completeness(const WorldParams& p) { CheckCase(BuildCase(p, "P3")); }
+void P3Completeness(const WorldParams& p) {
+  const oracle::Case c = BuildCase(p, "P3");
+  RC_CLASSIFY(p.n <= 3, "N <= 3 (deep trees)");
+  RC_CLASSIFY(p.k >= 6, "minimum edge <= 1/8 m");
+  RC_CLASSIFY(c.NumMoves() >= 20, "20 or more moves");
+  CheckCase(c);
+}
 
 void P4MonitorVsOracle(const WorldParams& p) {
   const oracle::Case c = BuildCase(p, "P4");
@@ -452,6 +458,7 @@ TEST_CASE("P7 REQ-IDX-5: the same input gives the same report stream", "[propert
 TEST_CASE("P2 REQ-IDX-2: the index as a state machine keeps exact membership", "[property][oracle]") {
   rc::prop("P2: insert, move, remove, change N, cycle; Validate and exact membership after each", [] {
     P2StateMachine(1.0, true);
+    RC_TAG("command sequence");
   });
 }
 
