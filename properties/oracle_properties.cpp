@@ -26,6 +26,7 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -160,31 +161,23 @@ void CheckCase(const oracle::Case& c) {
   std::filesystem::create_directories(folder);
   const std::string path = folder + "/" + c.property + "-last.json";
   std::ofstream(path) << oracle::WriteCase(c);
+  // The first counterexample of this process too, before rapidcheck shrinks it.
+  static std::set<std::string> first_written;
+  if (first_written.insert(c.property).second) std::ofstream(folder + "/" + c.property + "-first.json") << oracle::WriteCase(c);
   RC_FAIL("cycle " + std::to_string(d->cycle) + ": " + d->what + "\n  case written to " + path);
 }
 
 // Filtered oracle (the pattern of s2's predicates): the core's certified
 // interval, itself checked against the oracle by P1, settles the clear-cut
 // cases; the exact oracle decides everything closer than that.
-bool CertainlyApartFromCell(const Primitive& s, const Cell& cell) {
-  return CoreDistance(s, CellAsBox(cell)).lower > s.radius * (1 + 1e-12) + 1e-12;
-}
 bool CertainlyMeetsCell(const Primitive& s, const Cell& cell) {
   return CoreDistance(s, CellAsBox(cell)).upper < s.radius - 1e-12;
 }
 
 // P3: no leaf that a primitive meets (exactly) lacks it.
 void CheckCompleteness(const Index& ix) {
-  for (const auto& [cell, members] : ix.Leaves()) {
-    for (int id = 0; id < ix.NumPrimitives(); ++id) {
-      if (!ix.IsActive(id) || std::binary_search(members.begin(), members.end(), id)) continue;
-      const Primitive& s = ix.Shape(id);
-      const Aabb b = BoundsOf(s);
-      if ((b.hi.array() < cell.lo.array()).any() || (b.lo.array() > cell.hi().array()).any()) continue;
-      if (CertainlyApartFromCell(s, cell)) continue;
-      RC_ASSERT(!oracle::MeetsCell(s, cell));
-    }
-  }
+  const auto missing = oracle::FindMissingMember(ix);
+  if (missing) RC_FAIL(*missing);
 }
 
 void P3Completeness(const WorldParams& p) {

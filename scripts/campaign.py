@@ -15,9 +15,6 @@ anything failed.
 import argparse, collections, os, re, subprocess, sys, time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-BUILD = os.path.join(ROOT, "build", "release")
-EXES = [os.path.join(BUILD, "properties", "octoguard_properties"),
-        os.path.join(BUILD, "properties", "octoguard_oracle_properties")]
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -25,7 +22,11 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--batch", type=int, default=300, help="cases per property per round")
     ap.add_argument("--no-build", action="store_true")
+    ap.add_argument("--build-dir", default=os.path.join(ROOT, "build", "release"),
+                    help="where the property executables are (copy them elsewhere to keep building meanwhile)")
     a = ap.parse_args()
+    EXES = [os.path.join(a.build_dir, "properties", "octoguard_properties"),
+            os.path.join(a.build_dir, "properties", "octoguard_oracle_properties")]
     if not a.no_build:
         subprocess.run(["bash", os.path.join(ROOT, "scripts", "setup.sh")], check=True)
         subprocess.run(["cmake", "--preset", "release"], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)

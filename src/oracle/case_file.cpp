@@ -200,6 +200,26 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
   return c;
 }
 
+std::optional<std::string> FindMissingMember(const Index& ix) {
+  for (const auto& [cell, members] : ix.Leaves()) {
+    for (int id = 0; id < ix.NumPrimitives(); ++id) {
+      if (!ix.IsActive(id) || std::binary_search(members.begin(), members.end(), id)) continue;
+      const Primitive& s = ix.Shape(id);
+      const Aabb b = BoundsOf(s);
+      if ((b.hi.array() < cell.lo.array()).any() || (b.lo.array() > cell.hi().array()).any()) continue;
+      const DistanceResult core = CoreDistance(s, CellAsBox(cell));
+      if (core.lower > s.radius * (1 + 1e-12) + 1e-12) continue;  // certified apart
+      if (!MeetsCell(s, cell)) continue;
+      return "primitive " + std::to_string(id) + " (" + ToString(s.kind) + ", extended radius " +
+             std::to_string(s.radius) + " m) meets " + CellText(cell) +
+             " exactly, but the index does not hold it: core-to-cell distance, core [" + std::to_string(core.lower) +
+             ", " + std::to_string(core.upper) + "] m, exact squared " + CoreSquaredDistance(s, CellAsBox(cell)).exact +
+             " m^2 <= radius^2";
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<Divergence> Replay(const Case& c) {
   auto created = Index::Create(c.config);
   if (!created) return Divergence{-1, "the configuration is invalid: " + created.error().message};
@@ -235,25 +255,8 @@ std::optional<Divergence> Replay(const Case& c) {
       now[m.id] = m.shape;
       moved[m.id] = 1;
     }
-    if (completeness) {
-      for (const auto& [cell, members] : ix.Leaves()) {
-        for (int id = 0; id < ix.NumPrimitives(); ++id) {
-          if (!ix.IsActive(id) || std::binary_search(members.begin(), members.end(), id)) continue;
-          const Primitive& s = ix.Shape(id);
-          const Aabb b = BoundsOf(s);
-          if ((b.hi.array() < cell.lo.array()).any() || (b.lo.array() > cell.hi().array()).any()) continue;
-          const DistanceResult core = CoreDistance(s, CellAsBox(cell));
-          if (core.lower > s.radius * (1 + 1e-12) + 1e-12) continue;  // certified apart
-          if (!MeetsCell(s, cell)) continue;
-          Primitive box = CellAsBox(cell);
-          return Divergence{t, "primitive " + std::to_string(id) + " (" + ToString(s.kind) + ", extended radius " +
-                                   std::to_string(s.radius) + " m) meets " + CellText(cell) +
-                                   " exactly, but the index does not hold it: core-to-cell distance, core [" +
-                                   std::to_string(core.lower) + ", " + std::to_string(core.upper) + "] m, exact squared " +
-                                   CoreSquaredDistance(s, box).exact + " m^2 <= radius^2"};
-        }
-      }
-    }
+    if (completeness)
+      if (auto missing = FindMissingMember(ix)) return Divergence{t, *missing};
     if (pairs) {
       std::vector<Primitive> shapes;
       for (int id = 0; id < ix.NumPrimitives(); ++id) shapes.push_back(ix.Shape(id));

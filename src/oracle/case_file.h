@@ -36,6 +36,12 @@ struct Divergence {
   std::string what;  ///< the primitive, pair or leaf, the core's value and the exact rational
 };
 
+/// The first leaf that lacks a primitive meeting it exactly (completeness of
+/// the index, REQ-IDX-3), described with the core's bounds and the exact
+/// squared distance; nothing when every leaf is complete. The core's certified
+/// lower bound settles the clear cases, the exact oracle the rest.
+std::optional<std::string> FindMissingMember(const Index& ix);
+
 /// Replays the case; the first disagreement between the core and the exact
 /// oracle, or nothing when they agree at every cycle.
 std::optional<Divergence> Replay(const Case& c);
