@@ -39,7 +39,9 @@ target_compile_options(octoguard_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
   $<$<BOOL:${OCTOGUARD_WERROR}>:-Werror>)
 add_library(octoguard_sanitize INTERFACE)
 if(OCTOGUARD_SANITIZE)
-  target_compile_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -O1: ASan's recommended level; at -O0 Eigen's uninlined code makes the
+  # differential tests 5x slower. Debug assertions stay on (no NDEBUG).
+  target_compile_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   target_link_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
