@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <algorithm>
 #include <random>
 #include <set>
 #include <string>
@@ -32,6 +33,7 @@
 
 #include "generators.h"
 #include "octoguard/index.h"
+#include "octoguard/monitor.h"
 #include "case_file.h"
 #include "oracle.h"
 #include "support/random_world.h"
@@ -426,6 +428,139 @@ void P5BufferEnough(double buffer_share) {
   RC_CLASSIFY(closest < 0.004, "closest approach under 4 mm (buffer 15 mm)");
 }
 
+// --- P4m: the monitor itself, on random arms, against the oracle ---------------
+
+// One or two serial arms of 1-8 revolute links (random axes, offsets and
+// capsule radii) among random static objects; joint motion toward random
+// targets, each cycle within the speed bound.
+Scene RandomArmScene() {
+  Scene s;
+  s.source = "random arms";
+  s.split_threshold = *gen::Uniform(1, 12);
+  s.timing.cycle_s = 0.02;
+  s.timing.latency_s = 0.01;
+  s.timing.braking_s = 0.01;
+  const int robots = *gen::Uniform(1, 3);
+  for (int r = 0; r < robots; ++r) {
+    RobotSpec rb;
+    rb.name = "arm" + std::to_string(r);
+    rb.X_WB.translation() = Vec3(0, r == 0 ? -0.5 : 0.5, 0);
+    rb.links.push_back({"base", {}});
+    const int links = *gen::Uniform(1, 9);
+    Vec3 offset = Vec3::Zero();
+    for (int l = 1; l <= links; ++l) {
+      const double len = *gen::Dyadic(0.0625, 0.4);
+      const double radius = *gen::Dyadic(0.015625, 0.0625);
+      const std::string name = "l" + std::to_string(l);
+      rb.links.push_back({name, {{rb.name + "/" + name, Primitive::Capsule(Vec3::Zero(), Vec3(len, 0, 0), radius).value()}}});
+      JointSpec j;
+      j.name = "j" + std::to_string(l);
+      j.X_PJ.translation() = offset;
+      const int axis = *gen::Uniform(0, 3);
+      j.axis_J = Vec3::Unit(axis);
+      j.lower = -3.0;
+      j.upper = 3.0;
+      j.velocity = 1.0;
+      rb.joints.push_back(j);
+      offset = Vec3(len, 0, 0);
+    }
+    s.robots.push_back(rb);
+  }
+  const int objects = *gen::Uniform(1, 7);
+  for (int o = 0; o < objects; ++o) {
+    SceneObject ob;
+    ob.name = "obj" + std::to_string(o);
+    ob.shape_O = *gen::AnyPrimitive(1.0, 0.4);
+    s.objects.push_back(ob);
+  }
+  return s;
+}
+
+// `first_per_link`: the negative control's injected bug, a monitor that
+// reports only its first collision per link and cycle.
+void P4mMonitorVsOracle(bool first_per_link = false) {
+  const Scene scene = RandomArmScene();
+  auto created = Monitor::Create(scene);
+  RC_PRE(created.ok());  // e.g. an object outside the workspace
+  Monitor m = std::move(created).value();
+  const SafetyBudget& budget = m.Budget();
+  // Per joint: reach, velocity, robot speed bound.
+  std::vector<double> reach, q, target;
+  std::vector<int> robot_of;
+  for (std::size_t r = 0; r < scene.robots.size(); ++r) {
+    const auto R = JointReach(scene.robots[r]);
+    for (double x : R) {
+      reach.push_back(x);
+      robot_of.push_back(static_cast<int>(r));
+    }
+  }
+  q.assign(reach.size(), 0.0);
+  const int cycles = *gen::Uniform(5, 60);
+  long events = 0;
+  for (int k = 0; k < cycles; ++k) {
+    if (k % 20 == 0) {
+      target.clear();
+      for (std::size_t j = 0; j < q.size(); ++j) target.push_back(*gen::Dyadic(-2.5, 2.5));
+    }
+    // A step toward the target, scaled so that sum_j |dq_j| R_j <= v dt per robot (98 %).
+    std::vector<double> dq(q.size());
+    std::vector<double> path(scene.robots.size(), 0.0);
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      dq[j] = std::clamp(target[j] - q[j], -scene.timing.cycle_s, scene.timing.cycle_s);  // 1 rad/s
+      path[robot_of[j]] += std::abs(dq[j]) * reach[j];
+    }
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      const double allowed = 0.98 * budget.robots[robot_of[j]].speed_mps * scene.timing.cycle_s;
+      const double p = path[robot_of[j]];
+      q[j] += p > allowed ? dq[j] * allowed / p : dq[j];
+    }
+    const CycleReport report = m.Step(q);
+    std::vector<MonitorEvent> kept(report.events.begin(), report.events.end());
+    if (first_per_link) {
+      std::vector<MonitorEvent> firsts;
+      for (const MonitorEvent& e : kept)
+        if (std::none_of(firsts.begin(), firsts.end(), [&](const MonitorEvent& f) { return f.kind == e.kind && f.a == e.a; }))
+          firsts.push_back(e);
+      kept = firsts;
+    }
+    struct View {
+      const std::vector<MonitorEvent>& events;
+      bool Any(MonitorEventKind k) const {
+        return std::any_of(events.begin(), events.end(), [k](const MonitorEvent& e) { return e.kind == k; });
+      }
+    } r{kept};
+    RC_ASSERT(!r.Any(MonitorEventKind::kSpeedBound));
+    RC_ASSERT(!r.Any(MonitorEventKind::kInputFault));
+    if (r.Any(MonitorEventKind::kOutsideWorkspace)) return;  // the arm left the cube: nothing more to judge
+    // The oracle's imminent pairs over the indexed (extended) shapes.
+    const Index& ix = m.index();
+    std::vector<Primitive> shapes;
+    std::unique_ptr<bool[]> moving(new bool[ix.NumPrimitives()]);
+    for (int id = 0; id < ix.NumPrimitives(); ++id) {
+      shapes.push_back(ix.Shape(id));
+      moving[id] = m.PrimitiveName(id).find('/') != std::string::npos;  // links move, objects are static
+    }
+    const auto exact = oracle::ImminentPairs(shapes, std::span<const bool>(moving.get(), shapes.size()),
+                                             [&](int a, int b) { return ix.IsCompatible(a, b); });
+    for (const auto& [a, b] : exact) {
+      const bool found = std::any_of(r.events.begin(), r.events.end(), [&](const MonitorEvent& e) {
+        return e.kind == MonitorEventKind::kImminentCollision && e.a == a && e.b == b;
+      });
+      RC_ASSERT(found);
+    }
+    for (const MonitorEvent& e : r.events)
+      if (e.kind == MonitorEventKind::kImminentCollision) {
+        ++events;
+        RC_ASSERT(oracle::Within(shapes[e.a], shapes[e.b], 1e-9));
+      }
+  }
+  std::size_t links = 0;
+  for (const auto& rb : scene.robots) links += rb.joints.size();
+  RC_CLASSIFY(events > 0, "imminent collisions reported");
+  RC_CLASSIFY(links >= 8, "8 or more links");
+  RC_CLASSIFY(scene.robots.size() == 2, "two arms");
+}
+
 }  // namespace
 
 TEST_CASE("P1 REQ-GEO-1 REQ-GEO-2 REQ-GEO-3: geometry against the exact oracle", "[property][oracle]") {
@@ -438,6 +573,11 @@ TEST_CASE("P3 REQ-IDX-3: completeness, no leaf missed within the speed bound", "
 
 TEST_CASE("P4 REQ-MON-1: the index reports every exact imminent pair", "[property][oracle]") {
   rc::prop("P4: reported pairs contain the oracle's; extras within 1e-9 m", [] { P4MonitorVsOracle(*GenWorld(1.0, true)); });
+}
+
+TEST_CASE("P4m REQ-MON-1: the monitor on random arms reports every exact imminent pair", "[property][oracle]") {
+  rc::prop("P4m: random arms of 1-8 links, joint motion within the speed bound; monitor events contain the oracle's pairs",
+           [] { P4mMonitorVsOracle(); });
 }
 
 TEST_CASE("P6 REQ-IDX-4: beyond the speed bound the violation is reported and P3, P4 hold", "[property][oracle]") {
@@ -462,6 +602,7 @@ TEST_CASE("P5 REQ-MON-2: the derived buffer is enough for continuous motion and 
 TEST_CASE("negative controls: every oracle property can fail", "[property][oracle][negative]") {
   CHECK_FALSE(rc::check("negative P2 (guard off, moves of 4 minimum edges)", [] { P2StateMachine(4.0, false); }));
   CHECK_FALSE(rc::check("negative P5 (a buffer of 40 % of the derived one)", [] { P5BufferEnough(0.4); }));
+  CHECK_FALSE(rc::check("negative P4m (a monitor that reports one collision per link)", [] { P4mMonitorVsOracle(true); }));
   CHECK_FALSE(rc::check("negative P1 (a lower bound forged by 1e-12 m)", [] { P1Geometry(Forged); }));
   CHECK_FALSE(rc::check("negative P3 (guard off, steps of 4 minimum edges)", [] { P3Completeness(*GenWorld(4.0, false)); }));
   CHECK_FALSE(rc::check("negative P4 (guard off, steps of 4 minimum edges)", [] { P4MonitorVsOracle(*GenWorld(4.0, false)); }));
