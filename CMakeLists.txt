@@ -59,6 +59,10 @@ if(OCTOGUARD_BUILD_CLI)
   add_subdirectory(src/cli)
 endif()
 
+if(OCTOGUARD_TOP_LEVEL)
+  add_subdirectory(bench)
+endif()
+
 if(OCTOGUARD_TOP_LEVEL AND OCTOGUARD_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   find_package(rapidcheck CONFIG REQUIRED)

@@ -65,6 +65,7 @@ struct ObjectPose {
 struct MonitorOptions {
   Strategy strategy = Strategy::kOctree;
   Optimizations optimizations;
+  int grid_cells = 16;  ///< G, for Strategy::kGrid
 };
 
 class Monitor {

@@ -85,6 +85,7 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   IndexConfig ic;
   ic.strategy = options.strategy;
   ic.optimizations = options.optimizations;
+  ic.grid_cells = options.grid_cells;
   ic.origin_m = scene.origin_m;
   ic.root_edge_m = scene.edge_m;
   ic.min_edge_m = budget.value().min_edge_m;

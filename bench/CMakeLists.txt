@@ -1,0 +1,4 @@
+# Benchmarks: built with everything (so CI builds them), run by scripts/bench.sh,
+# never by ctest.
+add_executable(octoguard_bench paper_bench.cpp)
+target_link_libraries(octoguard_bench PRIVATE octoguard::core octoguard_warnings)
