@@ -20,7 +20,12 @@ struct Value {
   double number = 0.0;
   std::string string;
   std::vector<Value> array;
-  std::vector<std::pair<std::string, Value>> object;  // in file order; keys unique
+  // An object's members in file order, keys unique: keys[i] names values[i].
+  // (Two vectors rather than a vector of pairs: std::pair of the incomplete
+  // Value is rejected by clang with libstdc++, while std::vector of an
+  // incomplete type is allowed since C++17.)
+  std::vector<std::string> keys;
+  std::vector<Value> values;
   int line = 0;
 
   [[nodiscard]] const Value* Find(std::string_view key) const;

@@ -377,12 +377,21 @@ double Displacement(const Primitive& from, const Primitive& to) noexcept {
 bool MayIntersectCell(const Primitive& p, const Cell& cell, bool bbox_prefilter) noexcept {
   if (bbox_prefilter) {
     const Aabb bp = BoundsOf(p);
-    const Vec3 hi = cell.hi();
-    if ((bp.hi.array() < cell.lo.array()).any() || (bp.lo.array() > hi.array()).any()) {
+    const Vec3 chi = cell.hi();
+    if ((bp.hi.array() < cell.lo.array()).any() || (bp.lo.array() > chi.array()).any()) {
       return false;  // conservative bounds miss the closed cell
     }
     if (AabbInsideCell(bp, cell)) return true;
   }
+  // Exact early accept: a stored core vertex (point, segment end, box centre)
+  // inside the closed cell is a core point in it, at distance 0 <= r. The
+  // comparisons are exact (dyadic cell faces), and the certified test below
+  // would answer the same.
+  const Vec3 hi = cell.hi();
+  const auto inside = [&](const Vec3& q) {
+    return (q.array() >= cell.lo.array()).all() && (q.array() <= hi.array()).all();
+  };
+  if (inside(p.a) || (p.kind == CoreKind::kSegment && inside(p.b))) return true;
   const DistanceResult d = CoreDistance(p, CellAsBox(cell));
   return d.lower <= p.radius * (1.0 + 2.0 * u);
 }

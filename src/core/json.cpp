@@ -9,8 +9,8 @@
 namespace octoguard::json {
 
 const Value* Value::Find(std::string_view key) const {
-  for (const auto& [k, v] : object)
-    if (k == key) return &v;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    if (keys[i] == key) return &values[i];
   return nullptr;
 }
 
@@ -206,7 +206,8 @@ class Parser {
       ++i_;
       Value item;
       if (!ParseValue(item, depth + 1)) return false;
-      v.object.emplace_back(std::move(key), std::move(item));
+      v.keys.push_back(std::move(key));
+      v.values.push_back(std::move(item));
       Space();
       if (i_ >= s_.size()) return SetError("unexpected end of file in an object");
       if (s_[i_] == ',') {

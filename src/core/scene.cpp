@@ -44,7 +44,9 @@ class Reader {
   // An object with only the allowed keys.
   std::optional<Error> Object(const std::string& path, const Value& v, std::initializer_list<const char*> keys) const {
     if (v.type != T::kObject) return Err(path, v, std::string("expected an object, got ") + Value::TypeName(v.type));
-    for (const auto& [k, x] : v.object) {
+    for (std::size_t i = 0; i < v.keys.size(); ++i) {
+      const std::string& k = v.keys[i];
+      const Value& x = v.values[i];
       if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return k == a; })) {
         std::string list;
         for (const char* a : keys) list += std::string(list.empty() ? "" : ", ") + a;
