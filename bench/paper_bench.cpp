@@ -6,7 +6,6 @@
 //
 //   octoguard_bench SCENARIO_DIR [--reps R]
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,16 +19,7 @@
 #include "octoguard/scene.h"
 #include "octoguard/trace.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/counting_new.h"
 
 using namespace octoguard;
 using Clock = std::chrono::steady_clock;
@@ -65,11 +55,11 @@ CycleTimes Measure(const Scene& scene, const MonitorOptions& mo, const std::vect
     for (const Task& task : tasks) {
       auto m = Monitor::Create(scene, mo).value();
       for (std::size_t row = 0; row < task.trace.rows(); ++row) {
-        const long a0 = g_allocations.load();
+        const long a0 = octoguard::testing::AllocationCount().load();
         const auto t0 = Clock::now();
         const CycleReport r = m.Step(task.trace.joints[row], {}, task.trace.time_s[row]);
         const auto t1 = Clock::now();
-        const long a1 = g_allocations.load();  // before the bookkeeping below allocates
+        const long a1 = octoguard::testing::AllocationCount().load();  // before the bookkeeping below allocates
         if (rep > 0) {
           t.us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
           t.allocations += a1 - a0;

@@ -2,32 +2,12 @@
 // in this executable (and only here) by a counting one.
 #include <catch2/catch.hpp>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include "octoguard/index.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/counting_new.h"
 
 using namespace octoguard;
 
@@ -80,14 +60,14 @@ TEST_CASE("X6: zero heap allocations over 10 000 steady-state steps, every strat
     }
     const std::uint64_t growths_before = ix.Totals().capacity_growths;
     std::uint64_t pairs = 0, splits_merges = 0;
-    const long before = g_allocations.load();
+    const long before = octoguard::testing::AllocationCount().load();
     for (int t = 501; t <= 10500; ++t) {
       Arms(t, moves, ids);  // building the moves allocates nothing either
       const StepReport r = ix.Step(moves);
       pairs += r.pairs.size();
       splits_merges += r.counters.splits + r.counters.merges;
     }
-    const long allocations = g_allocations.load() - before;
+    const long allocations = octoguard::testing::AllocationCount().load() - before;
     INFO(ToString(strategy) << ": " << pairs << " pairs, " << splits_merges << " splits+merges");
     CHECK(allocations == 0);
     CHECK(ix.Totals().capacity_growths == growths_before);
@@ -108,10 +88,10 @@ TEST_CASE("M1: zero heap allocations in Monitor::Step over a whole task", "[moni
     auto m = Monitor::Create(scene.value()).value();
     auto t = LoadTrace(dir + task + ".csv", m.JointNames(), m.MovableObjects()).value();
     long events = 0;
-    const long before = g_allocations.load();
+    const long before = octoguard::testing::AllocationCount().load();
     for (std::size_t row = 0; row < t.rows(); ++row)
       events += static_cast<long>(m.Step(t.joints[row], {}, t.time_s[row]).events.size());
-    const long allocations = g_allocations.load() - before;
+    const long allocations = octoguard::testing::AllocationCount().load() - before;
     INFO(task << ": " << t.rows() << " cycles, " << events << " events");
     CHECK(allocations == 0);
   }

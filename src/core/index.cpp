@@ -298,20 +298,22 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     r.box = BoundsOf(mv.shape);
   };
 
-  // 2. The structure.
-  switch (s.cfg.strategy) {
-    case Strategy::kOctree:
-      for (const auto& mv : s.movers) {
-        commit(mv);
-        if (mv.displacement > bound && s.cfg.speed_guard) {
-          s.tree.Remove(mv.id);
-          s.tree.Insert(mv.id);
-          ++s.step.reinsertions;
-        } else {
-          s.tree.Update(mv.id);
-        }
+  // 2. The structure. The incremental update where a move stays within the
+  // structure's bound; beyond it (guard on), removal and re-insertion.
+  const auto incremental = [&s, &commit](auto& structure, double limit) {
+    for (const auto& mv : s.movers) {
+      commit(mv);
+      if (mv.displacement > limit && s.cfg.speed_guard) {
+        structure.Remove(mv.id);
+        structure.Insert(mv.id);
+        ++s.step.reinsertions;
+      } else {
+        structure.Update(mv.id);
       }
-      break;
+    }
+  };
+  switch (s.cfg.strategy) {
+    case Strategy::kOctree: incremental(s.tree, bound); break;
     case Strategy::kRebuild:
       for (const auto& mv : s.movers) commit(mv);
       s.tree.Clear();
@@ -329,20 +331,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     case Strategy::kNaive:
       for (const auto& mv : s.movers) commit(mv);
       break;
-    case Strategy::kGrid: {
-      const double gb = s.grid.cell_edge() * (1.0 - 1e-12);
-      for (const auto& mv : s.movers) {
-        commit(mv);
-        if (mv.displacement > gb && s.cfg.speed_guard) {
-          s.grid.Remove(mv.id);
-          s.grid.Insert(mv.id);
-          ++s.step.reinsertions;
-        } else {
-          s.grid.Update(mv.id);
-        }
-      }
-      break;
-    }
+    case Strategy::kGrid: incremental(s.grid, s.grid.cell_edge() * (1.0 - 1e-12)); break;
   }
 
   // 3. The pairs.
