@@ -1,5 +1,29 @@
 # Benchmarks: built with everything (so CI builds them), run by scripts/bench.sh,
-# never by ctest.
-add_executable(octoguard_bench paper_bench.cpp)
+# never by ctest. The peers (FCL, Bullet) are optional: a missing package only
+# leaves its column out. They are linked into the benchmark, never the library.
+add_executable(octoguard_bench paper_bench.cpp scenes.cpp peer.cpp)
 target_link_libraries(octoguard_bench PRIVATE octoguard::core octoguard_warnings)
 target_include_directories(octoguard_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+find_package(fcl 0.7 QUIET)
+if(fcl_FOUND)
+  add_library(octoguard_peer_fcl STATIC peer_fcl.cpp)
+  target_link_libraries(octoguard_peer_fcl PRIVATE octoguard::core fcl)
+  target_link_libraries(octoguard_bench PRIVATE octoguard_peer_fcl)
+  target_compile_definitions(octoguard_bench PRIVATE OCTOGUARD_HAVE_FCL=1)
+  message(STATUS "octoguard: benchmark peer FCL ${fcl_VERSION}")
+endif()
+
+# Bullet's double-precision build (Debian ships it beside the float one).
+find_path(BULLET_INCLUDE bullet/btBulletCollisionCommon.h)
+find_library(BULLET_COLLISION64 BulletCollision-float64)
+find_library(BULLET_LINEARMATH64 LinearMath-float64)
+if(BULLET_INCLUDE AND BULLET_COLLISION64 AND BULLET_LINEARMATH64)
+  add_library(octoguard_peer_bullet STATIC peer_bullet.cpp)
+  target_include_directories(octoguard_peer_bullet SYSTEM PRIVATE ${BULLET_INCLUDE}/bullet)
+  target_compile_definitions(octoguard_peer_bullet PRIVATE BT_USE_DOUBLE_PRECISION)
+  target_link_libraries(octoguard_peer_bullet PRIVATE octoguard::core ${BULLET_COLLISION64} ${BULLET_LINEARMATH64})
+  target_link_libraries(octoguard_bench PRIVATE octoguard_peer_bullet)
+  target_compile_definitions(octoguard_bench PRIVATE OCTOGUARD_HAVE_BULLET=1)
+  message(STATUS "octoguard: benchmark peer Bullet (double precision)")
+endif()

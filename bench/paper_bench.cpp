@@ -1,38 +1,54 @@
-// The paper's Section V on its own workspace: cycle time per strategy over
-// the three tasks, the structure's statistics, N and G sweeps, the ablation of
-// each optimization, and heap allocations per cycle. Writes Markdown to
-// stdout (scripts/bench.sh puts it in docs/benchmarks.md). Not a test: it
-// asserts nothing about time; every ratio comes from this one run.
+// The benchmark suite: the paper's Section V on its own workspace (cycle time
+// per strategy, the structure, Figs. 4-6, the ablation), the peers (FCL,
+// Bullet) on the same scenes after checking they report the same pairs, the
+// crowded cell and its slopes, and heap allocations per cycle. Writes
+// Markdown to stdout (scripts/bench.sh puts it in docs/benchmarks.md) and,
+// with --data DIR, the plot data. Not a test: it asserts nothing about time;
+// every ratio on the page comes from this one run.
 //
-//   octoguard_bench SCENARIO_DIR [--reps R]
+//   octoguard_bench SCENARIO_DIR [--reps R] [--data DIR] [--shares FILE] [--quick]
+//   octoguard_bench SCENARIO_DIR --profile | --profile-crowded   (the octree alone, for callgrind)
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
 #include <new>
-#include <unistd.h>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "octoguard/monitor.h"
 #include "octoguard/scene.h"
 #include "octoguard/trace.h"
-
+#include "peer.h"
+#include "scenes.h"
 #include "support/counting_new.h"
 
 using namespace octoguard;
+using namespace octoguard::bench;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-struct Task {
-  std::string name;
-  Trace trace;
-};
+std::string g_out;  // the page body; the summary is printed before it
+void Out(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+void Out(const char* fmt, ...) {
+  char buf[4096];
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  g_out += buf;
+}
 
-struct CycleTimes {
-  std::vector<double> us;  // every cycle of every repetition
+struct Times {
+  std::vector<double> us;  // every timed cycle
   long allocations = 0;
   long cycles = 0;
   Counters counters;
@@ -47,19 +63,21 @@ struct CycleTimes {
   }
 };
 
-// Replays the tasks `reps` times through a fresh monitor each time; the first
-// repetition warms up and is not timed.
-CycleTimes Measure(const Scene& scene, const MonitorOptions& mo, const std::vector<Task>& tasks, int reps) {
-  CycleTimes t;
-  for (int rep = 0; rep <= reps; ++rep) {
-    for (const Task& task : tasks) {
-      auto m = Monitor::Create(scene, mo).value();
-      for (std::size_t row = 0; row < task.trace.rows(); ++row) {
-        const long a0 = octoguard::testing::AllocationCount().load();
+long Allocs() { return octoguard::testing::AllocationCount().load(); }
+
+// The monitor over each motion, `reps` timed repetitions after one warm-up,
+// a fresh monitor for each (a jump back to row 0 would be a speed event).
+Times MeasureMonitor(const Scene& scene, const MonitorOptions& mo, const std::vector<Motion>& motions, int reps) {
+  Times t;
+  for (int rep = 0; rep <= reps; ++rep)
+    for (const Motion& m : motions) {
+      auto mon = Monitor::Create(scene, mo).value();
+      for (std::size_t row = 0; row < m.q.size(); ++row) {
+        const long a0 = Allocs();
         const auto t0 = Clock::now();
-        const CycleReport r = m.Step(task.trace.joints[row], {}, task.trace.time_s[row]);
+        const CycleReport r = mon.Step(m.q[row], {}, m.time_s[row]);
         const auto t1 = Clock::now();
-        const long a1 = octoguard::testing::AllocationCount().load();  // before the bookkeeping below allocates
+        const long a1 = Allocs();
         if (rep > 0) {
           t.us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
           t.allocations += a1 - a0;
@@ -68,8 +86,92 @@ CycleTimes Measure(const Scene& scene, const MonitorOptions& mo, const std::vect
         }
       }
     }
-  }
   return t;
+}
+
+using PeerFactory = std::unique_ptr<Peer> (*)(const PeerScene&);
+
+struct PeerKind {
+  const char* name;
+  PeerFactory make;
+};
+std::vector<PeerKind> Peers() {
+  std::vector<PeerKind> p;
+#ifdef OCTOGUARD_HAVE_FCL
+  p.push_back({"FCL", &MakeFclPeer});
+#endif
+#ifdef OCTOGUARD_HAVE_BULLET
+  p.push_back({"Bullet", &MakeBulletPeer});
+#endif
+  return p;
+}
+
+Times MeasurePeer(const PeerScene& ps, PeerFactory make, const std::vector<Motion>& motions, int reps) {
+  Times t;
+  for (int rep = 0; rep <= reps; ++rep)
+    for (const Motion& m : motions) {
+      auto peer = make(ps);
+      for (std::size_t row = 0; row < m.q.size(); ++row) {
+        const long a0 = Allocs() + peer->ForeignAllocations();
+        const auto t0 = Clock::now();
+        peer->Step(m.q[row]);
+        const auto t1 = Clock::now();
+        const long a1 = Allocs() + peer->ForeignAllocations();
+        if (rep > 0) {
+          t.us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+          t.allocations += a1 - a0;
+          ++t.cycles;
+        }
+      }
+    }
+  return t;
+}
+
+// Runs the monitor and a peer side by side over the motions and compares
+// their pairs cycle by cycle. A disagreement is "at the boundary" when the
+// pair's distance (extended shapes, octoguard's estimate) is within 1 um of 0.
+struct Agreement {
+  long cycles = 0, identical = 0, pairs = 0, only_octoguard = 0, only_peer = 0, boundary = 0;
+  double worst_m = 0;  // largest |distance| of a disagreeing pair
+  bool Same() const { return only_octoguard == 0 && only_peer == 0; }
+};
+
+Agreement Compare(const Scene& scene, const PeerScene& ps, PeerFactory make, const std::vector<Motion>& motions) {
+  Agreement ag;
+  std::vector<std::pair<int, int>> mine;
+  for (const Motion& m : motions) {
+    auto mon = Monitor::Create(scene).value();
+    auto peer = make(ps);
+    const double buffer = mon.Budget().buffer_m;
+    for (std::size_t row = 0; row < m.q.size(); ++row) {
+      const CycleReport r = mon.Step(m.q[row], {}, m.time_s[row]);
+      peer->Step(m.q[row]);
+      mine.clear();
+      for (const MonitorEvent& e : r.events)
+        if (e.kind == MonitorEventKind::kImminentCollision) mine.emplace_back(e.a, e.b);
+      std::sort(mine.begin(), mine.end());
+      const auto theirs = peer->Pairs();
+      ++ag.cycles;
+      ag.pairs += static_cast<long>(mine.size());
+      if (std::equal(mine.begin(), mine.end(), theirs.begin(), theirs.end())) {
+        ++ag.identical;
+        continue;
+      }
+      std::vector<std::pair<int, int>> a_only, b_only;
+      std::set_difference(mine.begin(), mine.end(), theirs.begin(), theirs.end(), std::back_inserter(a_only));
+      std::set_difference(theirs.begin(), theirs.end(), mine.begin(), mine.end(), std::back_inserter(b_only));
+      ag.only_octoguard += static_cast<long>(a_only.size());
+      ag.only_peer += static_cast<long>(b_only.size());
+      for (const auto* v : {&a_only, &b_only})
+        for (const auto& [a, b] : *v) {
+          const double ext = (ps.moving_row[a] >= 0 ? buffer : 0) + (ps.moving_row[b] >= 0 ? buffer : 0);
+          const double d = Distance(mon.ShapeOf(a), mon.ShapeOf(b)) - ext;
+          ag.worst_m = std::max(ag.worst_m, std::abs(d));
+          if (std::abs(d) <= 1e-6) ++ag.boundary;
+        }
+    }
+  }
+  return ag;
 }
 
 std::string Machine() {
@@ -80,22 +182,134 @@ std::string Machine() {
       cpu = line.substr(line.find(':') + 2);
       break;
     }
-  char b[256];
+  char b[512];
   std::snprintf(b, sizeof b, "%s, %u hardware threads, g++ %d.%d release build (-O3), one thread", cpu.c_str(),
                 std::max(1u, static_cast<unsigned>(sysconf(_SC_NPROCESSORS_ONLN))), __GNUC__, __GNUC_MINOR__);
   return b;
 }
 
+// Least-squares slope of y against x.
+double Slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sx += x[i];
+    sy += y[i];
+    sxx += x[i] * x[i];
+    sxy += x[i] * y[i];
+  }
+  const double den = n * sxx - sx * sx;
+  return den == 0 ? 0 : (n * sxy - sx * sy) / den;
+}
+
+std::FILE* OpenData(const std::string& dir, const std::string& name) {
+  if (dir.empty()) return nullptr;
+  return std::fopen((dir + "/" + name).c_str(), "w");
+}
+
+// One row of a scene's comparison: every method's mean, plus agreement.
+struct SceneResult {
+  std::map<std::string, double> mean_us;  // method -> mean cycle time
+  std::map<std::string, double> median_us, p99_us, p999_us, max_us, allocs;
+  std::map<std::string, Agreement> agreement;  // peer -> agreement
+  long pairs_per_cycle_x1000 = 0;
+};
+
+struct Method {
+  std::string name;
+  bool is_peer;
+  MonitorOptions mo;
+  PeerFactory make;
+};
+
+std::vector<Method> Methods(bool with_rebuild) {
+  std::vector<Method> ms;
+  for (Strategy s : kAllStrategies) {
+    if (!with_rebuild && (s == Strategy::kRebuild || s == Strategy::kReinsert)) continue;
+    MonitorOptions mo;
+    mo.strategy = s;
+    ms.push_back({ToString(s), false, mo, nullptr});
+  }
+  for (const PeerKind& p : Peers()) ms.push_back({p.name, true, {}, p.make});
+  return ms;
+}
+
+// Every method in rounds: each round runs each method once (a warm-up pass,
+// then a timed pass), so that a burst of load on this shared machine hits
+// all methods alike. The mean reported is the median over rounds of each
+// round's mean; the quantiles pool every timed cycle.
+SceneResult RunScene(const Scene& scene, const std::vector<Motion>& motions, int reps, bool with_rebuild,
+                     Times* octree_times = nullptr) {
+  SceneResult res;
+  auto probe = Monitor::Create(scene).value();
+  const PeerScene ps = MakePeerScene(scene, probe);
+  std::vector<Method> ms;
+  for (const Method& m : Methods(with_rebuild)) {
+    if (m.is_peer && !ps.unsupported.empty()) continue;
+    if (m.is_peer) res.agreement[m.name] = Compare(scene, ps, m.make, motions);
+    ms.push_back(m);
+  }
+  std::map<std::string, Times> pooled;
+  std::map<std::string, std::vector<double>> round_means;
+  for (int round = 0; round < reps; ++round)
+    for (const Method& m : ms) {
+      const Times t = m.is_peer ? MeasurePeer(ps, m.make, motions, 1) : MeasureMonitor(scene, m.mo, motions, 1);
+      Times& p = pooled[m.name];
+      p.us.insert(p.us.end(), t.us.begin(), t.us.end());
+      p.allocations += t.allocations;
+      p.cycles += t.cycles;
+      p.counters.Add(t.counters);
+      round_means[m.name].push_back(t.Mean());
+    }
+  for (const Method& m : ms) {
+    Times& t = pooled[m.name];
+    std::vector<double>& rm = round_means[m.name];
+    std::sort(rm.begin(), rm.end());
+    res.mean_us[m.name] = rm.size() % 2 ? rm[rm.size() / 2] : 0.5 * (rm[rm.size() / 2 - 1] + rm[rm.size() / 2]);
+    res.median_us[m.name] = t.Quantile(0.5);
+    res.p99_us[m.name] = t.Quantile(0.99);
+    res.p999_us[m.name] = t.Quantile(0.999);
+    res.max_us[m.name] = t.Quantile(1.0);
+    res.allocs[m.name] = static_cast<double>(t.allocations) / static_cast<double>(std::max(1L, t.cycles));
+    if (m.name == "octree" && octree_times) *octree_times = t;
+  }
+  return res;
+}
+
+void AgreementTable(const std::string& what, const SceneResult& r) {
+  for (const auto& [peer, ag] : r.agreement)
+    Out("| %s | %s | %ld | %ld | %ld | %ld | %ld | %ld | %.2g | %s |\n", what.c_str(), peer.c_str(), ag.cycles, ag.identical,
+        ag.pairs, ag.only_octoguard, ag.only_peer, ag.boundary, ag.worst_m,
+        ag.Same() ? "same pairs" : (ag.boundary == ag.only_octoguard + ag.only_peer ? "boundary only" : "DIFFERENT"));
+}
+const char* kAgreementHeader =
+    "| scene | peer | cycles | identical cycles | octoguard pairs | only octoguard | only peer | at boundary (1 um) | worst "
+    "abs distance m | verdict |\n|---|---|---|---|---|---|---|---|---|---|\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: octoguard_bench SCENARIO_DIR [--reps R]\n");
+    std::fprintf(stderr, "usage: octoguard_bench SCENARIO_DIR [--reps R] [--data DIR] [--shares FILE] [--quick] | --profile\n");
     return 2;
   }
   const std::string dir = argv[1];
   int reps = 5;
-  if (argc >= 4 && std::string(argv[2]) == "--reps") reps = std::max(1, std::atoi(argv[3]));
+  std::string data_dir, shares_file;
+  bool quick = false, profile = false, profile_crowded = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--data" && i + 1 < argc) data_dir = argv[++i];
+    else if (a == "--shares" && i + 1 < argc) shares_file = argv[++i];
+    else if (a == "--quick") quick = true;
+    else if (a == "--profile") profile = true;
+    else if (a == "--profile-crowded") profile_crowded = true;
+    else {
+      std::fprintf(stderr, "octoguard_bench: unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
   auto scene_r = LoadScene(dir + "/scene.json");
   if (!scene_r) {
     std::fprintf(stderr, "octoguard_bench: %s\n", scene_r.error().message.c_str());
@@ -103,102 +317,206 @@ int main(int argc, char** argv) {
   }
   const Scene scene = scene_r.value();
   auto probe = Monitor::Create(scene).value();
-  std::vector<Task> tasks;
+  std::vector<Trace> traces;
+  std::vector<Motion> tasks;
   for (const char* name : {"task1", "task2", "task3"}) {
     auto t = LoadTrace(dir + "/" + name + ".csv", probe.JointNames(), probe.MovableObjects());
     if (!t) {
       std::fprintf(stderr, "octoguard_bench: %s\n", t.error().message.c_str());
       return 2;
     }
-    tasks.push_back({name, t.value()});
+    traces.push_back(t.value());
+    tasks.push_back(FromTrace(t.value()));
   }
-
-  std::printf("# Benchmarks\n\nGenerated by `scripts/bench.sh` (`octoguard_bench scenarios/paper --reps %d`); every number on "
-              "this page comes from one run.\n\n", reps);
-  std::printf("Machine: %s. Wall-clock time of `Monitor::Step` (kinematics, index update, collision check) per cycle, "
-              "measured with `steady_clock` around each call; the first repetition warms up and is not counted. The "
-              "machine is shared and noisy: compare ratios within this page, not across runs.\n\n", Machine().c_str());
-
-  // 1. Strategies.
-  std::printf("## Cycle time per strategy, the paper's workspace (35 primitives), tasks 1-3\n\n");
-  std::printf("| strategy | cycles | mean us | median us | p99 us | p99.9 us | max us | vs octree (mean) | prim-prim tests/cycle | prim-node tests/cycle | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
-  double octree_mean = 0;
-  for (Strategy s : kAllStrategies) {
-    MonitorOptions mo;
-    mo.strategy = s;
-    CycleTimes t = Measure(scene, mo, tasks, reps);
-    const double mean = t.Mean();
-    if (s == Strategy::kOctree) octree_mean = mean;
-    const double c = static_cast<double>(t.cycles);
-    std::printf("| %s | %ld | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.3f |\n", ToString(s), t.cycles, mean,
-                t.Quantile(0.5), t.Quantile(0.99), t.Quantile(0.999), t.Quantile(1.0), mean / octree_mean,
-                static_cast<double>(t.counters.prim_prim_tests) / c, static_cast<double>(t.counters.prim_node_tests) / c,
-                static_cast<double>(t.allocations) / c);
+  if (profile) {  // what callgrind measures: the octree over the three tasks, twice
+    long pairs = 0;
+    for (int rep = 0; rep < 2; ++rep)
+      for (const Motion& m : tasks) {
+        auto mon = Monitor::Create(scene).value();
+        for (std::size_t row = 0; row < m.q.size(); ++row) pairs += static_cast<long>(mon.Step(m.q[row], {}, m.time_s[row]).events.size());
+      }
+    std::printf("profile: %ld events\n", pairs);
+    return 0;
   }
+  if (profile_crowded) {  // the crowded cell, 1 000 spread statics, 400 cycles
+    const Scene sc = CrowdedScene(scene, 4, 1000, Placement::kSpread, 8000u);
+    const Motion mm = CrowdedMotion({traces[0], traces[2]}, 4, 400);
+    auto mon = Monitor::Create(sc).value();
+    long events = 0;
+    for (std::size_t row = 0; row < mm.q.size(); ++row) events += static_cast<long>(mon.Step(mm.q[row], {}, mm.time_s[row]).events.size());
+    std::printf("profile: %ld events\n", events);
+    return 0;
+  }
+  const int sub = std::max(1, reps / 2);
 
-  // 2. Structure.
+  // 1. The paper's workspace: every strategy and peer.
+  Times octree_paper;
+  SceneResult paper = RunScene(scene, tasks, reps, true, &octree_paper);
+  Out("## Cycle time per strategy and peer, the paper's workspace (35 primitives), tasks 1-3\n\n");
+  Out("Each row is `Monitor::Step` (or the peer's cycle): forward kinematics, the update, the collision check, over "
+      "the 3 150 cycles of tasks 1-3. %d rounds; each round runs every method once to warm up and once timed, so a burst "
+      "of load on this shared machine hits all alike. *mean* is the median over rounds of the round's mean; the "
+      "quantiles pool every timed cycle.\n\n", reps);
+  Out("| method | mean us | median us | p99 us | p99.9 us | max us | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|\n");
+  for (const Method& m : Methods(true)) {
+    if (!paper.mean_us.count(m.name)) continue;
+    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", m.name.c_str(), paper.mean_us[m.name], paper.median_us[m.name],
+        paper.p99_us[m.name], paper.p999_us[m.name], paper.max_us[m.name], paper.mean_us[m.name] / paper.mean_us["octree"],
+        paper.allocs[m.name]);
+  }
   {
-    auto m = Monitor::Create(scene).value();
-    const TreeStats st = m.index().Stats();
-    std::vector<Primitive> prims;
-    for (int id = 0; id < m.index().NumPrimitives(); ++id) prims.push_back(m.index().Shape(id));
+    const double c = static_cast<double>(octree_paper.cycles);
+    Out("\nPer cycle the octree made %.1f primitive-primitive tests and %.1f primitive-node tests.\n",
+        static_cast<double>(octree_paper.counters.prim_prim_tests) / c, static_cast<double>(octree_paper.counters.prim_node_tests) / c);
+  }
+  Out("\n### Per task\n\n| task | cycles | method | mean us | median us | p99 us | p99.9 us | max us |\n|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    SceneResult r = RunScene(scene, {tasks[k]}, reps, true);
+    for (const Method& m : Methods(true)) {
+      if (!r.mean_us.count(m.name)) continue;
+      Out("| task%zu | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", k + 1, tasks[k].q.size(), m.name.c_str(), r.mean_us[m.name],
+          r.median_us[m.name], r.p99_us[m.name], r.p999_us[m.name], r.max_us[m.name]);
+    }
+  }
+
+  // 2. Agreement with the peers, before any peer time is believed.
+  std::string agreement = kAgreementHeader;
+  {
+    std::string saved;
+    std::swap(saved, g_out);
+    AgreementTable("paper workspace, tasks 1-3", paper);
+    agreement += g_out;
+    std::swap(saved, g_out);
+  }
+
+  // 3. Structure.
+  {
+    const TreeStats st = probe.index().Stats();
+    std::vector<Primitive> prims, no_floor;
+    for (int id = 0; id < probe.index().NumPrimitives(); ++id) {
+      prims.push_back(probe.index().Shape(id));
+      if (probe.PrimitiveName(id) != "floor") no_floor.push_back(probe.index().Shape(id));
+    }
     const long region = static_cast<long>(RegionOctreeLeafCount(prims, scene.origin_m, scene.edge_m, 1.2 * 0.0254));
-    std::vector<Primitive> no_floor;
-    for (int id = 0; id < m.index().NumPrimitives(); ++id)
-      if (m.PrimitiveName(id) != "floor") no_floor.push_back(m.index().Shape(id));
     const long region_nf = static_cast<long>(RegionOctreeLeafCount(no_floor, scene.origin_m, scene.edge_m, 1.2 * 0.0254));
     long changes = 0, cycles = 0;
-    for (const Task& task : tasks) {
+    for (const Motion& m : tasks) {
       auto mm = Monitor::Create(scene).value();
-      for (std::size_t row = 0; row < task.trace.rows(); ++row) {
-        const CycleReport r = mm.Step(task.trace.joints[row], {}, task.trace.time_s[row]);
+      for (std::size_t row = 0; row < m.q.size(); ++row) {
+        const CycleReport r = mm.Step(m.q[row], {}, m.time_s[row]);
         changes += static_cast<long>(r.counters.splits + r.counters.merges);
         ++cycles;
       }
     }
-    std::printf("\n## The structure, beside the paper's\n\n| quantity | octoguard | paper |\n|---|---|---|\n");
-    std::printf("| initial nodes / leaves | %d / %d | 33 / 29 |\n", st.nodes, st.leaves);
-    std::printf("| depth below the root | %d | 2 |\n", st.depth);
-    std::printf("| empty leaves | %d | 15 |\n", st.empty_leaves);
-    std::printf("| mean primitives per non-empty leaf (N = %d) | %.2f | about 5 (N = 10) |\n", scene.split_threshold,
-                st.mean_prims_per_nonempty_leaf);
-    std::printf("| mean leaves per primitive | %.2f | about 2 |\n", st.mean_leaves_per_prim);
-    std::printf("| cycles per split or merge (tasks 1-3) | %s | about 600 |\n",
-                changes ? std::to_string(cycles / changes).c_str() : "no split or merge");
-    std::printf("| region octree leaves at 1.2 in | %ld (%ld without the 6 m x 6 m floor) | about 30 000 |\n", region, region_nf);
-    std::printf("\nThe root is an 8 m cube (the paper's 250 in = 6.35 m rounded up to a power of two), so the first split is "
-                "at 4 m rather than 3.2 m; the minimum node edge is 31.25 mm (the paper: 1.95 in = 49.5 mm).\n");
+    Out("\n## The structure, beside the paper's\n\n| quantity | octoguard | paper |\n|---|---|---|\n");
+    Out("| initial nodes / leaves | %d / %d | 33 / 29 |\n", st.nodes, st.leaves);
+    Out("| depth below the root | %d | 2 |\n", st.depth);
+    Out("| empty leaves | %d | 15 |\n", st.empty_leaves);
+    Out("| mean primitives per non-empty leaf (N = %d) | %.2f | about 5 (N = 10) |\n", scene.split_threshold,
+        st.mean_prims_per_nonempty_leaf);
+    Out("| mean leaves per primitive | %.2f | about 2 |\n", st.mean_leaves_per_prim);
+    Out("| cycles per split or merge (tasks 1-3) | %s | about 600 |\n",
+        changes ? std::to_string(cycles / changes).c_str() : "no split or merge");
+    Out("| region octree leaves at 1.2 in | %ld (%ld without the 6 m x 6 m floor) | about 30 000 |\n", region, region_nf);
+    Out("\nThe root is an 8 m cube (the paper's 250 in = 6.35 m rounded up to a power of two), so the first split is "
+        "at 4 m rather than 3.2 m; the minimum node edge is 31.25 mm (the paper: 1.95 in = 49.5 mm).\n");
   }
 
-  // 3. N sweep (the paper's Fig. 4).
-  std::printf("\n## Cycle time against N (the paper's Fig. 4), octree, tasks 1-3\n\n| N | mean us | vs N = 10 |\n|---|---|---|\n");
+  // 4. Fig. 4: N.
+  Out("\n## Cycle time against N (the paper's Fig. 4), octree, tasks 1-3\n\n![Fig. 4](bench/fig4.svg)\n\n| N | mean us | vs N = 10 |\n|---|---|---|\n");
   {
     std::vector<std::pair<int, double>> rows;
     double at10 = 0;
     for (int n : {1, 2, 3, 5, 7, 10, 15, 20, 30, 40}) {
       Scene sc = scene;
       sc.split_threshold = n;
-      const double mean = Measure(sc, {}, tasks, std::max(1, reps / 2)).Mean();
+      const double mean = MeasureMonitor(sc, {}, tasks, n <= 2 ? 1 : sub).Mean();
       if (n == 10) at10 = mean;
       rows.emplace_back(n, mean);
     }
-    for (const auto& [n, mean] : rows) std::printf("| %d | %.2f | %.2f |\n", n, mean, mean / at10);
+    std::FILE* f = OpenData(data_dir, "fig4.dat");
+    for (const auto& [n, mean] : rows) {
+      Out("| %d | %.2f | %.2f |\n", n, mean, mean / at10);
+      if (f) std::fprintf(f, "%d %.4f\n", n, mean);
+    }
+    if (f) std::fclose(f);
   }
 
-  // 4. Grid sweep (the paper's Fig. 6).
-  std::printf("\n## The grid against G (the paper's Fig. 6), tasks 1-3\n\n| G | mean us | vs octree |\n|---|---|---|\n");
-  for (int g : {4, 8, 16, 32, 64, 128}) {
-    MonitorOptions mo;
-    mo.strategy = Strategy::kGrid;
-    mo.grid_cells = g;
-    const double mean = Measure(scene, mo, tasks, std::max(1, reps / 2)).Mean();
-    std::printf("| %d | %.2f | %.2f |\n", g, mean, mean / octree_mean);
-  }
-
-  // 5. Ablation.
-  std::printf("\n## Ablation: each optimization off (octree, tasks 1-3)\n\n| switched off | mean us | change vs all on | the paper's saving from it |\n|---|---|---|---|\n");
+  // 5. Fig. 5: primitives added near the arms.
+  double crossover = -1;
+  Out("\n## Octree against naive as primitives are added near the arms (the paper's Fig. 5), task 3\n\n"
+      "The paper's two arms and the front table top (15 primitives), then small static spheres and boxes placed within "
+      "the arms' reach, up to 600 primitives in all.\n\n![Fig. 5](bench/fig5.svg)\n\n");
   {
-    const double base = Measure(scene, {}, tasks, reps).Mean();
+    std::vector<Method> ms = Methods(false);
+    Out("| primitives |");
+    for (const Method& m : ms) Out(" %s us |", m.name.c_str());
+    Out(" naive / octree | pairs/cycle |\n|---|");
+    for (std::size_t i = 0; i < ms.size() + 2; ++i) Out("---|");
+    Out("\n");
+    std::FILE* f = OpenData(data_dir, "fig5.dat");
+    if (f) {
+      std::fprintf(f, "primitives");
+      for (const Method& m : ms) std::fprintf(f, " %s", m.name.c_str());
+      std::fprintf(f, "\n");
+    }
+    Motion task3 = tasks[2];
+    if (quick) {
+      task3.q.resize(400);
+      task3.time_s.resize(400);
+    }
+    std::string ag_rows;
+    for (int total : {15, 20, 25, 35, 50, 75, 100, 150, 200, 300, 400, 600}) {
+      const Scene sc = NearArmsScene(scene, total, 5000u + static_cast<std::uint32_t>(total));
+      SceneResult r = RunScene(sc, {task3}, sub, false);
+      long pairs = 0;
+      {
+        auto mon = Monitor::Create(sc).value();
+        for (std::size_t row = 0; row < task3.q.size(); ++row) pairs += static_cast<long>(mon.Step(task3.q[row], {}, task3.time_s[row]).events.size());
+      }
+      Out("| %d |", total);
+      for (const Method& m : ms) Out(" %.2f |", r.mean_us[m.name]);
+      const double ratio = r.mean_us["naive"] / r.mean_us["octree"];
+      Out(" %.2f | %.1f |\n", ratio, static_cast<double>(pairs) / static_cast<double>(task3.q.size()));
+      if (crossover < 0 && ratio > 1) crossover = total;
+      if (crossover >= 0 && ratio <= 1) crossover = -1;  // the crossover is where it stays ahead
+      if (f) {
+        std::fprintf(f, "%d", total);
+        for (const Method& m : ms) std::fprintf(f, " %.4f", r.mean_us[m.name]);
+        std::fprintf(f, "\n");
+      }
+      std::string saved;
+      std::swap(saved, g_out);
+      AgreementTable("Fig. 5, " + std::to_string(total) + " primitives, task 3", r);
+      ag_rows += g_out;
+      std::swap(saved, g_out);
+    }
+    if (f) std::fclose(f);
+    agreement += ag_rows;
+    Out("\nCrossover: %s.\n", crossover > 0 ? ("the octree is ahead of naive from " + std::to_string(static_cast<int>(crossover)) +
+                                             " primitives on").c_str()
+                                           : "the octree does not stay ahead of naive in this range");
+  }
+
+  // 6. Fig. 6: G.
+  Out("\n## The grid against G (the paper's Fig. 6), tasks 1-3\n\n![Fig. 6](bench/fig6.svg)\n\n| G | mean us | vs octree |\n|---|---|---|\n");
+  {
+    std::FILE* f = OpenData(data_dir, "fig6.dat");
+    for (int g : {4, 8, 16, 32, 64, 128}) {
+      MonitorOptions mo;
+      mo.strategy = Strategy::kGrid;
+      mo.grid_cells = g;
+      const double mean = MeasureMonitor(scene, mo, tasks, g >= 64 ? 1 : sub).Mean();
+      Out("| %d | %.2f | %.2f |\n", g, mean, mean / paper.mean_us["octree"]);
+      if (f) std::fprintf(f, "%d %.4f %.4f\n", g, mean, paper.mean_us["octree"]);
+    }
+    if (f) std::fclose(f);
+  }
+
+  // 7. Ablation.
+  Out("\n## Ablation: each optimization off (octree, tasks 1-3)\n\n| switched off | mean us | change vs all on | the paper's saving from it |\n|---|---|---|---|\n");
+  {
+    const double base = MeasureMonitor(scene, {}, tasks, reps).Mean();
     struct Ab {
       const char* name;
       bool Optimizations::*flag;
@@ -210,10 +528,199 @@ int main(int argc, char** argv) {
                          Ab{"bounding-box prefilter", &Optimizations::bbox_prefilter, "80 %"}}) {
       MonitorOptions mo;
       mo.optimizations.*ab.flag = false;
-      const double mean = Measure(scene, mo, tasks, reps).Mean();
-      std::printf("| %s | %.2f | %+.1f %% | %s |\n", ab.name, mean, 100.0 * (mean - base) / base, ab.paper);
+      const double mean = MeasureMonitor(scene, mo, tasks, reps).Mean();
+      Out("| %s | %.2f | %+.1f %% | %s |\n", ab.name, mean, 100.0 * (mean - base) / base, ab.paper);
     }
-    std::printf("| (none: all on) | %.2f | - | - |\n", base);
+    Out("| (none: all on) | %.2f | - | - |\n", base);
   }
+
+  // 8. The crowded cell.
+  const int crowded_cycles = quick ? 150 : 400;
+  std::vector<Trace> long_tasks = {traces[0], traces[2]};
+  std::map<std::string, std::map<int, SceneResult>> crowded;  // placement -> statics -> result
+  const std::vector<int> static_counts = quick ? std::vector<int>{0, 1000, 10000} : std::vector<int>{0, 1000, 2500, 5000, 10000};
+  Out("\n## The crowded cell: 8 arms (56 moving links) and static primitives\n\n"
+      "Layout: %s. Each pair replays task 1 or task 3 of the paper (pair k starts 97 k rows late), %d cycles, %d "
+      "repetitions timed. Static primitives are spheres and boxes of 2-6 cm, *spread* through the workspace but at least "
+      "0.15 m beyond every arm's reach, or *packed* within the arms' reach.\n\n![statics](bench/statics.svg)\n\n",
+      CrowdedLayout().c_str(), crowded_cycles, sub);
+  {
+    const Motion motion = CrowdedMotion(long_tasks, 4, crowded_cycles);
+    std::vector<Method> ms = Methods(false);
+    Out("| placement | statics |");
+    for (const Method& m : ms) Out(" %s us |", m.name.c_str());
+    Out(" pairs/cycle | FCL / octree | Bullet / octree |\n|---|---|");
+    for (std::size_t i = 0; i < ms.size() + 3; ++i) Out("---|");
+    Out("\n");
+    std::string ag_rows;
+    for (Placement pl : {Placement::kSpread, Placement::kPacked}) {
+      std::FILE* f = OpenData(data_dir, std::string("statics_") + ToString(pl) + ".dat");
+      if (f) {
+        std::fprintf(f, "statics");
+        for (const Method& m : ms) std::fprintf(f, " %s", m.name.c_str());
+        std::fprintf(f, "\n");
+      }
+      for (int n : static_counts) {
+        if (pl == Placement::kPacked && n == 0) {
+          crowded[ToString(pl)][0] = crowded["spread"][0];
+        } else {
+          const Scene sc = CrowdedScene(scene, 4, n, pl, 7000u + static_cast<std::uint32_t>(n));
+          crowded[ToString(pl)][n] = RunScene(sc, {motion}, sub, false);
+        }
+        SceneResult& r = crowded[ToString(pl)][n];
+        long pairs = 0;
+        for (const auto& [peer, ag] : r.agreement) pairs = ag.pairs;
+        Out("| %s | %d |", ToString(pl), n);
+        for (const Method& m : ms) Out(" %.2f |", r.mean_us[m.name]);
+        Out(" %.1f | %.2f | %.2f |\n", static_cast<double>(pairs) / crowded_cycles, r.mean_us["FCL"] / r.mean_us["octree"],
+            r.mean_us["Bullet"] / r.mean_us["octree"]);
+        if (f) {
+          std::fprintf(f, "%d", n);
+          for (const Method& m : ms) std::fprintf(f, " %.4f", r.mean_us[m.name]);
+          std::fprintf(f, "\n");
+        }
+        std::string saved;
+        std::swap(saved, g_out);
+        AgreementTable(std::string("crowded, ") + ToString(pl) + ", " + std::to_string(n) + " statics", r);
+        ag_rows += g_out;
+        std::swap(saved, g_out);
+      }
+      if (f) std::fclose(f);
+    }
+    agreement += ag_rows;
+    Out("\nSlope of the mean cycle time in static primitives (least squares over the rows above, us per 1 000 statics):\n\n"
+        "| method | spread | packed |\n|---|---|---|\n");
+    for (const Method& m : ms) {
+      std::vector<double> x, ys, yp;
+      for (int n : static_counts) {
+        x.push_back(n / 1000.0);
+        ys.push_back(crowded["spread"][n].mean_us[m.name]);
+        yp.push_back(crowded["packed"][n].mean_us[m.name]);
+      }
+      Out("| %s | %.3f | %.3f |\n", m.name.c_str(), Slope(x, ys), Slope(x, yp));
+    }
+    // Moving primitives: 1-4 pairs of arms, 1 000 spread statics.
+    Out("\nCycle time against moving primitives (1-4 pairs of arms, 14-56 moving links, 1 000 spread statics):\n\n"
+        "![moving](bench/moving.svg)\n\n| moving links |");
+    for (const Method& m : ms) Out(" %s us |", m.name.c_str());
+    Out("\n|---|");
+    for (std::size_t i = 0; i < ms.size(); ++i) Out("---|");
+    Out("\n");
+    std::FILE* f = OpenData(data_dir, "moving.dat");
+    if (f) {
+      std::fprintf(f, "moving_links");
+      for (const Method& m : ms) std::fprintf(f, " %s", m.name.c_str());
+      std::fprintf(f, "\n");
+    }
+    std::map<std::string, std::vector<double>> ym;
+    std::vector<double> xm;
+    std::string ag_m;
+    for (int pairs = 1; pairs <= 4; ++pairs) {
+      const Scene sc = CrowdedScene(scene, pairs, 1000, Placement::kSpread, 8000u);
+      const Motion mm = CrowdedMotion(long_tasks, pairs, crowded_cycles);
+      SceneResult r = RunScene(sc, {mm}, sub, false);
+      xm.push_back(14.0 * pairs);
+      Out("| %d |", 14 * pairs);
+      if (f) std::fprintf(f, "%d", 14 * pairs);
+      for (const Method& m : ms) {
+        Out(" %.2f |", r.mean_us[m.name]);
+        ym[m.name].push_back(r.mean_us[m.name]);
+        if (f) std::fprintf(f, " %.4f", r.mean_us[m.name]);
+      }
+      Out("\n");
+      if (f) std::fprintf(f, "\n");
+      std::string saved;
+      std::swap(saved, g_out);
+      AgreementTable("crowded, " + std::to_string(14 * pairs) + " moving links, 1000 statics", r);
+      ag_m += g_out;
+      std::swap(saved, g_out);
+    }
+    if (f) std::fclose(f);
+    agreement += ag_m;
+    Out("\nSlope in moving links (us per moving link):");
+    for (const Method& m : ms) Out(" %s %.3f;", m.name.c_str(), Slope(xm, ym[m.name]));
+    Out("\n");
+  }
+
+  // 9. Allocations.
+  Out("\n## Heap allocations per cycle\n\nCounted by replacing `operator new` in the benchmark (and, for Bullet, its "
+      "`btAlignedAllocSetCustom` hook), over every timed cycle.\n\n| scene | ");
+  {
+    std::vector<Method> ms = Methods(true);
+    for (const Method& m : ms) Out("%s | ", m.name.c_str());
+    Out("\n|---|");
+    for (std::size_t i = 0; i < ms.size(); ++i) Out("---|");
+    Out("\n| paper workspace |");
+    for (const Method& m : ms) Out(" %s |", paper.allocs.count(m.name) ? std::to_string(paper.allocs[m.name]).substr(0, 6).c_str() : "-");
+    for (const char* pl : {"spread", "packed"}) {
+      SceneResult& r = crowded[pl][static_counts.back()];
+      Out("\n| crowded, %s, %d statics |", pl, static_counts.back());
+      for (const Method& m : ms) Out(" %s |", r.allocs.count(m.name) ? std::to_string(r.allocs[m.name]).substr(0, 6).c_str() : "-");
+    }
+    Out("\n");
+  }
+
+  // 10. Time shares (from callgrind, written by scripts/bench.sh).
+  if (!shares_file.empty()) {
+    std::ifstream in(shares_file);
+    std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    Out("\n%s", s.c_str());
+  }
+
+  Out("\n## Do the peers report the same pairs?\n\nBefore a peer's time is shown, the monitor and the peer run side by side "
+      "on the same samples and their pairs are compared cycle by cycle. A pair only one of them reports is *at the "
+      "boundary* when the distance between its extended shapes is within 1 um of zero (the peers' GJK has a tolerance; "
+      "octoguard reports a pair whose certified lower bound reaches the buffer).\n\n%s", agreement.c_str());
+
+  // The page: summary first.
+  const double oct_med = paper.median_us["octree"], oct_max = paper.max_us["octree"];
+  std::printf("# Benchmarks\n\nGenerated by `scripts/bench.sh` (`octoguard_bench scenarios/paper --reps %d%s`); every number "
+              "on this page comes from one run.\n\n", reps, quick ? " --quick" : "");
+  std::printf("Machine: %s. Wall-clock time per cycle, measured with `steady_clock` around each call; the first repetition "
+              "warms up and is not counted. The machine is shared and noisy: compare ratios within this page, not across "
+              "runs.\n\n", Machine().c_str());
+  std::printf("## Summary against the targets (issue 6)\n\n| target | measured | verdict |\n|---|---|---|\n");
+  auto verdict = [](bool ok, double by) {
+    char b[64];
+    if (ok) return std::string("met");
+    std::snprintf(b, sizeof b, "missed (x%.1f)", by);
+    return std::string(b);
+  };
+  std::printf("| paper workspace: median cycle about 1 us | %.2f us | %s |\n", oct_med, verdict(oct_med <= 1.5, oct_med / 1.0).c_str());
+  std::printf("| paper workspace: max cycle under 10 us | %.2f us | %s |\n", oct_max, verdict(oct_max < 10, oct_max / 10).c_str());
+  if (paper.mean_us.count("FCL")) {
+    const double r = paper.mean_us["FCL"] / paper.mean_us["octree"];
+    std::printf("| paper workspace: at least 5x faster than FCL | FCL / octree = %.2f (means) | %s |\n", r, verdict(r >= 5, 5 / r).c_str());
+  }
+  if (paper.mean_us.count("Bullet"))
+    std::printf("| (paper workspace: Bullet, for reference) | Bullet / octree = %.2f | - |\n", paper.mean_us["Bullet"] / paper.mean_us["octree"]);
+  {
+    const double r = paper.mean_us["naive"] / paper.mean_us["octree"];
+    std::printf("| paper workspace: ahead of naive at 35 primitives | naive / octree = %.2f | %s |\n", r, verdict(r > 1, 1 / r).c_str());
+    std::printf("| crossover with naive reported (paper: ahead at 15) | %s | %s |\n",
+                crossover > 0 ? ("ahead from " + std::to_string(static_cast<int>(crossover)) + " primitives").c_str() : "not ahead up to 600",
+                crossover > 0 && crossover <= 15 ? "as the paper" : "later than the paper");
+  }
+  for (const char* pl : {"spread", "packed"}) {
+    SceneResult& r = crowded[pl][static_counts.back()];
+    for (const char* peer : {"FCL", "Bullet"}) {
+      if (!r.mean_us.count(peer)) continue;
+      const double x = r.mean_us[peer] / r.mean_us["octree"];
+      std::printf("| crowded, %d statics %s: at least 3x faster than %s | %s / octree = %.2f | %s |\n", static_counts.back(), pl, peer,
+                  peer, x, verdict(x >= 3, 3 / x).c_str());
+    }
+  }
+  {
+    const double c0 = crowded["spread"][0].mean_us["octree"], c1 = crowded["spread"][static_counts.back()].mean_us["octree"];
+    std::printf("| crowded: nearly flat in far statics | octree %.2f us at 0, %.2f us at %d spread statics (%+.0f %%) | %s |\n", c0, c1,
+                static_counts.back(), 100 * (c1 - c0) / c0, c1 <= 1.25 * c0 ? "met" : "missed");
+  }
+  bool all_same = true;
+  for (const auto& [k, ag] : paper.agreement) all_same = all_same && ag.Same();
+  std::printf("| peers report the same pairs before timing | see the last section | %s |\n",
+              all_same ? "same on the paper workspace" : "differences listed");
+  std::printf("| allocations per steady-state cycle, octree | %.3f (paper), %.3f (crowded 10k spread) | %s |\n\n", paper.allocs["octree"],
+              crowded["spread"][static_counts.back()].allocs["octree"], paper.allocs["octree"] == 0 ? "met" : "missed");
+  std::fputs(g_out.c_str(), stdout);
   return 0;
 }

@@ -404,27 +404,29 @@ void P5BufferEnough(double buffer_share) {
   }
   RC_PRE(stop > 0);  // the straight line may pass every box: nothing to check
   RC_CLASSIFY(nboxes > 1, "several boxes");
-  // Conservative advancement: where the core's certified lower bound L of the
-  // distance exceeds v dt, nothing can touch for the next L / (2 v); closer
-  // than that, the exact oracle decides at steps of dt.
-  const double dt = 0.001;
-  int exact_checks = 0;
+  // The distance to each box along the straight motion is a convex function
+  // of time (a point moving on a line against the convex Minkowski
+  // difference). Its minimum over [0, stop] is found by ternary search on the
+  // floating estimate; the bracket's width w bounds how far the true minimum
+  // can lie from the estimate's, so the exact oracle deciding "apart by more
+  // than v w + 1e-12 m" at that instant proves the unextended shapes never
+  // touch before the stop. (A check at fixed sub-samples cannot: with the
+  // buffer sized exactly, the margin at the stop can be arbitrarily small.)
   double closest = std::numeric_limits<double>::infinity();
-  for (double t = 0; t <= stop + 1e-12;) {
-    double clear = std::numeric_limits<double>::infinity();
-    for (const Primitive& b : boxes) clear = std::min(clear, CoreDistance(at(t), b).lower - at(t).radius);
-    closest = std::min(closest, clear);
-    if (clear > 2 * v * dt) {
-      t += clear / (2 * v);
-      continue;
+  for (const Primitive& b : boxes) {
+    const auto f = [&](double t) { return CoreDistance(at(t), b).distance - at(t).radius; };
+    double lo = 0, hi = stop;
+    for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+      const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+      if (f(m1) <= f(m2)) hi = m2;
+      else lo = m1;
     }
-    for (const Primitive& b : boxes) RC_ASSERT(!oracle::Within(at(t), b, v * dt / 2));
-    ++exact_checks;
-    t += dt;
+    const double t_min = 0.5 * (lo + hi);
+    closest = std::min(closest, f(t_min));
+    RC_ASSERT(!oracle::Within(at(t_min), b, v * (hi - lo) + 1e-12));
   }
   // At standstill the unextended shapes are apart, exactly.
   for (const Primitive& b : boxes) RC_ASSERT(!oracle::Within(at(stop), b, 0.0));
-  RC_CLASSIFY(exact_checks > 0, "decided by the oracle near contact");
   RC_CLASSIFY(closest < 0.004, "closest approach under 4 mm (buffer 15 mm)");
 }
 

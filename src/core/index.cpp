@@ -57,30 +57,34 @@ bool IsPowerOfTwo(double x) {
   return x > 0 && std::isfinite(x) && std::frexp(x, &e) == 0.5;
 }
 
-// A key for an unordered pair.
-std::uint64_t PairKey(PrimId a, PrimId b) {
-  const auto lo = static_cast<std::uint32_t>(std::min(a, b)), hi = static_cast<std::uint32_t>(std::max(a, b));
-  return (std::uint64_t{lo} << 32) | hi;
-}
 
 }  // namespace
 
-/// Compatible pairs as a sorted array of keys: O(log n) lookups, memory in
+/// Compatible pairs as each primitive's short list of partners: a lookup scans
+/// the shorter of the two lists (a link has two or three partners), memory in
 /// proportion to the pairs named (scales to many thousands of primitives,
 /// unlike the paper's dense matrix).
 class CompatibleSet {
  public:
   void Add(PrimId a, PrimId b) {
-    const std::uint64_t k = PairKey(a, b);
-    const auto it = std::lower_bound(keys_.begin(), keys_.end(), k);
-    if (it == keys_.end() || *it != k) keys_.insert(it, k);
+    if (Contains(a, b)) return;
+    const auto need = static_cast<std::size_t>(std::max(a, b)) + 1;
+    if (partners_.size() < need) partners_.resize(need);
+    partners_[a].push_back(b);
+    partners_[b].push_back(a);
   }
   [[nodiscard]] bool Contains(PrimId a, PrimId b) const {
-    return std::binary_search(keys_.begin(), keys_.end(), PairKey(a, b));
+    const auto n = static_cast<PrimId>(partners_.size());
+    if (a < 0 || b < 0 || a >= n || b >= n) return false;
+    const auto& pa = partners_[a];
+    const auto& pb = partners_[b];
+    const auto& shorter = pa.size() <= pb.size() ? pa : pb;
+    const PrimId other = pa.size() <= pb.size() ? b : a;
+    return std::find(shorter.begin(), shorter.end(), other) != shorter.end();
   }
 
  private:
-  std::vector<std::uint64_t> keys_;
+  std::vector<std::vector<PrimId>> partners_;
 };
 
 struct Index::Impl {

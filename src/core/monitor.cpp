@@ -77,11 +77,17 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   if (std::frexp(scene.edge_m, &e) != 0.5)
     return Error{scene.source + ": workspace.edge_m must be a power of two (e.g. 8 for a 6.35 m workspace), got " +
                  std::to_string(scene.edge_m)};
-  std::size_t nprims = scene.objects.size(), njoints = 0;
+  std::size_t nprims = scene.objects.size(), njoints = 0, nmoving = 0;
+  for (const auto& o : scene.objects) nmoving += o.movable ? 1 : 0;
   for (const auto& r : scene.robots) {
     njoints += r.joints.size();
-    for (const auto& l : r.links) nprims += l.primitives.size();
+    for (std::size_t l = 0; l < r.links.size(); ++l) {
+      nprims += r.links[l].primitives.size();
+      if (l > 0) nmoving += r.links[l].primitives.size();
+    }
   }
+  // Every reported pair has a moving member: at most m (n - m) + m (m - 1) / 2.
+  const std::size_t max_pairs = nmoving * (nprims - nmoving) + nmoving * (nmoving - 1) / 2;
   IndexConfig ic;
   ic.strategy = options.strategy;
   ic.optimizations = options.optimizations;
@@ -94,7 +100,7 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   ic.reserve_primitives = static_cast<int>(nprims) + 8;
   ic.reserve_nodes = std::max<int>(4096, static_cast<int>(nprims) * 64);
   ic.reserve_entries = std::max<int>(16384, static_cast<int>(nprims) * 256);
-  ic.reserve_pairs = std::max<int>(1024, static_cast<int>(nprims * nprims / 2));
+  ic.reserve_pairs = std::max<int>(1024, static_cast<int>(max_pairs));
   auto ix = Index::Create(ic);
   if (!ix) return Error{scene.source + ": " + ix.error().message};
 
@@ -166,7 +172,7 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   };
   for (const auto& [a, b] : scene.compatible) (void)s->index.SetCompatible(id_of(a), id_of(b));
   s->moves.reserve(s->prims.size());
-  s->events.reserve(s->prims.size() * s->prims.size() / 2 + 2 * s->prims.size() + njoints + 16);
+  s->events.reserve(max_pairs + 2 * s->prims.size() + njoints + 16);
   s->speed_flag.assign(s->prims.size(), ~std::uint64_t{0});
   Monitor m(std::move(s));
   for (const Attachment& a : scene.attachments) {

@@ -16,13 +16,24 @@ Pose PoseFromXyzRpy(const Vec3& xyz_m, const Vec3& rpy_rad) {
 }
 
 void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> X_WL) noexcept {
+  // X_WL[i+1] = X_WL[i] * X_PJ * M(q), composed as rotations and
+  // translations (a rigid transform's last row is known; a 4x4 product would
+  // spend half its work on it).
   X_WL[0] = robot.X_WB;
   for (std::size_t i = 0; i < robot.joints.size(); ++i) {
     const JointSpec& j = robot.joints[i];
-    Pose M = Pose::Identity();
-    if (j.type == JointType::kRevolute) M.linear() = Eigen::AngleAxisd(q[i], j.axis_J).toRotationMatrix();
-    else M.translation() = q[i] * j.axis_J;
-    X_WL[i + 1] = X_WL[i] * j.X_PJ * M;
+    const Pose& X_WP = X_WL[i];
+    const Mat3 R_WJ = X_WP.linear() * j.X_PJ.linear();
+    Vec3 p_WJ = X_WP.linear() * j.X_PJ.translation() + X_WP.translation();
+    Pose& X_WC = X_WL[i + 1];
+    X_WC.makeAffine();
+    if (j.type == JointType::kRevolute) {
+      X_WC.linear() = R_WJ * Eigen::AngleAxisd(q[i], j.axis_J).toRotationMatrix();
+    } else {
+      X_WC.linear() = R_WJ;
+      p_WJ += R_WJ * (q[i] * j.axis_J);
+    }
+    X_WC.translation() = p_WJ;
   }
 }
 

@@ -10,14 +10,16 @@
 
 namespace octoguard::detail {
 
+/// The fields the pair search reads for every candidate come first, within
+/// one 64-byte cache line; the shape follows.
 struct PrimRecord {
-  Primitive shape;        ///< extended shape (moving: + buffer)
   Aabb box;               ///< conservative bounds of `shape`
-  bool moving = false;
-  bool active = false;    ///< false once removed
   std::uint64_t moved_step = 0;    ///< step in which it last moved
   std::uint64_t tested_mark = 0;   ///< redundant-test elimination
+  bool moving = false;
+  bool active = false;    ///< false once removed
   std::uint64_t count_mark = 0;    ///< distinct counting (merges, validation)
+  Primitive shape;        ///< extended shape (moving: + buffer)
 };
 
 struct Table {

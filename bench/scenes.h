@@ -1,0 +1,47 @@
+// Scenes and motions the benchmark builds from the paper's workspace: the
+// crowded cell (four copies of the paper's pair of arms, 8 arms and 56 moving
+// links, with static primitives spread far from the arms or packed near them)
+// and the paper's Fig. 5 workspace (the arms, the front table, and primitives
+// added near the arms). Deterministic for a given seed.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "octoguard/scene.h"
+#include "octoguard/trace.h"
+
+namespace octoguard::bench {
+
+/// Joint samples in the monitor's joint order, one row per cycle, and the
+/// time of each row.
+struct Motion {
+  std::vector<std::vector<double>> q;
+  std::vector<double> time_s;
+};
+
+Motion FromTrace(const Trace& t);
+
+enum class Placement { kSpread, kPacked };
+const char* ToString(Placement p);
+
+/// `pairs` copies (1-4) of the paper's two arms, each pair shifted to its own
+/// corner of the workspace, plus `statics` small spheres and boxes: kSpread
+/// anywhere in the workspace but at least 0.15 m beyond every arm's reach,
+/// kPacked within the arms' reach. No table, floor or pedestal.
+Scene CrowdedScene(const Scene& paper, int pairs, int statics, Placement placement, std::uint32_t seed);
+
+/// Each pair of arms replays one paper task (pair k: task k mod 3, started
+/// 97 k rows late, holding its last row), `cycles` rows.
+Motion CrowdedMotion(const std::vector<Trace>& paper_tasks, int pairs, int cycles);
+
+/// The paper's two arms and front table (15 primitives) and `total - 15`
+/// small static spheres and boxes placed near the arms (within their reach,
+/// above the floor).
+Scene NearArmsScene(const Scene& paper, int total, std::uint32_t seed);
+
+/// The pair offsets CrowdedScene uses (for the text).
+std::string CrowdedLayout();
+
+}  // namespace octoguard::bench
