@@ -267,3 +267,50 @@ TEST_CASE("inflation rounds up and keeps the core", "[geometry]") {
   CHECK(p.Inflated(0.0).radius == p.radius);
   CHECK(q.IsWellFormed());
 }
+
+// MayIntersectCell decides most capsule and sphere cases with cheap tests
+// (an end of the core within r of the cell, the circumscribed ball, the core
+// point nearest the centre, separating axes core x face normal) before the
+// certified distance. Each has a margin far above the rounding, so it must
+// answer exactly as the certified test alone would.
+TEST_CASE("cell test: the cheap decisions answer as the certified test", "[geometry][cell]") {
+  const auto certified = [](const Primitive& p, const Cell& cell) {
+    return CoreDistance(p, CellAsBox(cell)).lower <= p.radius * (1.0 + 2.0 * kUnitRoundoff);
+  };
+  std::uint64_t x = 0x9e3779b97f4a7c15ull;
+  const auto uniform = [&x](double lo, double hi) {  // splitmix64: the same stream everywhere
+    x += 0x9e3779b97f4a7c15ull;
+    std::uint64_t z = x;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1p-53;
+  };
+  int meets = 0, misses = 0, disagreements = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double edge = std::ldexp(1.0, static_cast<int>(uniform(-5, 2)));
+    const Cell cell{Vec3::Constant(edge * std::floor(uniform(-4, 4))), edge};
+    const Vec3 centre = cell.lo + Vec3::Constant(0.5 * edge);
+    const double spread = edge * uniform(0.5, 2.5);
+    const Vec3 a = centre + spread * Vec3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+    const Vec3 b = i % 4 == 0 ? a : centre + spread * Vec3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+    const double r = edge * uniform(0.0, 0.6);
+    const Primitive p = i % 4 == 0 ? S(a.x(), a.y(), a.z(), r) : C(a, b, r);
+    const bool expected = certified(p, cell);
+    (expected ? meets : misses) += 1;
+    for (const bool prefilter : {true, false})
+      if (MayIntersectCell(p, cell, prefilter) != expected) ++disagreements;
+  }
+  INFO(meets << " meet, " << misses << " miss");
+  CHECK(meets > 40000);
+  CHECK(misses > 40000);
+  CHECK(disagreements == 0);
+  // Each cheap decision, by hand (unit cell).
+  const Cell unit{Vec3::Zero(), 1.0};
+  CHECK(MayIntersectCell(C(Vec3(1.2, 0.5, 0.5), Vec3(3, 0.5, 0.5), 0.25), unit));   // an end within r of a face
+  CHECK(MayIntersectCell(C(Vec3(-1, 0.5, 1.2), Vec3(2, 0.5, 1.2), 0.25), unit));    // the point nearest the centre
+  CHECK_FALSE(MayIntersectCell(C(Vec3(3, 3, 3), Vec3(4, 4, 4), 0.1), unit, false));  // beyond the circumscribed ball
+  // Passes the edge (1, 1, z) at 0.5/sqrt2 - r = 0.0536 m: the axis core x z separates.
+  CHECK_FALSE(MayIntersectCell(C(Vec3(2.5, 0, 0.5), Vec3(0, 2.5, 0.5), 0.3), unit));
+  CHECK_FALSE(MayIntersectCell(S(1.5, 1.5, 1.5, 0.8), unit));                        // sphere off the corner
+}

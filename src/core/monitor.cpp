@@ -45,6 +45,10 @@ struct Monitor::Impl {
   std::vector<Robot> robots;
   std::vector<Prim> prims;
   std::vector<Object> objects;
+  // The moving primitives and the movable objects, fixed at Create (only a
+  // movable object can be attached): the cycle visits these, not the
+  // thousands of static primitives a scene may hold.
+  std::vector<int> moving_prims, movable_objects;
   std::vector<std::string> joint_names, prim_names;
   std::vector<Move> moves;
   std::vector<MonitorEvent> events;
@@ -171,6 +175,10 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
     return static_cast<int>(std::find(s->prim_names.begin(), s->prim_names.end(), n) - s->prim_names.begin());
   };
   for (const auto& [a, b] : scene.compatible) (void)s->index.SetCompatible(id_of(a), id_of(b));
+  for (std::size_t i = 0; i < s->prims.size(); ++i)
+    if (s->prims[i].moving) s->moving_prims.push_back(static_cast<int>(i));
+  for (std::size_t o = 0; o < s->objects.size(); ++o)
+    if (s->objects[o].movable) s->movable_objects.push_back(static_cast<int>(o));
   s->moves.reserve(s->prims.size());
   s->events.reserve(max_pairs + 2 * s->prims.size() + njoints + 16);
   s->speed_flag.assign(s->prims.size(), ~std::uint64_t{0});
@@ -276,13 +284,15 @@ CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose>
     }
     if (s.objects[op.object].robot < 0) s.objects[op.object].X_WO = op.X_WO;
   }
-  for (Impl::Object& ob : s.objects)
+  for (const int o : s.movable_objects) {
+    Impl::Object& ob = s.objects[o];
     if (ob.robot >= 0) ob.X_WO = s.robots[ob.robot].X_WL[ob.link] * ob.X_LO;
+  }
 
   // New shapes, the speed check, and the moves.
-  for (std::size_t i = 0; i < s.prims.size(); ++i) {
+  for (const int pi : s.moving_prims) {
+    const auto i = static_cast<std::size_t>(pi);
     Impl::Prim& p = s.prims[i];
-    if (!p.moving) continue;
     const Pose& X = p.robot >= 0 ? s.robots[p.robot].X_WL[p.link] : s.objects[p.object].X_WO;
     const Primitive next = Transformed(p.shape_L, X);
     if (!first) {
