@@ -7,7 +7,7 @@
 // every ratio on the page comes from this one run.
 //
 //   octoguard_bench SCENARIO_DIR [--reps R] [--data DIR] [--shares FILE] [--quick]
-//   octoguard_bench SCENARIO_DIR --profile | --profile-crowded   (the octree alone, for callgrind)
+//   octoguard_bench SCENARIO_DIR --profile | --profile-moving | --profile-crowded   (the octree alone, for callgrind)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -211,6 +211,7 @@ std::FILE* OpenData(const std::string& dir, const std::string& name) {
 struct SceneResult {
   std::map<std::string, double> mean_us;  // method -> mean cycle time
   std::map<std::string, double> median_us, p99_us, p999_us, max_us, allocs;
+  std::map<std::string, double> worst_us;  // max over cycles of the cycle's fastest round (filters interrupts)
   std::map<std::string, Agreement> agreement;  // peer -> agreement
   long pairs_per_cycle_x1000 = 0;
 };
@@ -251,6 +252,7 @@ SceneResult RunScene(const Scene& scene, const std::vector<Motion>& motions, int
   }
   std::map<std::string, Times> pooled;
   std::map<std::string, std::vector<double>> round_means;
+  std::map<std::string, std::vector<double>> fastest;  // per cycle, the fastest round
   for (int round = 0; round < reps; ++round)
     for (const Method& m : ms) {
       const Times t = m.is_peer ? MeasurePeer(ps, m.make, motions, 1) : MeasureMonitor(scene, m.mo, motions, 1);
@@ -260,6 +262,9 @@ SceneResult RunScene(const Scene& scene, const std::vector<Motion>& motions, int
       p.cycles += t.cycles;
       p.counters.Add(t.counters);
       round_means[m.name].push_back(t.Mean());
+      std::vector<double>& f = fastest[m.name];
+      if (f.empty()) f = t.us;
+      for (std::size_t i = 0; i < f.size() && i < t.us.size(); ++i) f[i] = std::min(f[i], t.us[i]);
     }
   for (const Method& m : ms) {
     Times& t = pooled[m.name];
@@ -270,6 +275,7 @@ SceneResult RunScene(const Scene& scene, const std::vector<Motion>& motions, int
     res.p99_us[m.name] = t.Quantile(0.99);
     res.p999_us[m.name] = t.Quantile(0.999);
     res.max_us[m.name] = t.Quantile(1.0);
+    res.worst_us[m.name] = fastest[m.name].empty() ? 0 : *std::max_element(fastest[m.name].begin(), fastest[m.name].end());
     res.allocs[m.name] = static_cast<double>(t.allocations) / static_cast<double>(std::max(1L, t.cycles));
     if (m.name == "octree" && octree_times) *octree_times = t;
   }
@@ -296,7 +302,7 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   int reps = 5;
   std::string data_dir, shares_file;
-  bool quick = false, profile = false, profile_crowded = false;
+  bool quick = false, profile = false, profile_crowded = false, profile_moving = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
@@ -305,6 +311,7 @@ int main(int argc, char** argv) {
     else if (a == "--quick") quick = true;
     else if (a == "--profile") profile = true;
     else if (a == "--profile-crowded") profile_crowded = true;
+    else if (a == "--profile-moving") profile = profile_moving = true;
     else {
       std::fprintf(stderr, "octoguard_bench: unknown argument %s\n", a.c_str());
       return 2;
@@ -331,7 +338,8 @@ int main(int argc, char** argv) {
   if (profile) {  // what callgrind measures: the octree over the three tasks, twice
     long pairs = 0;
     for (int rep = 0; rep < 2; ++rep)
-      for (const Motion& m : tasks) {
+      for (const Motion& task : tasks) {
+        const Motion m = profile_moving ? Dithered(task) : task;
         auto mon = Monitor::Create(scene).value();
         for (std::size_t row = 0; row < m.q.size(); ++row) pairs += static_cast<long>(mon.Step(m.q[row], {}, m.time_s[row]).events.size());
       }
@@ -340,7 +348,7 @@ int main(int argc, char** argv) {
   }
   if (profile_crowded) {  // the crowded cell, 1 000 spread statics, 400 cycles
     const Scene sc = CrowdedScene(scene, 4, 1000, Placement::kSpread, 8000u);
-    const Motion mm = CrowdedMotion({traces[0], traces[2]}, 4, 400);
+    const Motion mm = Dithered(CrowdedMotion({traces[0], traces[2]}, 4, 400));
     auto mon = Monitor::Create(sc).value();
     long events = 0;
     for (std::size_t row = 0; row < mm.q.size(); ++row) events += static_cast<long>(mon.Step(mm.q[row], {}, mm.time_s[row]).events.size());
@@ -357,26 +365,45 @@ int main(int argc, char** argv) {
       "the 3 150 cycles of tasks 1-3. %d rounds; each round runs every method once to warm up and once timed, so a burst "
       "of load on this shared machine hits all alike. *mean* is the median over rounds of the round's mean; the "
       "quantiles pool every timed cycle.\n\n", reps);
-  Out("| method | mean us | median us | p99 us | p99.9 us | max us | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|\n");
+  Out("| method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Method& m : Methods(true)) {
     if (!paper.mean_us.count(m.name)) continue;
-    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", m.name.c_str(), paper.mean_us[m.name], paper.median_us[m.name],
-        paper.p99_us[m.name], paper.p999_us[m.name], paper.max_us[m.name], paper.mean_us[m.name] / paper.mean_us["octree"],
-        paper.allocs[m.name]);
+    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", m.name.c_str(), paper.mean_us[m.name], paper.median_us[m.name],
+        paper.p99_us[m.name], paper.p999_us[m.name], paper.max_us[m.name], paper.worst_us[m.name],
+        paper.mean_us[m.name] / paper.mean_us["octree"], paper.allocs[m.name]);
   }
+  Out("\n*max* is the slowest timed cycle of any round; on this shared virtual machine it is set by interrupts and "
+      "preemption (every method shows tens of microseconds). *worst cycle* is the slowest cycle after taking, for each "
+      "cycle, its fastest round: the cost of the most expensive cycle itself.\n");
   {
     const double c = static_cast<double>(octree_paper.cycles);
     Out("\nPer cycle the octree made %.1f primitive-primitive tests and %.1f primitive-node tests.\n",
         static_cast<double>(octree_paper.counters.prim_prim_tests) / c, static_cast<double>(octree_paper.counters.prim_node_tests) / c);
   }
-  Out("\n### Per task\n\n| task | cycles | method | mean us | median us | p99 us | p99.9 us | max us |\n|---|---|---|---|---|---|---|---|\n");
+  Out("\n### Per task\n\n| task | cycles | method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us |\n|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     SceneResult r = RunScene(scene, {tasks[k]}, reps, true);
     for (const Method& m : Methods(true)) {
       if (!r.mean_us.count(m.name)) continue;
-      Out("| task%zu | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", k + 1, tasks[k].q.size(), m.name.c_str(), r.mean_us[m.name],
-          r.median_us[m.name], r.p99_us[m.name], r.p999_us[m.name], r.max_us[m.name]);
+      Out("| task%zu | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", k + 1, tasks[k].q.size(), m.name.c_str(), r.mean_us[m.name],
+          r.median_us[m.name], r.p99_us[m.name], r.p999_us[m.name], r.max_us[m.name], r.worst_us[m.name]);
     }
+  }
+
+  // 1b. Every link moving every cycle.
+  std::vector<Motion> dithered;
+  for (const Motion& m : tasks) dithered.push_back(Dithered(m));
+  SceneResult paper_moving = RunScene(scene, dithered, reps, true);
+  Out("\n### Every link moving every cycle\n\nIn the paper's tasks most links stand still in most cycles (one arm waits "
+      "while the other works), and octoguard carries the pairs of an unchanged primitive instead of retesting it "
+      "(`carry_unchanged`). The same tasks with every joint offset by +-1 nrad on alternate cycles make every link "
+      "change every cycle, which defeats that; this is the cost when both arms move.\n\n"
+      "| method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const Method& m : Methods(true)) {
+    if (!paper_moving.mean_us.count(m.name)) continue;
+    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", m.name.c_str(), paper_moving.mean_us[m.name],
+        paper_moving.median_us[m.name], paper_moving.p99_us[m.name], paper_moving.p999_us[m.name], paper_moving.max_us[m.name],
+        paper_moving.worst_us[m.name], paper_moving.mean_us[m.name] / paper_moving.mean_us["octree"], paper_moving.allocs[m.name]);
   }
 
   // 2. Agreement with the peers, before any peer time is believed.
@@ -385,6 +412,7 @@ int main(int argc, char** argv) {
     std::string saved;
     std::swap(saved, g_out);
     AgreementTable("paper workspace, tasks 1-3", paper);
+    AgreementTable("paper workspace, tasks 1-3, every link moving", paper_moving);
     agreement += g_out;
     std::swap(saved, g_out);
   }
@@ -525,7 +553,8 @@ int main(int argc, char** argv) {
     for (const Ab& ab : {Ab{"redundant-test elimination", &Optimizations::redundant_test_elimination, "4 %"},
                          Ab{"direction filter", &Optimizations::direction_filter, "8 %"},
                          Ab{"inside-node check", &Optimizations::inside_node_check, "13 %"},
-                         Ab{"bounding-box prefilter", &Optimizations::bbox_prefilter, "80 %"}}) {
+                         Ab{"bounding-box prefilter", &Optimizations::bbox_prefilter, "80 %"},
+                         Ab{"carrying unchanged primitives' pairs", &Optimizations::carry_unchanged, "(not in the paper)"}}) {
       MonitorOptions mo;
       mo.optimizations.*ab.flag = false;
       const double mean = MeasureMonitor(scene, mo, tasks, reps).Mean();
@@ -540,12 +569,13 @@ int main(int argc, char** argv) {
   std::map<std::string, std::map<int, SceneResult>> crowded;  // placement -> statics -> result
   const std::vector<int> static_counts = quick ? std::vector<int>{0, 1000, 10000} : std::vector<int>{0, 1000, 2500, 5000, 10000};
   Out("\n## The crowded cell: 8 arms (56 moving links) and static primitives\n\n"
-      "Layout: %s. Each pair replays task 1 or task 3 of the paper (pair k starts 97 k rows late), %d cycles, %d "
-      "repetitions timed. Static primitives are spheres and boxes of 2-6 cm, *spread* through the workspace but at least "
+      "Layout: %s. Each pair replays task 1 or task 3 of the paper (pair k starts 97 k rows late), with the +-1 nrad "
+      "dither so that every link changes every cycle (the worst case for octoguard), %d cycles, %d "
+      "rounds. Static primitives are spheres and boxes of 2-6 cm, *spread* through the workspace but at least "
       "0.15 m beyond every arm's reach, or *packed* within the arms' reach.\n\n![statics](bench/statics.svg)\n\n",
       CrowdedLayout().c_str(), crowded_cycles, sub);
   {
-    const Motion motion = CrowdedMotion(long_tasks, 4, crowded_cycles);
+    const Motion motion = Dithered(CrowdedMotion(long_tasks, 4, crowded_cycles));
     std::vector<Method> ms = Methods(false);
     Out("| placement | statics |");
     for (const Method& m : ms) Out(" %s us |", m.name.c_str());
@@ -617,7 +647,7 @@ int main(int argc, char** argv) {
     std::string ag_m;
     for (int pairs = 1; pairs <= 4; ++pairs) {
       const Scene sc = CrowdedScene(scene, pairs, 1000, Placement::kSpread, 8000u);
-      const Motion mm = CrowdedMotion(long_tasks, pairs, crowded_cycles);
+      const Motion mm = Dithered(CrowdedMotion(long_tasks, pairs, crowded_cycles));
       SceneResult r = RunScene(sc, {mm}, sub, false);
       xm.push_back(14.0 * pairs);
       Out("| %d |", 14 * pairs);
@@ -673,7 +703,6 @@ int main(int argc, char** argv) {
       "octoguard reports a pair whose certified lower bound reaches the buffer).\n\n%s", agreement.c_str());
 
   // The page: summary first.
-  const double oct_med = paper.median_us["octree"], oct_max = paper.max_us["octree"];
   std::printf("# Benchmarks\n\nGenerated by `scripts/bench.sh` (`octoguard_bench scenarios/paper --reps %d%s`); every number "
               "on this page comes from one run.\n\n", reps, quick ? " --quick" : "");
   std::printf("Machine: %s. Wall-clock time per cycle, measured with `steady_clock` around each call; the first repetition "
@@ -686,27 +715,35 @@ int main(int argc, char** argv) {
     std::snprintf(b, sizeof b, "missed (x%.1f)", by);
     return std::string(b);
   };
-  std::printf("| paper workspace: median cycle about 1 us | %.2f us | %s |\n", oct_med, verdict(oct_med <= 1.5, oct_med / 1.0).c_str());
-  std::printf("| paper workspace: max cycle under 10 us | %.2f us | %s |\n", oct_max, verdict(oct_max < 10, oct_max / 10).c_str());
-  if (paper.mean_us.count("FCL")) {
-    const double r = paper.mean_us["FCL"] / paper.mean_us["octree"];
-    std::printf("| paper workspace: at least 5x faster than FCL | FCL / octree = %.2f (means) | %s |\n", r, verdict(r >= 5, 5 / r).c_str());
+  for (SceneResult* r : {&paper, &paper_moving}) {
+    const char* what = r == &paper ? "tasks as recorded" : "every link moving";
+    const double med = r->median_us["octree"], p99 = r->p99_us["octree"], mx = r->worst_us["octree"];
+    std::printf("| paper workspace, %s: median cycle about 1 us | %.2f us (p99 %.2f us) | %s |\n", what, med, p99,
+                verdict(med <= 1.5, med / 1.0).c_str());
+    std::printf("| paper workspace, %s: max cycle under 10 us | worst cycle %.2f us; raw max %.2f us (naive's raw max %.2f us: interrupts) | %s |\n",
+                what, mx, r->max_us["octree"], r->max_us["naive"], verdict(mx < 10, mx / 10).c_str());
+    if (r->mean_us.count("FCL")) {
+      const double x = r->mean_us["FCL"] / r->mean_us["octree"];
+      std::printf("| paper workspace, %s: at least 5x faster than FCL | FCL / octree = %.2f (means) | %s |\n", what, x,
+                  verdict(x >= 5, 5 / x).c_str());
+    }
+    if (r->mean_us.count("Bullet"))
+      std::printf("| (paper workspace, %s: Bullet, for reference) | Bullet / octree = %.2f | - |\n", what,
+                  r->mean_us["Bullet"] / r->mean_us["octree"]);
+    const double x = r->mean_us["naive"] / r->mean_us["octree"];
+    std::printf("| paper workspace, %s: ahead of naive at 35 primitives | naive / octree = %.2f | %s |\n", what, x,
+                verdict(x > 1, 1 / x).c_str());
   }
-  if (paper.mean_us.count("Bullet"))
-    std::printf("| (paper workspace: Bullet, for reference) | Bullet / octree = %.2f | - |\n", paper.mean_us["Bullet"] / paper.mean_us["octree"]);
-  {
-    const double r = paper.mean_us["naive"] / paper.mean_us["octree"];
-    std::printf("| paper workspace: ahead of naive at 35 primitives | naive / octree = %.2f | %s |\n", r, verdict(r > 1, 1 / r).c_str());
-    std::printf("| crossover with naive reported (paper: ahead at 15) | %s | %s |\n",
-                crossover > 0 ? ("ahead from " + std::to_string(static_cast<int>(crossover)) + " primitives").c_str() : "not ahead up to 600",
-                crossover > 0 && crossover <= 15 ? "as the paper" : "later than the paper");
-  }
+  std::printf("| crossover with naive reported (paper: ahead at 15) | %s | %s |\n",
+              crossover > 0 ? ("ahead from " + std::to_string(static_cast<int>(crossover)) + " primitives (tasks as recorded)").c_str()
+                            : "not ahead up to 600",
+              crossover > 0 && crossover <= 15 ? "as the paper" : "later than the paper");
   for (const char* pl : {"spread", "packed"}) {
     SceneResult& r = crowded[pl][static_counts.back()];
     for (const char* peer : {"FCL", "Bullet"}) {
       if (!r.mean_us.count(peer)) continue;
       const double x = r.mean_us[peer] / r.mean_us["octree"];
-      std::printf("| crowded, %d statics %s: at least 3x faster than %s | %s / octree = %.2f | %s |\n", static_counts.back(), pl, peer,
+      std::printf("| crowded, %d statics %s, every link moving: at least 3x faster than %s | %s / octree = %.2f | %s |\n", static_counts.back(), pl, peer,
                   peer, x, verdict(x >= 3, 3 / x).c_str());
     }
   }

@@ -127,6 +127,13 @@ Motion CrowdedMotion(const std::vector<Trace>& paper_tasks, int pairs, int cycle
   return m;
 }
 
+Motion Dithered(const Motion& m, double amp) {
+  Motion d = m;
+  for (std::size_t row = 0; row < d.q.size(); ++row)
+    for (double& v : d.q[row]) v += row % 2 ? amp : -amp;
+  return d;
+}
+
 Scene NearArmsScene(const Scene& paper, int total, std::uint32_t seed) {
   Scene s = paper;
   s.source = "paper arms + primitives near them";

@@ -41,6 +41,12 @@ Motion CrowdedMotion(const std::vector<Trace>& paper_tasks, int pairs, int cycle
 /// above the floor).
 Scene NearArmsScene(const Scene& paper, int total, std::uint32_t seed);
 
+/// Every joint offset by +-amp rad on alternate rows, so that every link
+/// changes every cycle (no primitive's pairs can be carried): the cost when
+/// every arm moves. 1e-9 rad moves a point 1.9 m out by 2 nm, far inside the
+/// speed check's tolerance.
+Motion Dithered(const Motion& m, double amp = 1e-9);
+
 /// The pair offsets CrowdedScene uses (for the text).
 std::string CrowdedLayout();
 

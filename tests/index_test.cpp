@@ -309,7 +309,8 @@ struct Run {
 
 // Builds one seeded world in every strategy, drives them with the same moves,
 // and checks agreement and validity at every step.
-void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* total_pairs, long* events) {
+void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* total_pairs, long* events,
+                     long* unchanged_seen) {
   std::mt19937_64 rng(seed);
   IndexConfig base;
   base.origin_m = Vec3::Constant(-4);
@@ -335,7 +336,14 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
       c.optimizations.direction_filter = rng() % 2;
       c.optimizations.inside_node_check = rng() % 2;
       c.optimizations.bbox_prefilter = rng() % 2;
+      c.optimizations.carry_unchanged = rng() % 2;
     }
+    ix.push_back(Index::Create(c).value());
+  }
+  {  // the reference: naive with every optimization off (no carried pairs)
+    IndexConfig c = base;
+    c.strategy = Strategy::kNaive;
+    c.optimizations = Optimizations{false, false, false, false, false};
     ix.push_back(Index::Create(c).value());
   }
   std::vector<Primitive> shapes;
@@ -350,9 +358,10 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
   for (int t = 0; t < steps; ++t) {
     std::vector<Move> moves;
     for (int i = 0; i < w.moving; ++i) {
-      if (rng() % 5 == 0) continue;  // not every primitive moves every step
-      shapes[i] = testing::Step(rng, shapes[i], base.min_edge_m * step_scale, w.extent_m);
-      moves.push_back({i, shapes[i]});
+      const auto what = rng() % 5;
+      if (what == 0) continue;  // not every primitive is listed every step
+      if (what > 1) shapes[i] = testing::Step(rng, shapes[i], base.min_edge_m * step_scale, w.extent_m);
+      moves.push_back({i, shapes[i]});  // what == 1: listed, unchanged (its pairs may be carried)
     }
     std::vector<std::pair<PrimId, PrimId>> ref;
     for (std::size_t s = 0; s < ix.size(); ++s) {
@@ -367,6 +376,7 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
       }
       if (s == 0) ref = got;
       else REQUIRE(got == ref);
+      if (s == 0) *unchanged_seen += static_cast<long>(r.counters.unchanged);
     }
     *total_pairs += static_cast<long>(ref.size());
   }
@@ -375,24 +385,60 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
 }  // namespace
 
 TEST_CASE("X1 X2: every strategy reports the same pairs as naive, Validate after every step", "[index][differential]") {
-  long pairs = 0, events = 0;
+  long pairs = 0, events = 0, unchanged = 0;
   int cycles = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    DifferentialRun(seed, 150, 1.0, &pairs, &events);
+    DifferentialRun(seed, 150, 1.0, &pairs, &events, &unchanged);
     cycles += 150;
   }
-  WARN("differential: " << cycles << " cycles x 5 strategies, " << pairs << " imminent pairs, " << events << " speed events");
+  WARN("differential: " << cycles << " cycles x 5 strategies and a reference without optimizations, " << pairs
+       << " imminent pairs, " << events << " speed events, " << unchanged << " unchanged primitives carried (octree)");
+  CHECK(unchanged > 1000);  // carried pairs are exercised
   CHECK(cycles >= 6000);
   CHECK(pairs > 2000);  // the worlds are not trivially empty
   CHECK(events == 0);  // within the bound: no speed events
 }
 
 TEST_CASE("X4: beyond the speed bound the violation is reported and nothing is missed", "[index][differential]") {
-  long pairs = 0, events = 0;
-  for (std::uint64_t seed = 101; seed <= 112; ++seed) DifferentialRun(seed, 60, 3.0, &pairs, &events);
+  long pairs = 0, events = 0, unchanged = 0;
+  for (std::uint64_t seed = 101; seed <= 112; ++seed) DifferentialRun(seed, 60, 3.0, &pairs, &events, &unchanged);
   WARN("beyond the bound: 720 cycles x 5 strategies, " << pairs << " imminent pairs, " << events << " speed events");
   CHECK(events > 0);
   CHECK(pairs > 20);
+}
+
+TEST_CASE("carried pairs: an unchanged primitive keeps its pairs, and a set-up change is seen", "[index]") {
+  using P = std::vector<std::pair<PrimId, PrimId>>;
+  for (Strategy st : kAllStrategies) {
+    INFO(ToString(st));
+    auto ix = Index::Create(SmallConfig(st, 2)).value();
+    const Primitive m = Sph(1, 1, 1, 0.3);
+    REQUIRE(ix.Add(m, Mobility::kMoving).ok());                     // 0
+    REQUIRE(ix.Add(Sph(1.5, 1, 1, 0.3), Mobility::kStatic).ok());   // 1: overlaps 0
+    REQUIRE(ix.Add(Sph(3, 3, 3, 0.3), Mobility::kStatic).ok());     // 2: far
+    const Move hold{0, m};
+    CHECK(Pairs(ix.Step({&hold, 1})) == P{{0, 1}});
+    StepReport r = ix.Step({&hold, 1});
+    CHECK(r.counters.unchanged == 1);  // carried, not retested
+    CHECK(r.counters.prim_prim_tests == 0);
+    CHECK(Pairs(r) == P{{0, 1}});
+    // Not listed: no pair reported (only listed primitives report).
+    CHECK(Pairs(ix.Step({})).empty());
+    // Listed again after a gap: tested afresh, not carried.
+    r = ix.Step({&hold, 1});
+    CHECK(r.counters.unchanged == 0);
+    CHECK(Pairs(r) == P{{0, 1}});
+    // A static added next to the unchanged primitive is found.
+    REQUIRE(ix.Add(Sph(0.6, 1, 1, 0.2), Mobility::kStatic).ok());   // 3
+    CHECK(Pairs(ix.Step({&hold, 1})) == P{{0, 1}, {0, 3}});
+    CHECK(Pairs(ix.Step({&hold, 1})) == P{{0, 1}, {0, 3}});
+    // A pair made compatible disappears at once; a removed primitive too.
+    REQUIRE(ix.SetCompatible(0, 1).ok());
+    CHECK(Pairs(ix.Step({&hold, 1})) == P{{0, 3}});
+    REQUIRE(ix.Remove(3).ok());
+    CHECK(Pairs(ix.Step({&hold, 1})).empty());
+    CHECK(Why(ix).empty());
+  }
 }
 
 TEST_CASE("X5: the same input gives the same report stream", "[index]") {

@@ -60,6 +60,11 @@ struct Optimizations {
   bool direction_filter = true;            ///< only neighbours the primitive reaches towards
   bool inside_node_check = true;           ///< no neighbour search when inside one leaf
   bool bbox_prefilter = true;              ///< bounding-box rejection before exact tests
+  /// A listed primitive whose extended shape is bit-for-bit the one of the
+  /// previous step (it was listed then too) is neither updated nor retested:
+  /// its pairs with other unchanged primitives are carried from that step's
+  /// report, which held them. Same report, less work when arms stand still.
+  bool carry_unchanged = true;
 };
 
 struct IndexConfig {
@@ -90,6 +95,7 @@ struct Counters {
   std::uint64_t splits = 0;
   std::uint64_t merges = 0;
   std::uint64_t reinsertions = 0;      ///< full re-insertions (guard, strategy)
+  std::uint64_t unchanged = 0;         ///< listed but unchanged: pairs carried (carry_unchanged)
   std::uint64_t capacity_growths = 0;  ///< slow path: a reserved pool had to grow
   void Add(const Counters& o) noexcept;
 };

@@ -47,10 +47,16 @@ void Counters::Add(const Counters& o) noexcept {
   splits += o.splits;
   merges += o.merges;
   reinsertions += o.reinsertions;
+  unchanged += o.unchanged;
   capacity_growths += o.capacity_growths;
 }
 
 namespace {
+
+// Bit-for-bit the same primitive (a carried primitive must not have moved at all).
+bool SameShape(const Primitive& x, const Primitive& y) {
+  return x.kind == y.kind && x.a == y.a && x.b == y.b && x.R == y.R && x.half == y.half && x.radius == y.radius;
+}
 
 bool IsPowerOfTwo(double x) {
   int e = 0;
@@ -95,7 +101,10 @@ struct Index::Impl {
   CompatibleSet compatible;
   Cell root;
   int max_depth = 0;
-  std::vector<PairHit> pairs;
+  std::vector<PairHit> pairs;       // this step's report
+  std::vector<PairHit> prev_pairs;  // the previous step's report (carry_unchanged)
+  std::vector<PairHit> merged;      // scratch for merging carried and fresh pairs
+  std::uint64_t invalidated_at = 0; // step_no when the set-up last changed (no carry across it)
   std::vector<IndexEvent> events;
   // A validated move, committed to the table only when its own structure
   // update runs, so that each update sees every other primitive where the
@@ -207,6 +216,8 @@ Result<Index> Index::Create(const IndexConfig& c) {
   impl->table.opt = c.optimizations;
   impl->table.prims.reserve(c.reserve_primitives);
   impl->pairs.reserve(c.reserve_pairs);
+  impl->prev_pairs.reserve(c.reserve_pairs);
+  impl->merged.reserve(c.reserve_pairs);
   impl->events.reserve(c.reserve_primitives + 16);
   impl->movers.reserve(c.reserve_primitives);
   impl->tree.Init(&impl->table, c.origin_m, c.root_edge_m, impl->max_depth, c.split_threshold, c.reserve_nodes,
@@ -229,6 +240,7 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
   if (!AabbInsideCell(r.box, s.root))
     return Error{"primitive (extended) is not inside the workspace cube: enlarge root_edge_m or move origin_m"};
   const auto id = static_cast<PrimId>(s.table.prims.size());
+  s.invalidated_at = s.step_no;
   s.step = Counters{};
   s.table.prims.push_back(r);
   s.tree.EnsurePrims(id + 1);
@@ -242,12 +254,14 @@ Result<bool> Index::SetCompatible(PrimId a, PrimId b) {
   const int n = NumPrimitives();
   if (a < 0 || b < 0 || a >= n || b >= n || a == b) return Error{"compatible pair names an unknown primitive"};
   impl_->compatible.Add(a, b);
+  impl_->invalidated_at = impl_->step_no;
   return true;
 }
 
 Result<bool> Index::Remove(PrimId id) {
   Impl& s = *impl_;
   if (id < 0 || id >= NumPrimitives() || !s.table.prims[id].active) return Error{"no such primitive to remove"};
+  s.invalidated_at = s.step_no;
   s.step = Counters{};
   s.RemoveFromStructure(id);
   s.table.prims[id].active = false;
@@ -259,6 +273,7 @@ Result<bool> Index::SetSplitThreshold(int n) {
   Impl& s = *impl_;
   if (n < 1) return Error{"split_threshold (N) must be >= 1"};
   s.cfg.split_threshold = n;
+  s.invalidated_at = s.step_no;
   s.tree.SetSplitThreshold(n);
   if (s.UsesTree()) {
     s.tree.Clear();
@@ -272,7 +287,9 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
   Impl& s = *impl_;
   ++s.step_no;
   s.step = Counters{};
+  std::swap(s.pairs, s.prev_pairs);  // keep the previous report for carried pairs
   s.pairs.clear();
+  const bool may_carry = s.cfg.optimizations.carry_unchanged && s.step_no - 1 > s.invalidated_at;
   s.events.clear();
   s.movers.clear();
   const double bound = s.cfg.min_edge_m * (1.0 - 1e-12);
@@ -281,13 +298,21 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
   for (const Move& mv : moves) {
     const PrimId id = mv.id;
     if (id < 0 || id >= NumPrimitives() || !s.table.prims[id].active || !s.table.prims[id].moving ||
-        s.table.prims[id].moved_step == s.step_no || !mv.shape.IsWellFormed() ||
+        s.table.prims[id].listed_step == s.step_no || !mv.shape.IsWellFormed() ||
         mv.shape.kind != s.table.prims[id].shape.kind) {
       s.Push(s.events, IndexEvent{EventKind::kBadInput, id, 0.0, 0.0});
       continue;
     }
     detail::PrimRecord& r = s.table.prims[id];
     const Primitive ext = mv.shape.Inflated(s.cfg.buffer_m);
+    const bool listed_before = r.listed_step + 1 == s.step_no;
+    r.listed_step = s.step_no;
+    if (may_carry && listed_before && SameShape(ext, r.shape)) {
+      ++s.step.unchanged;
+      if (!AabbInsideCell(r.box, s.root))
+        s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});
+      continue;
+    }
     const double disp = Displacement(r.shape, ext);
     r.moved_step = s.step_no;
     if (disp > bound && s.cfg.speed_guard)
@@ -338,8 +363,24 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     case Strategy::kGrid: incremental(s.grid, s.grid.cell_edge() * (1.0 - 1e-12)); break;
   }
 
-  // 3. The pairs.
+  // 3. The pairs: fresh ones for the changed primitives; carried ones (both
+  // members unchanged, one of them listed) from the previous report, which
+  // held every pair of a primitive listed then. The two sets are disjoint.
   s.CollectPairs();
+  if (s.step.unchanged > 0) {
+    s.merged.clear();
+    auto fresh = s.pairs.begin();
+    const auto& prims = s.table.prims;
+    for (const PairHit& h : s.prev_pairs) {
+      const detail::PrimRecord &ra = prims[h.a], &rb = prims[h.b];
+      if (ra.moved_step == s.step_no || rb.moved_step == s.step_no || !ra.active || !rb.active) continue;
+      if (ra.listed_step != s.step_no && rb.listed_step != s.step_no) continue;
+      for (; fresh != s.pairs.end() && (fresh->a < h.a || (fresh->a == h.a && fresh->b < h.b)); ++fresh) s.Push(s.merged, *fresh);
+      s.Push(s.merged, h);
+    }
+    for (; fresh != s.pairs.end(); ++fresh) s.Push(s.merged, *fresh);
+    std::swap(s.pairs, s.merged);
+  }
   s.totals.Add(s.step);
   return StepReport{std::span<const PairHit>(s.pairs), std::span<const IndexEvent>(s.events), s.step};
 }

@@ -14,11 +14,12 @@ namespace octoguard::detail {
 /// one 64-byte cache line; the shape follows.
 struct PrimRecord {
   Aabb box;               ///< conservative bounds of `shape`
-  std::uint64_t moved_step = 0;    ///< step in which it last moved
+  std::uint64_t moved_step = 0;    ///< step in which it last moved (changed)
   std::uint64_t tested_mark = 0;   ///< redundant-test elimination
   bool moving = false;
   bool active = false;    ///< false once removed
   std::uint64_t count_mark = 0;    ///< distinct counting (merges, validation)
+  std::uint64_t listed_step = 0;   ///< step in which it was last listed in the moves
   Primitive shape;        ///< extended shape (moving: + buffer)
 };
 
