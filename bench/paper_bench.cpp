@@ -212,6 +212,7 @@ struct SceneResult {
   std::map<std::string, double> mean_us;  // method -> mean cycle time
   std::map<std::string, double> median_us, p99_us, p999_us, max_us, allocs;
   std::map<std::string, double> worst_us;  // max over cycles of the cycle's fastest round (filters interrupts)
+  std::map<std::string, double> worst_steady_us;  // the same without each motion's first cycle (initial placement)
   std::map<std::string, Agreement> agreement;  // peer -> agreement
   long pairs_per_cycle_x1000 = 0;
 };
@@ -276,17 +277,29 @@ SceneResult RunScene(const Scene& scene, const std::vector<Motion>& motions, int
     res.p999_us[m.name] = t.Quantile(0.999);
     res.max_us[m.name] = t.Quantile(1.0);
     res.worst_us[m.name] = fastest[m.name].empty() ? 0 : *std::max_element(fastest[m.name].begin(), fastest[m.name].end());
+    double steady = 0;
+    std::size_t start = 0;
+    for (const Motion& mo : motions) {
+      for (std::size_t i = start + 1; i < start + mo.q.size() && i < fastest[m.name].size(); ++i) steady = std::max(steady, fastest[m.name][i]);
+      start += mo.q.size();
+    }
+    res.worst_steady_us[m.name] = steady;
     res.allocs[m.name] = static_cast<double>(t.allocations) / static_cast<double>(std::max(1L, t.cycles));
     if (m.name == "octree" && octree_times) *octree_times = t;
   }
   return res;
 }
 
+long g_compared = 0, g_different = 0;  // scenes x peers compared, and those not the same
+
 void AgreementTable(const std::string& what, const SceneResult& r) {
-  for (const auto& [peer, ag] : r.agreement)
+  for (const auto& [peer, ag] : r.agreement) {
+    ++g_compared;
+    if (!ag.Same()) ++g_different;
     Out("| %s | %s | %ld | %ld | %ld | %ld | %ld | %ld | %.2g | %s |\n", what.c_str(), peer.c_str(), ag.cycles, ag.identical,
         ag.pairs, ag.only_octoguard, ag.only_peer, ag.boundary, ag.worst_m,
         ag.Same() ? "same pairs" : (ag.boundary == ag.only_octoguard + ag.only_peer ? "boundary only" : "DIFFERENT"));
+  }
 }
 const char* kAgreementHeader =
     "| scene | peer | cycles | identical cycles | octoguard pairs | only octoguard | only peer | at boundary (1 um) | worst "
@@ -365,11 +378,11 @@ int main(int argc, char** argv) {
       "the 3 150 cycles of tasks 1-3. %d rounds; each round runs every method once to warm up and once timed, so a burst "
       "of load on this shared machine hits all alike. *mean* is the median over rounds of the round's mean; the "
       "quantiles pool every timed cycle.\n\n", reps);
-  Out("| method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|\n");
+  Out("| method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us (after the first) | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Method& m : Methods(true)) {
     if (!paper.mean_us.count(m.name)) continue;
-    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", m.name.c_str(), paper.mean_us[m.name], paper.median_us[m.name],
-        paper.p99_us[m.name], paper.p999_us[m.name], paper.max_us[m.name], paper.worst_us[m.name],
+    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f (%.2f) | %.2f | %.3f |\n", m.name.c_str(), paper.mean_us[m.name], paper.median_us[m.name],
+        paper.p99_us[m.name], paper.p999_us[m.name], paper.max_us[m.name], paper.worst_us[m.name], paper.worst_steady_us[m.name],
         paper.mean_us[m.name] / paper.mean_us["octree"], paper.allocs[m.name]);
   }
   Out("\n*max* is the slowest timed cycle of any round; on this shared virtual machine it is set by interrupts and "
@@ -398,12 +411,12 @@ int main(int argc, char** argv) {
       "while the other works), and octoguard carries the pairs of an unchanged primitive instead of retesting it "
       "(`carry_unchanged`). The same tasks with every joint offset by +-1 nrad on alternate cycles make every link "
       "change every cycle, which defeats that; this is the cost when both arms move.\n\n"
-      "| method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|\n");
+      "| method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us (after the first) | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Method& m : Methods(true)) {
     if (!paper_moving.mean_us.count(m.name)) continue;
-    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", m.name.c_str(), paper_moving.mean_us[m.name],
+    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f (%.2f) | %.2f | %.3f |\n", m.name.c_str(), paper_moving.mean_us[m.name],
         paper_moving.median_us[m.name], paper_moving.p99_us[m.name], paper_moving.p999_us[m.name], paper_moving.max_us[m.name],
-        paper_moving.worst_us[m.name], paper_moving.mean_us[m.name] / paper_moving.mean_us["octree"], paper_moving.allocs[m.name]);
+        paper_moving.worst_us[m.name], paper_moving.worst_steady_us[m.name], paper_moving.mean_us[m.name] / paper_moving.mean_us["octree"], paper_moving.allocs[m.name]);
   }
 
   // 2. Agreement with the peers, before any peer time is believed.
@@ -451,14 +464,14 @@ int main(int argc, char** argv) {
   }
 
   // 4. Fig. 4: N.
-  Out("\n## Cycle time against N (the paper's Fig. 4), octree, tasks 1-3\n\n![Fig. 4](bench/fig4.svg)\n\n| N | mean us | vs N = 10 |\n|---|---|---|\n");
+  Out("\n## Cycle time against N (the paper's Fig. 4), octree, tasks 1-3 with every link moving\n\n![Fig. 4](bench/fig4.svg)\n\n| N | mean us | vs N = 10 |\n|---|---|---|\n");
   {
     std::vector<std::pair<int, double>> rows;
     double at10 = 0;
     for (int n : {1, 2, 3, 5, 7, 10, 15, 20, 30, 40}) {
       Scene sc = scene;
       sc.split_threshold = n;
-      const double mean = MeasureMonitor(sc, {}, tasks, n <= 2 ? 1 : sub).Mean();
+      const double mean = MeasureMonitor(sc, {}, dithered, n <= 2 ? 1 : sub).Mean();
       if (n == 10) at10 = mean;
       rows.emplace_back(n, mean);
     }
@@ -472,7 +485,7 @@ int main(int argc, char** argv) {
 
   // 5. Fig. 5: primitives added near the arms.
   double crossover = -1;
-  Out("\n## Octree against naive as primitives are added near the arms (the paper's Fig. 5), task 3\n\n"
+  Out("\n## Octree against naive as primitives are added near the arms (the paper's Fig. 5), task 3 with every link moving\n\n"
       "The paper's two arms and the front table top (15 primitives), then small static spheres and boxes placed within "
       "the arms' reach, up to 600 primitives in all.\n\n![Fig. 5](bench/fig5.svg)\n\n");
   {
@@ -488,7 +501,7 @@ int main(int argc, char** argv) {
       for (const Method& m : ms) std::fprintf(f, " %s", m.name.c_str());
       std::fprintf(f, "\n");
     }
-    Motion task3 = tasks[2];
+    Motion task3 = dithered[2];
     if (quick) {
       task3.q.resize(400);
       task3.time_s.resize(400);
@@ -527,24 +540,25 @@ int main(int argc, char** argv) {
   }
 
   // 6. Fig. 6: G.
-  Out("\n## The grid against G (the paper's Fig. 6), tasks 1-3\n\n![Fig. 6](bench/fig6.svg)\n\n| G | mean us | vs octree |\n|---|---|---|\n");
+  Out("\n## The grid against G (the paper's Fig. 6), tasks 1-3 with every link moving\n\n![Fig. 6](bench/fig6.svg)\n\n| G | mean us | vs octree |\n|---|---|---|\n");
   {
     std::FILE* f = OpenData(data_dir, "fig6.dat");
     for (int g : {4, 8, 16, 32, 64, 128}) {
       MonitorOptions mo;
       mo.strategy = Strategy::kGrid;
       mo.grid_cells = g;
-      const double mean = MeasureMonitor(scene, mo, tasks, g >= 64 ? 1 : sub).Mean();
-      Out("| %d | %.2f | %.2f |\n", g, mean, mean / paper.mean_us["octree"]);
-      if (f) std::fprintf(f, "%d %.4f %.4f\n", g, mean, paper.mean_us["octree"]);
+      const double mean = MeasureMonitor(scene, mo, dithered, g >= 64 ? 1 : sub).Mean();
+      Out("| %d | %.2f | %.2f |\n", g, mean, mean / paper_moving.mean_us["octree"]);
+      if (f) std::fprintf(f, "%d %.4f %.4f\n", g, mean, paper_moving.mean_us["octree"]);
     }
     if (f) std::fclose(f);
   }
 
   // 7. Ablation.
-  Out("\n## Ablation: each optimization off (octree, tasks 1-3)\n\n| switched off | mean us | change vs all on | the paper's saving from it |\n|---|---|---|---|\n");
+  Out("\n## Ablation: each optimization off (octree, tasks 1-3)\n\n| switched off | mean us, as recorded | change | mean us, every link moving | change | the paper's saving from it |\n|---|---|---|---|---|---|\n");
   {
     const double base = MeasureMonitor(scene, {}, tasks, reps).Mean();
+    const double base_m = MeasureMonitor(scene, {}, dithered, reps).Mean();
     struct Ab {
       const char* name;
       bool Optimizations::*flag;
@@ -558,9 +572,11 @@ int main(int argc, char** argv) {
       MonitorOptions mo;
       mo.optimizations.*ab.flag = false;
       const double mean = MeasureMonitor(scene, mo, tasks, reps).Mean();
-      Out("| %s | %.2f | %+.1f %% | %s |\n", ab.name, mean, 100.0 * (mean - base) / base, ab.paper);
+      const double mean_m = MeasureMonitor(scene, mo, dithered, reps).Mean();
+      Out("| %s | %.2f | %+.1f %% | %.2f | %+.1f %% | %s |\n", ab.name, mean, 100.0 * (mean - base) / base, mean_m,
+          100.0 * (mean_m - base_m) / base_m, ab.paper);
     }
-    Out("| (none: all on) | %.2f | - | - |\n", base);
+    Out("| (none: all on) | %.2f | - | %.2f | - | - |\n", base, base_m);
   }
 
   // 8. The crowded cell.
@@ -717,11 +733,13 @@ int main(int argc, char** argv) {
   };
   for (SceneResult* r : {&paper, &paper_moving}) {
     const char* what = r == &paper ? "tasks as recorded" : "every link moving";
-    const double med = r->median_us["octree"], p99 = r->p99_us["octree"], mx = r->worst_us["octree"];
+    const double med = r->median_us["octree"], p99 = r->p99_us["octree"], mx = r->worst_us["octree"],
+                 mxs = r->worst_steady_us["octree"];
     std::printf("| paper workspace, %s: median cycle about 1 us | %.2f us (p99 %.2f us) | %s |\n", what, med, p99,
                 verdict(med <= 1.5, med / 1.0).c_str());
-    std::printf("| paper workspace, %s: max cycle under 10 us | worst cycle %.2f us; raw max %.2f us (naive's raw max %.2f us: interrupts) | %s |\n",
-                what, mx, r->max_us["octree"], r->max_us["naive"], verdict(mx < 10, mx / 10).c_str());
+    std::printf("| paper workspace, %s: max cycle under 10 us | worst cycle %.2f us (%.2f us after the first, which places "
+                "everything); raw max %.2f us (naive's raw max %.2f us: interrupts) | %s |\n",
+                what, mx, mxs, r->max_us["octree"], r->max_us["naive"], verdict(mx < 10, mx / 10).c_str());
     if (r->mean_us.count("FCL")) {
       const double x = r->mean_us["FCL"] / r->mean_us["octree"];
       std::printf("| paper workspace, %s: at least 5x faster than FCL | FCL / octree = %.2f (means) | %s |\n", what, x,
@@ -752,10 +770,8 @@ int main(int argc, char** argv) {
     std::printf("| crowded: nearly flat in far statics | octree %.2f us at 0, %.2f us at %d spread statics (%+.0f %%) | %s |\n", c0, c1,
                 static_counts.back(), 100 * (c1 - c0) / c0, c1 <= 1.25 * c0 ? "met" : "missed");
   }
-  bool all_same = true;
-  for (const auto& [k, ag] : paper.agreement) all_same = all_same && ag.Same();
-  std::printf("| peers report the same pairs before timing | see the last section | %s |\n",
-              all_same ? "same on the paper workspace" : "differences listed");
+  std::printf("| peers report the same pairs before timing | %ld of %ld scene-peer comparisons identical in every cycle (last section) | %s |\n",
+              g_compared - g_different, g_compared, g_different == 0 ? "met" : "differences listed");
   std::printf("| allocations per steady-state cycle, octree | %.3f (paper), %.3f (crowded 10k spread) | %s |\n\n", paper.allocs["octree"],
               crowded["spread"][static_counts.back()].allocs["octree"], paper.allocs["octree"] == 0 ? "met" : "missed");
   std::fputs(g_out.c_str(), stdout);

@@ -2,10 +2,10 @@
 # Runs the benchmark suite and rewrites docs/benchmarks.md and its plots
 # (docs/bench/*.svg, from the data in docs/bench/*.dat).
 #   scripts/bench.sh [--reps R] [--quick]
-# --quick: fewer cycles (a smoke run, about 1 minute); the default takes about 5.
+# --quick: fewer cycles (a smoke run, about 15 s); the default takes about 2 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-reps=5
+reps=9
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -23,8 +23,17 @@ shares=build/release/bench/shares.md
 : > "$shares"
 if command -v valgrind >/dev/null && command -v callgrind_annotate >/dev/null; then
   echo "bench: profiling the octree with callgrind"
-  valgrind --tool=callgrind --callgrind-out-file=build/release/bench/callgrind.out "$bin" scenarios/paper --profile >/dev/null 2>&1
-  python3 scripts/callgrind_shares.py build/release/bench/callgrind.out > "$shares"
+  cols=()
+  # mode, cycles in the run, column title
+  for spec in "--profile|6300|paper, tasks as recorded" "--profile-moving|6300|paper, every link moving" \
+              "--profile-crowded|400|crowded, 1 000 spread statics, every link moving"; do
+    IFS='|' read -r mode cycles title <<<"$spec"
+    cg=build/release/bench/callgrind${mode}.out
+    valgrind --tool=callgrind --callgrind-out-file="$cg" "$bin" scenarios/paper "$mode" >/dev/null 2>&1
+    python3 scripts/callgrind_shares.py "$cg" "$cycles" "$title" > "$cg.col"
+    cols+=("$cg.col")
+  done
+  python3 scripts/shares_table.py "${cols[@]}" > "$shares"
 fi
 echo "bench: timing (reps $reps)"
 out=docs/benchmarks.md

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Where the octree's cycle goes, from a callgrind profile of
-`octoguard_bench SCENARIO_DIR --profile`: inclusive instruction counts of the
-functions behind each of the paper's categories, as shares of Monitor::Step.
-Prints a Markdown section.   callgrind_shares.py CALLGRIND_OUT"""
+`octoguard_bench SCENARIO_DIR --profile...`: inclusive instruction counts of
+the functions behind each of the paper's categories, as shares of
+Monitor::Step. Prints one Markdown table row per category.
+   callgrind_shares.py CALLGRIND_OUT CYCLES "WHAT WAS RUN"  (one column)"""
 import re
 import subprocess
 import sys
@@ -24,19 +25,28 @@ def get(name):
 total = get("octoguard::Monitor::Step")
 if total == 0:
     sys.exit("callgrind_shares: Monitor::Step not in the profile")
+fk = get("octoguard::Forward") + get("octoguard::Transformed")
+pp = get("octoguard::ProximityOf")
+pn = get("octoguard::MayIntersectCell")
+nb = get("octoguard::detail::Octree::Neighbour")
 rows = [
-    ("forward kinematics and primitive poses", get("octoguard::Forward") + get("octoguard::Transformed"), "28 %"),
-    ("primitive-primitive tests (certified distance)", get("octoguard::ProximityOf"), "27 %"),
-    ("primitive-node tests (certified capsule-cell)", get("octoguard::MayIntersectCell"), "13 %"),
-    ("neighbour finding", get("octoguard::detail::Octree::Neighbour"), "7 %"),
+    ("forward kinematics and primitive poses", fk, "28 %"),
+    ("primitive-primitive tests (narrow phase)", pp, "27 %"),
+    ("primitive-node tests (cell test)", pn, "13 %"),
+    ("neighbour finding", nb, "7 %"),
     ("speed check (displacement per cycle)", get("octoguard::Displacement"), "(none)"),
+    ("tree maintenance (UpdateObj/UpdateNbr loops, splits, merges, location links)",
+     max(0, get("octoguard::detail::Octree::Update") - nb - pn), "(in the rest)"),
+    ("pair collection (candidate walk, compatibility, bounding-box prefilter)",
+     max(0, get("octoguard::Index::Impl::CollectPairs") - pp), "(in the rest)"),
 ]
 rest = total - sum(r[1] for r in rows)
-print("## Where the octree's cycle goes (callgrind)\n")
-print("`valgrind --tool=callgrind octoguard_bench scenarios/paper --profile` (the octree over tasks 1-3, twice), "
-      "inclusive instruction counts as shares of `Monitor::Step` (%s instructions, %.0f per cycle). Instruction "
-      "shares, not time shares: a cache miss costs more than an instruction.\n" % (f"{total:,}", total / 6300))
-print("| part of the cycle | share | the paper's share |\n|---|---|---|")
+cycles = int(sys.argv[2])
+what = sys.argv[3]
+# A column: the title, instructions per cycle, then one share per category.
+print(what)
+print(f"{total / cycles:,.0f}")
 for name, v, paper in rows:
-    print(f"| {name} | {100 * v / total:.1f} % | {paper} |")
-print(f"| the rest: tree maintenance (update loop, UpdateNbr, splits, merges, location links), pair bookkeeping, bounding-box prefilters | {100 * rest / total:.1f} % | about 25 % |")
+    print(f"{name}\t{100 * v / total:.1f} %\t{paper}")
+print(f"the rest (input checks, inflation, bounds, events, carried pairs)\t{100 * rest / total:.1f} %\t"
+      f"about 25 % (all of the rest)")

@@ -113,6 +113,7 @@ struct Index::Impl {
     PrimId id;
     double displacement;
     Primitive shape;  // extended
+    Aabb box;         // BoundsOf(shape)
   };
   std::vector<Mover> movers;
   Counters step, totals;
@@ -317,14 +318,15 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     r.moved_step = s.step_no;
     if (disp > bound && s.cfg.speed_guard)
       s.Push(s.events, IndexEvent{EventKind::kSpeedBound, id, disp, s.cfg.min_edge_m});
-    if (!AabbInsideCell(BoundsOf(ext), s.root))
+    const Aabb box = BoundsOf(ext);
+    if (!AabbInsideCell(box, s.root))
       s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});
-    s.Push(s.movers, Impl::Mover{id, disp, ext});
+    s.Push(s.movers, Impl::Mover{id, disp, ext, box});
   }
   const auto commit = [&s](const Impl::Mover& mv) {
     detail::PrimRecord& r = s.table.prims[mv.id];
     r.shape = mv.shape;
-    r.box = BoundsOf(mv.shape);
+    r.box = mv.box;
   };
 
   // 2. The structure. The incremental update where a move stays within the

@@ -28,7 +28,22 @@ void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> 
     Pose& X_WC = X_WL[i + 1];
     X_WC.makeAffine();
     if (j.type == JointType::kRevolute) {
-      X_WC.linear() = R_WJ * Eigen::AngleAxisd(q[i], j.axis_J).toRotationMatrix();
+      // About a coordinate axis (the usual case) the rotation only mixes two
+      // columns: R_WJ * Rx/Ry/Rz(q) without forming the 3x3 product.
+      const double c = std::cos(q[i]), sn = std::sin(q[i]);
+      const Vec3& ax = j.axis_J;
+      int k = -1;
+      if (ax.x() == 1 && ax.y() == 0 && ax.z() == 0) k = 0;
+      else if (ax.x() == 0 && ax.y() == 1 && ax.z() == 0) k = 1;
+      else if (ax.x() == 0 && ax.y() == 0 && ax.z() == 1) k = 2;
+      if (k >= 0) {
+        const int u = (k + 1) % 3, v = (k + 2) % 3;  // the rotated plane: e_u -> c e_u + s e_v
+        X_WC.linear().col(k) = R_WJ.col(k);
+        X_WC.linear().col(u) = c * R_WJ.col(u) + sn * R_WJ.col(v);
+        X_WC.linear().col(v) = c * R_WJ.col(v) - sn * R_WJ.col(u);
+      } else {
+        X_WC.linear() = R_WJ * Eigen::AngleAxisd(q[i], ax).toRotationMatrix();
+      }
     } else {
       X_WC.linear() = R_WJ;
       p_WJ += R_WJ * (q[i] * j.axis_J);
