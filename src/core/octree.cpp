@@ -7,6 +7,9 @@
 #include <limits>
 
 namespace octoguard::detail {
+
+// Exact volumes in minimum cells (GCC and clang on 64-bit targets).
+__extension__ typedef unsigned __int128 Uint128;
 namespace {
 
 // Is child c (bit k set: high half along axis k) on the boundary of its
@@ -34,6 +37,8 @@ void Octree::Init(Table* table, const Vec3& origin, double root_edge, int max_de
                   int reserve_entries, int reserve_prims) {
   t_ = table;
   max_depth_ = max_depth;
+  origin_ = origin;
+  min_edge_ = std::ldexp(root_edge, -max_depth);
   n_ = n;
   nodes_.reserve(static_cast<std::size_t>(reserve_nodes) + 8);
   m_.Reserve(reserve_nodes + 8, reserve_prims, reserve_entries);
@@ -257,8 +262,37 @@ void Octree::Update(std::int32_t id) {
   }
   const PrimRecord& rec = t_->prims[id];
   const Optimizations& opt = t_->opt;
+  // Mark the old locations, and find the box U they span. When they tile U
+  // exactly (their volumes add up to U's) and the new bounds lie strictly
+  // inside U, every leaf the shape meets is an old location (a leaf meeting
+  // an interior point of U shares interior points with one of the cells
+  // tiling U, so it is that cell): no neighbour search is needed, only the
+  // check that each old location is still met. With one location this is
+  // the paper's inside-node check. The volumes are counted exactly, in
+  // minimum cells (128-bit: up to 2^72 per cell), from the integer positions.
   std::int32_t e = m_.FirstOf(id);
-  for (int i = 0; i < old; ++i, e = m_.At(e).next_p) nodes_[m_.At(e).container].last_check = check_no_;
+  std::uint64_t u_lo[3] = {~0ull, ~0ull, ~0ull}, u_hi[3] = {0, 0, 0};
+  Uint128 volume = 0;
+  for (int i = 0; i < old; ++i, e = m_.At(e).next_p) {
+    Node& n = nodes_[m_.At(e).container];
+    n.last_check = check_no_;
+    const int shift = max_depth_ - n.depth;
+    const std::uint64_t size = std::uint64_t{1} << shift;
+    const std::uint64_t at[3] = {std::uint64_t{n.ix} << shift, std::uint64_t{n.iy} << shift, std::uint64_t{n.iz} << shift};
+    for (int k = 0; k < 3; ++k) {
+      u_lo[k] = std::min(u_lo[k], at[k]);
+      u_hi[k] = std::max(u_hi[k], at[k] + size);
+    }
+    volume += static_cast<Uint128>(size) * size * size;
+  }
+  bool inside_locations = false;
+  if (opt.inside_node_check &&
+      volume == static_cast<Uint128>(u_hi[0] - u_lo[0]) * (u_hi[1] - u_lo[1]) * (u_hi[2] - u_lo[2])) {
+    inside_locations = true;  // U tiled; are the bounds strictly inside it? (exact: dyadic corners)
+    for (int k = 0; k < 3; ++k)
+      inside_locations = inside_locations && rec.box.lo[k] > origin_[k] + static_cast<double>(u_lo[k]) * min_edge_ &&
+                         rec.box.hi[k] < origin_[k] + static_cast<double>(u_hi[k]) * min_edge_;
+  }
 
   left_.clear();
   e = m_.FirstOf(id);
@@ -266,7 +300,7 @@ void Octree::Update(std::int32_t id) {
     const std::int32_t next = m_.At(e).next_p;  // entries appended meanwhile come after the old ones
     const std::int32_t loc = m_.At(e).container;
     const Cell cell = nodes_[loc].cell();
-    if (!(opt.inside_node_check && StrictlyInside(rec.box, cell))) {
+    if (!inside_locations) {
       // The directions the box reaches across (the direction filter): per
       // axis -1 if it reaches the low face, +1 the high face. Enumerated in
       // kDirections' order, so it visits exactly the directions for which

@@ -74,6 +74,8 @@ class Octree {
   std::int32_t free_block_ = kNull;
   int n_ = 10;
   int max_depth_ = 0;
+  Vec3 origin_ = Vec3::Zero();  ///< the root's low corner
+  double min_edge_ = 1.0;       ///< root edge / 2^max_depth (exact)
   std::uint64_t check_no_ = 0;  ///< paper: ThisCheckNo (64-bit: no wrap in practice)
   std::uint64_t count_no_ = 0;
   std::vector<std::int32_t> left_;     ///< scratch: entries a moving primitive left
