@@ -290,6 +290,24 @@ SceneResult RunScene(const Scene& scene, const std::vector<Motion>& motions, int
   return res;
 }
 
+// Monitor variants (a scene and options each) in interleaved rounds, like
+// RunScene: the median over rounds of each variant's round mean.
+struct Variant {
+  Scene scene;
+  MonitorOptions options;
+};
+std::vector<double> RunVariants(const std::vector<Variant>& vs, const std::vector<Motion>& motions, int reps) {
+  std::vector<std::vector<double>> means(vs.size());
+  for (int round = 0; round < reps; ++round)
+    for (std::size_t i = 0; i < vs.size(); ++i) means[i].push_back(MeasureMonitor(vs[i].scene, vs[i].options, motions, 1).Mean());
+  std::vector<double> out;
+  for (auto& m : means) {
+    std::sort(m.begin(), m.end());
+    out.push_back(m.size() % 2 ? m[m.size() / 2] : 0.5 * (m[m.size() / 2 - 1] + m[m.size() / 2]));
+  }
+  return out;
+}
+
 long g_compared = 0, g_different = 0;  // scenes x peers compared, and those not the same
 
 void AgreementTable(const std::string& what, const SceneResult& r) {
@@ -410,7 +428,8 @@ int main(int argc, char** argv) {
   Out("\n### Every link moving every cycle\n\nIn the paper's tasks most links stand still in most cycles (one arm waits "
       "while the other works), and octoguard carries the pairs of an unchanged primitive instead of retesting it "
       "(`carry_unchanged`). The same tasks with every joint offset by +-1 nrad on alternate cycles make every link "
-      "change every cycle, which defeats that; this is the cost when both arms move.\n\n"
+      "change every cycle (all but each arm's first link, a capsule on its own joint axis, which a turn about that "
+      "axis leaves unchanged), which defeats that; this is the cost when both arms move.\n\n"
       "| method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us (after the first) | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Method& m : Methods(true)) {
     if (!paper_moving.mean_us.count(m.name)) continue;
@@ -466,14 +485,19 @@ int main(int argc, char** argv) {
   // 4. Fig. 4: N.
   Out("\n## Cycle time against N (the paper's Fig. 4), octree, tasks 1-3 with every link moving\n\n![Fig. 4](bench/fig4.svg)\n\n| N | mean us | vs N = 10 |\n|---|---|---|\n");
   {
+    const std::vector<int> ns = {1, 2, 3, 5, 7, 10, 15, 20, 30, 40};
+    std::vector<Variant> vs;
+    for (int n : ns) {
+      vs.push_back({scene, {}});
+      vs.back().scene.split_threshold = n;
+    }
+    // N = 1 and 2 are slow (thousands of leaves): fewer rounds for the whole sweep.
+    const std::vector<double> means = RunVariants(vs, dithered, std::max(1, sub / 2));
     std::vector<std::pair<int, double>> rows;
     double at10 = 0;
-    for (int n : {1, 2, 3, 5, 7, 10, 15, 20, 30, 40}) {
-      Scene sc = scene;
-      sc.split_threshold = n;
-      const double mean = MeasureMonitor(sc, {}, dithered, n <= 2 ? 1 : sub).Mean();
-      if (n == 10) at10 = mean;
-      rows.emplace_back(n, mean);
+    for (std::size_t i = 0; i < ns.size(); ++i) {
+      if (ns[i] == 10) at10 = means[i];
+      rows.emplace_back(ns[i], means[i]);
     }
     std::FILE* f = OpenData(data_dir, "fig4.dat");
     for (const auto& [n, mean] : rows) {
@@ -543,13 +567,18 @@ int main(int argc, char** argv) {
   Out("\n## The grid against G (the paper's Fig. 6), tasks 1-3 with every link moving\n\n![Fig. 6](bench/fig6.svg)\n\n| G | mean us | vs octree |\n|---|---|---|\n");
   {
     std::FILE* f = OpenData(data_dir, "fig6.dat");
-    for (int g : {4, 8, 16, 32, 64, 128}) {
+    const std::vector<int> gs = {4, 8, 16, 32, 64, 128};
+    std::vector<Variant> vs = {{scene, {}}};  // the octree, in the same rounds
+    for (int g : gs) {
       MonitorOptions mo;
       mo.strategy = Strategy::kGrid;
       mo.grid_cells = g;
-      const double mean = MeasureMonitor(scene, mo, dithered, g >= 64 ? 1 : sub).Mean();
-      Out("| %d | %.2f | %.2f |\n", g, mean, mean / paper_moving.mean_us["octree"]);
-      if (f) std::fprintf(f, "%d %.4f %.4f\n", g, mean, paper_moving.mean_us["octree"]);
+      vs.push_back({scene, mo});
+    }
+    const std::vector<double> means = RunVariants(vs, dithered, sub);
+    for (std::size_t i = 0; i < gs.size(); ++i) {
+      Out("| %d | %.2f | %.2f |\n", gs[i], means[i + 1], means[i + 1] / means[0]);
+      if (f) std::fprintf(f, "%d %.4f %.4f\n", gs[i], means[i + 1], means[0]);
     }
     if (f) std::fclose(f);
   }
@@ -557,26 +586,27 @@ int main(int argc, char** argv) {
   // 7. Ablation.
   Out("\n## Ablation: each optimization off (octree, tasks 1-3)\n\n| switched off | mean us, as recorded | change | mean us, every link moving | change | the paper's saving from it |\n|---|---|---|---|---|---|\n");
   {
-    const double base = MeasureMonitor(scene, {}, tasks, reps).Mean();
-    const double base_m = MeasureMonitor(scene, {}, dithered, reps).Mean();
     struct Ab {
       const char* name;
       bool Optimizations::*flag;
       const char* paper;
     };
-    for (const Ab& ab : {Ab{"redundant-test elimination", &Optimizations::redundant_test_elimination, "4 %"},
-                         Ab{"direction filter", &Optimizations::direction_filter, "8 %"},
-                         Ab{"inside-node check", &Optimizations::inside_node_check, "13 %"},
-                         Ab{"bounding-box prefilter", &Optimizations::bbox_prefilter, "80 %"},
-                         Ab{"carrying unchanged primitives' pairs", &Optimizations::carry_unchanged, "(not in the paper)"}}) {
+    const std::vector<Ab> abs = {Ab{"redundant-test elimination", &Optimizations::redundant_test_elimination, "4 %"},
+                                 Ab{"direction filter", &Optimizations::direction_filter, "8 %"},
+                                 Ab{"inside-node check", &Optimizations::inside_node_check, "13 %"},
+                                 Ab{"bounding-box prefilter", &Optimizations::bbox_prefilter, "80 %"},
+                                 Ab{"carrying unchanged primitives' pairs", &Optimizations::carry_unchanged, "(not in the paper)"}};
+    std::vector<Variant> vs = {{scene, {}}};
+    for (const Ab& ab : abs) {
       MonitorOptions mo;
       mo.optimizations.*ab.flag = false;
-      const double mean = MeasureMonitor(scene, mo, tasks, reps).Mean();
-      const double mean_m = MeasureMonitor(scene, mo, dithered, reps).Mean();
-      Out("| %s | %.2f | %+.1f %% | %.2f | %+.1f %% | %s |\n", ab.name, mean, 100.0 * (mean - base) / base, mean_m,
-          100.0 * (mean_m - base_m) / base_m, ab.paper);
+      vs.push_back({scene, mo});
     }
-    Out("| (none: all on) | %.2f | - | %.2f | - | - |\n", base, base_m);
+    const std::vector<double> rec = RunVariants(vs, tasks, reps), mov = RunVariants(vs, dithered, reps);
+    for (std::size_t i = 0; i < abs.size(); ++i)
+      Out("| %s | %.2f | %+.1f %% | %.2f | %+.1f %% | %s |\n", abs[i].name, rec[i + 1], 100.0 * (rec[i + 1] - rec[0]) / rec[0],
+          mov[i + 1], 100.0 * (mov[i + 1] - mov[0]) / mov[0], abs[i].paper);
+    Out("| (none: all on) | %.2f | - | %.2f | - | - |\n", rec[0], mov[0]);
   }
 
   // 8. The crowded cell.
@@ -753,7 +783,7 @@ int main(int argc, char** argv) {
                 verdict(x > 1, 1 / x).c_str());
   }
   std::printf("| crossover with naive reported (paper: ahead at 15) | %s | %s |\n",
-              crossover > 0 ? ("ahead from " + std::to_string(static_cast<int>(crossover)) + " primitives (tasks as recorded)").c_str()
+              crossover > 0 ? ("ahead from " + std::to_string(static_cast<int>(crossover)) + " primitives (every link moving)").c_str()
                             : "not ahead up to 600",
               crossover > 0 && crossover <= 15 ? "as the paper" : "later than the paper");
   for (const char* pl : {"spread", "packed"}) {

@@ -6,7 +6,7 @@ set key top left
 set style data linespoints
 
 set output "fig4.svg"
-set title "Fig. 4: cycle time against N (octree, paper tasks 1-3)"
+set title "Fig. 4: cycle time against N (octree, paper tasks 1-3, every link moving)"
 set xlabel "N (split threshold)"
 set ylabel "mean cycle time (us)"
 set logscale y
@@ -14,7 +14,7 @@ plot "fig4.dat" using 1:2 title "octree" lw 2 pt 7
 unset logscale
 
 set output "fig5.svg"
-set title "Fig. 5: primitives added near the arms (task 3)"
+set title "Fig. 5: primitives added near the arms (task 3, every link moving)"
 set xlabel "primitives in the workspace"
 set ylabel "mean cycle time (us)"
 set logscale xy
@@ -24,7 +24,7 @@ unset logscale
 set key noautotitle
 
 set output "fig6.svg"
-set title "Fig. 6: the grid against G (paper tasks 1-3)"
+set title "Fig. 6: the grid against G (paper tasks 1-3, every link moving)"
 set xlabel "G (cells per axis)"
 set ylabel "mean cycle time (us)"
 set logscale xy
@@ -38,9 +38,9 @@ set key autotitle columnhead
 set logscale y
 set xlabel "static primitives"
 set ylabel "mean cycle time (us)"
-set title "crowded cell, statics spread (far from the arms)"
+set title "crowded cell, every link moving, statics spread (far from the arms)"
 plot for [i=2:*] "statics_spread.dat" using 1:i lw 2 pt 7
-set title "crowded cell, statics packed (near the arms)"
+set title "crowded cell, every link moving, statics packed (near the arms)"
 plot for [i=2:*] "statics_packed.dat" using 1:i lw 2 pt 7
 unset multiplot
 unset logscale
