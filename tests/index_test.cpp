@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <set>
@@ -369,9 +370,11 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
       const auto got = Pairs(r);
       std::string why;
       const bool valid = ix[s].Validate(&why);
-      INFO("seed " << seed << " step " << t << " strategy " << ToString(kAllStrategies[s]) << ": " << why);
+      const std::size_t n_strategies = std::size(kAllStrategies);
+      INFO("seed " << seed << " step " << t << " strategy "
+                   << (s < n_strategies ? ToString(kAllStrategies[s]) : "naive, no optimizations (reference)") << ": " << why);
       REQUIRE(valid);
-      if (s == 3) {  // naive is the reference
+      if (s == n_strategies) {  // the reference
         for (const auto& e : r.events) *events += e.kind == EventKind::kSpeedBound;
       }
       if (s == 0) ref = got;
