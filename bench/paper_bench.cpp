@@ -438,6 +438,22 @@ int main(int argc, char** argv) {
         paper_moving.worst_us[m.name], paper_moving.worst_steady_us[m.name], paper_moving.mean_us[m.name] / paper_moving.mean_us["octree"], paper_moving.allocs[m.name]);
   }
 
+  // 1c. Both arms in continuous motion at 90 % of the speed bound.
+  const Motion synthetic = AllJointsMoving(scene, quick ? 600 : 3000, 0.5, 0.9, 1.3);
+  SceneResult paper_synth = RunScene(scene, {synthetic}, reps, true);
+  Out("\n### Both arms in continuous motion\n\nA synthetic motion: every joint of both arms on a sine of 0.5 rad "
+      "amplitude, the joint speeds split so that no point moves faster than 90 %% of the speed bound, %zu cycles. It "
+      "checks that the dithered tasks above stand for real motion.\n\n"
+      "| method | mean us | median us | p99 us | p99.9 us | max us | worst cycle us (after the first) | vs octree (mean) | allocations/cycle |\n|---|---|---|---|---|---|---|---|---|\n",
+      synthetic.q.size());
+  for (const Method& m : Methods(true)) {
+    if (!paper_synth.mean_us.count(m.name)) continue;
+    Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f (%.2f) | %.2f | %.3f |\n", m.name.c_str(), paper_synth.mean_us[m.name],
+        paper_synth.median_us[m.name], paper_synth.p99_us[m.name], paper_synth.p999_us[m.name], paper_synth.max_us[m.name],
+        paper_synth.worst_us[m.name], paper_synth.worst_steady_us[m.name], paper_synth.mean_us[m.name] / paper_synth.mean_us["octree"],
+        paper_synth.allocs[m.name]);
+  }
+
   // 2. Agreement with the peers, before any peer time is believed.
   std::string agreement = kAgreementHeader;
   {
@@ -445,6 +461,7 @@ int main(int argc, char** argv) {
     std::swap(saved, g_out);
     AgreementTable("paper workspace, tasks 1-3", paper);
     AgreementTable("paper workspace, tasks 1-3, every link moving", paper_moving);
+    AgreementTable("paper workspace, both arms in continuous motion", paper_synth);
     agreement += g_out;
     std::swap(saved, g_out);
   }
@@ -782,6 +799,12 @@ int main(int argc, char** argv) {
     std::printf("| paper workspace, %s: ahead of naive at 35 primitives | naive / octree = %.2f | %s |\n", what, x,
                 verdict(x > 1, 1 / x).c_str());
   }
+  if (paper_synth.mean_us.count("FCL"))
+    std::printf("| (paper workspace, both arms in continuous motion: octree median %.2f us; FCL / octree %.2f, Bullet / octree "
+                "%.2f, naive / octree %.2f) | - | - |\n",
+                paper_synth.median_us["octree"], paper_synth.mean_us["FCL"] / paper_synth.mean_us["octree"],
+                paper_synth.mean_us.count("Bullet") ? paper_synth.mean_us["Bullet"] / paper_synth.mean_us["octree"] : 0.0,
+                paper_synth.mean_us["naive"] / paper_synth.mean_us["octree"]);
   std::printf("| crossover with naive reported (paper: ahead at 15) | %s | %s |\n",
               crossover > 0 ? ("ahead from " + std::to_string(static_cast<int>(crossover)) + " primitives (every link moving)").c_str()
                             : "not ahead up to 600",

@@ -134,6 +134,35 @@ Motion Dithered(const Motion& m, double amp) {
   return d;
 }
 
+Motion AllJointsMoving(const Scene& scene, int cycles, double amplitude_rad, double speed_fraction, double phase) {
+  Motion m;
+  const double dt = scene.timing.cycle_s;
+  struct J {
+    double amp, omega, phase;
+  };
+  std::vector<J> js;
+  for (std::size_t r = 0; r < scene.robots.size(); ++r) {
+    const RobotSpec& rb = scene.robots[r];
+    const std::vector<double> reach = JointReach(rb);
+    const double v = speed_fraction * (rb.max_speed_mps > 0 ? rb.max_speed_mps : DerivedSpeedBound(rb));
+    const double n = static_cast<double>(rb.joints.size());
+    for (std::size_t j = 0; j < rb.joints.size(); ++j) {
+      const JointSpec& js_ = rb.joints[j];
+      const double amp = std::min({amplitude_rad, std::abs(js_.lower), std::abs(js_.upper)});
+      const double speed = v / (n * std::max(reach[j], 1e-3));  // |dq_j/dt| <= speed, sum_j speed R_j = v
+      js.push_back({amp, amp > 0 ? speed / amp : 0.0, phase * static_cast<double>(r) + 0.7 * static_cast<double>(j)});
+    }
+  }
+  for (int row = 0; row < cycles; ++row) {
+    const double t = row * dt;
+    std::vector<double> q;
+    for (const J& j : js) q.push_back(j.amp * std::sin(j.omega * t + j.phase));
+    m.q.push_back(std::move(q));
+    m.time_s.push_back(t);
+  }
+  return m;
+}
+
 Scene NearArmsScene(const Scene& paper, int total, std::uint32_t seed) {
   Scene s = paper;
   s.source = "paper arms + primitives near them";

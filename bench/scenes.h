@@ -47,6 +47,13 @@ Scene NearArmsScene(const Scene& paper, int total, std::uint32_t seed);
 /// speed check's tolerance.
 Motion Dithered(const Motion& m, double amp = 1e-9);
 
+/// Every joint of every robot in continuous motion: q_j(t) = A sin(w_j t +
+/// phase_j), amplitude A (clamped to the joint's limits), with the joint
+/// speeds A w_j split so that sum_j A w_j R_j = speed_fraction * the robot's
+/// speed bound (R_j: JointReach), so no point moves faster than that. Starts
+/// at q = 0 when phase = 0; `phase` offsets the robots (robot k: k * phase).
+Motion AllJointsMoving(const Scene& scene, int cycles, double amplitude_rad, double speed_fraction, double phase);
+
 /// The pair offsets CrowdedScene uses (for the text).
 std::string CrowdedLayout();
 

@@ -23,7 +23,8 @@ void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> 
   for (std::size_t i = 0; i < robot.joints.size(); ++i) {
     const JointSpec& j = robot.joints[i];
     const Pose& X_WP = X_WL[i];
-    const Mat3 R_WJ = X_WP.linear() * j.X_PJ.linear();
+    // Joint origins without a rotation (the usual URDF case) skip a 3x3 product.
+    const Mat3 R_WJ = j.X_PJ.linear() == Mat3::Identity() ? Mat3(X_WP.linear()) : Mat3(X_WP.linear() * j.X_PJ.linear());
     Vec3 p_WJ = X_WP.linear() * j.X_PJ.translation() + X_WP.translation();
     Pose& X_WC = X_WL[i + 1];
     X_WC.makeAffine();
