@@ -129,9 +129,10 @@ oracle::Case BuildCase(const WorldParams& p, const char* property) {
   for (int t = 0; t < p.steps; ++t) {
     std::vector<Move> moves;
     for (int i = 0; i < p.moving; ++i) {
-      if (rng() % 5 == 0) continue;
-      shapes[i] = testing::Step(rng, shapes[i], c.config.min_edge_m * p.step_scale, w.extent_m);
-      moves.push_back({i, shapes[i]});
+      const auto what = rng() % 5;
+      if (what == 0) continue;  // not listed
+      if (what > 1) shapes[i] = testing::Step(rng, shapes[i], c.config.min_edge_m * p.step_scale, w.extent_m);
+      moves.push_back({i, shapes[i]});  // what == 1: listed unchanged (its pairs are carried)
     }
     c.steps.push_back(moves);
   }
@@ -511,7 +512,11 @@ void P4mMonitorVsOracle(bool first_per_link = false) {
       dq[j] = std::clamp(target[j] - q[j], -scene.timing.cycle_s, scene.timing.cycle_s);  // 1 rad/s
       path[robot_of[j]] += std::abs(dq[j]) * reach[j];
     }
+    // A robot holds still in about one cycle in four (its links' pairs are then carried).
+    std::vector<int> holds(scene.robots.size());
+    for (int& h : holds) h = *gen::Uniform(0, 3) == 0;
     for (std::size_t j = 0; j < q.size(); ++j) {
+      if (holds[robot_of[j]]) continue;
       const double allowed = 0.98 * budget.robots[robot_of[j]].speed_mps * scene.timing.cycle_s;
       const double p = path[robot_of[j]];
       q[j] += p > allowed ? dq[j] * allowed / p : dq[j];
