@@ -182,9 +182,14 @@ std::string Machine() {
       cpu = line.substr(line.find(':') + 2);
       break;
     }
+  long mem_kb = 0;
+  std::ifstream mi("/proc/meminfo");
+  for (std::string line; std::getline(mi, line);)
+    if (line.rfind("MemTotal:", 0) == 0) mem_kb = std::atol(line.c_str() + 9);
   char b[512];
-  std::snprintf(b, sizeof b, "%s, %u hardware threads, g++ %d.%d release build (-O3), one thread", cpu.c_str(),
-                std::max(1u, static_cast<unsigned>(sysconf(_SC_NPROCESSORS_ONLN))), __GNUC__, __GNUC_MINOR__);
+  std::snprintf(b, sizeof b, "%s, %u hardware threads, %.0f GiB, a shared virtual machine; g++ %d.%d release build (-O3), one thread",
+                cpu.c_str(), std::max(1u, static_cast<unsigned>(sysconf(_SC_NPROCESSORS_ONLN))),
+                static_cast<double>(mem_kb) / (1024.0 * 1024.0), __GNUC__, __GNUC_MINOR__);
   return b;
 }
 
