@@ -315,15 +315,51 @@ std::vector<double> RunVariants(const std::vector<Variant>& vs, const std::vecto
 
 long g_compared = 0, g_different = 0;  // scenes x peers compared, and those not the same
 
-void AgreementTable(const std::string& what, const SceneResult& r) {
+// The agreement rows of one scene (for the last section), counted in g_compared.
+std::string AgreementRows(const std::string& what, const SceneResult& r) {
+  std::string rows;
   for (const auto& [peer, ag] : r.agreement) {
     ++g_compared;
     if (!ag.Same()) ++g_different;
-    Out("| %s | %s | %ld | %ld | %ld | %ld | %ld | %ld | %.2g | %s |\n", what.c_str(), peer.c_str(), ag.cycles, ag.identical,
-        ag.pairs, ag.only_octoguard, ag.only_peer, ag.boundary, ag.worst_m,
-        ag.Same() ? "same pairs" : (ag.boundary == ag.only_octoguard + ag.only_peer ? "boundary only" : "DIFFERENT"));
+    char b[512];
+    std::snprintf(b, sizeof b, "| %s | %s | %ld | %ld | %ld | %ld | %ld | %ld | %.2g | %s |\n", what.c_str(), peer.c_str(), ag.cycles,
+                  ag.identical, ag.pairs, ag.only_octoguard, ag.only_peer, ag.boundary, ag.worst_m,
+                  ag.Same() ? "same pairs" : (ag.boundary == ag.only_octoguard + ag.only_peer ? "boundary only" : "DIFFERENT"));
+    rows += b;
   }
+  return rows;
 }
+
+// One line of plot data: x, then every method's mean.
+void DataRow(std::FILE* f, int x, const std::vector<Method>& ms, SceneResult& r) {
+  if (!f) return;
+  std::fprintf(f, "%d", x);
+  for (const Method& m : ms) std::fprintf(f, " %.4f", r.mean_us[m.name]);
+  std::fprintf(f, "\n");
+}
+
+// A Markdown table header: the leading columns, one "<method> us" column per
+// method, the trailing columns (each given as "| a | b |" fragments).
+void MethodTableHeader(const std::vector<std::string>& lead, const std::vector<Method>& ms, const std::vector<std::string>& tail) {
+  Out("|");
+  for (const std::string& c : lead) Out(" %s |", c.c_str());
+  for (const Method& m : ms) Out(" %s us |", m.name.c_str());
+  for (const std::string& c : tail) Out(" %s |", c.c_str());
+  Out("\n|");
+  for (std::size_t i = 0; i < lead.size() + ms.size() + tail.size(); ++i) Out("---|");
+  Out("\n");
+}
+
+// A plot data file whose first line names the columns (gnuplot's columnhead).
+std::FILE* OpenDataWithHeader(const std::string& dir, const std::string& name, const char* x, const std::vector<Method>& ms) {
+  std::FILE* f = OpenData(dir, name);
+  if (!f) return nullptr;
+  std::fprintf(f, "%s", x);
+  for (const Method& m : ms) std::fprintf(f, " %s", m.name.c_str());
+  std::fprintf(f, "\n");
+  return f;
+}
+
 const char* kAgreementHeader =
     "| scene | peer | cycles | identical cycles | octoguard pairs | only octoguard | only peer | at boundary (1 um) | worst "
     "abs distance m | verdict |\n|---|---|---|---|---|---|---|---|---|---|\n";
@@ -461,15 +497,9 @@ int main(int argc, char** argv) {
 
   // 2. Agreement with the peers, before any peer time is believed.
   std::string agreement = kAgreementHeader;
-  {
-    std::string saved;
-    std::swap(saved, g_out);
-    AgreementTable("paper workspace, tasks 1-3", paper);
-    AgreementTable("paper workspace, tasks 1-3, every link moving", paper_moving);
-    AgreementTable("paper workspace, both arms in continuous motion", paper_synth);
-    agreement += g_out;
-    std::swap(saved, g_out);
-  }
+  agreement += AgreementRows("paper workspace, tasks 1-3", paper);
+  agreement += AgreementRows("paper workspace, tasks 1-3, every link moving", paper_moving);
+  agreement += AgreementRows("paper workspace, both arms in continuous motion", paper_synth);
 
   // 3. Structure.
   {
@@ -536,23 +566,13 @@ int main(int argc, char** argv) {
       "the arms' reach, up to 600 primitives in all.\n\n![Fig. 5](bench/fig5.svg)\n\n");
   {
     std::vector<Method> ms = Methods(false);
-    Out("| primitives |");
-    for (const Method& m : ms) Out(" %s us |", m.name.c_str());
-    Out(" naive / octree | pairs/cycle |\n|---|");
-    for (std::size_t i = 0; i < ms.size() + 2; ++i) Out("---|");
-    Out("\n");
-    std::FILE* f = OpenData(data_dir, "fig5.dat");
-    if (f) {
-      std::fprintf(f, "primitives");
-      for (const Method& m : ms) std::fprintf(f, " %s", m.name.c_str());
-      std::fprintf(f, "\n");
-    }
+    MethodTableHeader({"primitives"}, ms, {"naive / octree", "pairs/cycle"});
+    std::FILE* f = OpenDataWithHeader(data_dir, "fig5.dat", "primitives", ms);
     Motion task3 = dithered[2];
     if (quick) {
       task3.q.resize(400);
       task3.time_s.resize(400);
     }
-    std::string ag_rows;
     for (int total : {15, 20, 25, 35, 50, 75, 100, 150, 200, 300, 400, 600}) {
       const Scene sc = NearArmsScene(scene, total, 5000u + static_cast<std::uint32_t>(total));
       SceneResult r = RunScene(sc, {task3}, sub, false);
@@ -567,19 +587,10 @@ int main(int argc, char** argv) {
       Out(" %.2f | %.1f |\n", ratio, static_cast<double>(pairs) / static_cast<double>(task3.q.size()));
       if (crossover < 0 && ratio > 1) crossover = total;
       if (crossover >= 0 && ratio <= 1) crossover = -1;  // the crossover is where it stays ahead
-      if (f) {
-        std::fprintf(f, "%d", total);
-        for (const Method& m : ms) std::fprintf(f, " %.4f", r.mean_us[m.name]);
-        std::fprintf(f, "\n");
-      }
-      std::string saved;
-      std::swap(saved, g_out);
-      AgreementTable("Fig. 5, " + std::to_string(total) + " primitives, task 3", r);
-      ag_rows += g_out;
-      std::swap(saved, g_out);
+      DataRow(f, total, ms, r);
+      agreement += AgreementRows("Fig. 5, " + std::to_string(total) + " primitives, task 3", r);
     }
     if (f) std::fclose(f);
-    agreement += ag_rows;
     Out("\nCrossover: %s.\n", crossover > 0 ? ("the octree is ahead of naive from " + std::to_string(static_cast<int>(crossover)) +
                                              " primitives on").c_str()
                                            : "the octree does not stay ahead of naive in this range");
@@ -645,19 +656,9 @@ int main(int argc, char** argv) {
   {
     const Motion motion = Dithered(CrowdedMotion(long_tasks, 4, crowded_cycles));
     std::vector<Method> ms = Methods(false);
-    Out("| placement | statics |");
-    for (const Method& m : ms) Out(" %s us |", m.name.c_str());
-    Out(" pairs/cycle | FCL / octree | Bullet / octree |\n|---|---|");
-    for (std::size_t i = 0; i < ms.size() + 3; ++i) Out("---|");
-    Out("\n");
-    std::string ag_rows;
+    MethodTableHeader({"placement", "statics"}, ms, {"pairs/cycle", "FCL / octree", "Bullet / octree"});
     for (Placement pl : {Placement::kSpread, Placement::kPacked}) {
-      std::FILE* f = OpenData(data_dir, std::string("statics_") + ToString(pl) + ".dat");
-      if (f) {
-        std::fprintf(f, "statics");
-        for (const Method& m : ms) std::fprintf(f, " %s", m.name.c_str());
-        std::fprintf(f, "\n");
-      }
+      std::FILE* f = OpenDataWithHeader(data_dir, std::string("statics_") + ToString(pl) + ".dat", "statics", ms);
       for (int n : static_counts) {
         if (pl == Placement::kPacked && n == 0) {
           crowded[ToString(pl)][0] = crowded["spread"][0];
@@ -672,20 +673,11 @@ int main(int argc, char** argv) {
         for (const Method& m : ms) Out(" %.2f |", r.mean_us[m.name]);
         Out(" %.1f | %.2f | %.2f |\n", static_cast<double>(pairs) / crowded_cycles, r.mean_us["FCL"] / r.mean_us["octree"],
             r.mean_us["Bullet"] / r.mean_us["octree"]);
-        if (f) {
-          std::fprintf(f, "%d", n);
-          for (const Method& m : ms) std::fprintf(f, " %.4f", r.mean_us[m.name]);
-          std::fprintf(f, "\n");
-        }
-        std::string saved;
-        std::swap(saved, g_out);
-        AgreementTable(std::string("crowded, ") + ToString(pl) + ", " + std::to_string(n) + " statics", r);
-        ag_rows += g_out;
-        std::swap(saved, g_out);
+        DataRow(f, n, ms, r);
+        agreement += AgreementRows(std::string("crowded, ") + ToString(pl) + ", " + std::to_string(n) + " statics", r);
       }
       if (f) std::fclose(f);
     }
-    agreement += ag_rows;
     Out("\nSlope of the mean cycle time in static primitives (least squares over the rows above, us per 1 000 statics):\n\n"
         "| method | spread | packed |\n|---|---|---|\n");
     for (const Method& m : ms) {
@@ -699,42 +691,26 @@ int main(int argc, char** argv) {
     }
     // Moving primitives: 1-4 pairs of arms, 1 000 spread statics.
     Out("\nCycle time against moving primitives (1-4 pairs of arms, 14-56 moving links, 1 000 spread statics):\n\n"
-        "![moving](bench/moving.svg)\n\n| moving links |");
-    for (const Method& m : ms) Out(" %s us |", m.name.c_str());
-    Out("\n|---|");
-    for (std::size_t i = 0; i < ms.size(); ++i) Out("---|");
-    Out("\n");
-    std::FILE* f = OpenData(data_dir, "moving.dat");
-    if (f) {
-      std::fprintf(f, "moving_links");
-      for (const Method& m : ms) std::fprintf(f, " %s", m.name.c_str());
-      std::fprintf(f, "\n");
-    }
+        "![moving](bench/moving.svg)\n\n");
+    MethodTableHeader({"moving links"}, ms, {});
+    std::FILE* f = OpenDataWithHeader(data_dir, "moving.dat", "moving_links", ms);
     std::map<std::string, std::vector<double>> ym;
     std::vector<double> xm;
-    std::string ag_m;
     for (int pairs = 1; pairs <= 4; ++pairs) {
       const Scene sc = CrowdedScene(scene, pairs, 1000, Placement::kSpread, 8000u);
       const Motion mm = Dithered(CrowdedMotion(long_tasks, pairs, crowded_cycles));
       SceneResult r = RunScene(sc, {mm}, sub, false);
       xm.push_back(14.0 * pairs);
       Out("| %d |", 14 * pairs);
-      if (f) std::fprintf(f, "%d", 14 * pairs);
       for (const Method& m : ms) {
         Out(" %.2f |", r.mean_us[m.name]);
         ym[m.name].push_back(r.mean_us[m.name]);
-        if (f) std::fprintf(f, " %.4f", r.mean_us[m.name]);
       }
       Out("\n");
-      if (f) std::fprintf(f, "\n");
-      std::string saved;
-      std::swap(saved, g_out);
-      AgreementTable("crowded, " + std::to_string(14 * pairs) + " moving links, 1000 statics", r);
-      ag_m += g_out;
-      std::swap(saved, g_out);
+      DataRow(f, 14 * pairs, ms, r);
+      agreement += AgreementRows("crowded, " + std::to_string(14 * pairs) + " moving links, 1000 statics", r);
     }
     if (f) std::fclose(f);
-    agreement += ag_m;
     Out("\nSlope in moving links (us per moving link):");
     for (const Method& m : ms) Out(" %s %.3f;", m.name.c_str(), Slope(xm, ym[m.name]));
     Out("\n");
