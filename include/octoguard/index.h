@@ -89,7 +89,7 @@ struct IndexConfig {
 /// Work done, per step and in total.
 struct Counters {
   std::uint64_t prim_node_tests = 0;   ///< primitive-versus-cell tests
-  std::uint64_t prim_prim_tests = 0;   ///< narrow-phase pair tests
+  std::uint64_t prim_prim_tests = 0;   ///< candidate pairs tested (bounding boxes, compatibility, narrow phase)
   std::uint64_t bbox_rejections = 0;   ///< pair or cell tests rejected by bounding boxes
   std::uint64_t neighbours = 0;        ///< neighbours retrieved
   std::uint64_t splits = 0;

@@ -152,13 +152,14 @@ struct Index::Impl {
       if (ro.tested_mark == mark) return;
       ro.tested_mark = mark;
     }
-    if (compatible.Contains(m, o)) return;
+    // The bounding boxes first (a few compares), then compatibility.
     ++step.prim_prim_tests;
     const bool prefilter = cfg.optimizations.bbox_prefilter;
     if (prefilter && !rm.box.Overlaps(ro.box)) {
       ++step.bbox_rejections;
       return;
     }
+    if (compatible.Contains(m, o)) return;
     const Proximity p = ProximityOf(rm.shape, ro.shape, 0.0, prefilter);
     if (p.may_be_within) Push(pairs, PairHit{std::min(m, o), std::max(m, o), p.distance_m});
   }
@@ -236,6 +237,8 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
   detail::PrimRecord r;
   r.moving = mobility == Mobility::kMoving;
   r.shape = r.moving ? shape.Inflated(s.cfg.buffer_m) : shape;
+  r.input_radius = shape.radius;
+  r.inflated_radius = r.shape.radius;
   r.box = BoundsOf(r.shape);
   r.active = true;
   if (!AabbInsideCell(r.box, s.root))
@@ -305,7 +308,12 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       continue;
     }
     detail::PrimRecord& r = s.table.prims[id];
-    const Primitive ext = mv.shape.Inflated(s.cfg.buffer_m);
+    Primitive ext = mv.shape;  // extended: the radius inflated as Primitive::Inflated does, cached per primitive
+    if (mv.shape.radius != r.input_radius) {
+      r.input_radius = mv.shape.radius;
+      r.inflated_radius = mv.shape.Inflated(s.cfg.buffer_m).radius;
+    }
+    ext.radius = r.inflated_radius;
     const bool listed_before = r.listed_step + 1 == s.step_no;
     r.listed_step = s.step_no;
     if (may_carry && listed_before && SameShape(ext, r.shape)) {

@@ -20,6 +20,8 @@ struct PrimRecord {
   bool active = false;    ///< false once removed
   std::uint64_t count_mark = 0;    ///< distinct counting (merges, validation)
   std::uint64_t listed_step = 0;   ///< step in which it was last listed in the moves
+  double input_radius = -1;        ///< the unextended radius last inflated...
+  double inflated_radius = 0;      ///< ...and its inflation (Primitive::Inflated), reused while it is the same
   Primitive shape;        ///< extended shape (moving: + buffer)
 };
 
