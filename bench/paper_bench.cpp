@@ -734,11 +734,40 @@ int main(int argc, char** argv) {
     Out("\n");
   }
 
-  // 10. Time shares (from callgrind, written by scripts/bench.sh).
+  // 10. Time shares (from callgrind, written by scripts/bench.sh), and a
+  // measured cross-check: forward kinematics and the primitive poses alone.
   if (!shares_file.empty()) {
     std::ifstream in(shares_file);
     std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     Out("\n%s", s.c_str());
+  }
+  {
+    std::vector<Primitive> shapes(static_cast<std::size_t>(probe.index().NumPrimitives()));
+    std::vector<double> means;
+    for (int round = 0; round < reps; ++round) {
+      PeerKinematics kin(scene);
+      double sum = 0;
+      long n = 0;
+      for (const Motion& m : dithered)
+        for (const auto& q : m.q) {
+          const auto t0 = Clock::now();
+          kin.Update(q);
+          std::size_t i = 0;
+          for (std::size_t r = 0; r < scene.robots.size(); ++r)
+            for (std::size_t l = 1; l < scene.robots[r].links.size(); ++l)
+              for (const LinkPrimitive& lp : scene.robots[r].links[l].primitives)
+                shapes[i++] = Transformed(lp.shape_L, kin.X_WL(static_cast<int>(r), static_cast<int>(l)));
+          const auto t1 = Clock::now();
+          sum += std::chrono::duration<double, std::micro>(t1 - t0).count();
+          ++n;
+        }
+      means.push_back(sum / static_cast<double>(n));
+    }
+    std::sort(means.begin(), means.end());
+    const double fk = means[means.size() / 2];
+    Out("\nMeasured, not counted: forward kinematics and the primitive poses alone (the same `Forward` and "
+        "`Transformed`, every link moving) take %.2f us per cycle, %.0f %% of the octree's mean cycle with every link "
+        "moving (%.2f us).\n", fk, 100.0 * fk / paper_moving.mean_us["octree"], paper_moving.mean_us["octree"]);
   }
 
   Out("\n## Do the peers report the same pairs?\n\nBefore a peer's time is shown, the monitor and the peer run side by side "
