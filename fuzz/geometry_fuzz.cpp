@@ -123,5 +123,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const reference::Sampled rc = reference::SampledDistance(*a, CellAsBox(cell), 33, 5);
   if (rc.d <= a->radius - tol) Check(meets, "cell test missed a meeting primitive", rc.d, a->radius);
   if (AabbInsideCell(BoundsOf(*a), cell)) Check(meets, "inside but not meeting");
+  // The cell test's cheap decisions (ends, balls, separating axes) are
+  // certain: an accept is a certain meet, so the certified test accepts too;
+  // a reject is a certain miss, so the certified upper bound of the distance
+  // exceeds the radius. (Where the certified lower bound is loose, a cheap
+  // reject is the more precise answer.)
+  const DistanceResult dc = CoreDistance(*a, CellAsBox(cell));
+  const bool cheap = MayIntersectCell(*a, cell, false);
+  if (cheap) Check(dc.lower <= a->radius * (1.0 + 2.0 * kUnitRoundoff), "cheap cell accept, certified reject", dc.lower, a->radius);
+  else Check(dc.upper > a->radius * (1.0 - 2.0 * kUnitRoundoff), "cheap cell reject of a certain meet", dc.upper, a->radius);
   return 0;
 }

@@ -393,10 +393,12 @@ bool MayIntersectCell(const Primitive& p, const Cell& cell, bool bbox_prefilter)
   };
   if (inside(p.a) || (p.kind == CoreKind::kSegment && inside(p.b))) return true;
   // Cheap decisions for a sphere or capsule against the axis-aligned cell.
-  // Each has a margin (relative 1e-9 on r^2, or 1e-9 m) that dwarfs the
-  // rounding (coordinates of a few metres, errors near 1e-15 m), so each
-  // answers as the certified test below would; on the paper's tasks they
-  // decide all but about 0.1 % of the cell tests.
+  // Each has a margin (relative 1e-9 on r^2, or 1e-9 m) that dwarfs its
+  // rounding (coordinates of a few metres, errors near 1e-15 m), so each is
+  // certain: an accept is a meet, a reject a miss, of the exact geometry.
+  // (Where the certified lower bound below is loose, near touching, a cheap
+  // reject is the sharper answer.) On the paper's tasks they decide all but
+  // about 0.1 % of the cell tests.
   const auto to_cell2 = [&](const Vec3& q) { return (q - q.cwiseMax(cell.lo).cwiseMin(hi)).squaredNorm(); };
   const double r2_in = p.radius * p.radius * (1.0 - 1e-9);
   if (p.kind == CoreKind::kPoint) {
