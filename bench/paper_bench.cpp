@@ -67,26 +67,38 @@ long Allocs() { return octoguard::testing::AllocationCount().load(); }
 
 // The monitor over each motion, `reps` timed repetitions after one warm-up,
 // a fresh monitor for each (a jump back to row 0 would be a speed event).
-Times MeasureMonitor(const Scene& scene, const MonitorOptions& mo, const std::vector<Motion>& motions, int reps) {
+// The timing loop every method shares: `reps` timed repetitions after one
+// warm-up, a fresh instance per motion (a jump back to row 0 would be a speed
+// event). step(instance, row of m) runs one cycle and returns its counters;
+// foreign(instance) counts allocations made outside operator new.
+template <typename Make, typename StepFn, typename Foreign>
+Times MeasureCycles(const std::vector<Motion>& motions, int reps, Make make, StepFn step, Foreign foreign) {
   Times t;
   for (int rep = 0; rep <= reps; ++rep)
     for (const Motion& m : motions) {
-      auto mon = Monitor::Create(scene, mo).value();
+      auto x = make();
       for (std::size_t row = 0; row < m.q.size(); ++row) {
-        const long a0 = Allocs();
+        const long a0 = Allocs() + foreign(x);
         const auto t0 = Clock::now();
-        const CycleReport r = mon.Step(m.q[row], {}, m.time_s[row]);
+        const Counters c = step(x, m, row);
         const auto t1 = Clock::now();
-        const long a1 = Allocs();
+        const long a1 = Allocs() + foreign(x);  // before the bookkeeping below allocates
         if (rep > 0) {
           t.us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
           t.allocations += a1 - a0;
           ++t.cycles;
-          t.counters.Add(r.counters);
+          t.counters.Add(c);
         }
       }
     }
   return t;
+}
+
+Times MeasureMonitor(const Scene& scene, const MonitorOptions& mo, const std::vector<Motion>& motions, int reps) {
+  return MeasureCycles(
+      motions, reps, [&] { return Monitor::Create(scene, mo).value(); },
+      [](Monitor& mon, const Motion& m, std::size_t row) { return mon.Step(m.q[row], {}, m.time_s[row]).counters; },
+      [](const Monitor&) { return 0L; });
 }
 
 using PeerFactory = std::unique_ptr<Peer> (*)(const PeerScene&);
@@ -107,24 +119,13 @@ std::vector<PeerKind> Peers() {
 }
 
 Times MeasurePeer(const PeerScene& ps, PeerFactory make, const std::vector<Motion>& motions, int reps) {
-  Times t;
-  for (int rep = 0; rep <= reps; ++rep)
-    for (const Motion& m : motions) {
-      auto peer = make(ps);
-      for (std::size_t row = 0; row < m.q.size(); ++row) {
-        const long a0 = Allocs() + peer->ForeignAllocations();
-        const auto t0 = Clock::now();
+  return MeasureCycles(
+      motions, reps, [&] { return make(ps); },
+      [](std::unique_ptr<Peer>& peer, const Motion& m, std::size_t row) {
         peer->Step(m.q[row]);
-        const auto t1 = Clock::now();
-        const long a1 = Allocs() + peer->ForeignAllocations();
-        if (rep > 0) {
-          t.us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-          t.allocations += a1 - a0;
-          ++t.cycles;
-        }
-      }
-    }
-  return t;
+        return Counters{};
+      },
+      [](const std::unique_ptr<Peer>& peer) { return peer->ForeignAllocations(); });
 }
 
 // Runs the monitor and a peer side by side over the motions and compares

@@ -14,6 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev     # scene files, reports
   libcli11-dev           # command line
   libbenchmark-dev       # benchmarks
+  python3                # benchmark shares, campaign script
   libfcl-dev libbullet-dev  # benchmark peers (optional at build time; never in the library)
   gnuplot-nox valgrind   # benchmark plots and the instruction profile
   libz3-dev z3           # machine-checked proof obligations

@@ -77,16 +77,15 @@ void Grid::Update(std::int32_t id) {
     const Cell cell = CellOf(c);
     if (!(opt.inside_node_check && StrictlyInside(rec.box, cell))) {
       const int i = c % g_, j = (c / g_) % g_, k = c / (g_ * g_);
-      for (const auto& d : kDirections.d) {
+      ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const int d[3]) {
         const int ni = i + d[0], nj = j + d[1], nk = k + d[2];
-        if (ni < 0 || nj < 0 || nk < 0 || ni >= g_ || nj >= g_ || nk >= g_) continue;
-        if (opt.direction_filter && !Reaches(rec.box, cell, d)) continue;
+        if (ni < 0 || nj < 0 || nk < 0 || ni >= g_ || nj >= g_ || nk >= g_) return;
         ++t_->counters->neighbours;
         const std::int32_t nb = Index(ni, nj, nk);
-        if (last_check_[nb] == check_no_) continue;
+        if (last_check_[nb] == check_no_) return;
         last_check_[nb] = check_no_;
         if (Meets(id, nb)) Add(nb, id);
-      }
+      });
     }
     if (!Meets(id, c)) {
       if (left_.size() == left_.capacity()) ++t_->counters->capacity_growths;

@@ -301,30 +301,14 @@ void Octree::Update(std::int32_t id) {
     const std::int32_t loc = m_.At(e).container;
     const Cell cell = nodes_[loc].cell();
     if (!inside_locations) {
-      // The directions the box reaches across (the direction filter): per
-      // axis -1 if it reaches the low face, +1 the high face. Enumerated in
-      // kDirections' order, so it visits exactly the directions for which
-      // Reaches() holds, without testing the other ones.
-      int from[3] = {-1, -1, -1}, to[3] = {1, 1, 1};
-      if (opt.direction_filter) {
-        const Vec3 hi = cell.hi();
-        for (int k = 0; k < 3; ++k) {
-          from[k] = rec.box.lo[k] <= cell.lo[k] ? -1 : 0;
-          to[k] = rec.box.hi[k] >= hi[k] ? 1 : 0;
-        }
-      }
-      for (int z = from[2]; z <= to[2]; ++z)
-        for (int y = from[1]; y <= to[1]; ++y)
-          for (int x = from[0]; x <= to[0]; ++x) {
-            if (x == 0 && y == 0 && z == 0) continue;
-            const int d[3] = {x, y, z};
-            const std::int32_t nb = Neighbour(loc, d);
-            if (nb == kNull) continue;
-            ++t_->counters->neighbours;
-            if (nodes_[nb].last_check == check_no_) continue;
-            if (Meets(id, nb)) UpdateNbr(id, nb, d);
-            else if (!nodes_[nb].IsSplit()) nodes_[nb].last_check = check_no_;
-          }
+      ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const int d[3]) {
+        const std::int32_t nb = Neighbour(loc, d);
+        if (nb == kNull) return;
+        ++t_->counters->neighbours;
+        if (nodes_[nb].last_check == check_no_) return;
+        if (Meets(id, nb)) UpdateNbr(id, nb, d);
+        else if (!nodes_[nb].IsSplit()) nodes_[nb].last_check = check_no_;
+      });
     }
     if (!Meets(id, loc)) {
       if (left_.size() == left_.capacity()) ++t_->counters->capacity_growths;

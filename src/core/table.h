@@ -85,15 +85,29 @@ inline bool StrictlyInside(const Aabb& box, const Cell& cell) {
   return (box.lo.array() > cell.lo.array()).all() && (box.hi.array() < cell.hi().array()).all();
 }
 
-/// Does the box reach across the cell's boundary towards direction d (each
-/// component -1, 0, +1)? A neighbour beyond that boundary can only be met if so.
-inline bool Reaches(const Aabb& box, const Cell& cell, const int d[3]) {
-  const Vec3 hi = cell.hi();
-  for (int k = 0; k < 3; ++k) {
-    if (d[k] > 0 && box.hi[k] < hi[k]) return false;
-    if (d[k] < 0 && box.lo[k] > cell.lo[k]) return false;
+/// Calls f(d) for the neighbour directions d (components -1, 0, +1) in
+/// kDirections' order: all 26, or with the direction filter only those the
+/// box reaches across the cell's boundary towards (per axis: -1 if it
+/// reaches the low face, +1 the high face). A neighbour beyond a boundary can
+/// only be met if the box reaches it; enumerating the reached directions
+/// spares testing the other ones.
+template <typename F>
+void ForEachReachedDirection(const Aabb& box, const Cell& cell, bool filter, F&& f) {
+  int from[3] = {-1, -1, -1}, to[3] = {1, 1, 1};
+  if (filter) {
+    const Vec3 hi = cell.hi();
+    for (int k = 0; k < 3; ++k) {
+      from[k] = box.lo[k] <= cell.lo[k] ? -1 : 0;
+      to[k] = box.hi[k] >= hi[k] ? 1 : 0;
+    }
   }
-  return true;
+  for (int z = from[2]; z <= to[2]; ++z)
+    for (int y = from[1]; y <= to[1]; ++y)
+      for (int x = from[0]; x <= to[0]; ++x) {
+        if (x == 0 && y == 0 && z == 0) continue;
+        const int d[3] = {x, y, z};
+        f(d);
+      }
 }
 
 }  // namespace octoguard::detail
