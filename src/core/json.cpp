@@ -174,18 +174,26 @@ class Parser {
       Value item;
       if (!ParseValue(item, depth + 1)) return false;
       v.array.push_back(std::move(item));
-      Space();
-      if (i_ >= s_.size()) return SetError("unexpected end of file in an array");
-      if (s_[i_] == ',') {
-        ++i_;
-        continue;
-      }
-      if (s_[i_] == ']') {
-        ++i_;
-        return true;
-      }
-      return SetError("expected ',' or ']' in an array");
+      const Next n = AfterItem(']', "an array");
+      if (n != Next::kMore) return n == Next::kClosed;
     }
+  }
+  // After an array item or object member: ',' (more), the closing bracket
+  // (done), or an error naming what was being read.
+  enum class Next { kMore, kClosed, kError };
+  Next AfterItem(char close, const char* what) {
+    Space();
+    if (i_ >= s_.size()) {
+      SetError(std::string("unexpected end of file in ") + what);
+      return Next::kError;
+    }
+    const char c = s_[i_];
+    if (c != ',' && c != close) {
+      SetError(std::string("expected ',' or '") + close + "' in " + what);
+      return Next::kError;
+    }
+    ++i_;
+    return c == ',' ? Next::kMore : Next::kClosed;
   }
   bool ParseObject(Value& v, int depth) {
     v.type = Value::Type::kObject;
@@ -208,17 +216,8 @@ class Parser {
       if (!ParseValue(item, depth + 1)) return false;
       v.keys.push_back(std::move(key));
       v.values.push_back(std::move(item));
-      Space();
-      if (i_ >= s_.size()) return SetError("unexpected end of file in an object");
-      if (s_[i_] == ',') {
-        ++i_;
-        continue;
-      }
-      if (s_[i_] == '}') {
-        ++i_;
-        return true;
-      }
-      return SetError("expected ',' or '}' in an object");
+      const Next n = AfterItem('}', "an object");
+      if (n != Next::kMore) return n == Next::kClosed;
     }
   }
 
