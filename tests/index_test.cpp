@@ -71,14 +71,14 @@ TEST_CASE("configuration errors are clear", "[index][errors]") {
 TEST_CASE("insertion splits a leaf holding more than N, merge undoes it", "[index][octree]") {
   auto ix = Index::Create(SmallConfig(Strategy::kOctree, 2)).value();
   CHECK(ix.Stats().nodes == 1);
-  const PrimId a = ix.Add(Sph(1, 1, 1, 0.25), Mobility::kStatic).value();
-  const PrimId b = ix.Add(Sph(1.5, 1, 1, 0.25), Mobility::kStatic).value();
+  const PrimId a = ix.Add(Sph(0.75, 0.75, 0.75, 0.1), Mobility::kStatic).value();
+  const PrimId b = ix.Add(Sph(1.75, 0.75, 0.75, 0.1), Mobility::kStatic).value();
   CHECK(ix.Stats().nodes == 1);  // two fit in the root (N = 2)
   REQUIRE(ix.Validate());
-  const PrimId c = ix.Add(Sph(1, 1.5, 1, 0.25), Mobility::kStatic).value();
-  // Three in one octant: the root splits, then octant 0 (edge 4), then its
-  // child (edge 2), then that child (edge 1) which still holds three: the
-  // spheres sit near (1, 1, 1), a corner of the 1 m cells, so they spread.
+  const PrimId c = ix.Add(Sph(0.75, 1.75, 0.75, 0.1), Mobility::kStatic).value();
+  // Three apart in one octant: the root splits (all in one child), then
+  // octant 0 (edge 4, all in its child 0 again), then [0, 2]^3, whose
+  // children separate the three.
   const TreeStats s = ix.Stats();
   INFO("nodes " << s.nodes << " leaves " << s.leaves << " depth " << s.depth);
   CHECK(s.nodes > 1);
@@ -93,6 +93,54 @@ TEST_CASE("insertion splits a leaf holding more than N, merge undoes it", "[inde
   CHECK(ix.Stats().nodes == 1);  // merged all the way back
   (void)a;
   (void)b;
+}
+
+TEST_CASE("X7 split rule: primitives that all overlap stay in one dense leaf", "[index][octree][budget]") {
+  // Five spheres around one point, each overlapping every other (N = 1):
+  // the paper's rule would split the overlap down to the minimum edge; the
+  // split rule keeps them whole once they spread over several children.
+  IndexConfig cfg = SmallConfig(Strategy::kOctree, 1);
+  cfg.min_edge_m = 1.0 / 1024;
+  auto ix = Index::Create(cfg).value();
+  for (int i = 0; i < 5; ++i) (void)ix.Add(Sph(4 + 0.01 * i, 4, 4, 0.3), Mobility::kStatic).value();
+  REQUIRE(ix.Validate());
+  CHECK(ix.Stats().nodes == 1);  // they straddle the root's centre: no child separates any pair
+  CHECK(ix.Totals().splits == 0);
+  // One more sphere far away still shares a child with the cluster (which
+  // meets all eight): no pair is separated. Two far ones in opposite octants
+  // are: the root splits, and the cluster's cells stay dense a few levels down.
+  const PrimId far1 = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+  REQUIRE(ix.Validate());
+  CHECK(ix.Stats().nodes == 1);
+  const PrimId far2 = ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).value();
+  REQUIRE(ix.Validate());
+  CHECK(ix.Stats().nodes > 1);
+  CHECK(ix.Stats().nodes < 200);
+  for (const auto& [cell, members] : ix.Leaves())
+    if (members.size() >= 5) CHECK(cell.edge >= 0.25);  // the 0.3 m spheres spread over a 0.25 m cell's children
+  // The mirror image of the split rule: removing them merges back.
+  REQUIRE(ix.Remove(far2).ok());
+  REQUIRE(ix.Remove(far1).ok());
+  REQUIRE(ix.Validate());
+  CHECK(ix.Stats().nodes == 1);
+}
+
+TEST_CASE("X7 split rule: a cluster inside one child is followed down until it spreads", "[index][octree][budget]") {
+  // Overlapping spheres around (1, 1, 1): all in octant 0, then in its
+  // octant 0, until they straddle a boundary; then they stay together.
+  IndexConfig cfg = SmallConfig(Strategy::kOctree, 1);
+  cfg.min_edge_m = 1.0 / 1024;
+  auto ix = Index::Create(cfg).value();
+  for (int i = 0; i < 3; ++i) (void)ix.Add(Sph(1.0 + 0.01 * i, 1, 1, 0.05), Mobility::kStatic).value();
+  REQUIRE(ix.Validate());
+  bool found = false;
+  for (const auto& [cell, members] : ix.Leaves())
+    if (members.size() == 3) {
+      found = true;
+      CHECK(cell.edge == 2.0);  // root, octant [0, 4]^3, then [0, 2]^3, whose centre (1, 1, 1) the cluster straddles
+    }
+  CHECK(found);
+  CHECK(ix.Stats().depth <= 3);
 }
 
 TEST_CASE("a leaf at the minimum edge keeps any number", "[index][octree]") {

@@ -311,7 +311,7 @@ TEST_CASE("the paper's three tasks: the collisions, and the same pairs under eve
       for (std::size_t row = 0; row < t.value().rows(); ++row) {
         const CycleReport r = m.Step(t.value().joints[row], {}, t.value().time_s[row]);
         for (const MonitorEvent& ev : r.events) {
-          hash.Update(FormatEventText(m, r.cycle, ev));
+          hash.Update(FormatEventRecord(m, r.cycle, ev));
           hash.Update("\n");
           if (ev.kind != MonitorEventKind::kImminentCollision) ++faults;
           if (ev.kind == MonitorEventKind::kImminentCollision && first < 0) {
@@ -344,7 +344,7 @@ TEST_CASE("M2: task 3's report stream has a pinned golden hash", "[monitor][pape
   for (std::size_t row = 0; row < t.rows(); ++row) {
     const CycleReport r = m.Step(t.joints[row], {}, t.time_s[row]);
     for (const MonitorEvent& ev : r.events) {
-      hash.Update(FormatEventText(m, r.cycle, ev));
+      hash.Update(FormatEventRecord(m, r.cycle, ev));
       hash.Update("\n");
       ++events;
     }

@@ -10,10 +10,13 @@
 // Contracts (numbered; tests and properties carry the number):
 //   X1  Every strategy reports the same pairs as kNaive on the same input.
 //   X2  After every Step, Validate() holds: each leaf holds every primitive
-//       that certainly meets it and only primitives the conservative cell test
-//       accepts; no leaf above N unless at the minimum edge; no internal node
-//       whose subtree holds <= N distinct primitives; children tile their
-//       parent; location links and leaf lists agree.
+//       that certainly meets it (except primitives on the budget fallback,
+//       X7) and only primitives the conservative cell test accepts; no leaf
+//       above N unless at the minimum edge or dense (its children separated
+//       no pair of its members when it was last decided, or the node budget
+//       refused the split: the split rule, src/core/octree.cpp); no internal
+//       node whose subtree holds <= N distinct primitives; children tile
+//       their parent; location links and leaf lists agree.
 //   X3  Completeness: when no primitive is displaced by more than the minimum
 //       node edge in a step, the incremental update finds every leaf the
 //       primitive entered (proofs/octree-completeness.md).
@@ -23,6 +26,13 @@
 //       (pairs sorted by (a, b)).
 //   X6  A steady-state Step performs no heap allocation (capacity is reserved
 //       at set-up; growth is counted in Counters::capacity_growths).
+//   X7  Bounded resources: the node pool never exceeds node_budget and the
+//       memberships never exceed entry_budget. A split the budget cannot pay
+//       for is refused (the leaf stays whole: still complete, X3 does not
+//       depend on the split rule); a primitive whose memberships the budget
+//       cannot hold is put on the fallback: every mover tests it, and it
+//       tests every primitive (naive), until a re-insertion succeeds. Both
+//       are reported as kBudget events; the report stays complete (X1).
 #pragma once
 
 #include <cstdint>
@@ -84,6 +94,10 @@ struct IndexConfig {
   int reserve_nodes = 4096;
   int reserve_entries = 16384;
   int reserve_pairs = 4096;
+  /// Resource budget (X7): the most node slots and memberships the index may
+  /// hold; 0 means the reservation above (so the pools never grow).
+  int node_budget = 0;
+  int entry_budget = 0;
 };
 
 /// Work done, per step and in total.
@@ -97,6 +111,8 @@ struct Counters {
   std::uint64_t reinsertions = 0;      ///< full re-insertions (guard, strategy)
   std::uint64_t unchanged = 0;         ///< listed but unchanged: pairs carried (carry_unchanged)
   std::uint64_t capacity_growths = 0;  ///< slow path: a reserved pool had to grow
+  std::uint64_t budget_refusals = 0;   ///< splits refused by the node or membership budget (X7)
+  std::uint64_t fallback_prims = 0;    ///< primitives on the naive fallback at the end of the step (X7)
   void Add(const Counters& o) noexcept;
 };
 
@@ -120,6 +136,7 @@ enum class EventKind : std::uint8_t {
   kSpeedBound,        ///< displaced farther than the minimum node edge in one step
   kOutsideWorkspace,  ///< not inside the root cube: the index cannot vouch for it
   kBadInput,          ///< unknown id, non-finite or malformed shape (ignored, shape kept)
+  kBudget,            ///< the resource budget was reached (X7): id -1 a refused split, else a primitive on the fallback
 };
 const char* ToString(EventKind k) noexcept;
 
@@ -169,6 +186,11 @@ class Index {
   [[nodiscard]] bool Validate(std::string* why = nullptr) const;
 
   [[nodiscard]] TreeStats Stats() const;
+  /// A split was refused by the budget since the structure was last built,
+  /// or a primitive is on the fallback (X7).
+  [[nodiscard]] bool BudgetReached() const noexcept;
+  /// Node slots the octree's pool holds now (<= the node budget).
+  [[nodiscard]] int NodePoolSize() const noexcept;
   [[nodiscard]] const Counters& Totals() const noexcept;
   [[nodiscard]] const IndexConfig& Config() const noexcept;
   [[nodiscard]] int NumPrimitives() const noexcept;

@@ -32,6 +32,7 @@ enum class MonitorEventKind : std::uint8_t {
   kSpeedBound,         ///< a primitive moved faster than its robot's speed bound
   kInputFault,         ///< NaN, a joint beyond its limits, a bad time step
   kOutsideWorkspace,   ///< a moving primitive left the workspace cube
+  kIndexBudget,        ///< the index reached its resource budget; the check fell back to a complete, slower path
 };
 const char* ToString(MonitorEventKind k) noexcept;
 
@@ -44,6 +45,7 @@ struct MonitorEvent {
   double value = 0.0;        ///< speed (m/s), joint value, or time step (s)
   double bound = 0.0;        ///< the bound it broke
   const char* detail = "";   ///< a static description
+  const char* unit = "";     ///< the unit of value and bound ("m/s", "m", "s", "rad"; "" for a count)
 };
 
 struct CycleReport {
@@ -67,6 +69,12 @@ struct MonitorOptions {
   Optimizations optimizations;
   int grid_cells = 16;  ///< G, for Strategy::kGrid
 };
+
+/// The default resource budget for a scene of this many primitives
+/// (docs/formats.md, "Limits"): nodes 64 per primitive, memberships 256 per
+/// primitive, at least 4096 and 16384, at most 2^22 and 2^24.
+int DefaultNodeBudget(std::size_t primitives);
+int DefaultEntryBudget(std::size_t primitives);
 
 class Monitor {
  public:

@@ -11,6 +11,7 @@ namespace octoguard {
 /// A user-facing error: what went wrong, in words a user can act on.
 struct Error {
   std::string message;
+  bool budget = false;  ///< the resource budget was reached (X7), not a malformed input
 };
 
 /// Holds either a T or an Error. Check ok() before value().

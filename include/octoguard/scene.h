@@ -42,6 +42,16 @@ struct Scene {
   int split_threshold = 10;
   std::optional<double> min_edge_m;  ///< fixed by hand; else derived
   std::optional<double> buffer_m;    ///< fixed by hand; else derived
+  int node_budget = 0;               ///< octree.node_budget (0: the default, docs/formats.md)
+  int entry_budget = 0;              ///< octree.entry_budget (0: the default)
+  /// The file line of each field the user set, by its JSON path (for
+  /// messages about values derived from it); 0 when absent.
+  std::vector<std::pair<std::string, int>> lines;
+  [[nodiscard]] int LineOf(std::string_view path) const {
+    for (const auto& [p, l] : lines)
+      if (p == path) return l;
+    return 0;
+  }
   Timing timing;
   std::vector<RobotSpec> robots;
   std::vector<SceneObject> objects;
@@ -64,7 +74,8 @@ struct SafetyBudget {
   double derived_buffer_m = 0;    ///< the largest per-robot buffer
   double buffer_m = 0;            ///< the buffer in use (derived, or fixed and >= derived)
   double max_step_m = 0;          ///< largest displacement in one cycle
-  double min_edge_m = 0;          ///< smallest root/2^k >= max_step_m (or fixed)
+  double speed_min_edge_m = 0;    ///< smallest root/2^k >= max_step_m (or fixed): what completeness needs
+  double min_edge_m = 0;          ///< the edge in use: speed_min_edge_m, or coarser to fit the node budget (Monitor)
   double max_speed_mps = 0;       ///< the largest speed bound of anything that moves
 };
 

@@ -60,7 +60,7 @@ int RunTrace(const RunOptions& o) {
     for (const MonitorEvent& e : r.events) {
       ++counts[e.kind];
       const std::string line = FormatEventText(m, r.cycle, e);
-      hash.Update(line);
+      hash.Update(FormatEventRecord(m, r.cycle, e));
       hash.Update("\n");
       if (!o.quiet) std::printf("%s\n", json ? FormatEventJson(m, r.cycle, e).c_str() : line.c_str());
       if (e.kind == MonitorEventKind::kImminentCollision && first_cycle < 0) {

@@ -7,12 +7,14 @@
 
 namespace octoguard::detail {
 
-void Grid::Init(Table* table, const Vec3& origin, double cell_edge, int g, int reserve_entries, int reserve_prims) {
+void Grid::Init(Table* table, const Vec3& origin, double cell_edge, int g, int reserve_entries, int reserve_prims,
+                int entry_budget) {
   t_ = table;
   origin_ = origin;
   e_ = cell_edge;
   g_ = g;
   m_.Reserve(NumCells(), reserve_prims, reserve_entries);
+  m_.SetBudget(entry_budget);
   m_.EnsureContainers(NumCells());
   last_check_.assign(NumCells(), 0);
   left_.reserve(1024);
@@ -29,7 +31,7 @@ Cell Grid::CellOf(std::int32_t c) const {
 
 void Grid::Add(std::int32_t c, std::int32_t id) {
   bool grew = false;
-  m_.Add(c, id, &grew);
+  if (m_.Add(c, id, &grew) == kNull) t_->MarkOverflow(id);
   if (grew) ++t_->counters->capacity_growths;
 }
 
@@ -110,7 +112,7 @@ bool Grid::Validate(std::string* why) const {
       in[p] = 1;
     }
     for (int p = 0; p < np; ++p) {
-      if (t_->prims[p].active && !in[p] && CertainlyMeets(t_->prims[p], CellOf(c))) {
+      if (t_->prims[p].active && !t_->prims[p].overflow && !in[p] && CertainlyMeets(t_->prims[p], CellOf(c))) {
         if (why) *why = "primitive " + std::to_string(p) + " meets grid cell " + std::to_string(c) + " but is not in it";
         return false;
       }

@@ -15,7 +15,8 @@ namespace octoguard::detail {
 class Grid {
  public:
   /// cell_edge must be dyadic with few bits so that every boundary is exact.
-  void Init(Table* table, const Vec3& origin, double cell_edge, int g, int reserve_entries, int reserve_prims);
+  void Init(Table* table, const Vec3& origin, double cell_edge, int g, int reserve_entries, int reserve_prims,
+            int entry_budget = 0);
   void EnsurePrims(int n);
   void Insert(std::int32_t id);
   void Remove(std::int32_t id);

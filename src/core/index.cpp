@@ -35,6 +35,7 @@ const char* ToString(EventKind k) noexcept {
     case EventKind::kSpeedBound: return "speed-bound";
     case EventKind::kOutsideWorkspace: return "outside-workspace";
     case EventKind::kBadInput: return "bad-input";
+    case EventKind::kBudget: return "budget";
   }
   return "?";
 }
@@ -49,6 +50,8 @@ void Counters::Add(const Counters& o) noexcept {
   reinsertions += o.reinsertions;
   unchanged += o.unchanged;
   capacity_growths += o.capacity_growths;
+  budget_refusals += o.budget_refusals;
+  fallback_prims += o.fallback_prims;
 }
 
 namespace {
@@ -164,11 +167,27 @@ struct Index::Impl {
     if (p.may_be_within) Push(pairs, PairHit{std::min(m, o), std::max(m, o), p.distance_m});
   }
 
+  // X7: a primitive on the fallback has incomplete location links; it is
+  // re-inserted from scratch (which may put it on the fallback again).
+  void Reinsert(PrimId id) {
+    table.prims[id].overflow = false;
+    RemoveFromStructure(id);
+    InsertIntoStructure(id);
+  }
+  // Drops the ids whose re-insertion succeeded, and duplicates (an id that
+  // failed again was listed again), in place.
+  void CompactOverflowed() {
+    auto& v = table.overflowed;
+    v.erase(std::remove_if(v.begin(), v.end(), [this](PrimId id) { return !table.prims[id].overflow; }), v.end());
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+
   void CollectPairs() {
     for (const Mover& mv : movers) {
       const PrimId m = mv.id;
       const std::uint64_t mark = ++test_mark;
-      if (cfg.strategy == Strategy::kNaive) {
+      if (cfg.strategy == Strategy::kNaive || table.prims[m].overflow) {
         for (PrimId o = 0; o < static_cast<PrimId>(table.prims.size()); ++o)
           if (table.prims[o].active) TestCandidate(m, o, mark);
         continue;
@@ -177,6 +196,7 @@ struct Index::Impl {
       for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
         for (std::int32_t f = links.FirstIn(links.At(e).container); f != detail::kNull; f = links.At(f).next_c)
           TestCandidate(m, links.At(f).prim, mark);
+      for (const PrimId o : table.overflowed) TestCandidate(m, o, mark);
     }
     std::sort(pairs.begin(), pairs.end(),
               [](const PairHit& x, const PairHit& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
@@ -209,6 +229,9 @@ Result<Index> Index::Create(const IndexConfig& c) {
   if (!(c.buffer_m >= 0) || !std::isfinite(c.buffer_m)) return Error{"index buffer_m must be finite and >= 0"};
   if (c.reserve_primitives < 0 || c.reserve_nodes < 0 || c.reserve_entries < 0 || c.reserve_pairs < 0)
     return Error{"index reserve_* must be >= 0"};
+  if (c.node_budget < 0 || c.entry_budget < 0) return Error{"index node_budget and entry_budget must be >= 0"};
+  const int node_budget = c.node_budget > 0 ? c.node_budget : std::max(c.reserve_nodes, 1);
+  const int entry_budget = c.entry_budget > 0 ? c.entry_budget : std::max(c.reserve_entries, 1);
 
   auto impl = std::make_unique<Impl>();
   impl->cfg = c;
@@ -222,12 +245,15 @@ Result<Index> Index::Create(const IndexConfig& c) {
   impl->merged.reserve(c.reserve_pairs);
   impl->events.reserve(c.reserve_primitives + 16);
   impl->movers.reserve(c.reserve_primitives);
-  impl->tree.Init(&impl->table, c.origin_m, c.root_edge_m, impl->max_depth, c.split_threshold, c.reserve_nodes,
-                  c.reserve_entries, c.reserve_primitives);
+  impl->table.overflowed.reserve(static_cast<std::size_t>(c.reserve_primitives));
+  impl->tree.Init(&impl->table, c.origin_m, c.root_edge_m, impl->max_depth, c.split_threshold,
+                  std::min(c.reserve_nodes, node_budget), std::min(c.reserve_entries, entry_budget), c.reserve_primitives,
+                  node_budget, entry_budget);
   // Grid cells: root / G rounded up to a multiple of 2^-20 m, so that every
   // boundary origin + i * edge is an exact double.
   const double ge = std::ldexp(std::ceil(std::ldexp(c.root_edge_m / c.grid_cells, 20)), -20);
-  impl->grid.Init(&impl->table, c.origin_m, ge, c.grid_cells, c.reserve_entries, c.reserve_primitives);
+  impl->grid.Init(&impl->table, c.origin_m, ge, c.grid_cells, std::min(c.reserve_entries, entry_budget),
+                  c.reserve_primitives, entry_budget);
   return Index(std::move(impl));
 }
 
@@ -250,6 +276,17 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
   s.tree.EnsurePrims(id + 1);
   s.grid.EnsurePrims(id + 1);
   s.InsertIntoStructure(id);
+  if (s.table.prims[id].overflow) {  // X7 at set-up: refuse rather than monitor on the fallback
+    s.RemoveFromStructure(id);
+    s.table.prims[id].overflow = false;
+    s.table.prims[id].active = false;
+    s.CompactOverflowed();
+    s.totals.Add(s.step);
+    return Error{"the index's membership budget (entry_budget " +
+                 std::to_string(s.cfg.entry_budget > 0 ? s.cfg.entry_budget : s.cfg.reserve_entries) +
+                 ") cannot hold primitive " + std::to_string(id) + ": raise the budget or the minimum edge",
+                 true};
+  }
   s.totals.Add(s.step);
   return id;
 }
@@ -339,10 +376,22 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
 
   // 2. The structure. The incremental update where a move stays within the
   // structure's bound; beyond it (guard on), removal and re-insertion.
+  // X7 recovery: primitives on the fallback that do not move this step are
+  // re-inserted first (a mover is re-inserted in its own update).
+  if (!s.table.overflowed.empty() && s.cfg.strategy != Strategy::kRebuild) {
+    for (std::size_t i = 0, n = s.table.overflowed.size(); i < n; ++i) {
+      const PrimId id = s.table.overflowed[i];
+      if (s.table.prims[id].overflow && s.table.prims[id].moved_step != s.step_no && s.table.prims[id].active)
+        s.Reinsert(id);
+    }
+  }
   const auto incremental = [&s, &commit](auto& structure, double limit) {
     for (const auto& mv : s.movers) {
       commit(mv);
-      if (mv.displacement > limit && s.cfg.speed_guard) {
+      if (s.table.prims[mv.id].overflow) {
+        s.Reinsert(mv.id);
+        ++s.step.reinsertions;
+      } else if (mv.displacement > limit && s.cfg.speed_guard) {
         structure.Remove(mv.id);
         structure.Insert(mv.id);
         ++s.step.reinsertions;
@@ -372,6 +421,10 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       break;
     case Strategy::kGrid: incremental(s.grid, s.grid.cell_edge() * (1.0 - 1e-12)); break;
   }
+  if (!s.table.overflowed.empty()) s.CompactOverflowed();
+  s.step.fallback_prims = s.table.overflowed.size();
+  for (const PrimId id : s.table.overflowed) s.Push(s.events, IndexEvent{EventKind::kBudget, id, 0.0, 0.0});
+  if (s.step.budget_refusals > 0) s.Push(s.events, IndexEvent{EventKind::kBudget, -1, 0.0, 0.0});
 
   // 3. The pairs: fresh ones for the changed primitives; carried ones (both
   // members unchanged, one of them listed) from the previous report, which
@@ -431,6 +484,10 @@ TreeStats Index::Stats() const {
   return t;
 }
 
+bool Index::BudgetReached() const noexcept {
+  return !impl_->table.overflowed.empty() || (impl_->UsesTree() && impl_->tree.Saturated());
+}
+int Index::NodePoolSize() const noexcept { return impl_->UsesTree() ? impl_->tree.PoolSize() : 0; }
 const Counters& Index::Totals() const noexcept { return impl_->totals; }
 const IndexConfig& Index::Config() const noexcept { return impl_->cfg; }
 int Index::NumPrimitives() const noexcept { return static_cast<int>(impl_->table.prims.size()); }

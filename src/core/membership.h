@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace octoguard::detail {
@@ -24,18 +25,29 @@ class Membership {
     p_.reserve(prims);
     e_.reserve(entries);
   }
+  /// The entry budget: Add fails (returns kNull) rather than hold more
+  /// memberships than this. 0: unlimited.
+  void SetBudget(int entries) { budget_ = entries; }
+  /// Entries that can still be added without exceeding the budget.
+  [[nodiscard]] std::int64_t Available() const {
+    if (budget_ <= 0) return std::numeric_limits<std::int32_t>::max();
+    return std::int64_t{budget_} - static_cast<std::int64_t>(e_.size()) + free_count_;
+  }
   /// Grows the heads; returns true if that allocated (slow path).
   bool EnsureContainers(int n) { return Ensure(c_, n); }
   bool EnsurePrims(int n) { return Ensure(p_, n); }
 
   /// Appends the membership at the tail of both lists. Sets `grew` when the
-  /// entry pool had to grow.
+  /// entry pool had to grow. Returns kNull, changing nothing, when the entry
+  /// budget is used up.
   std::int32_t Add(std::int32_t container, std::int32_t prim, bool* grew) {
     std::int32_t e;
     if (free_ != kNull) {
       e = free_;
       free_ = e_[e].next_c;
+      --free_count_;
     } else {
+      if (budget_ > 0 && static_cast<std::int64_t>(e_.size()) >= budget_) return kNull;
       if (e_.size() == e_.capacity() && grew) *grew = true;
       e = static_cast<std::int32_t>(e_.size());
       e_.emplace_back();
@@ -54,6 +66,7 @@ class Membership {
     x.prim = x.container = kNull;
     x.next_c = free_;
     free_ = e;
+    ++free_count_;
   }
 
   std::int32_t FirstIn(std::int32_t container) const { return c_[container].head; }
@@ -79,6 +92,7 @@ class Membership {
     for (auto& h : p_) h = Head{};
     e_.clear();
     free_ = kNull;
+    free_count_ = 0;
   }
 
  private:
@@ -121,6 +135,8 @@ class Membership {
   std::vector<Head> c_, p_;
   std::vector<Entry> e_;
   std::int32_t free_ = kNull;
+  std::int64_t free_count_ = 0;
+  int budget_ = 0;
 };
 
 }  // namespace octoguard::detail

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 
 namespace octoguard {
 
@@ -12,8 +14,54 @@ const char* ToString(MonitorEventKind k) noexcept {
     case MonitorEventKind::kSpeedBound: return "speed-bound";
     case MonitorEventKind::kInputFault: return "input-fault";
     case MonitorEventKind::kOutsideWorkspace: return "outside-workspace";
+    case MonitorEventKind::kIndexBudget: return "index-budget";
   }
   return "?";
+}
+
+namespace {
+
+std::string Num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", x);
+  return b;
+}
+
+bool IsMultiple(const Vec3& origin_m, double edge_m) {
+  for (int a = 0; a < 3; ++a) {
+    const double q = origin_m[a] / edge_m;
+    if (q != std::floor(q)) return false;
+  }
+  return true;
+}
+
+// "workspace.origin_m (line 3)", or the bare path when the field has no line.
+std::string Field(const Scene& scene, const char* path) {
+  const int line = scene.LineOf(path);
+  return line > 0 ? std::string(path) + " (line " + std::to_string(line) + ")" : std::string(path);
+}
+
+// The origin must lie on the minimum edge's grid (every cell boundary exact).
+// The edge is derived, so the message names the fields the user set.
+std::optional<Error> CheckOrigin(const Scene& scene, const SafetyBudget& b) {
+  if (IsMultiple(scene.origin_m, b.min_edge_m)) return std::nullopt;
+  const std::string why = scene.min_edge_m
+                              ? "set by " + Field(scene, "octree.min_edge_m")
+                              : "derived from " + Field(scene, "timing.cycle_s") + " and the speed bound " +
+                                    Num(b.max_speed_mps) + " m/s (docs/safety-buffer.md)";
+  return Error{scene.source + ": " + Field(scene, "workspace.origin_m") + ": [" + Num(scene.origin_m.x()) + ", " +
+               Num(scene.origin_m.y()) + ", " + Num(scene.origin_m.z()) + "] m is not a multiple of the minimum node edge " +
+               Num(b.min_edge_m) + " m, " + why + ": put the origin on a multiple of " + Num(b.min_edge_m) +
+               " m (e.g. a whole number of metres), or fix octree.min_edge_m"};
+}
+
+}  // namespace
+
+int DefaultNodeBudget(std::size_t primitives) {
+  return static_cast<int>(std::clamp<std::size_t>(64 * primitives, 4096, std::size_t{1} << 22));
+}
+int DefaultEntryBudget(std::size_t primitives) {
+  return static_cast<int>(std::clamp<std::size_t>(256 * primitives, 16384, std::size_t{1} << 24));
 }
 
 struct Monitor::Impl {
@@ -79,7 +127,7 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   if (!budget) return budget.error();
   int e = 0;
   if (std::frexp(scene.edge_m, &e) != 0.5)
-    return Error{scene.source + ": workspace.edge_m must be a power of two (e.g. 8 for a 6.35 m workspace), got " +
+    return Error{scene.source + ": " + Field(scene, "workspace.edge_m") + " must be a power of two (e.g. 8 for a 6.35 m workspace), got " +
                  std::to_string(scene.edge_m)};
   std::size_t nprims = scene.objects.size(), njoints = 0, nmoving = 0;
   for (const auto& o : scene.objects) nmoving += o.movable ? 1 : 0;
@@ -102,9 +150,14 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   ic.split_threshold = scene.split_threshold;
   ic.buffer_m = budget.value().buffer_m;
   ic.reserve_primitives = static_cast<int>(nprims) + 8;
-  ic.reserve_nodes = std::max<int>(4096, static_cast<int>(nprims) * 64);
-  ic.reserve_entries = std::max<int>(16384, static_cast<int>(nprims) * 256);
-  ic.reserve_pairs = std::max<int>(1024, static_cast<int>(max_pairs));
+  // The resource budget (X7, docs/formats.md "Limits"): reserved whole at
+  // set-up, so that no cycle allocates and none can grow past it.
+  ic.node_budget = scene.node_budget > 0 ? scene.node_budget : DefaultNodeBudget(nprims);
+  ic.entry_budget = scene.entry_budget > 0 ? scene.entry_budget : DefaultEntryBudget(nprims);
+  ic.reserve_nodes = ic.node_budget;
+  ic.reserve_entries = ic.entry_budget;
+  ic.reserve_pairs = static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(1024, max_pairs), 1u << 24));
+  if (auto bad = CheckOrigin(scene, budget.value())) return *bad;
   auto ix = Index::Create(ic);
   if (!ix) return Error{scene.source + ": " + ix.error().message};
 
@@ -159,9 +212,36 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   }
   for (auto& p : s->prims) {
     p.extension_m = p.moving ? s->budget.buffer_m : 0.0;
-    auto id = s->index.Add(p.shape_W, p.moving ? Mobility::kMoving : Mobility::kStatic);
-    if (!id) return Error{scene.source + ": primitive \"" + p.name + "\": " + id.error().message};
     s->prim_names.push_back(p.name);
+  }
+  // The minimum edge: the smallest root / 2^k that is at least the largest
+  // step (completeness, X3) and whose structure fits the node budget at the
+  // home pose; a coarser edge keeps X3 (proofs/octree-completeness.md,
+  // "Choosing the minimum edge"). Fixed by hand, it is never changed.
+  for (;;) {
+    auto built = Index::Create(ic);
+    std::optional<Error> failed;
+    if (!built) failed = built.error();
+    for (std::size_t i = 0; !failed && i < s->prims.size(); ++i) {
+      const auto& p = s->prims[i];
+      auto id = built.value().Add(p.shape_W, p.moving ? Mobility::kMoving : Mobility::kStatic);
+      if (!id) failed = Error{"primitive \"" + p.name + "\": " + id.error().message, id.error().budget};
+    }
+    if (failed && !failed->budget) return Error{scene.source + ": " + failed->message};
+    const bool fits = !failed && !built.value().BudgetReached();
+    const double coarser = 2 * ic.min_edge_m;
+    const bool can_coarsen = !scene.min_edge_m && coarser <= ic.root_edge_m && IsMultiple(ic.origin_m, coarser);
+    if (fits || (!failed && !can_coarsen)) {  // a saturated structure at the coarsest edge is still complete
+      s->index = std::move(built).value();
+      s->budget.min_edge_m = ic.min_edge_m;
+      break;
+    }
+    if (!can_coarsen)
+      return Error{scene.source + ": the scene cannot be monitored within its resource budget (octree.node_budget " +
+                   std::to_string(ic.node_budget) + ", octree.entry_budget " + std::to_string(ic.entry_budget) +
+                   ", minimum edge " + Num(ic.min_edge_m) + " m): " + failed->message +
+                   "; raise octree.entry_budget, or remove octree.min_edge_m so that a coarser edge can be chosen"};
+    ic.min_edge_m = coarser;
   }
   // Compatibility: primitives of one link, and of consecutive links.
   for (std::size_t a = 0; a < s->prims.size(); ++a)
@@ -236,13 +316,13 @@ CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose>
   double dt = timing.cycle_s;
   if (!std::isnan(time_s)) {
     if (!std::isfinite(time_s)) {
-      s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, time_s, 0, "time stamp is not finite"});
+      s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, time_s, 0, "time stamp is not finite", "s"});
     } else {
       if (!std::isnan(s.prev_time)) {
         const double step = time_s - s.prev_time;
         if (!(std::abs(step - timing.cycle_s) <= timing.time_tolerance * timing.cycle_s))
           s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, step, timing.cycle_s,
-                  "time step far from the configured cycle"});
+                  "time step far from the configured cycle", "s"});
         if (step > 0) dt = step;
       }
       s.prev_time = time_s;
@@ -250,7 +330,7 @@ CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose>
   }
   if (q.size() != s.joint_names.size()) {
     s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, static_cast<double>(q.size()),
-            static_cast<double>(s.joint_names.size()), "wrong number of joint positions"});
+            static_cast<double>(s.joint_names.size()), "wrong number of joint positions", ""});
     return CycleReport{cycle, s.events, Counters{}};
   }
 
@@ -261,13 +341,14 @@ CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose>
     bool finite = true;
     for (std::size_t j = 0; j < spec.joints.size(); ++j) {
       const int g = rb.q_offset + static_cast<int>(j);
+      const char* unit = spec.joints[j].type == JointType::kPrismatic ? "m" : "rad";
       const double v = q[g];
       if (!std::isfinite(v)) {
         finite = false;
-        s.Push({MonitorEventKind::kInputFault, -1, -1, g, 0, 0, v, 0, "joint position is not finite"});
+        s.Push({MonitorEventKind::kInputFault, -1, -1, g, 0, 0, v, 0, "joint position is not finite", unit});
       } else if (v < spec.joints[j].lower - 1e-9 || v > spec.joints[j].upper + 1e-9) {
         s.Push({MonitorEventKind::kInputFault, -1, -1, g, 0, 0, v,
-                v < spec.joints[j].lower ? spec.joints[j].lower : spec.joints[j].upper, "joint beyond its limit"});
+                v < spec.joints[j].lower ? spec.joints[j].lower : spec.joints[j].upper, "joint beyond its limit", unit});
       }
     }
     if (!finite) continue;
@@ -279,7 +360,7 @@ CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose>
     if (op.object < 0 || op.object >= static_cast<int>(s.objects.size()) || !s.objects[op.object].movable ||
         !op.X_WO.matrix().allFinite()) {
       s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, static_cast<double>(op.object), 0,
-              "object pose for an unknown or fixed object, or not finite"});
+              "object pose for an unknown or fixed object, or not finite", ""});
       continue;
     }
     if (s.objects[op.object].robot < 0) s.objects[op.object].X_WO = op.X_WO;
@@ -299,7 +380,7 @@ CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose>
       const double disp = Displacement(p.shape_W, next);
       if (disp > p.speed_mps * dt * (1 + 1e-6) + 1e-12) {
         s.Push({MonitorEventKind::kSpeedBound, static_cast<int>(i), -1, -1, 0, 0, disp / dt, p.speed_mps,
-                "moved faster than the speed bound"});
+                "moved faster than the speed bound", "m/s"});
         s.speed_flag[i] = cycle;
       }
     }
@@ -311,21 +392,27 @@ CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose>
   for (const IndexEvent& e : r.events) {
     switch (e.kind) {
       case EventKind::kOutsideWorkspace:
-        s.Push({MonitorEventKind::kOutsideWorkspace, e.id, -1, -1, 0, 0, 0, e.bound_m, "left the workspace cube"});
+        s.Push({MonitorEventKind::kOutsideWorkspace, e.id, -1, -1, 0, 0, 0, e.bound_m, "left the workspace cube", "m"});
         break;
       case EventKind::kSpeedBound:
         if (!first && s.speed_flag[e.id] != cycle)
           s.Push({MonitorEventKind::kSpeedBound, e.id, -1, -1, 0, 0, e.value_m, e.bound_m,
-                  "moved farther than the minimum node edge in one cycle"});
+                  "moved farther than the minimum node edge in one cycle", "m"});
         break;
       case EventKind::kBadInput:
-        s.Push({MonitorEventKind::kInputFault, e.id, -1, -1, 0, 0, 0, 0, "malformed primitive"});
+        s.Push({MonitorEventKind::kInputFault, e.id, -1, -1, 0, 0, 0, 0, "malformed primitive", ""});
+        break;
+      case EventKind::kBudget:
+        s.Push({MonitorEventKind::kIndexBudget, e.id, -1, -1, 0, 0, 0, 0,
+                e.id < 0 ? "node budget used up: a split was refused (the check stays complete, slower)"
+                         : "membership budget used up: tested against every primitive (complete, slower)",
+                ""});
         break;
     }
   }
   for (const PairHit& h : r.pairs) {
     const double ext = s.prims[h.a].extension_m + s.prims[h.b].extension_m;
-    s.Push({MonitorEventKind::kImminentCollision, h.a, h.b, -1, h.distance_m + ext, ext, 0, 0, ""});
+    s.Push({MonitorEventKind::kImminentCollision, h.a, h.b, -1, h.distance_m + ext, ext, 0, 0, "", "m"});
   }
   return CycleReport{cycle, s.events, r.counters};
 }

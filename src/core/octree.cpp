@@ -23,6 +23,53 @@ bool OnCommonBoundary(int c, const int d[3]) {
   return true;
 }
 
+// The split rule's test (see Refine): would splitting a leaf with these
+// members (masks[i]: the children member i meets) do anything? Yes when two
+// members share no child (a member meeting no child is separated from every
+// other one), or when the bounds of every member lie inside one and the same
+// child (`inside_one_child`: the decision then belongs to that smaller cell).
+// No when every pair shares a child otherwise: a split would copy the same
+// overlapping set into smaller cells.
+bool SplitSeparates(const std::vector<std::uint8_t>& masks, bool inside_one_child) {
+  if (masks.size() < 2) return false;
+  bool present[256] = {};
+  std::uint8_t distinct[256];
+  int d = 0;
+  for (const std::uint8_t m : masks) {
+    if (m == 0) return true;
+    if (!present[m]) {
+      present[m] = true;
+      distinct[d++] = m;
+    }
+  }
+  if (inside_one_child) return true;
+  for (int i = 0; i < d; ++i)
+    for (int j = i + 1; j < d; ++j)
+      if ((distinct[i] & distinct[j]) == 0) return true;
+  return false;
+}
+
+// The child of `parent` (a cell) whose closed cell holds every box, or -1.
+template <typename Boxes>
+int ChildHoldingAll(const Cell& parent, const Boxes& boxes) {
+  const double half = 0.5 * parent.edge;
+  int found = -1;
+  for (const Aabb& b : boxes) {
+    if (found < 0) {
+      for (int c = 0; c < 8 && found < 0; ++c) {
+        const Cell child{parent.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
+        if (AabbInsideCell(b, child)) found = c;
+      }
+      if (found < 0) return -1;
+    } else {
+      const int c = found;
+      const Cell child{parent.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
+      if (!AabbInsideCell(b, child)) return -1;
+    }
+  }
+  return found;
+}
+
 void Note(std::string* why, const char* fmt, long a, long b = 0) {
   if (why && why->empty()) {
     char buf[200];
@@ -34,8 +81,10 @@ void Note(std::string* why, const char* fmt, long a, long b = 0) {
 }  // namespace
 
 void Octree::Init(Table* table, const Vec3& origin, double root_edge, int max_depth, int n, int reserve_nodes,
-                  int reserve_entries, int reserve_prims) {
+                  int reserve_entries, int reserve_prims, int node_budget, int entry_budget) {
   t_ = table;
+  node_budget_ = node_budget;
+  m_.SetBudget(entry_budget);
   max_depth_ = max_depth;
   origin_ = origin;
   min_edge_ = std::ldexp(root_edge, -max_depth);
@@ -44,6 +93,8 @@ void Octree::Init(Table* table, const Vec3& origin, double root_edge, int max_de
   m_.Reserve(reserve_nodes + 8, reserve_prims, reserve_entries);
   left_.reserve(1024);
   touched_.reserve(1024);
+  members_.reserve(static_cast<std::size_t>(reserve_prims) + 8);
+  masks_.reserve(static_cast<std::size_t>(reserve_prims) + 8);
   Node root;
   root.lo = origin;
   root.edge = root_edge;
@@ -59,7 +110,10 @@ void Octree::EnsurePrims(int n) {
 void Octree::Clear() {
   nodes_.clear();
   free_block_ = kNull;
+  saturated_ = false;
   m_.ClearAll();
+  for (PrimRecord& r : t_->prims) r.overflow = false;
+  t_->overflowed.clear();
   nodes_.push_back(root_);
   m_.EnsureContainers(1);
 }
@@ -70,6 +124,7 @@ std::int32_t Octree::AllocBlock() {
     free_block_ = nodes_[first].parent;  // the free list runs through `parent`
     return first;
   }
+  if (node_budget_ > 0 && static_cast<std::int64_t>(nodes_.size()) + 8 > node_budget_) return kNull;
   if (nodes_.size() + 8 > nodes_.capacity()) ++t_->counters->capacity_growths;
   const auto first = static_cast<std::int32_t>(nodes_.size());
   nodes_.resize(nodes_.size() + 8);
@@ -83,8 +138,9 @@ void Octree::FreeBlock(std::int32_t first) {
   free_block_ = first;
 }
 
-void Octree::Split(std::int32_t node) {
+bool Octree::Split(std::int32_t node) {
   const std::int32_t first = AllocBlock();
+  if (first == kNull) return false;
   const Node p = nodes_[node];
   const double half = 0.5 * p.edge;  // exact: halving a dyadic
   for (int c = 0; c < 8; ++c) {
@@ -102,51 +158,90 @@ void Octree::Split(std::int32_t node) {
     ch.in_use = true;
   }
   nodes_[node].first_child = first;
+  nodes_[node].dense = false;
   ++t_->counters->splits;
+  return true;
 }
 
 void Octree::AddToLeaf(std::int32_t node, std::int32_t id) {
   bool grew = false;
-  m_.Add(node, id, &grew);
+  if (m_.Add(node, id, &grew) == kNull) t_->MarkOverflow(id);  // budget used up: the naive fallback
   if (grew) ++t_->counters->capacity_growths;
+}
+
+void Octree::AddAndRefine(std::int32_t node, std::int32_t id) {
+  AddToLeaf(node, id);
+  if (m_.CountIn(node) > n_ && !AtMinSize(nodes_[node])) Refine(node);
+}
+
+// SplitRule (docs/architecture.md, proofs/octree-completeness.md): a leaf
+// holding more than N primitives is split only when the split separates
+// something (SplitSeparates): two of its members share no child, or all of
+// them lie in one child. Where they all overlap (consecutive links at a
+// joint, a box on a table) a split would only copy the same set into smaller
+// cells, down to the minimum edge; such a leaf stays whole and is marked
+// dense. Merges use the same test, so a merged leaf would not split again. The split is also refused,
+// leaving the leaf dense, when the node or membership budget cannot pay for
+// it. Completeness (X3) depends only on every leaf edge being at least the
+// minimum edge and on exact membership, never on which leaves are split.
+void Octree::Refine(std::int32_t node) {
+  if (nodes_[node].IsSplit() || m_.CountIn(node) <= n_ || AtMinSize(nodes_[node])) return;
+  members_.clear();
+  masks_.clear();
+  const Node& nd = nodes_[node];
+  const double half = 0.5 * nd.edge;
+  std::int64_t need = 0;
+  for (std::int32_t e = m_.FirstIn(node); e != kNull; e = m_.At(e).next_c) {
+    const std::int32_t p = m_.At(e).prim;
+    std::uint8_t mask = 0;
+    for (int c = 0; c < 8; ++c) {
+      const Cell child{nd.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
+      if (detail::Meets(*t_, p, child)) mask = static_cast<std::uint8_t>(mask | (1u << c));
+    }
+    if (members_.size() == members_.capacity()) ++t_->counters->capacity_growths;
+    members_.push_back(p);
+    masks_.push_back(mask);
+    need += std::popcount(mask);
+  }
+  if (!SplitSeparates(masks_, ChildHoldingAll(nodes_[node].cell(), MemberBoxes()) >= 0)) {
+    nodes_[node].dense = true;
+    return;
+  }
+  // The members leave the leaf (freeing their entries) before they enter the
+  // children, so the split needs `need - k` more entries than there are.
+  const auto k = static_cast<std::int64_t>(members_.size());
+  if (m_.Available() + k < need || !Split(node)) {
+    saturated_ = true;
+    nodes_[node].dense = true;
+    ++t_->counters->budget_refusals;
+    return;
+  }
+  const std::int32_t first = nodes_[node].first_child;
+  for (std::int32_t e = m_.FirstIn(node); e != kNull;) {
+    const std::int32_t next = m_.At(e).next_c;
+    m_.Erase(e);
+    e = next;
+  }
+  for (std::size_t i = 0; i < members_.size(); ++i)
+    for (int c = 0; c < 8; ++c)
+      if (masks_[i] & (1u << c)) AddToLeaf(first + c, members_[i]);
+  // The children are marked visited for the current update: the moving
+  // primitive is already in each child it meets (harmless otherwise).
+  for (int c = 0; c < 8; ++c) nodes_[first + c].last_check = check_no_;
+  for (int c = 0; c < 8; ++c) Refine(first + c);
 }
 
 void Octree::Insert(std::int32_t id) { InsertAt(id, 0); }
 
-// InsertObj (paper): a leaf with fewer than N primitives (or at the minimum
-// edge) takes it; a full leaf is split first.
+// InsertObj (paper): the leaves the primitive meets take it; a leaf that
+// then holds more than N is refined (SplitRule).
 void Octree::InsertAt(std::int32_t id, std::int32_t node) {
   if (!Meets(id, node)) return;
   if (nodes_[node].IsSplit()) {
     const std::int32_t first = nodes_[node].first_child;
     for (int c = 0; c < 8; ++c) InsertAt(id, first + c);
-  } else if (m_.CountIn(node) < n_ || AtMinSize(nodes_[node])) {
-    AddToLeaf(node, id);
   } else {
-    SplitInsert(id, node);
-  }
-}
-
-// SplitInsert / UpdateSplitInsert (paper): split, hand the members down to the
-// children they meet, then insert the new primitive into the children. The
-// children are marked visited for the current update (harmless otherwise).
-void Octree::SplitInsert(std::int32_t id, std::int32_t node) {
-  Split(node);
-  const std::int32_t first = nodes_[node].first_child;
-  for (std::int32_t e = m_.FirstIn(node); e != kNull;) {
-    const std::int32_t next = m_.At(e).next_c;
-    const std::int32_t p = m_.At(e).prim;
-    for (int c = 0; c < 8; ++c)
-      if (Meets(p, first + c)) AddToLeaf(first + c, p);
-    m_.Erase(e);
-    e = next;
-  }
-  for (int c = 0; c < 8; ++c) {
-    const std::int32_t child = first + c;
-    nodes_[child].last_check = check_no_;
-    if (!Meets(id, child)) continue;
-    if (m_.CountIn(child) < n_ || AtMinSize(nodes_[child])) AddToLeaf(child, id);
-    else SplitInsert(id, child);
+    AddAndRefine(node, id);
   }
 }
 
@@ -162,7 +257,10 @@ void Octree::Remove(std::int32_t id) {
   for (const std::int32_t leaf : touched_) TryMergeUpFrom(leaf);
 }
 
-// Merge siblings whose union holds no more than N, as far up as it goes.
+// Merge siblings whose union holds no more than N, or whose union the split
+// rule would not split (it is then a dense leaf), as far up as it
+// goes. The children's entries are freed before the parent's are made, so a
+// merge never needs more memberships than there are.
 void Octree::TryMergeUpFrom(std::int32_t node) {
   std::int32_t cur = node;
   while (nodes_[cur].in_use && nodes_[cur].parent != kNull) {
@@ -170,34 +268,36 @@ void Octree::TryMergeUpFrom(std::int32_t node) {
     const std::int32_t first = nodes_[p].first_child;
     if (first == kNull) return;  // already merged by another walk
     const std::uint64_t mark = ++count_no_;
-    int distinct = 0;
+    members_.clear();
+    masks_.clear();
     for (int c = 0; c < 8; ++c) {
       if (nodes_[first + c].IsSplit()) return;  // a sibling subtree first
       for (std::int32_t e = m_.FirstIn(first + c); e != kNull; e = m_.At(e).next_c) {
-        PrimRecord& r = t_->prims[m_.At(e).prim];
-        if (r.count_mark != mark) {
-          r.count_mark = mark;
-          ++distinct;
-        }
-      }
-    }
-    if (distinct > n_) return;
-    const std::uint64_t add = ++count_no_;
-    for (int c = 0; c < 8; ++c) {
-      for (std::int32_t e = m_.FirstIn(first + c); e != kNull;) {
-        const std::int32_t next = m_.At(e).next_c;
         const std::int32_t prim = m_.At(e).prim;
         PrimRecord& r = t_->prims[prim];
-        if (r.count_mark != add) {
-          r.count_mark = add;
-          if (Meets(prim, p)) AddToLeaf(p, prim);
+        if (r.count_mark != mark) {
+          r.count_mark = mark;
+          r.slot = static_cast<std::int32_t>(members_.size());
+          if (members_.size() == members_.capacity()) ++t_->counters->capacity_growths;
+          members_.push_back(prim);
+          masks_.push_back(0);
         }
+        masks_[r.slot] = static_cast<std::uint8_t>(masks_[r.slot] | (1u << c));
+      }
+    }
+    const bool dense = static_cast<int>(members_.size()) > n_;
+    if (dense && SplitSeparates(masks_, ChildHoldingAll(nodes_[p].cell(), MemberBoxes()) >= 0)) return;
+    for (int c = 0; c < 8; ++c)
+      for (std::int32_t e = m_.FirstIn(first + c); e != kNull;) {
+        const std::int32_t next = m_.At(e).next_c;
         m_.Erase(e);
         e = next;
       }
-    }
+    for (const std::int32_t prim : members_)
+      if (Meets(prim, p)) AddToLeaf(p, prim);
     FreeBlock(first);
     nodes_[p].first_child = kNull;
+    nodes_[p].dense = dense;
     ++t_->counters->merges;
     cur = p;
   }
@@ -242,8 +342,7 @@ void Octree::UpdateNbr(std::int32_t id, std::int32_t nbr, const int d[3]) {
     return;
   }
   nodes_[nbr].last_check = check_no_;
-  if (m_.CountIn(nbr) < n_ || AtMinSize(nodes_[nbr])) AddToLeaf(nbr, id);
-  else SplitInsert(id, nbr);
+  AddAndRefine(nbr, id);
 }
 
 // UpdateObj (paper), with deletions and merges deferred until every old
@@ -362,8 +461,8 @@ bool Octree::Validate(std::string* why) const {
       }
       if (all_leaves && distinct <= n_) return fail("node %ld is mergeable: its children hold %ld", i, distinct);
     } else {
-      if (m_.CountIn(i) > n_ && !AtMinSize(n))
-        return fail("leaf %ld holds %ld > N primitives above the minimum edge", i, m_.CountIn(i));
+      if (m_.CountIn(i) > n_ && !AtMinSize(n) && !n.dense && !saturated_)
+        return fail("leaf %ld holds %ld > N primitives above the minimum edge and is not dense", i, m_.CountIn(i));
       ++stamp;
       int count = 0;
       for (std::int32_t e = m_.FirstIn(i); e != kNull; e = m_.At(e).next_c) {
@@ -378,7 +477,7 @@ bool Octree::Validate(std::string* why) const {
       }
       if (count != m_.CountIn(i)) return fail("leaf %ld count mismatch %ld", i, count);
       for (int p = 0; p < np; ++p) {
-        if (!t_->prims[p].active || seen[p] == stamp) continue;
+        if (!t_->prims[p].active || t_->prims[p].overflow || seen[p] == stamp) continue;
         if (CertainlyMeets(t_->prims[p], n.cell()))
           return fail("primitive %ld meets leaf %ld but is not in it", p, i);
       }

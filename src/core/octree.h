@@ -25,12 +25,17 @@ class Octree {
     std::uint8_t depth = 0;
     std::uint8_t child_no = 0;
     bool in_use = false;
+    /// A leaf above N that was left whole because its children would
+    /// separate no pair of its members (or the node budget was used up).
+    bool dense = false;
     [[nodiscard]] bool IsSplit() const { return first_child != kNull; }
     [[nodiscard]] Cell cell() const { return Cell{lo, edge}; }
   };
 
+  /// node_budget caps the node pool (0: unlimited), entry_budget the
+  /// memberships (0: unlimited); see SplitRule in octree.cpp.
   void Init(Table* table, const Vec3& origin, double root_edge, int max_depth, int n, int reserve_nodes,
-            int reserve_entries, int reserve_prims);
+            int reserve_entries, int reserve_prims, int node_budget = 0, int entry_budget = 0);
   void EnsurePrims(int n);
   void SetSplitThreshold(int n) { n_ = n; }
 
@@ -50,6 +55,10 @@ class Octree {
   [[nodiscard]] bool Validate(std::string* why) const;
   [[nodiscard]] TreeStats Stats() const;
   void SetCheckCounter(std::uint64_t v) { check_no_ = v; }
+  /// A split was refused because the node budget was used up (since Clear).
+  [[nodiscard]] bool Saturated() const { return saturated_; }
+  /// Node slots in use or free-listed (the pool's size; never above the budget).
+  [[nodiscard]] int PoolSize() const { return static_cast<int>(nodes_.size()); }
   /// Samet-style neighbour at direction d (components -1, 0, +1): the
   /// equal-size neighbour, or the larger leaf that contains it; kNull outside.
   std::int32_t Neighbour(std::int32_t node, const int d[3]) const;
@@ -58,20 +67,44 @@ class Octree {
  private:
   bool AtMinSize(const Node& n) const { return n.depth >= max_depth_; }
   void AddToLeaf(std::int32_t node, std::int32_t id);
+  /// Adds id to the leaf, then refines the leaf if it is above N.
+  void AddAndRefine(std::int32_t node, std::int32_t id);
+  /// SplitRule: splits a leaf above N (and its children, recursively) when
+  /// its children would separate a pair of its members; else marks it dense.
+  void Refine(std::int32_t node);
   void InsertAt(std::int32_t id, std::int32_t node);
-  void SplitInsert(std::int32_t id, std::int32_t node);
-  void Split(std::int32_t node);
+  bool Split(std::int32_t node);
   void TryMergeUpFrom(std::int32_t node);
   std::int32_t AllocBlock();
   void FreeBlock(std::int32_t first);
   void UpdateNbr(std::int32_t id, std::int32_t nbr, const int d[3]);
   bool Meets(std::int32_t id, std::int32_t node) { return detail::Meets(*t_, id, nodes_[node].cell()); }
+  /// The bounds of members_ (a range over the table, no copy).
+  struct BoxRange {
+    const Table* t;
+    const std::vector<std::int32_t>* ids;
+    struct It {
+      const Table* t;
+      const std::int32_t* p;
+      const Aabb& operator*() const { return t->prims[*p].box; }
+      It& operator++() {
+        ++p;
+        return *this;
+      }
+      bool operator!=(const It& o) const { return p != o.p; }
+    };
+    It begin() const { return {t, ids->data()}; }
+    It end() const { return {t, ids->data() + ids->size()}; }
+  };
+  BoxRange MemberBoxes() const { return {t_, &members_}; }
 
   Table* t_ = nullptr;
   Node root_;
   Membership m_;
   std::vector<Node> nodes_;
   std::int32_t free_block_ = kNull;
+  int node_budget_ = 0;
+  bool saturated_ = false;
   int n_ = 10;
   int max_depth_ = 0;
   Vec3 origin_ = Vec3::Zero();  ///< the root's low corner
@@ -80,6 +113,8 @@ class Octree {
   std::uint64_t count_no_ = 0;
   std::vector<std::int32_t> left_;     ///< scratch: entries a moving primitive left
   std::vector<std::int32_t> touched_;  ///< scratch: leaves to try merging from
+  std::vector<std::int32_t> members_;  ///< scratch: a leaf's members (Refine, merges)
+  std::vector<std::uint8_t> masks_;    ///< scratch: the children each member meets
 };
 
 }  // namespace octoguard::detail

@@ -12,30 +12,98 @@ std::string Fmt(const char* f, double x) {
   return b;
 }
 
-std::string JsonString(const std::string& s) {
-  std::string o = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
-}
-
 std::string Subject(const Monitor& m, const MonitorEvent& e) {
   if (e.joint >= 0) return m.JointNames().at(e.joint);
   if (e.a >= 0) return m.PrimitiveName(e.a);
   return "-";
 }
 
+// The value with its unit, e.g. "0.92 m/s".
+std::string WithUnit(const char* f, double x, const char* unit) {
+  return Fmt(f, x) + (unit && *unit ? std::string(" ") + unit : std::string());
+}
+
 }  // namespace
 
+std::string JsonQuote(std::string_view s) {
+  std::string o = "\"";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\r': o += "\\r"; break;
+      case '\t': o += "\\t"; break;
+      case '\b': o += "\\b"; break;
+      case '\f': o += "\\f"; break;
+      default:
+        if (u < 0x20 || u == 0x7F) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(u));
+          o += b;
+        } else {
+          o += c;
+        }
+    }
+  }
+  return o + "\"";
+}
+
+std::string EscapeLine(std::string_view s) {
+  std::string o;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\\') o += "\\\\";
+    else if (c == '\n') o += "\\n";
+    else if (c == '\r') o += "\\r";
+    else if (c == '\t') o += "\\t";
+    else if (u < 0x20 || u == 0x7F) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", static_cast<unsigned>(u));
+      o += b;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
 std::string FormatEventText(const Monitor& m, std::uint64_t cycle, const MonitorEvent& e) {
+  std::string s = "cycle " + std::to_string(cycle) + "  " + ToString(e.kind) + "  ";
+  switch (e.kind) {
+    case MonitorEventKind::kImminentCollision:
+      s += EscapeLine(m.PrimitiveName(e.a)) + " <-> " + EscapeLine(m.PrimitiveName(e.b)) + "  gap " +
+           Fmt("%.6f", e.distance_m) + " m, required separation " + Fmt("%.6f", e.clearance_m) + " m";
+      break;
+    case MonitorEventKind::kSpeedBound:
+      s += EscapeLine(Subject(m, e)) + "  " + e.detail + ": " + WithUnit("%.6g", e.value, e.unit) + " > bound " +
+           WithUnit("%.6g", e.bound, e.unit);
+      break;
+    case MonitorEventKind::kInputFault:
+      s += EscapeLine(Subject(m, e)) + "  " + e.detail + " (" + WithUnit("%.17g", e.value, e.unit) + ")";
+      break;
+    case MonitorEventKind::kOutsideWorkspace:
+    case MonitorEventKind::kIndexBudget:
+      s += EscapeLine(Subject(m, e)) + "  " + e.detail;
+      break;
+  }
+  return s;
+}
+
+std::string FormatEventJson(const Monitor& m, std::uint64_t cycle, const MonitorEvent& e) {
+  std::string s = "{\"cycle\":" + std::to_string(cycle) + ",\"kind\":" + JsonQuote(ToString(e.kind));
+  if (e.kind == MonitorEventKind::kImminentCollision) {
+    s += ",\"a\":" + JsonQuote(m.PrimitiveName(e.a)) + ",\"b\":" + JsonQuote(m.PrimitiveName(e.b)) +
+         ",\"gap_m\":" + Fmt("%.17g", e.distance_m) + ",\"required_separation_m\":" + Fmt("%.17g", e.clearance_m);
+  } else {
+    s += ",\"subject\":" + JsonQuote(Subject(m, e)) + ",\"detail\":" + JsonQuote(e.detail) +
+         ",\"value\":" + Fmt("%.17g", e.value) + ",\"bound\":" + Fmt("%.17g", e.bound) + ",\"unit\":" + JsonQuote(e.unit);
+  }
+  return s + "}";
+}
+
+std::string FormatEventRecord(const Monitor& m, std::uint64_t cycle, const MonitorEvent& e) {
   std::string s = "cycle " + std::to_string(cycle) + "  " + ToString(e.kind) + "  ";
   switch (e.kind) {
     case MonitorEventKind::kImminentCollision:
@@ -49,22 +117,11 @@ std::string FormatEventText(const Monitor& m, std::uint64_t cycle, const Monitor
       s += Subject(m, e) + "  " + e.detail + " (" + Fmt("%.17g", e.value) + ")";
       break;
     case MonitorEventKind::kOutsideWorkspace:
+    case MonitorEventKind::kIndexBudget:
       s += Subject(m, e) + "  " + e.detail;
       break;
   }
   return s;
-}
-
-std::string FormatEventJson(const Monitor& m, std::uint64_t cycle, const MonitorEvent& e) {
-  std::string s = "{\"cycle\":" + std::to_string(cycle) + ",\"kind\":" + JsonString(ToString(e.kind));
-  if (e.kind == MonitorEventKind::kImminentCollision) {
-    s += ",\"a\":" + JsonString(m.PrimitiveName(e.a)) + ",\"b\":" + JsonString(m.PrimitiveName(e.b)) +
-         ",\"distance_m\":" + Fmt("%.17g", e.distance_m) + ",\"clearance_m\":" + Fmt("%.17g", e.clearance_m);
-  } else {
-    s += ",\"subject\":" + JsonString(Subject(m, e)) + ",\"detail\":" + JsonString(e.detail) +
-         ",\"value\":" + Fmt("%.17g", e.value) + ",\"bound\":" + Fmt("%.17g", e.bound);
-  }
-  return s + "}";
 }
 
 }  // namespace octoguard

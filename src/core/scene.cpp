@@ -475,11 +475,13 @@ Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene) {
   double edge = scene.edge_m;
   while (edge * 0.5 >= b.max_step_m && edge * 0.5 >= scene.edge_m / double(1 << 24)) edge *= 0.5;
   b.min_edge_m = edge;
+  b.speed_min_edge_m = edge;
   if (scene.min_edge_m) {
     if (*scene.min_edge_m < b.max_step_m)
       return Error{scene.source + ": octree.min_edge_m " + Num(*scene.min_edge_m) + " m is below the largest step per cycle, " +
                    Num(b.max_step_m) + " m: the incremental update would be incomplete"};
     b.min_edge_m = *scene.min_edge_m;
+    b.speed_min_edge_m = *scene.min_edge_m;
   }
   return b;
 }

@@ -22,6 +22,11 @@ struct PrimRecord {
   std::uint64_t listed_step = 0;   ///< step in which it was last listed in the moves
   double input_radius = -1;        ///< the unextended radius last inflated...
   double inflated_radius = 0;      ///< ...and its inflation (Primitive::Inflated), reused while it is the same
+  /// The membership budget ran out while this primitive was being located:
+  /// its location links are incomplete, so the pair search tests it against
+  /// everything (the naive fallback) until a full re-insertion succeeds.
+  bool overflow = false;
+  std::int32_t slot = 0;           ///< scratch: position in a member list (merges)
   Primitive shape;        ///< extended shape (moving: + buffer)
 };
 
@@ -29,6 +34,14 @@ struct Table {
   std::vector<PrimRecord> prims;
   Counters* counters = nullptr;  ///< the current step's counters
   Optimizations opt;
+  /// The primitives with overflow set (capacity reserved for every primitive).
+  std::vector<std::int32_t> overflowed;
+  void MarkOverflow(std::int32_t id) {
+    if (prims[id].overflow) return;
+    prims[id].overflow = true;
+    if (overflowed.size() == overflowed.capacity()) ++counters->capacity_growths;
+    overflowed.push_back(id);
+  }
 };
 
 /// The cell test with the bounding-box prefilter as configured (uncounted).
