@@ -106,21 +106,18 @@ TEST_CASE("X7 split rule: primitives that all overlap stay in one dense leaf", "
   REQUIRE(ix.Validate());
   CHECK(ix.Stats().nodes == 1);  // they straddle the root's centre: no child separates any pair
   CHECK(ix.Totals().splits == 0);
-  // One more sphere far away still shares a child with the cluster (which
-  // meets all eight): no pair is separated. Two far ones in opposite octants
-  // are: the root splits, and the cluster's cells stay dense a few levels down.
-  const PrimId far1 = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
-  REQUIRE(ix.Validate());
-  CHECK(ix.Stats().nodes == 1);
-  const PrimId far2 = ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).value();
+  // A small sphere far away is separated from the cluster by finer cells
+  // (clause c: both are smaller than a child, and they do not overlap): the
+  // root splits, and the cluster's cells stop once it is wider than half a
+  // cell, however deep the minimum edge would allow.
+  const PrimId far = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
   REQUIRE(ix.Validate());
   CHECK(ix.Stats().nodes > 1);
-  CHECK(ix.Stats().nodes < 200);
+  CHECK(ix.Stats().nodes < 100);
   for (const auto& [cell, members] : ix.Leaves())
-    if (members.size() >= 5) CHECK(cell.edge >= 0.25);  // the 0.3 m spheres spread over a 0.25 m cell's children
-  // The mirror image of the split rule: removing them merges back.
-  REQUIRE(ix.Remove(far2).ok());
-  REQUIRE(ix.Remove(far1).ok());
+    if (members.size() >= 5) CHECK(cell.edge >= 1.0);  // the 0.6 m cluster is wider than half a 1 m cell
+  // The mirror image of the split rule: removing it merges back.
+  REQUIRE(ix.Remove(far).ok());
   REQUIRE(ix.Validate());
   CHECK(ix.Stats().nodes == 1);
 }
@@ -358,8 +355,15 @@ struct Run {
 
 // Builds one seeded world in every strategy, drives them with the same moves,
 // and checks agreement and validity at every step.
+struct BudgetSeen {
+  long refusals = 0, fallback = 0, worlds = 0, skipped = 0;
+};
+
+// With `budget`, every strategy but the reference runs under a tight node
+// and membership budget (X7): refused splits and primitives on the fallback
+// must not change a single pair.
 void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* total_pairs, long* events,
-                     long* unchanged_seen) {
+                     long* unchanged_seen, BudgetSeen* budget = nullptr) {
   std::mt19937_64 rng(seed);
   IndexConfig base;
   base.origin_m = Vec3::Constant(-4);
@@ -374,6 +378,9 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
   w.statics = static_cast<int>(rng() % 20);
   w.extent_m = 1.25;
   w.size_m = 0.3 + testing::U(rng, 0, 0.6);
+  const int nprims = w.moving + w.statics;
+  const int node_budget = 9 + static_cast<int>(rng() % 120);
+  const int entry_budget = nprims + 1 + static_cast<int>(rng() % (3 * nprims + 8));
   // Every optimization switch, on or off at random per strategy: none may
   // change the result.
   std::vector<Index> ix;
@@ -387,6 +394,10 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
       c.optimizations.bbox_prefilter = rng() % 2;
       c.optimizations.carry_unchanged = rng() % 2;
     }
+    if (budget) {
+      c.node_budget = node_budget;
+      c.entry_budget = entry_budget;
+    }
     ix.push_back(Index::Create(c).value());
   }
   {  // the reference: naive with every optimization off (no carried pairs)
@@ -399,8 +410,17 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
   for (int i = 0; i < w.moving + w.statics; ++i) {
     shapes.push_back(testing::RandomPrimitive(rng, w));
     const Mobility mob = i < w.moving ? Mobility::kMoving : Mobility::kStatic;
-    for (auto& x : ix) REQUIRE(x.Add(shapes.back(), mob).ok());
+    for (auto& x : ix) {
+      const auto added = x.Add(shapes.back(), mob);
+      if (budget && !added.ok()) {  // the budget refused the set-up: a located error, not a world to run
+        CHECK(added.error().budget);
+        ++budget->skipped;
+        return;
+      }
+      REQUIRE(added.ok());
+    }
   }
+  if (budget) ++budget->worlds;
   // Consecutive movers are compatible, like consecutive links of an arm.
   for (int i = 1; i < w.moving; i += 2)
     for (auto& x : ix) REQUIRE(x.SetCompatible(i - 1, i).ok());
@@ -428,6 +448,13 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
       if (s == 0) ref = got;
       else REQUIRE(got == ref);
       if (s == 0) *unchanged_seen += static_cast<long>(r.counters.unchanged);
+      if (budget && s < n_strategies) {
+        budget->refusals += static_cast<long>(r.counters.budget_refusals);
+        budget->fallback += static_cast<long>(r.counters.fallback_prims);
+        const bool reported = std::any_of(r.events.begin(), r.events.end(),
+                                          [](const IndexEvent& e) { return e.kind == EventKind::kBudget; });
+        REQUIRE(reported == (r.counters.budget_refusals > 0 || r.counters.fallback_prims > 0));
+      }
     }
     *total_pairs += static_cast<long>(ref.size());
   }
@@ -448,6 +475,18 @@ TEST_CASE("X1 X2: every strategy reports the same pairs as naive, Validate after
   CHECK(cycles >= 6000);
   CHECK(pairs > 2000);  // the worlds are not trivially empty
   CHECK(events == 0);  // within the bound: no speed events
+}
+
+TEST_CASE("X7: under tight node and membership budgets every strategy still reports naive's pairs", "[index][differential][budget]") {
+  long pairs = 0, events = 0, unchanged = 0;
+  BudgetSeen seen;
+  for (std::uint64_t seed = 201; seed <= 260; ++seed) DifferentialRun(seed, 100, 1.0, &pairs, &events, &unchanged, &seen);
+  WARN("budget: " << seen.worlds << " worlds run, " << seen.skipped << " refused at set-up, " << seen.refusals
+       << " splits refused, " << seen.fallback << " primitive-steps on the naive fallback, " << pairs << " pairs");
+  CHECK(seen.worlds >= 20);
+  CHECK(seen.refusals > 100);  // the node budget bites
+  CHECK(seen.fallback > 100);  // the membership budget bites
+  CHECK(pairs > 1000);
 }
 
 TEST_CASE("X4: beyond the speed bound the violation is reported and nothing is missed", "[index][differential]") {

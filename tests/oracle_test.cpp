@@ -1,7 +1,11 @@
 // The exact oracle on hand-computed rational answers.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
+
+#include "octoguard/index.h"
 
 #include "oracle.h"
 
@@ -54,4 +58,80 @@ TEST_CASE("oracle: the imminent pairs of a small world", "[oracle]") {
   const auto pairs = oracle::ImminentPairs(w, moving, [](int a, int b) { return a == 0 && b == 3; });
   REQUIRE(pairs.size() == 1);  // (0, 1); (1, 3) is static-static; (0, 3) compatible
   CHECK(pairs[0] == std::make_pair(0, 1));
+}
+
+namespace {
+
+// X7: a mover sweeping through a row of statics under a membership budget
+// that cannot hold all its leaves. Returns the number of steps whose pairs
+// differ from the exact oracle; counts the steps on the fallback.
+int SweepUnderBudget(bool fallback, int entry_budget, int* fallback_steps, int* recovered_steps) {
+  IndexConfig c;
+  c.origin_m = Vec3(0, 0, 0);
+  c.root_edge_m = 8;
+  c.min_edge_m = 0.125;
+  c.split_threshold = 1;
+  c.buffer_m = 0.02;
+  c.entry_budget = entry_budget;  // set-up takes 200 memberships; the sweeping capsule needs up to 244 more
+  c.budget_fallback = fallback;
+  auto ix = Index::Create(c).value();
+  std::vector<Primitive> shapes;
+  std::vector<bool> moving;
+  const auto mover_at = [](double y) { return C(Vec3(0.3, y, 4.0), Vec3(7.7, y, 4.0), 0.05); };
+  shapes.push_back(mover_at(7.5));
+  moving.push_back(true);
+  REQUIRE(ix.Add(shapes[0], Mobility::kMoving).ok());
+  for (int i = 0; i < 24; ++i) {  // a row of small spheres along x at y = 4
+    shapes.push_back(S(0.5 + 0.3 * i, 4.0, 4.0, 0.1));
+    moving.push_back(false);
+    REQUIRE(ix.Add(shapes.back(), Mobility::kStatic).ok());
+  }
+  int wrong = 0;
+  bool was_on = false;
+  for (int t = 0; t < 60; ++t) {
+    const double y = 7.5 - 0.1 * t;  // from y = 7.5 down to 1.6: across the row and away
+    shapes[0] = mover_at(y);
+    const Move mv{0, shapes[0]};
+    const StepReport r = ix.Step({&mv, 1});
+    std::string why;
+    REQUIRE(ix.Validate(&why));
+    const bool on = r.counters.fallback_prims > 0;
+    *fallback_steps += on;
+    if (was_on && !on) ++*recovered_steps;
+    was_on = on;
+    if (on) CHECK(std::any_of(r.events.begin(), r.events.end(), [](const IndexEvent& e) { return e.kind == EventKind::kBudget; }));
+    std::vector<Primitive> ext;
+    for (PrimId id = 0; id < ix.NumPrimitives(); ++id) ext.push_back(ix.Shape(id));
+    std::unique_ptr<bool[]> mv_flags(new bool[ext.size()]);
+    for (std::size_t i = 0; i < ext.size(); ++i) mv_flags[i] = moving[i];
+    const auto exact = oracle::ImminentPairs(ext, std::span<const bool>(mv_flags.get(), ext.size()),
+                                             [](int, int) { return false; });
+    std::vector<std::pair<int, int>> got;
+    for (const PairHit& h : r.pairs) got.emplace_back(h.a, h.b);
+    // The core may report a pair within its documented band that the oracle
+    // calls apart; it may never miss an exact one.
+    for (const auto& p : exact)
+      if (std::find(got.begin(), got.end(), p) == got.end()) {
+        ++wrong;
+        break;
+      }
+  }
+  return wrong;
+}
+
+}  // namespace
+
+TEST_CASE("X7: on the membership fallback no exact pair is missed, and the index recovers", "[oracle][budget]") {
+  int on = 0, recovered = 0;
+  for (int budget = 210; budget <= 450; budget += 20) CHECK(SweepUnderBudget(true, budget, &on, &recovered) == 0);
+  INFO("steps on the fallback " << on << ", recoveries " << recovered);
+  CHECK(on > 0);         // the budget was reached
+  CHECK(recovered > 0);  // and left again once the mover moved away
+}
+
+TEST_CASE("X7 negative control: with the fallback switched off, exact pairs are missed", "[oracle][budget][negative]") {
+  int on = 0, recovered = 0, wrong = 0;
+  for (int budget = 210; budget <= 450; budget += 20) wrong += SweepUnderBudget(false, budget, &on, &recovered);
+  CHECK(wrong > 0);
+  CHECK(on > 0);
 }

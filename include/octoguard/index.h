@@ -89,6 +89,10 @@ struct IndexConfig {
   /// Test-only: with the guard off a displacement beyond the bound is neither
   /// reported nor repaired (negative controls show completeness then fails).
   bool speed_guard = true;
+  /// Test-only: with the fallback off, a primitive whose memberships the
+  /// budget could not hold is not tested against everything (X7's negative
+  /// control: completeness then fails).
+  bool budget_fallback = true;
   /// Capacities reserved at set-up, so that a steady-state step allocates nothing.
   int reserve_primitives = 256;
   int reserve_nodes = 4096;
@@ -189,6 +193,9 @@ class Index {
   /// A split was refused by the budget since the structure was last built,
   /// or a primitive is on the fallback (X7).
   [[nodiscard]] bool BudgetReached() const noexcept;
+  /// The primitive is on the budget fallback (X7): its location links are
+  /// incomplete and it is tested against every primitive.
+  [[nodiscard]] bool OnFallback(PrimId id) const;
   /// Node slots the octree's pool holds now (<= the node budget).
   [[nodiscard]] int NodePoolSize() const noexcept;
   [[nodiscard]] const Counters& Totals() const noexcept;

@@ -187,7 +187,8 @@ struct Index::Impl {
     for (const Mover& mv : movers) {
       const PrimId m = mv.id;
       const std::uint64_t mark = ++test_mark;
-      if (cfg.strategy == Strategy::kNaive || table.prims[m].overflow) {
+      const bool fallback = cfg.budget_fallback;
+      if (cfg.strategy == Strategy::kNaive || (fallback && table.prims[m].overflow)) {
         for (PrimId o = 0; o < static_cast<PrimId>(table.prims.size()); ++o)
           if (table.prims[o].active) TestCandidate(m, o, mark);
         continue;
@@ -196,7 +197,8 @@ struct Index::Impl {
       for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
         for (std::int32_t f = links.FirstIn(links.At(e).container); f != detail::kNull; f = links.At(f).next_c)
           TestCandidate(m, links.At(f).prim, mark);
-      for (const PrimId o : table.overflowed) TestCandidate(m, o, mark);
+      if (fallback)
+        for (const PrimId o : table.overflowed) TestCandidate(m, o, mark);
     }
     std::sort(pairs.begin(), pairs.end(),
               [](const PairHit& x, const PairHit& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
@@ -486,6 +488,9 @@ TreeStats Index::Stats() const {
 
 bool Index::BudgetReached() const noexcept {
   return !impl_->table.overflowed.empty() || (impl_->UsesTree() && impl_->tree.Saturated());
+}
+bool Index::OnFallback(PrimId id) const {
+  return id >= 0 && id < NumPrimitives() && impl_->table.prims[id].overflow;
 }
 int Index::NodePoolSize() const noexcept { return impl_->UsesTree() ? impl_->tree.PoolSize() : 0; }
 const Counters& Index::Totals() const noexcept { return impl_->totals; }

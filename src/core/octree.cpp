@@ -23,53 +23,6 @@ bool OnCommonBoundary(int c, const int d[3]) {
   return true;
 }
 
-// The split rule's test (see Refine): would splitting a leaf with these
-// members (masks[i]: the children member i meets) do anything? Yes when two
-// members share no child (a member meeting no child is separated from every
-// other one), or when the bounds of every member lie inside one and the same
-// child (`inside_one_child`: the decision then belongs to that smaller cell).
-// No when every pair shares a child otherwise: a split would copy the same
-// overlapping set into smaller cells.
-bool SplitSeparates(const std::vector<std::uint8_t>& masks, bool inside_one_child) {
-  if (masks.size() < 2) return false;
-  bool present[256] = {};
-  std::uint8_t distinct[256];
-  int d = 0;
-  for (const std::uint8_t m : masks) {
-    if (m == 0) return true;
-    if (!present[m]) {
-      present[m] = true;
-      distinct[d++] = m;
-    }
-  }
-  if (inside_one_child) return true;
-  for (int i = 0; i < d; ++i)
-    for (int j = i + 1; j < d; ++j)
-      if ((distinct[i] & distinct[j]) == 0) return true;
-  return false;
-}
-
-// The child of `parent` (a cell) whose closed cell holds every box, or -1.
-template <typename Boxes>
-int ChildHoldingAll(const Cell& parent, const Boxes& boxes) {
-  const double half = 0.5 * parent.edge;
-  int found = -1;
-  for (const Aabb& b : boxes) {
-    if (found < 0) {
-      for (int c = 0; c < 8 && found < 0; ++c) {
-        const Cell child{parent.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
-        if (AabbInsideCell(b, child)) found = c;
-      }
-      if (found < 0) return -1;
-    } else {
-      const int c = found;
-      const Cell child{parent.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
-      if (!AabbInsideCell(b, child)) return -1;
-    }
-  }
-  return found;
-}
-
 void Note(std::string* why, const char* fmt, long a, long b = 0) {
   if (why && why->empty()) {
     char buf[200];
@@ -174,10 +127,57 @@ void Octree::AddAndRefine(std::int32_t node, std::int32_t id) {
   if (m_.CountIn(node) > n_ && !AtMinSize(nodes_[node])) Refine(node);
 }
 
+// The split rule's test: would splitting a leaf (cell `cell`) holding
+// members_ (masks_[i]: the children member i meets) separate anything? Yes
+//  (a) when two members share no child (a member meeting no child is
+//      separated from every other one);
+//  (b) when the bounds of every member lie inside one and the same child
+//      (the decision then belongs to that smaller cell);
+//  (c) when two members whose shapes do not overlap (the narrow phase) are
+//      both smaller than a child (their bounds' largest extent): a finer
+//      level will separate them, and a member meets at most 8 cells per
+//      level this large, so (c) adds O(levels) nodes per member.
+// No otherwise: every pair shares a child, and each pair overlaps or is as
+// large as the children. A split would copy the same set into smaller cells
+// (a box on a table, links at a joint, things in near contact).
+bool Octree::WouldSplit(const Cell& cell) const {
+  const std::size_t k = members_.size();
+  if (k < 2) return false;
+  bool present[256] = {};
+  for (const std::uint8_t m : masks_) {
+    if (m == 0) return true;
+    present[m] = true;
+  }
+  std::uint8_t distinct[256];
+  int d = 0;
+  for (int m = 1; m < 256; ++m)
+    if (present[m]) distinct[d++] = static_cast<std::uint8_t>(m);
+  for (int i = 0; i < d; ++i)  // (a)
+    for (int j = i + 1; j < d; ++j)
+      if ((distinct[i] & distinct[j]) == 0) return true;
+  const double half = 0.5 * cell.edge;
+  if (d == 1 && std::popcount(distinct[0]) == 1) {  // (b): one child meets all; do their bounds lie inside it?
+    const int c = std::countr_zero(distinct[0]);
+    const Cell child{cell.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
+    bool inside = true;
+    for (std::size_t i = 0; i < k && inside; ++i) inside = AabbInsideCell(t_->prims[members_[i]].box, child);
+    if (inside) return true;
+  }
+  for (std::size_t i = 0; i < k; ++i) {  // (c)
+    const PrimRecord& a = t_->prims[members_[i]];
+    if ((a.box.hi - a.box.lo).maxCoeff() > half) continue;
+    for (std::size_t j = i + 1; j < k; ++j) {
+      const PrimRecord& b = t_->prims[members_[j]];
+      if ((b.box.hi - b.box.lo).maxCoeff() > half) continue;
+      if (!a.box.Overlaps(b.box) || !ProximityOf(a.shape, b.shape, 0.0, true).may_be_within) return true;
+    }
+  }
+  return false;
+}
+
 // SplitRule (docs/architecture.md, proofs/octree-completeness.md): a leaf
 // holding more than N primitives is split only when the split separates
-// something (SplitSeparates): two of its members share no child, or all of
-// them lie in one child. Where they all overlap (consecutive links at a
+// something (WouldSplit). Where they all overlap (consecutive links at a
 // joint, a box on a table) a split would only copy the same set into smaller
 // cells, down to the minimum edge; such a leaf stays whole and is marked
 // dense. Merges use the same test, so a merged leaf would not split again. The split is also refused,
@@ -203,7 +203,7 @@ void Octree::Refine(std::int32_t node) {
     masks_.push_back(mask);
     need += std::popcount(mask);
   }
-  if (!SplitSeparates(masks_, ChildHoldingAll(nodes_[node].cell(), MemberBoxes()) >= 0)) {
+  if (!WouldSplit(nodes_[node].cell())) {
     nodes_[node].dense = true;
     return;
   }
@@ -286,7 +286,7 @@ void Octree::TryMergeUpFrom(std::int32_t node) {
       }
     }
     const bool dense = static_cast<int>(members_.size()) > n_;
-    if (dense && SplitSeparates(masks_, ChildHoldingAll(nodes_[p].cell(), MemberBoxes()) >= 0)) return;
+    if (dense && WouldSplit(nodes_[p].cell())) return;
     for (int c = 0; c < 8; ++c)
       for (std::int32_t e = m_.FirstIn(first + c); e != kNull;) {
         const std::int32_t next = m_.At(e).next_c;

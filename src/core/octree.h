@@ -79,24 +79,8 @@ class Octree {
   void FreeBlock(std::int32_t first);
   void UpdateNbr(std::int32_t id, std::int32_t nbr, const int d[3]);
   bool Meets(std::int32_t id, std::int32_t node) { return detail::Meets(*t_, id, nodes_[node].cell()); }
-  /// The bounds of members_ (a range over the table, no copy).
-  struct BoxRange {
-    const Table* t;
-    const std::vector<std::int32_t>* ids;
-    struct It {
-      const Table* t;
-      const std::int32_t* p;
-      const Aabb& operator*() const { return t->prims[*p].box; }
-      It& operator++() {
-        ++p;
-        return *this;
-      }
-      bool operator!=(const It& o) const { return p != o.p; }
-    };
-    It begin() const { return {t, ids->data()}; }
-    It end() const { return {t, ids->data() + ids->size()}; }
-  };
-  BoxRange MemberBoxes() const { return {t_, &members_}; }
+  /// The split rule's test over members_ / masks_ (see octree.cpp).
+  [[nodiscard]] bool WouldSplit(const Cell& cell) const;
 
   Table* t_ = nullptr;
   Node root_;

@@ -203,7 +203,7 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
 std::optional<std::string> FindMissingMember(const Index& ix) {
   for (const auto& [cell, members] : ix.Leaves()) {
     for (int id = 0; id < ix.NumPrimitives(); ++id) {
-      if (!ix.IsActive(id) || std::binary_search(members.begin(), members.end(), id)) continue;
+      if (!ix.IsActive(id) || ix.OnFallback(id) || std::binary_search(members.begin(), members.end(), id)) continue;
       const Primitive& s = ix.Shape(id);
       const Aabb b = BoundsOf(s);
       if ((b.hi.array() < cell.lo.array()).any() || (b.lo.array() > cell.hi().array()).any()) continue;
