@@ -1,10 +1,13 @@
 // The strict JSON reader: see include/octoguard/json.h.
 #include "octoguard/json.h"
 
+#include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <unordered_set>
 
 namespace octoguard::json {
 
@@ -26,6 +29,26 @@ const char* Value::TypeName(Type t) {
   return "?";
 }
 
+std::size_t Utf8Length(std::string_view s) {
+  if (s.empty()) return 0;
+  const auto b0 = static_cast<unsigned char>(s[0]);
+  if (b0 < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned cp = 0, min = 0;
+  if ((b0 & 0xE0) == 0xC0) n = 2, cp = b0 & 0x1Fu, min = 0x80;
+  else if ((b0 & 0xF0) == 0xE0) n = 3, cp = b0 & 0x0Fu, min = 0x800;
+  else if ((b0 & 0xF8) == 0xF0) n = 4, cp = b0 & 0x07u, min = 0x10000;
+  else return 0;
+  if (s.size() < n) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const auto b = static_cast<unsigned char>(s[k]);
+    if ((b & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (b & 0x3Fu);
+  }
+  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;  // overlong, too large, surrogate
+  return n;
+}
+
 namespace {
 
 class Parser {
@@ -33,6 +56,8 @@ class Parser {
   explicit Parser(std::string_view s) : s_(s) {}
 
   Result<Value> Document() {
+    // A UTF-8 byte-order mark is allowed and skipped (RFC 8259, section 8.1).
+    if (s_.substr(0, 3) == "\xEF\xBB\xBF") i_ = 3;
     Value v;
     if (!ParseValue(v, 0)) return Error{err_};
     Space();
@@ -124,6 +149,13 @@ class Parser {
       const char c = s_[i_++];
       if (c == '"') return true;
       if (c == '\n' || static_cast<unsigned char>(c) < 0x20) return SetError("control character in a string");
+      if (static_cast<unsigned char>(c) >= 0x80) {  // a multi-byte UTF-8 sequence, checked
+        const std::size_t n = Utf8Length(s_.substr(i_ - 1));
+        if (n == 0) return SetError("invalid UTF-8 in a string");
+        out.append(s_.substr(i_ - 1, n));
+        i_ += n - 1;
+        continue;
+      }
       if (c != '\\') {
         out += c;
         continue;
@@ -140,27 +172,47 @@ class Parser {
         case 'r': out += '\r'; break;
         case 't': out += '\t'; break;
         case 'u': {
-          if (i_ + 4 > s_.size()) return SetError("bad \\u escape");
           unsigned cp = 0;
-          const auto r = std::from_chars(s_.data() + i_, s_.data() + i_ + 4, cp, 16);
-          if (r.ec != std::errc() || r.ptr != s_.data() + i_ + 4) return SetError("bad \\u escape");
-          i_ += 4;
-          if (cp < 0x80) {
-            out += static_cast<char>(cp);
-          } else if (cp < 0x800) {
-            out += static_cast<char>(0xC0 | (cp >> 6));
-            out += static_cast<char>(0x80 | (cp & 0x3F));
-          } else {
-            out += static_cast<char>(0xE0 | (cp >> 12));
-            out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-            out += static_cast<char>(0x80 | (cp & 0x3F));
+          if (!Hex4(&cp)) return SetError("bad \\u escape");
+          if (cp >= 0xD800 && cp <= 0xDBFF) {  // a high surrogate: its low half must follow
+            unsigned lo = 0;
+            if (s_.substr(i_, 2) != "\\u" || (i_ += 2, !Hex4(&lo)) || lo < 0xDC00 || lo > 0xDFFF)
+              return SetError("unpaired UTF-16 surrogate in a \\u escape");
+            cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
+          } else if (cp >= 0xDC00 && cp <= 0xDFFF) {
+            return SetError("unpaired UTF-16 surrogate in a \\u escape");
           }
+          AppendUtf8(cp, out);
           break;
         }
         default: return SetError("bad escape in a string");
       }
     }
     return SetError("unterminated string");
+  }
+  bool Hex4(unsigned* cp) {
+    if (i_ + 4 > s_.size()) return false;
+    const auto r = std::from_chars(s_.data() + i_, s_.data() + i_ + 4, *cp, 16);
+    if (r.ec != std::errc() || r.ptr != s_.data() + i_ + 4) return false;
+    i_ += 4;
+    return true;
+  }
+  static void AppendUtf8(unsigned cp, std::string& out) {
+    if (cp < 0x80) {
+      out += static_cast<char>(cp);
+    } else if (cp < 0x800) {
+      out += static_cast<char>(0xC0 | (cp >> 6));
+      out += static_cast<char>(0x80 | (cp & 0x3F));
+    } else if (cp < 0x10000) {
+      out += static_cast<char>(0xE0 | (cp >> 12));
+      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (cp & 0x3F));
+    } else {
+      out += static_cast<char>(0xF0 | (cp >> 18));
+      out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (cp & 0x3F));
+    }
   }
   bool ParseArray(Value& v, int depth) {
     v.type = Value::Type::kArray;
@@ -197,6 +249,7 @@ class Parser {
   }
   bool ParseObject(Value& v, int depth) {
     v.type = Value::Type::kObject;
+    std::unordered_set<std::string> seen;  // duplicate keys in O(n) expected, not O(n^2)
     ++i_;
     Space();
     if (i_ < s_.size() && s_[i_] == '}') {
@@ -208,7 +261,7 @@ class Parser {
       if (i_ >= s_.size() || s_[i_] != '"') return SetError("expected a key in double quotes");
       std::string key;
       if (!ParseString(key)) return false;
-      if (v.Find(key)) return SetError("duplicate key \"" + key + "\"");
+      if (!seen.insert(key).second) return SetError("duplicate key \"" + key + "\"");
       Space();
       if (i_ >= s_.size() || s_[i_] != ':') return SetError("expected ':' after a key");
       ++i_;
@@ -230,5 +283,105 @@ class Parser {
 }  // namespace
 
 Result<Value> Parse(std::string_view text) { return Parser(text).Document(); }
+
+namespace {
+std::string Num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", x);
+  return b;
+}
+}  // namespace
+
+Error Reader::Err(const std::string& path, const Value& v, const std::string& what) const {
+  return Error{file_ + ": " + path + " (line " + std::to_string(v.line) + "): " + what};
+}
+
+std::optional<Error> Reader::Object(const std::string& path, const Value& v,
+                                    std::initializer_list<const char*> keys) const {
+  if (v.type != Value::Type::kObject)
+    return Err(path, v, std::string("expected an object, got ") + Value::TypeName(v.type));
+  for (std::size_t i = 0; i < v.keys.size(); ++i) {
+    const std::string& k = v.keys[i];
+    if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return k == a; })) {
+      std::string list;
+      for (const char* a : keys) list += std::string(list.empty() ? "" : ", ") + a;
+      return Err(path + "." + k, v.values[i], "unknown key \"" + k + "\" (expected one of: " + list + ")");
+    }
+  }
+  return std::nullopt;
+}
+
+Result<const Value*> Reader::Field(const std::string& path, const Value& obj, const char* key) const {
+  const Value* v = obj.Find(key);
+  if (!v) return Err(path, obj, std::string("missing field \"") + key + "\"");
+  return v;
+}
+
+Result<double> Reader::Number(const std::string& path, const Value& v, double lo, double hi, const char* hint) const {
+  if (v.type != Value::Type::kNumber)
+    return Err(path, v, std::string("expected a number, got ") + Value::TypeName(v.type));
+  if (v.number < lo || v.number > hi)
+    return Err(path, v,
+               Num(v.number) + " is outside [" + Num(lo) + ", " + Num(hi) + "]" + (hint ? std::string(": ") + hint : ""));
+  return v.number;
+}
+
+Result<std::int64_t> Reader::Integer(const std::string& path, const Value& v, std::int64_t lo, std::int64_t hi,
+                                     const char* hint) const {
+  auto x = Number(path, v, static_cast<double>(lo), static_cast<double>(hi), hint);
+  if (!x) return x.error();
+  if (x.value() != std::floor(x.value())) return Err(path, v, Num(x.value()) + " is not a whole number");
+  return static_cast<std::int64_t>(x.value());  // in range: checked above
+}
+
+Result<Vec3> Reader::Vector(const std::string& path, const Value& v, double lo, double hi, const char* hint) const {
+  if (v.type != Value::Type::kArray || v.array.size() != 3) return Err(path, v, "expected an array of 3 numbers");
+  Vec3 out = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    auto x = Number(path + "[" + std::to_string(i) + "]", v.array[i], lo, hi, hint);
+    if (!x) return x.error();
+    out[i] = x.value();
+  }
+  return out;
+}
+
+Result<bool> Reader::Bool(const std::string& path, const Value& v) const {
+  if (v.type != Value::Type::kBool) return Err(path, v, std::string("expected true or false, got ") + Value::TypeName(v.type));
+  return v.boolean;
+}
+
+Result<std::string> Reader::String(const std::string& path, const Value& v) const {
+  if (v.type != Value::Type::kString) return Err(path, v, std::string("expected a string, got ") + Value::TypeName(v.type));
+  if (v.string.empty()) return Err(path, v, "expected a non-empty string");
+  return v.string;
+}
+
+std::string NameProblem(std::string_view name, const char* forbidden) {
+  if (name.empty()) return "a name may not be empty";
+  if (name.size() > 256) return "a name is at most 256 bytes, this one has " + std::to_string(name.size());
+  for (std::size_t i = 0; i < name.size();) {
+    const auto u = static_cast<unsigned char>(name[i]);
+    if (u < 0x20 || u == 0x7F) {
+      char b[8];
+      std::snprintf(b, sizeof b, "0x%02x", static_cast<unsigned>(u));
+      return std::string("a name may not hold control characters (byte ") + b + " at offset " + std::to_string(i) + ")";
+    }
+    if (std::strchr(forbidden, name[i]) && name[i] != '\0')
+      return std::string("a name here may not contain '") + name[i] + "'";
+    const std::size_t n = Utf8Length(name.substr(i));
+    if (n == 0) return "a name must be valid UTF-8 (offset " + std::to_string(i) + ")";
+    i += n;
+  }
+  if (name.front() == ' ' || name.back() == ' ') return "a name may not begin or end with a space";
+  return "";
+}
+
+Result<std::string> Reader::Name(const std::string& path, const Value& v, const char* forbidden) const {
+  auto s = String(path, v);
+  if (!s) return s;
+  if (const std::string why = NameProblem(s.value(), forbidden); !why.empty())
+    return Err(path, v, "\"" + s.value() + "\": " + why);
+  return s;
+}
 
 }  // namespace octoguard::json

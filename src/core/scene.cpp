@@ -32,65 +32,7 @@ std::string Num(double x) {
   return b;
 }
 
-// Reading with a JSON path, so every error names the file, path and line.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  Error Err(const std::string& path, const Value& v, const std::string& what) const {
-    return Error{file_ + ": " + path + " (line " + std::to_string(v.line) + "): " + what};
-  }
-
-  // An object with only the allowed keys.
-  std::optional<Error> Object(const std::string& path, const Value& v, std::initializer_list<const char*> keys) const {
-    if (v.type != T::kObject) return Err(path, v, std::string("expected an object, got ") + Value::TypeName(v.type));
-    for (std::size_t i = 0; i < v.keys.size(); ++i) {
-      const std::string& k = v.keys[i];
-      const Value& x = v.values[i];
-      if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return k == a; })) {
-        std::string list;
-        for (const char* a : keys) list += std::string(list.empty() ? "" : ", ") + a;
-        return Err(path + "." + k, x, "unknown key \"" + k + "\" (expected one of: " + list + ")");
-      }
-    }
-    return std::nullopt;
-  }
-
-  Result<const Value*> Field(const std::string& path, const Value& obj, const char* key) const {
-    const Value* v = obj.Find(key);
-    if (!v) return Err(path, obj, std::string("missing field \"") + key + "\"");
-    return v;
-  }
-
-  // A number in [lo, hi]; `hint` explains a value outside, e.g. units.
-  Result<double> Number(const std::string& path, const Value& v, double lo, double hi, const char* hint) const {
-    if (v.type != T::kNumber) return Err(path, v, std::string("expected a number, got ") + Value::TypeName(v.type));
-    if (v.number < lo || v.number > hi)
-      return Err(path, v, Num(v.number) + " is outside [" + Num(lo) + ", " + Num(hi) + "]" + (hint ? std::string(": ") + hint : ""));
-    return v.number;
-  }
-
-  Result<Vec3> Vector(const std::string& path, const Value& v, double lo, double hi, const char* hint) const {
-    if (v.type != T::kArray || v.array.size() != 3)
-      return Err(path, v, "expected an array of 3 numbers");
-    Vec3 out;
-    for (int i = 0; i < 3; ++i) {
-      auto x = Number(path + "[" + std::to_string(i) + "]", v.array[i], lo, hi, hint);
-      if (!x) return x.error();
-      out[i] = x.value();
-    }
-    return out;
-  }
-
-  Result<std::string> String(const std::string& path, const Value& v) const {
-    if (v.type != T::kString) return Err(path, v, std::string("expected a string, got ") + Value::TypeName(v.type));
-    if (v.string.empty()) return Err(path, v, "expected a non-empty string");
-    return v.string;
-  }
-
- private:
-  std::string file_;
-};
+using json::Reader;
 
 constexpr double kMaxLength = 100.0;  // m: anything larger is not a workstation
 constexpr const char* kMetres = "lengths are in metres";
@@ -196,17 +138,30 @@ Result<Scene> ParseScene(std::string_view text, const std::string& source) {
   OG_TRY(edge, r.Number("workspace.edge_m", *ev, 1e-3, 1000, kMetres));
   s.origin_m = origin;
   s.edge_m = edge;
+  s.lines.emplace_back("workspace.origin_m", ov->line);
+  s.lines.emplace_back("workspace.edge_m", ev->line);
 
   if (const Value* oc = root.Find("octree")) {
-    if (auto e = r.Object("octree", *oc, {"split_threshold", "min_edge_m"})) return *e;
+    if (auto e = r.Object("octree", *oc, {"split_threshold", "min_edge_m", "node_budget", "entry_budget"})) return *e;
     if (const Value* n = oc->Find("split_threshold")) {
-      OG_TRY(nn, r.Number("octree.split_threshold", *n, 1, 10000, "N is a count of primitives"));
-      if (nn != std::floor(nn)) return r.Err("octree.split_threshold", *n, "expected a whole number");
+      OG_TRY(nn, r.Integer("octree.split_threshold", *n, 1, 10000, "N is a count of primitives"));
       s.split_threshold = static_cast<int>(nn);
+      s.lines.emplace_back("octree.split_threshold", n->line);
     }
     if (const Value* m = oc->Find("min_edge_m")) {
       OG_TRY(me, r.Number("octree.min_edge_m", *m, 1e-6, 1000, kMetres));
       s.min_edge_m = me;
+      s.lines.emplace_back("octree.min_edge_m", m->line);
+    }
+    if (const Value* nb = oc->Find("node_budget")) {
+      OG_TRY(x, r.Integer("octree.node_budget", *nb, 1, std::int64_t{1} << 24, "a count of octree nodes"));
+      s.node_budget = static_cast<int>(x);
+      s.lines.emplace_back("octree.node_budget", nb->line);
+    }
+    if (const Value* eb = oc->Find("entry_budget")) {
+      OG_TRY(x, r.Integer("octree.entry_budget", *eb, 1, std::int64_t{1} << 26, "a count of memberships"));
+      s.entry_budget = static_cast<int>(x);
+      s.lines.emplace_back("octree.entry_budget", eb->line);
     }
   }
 
@@ -218,6 +173,7 @@ Result<Scene> ParseScene(std::string_view text, const std::string& source) {
     OG_TRY(cv, r.Field("timing", *tv, "cycle_s"));
     OG_TRY(cycle, r.Number("timing.cycle_s", *cv, 1e-5, 10, kSeconds));
     s.timing.cycle_s = cycle;
+    s.lines.emplace_back("timing.cycle_s", cv->line);
     const auto opt = [&](const char* key, double hi, const char* hint, double* out) -> std::optional<Error> {
       if (const Value* x = tv->Find(key)) {
         auto n = r.Number(std::string("timing.") + key, *x, 0, hi, hint);
@@ -238,6 +194,7 @@ Result<Scene> ParseScene(std::string_view text, const std::string& source) {
   }
 
   std::set<std::string> names;  // every primitive name, unique
+  std::set<std::string> robot_names;
   const auto unique = [&](const std::string& path, const Value& v, const std::string& name) -> std::optional<Error> {
     if (!names.insert(name).second) return r.Err(path, v, "duplicate name \"" + name + "\"");
     return std::nullopt;
@@ -251,8 +208,8 @@ Result<Scene> ParseScene(std::string_view text, const std::string& source) {
       if (auto e = r.Object(rp, rv, {"name", "base", "max_speed_mps", "links", "joints"})) return *e;
       RobotSpec robot;
       OG_TRY(nv, r.Field(rp, rv, "name"));
-      OG_TRY(name, r.String(rp + ".name", *nv));
-      if (name.find('/') != std::string::npos) return r.Err(rp + ".name", *nv, "a robot name may not contain '/'");
+      OG_TRY(name, r.Name(rp + ".name", *nv, "/,"));
+      if (!robot_names.insert(name).second) return r.Err(rp + ".name", *nv, "duplicate robot name \"" + name + "\"");
       robot.name = name;
       if (const Value* b = rv.Find("base")) {
         OG_TRY(X, ReadPose(r, rp + ".base", *b));
@@ -270,7 +227,7 @@ Result<Scene> ParseScene(std::string_view text, const std::string& source) {
         if (auto e = r.Object(lp, l, {"name", "primitives"})) return *e;
         LinkSpec link;
         OG_TRY(lnv, r.Field(lp, l, "name"));
-        OG_TRY(lname, r.String(lp + ".name", *lnv));
+        OG_TRY(lname, r.Name(lp + ".name", *lnv, "/"));
         link.name = lname;
         if (const Value* pv = l.Find("primitives")) {
           if (pv->type != T::kArray) return r.Err(lp + ".primitives", *pv, "expected an array");
@@ -279,7 +236,7 @@ Result<Scene> ParseScene(std::string_view text, const std::string& source) {
             OG_TRY(prim, ReadPrimitive(r, pp, pv->array[pi], true));
             std::string full = robot.name + "/" + link.name;
             if (const Value* pn = pv->array[pi].Find("name")) {
-              OG_TRY(pname, r.String(pp + ".name", *pn));
+              OG_TRY(pname, r.Name(pp + ".name", *pn));
               full += "/" + pname;
             } else if (pv->array.size() > 1) {
               full += "/" + std::to_string(pi);
@@ -304,7 +261,7 @@ Result<Scene> ParseScene(std::string_view text, const std::string& source) {
           return *e;
         JointSpec js;
         OG_TRY(jn, r.Field(jp, j, "name"));
-        OG_TRY(jname, r.String(jp + ".name", *jn));
+        OG_TRY(jname, r.Name(jp + ".name", *jn, ","));
         if (!jnames.insert(jname).second) return r.Err(jp + ".name", *jn, "duplicate joint name \"" + jname + "\"");
         js.name = jname;
         OG_TRY(jt, r.Field(jp, j, "type"));
@@ -356,7 +313,7 @@ Result<Scene> ParseScene(std::string_view text, const std::string& source) {
       if (auto e = r.Object(op, o, {"name", "pose", "movable", "max_speed_mps", "shape"})) return *e;
       SceneObject obj;
       OG_TRY(nv, r.Field(op, o, "name"));
-      OG_TRY(name, r.String(op + ".name", *nv));
+      OG_TRY(name, r.Name(op + ".name", *nv, ","));
       if (auto e = unique(op + ".name", *nv, name)) return *e;
       obj.name = name;
       if (const Value* p = o.Find("pose")) {

@@ -34,53 +34,72 @@ std::string ShapeJson(const Primitive& p) {
 
 using json::Value;
 
-Result<double> Num(const Value* v, const std::string& what) {
-  if (!v) return Error{"missing " + what};
-  if (v->type == Value::Type::kNumber) return v->number;
-  if (v->type != Value::Type::kString) return Error{what + ": expected a hex float string"};
+// A double: a hex float string ("0x1.8p+0", bit-exact) or a JSON number.
+Result<double> Num(const json::Reader& r, const std::string& path, const Value& v) {
+  if (v.type == Value::Type::kNumber) return v.number;
+  if (v.type != Value::Type::kString)
+    return r.Err(path, v, std::string("expected a hex float string or a number, got ") + Value::TypeName(v.type));
   char* end = nullptr;
-  const double x = std::strtod(v->string.c_str(), &end);
-  if (end == v->string.c_str() || *end != '\0') return Error{what + ": \"" + v->string + "\" is not a number"};
+  const double x = std::strtod(v.string.c_str(), &end);
+  if (v.string.empty() || end != v.string.c_str() + v.string.size())
+    return r.Err(path, v, "\"" + v.string + "\" is not a number");
   return x;
 }
 
-Result<Vec3> Vec(const Value* v, const std::string& what) {
-  if (!v || v->type != Value::Type::kArray || v->array.size() != 3) return Error{what + ": expected 3 numbers"};
+Result<Vec3> Vec(const json::Reader& r, const std::string& path, const Value* v, const Value& parent) {
+  if (!v) return r.Err(path, parent, "missing field");
+  if (v->type != Value::Type::kArray || v->array.size() != 3) return r.Err(path, *v, "expected 3 numbers");
   Vec3 out;
   for (int i = 0; i < 3; ++i) {
-    auto x = Num(&v->array[i], what);
+    auto x = Num(r, path + "[" + std::to_string(i) + "]", v->array[i]);
     if (!x) return x.error();
     out[i] = x.value();
   }
   return out;
 }
 
-Result<Primitive> ShapeFrom(const Value& v, const std::string& where) {
-  const Value* k = v.Find("kind");
-  if (!k || k->type != Value::Type::kString) return Error{where + ": missing kind"};
-  auto a = Vec(v.Find("a"), where + ".a");
-  auto r = Num(v.Find("radius"), where + ".radius");
-  if (!a || !r) return Error{!a ? a.error().message : r.error().message};
-  if (k->string == "sphere") return Primitive::Sphere(a.value(), r.value());
-  if (k->string == "capsule") {
-    auto b = Vec(v.Find("b"), where + ".b");
-    if (!b) return b.error();
-    return Primitive::Capsule(a.value(), b.value(), r.value());
+Result<Primitive> ShapeFrom(const json::Reader& r, const Value& v, const std::string& path) {
+  if (auto e = r.Object(path, v, {"kind", "a", "b", "half", "R", "radius"})) return *e;
+  auto kv = r.Field(path, v, "kind");
+  if (!kv) return kv.error();
+  auto kind = r.String(path + ".kind", *kv.value());
+  if (!kind) return kind.error();
+  const std::string& k = kind.value();
+  if (k != "sphere" && k != "capsule" && k != "box")
+    return r.Err(path + ".kind", *kv.value(), "unknown kind \"" + k + "\" (expected sphere, capsule or box)");
+  for (const char* key : {"b", "half", "R"}) {
+    const bool wanted = (std::string(key) == "b" && k == "capsule") || (std::string(key) != "b" && k == "box");
+    if (!wanted && v.Find(key)) return r.Err(path + "." + key, *v.Find(key), "\"" + std::string(key) + "\" does not apply to a " + k);
   }
-  if (k->string == "box") {
-    auto h = Vec(v.Find("half"), where + ".half");
+  auto a = Vec(r, path + ".a", v.Find("a"), v);
+  if (!a) return a.error();
+  auto rv = r.Field(path, v, "radius");
+  if (!rv) return rv.error();
+  auto rad = Num(r, path + ".radius", *rv.value());
+  if (!rad) return rad.error();
+  Result<Primitive> out = Error{""};
+  if (k == "sphere") {
+    out = Primitive::Sphere(a.value(), rad.value());
+  } else if (k == "capsule") {
+    auto b = Vec(r, path + ".b", v.Find("b"), v);
+    if (!b) return b.error();
+    out = Primitive::Capsule(a.value(), b.value(), rad.value());
+  } else {
+    auto h = Vec(r, path + ".half", v.Find("half"), v);
     if (!h) return h.error();
     const Value* R = v.Find("R");
-    if (!R || R->type != Value::Type::kArray || R->array.size() != 9) return Error{where + ".R: expected 9 numbers"};
+    if (!R) return r.Err(path + ".R", v, "missing field");
+    if (R->type != Value::Type::kArray || R->array.size() != 9) return r.Err(path + ".R", *R, "expected 9 numbers");
     Mat3 M;
     for (int i = 0; i < 9; ++i) {
-      auto x = Num(&R->array[i], where + ".R");
+      auto x = Num(r, path + ".R[" + std::to_string(i) + "]", R->array[i]);
       if (!x) return x.error();
       M(i / 3, i % 3) = x.value();
     }
-    return Primitive::Box(a.value(), M, h.value(), r.value());
+    out = Primitive::Box(a.value(), M, h.value(), rad.value());
   }
-  return Error{where + ": unknown kind \"" + k->string + "\""};
+  if (!out) return r.Err(path, v, out.error().message);
+  return out;
 }
 
 std::string CellText(const Cell& c) {
@@ -114,7 +133,10 @@ std::string WriteCase(const Case& c) {
     << ",\n  \"config\": {\"strategy\": \"" << ToString(c.config.strategy) << "\", \"origin_m\": " << HexVec(c.config.origin_m)
     << ", \"root_edge_m\": " << Hex(c.config.root_edge_m) << ", \"min_edge_m\": " << Hex(c.config.min_edge_m)
     << ", \"split_threshold\": " << c.config.split_threshold << ", \"buffer_m\": " << Hex(c.config.buffer_m)
-    << ", \"speed_guard\": " << (c.config.speed_guard ? "true" : "false") << "},\n  \"primitives\": [";
+    << ", \"speed_guard\": " << (c.config.speed_guard ? "true" : "false");
+  if (c.config.node_budget > 0) o << ", \"node_budget\": " << c.config.node_budget;
+  if (c.config.entry_budget > 0) o << ", \"entry_budget\": " << c.config.entry_budget;
+  o << "},\n  \"primitives\": [";
   for (std::size_t i = 0; i < c.prims.size(); ++i)
     o << (i ? ",\n    " : "\n    ") << "{\"moving\": " << (c.prims[i].second ? "true" : "false")
       << ", \"shape\": " << ShapeJson(c.prims[i].first) << "}";
@@ -135,68 +157,117 @@ std::string WriteCase(const Case& c) {
 Result<Case> ParseCase(std::string_view text, const std::string& source) {
   auto doc = json::Parse(text);
   if (!doc) return Error{source + ": " + doc.error().message};
-  const Value& r = doc.value();
-  const auto fail = [&](const std::string& m) { return Error{source + ": " + m}; };
-  const Value* f = r.Find("format");
-  if (!f || f->type != Value::Type::kString || f->string != "octoguard-case/1")
-    return fail("not an octoguard case file (format \"octoguard-case/1\")");
+  const Value& root = doc.value();
+  const json::Reader r(source);
+#define OG_CASE_TRY(var, expr)          \
+  auto var##_r = (expr);                \
+  if (!var##_r) return var##_r.error(); \
+  auto var = std::move(var##_r).value()
+  if (auto e = r.Object("case", root, {"format", "property", "seed", "config", "primitives", "compatible", "steps"})) return *e;
+  OG_CASE_TRY(fv, r.Field("case", root, "format"));
+  OG_CASE_TRY(fmt, r.String("format", *fv));
+  if (fmt != "octoguard-case/1")
+    return r.Err("format", *fv, "not an octoguard case file (expected \"octoguard-case/1\", got \"" + fmt + "\")");
   Case c;
-  if (const Value* p = r.Find("property"); p && p->type == Value::Type::kString) c.property = p->string;
-  if (c.property != "P3" && c.property != "P4" && c.property != "P6") return fail("property must be P3, P4 or P6");
-  if (const Value* s = r.Find("seed"); s && s->type == Value::Type::kNumber) c.seed = static_cast<std::uint64_t>(s->number);
-  const Value* cf = r.Find("config");
-  if (!cf || cf->type != Value::Type::kObject) return fail("missing config");
-  if (const Value* st = cf->Find("strategy"); st && st->type == Value::Type::kString) {
-    auto s = ParseStrategy(st->string);
-    if (!s) return fail(s.error().message);
-    c.config.strategy = s.value();
+  if (const Value* p = root.Find("property")) {
+    OG_CASE_TRY(prop, r.String("property", *p));
+    if (prop != "P3" && prop != "P4" && prop != "P6") return r.Err("property", *p, "expected P3, P4 or P6, got \"" + prop + "\"");
+    c.property = prop;
   }
-  auto origin = Vec(cf->Find("origin_m"), "config.origin_m");
-  auto root = Num(cf->Find("root_edge_m"), "config.root_edge_m");
-  auto edge = Num(cf->Find("min_edge_m"), "config.min_edge_m");
-  auto buf = Num(cf->Find("buffer_m"), "config.buffer_m");
-  auto n = Num(cf->Find("split_threshold"), "config.split_threshold");
-  for (const std::string* e : {origin ? nullptr : &origin.error().message, root ? nullptr : &root.error().message,
-                               edge ? nullptr : &edge.error().message, buf ? nullptr : &buf.error().message,
-                               n ? nullptr : &n.error().message})
-    if (e) return fail(*e);
-  c.config.origin_m = origin.value();
-  c.config.root_edge_m = root.value();
-  c.config.min_edge_m = edge.value();
-  c.config.buffer_m = buf.value();
-  c.config.split_threshold = static_cast<int>(n.value());
-  if (const Value* g = cf->Find("speed_guard"); g && g->type == Value::Type::kBool) c.config.speed_guard = g->boolean;
-  const Value* prims = r.Find("primitives");
-  if (!prims || prims->type != Value::Type::kArray) return fail("missing primitives");
+  if (const Value* sv = root.Find("seed")) {
+    OG_CASE_TRY(seed, r.Integer("seed", *sv, 0, std::int64_t{1} << 53, "a seed is a whole number in [0, 2^53]"));
+    c.seed = static_cast<std::uint64_t>(seed);
+  }
+  OG_CASE_TRY(cf, r.Field("case", root, "config"));
+  if (auto e = r.Object("config", *cf, {"strategy", "origin_m", "root_edge_m", "min_edge_m", "split_threshold", "buffer_m",
+                                         "speed_guard", "node_budget", "entry_budget"}))
+    return *e;
+  if (const Value* st = cf->Find("strategy")) {
+    OG_CASE_TRY(name, r.String("config.strategy", *st));
+    auto strategy = ParseStrategy(name);
+    if (!strategy) return r.Err("config.strategy", *st, strategy.error().message);
+    c.config.strategy = strategy.value();
+  }
+  OG_CASE_TRY(origin, Vec(r, "config.origin_m", cf->Find("origin_m"), *cf));
+  c.config.origin_m = origin;
+  const auto number = [&](const char* key, double* out) -> std::optional<Error> {
+    auto v = r.Field("config", *cf, key);
+    if (!v) return v.error();
+    auto x = Num(r, std::string("config.") + key, *v.value());
+    if (!x) return x.error();
+    *out = x.value();
+    return std::nullopt;
+  };
+  if (auto e = number("root_edge_m", &c.config.root_edge_m)) return *e;
+  if (auto e = number("min_edge_m", &c.config.min_edge_m)) return *e;
+  if (auto e = number("buffer_m", &c.config.buffer_m)) return *e;
+  OG_CASE_TRY(nv, r.Field("config", *cf, "split_threshold"));
+  OG_CASE_TRY(n, r.Integer("config.split_threshold", *nv, 1, 10000, "N is a count of primitives"));
+  c.config.split_threshold = static_cast<int>(n);
+  if (const Value* g = cf->Find("speed_guard")) {
+    OG_CASE_TRY(guard, r.Bool("config.speed_guard", *g));
+    c.config.speed_guard = guard;
+  }
+  for (const auto& [key, out] : {std::pair{"node_budget", &c.config.node_budget}, std::pair{"entry_budget", &c.config.entry_budget}})
+    if (const Value* b = cf->Find(key)) {
+      OG_CASE_TRY(x, r.Integer(std::string("config.") + key, *b, 0, std::int64_t{1} << 26, "0 (the default) or a count"));
+      *out = static_cast<int>(x);
+    }
+  // The configuration itself: a bad one is bad input, named here.
+  auto probe = Index::Create(c.config);
+  if (!probe) return r.Err("config", *cf, probe.error().message);
+
+  OG_CASE_TRY(prims, r.Field("case", root, "primitives"));
+  if (prims->type != Value::Type::kArray) return r.Err("primitives", *prims, "expected an array");
   for (std::size_t i = 0; i < prims->array.size(); ++i) {
     const Value& p = prims->array[i];
-    const Value* s = p.Find("shape");
-    if (!s) return fail("primitives[" + std::to_string(i) + "]: missing shape");
-    auto shape = ShapeFrom(*s, "primitives[" + std::to_string(i) + "].shape");
-    if (!shape) return fail(shape.error().message);
-    const Value* m = p.Find("moving");
-    c.prims.emplace_back(shape.value(), m && m->type == Value::Type::kBool && m->boolean);
+    const std::string path = "primitives[" + std::to_string(i) + "]";
+    if (auto e = r.Object(path, p, {"moving", "shape"})) return *e;
+    OG_CASE_TRY(mv, r.Field(path, p, "moving"));
+    OG_CASE_TRY(moving, r.Bool(path + ".moving", *mv));
+    OG_CASE_TRY(sv, r.Field(path, p, "shape"));
+    OG_CASE_TRY(shape, ShapeFrom(r, *sv, path + ".shape"));
+    if (auto added = probe.value().Add(shape, moving ? Mobility::kMoving : Mobility::kStatic); !added)
+      return r.Err(path, p, added.error().message);
+    c.prims.emplace_back(shape, moving);
   }
-  if (const Value* cp = r.Find("compatible"); cp && cp->type == Value::Type::kArray)
-    for (const Value& pr : cp->array)
-      if (pr.type == Value::Type::kArray && pr.array.size() == 2)
-        c.compatible.emplace_back(static_cast<int>(pr.array[0].number), static_cast<int>(pr.array[1].number));
-  const Value* steps = r.Find("steps");
-  if (!steps || steps->type != Value::Type::kArray) return fail("missing steps");
+  const auto nprims = static_cast<std::int64_t>(c.prims.size());
+  const auto id_at = [&](const std::string& path, const Value& v) -> Result<std::int64_t> {
+    if (nprims == 0) return r.Err(path, v, "there are no primitives to name");
+    return r.Integer(path, v, 0, nprims - 1, "an id names a primitive (its index in primitives)");
+  };
+  if (const Value* cp = root.Find("compatible")) {
+    if (cp->type != Value::Type::kArray) return r.Err("compatible", *cp, "expected an array of [id, id] pairs");
+    for (std::size_t i = 0; i < cp->array.size(); ++i) {
+      const Value& pr = cp->array[i];
+      const std::string path = "compatible[" + std::to_string(i) + "]";
+      if (pr.type != Value::Type::kArray || pr.array.size() != 2) return r.Err(path, pr, "expected a pair [id, id]");
+      OG_CASE_TRY(a, id_at(path + "[0]", pr.array[0]));
+      OG_CASE_TRY(b, id_at(path + "[1]", pr.array[1]));
+      if (a == b) return r.Err(path, pr, "a primitive is not paired with itself");
+      c.compatible.emplace_back(static_cast<int>(a), static_cast<int>(b));
+    }
+  }
+  OG_CASE_TRY(steps, r.Field("case", root, "steps"));
+  if (steps->type != Value::Type::kArray) return r.Err("steps", *steps, "expected an array of cycles");
   for (std::size_t t = 0; t < steps->array.size(); ++t) {
+    const Value& step = steps->array[t];
+    const std::string sp = "steps[" + std::to_string(t) + "]";
+    if (step.type != Value::Type::kArray) return r.Err(sp, step, "expected an array of moves (one cycle)");
     std::vector<Move> moves;
-    for (std::size_t k = 0; k < steps->array[t].array.size(); ++k) {
-      const Value& mv = steps->array[t].array[k];
-      const Value* id = mv.Find("id");
-      const Value* s = mv.Find("shape");
-      const std::string where = "steps[" + std::to_string(t) + "][" + std::to_string(k) + "]";
-      if (!id || id->type != Value::Type::kNumber || !s) return fail(where + ": expected {id, shape}");
-      auto shape = ShapeFrom(*s, where + ".shape");
-      if (!shape) return fail(shape.error().message);
-      moves.push_back({static_cast<PrimId>(id->number), shape.value()});
+    for (std::size_t k = 0; k < step.array.size(); ++k) {
+      const Value& mv = step.array[k];
+      const std::string where = sp + "[" + std::to_string(k) + "]";
+      if (auto e = r.Object(where, mv, {"id", "shape"})) return *e;
+      OG_CASE_TRY(iv, r.Field(where, mv, "id"));
+      OG_CASE_TRY(id, id_at(where + ".id", *iv));
+      OG_CASE_TRY(sv, r.Field(where, mv, "shape"));
+      OG_CASE_TRY(shape, ShapeFrom(r, *sv, where + ".shape"));
+      moves.push_back({static_cast<PrimId>(id), shape});
     }
     c.steps.push_back(std::move(moves));
   }
+#undef OG_CASE_TRY
   return c;
 }
 
