@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(octoguard_cli main.cpp selfcheck.cpp run.cpp interpolate.cpp)
+add_executable(octoguard_cli main.cpp selfcheck.cpp run.cpp interpolate.cpp check.cpp)
 set_target_properties(octoguard_cli PROPERTIES OUTPUT_NAME octoguard)
 target_link_libraries(octoguard_cli PRIVATE octoguard::core CLI11::CLI11 nlohmann_json::nlohmann_json octoguard_warnings)
 if(TARGET octoguard_oracle)

@@ -24,6 +24,14 @@ struct InterpolateOptions {
 };
 int RunInterpolate(const InterpolateOptions& o);
 
+struct CheckOptions {
+  std::string scene;
+  int samples = 1000;
+  unsigned long long seed = 1;
+};
+/// Checks a scene: overlaps in the home pose, pairs that always collide.
+int RunCheck(const CheckOptions& o);
+
 /// Replays a case file with the core and the exact oracle side by side;
 /// with `shrink_out`, minimizes it and writes the smaller case.
 int RunReproduce(const std::string& case_path, const std::string& shrink_out);

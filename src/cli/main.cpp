@@ -1,6 +1,8 @@
 // octoguard: the command line.
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+
 #include "commands.h"
 
 int main(int argc, char** argv) {
@@ -31,6 +33,14 @@ int main(int argc, char** argv) {
   ip_cmd->add_option("-o,--out", ip.out, "Trace file to write")->required();
   ip_cmd->add_option("--cycles", ip.cycles, "Pad (holding the last pose) or cut to this many cycles")->check(CLI::NonNegativeNumber);
 
+  octoguard::cli::CheckOptions ck;
+  auto* ck_cmd = app.add_subcommand("check", "Check a scene: pairs that overlap in the home pose, and pairs that collide in "
+                                             "every sampled configuration (propose them as compatible)");
+  ck_cmd->add_option("scene", ck.scene, "Scene file")->required()->check(CLI::ExistingFile);
+  ck_cmd->add_option("--samples", ck.samples, "Configurations to sample within the joint limits")->check(CLI::Range(1, 10000000));
+  ck_cmd->add_option("--seed", ck.seed, "Seed of the sampler");
+  ck_cmd->footer("Exit code: 0 nothing to look at, 1 pairs overlap at home or in every sample, 2 bad usage or input.");
+
 #ifdef OCTOGUARD_HAVE_ORACLE
   std::string case_path, shrink_out;
   auto* rp_cmd = app.add_subcommand("reproduce", "Replay a counterexample case file with the core and the exact oracle side by side");
@@ -39,6 +49,20 @@ int main(int argc, char** argv) {
   rp_cmd->footer("Exit code: 0 the core and the oracle agree, 1 they diverge, 2 bad usage or input.");
 #endif
 
+  // An unknown subcommand is named (CLI11 would only say one is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == argv[1];
+    }
+    if (!known) {
+      std::fprintf(stderr, "octoguard: unknown subcommand \"%s\" (expected one of: %s; see octoguard --help)\n", argv[1],
+                   names.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -48,6 +72,7 @@ int main(int argc, char** argv) {
   if (*selfcheck) return octoguard::cli::RunSelfCheck(verbose);
   if (*run_cmd) return octoguard::cli::RunTrace(run);
   if (*ip_cmd) return octoguard::cli::RunInterpolate(ip);
+  if (*ck_cmd) return octoguard::cli::RunCheck(ck);
 #ifdef OCTOGUARD_HAVE_ORACLE
   if (*rp_cmd) return octoguard::cli::RunReproduce(case_path, shrink_out);
 #endif
