@@ -3,18 +3,23 @@
 add_library(octoguard_catch_main OBJECT catch_main.cpp)
 target_link_libraries(octoguard_catch_main PUBLIC Catch2::Catch2 PRIVATE octoguard_sanitize)
 
+find_package(nlohmann_json 3 REQUIRED)
 add_executable(octoguard_unit_tests
   geometry_test.cpp
   index_test.cpp
   monitor_test.cpp
+  hostile_test.cpp
 )
-target_link_libraries(octoguard_unit_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+target_link_libraries(octoguard_unit_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2
+  nlohmann_json::nlohmann_json octoguard_warnings)
 target_include_directories(octoguard_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
+# TIMEOUT: a guard against hangs and quadratic work (the 400 000-key test
+# would need ~400 s with the old duplicate-key check), not a timing claim.
+catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit TIMEOUT 120)
 
 # The exact oracle's self-tests (CGAL is compiled in src/oracle only).
-add_executable(octoguard_oracle_tests oracle_test.cpp)
+add_executable(octoguard_oracle_tests oracle_test.cpp case_file_test.cpp)
 target_link_libraries(octoguard_oracle_tests PRIVATE octoguard::oracle octoguard_catch_main Catch2::Catch2 octoguard_warnings)
 catch_discover_tests(octoguard_oracle_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
 
@@ -70,6 +75,16 @@ if(TARGET octoguard_cli)
       COMMAND ${CMAKE_COMMAND} -DOG=$<TARGET_FILE:octoguard_cli> -DSCENE=${paper}/scene.json
               -DWAYPOINTS=${paper}/task${n}.waypoints.csv -DOUT=${CMAKE_CURRENT_BINARY_DIR}/task${n}.csv
               -DCYCLES=${cycles} -DEXPECTED=${paper}/task${n}.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/interpolate_check.cmake)
+  endforeach()
+  # Hostile input, end to end (issue 15): tests/cli_hostile.sh names each case.
+  foreach(c IN ITEMS unknown-subcommand scene-and-trace-swapped jsonl-hostile-names trace-time
+                     first-pose-overlap-and-check interpolate-bad-holds interpolate-duplicate-column
+                     interpolate-missing-folder interpolate-write-fails run-output-closed reproduce-bad-config
+                     streaming-memory)
+    add_test(NAME cli:hostile:${c}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_hostile.sh $<TARGET_FILE:octoguard_cli> ${PROJECT_SOURCE_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/cli_hostile/${c} ${c})
+    set_tests_properties(cli:hostile:${c} PROPERTIES LABELS cli)
   endforeach()
   set_tests_properties(cli:run:task1 cli:run:task2 cli:run:task3:jsonl cli:run:bad-trace cli:run:bad-trace-message
     cli:selfcheck cli:interpolate:task1 cli:interpolate:task2 cli:interpolate:task3 PROPERTIES LABELS cli)

@@ -90,7 +90,7 @@ void SplitCsv(std::string_view line, std::vector<std::string_view>* out);
 class LineSource {
  public:
   static Result<LineSource> OpenFile(const std::string& path);
-  static LineSource OfText(std::string_view text);
+  static LineSource OfText(std::string_view text, const std::string& source = "");
   LineSource(LineSource&& o) noexcept;
   LineSource& operator=(LineSource&& o) noexcept;
   ~LineSource();
@@ -105,6 +105,8 @@ class LineSource {
   std::string_view text_;
   std::size_t pos_ = 0;
   std::string buf_;
+  std::vector<char> chunk_;  ///< file reads, 64 KiB at a time
+  std::size_t chunk_pos_ = 0, chunk_len_ = 0;
   int line_no_ = 0;
   bool first_ = true;
   std::string path_;

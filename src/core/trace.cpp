@@ -31,17 +31,20 @@ Result<LineSource> LineSource::OpenFile(const std::string& path) {
   if (!s.f_) return Error{path + ": cannot open the file: " + std::strerror(errno)};
   s.path_ = path;
   s.buf_.reserve(4096);
+  s.chunk_.resize(1 << 16);
   return s;
 }
 
-LineSource LineSource::OfText(std::string_view text) {
+LineSource LineSource::OfText(std::string_view text, const std::string& source) {
   LineSource s;
   s.text_ = text;
+  s.path_ = source;
   return s;
 }
 
 LineSource::LineSource(LineSource&& o) noexcept
-    : f_(o.f_), text_(o.text_), pos_(o.pos_), buf_(std::move(o.buf_)), line_no_(o.line_no_), first_(o.first_),
+    : f_(o.f_), text_(o.text_), pos_(o.pos_), buf_(std::move(o.buf_)), chunk_(std::move(o.chunk_)),
+      chunk_pos_(o.chunk_pos_), chunk_len_(o.chunk_len_), line_no_(o.line_no_), first_(o.first_),
       path_(std::move(o.path_)) {
   o.f_ = nullptr;
 }
@@ -53,6 +56,9 @@ LineSource& LineSource::operator=(LineSource&& o) noexcept {
     text_ = o.text_;
     pos_ = o.pos_;
     buf_ = std::move(o.buf_);
+    chunk_ = std::move(o.chunk_);
+    chunk_pos_ = o.chunk_pos_;
+    chunk_len_ = o.chunk_len_;
     line_no_ = o.line_no_;
     first_ = o.first_;
     path_ = std::move(o.path_);
@@ -82,16 +88,25 @@ Result<bool> LineSource::Next(std::string_view* line) {
     if (line->size() > kMaxCsvLineBytes) return too_long();
   } else {
     buf_.clear();
-    int c = 0;
     bool any = false;
-    while ((c = std::getc(f_)) != EOF) {
+    for (;;) {
+      if (chunk_pos_ == chunk_len_) {
+        chunk_len_ = std::fread(chunk_.data(), 1, chunk_.size(), f_);
+        chunk_pos_ = 0;
+        if (chunk_len_ == 0) break;
+      }
       any = true;
-      if (c == '\n') break;
-      if (buf_.size() >= kMaxCsvLineBytes) {
+      const char* start = chunk_.data() + chunk_pos_;
+      const std::size_t avail = chunk_len_ - chunk_pos_;
+      const void* nl = std::memchr(start, '\n', avail);
+      const std::size_t take = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - start) : avail;
+      if (buf_.size() + take > kMaxCsvLineBytes) {
         ++line_no_;
         return too_long();
       }
-      buf_.push_back(static_cast<char>(c));
+      buf_.append(start, take);
+      chunk_pos_ += take + (nl ? 1 : 0);
+      if (nl) break;
     }
     if (std::ferror(f_)) return Error{path_ + ": read error: " + std::strerror(errno)};
     if (!any) return false;
@@ -266,7 +281,7 @@ Result<TraceReader> TraceReader::FromText(std::string_view text, const std::stri
                                           const std::vector<std::string>& joint_names,
                                           const std::vector<std::pair<std::string, int>>& movable_objects) {
   auto impl = std::make_unique<Impl>();
-  impl->lines = LineSource::OfText(text);
+  impl->lines = LineSource::OfText(text, source);
   impl->source = source;
   if (auto e = impl->ReadHeader(joint_names, movable_objects)) return *e;
   return TraceReader(std::move(impl));

@@ -1,0 +1,95 @@
+// Case files are read as strictly as scenes (issue 15): every malformed or
+// out-of-range field is refused with its JSON path and line, never truncated,
+// cast or ignored and then reported as agreeing.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "case_file.h"
+
+using namespace octoguard;
+
+namespace {
+
+const char* kCase = R"({
+  "format": "octoguard-case/1",
+  "property": "P4",
+  "seed": 7,
+  "config": {"strategy": "octree", "origin_m": ["-0x1p+2", "-0x1p+2", "-0x1p+2"], "root_edge_m": "0x1p+3",
+             "min_edge_m": "0x1p+0", "split_threshold": 1, "buffer_m": "0x0p+0", "speed_guard": true},
+  "primitives": [
+    {"moving": true, "shape": {"kind": "sphere", "a": ["0x1p-1", "0x0p+0", "0x0p+0"], "radius": "0x1p-3"}},
+    {"moving": false, "shape": {"kind": "sphere", "a": ["0x1p+0", "0x0p+0", "0x0p+0"], "radius": "0x1p-3"}}
+  ],
+  "compatible": [],
+  "steps": [
+    [{"id": 0, "shape": {"kind": "sphere", "a": ["0x1p-1", "0x1p-4", "0x0p+0"], "radius": "0x1p-3"}}]
+  ]
+})";
+
+std::string With(const std::string& from, const std::string& to) {
+  std::string s = kCase;
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  s.replace(at, from.size(), to);
+  return s;
+}
+
+std::string Err(const std::string& text) {
+  auto c = oracle::ParseCase(text, "case.json");
+  return c.ok() ? "(no error)" : c.error().message;
+}
+
+}  // namespace
+
+TEST_CASE("case files: the well-formed case reads back and round-trips", "[case][hostile]") {
+  auto c = oracle::ParseCase(kCase, "case.json");
+  INFO((c.ok() ? std::string() : c.error().message));
+  REQUIRE(c.ok());
+  CHECK(c.value().seed == 7);
+  CHECK(c.value().prims.size() == 2);
+  auto again = oracle::ParseCase(oracle::WriteCase(c.value()), "again.json");
+  REQUIRE(again.ok());
+  CHECK(oracle::WriteCase(again.value()) == oracle::WriteCase(c.value()));
+  CHECK_FALSE(oracle::Replay(c.value()).has_value());
+}
+
+TEST_CASE("case files: every silent acceptance of before is a located error now", "[case][hostile]") {
+  CHECK_THAT(Err(With(R"({"id": 0,)", R"({"id": -5,)")), Catch::Contains("steps[0][0].id (line 13): -5 is outside [0, 1]"));
+  CHECK_THAT(Err(With(R"({"id": 0,)", R"({"id": 0.5,)")), Catch::Contains("steps[0][0].id (line 13): 0.5 is not a whole number"));
+  CHECK_THAT(Err(With(R"({"id": 0,)", R"({"id": 2,)")), Catch::Contains("steps[0][0].id (line 13): 2 is outside [0, 1]"));
+  CHECK_THAT(Err(With(R"("compatible": [])", R"("compatible": [[0, 9]])")),
+             Catch::Contains("compatible[0][1] (line 11): 9 is outside [0, 1]"));
+  CHECK_THAT(Err(With(R"("compatible": [])", R"("compatible": [[0, "x"]])")),
+             Catch::Contains("compatible[0][1] (line 11): expected a number, got a string"));
+  CHECK_THAT(Err(With(R"("compatible": [])", R"("compatible": [0])")), Catch::Contains("compatible[0] (line 11): expected a pair"));
+  CHECK_THAT(Err(With(R"("steps": [
+    [)", R"("steps": [
+    {"a": 1}, [)")), Catch::Contains("steps[0] (line 13): expected an array of moves"));
+  CHECK_THAT(Err(With(R"("seed": 7,)", R"("seed": 7, "colour": "red",)")), Catch::Contains("case.colour (line 4): unknown key \"colour\""));
+  CHECK_THAT(Err(With(R"("speed_guard": true)", R"("speed_guard": true, "gaurd": 1)")),
+             Catch::Contains("config.gaurd (line 6): unknown key"));
+  CHECK_THAT(Err(With(R"("radius": "0x1p-3"}},
+    {"moving": false)", R"("radius": "0x1p-3", "colour": 1}},
+    {"moving": false)")), Catch::Contains("primitives[0].shape.colour (line 8): unknown key"));
+  CHECK_THAT(Err(With(R"("split_threshold": 1,)", R"("split_threshold": 1e300,)")),
+             Catch::Contains("config.split_threshold (line 6): 1e+300 is outside [1, 10000]"));
+  CHECK_THAT(Err(With(R"("seed": 7,)", R"("seed": -1,)")), Catch::Contains("seed (line 4): -1 is outside [0, 9.007199255e+15]"));
+  CHECK_THAT(Err(With(R"("speed_guard": true)", R"("speed_guard": 1)")), Catch::Contains("config.speed_guard (line 6): expected true or false"));
+  CHECK_THAT(Err(With(R"({"moving": true,)", R"({"moving": "yes",)")), Catch::Contains("primitives[0].moving (line 8): expected true or false"));
+  CHECK_THAT(Err(With(R"("property": "P4",)", R"("property": "P9",)")), Catch::Contains("property (line 3): expected P3, P4 or P6"));
+  CHECK_THAT(Err(With(R"("radius": "0x1p-3"}},
+    {"moving": false)", R"("radius": "big"}},
+    {"moving": false)")), Catch::Contains("primitives[0].shape.radius (line 8): \"big\" is not a number"));
+  CHECK_THAT(Err(With(R"("kind": "sphere", "a": ["0x1p-1", "0x0p+0")", R"("kind": "sphere", "b": [0, 0, 0], "a": ["0x1p-1", "0x0p+0")")),
+             Catch::Contains("primitives[0].shape.b (line 8): \"b\" does not apply to a sphere"));
+}
+
+TEST_CASE("case files: an invalid configuration is bad input naming the field, not a divergence", "[case][hostile]") {
+  CHECK_THAT(Err(With(R"("min_edge_m": "0x1p+0")", R"("min_edge_m": "0x1.8p+0")")),
+             Catch::Contains("config (line 5): index min_edge_m must be root_edge_m / 2^k"));
+  CHECK_THAT(Err(With(R"("root_edge_m": "0x1p+3")", R"("root_edge_m": "0x1.8p+3")")),
+             Catch::Contains("config (line 5): index root_edge_m must be a power of two"));
+  CHECK_THAT(Err(With(R"("a": ["0x1p+0", "0x0p+0", "0x0p+0"])", R"("a": ["0x1p+4", "0x0p+0", "0x0p+0"])")),
+             Catch::Contains("primitives[1] (line 9): primitive (extended) is not inside the workspace cube"));
+}

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# End-to-end checks of the command line against hostile input (issue 15).
+#   tests/cli_hostile.sh OCTOGUARD SOURCE_DIR WORK_DIR CASE
+# Each CASE runs the command as a user would and checks the exit code and
+# the words of the message; it prints what it saw and exits non-zero when a
+# check fails.
+set -u
+og=$1 src=$2 work=$3 case=$4
+paper=$src/scenarios/paper
+inputs=$src/tests/inputs
+mkdir -p "$work"
+cd "$work" || exit 2
+fail=0
+expect() {  # expect RC PATTERN FILE: exit code and an extended regex in FILE
+  local want=$1 pattern=$2 file=$3
+  if [ "$rc" != "$want" ]; then echo "FAIL [$case]: exit code $rc, expected $want"; fail=1; fi
+  if ! grep -Eq -- "$pattern" "$file"; then echo "FAIL [$case]: no /$pattern/ in:"; head -c 2000 "$file"; fail=1; fi
+}
+waypoints() {  # a waypoint file for the paper scene with the given extra column text
+  local header="left/j1,left/j2,left/j3,left/j4,left/j5,left/j6,left/j7,right/j1,right/j2,right/j3,right/j4,right/j5,right/j6,right/j7"
+  printf '%s%s\n0,0,0,0,0,0,0,0,0,0,0,0,0,0%s\n0.1,0,0,0,0,0,0,0,0,0,0,0,0,0%s\n' "$header" "$1" "$2" "$2"
+}
+case $case in
+  unknown-subcommand)
+    "$og" frobnicate >out.txt 2>&1; rc=$?
+    expect 2 'unknown subcommand "frobnicate" \(expected one of: .*run' out.txt ;;
+  scene-and-trace-swapped)
+    "$og" run "$paper/task1.csv" "$paper/scene.json" >out.txt 2>&1; rc=$?
+    expect 2 'this looks like a CSV trace: the order is' out.txt ;;
+  jsonl-hostile-names)
+    printf 'time_s,arm "one" \\ \xc3\xa9/j1\n0,0\n0.01,0.004\n0.02,0.008\n' >hostile.csv
+    "$og" run "$inputs/hostile-names.json" hostile.csv --format jsonl >out.jsonl 2>err.txt; rc=$?
+    expect 1 '"summary":true' out.jsonl
+    python3 - out.jsonl <<'PY' || fail=1
+import json, sys
+lines = open(sys.argv[1], encoding="utf-8").read().splitlines()
+objs = [json.loads(l) for l in lines]  # raises on any line that is not JSON
+hits = [o for o in objs if o.get("kind") == "imminent-collision"]
+assert hits, "no imminent collision parsed"
+assert hits[0]["b"] == 'the "big" table \\ \U0001F600', hits[0]
+assert hits[0]["a"] == 'arm "one" \\ \u00e9/l"1', hits[0]
+assert objs[-1]["summary"] is True and objs[-1]["first_collision"].startswith('arm "one"')
+print(f"parsed {len(objs)} JSON lines, {len(hits)} collisions")
+PY
+    ;;
+  trace-time)
+    printf 'time_s,arm/j1\n100,0\n100.01,0\n' >late.csv
+    printf '{"workspace":{"origin_m":[-4,-4,-4],"edge_m":8},"timing":{"cycle_s":0.01},"robots":[{"name":"arm","max_speed_mps":0.5,"links":[{"name":"base"},{"name":"l1","primitives":[{"type":"capsule","a_m":[0,0,0],"b_m":[1,0,0],"radius_m":0.05}]}],"joints":[{"name":"j1","type":"revolute","parent":"base","child":"l1","axis":[0,0,1],"lower":-3,"upper":3,"velocity":0.5}]}],"objects":[{"name":"post","pose":{"xyz_m":[0.5,0,0]},"shape":{"type":"sphere","center_m":[0,0,0],"radius_m":0.1}}]}' >late.json
+    "$og" run late.json late.csv >out.txt 2>&1; rc=$?
+    expect 1 'first imminent collision: cycle 0 \(t = 100\.000 s, the trace.s time\)' out.txt
+    expect 1 'gap -?[0-9.]+ m, required separation [0-9.]+ m' out.txt ;;
+  first-pose-overlap-and-check)
+    printf 'arm/j1,arm/j2,arm/j3\n0,0,0\n0.001,0,0\n' >still.csv
+    "$og" run "$inputs/always-overlap.json" still.csv >out.txt 2>err.txt; rc=$?
+    expect 1 'note: 1 incompatible pair already overlaps in the first pose' err.txt
+    "$og" check "$inputs/always-overlap.json" --samples 200 >check.txt 2>&1; rc=$?
+    expect 1 '"compatible": \[\["arm/l1", "arm/l3"\]\]' check.txt
+    expect 1 'incompatible pairs that overlap in the home pose' check.txt ;;
+  interpolate-bad-holds)
+    for hold in -5 nan abc 1e9; do
+      waypoints ",hold_s" ",$hold" >w.csv
+      "$og" interpolate "$paper/scene.json" w.csv -o out.csv >out.txt 2>&1; rc=$?
+      expect 2 "w.csv:2: hold_s = \"$hold\" is not a pause in seconds" out.txt
+      [ -e out.csv ] && { echo "FAIL [$case]: a half-written out.csv was left"; fail=1; }
+    done ;;
+  interpolate-duplicate-column)
+    waypoints ",left/j3" ",0" >w.csv
+    "$og" interpolate "$paper/scene.json" w.csv -o out.csv >out.txt 2>&1; rc=$?
+    expect 2 'w.csv:1: column "left/j3" appears twice' out.txt ;;
+  interpolate-missing-folder)
+    "$og" interpolate "$paper/scene.json" "$paper/task1.waypoints.csv" -o no/such/dir/out.csv >out.txt 2>&1; rc=$?
+    expect 2 'no/such/dir/out.csv: cannot write the file: No such file or directory' out.txt ;;
+  interpolate-write-fails)
+    # A file size limit of 1 block: the write fails (EFBIG) and is reported.
+    (trap '' XFSZ; ulimit -f 1; exec "$og" interpolate "$paper/scene.json" "$paper/task3.waypoints.csv" -o big.csv) >out.txt 2>&1; rc=$?
+    expect 2 'big.csv: writing the trace failed: File too large' out.txt ;;
+  run-output-closed)
+    "$og" run "$paper/scene.json" "$paper/task1.csv" >&- 2>out.txt; rc=$?
+    expect 2 'writing the report failed' out.txt ;;
+  reproduce-bad-config)
+    sed 's/"min_edge_m": "0x1p+0"/"min_edge_m": "0x1.8p+0"/' "$src/tests/regression/guard-off-P3-with-guard.json" >bad.json
+    "$og" reproduce bad.json >out.txt 2>&1; rc=$?
+    expect 2 'bad.json: config \(line 5\): index min_edge_m must be root_edge_m / 2\^k' out.txt ;;
+  streaming-memory)
+    # A 210 MB trace through a process limited to 40 MB of address space:
+    # interpolate writes it and run replays it, each as it goes.
+    (ulimit -v 40000; exec "$og" interpolate "$paper/scene.json" "$paper/task3.waypoints.csv" -o big.csv --cycles 2000000) >out.txt 2>&1; rc=$?
+    expect 0 'interpolate: 3 waypoints -> 2000000 cycles' out.txt
+    size=$(stat -c %s big.csv 2>/dev/null || echo 0)
+    [ "$size" -gt 200000000 ] || { echo "FAIL [$case]: trace is only $size bytes"; fail=1; }
+    (ulimit -v 40000; exec "$og" run "$paper/scene.json" big.csv -q) >out.txt 2>&1; rc=$?
+    expect 1 'summary: 2000000 cycles' out.txt
+    echo "trace $size bytes replayed under a 40 MB address-space limit"
+    rm -f big.csv ;;
+  *) echo "unknown case $case"; exit 2 ;;
+esac
+[ $fail -eq 0 ] && echo "PASS [$case]"
+exit $fail

@@ -1,0 +1,295 @@
+// Bounded resources and hostile input (issue 15): every test here is an input
+// of a class that once made octoguard crash, grow without bound, break its
+// own output format or accept bad input without a word. Resources are
+// asserted as counts (nodes, pool sizes), never as wall time.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "octoguard/json.h"
+#include "octoguard/monitor.h"
+#include "octoguard/report.h"
+#include "octoguard/scene.h"
+#include "octoguard/trace.h"
+
+using namespace octoguard;
+
+namespace {
+
+const std::string kInputs = std::string(OCTOGUARD_SOURCE_DIR) + "/tests/inputs/";
+
+Scene MustParse(const std::string& text) {
+  auto s = ParseScene(text, "hostile.json");
+  INFO((s.ok() ? std::string() : s.error().message));
+  REQUIRE(s.ok());
+  return s.value();
+}
+
+std::string ParseError(const std::string& text) {
+  auto s = ParseScene(text, "hostile.json");
+  return s.ok() ? "(no error)" : s.error().message;
+}
+
+// A 3-link arm over `statics` (JSON objects), cycle `cycle_s`, N `n`.
+std::string ArmScene(double cycle_s, int n, const std::string& statics, const std::string& octree_extra = "") {
+  char timing[64];
+  std::snprintf(timing, sizeof timing, "%.6g", cycle_s);
+  return std::string(R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8},
+  "octree": {"split_threshold": )") +
+         std::to_string(n) + octree_extra + R"(},
+  "timing": {"cycle_s": )" + timing + R"(, "latency_s": 0.002, "braking_s": 0.02},
+  "robots": [{"name": "arm", "max_speed_mps": 1.0,
+    "links": [{"name": "base"},
+              {"name": "l1", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [0.5, 0, 0], "radius_m": 0.06}]},
+              {"name": "l2", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [0.4, 0, 0], "radius_m": 0.05}]},
+              {"name": "l3", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [0.2, 0, 0], "radius_m": 0.04}]}],
+    "joints": [{"name": "j1", "type": "revolute", "parent": "base", "child": "l1", "origin": {"xyz_m": [0, 0, 0.3]},
+                "axis": [0, 0, 1], "lower": -3, "upper": 3, "velocity": 1},
+               {"name": "j2", "type": "revolute", "parent": "l1", "child": "l2", "origin": {"xyz_m": [0.5, 0, 0]},
+                "axis": [0, 1, 0], "lower": -2, "upper": 2, "velocity": 1},
+               {"name": "j3", "type": "revolute", "parent": "l2", "child": "l3", "origin": {"xyz_m": [0.4, 0, 0]},
+                "axis": [0, 1, 0], "lower": -2, "upper": 2, "velocity": 1}]}],
+  "objects": [)" + statics + "]}";
+}
+
+// n spheres of radius r around (x, 0, z), each overlapping every other one.
+std::string OverlappingSpheres(int n, double x, double z, double r) {
+  std::string out;
+  for (int i = 0; i < n; ++i) {
+    char b[200];
+    std::snprintf(b, sizeof b, R"(%s{"name": "s%d", "pose": {"xyz_m": [%.4f, %.4f, %.4f]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": %.3f}})",
+                  i ? ", " : "", i, x + 0.01 * i, 0.005 * i, z, r);
+    out += b;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("X7: two overlapping boxes with N = 1 (the 274-byte scene) set up in one node", "[hostile][budget]") {
+  // Before the split rule this subdivided the overlap to the minimum edge and
+  // ended in std::bad_alloc after 38 s and 3 GB.
+  auto scene = LoadScene(kInputs + "overlapping-boxes-n1.json");
+  REQUIRE(scene.ok());
+  auto m = Monitor::Create(scene.value());
+  REQUIRE(m.ok());
+  CHECK(m.value().index().Stats().nodes == 1);
+  CHECK(m.value().index().Totals().splits == 0);
+  CHECK(m.value().index().Validate());
+  CHECK(m.value().Budget().min_edge_m == m.value().Budget().speed_min_edge_m);  // no coarsening was needed
+}
+
+TEST_CASE("X7: overlapping spheres at 1 and 2 kHz set up and run within the node budget", "[hostile][budget]") {
+  // Before: 19 s and 1.8 GB before the first cycle at 1 kHz; at 2 kHz it died.
+  for (const double cycle_s : {0.001, 0.0005}) {
+    INFO("cycle " << cycle_s << " s");
+    const Scene s = MustParse(ArmScene(cycle_s, 10, OverlappingSpheres(14, 0.6, 0.25, 0.08)));
+    auto created = Monitor::Create(s);
+    INFO((created.ok() ? std::string() : created.error().message));
+    REQUIRE(created.ok());
+    Monitor& m = created.value();
+    const int budget = DefaultNodeBudget(m.PrimitiveNames().size());
+    CHECK(m.index().NodePoolSize() <= budget);
+    CHECK(m.index().Stats().nodes < 200);  // the overlap is one dense region, not a forest of minimum cells
+    // The arm sweeps through the cluster at its speed bound.
+    std::vector<double> q(3, 0.0);
+    long pairs = 0;
+    for (int k = 0; k < 400; ++k) {
+      q[0] = -0.3 + 0.9 * cycle_s * k;  // rad; |v| <= 1.1 m * 0.9 rad/s < 1 m/s
+      const CycleReport r = m.Step(q, {}, cycle_s * k);
+      for (const auto& e : r.events) {
+        CHECK(e.kind != MonitorEventKind::kSpeedBound);
+        pairs += e.kind == MonitorEventKind::kImminentCollision;
+      }
+      REQUIRE(m.index().NodePoolSize() <= budget);
+    }
+    std::string why;
+    CHECK(m.index().Validate(&why));
+    CHECK(pairs > 0);
+  }
+}
+
+TEST_CASE("X7: a node budget too small for the speed's minimum edge coarsens the edge; reports stay naive's", "[hostile][budget]") {
+  // Small separate spheres in a row: the fine edge wants many nodes; with a
+  // budget of 40 the monitor picks a coarser edge (still >= the largest step).
+  std::string row;
+  for (int i = 0; i < 30; ++i) {
+    char b[200];
+    std::snprintf(b, sizeof b, R"(%s{"name": "r%d", "pose": {"xyz_m": [%.3f, 0.3, 0.2]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.01}})",
+                  i ? ", " : "", i, -0.9 + 0.06 * i);
+    row += b;
+  }
+  const Scene tight = MustParse(ArmScene(0.002, 1, row, R"(, "node_budget": 40)"));
+  const Scene loose = MustParse(ArmScene(0.002, 1, row));
+  auto a = Monitor::Create(tight);
+  REQUIRE(a.ok());
+  CHECK(a.value().Budget().min_edge_m > a.value().Budget().speed_min_edge_m);
+  CHECK(a.value().index().NodePoolSize() <= 40);
+  MonitorOptions naive;
+  naive.strategy = Strategy::kNaive;
+  auto b = Monitor::Create(loose, naive);
+  REQUIRE(b.ok());
+  std::vector<double> q(3, 0.0);
+  long pairs = 0;
+  for (int k = 0; k < 600; ++k) {
+    q[0] = 3.0 * std::sin(0.002 * k * 0.3);
+    q[1] = 0.8 * std::sin(0.002 * k * 0.5);
+    const CycleReport ra = a.value().Step(q, {}, 0.002 * k);
+    const CycleReport rb = b.value().Step(q, {}, 0.002 * k);
+    std::vector<std::pair<int, int>> pa, pb;
+    for (const auto& e : ra.events)
+      if (e.kind == MonitorEventKind::kImminentCollision) pa.emplace_back(e.a, e.b);
+    for (const auto& e : rb.events)
+      if (e.kind == MonitorEventKind::kImminentCollision) pb.emplace_back(e.a, e.b);
+    REQUIRE(pa == pb);
+    pairs += static_cast<long>(pa.size());
+  }
+  CHECK(pairs > 0);
+}
+
+TEST_CASE("X7: a scene that cannot be monitored within its budget is refused with a located message", "[hostile][budget]") {
+  const Scene s = MustParse(ArmScene(0.01, 10, OverlappingSpheres(6, 1.5, 0.5, 0.05), R"(, "entry_budget": 4)"));
+  auto m = Monitor::Create(s);
+  REQUIRE_FALSE(m.ok());
+  CHECK_THAT(m.error().message, Catch::Contains("cannot be monitored within its resource budget"));
+  CHECK_THAT(m.error().message, Catch::Contains("octree.entry_budget 4"));
+  CHECK_THAT(ParseError(ArmScene(0.01, 10, "", R"(, "node_budget": 1e300)")),
+             Catch::Contains("octree.node_budget (line 2): 1e+300 is outside"));
+  CHECK_THAT(ParseError(ArmScene(0.01, 10, "", R"(, "node_budget": 100.5)")),
+             Catch::Contains("octree.node_budget (line 2): 100.5 is not a whole number"));
+  CHECK_THAT(ParseError(ArmScene(0.01, 1, "").replace(ArmScene(0.01, 1, "").find("\"split_threshold\": 1"), 20,
+                                                      "\"split_threshold\": 1e300")),
+             Catch::Contains("octree.split_threshold (line 2): 1e+300 is outside [1, 10000]"));
+}
+
+TEST_CASE("names: control characters are refused, quotes and UTF-8 are written as valid JSON", "[hostile][output]") {
+  const std::string base = ArmScene(0.01, 10, R"({"name": "NAME", "pose": {"xyz_m": [0.7, 0, 0.3]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.1}})");
+  const auto with = [&](const std::string& name) {
+    std::string s = base;
+    s.replace(s.find("NAME"), 4, name);
+    return s;
+  };
+  CHECK_THAT(ParseError(with(R"(a\u0000b)")), Catch::Contains("objects[0].name (line 15)") &&
+                                                 Catch::Contains("may not hold control characters"));
+  CHECK_THAT(ParseError(with(R"(two\nlines)")), Catch::Contains("may not hold control characters"));
+  CHECK_THAT(ParseError(with("a,b")), Catch::Contains("may not contain ','"));
+  CHECK_THAT(ParseError(with(R"(\ud800)")), Catch::Contains("unpaired UTF-16 surrogate"));
+  CHECK_THAT(ParseError(with("\xC3\x28")), Catch::Contains("invalid UTF-8"));
+  // Quotes, backslashes and non-ASCII text are names like any other.
+  const std::string hostile = R"(the \"big\" table \\ \u00e9\ud83d\ude00)";
+  auto m = Monitor::Create(MustParse(with(hostile)));
+  REQUIRE(m.ok());
+  const std::vector<double> q(3, 0.0);
+  const CycleReport r = m.value().Step(q);
+  REQUIRE(r.Any(MonitorEventKind::kImminentCollision));
+  for (const MonitorEvent& e : r.events) {
+    const std::string line = FormatEventJson(m.value(), r.cycle, e);
+    const auto j = nlohmann::json::parse(line);  // throws (and fails the test) on invalid JSON
+    if (e.kind == MonitorEventKind::kImminentCollision) {
+      CHECK(j.at("b").get<std::string>() == "the \"big\" table \\ \xC3\xA9\xF0\x9F\x98\x80");
+      CHECK(j.contains("gap_m"));
+      CHECK(j.contains("required_separation_m"));
+    }
+    CHECK(FormatEventText(m.value(), r.cycle, e).find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("JsonQuote and EscapeLine agree with a real JSON parser on every byte", "[hostile][output]") {
+  std::string all;
+  for (int c = 1; c < 128; ++c) all += static_cast<char>(c);
+  all += "\xC3\xA9";  // UTF-8 passes through
+  const auto parsed = nlohmann::json::parse(JsonQuote(all));
+  CHECK(parsed.get<std::string>() == all);
+  CHECK(nlohmann::json::parse(JsonQuote(std::string(1, '\0'))).get<std::string>() == std::string(1, '\0'));
+  const std::string line = EscapeLine("a\nb\rc\td\x01" "e\\f");
+  CHECK(line == "a\\nb\\rc\\td\\x01e\\\\f");
+  for (const char c : line) CHECK(static_cast<unsigned char>(c) >= 0x20);
+}
+
+TEST_CASE("event text names the gap and the required separation, with units", "[hostile][output]") {
+  const Scene s = MustParse(ArmScene(0.01, 10, R"({"name": "post", "pose": {"xyz_m": [0.7, 0, 0.3]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.1}})"));
+  auto m = Monitor::Create(s).value();
+  std::vector<double> q(3, 0.0);
+  CycleReport r = m.Step(q);
+  REQUIRE(r.events.size() >= 1);
+  const std::string text = FormatEventText(m, r.cycle, r.events[0]);
+  CHECK_THAT(text, Catch::Contains("gap ") && Catch::Contains(" m, required separation ") && Catch::EndsWith(" m"));
+  CHECK_THAT(text, !Catch::Contains("clearance"));
+  q[0] = 2.0;  // a jump: far beyond the speed bound in one cycle
+  r = m.Step(q);
+  bool speed = false;
+  for (const auto& e : r.events)
+    if (e.kind == MonitorEventKind::kSpeedBound) {
+      speed = true;
+      CHECK_THAT(FormatEventText(m, r.cycle, e), Catch::Contains(" m/s > bound ") && Catch::EndsWith(" m/s"));
+    }
+  CHECK(speed);
+}
+
+TEST_CASE("an error about a derived value names the fields the user set, with their lines", "[hostile][errors]") {
+  // The origin is no multiple of the minimum edge derived from the cycle.
+  std::string text = ArmScene(0.01, 10, "");
+  text.replace(text.find("[-4, -4, -4]"), 12, "[-4.01, -4, -4]");
+  const Scene s = MustParse(text);
+  auto m = Monitor::Create(s);
+  REQUIRE_FALSE(m.ok());
+  CHECK_THAT(m.error().message, Catch::Contains("workspace.origin_m (line 1)") &&
+                                    Catch::Contains("timing.cycle_s (line 3)") &&
+                                    Catch::Contains("is not a multiple of the minimum node edge"));
+}
+
+TEST_CASE("two robots with one name are refused", "[hostile][errors]") {
+  std::string text = ArmScene(0.01, 10, "");
+  const std::size_t at = text.find("\"robots\": [") + 11;
+  const std::size_t end = text.find("],\n  \"objects\"");
+  const std::string robot = text.substr(at, end - at);
+  text.insert(end, ", " + robot);
+  CHECK_THAT(ParseError(text), Catch::Contains("robots[1].name") && Catch::Contains("duplicate robot name \"arm\""));
+}
+
+TEST_CASE("JSON: 400 000 keys are checked for duplicates in one pass", "[hostile][json]") {
+  // The old check compared each key with every earlier one (100 000 keys:
+  // 25 s). ctest gives this test 120 s: the quadratic check would need ~400 s.
+  std::string text = "{";
+  for (int i = 0; i < 400000; ++i) text += "\"k" + std::to_string(i) + "\": " + std::to_string(i) + ", ";
+  text += "\"k123\": 0}";
+  const auto v = json::Parse(text);
+  REQUIRE_FALSE(v.ok());
+  CHECK_THAT(v.error().message, Catch::Contains("duplicate key \"k123\""));
+}
+
+TEST_CASE("JSON and CSV: a byte-order mark is accepted, whitespace-only lines are blank", "[hostile][json]") {
+  const Scene s = MustParse("\xEF\xBB\xBF" + ArmScene(0.01, 10, ""));
+  auto m = Monitor::Create(s).value();
+  const std::string csv = "\xEF\xBB\xBFtime_s,arm/j1,arm/j2,arm/j3\n0,0,0,0\n   \n\t\r\n0.01,0,0,0\n";
+  auto t = ParseTrace(csv, "bom.csv", m.JointNames(), m.MovableObjects());
+  INFO((t.ok() ? std::string() : t.error().message));
+  REQUIRE(t.ok());
+  CHECK(t.value().rows() == 2);
+  CHECK(t.value().line[1] == 5);
+}
+
+TEST_CASE("the trace reader keeps one row in memory: a long line is refused, rows reuse their buffers", "[hostile][stream]") {
+  const Scene s = MustParse(ArmScene(0.01, 10, ""));
+  auto m = Monitor::Create(s).value();
+  std::string csv = "time_s,arm/j1,arm/j2,arm/j3\n0," + std::string(kMaxCsvLineBytes + 10, '0') + ",0,0\n";
+  auto r = TraceReader::FromText(csv, "long.csv", m.JointNames(), m.MovableObjects());
+  REQUIRE(r.ok());
+  TraceRow row;
+  auto next = r.value().Next(&row);
+  REQUIRE_FALSE(next.ok());
+  CHECK_THAT(next.error().message, Catch::Contains("long.csv:2: the line is longer than 1048576 bytes"));
+  // Row buffers are sized once and reused.
+  std::string many = "time_s,arm/j1,arm/j2,arm/j3\n";
+  for (int i = 0; i < 1000; ++i) many += std::to_string(0.01 * i) + ",0.1,0.2,0.3\n";
+  auto r2 = TraceReader::FromText(many, "many.csv", m.JointNames(), m.MovableObjects());
+  REQUIRE(r2.ok());
+  REQUIRE(r2.value().Next(&row).value());
+  const double* data = row.joints.data();
+  while (r2.value().Next(&row).value()) REQUIRE(row.joints.data() == data);
+  CHECK(r2.value().rows() == 1000);
+}
