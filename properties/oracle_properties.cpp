@@ -79,10 +79,14 @@ struct WorldParams {
   double step_scale = 1.0;  // per-step displacement / min edge
   bool guard = true;
   double buffer_nudge = 0.0;  // P7 mutant: a different buffer on the second run
+  int node_budget = 0, entry_budget = 0;  // X7: tight in about one world in three (0: the defaults)
+  bool budget_fallback = true;             // X7's negative control switches the fallback off
 };
 
-rc::Gen<WorldParams> GenWorld(double step_scale, bool guard) {
-  return rc::gen::exec([step_scale, guard] {
+// broken_fallback: X7's negative control, every world tight and the budget
+// fallback switched off.
+rc::Gen<WorldParams> GenWorld(double step_scale, bool guard, bool broken_fallback = false) {
+  return rc::gen::exec([step_scale, guard, broken_fallback] {
     WorldParams w;
     w.seed = static_cast<std::uint64_t>(*gen::Uniform(0, 1 << 30));
     w.moving = *gen::Uniform(1, 7);
@@ -92,6 +96,11 @@ rc::Gen<WorldParams> GenWorld(double step_scale, bool guard) {
     w.k = *gen::Uniform(3, 7);  // min edge 1 m .. 1/16 m
     w.step_scale = step_scale;
     w.guard = guard;
+    if (broken_fallback || *gen::Uniform(0, 3) == 0) {  // X7: budgets that refuse splits and put primitives on the fallback
+      w.node_budget = *gen::Uniform(9, 120);
+      w.entry_budget = w.moving + w.statics + *gen::Uniform(1, 40);
+    }
+    w.budget_fallback = !broken_fallback;
     return w;
   });
 }
@@ -124,6 +133,19 @@ oracle::Case BuildCase(const WorldParams& p, const char* property) {
   for (int i = 0; i < p.moving + p.statics; ++i) {
     shapes.push_back(testing::RandomPrimitive(rng, w));
     c.prims.emplace_back(shapes.back(), i < p.moving);
+  }
+  // A budget the set-up itself cannot meet is refused at set-up (tested in
+  // the unit tests); such a world runs with the default budget instead.
+  c.config.node_budget = p.node_budget;
+  c.config.entry_budget = p.entry_budget;
+  c.config.budget_fallback = p.budget_fallback;
+  if (p.entry_budget > 0) {
+    auto probe = Index::Create(c.config).value();
+    for (const auto& [shape, mv] : c.prims)
+      if (!probe.Add(shape, mv ? Mobility::kMoving : Mobility::kStatic)) {
+        c.config.node_budget = c.config.entry_budget = 0;
+        break;
+      }
   }
   for (int i = 1; i < p.moving; i += 2) c.compatible.emplace_back(i - 1, i);
   for (int t = 0; t < p.steps; ++t) {
@@ -188,12 +210,14 @@ void P3Completeness(const WorldParams& p) {
   RC_CLASSIFY(p.n <= 3, "N <= 3 (deep trees)");
   RC_CLASSIFY(p.k >= 6, "minimum edge <= 1/8 m");
   RC_CLASSIFY(c.NumMoves() >= 20, "20 or more moves");
+  RC_CLASSIFY(c.config.entry_budget > 0, "tight budget (X7)");
   CheckCase(c);
 }
 
 void P4MonitorVsOracle(const WorldParams& p) {
   const oracle::Case c = BuildCase(p, "P4");
   RC_CLASSIFY(!RunCase(c).pairs.empty(), "imminent pairs seen");
+  RC_CLASSIFY(c.config.entry_budget > 0, "tight budget (X7)");
   CheckCase(c);
 }
 
@@ -614,6 +638,8 @@ TEST_CASE("negative controls: every oracle property can fail", "[property][oracl
   CHECK_FALSE(rc::check("negative P3 (guard off, steps of 4 minimum edges)", [] { P3Completeness(*GenWorld(4.0, false)); }));
   CHECK_FALSE(rc::check("negative P4 (guard off, steps of 4 minimum edges)", [] { P4MonitorVsOracle(*GenWorld(4.0, false)); }));
   CHECK_FALSE(rc::check("negative P6 (guard off: nothing reported)", [] { P6BeyondBound(*GenWorld(3.0, false)); }));
+  CHECK_FALSE(rc::check("negative P4 X7 (tight budgets, the fallback switched off)",
+                        [] { P4MonitorVsOracle(*GenWorld(1.0, true, true)); }));
   CHECK_FALSE(rc::check("negative P7 (a second run with a buffer 1e-12 m wider)",
                         [] { P7Determinism(*GenWorld(1.5, true), 1e-12); }));
 }
