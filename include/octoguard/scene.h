@@ -88,7 +88,10 @@ Result<Scene> LoadScene(const std::string& path);
 /// buffer is below the derived one, or a fixed edge below the largest step.
 Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene);
 
-/// Reads a whole file; the error names it.
+/// The largest scene or case file (docs/formats.md, "Limits").
+inline constexpr std::size_t kMaxDocumentBytes = std::size_t{64} << 20;
+
+/// Reads a whole file of at most kMaxDocumentBytes; the error names it.
 Result<std::string> ReadFile(const std::string& path);
 
 }  // namespace octoguard

@@ -16,9 +16,18 @@ namespace octoguard {
 Result<std::string> ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{path + ": cannot open the file"};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // Read at most one byte past the limit: a larger file is refused without
+  // being held (a pipe or a growing file included).
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxDocumentBytes)
+      return Error{path + ": the file is larger than " + std::to_string(kMaxDocumentBytes >> 20) +
+                   " MiB, the limit for a scene or case file (docs/formats.md, \"Limits\")"};
+  }
+  if (in.bad()) return Error{path + ": read error"};
+  return text;
 }
 
 namespace {
