@@ -16,7 +16,7 @@ while [ $# -gt 0 ]; do
 done
 bash scripts/setup.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target octoguard_bench
+cmake --build --preset release --target octoguard_bench octoguard_cli
 bin=./build/release/bench/octoguard_bench
 mkdir -p docs/bench
 shares=build/release/bench/shares.md
@@ -38,6 +38,8 @@ fi
 echo "bench: timing (reps $reps)"
 out=docs/benchmarks.md
 "$bin" scenarios/paper --reps "$reps" --data docs/bench --shares "$shares" "${extra[@]}" > "$out.tmp"
+echo "bench: memory against trace length"
+python3 scripts/bench_memory.py ./build/release/src/cli/octoguard build/release/bench/memory "${extra[@]}" >> "$out.tmp"
 if [ -f docs/bench/notes.md ]; then cat docs/bench/notes.md >> "$out.tmp"; fi
 mv "$out.tmp" "$out"
 if command -v gnuplot >/dev/null; then

@@ -19,6 +19,7 @@ PACKAGES=(
   gnuplot-nox valgrind   # benchmark plots and the instruction profile
   libz3-dev z3           # machine-checked proof obligations
   gcovr                  # coverage
+  time                   # GNU time: peak memory in the benchmark (scripts/bench_memory.py)
 )
 
 missing=()

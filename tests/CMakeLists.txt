@@ -13,7 +13,8 @@ add_executable(octoguard_unit_tests
 target_link_libraries(octoguard_unit_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2
   nlohmann_json::nlohmann_json octoguard_warnings)
 target_include_directories(octoguard_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  OCTOGUARD_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 # TIMEOUT: a guard against hangs and quadratic work (the 400 000-key test
 # would need ~400 s with the old duplicate-key check), not a timing claim.
 catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit TIMEOUT 120)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -292,4 +293,37 @@ TEST_CASE("the trace reader keeps one row in memory: a long line is refused, row
   const double* data = row.joints.data();
   while (r2.value().Next(&row).value()) REQUIRE(row.joints.data() == data);
   CHECK(r2.value().rows() == 1000);
+}
+
+TEST_CASE("limits: document size, JSON values and primitives per scene are refused past the limit", "[hostile][limits]") {
+  // More values than a document may hold: refused while parsing, not after.
+  std::string many = "[";
+  for (std::size_t i = 0; i <= json::kMaxValues; ++i) many += "0,";
+  many += "0]";
+  const auto v = json::Parse(many);
+  REQUIRE_FALSE(v.ok());
+  CHECK_THAT(v.error().message, Catch::Contains("more than 1000000 values in one document"));
+  // A file past the size limit is refused without being held.
+  const std::string path = std::string(OCTOGUARD_BINARY_DIR) + "/huge-scene.json";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    REQUIRE(f);
+    const std::string block(1 << 20, ' ');
+    for (std::size_t k = 0; k <= kMaxDocumentBytes >> 20; ++k) std::fwrite(block.data(), 1, block.size(), f);
+    std::fclose(f);
+  }
+  const auto big = LoadScene(path);
+  std::remove(path.c_str());
+  REQUIRE_FALSE(big.ok());
+  CHECK_THAT(big.error().message, Catch::Contains("the file is larger than 16 MiB"));
+  // More primitives than a scene may hold.
+  std::string objects;
+  for (std::size_t i = 0; i <= kMaxScenePrimitives; ++i)
+    objects += (i ? ",{\"name\":\"o" : "{\"name\":\"o") + std::to_string(i) +
+               R"(","shape":{"type":"sphere","center_m":[0,0,0]}})";
+  const Scene s = MustParse(R"({"workspace":{"origin_m":[-4,-4,-4],"edge_m":8},"timing":{"cycle_s":0.01},"objects":[)" +
+                            objects + "]}");
+  auto m = Monitor::Create(s);
+  REQUIRE_FALSE(m.ok());
+  CHECK_THAT(m.error().message, Catch::Contains("more than the 65536 a scene may hold"));
 }

@@ -38,6 +38,10 @@ struct Value {
   [[nodiscard]] static const char* TypeName(Type t);
 };
 
+/// The most values one document may hold (its parsed tree is then at most
+/// about 150 MB; docs/formats.md, "Limits").
+inline constexpr std::size_t kMaxValues = 1000000;
+
 /// Parses the whole text. Errors read "line L, column C: ...". A leading
 /// UTF-8 byte-order mark is skipped; strings must be valid UTF-8 (\\u escapes
 /// included: surrogates only in pairs).

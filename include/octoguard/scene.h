@@ -89,7 +89,9 @@ Result<Scene> LoadScene(const std::string& path);
 Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene);
 
 /// The largest scene or case file (docs/formats.md, "Limits").
-inline constexpr std::size_t kMaxDocumentBytes = std::size_t{64} << 20;
+inline constexpr std::size_t kMaxDocumentBytes = std::size_t{16} << 20;
+/// The most primitives a scene may hold (docs/formats.md, "Limits").
+inline constexpr std::size_t kMaxScenePrimitives = 65536;
 
 /// Reads a whole file of at most kMaxDocumentBytes; the error names it.
 Result<std::string> ReadFile(const std::string& path);

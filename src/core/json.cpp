@@ -91,6 +91,7 @@ class Parser {
   }
   bool ParseValue(Value& v, int depth) {
     if (depth > 64) return SetError("nesting deeper than 64 levels");
+    if (++values_ > kMaxValues) return SetError("more than " + std::to_string(kMaxValues) + " values in one document");
     Space();
     if (i_ >= s_.size()) return SetError("unexpected end of file, expected a value");
     v.line = line_;
@@ -277,6 +278,7 @@ class Parser {
   std::string_view s_;
   std::size_t i_ = 0;
   int line_ = 1;
+  std::size_t values_ = 0;
   std::string err_;
 };
 

@@ -138,6 +138,9 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
       if (l > 0) nmoving += r.links[l].primitives.size();
     }
   }
+  if (nprims > kMaxScenePrimitives)
+    return Error{scene.source + ": the scene holds " + std::to_string(nprims) + " primitives, more than the " +
+                 std::to_string(kMaxScenePrimitives) + " a scene may hold (docs/formats.md, \"Limits\")"};
   // Every reported pair has a moving member: at most m (n - m) + m (m - 1) / 2.
   const std::size_t max_pairs = nmoving * (nprims - nmoving) + nmoving * (nmoving - 1) / 2;
   IndexConfig ic;
@@ -156,7 +159,8 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   ic.entry_budget = scene.entry_budget > 0 ? scene.entry_budget : DefaultEntryBudget(nprims);
   ic.reserve_nodes = ic.node_budget;
   ic.reserve_entries = ic.entry_budget;
-  ic.reserve_pairs = static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(1024, max_pairs), 1u << 24));
+  // The report's reservation: every possible pair, up to 2^20 (docs/formats.md, "Limits").
+  ic.reserve_pairs = static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(1024, max_pairs), std::size_t{1} << 20));
   if (auto bad = CheckOrigin(scene, budget.value())) return *bad;
   auto ix = Index::Create(ic);
   if (!ix) return Error{scene.source + ": " + ix.error().message};
@@ -260,7 +264,7 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   for (std::size_t o = 0; o < s->objects.size(); ++o)
     if (s->objects[o].movable) s->movable_objects.push_back(static_cast<int>(o));
   s->moves.reserve(s->prims.size());
-  s->events.reserve(max_pairs + 2 * s->prims.size() + njoints + 16);
+  s->events.reserve(static_cast<std::size_t>(ic.reserve_pairs) + 2 * s->prims.size() + njoints + 16);
   s->speed_flag.assign(s->prims.size(), ~std::uint64_t{0});
   Monitor m(std::move(s));
   for (const Attachment& a : scene.attachments) {
