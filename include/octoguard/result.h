@@ -2,11 +2,19 @@
 // set-up functions (creating primitives, loading scenes) return Result<T>.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <variant>
 
 namespace octoguard {
+
+/// A number in an error message: 10 significant digits ("%.10g").
+inline std::string Num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", x);
+  return b;
+}
 
 /// A user-facing error: what went wrong, in words a user can act on.
 struct Error {

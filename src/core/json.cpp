@@ -286,13 +286,6 @@ class Parser {
 
 Result<Value> Parse(std::string_view text) { return Parser(text).Document(); }
 
-namespace {
-std::string Num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", x);
-  return b;
-}
-}  // namespace
 
 Error Reader::Err(const std::string& path, const Value& v, const std::string& what) const {
   return Error{file_ + ": " + path + " (line " + std::to_string(v.line) + "): " + what};

@@ -21,12 +21,6 @@ const char* ToString(MonitorEventKind k) noexcept {
 
 namespace {
 
-std::string Num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", x);
-  return b;
-}
-
 bool IsMultiple(const Vec3& origin_m, double edge_m) {
   for (int a = 0; a < 3; ++a) {
     const double q = origin_m[a] / edge_m;

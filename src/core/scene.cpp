@@ -35,12 +35,6 @@ namespace {
 using json::Value;
 using T = Value::Type;
 
-std::string Num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", x);
-  return b;
-}
-
 using json::Reader;
 
 constexpr double kMaxLength = 100.0;  // m: anything larger is not a workstation
