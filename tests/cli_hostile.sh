@@ -31,7 +31,7 @@ case $case in
     printf 'time_s,arm "one" \\ \xc3\xa9/j1\n0,0\n0.01,0.004\n0.02,0.008\n' >hostile.csv
     "$og" run "$inputs/hostile-names.json" hostile.csv --format jsonl >out.jsonl 2>err.txt; rc=$?
     expect 1 '"summary":true' out.jsonl
-    python3 - out.jsonl <<'PY' || fail=1
+    python3 - out.jsonl <<'PY' || { echo "FAIL [$case]: the JSON Lines output does not parse as UTF-8 JSON"; fail=1; }
 import json, sys
 lines = open(sys.argv[1], encoding="utf-8").read().splitlines()
 objs = [json.loads(l) for l in lines]  # raises on any line that is not JSON
