@@ -36,6 +36,20 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// A scene the benchmark cannot set up is a bug in the benchmark: say which.
+octoguard::Monitor MustCreate(const octoguard::Scene& scene, const octoguard::MonitorOptions& mo = {}) {
+  auto m = octoguard::Monitor::Create(scene, mo);
+  if (!m) {
+    std::fprintf(stderr, "octoguard_bench: %s\n", m.error().message.c_str());
+    std::exit(2);
+  }
+  return std::move(m).value();
+}
+
+}  // namespace
+
+namespace {
+
 std::string g_out;  // the page body; the summary is printed before it
 void Out(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 void Out(const char* fmt, ...) {
@@ -96,7 +110,7 @@ Times MeasureCycles(const std::vector<Motion>& motions, int reps, Make make, Ste
 
 Times MeasureMonitor(const Scene& scene, const MonitorOptions& mo, const std::vector<Motion>& motions, int reps) {
   return MeasureCycles(
-      motions, reps, [&] { return Monitor::Create(scene, mo).value(); },
+      motions, reps, [&] { return MustCreate(scene, mo); },
       [](Monitor& mon, const Motion& m, std::size_t row) { return mon.Step(m.q[row], {}, m.time_s[row]).counters; },
       [](const Monitor&) { return 0L; });
 }
@@ -141,7 +155,7 @@ Agreement Compare(const Scene& scene, const PeerScene& ps, PeerFactory make, con
   Agreement ag;
   std::vector<std::pair<int, int>> mine;
   for (const Motion& m : motions) {
-    auto mon = Monitor::Create(scene).value();
+    auto mon = MustCreate(scene);
     auto peer = make(ps);
     const double buffer = mon.Budget().buffer_m;
     for (std::size_t row = 0; row < m.q.size(); ++row) {
@@ -249,7 +263,7 @@ std::vector<Method> Methods(bool with_rebuild) {
 SceneResult RunScene(const Scene& scene, const std::vector<Motion>& motions, int reps, bool with_rebuild,
                      Times* octree_times = nullptr) {
   SceneResult res;
-  auto probe = Monitor::Create(scene).value();
+  auto probe = MustCreate(scene);
   const PeerScene ps = MakePeerScene(scene, probe);
   std::vector<Method> ms;
   for (const Method& m : Methods(with_rebuild)) {
@@ -396,7 +410,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Scene scene = scene_r.value();
-  auto probe = Monitor::Create(scene).value();
+  auto probe = MustCreate(scene);
   std::vector<Trace> traces;
   std::vector<Motion> tasks;
   for (const char* name : {"task1", "task2", "task3"}) {
@@ -413,7 +427,7 @@ int main(int argc, char** argv) {
     for (int rep = 0; rep < 2; ++rep)
       for (const Motion& task : tasks) {
         const Motion m = profile_moving ? Dithered(task) : task;
-        auto mon = Monitor::Create(scene).value();
+        auto mon = MustCreate(scene);
         for (std::size_t row = 0; row < m.q.size(); ++row) pairs += static_cast<long>(mon.Step(m.q[row], {}, m.time_s[row]).events.size());
       }
     std::printf("profile: %ld events\n", pairs);
@@ -422,7 +436,7 @@ int main(int argc, char** argv) {
   if (profile_crowded) {  // the crowded cell, 1 000 spread statics, 400 cycles
     const Scene sc = CrowdedScene(scene, 4, 1000, Placement::kSpread, 8000u);
     const Motion mm = Dithered(CrowdedMotion({traces[0], traces[2]}, 4, 400));
-    auto mon = Monitor::Create(sc).value();
+    auto mon = MustCreate(sc);
     long events = 0;
     for (std::size_t row = 0; row < mm.q.size(); ++row) events += static_cast<long>(mon.Step(mm.q[row], {}, mm.time_s[row]).events.size());
     std::printf("profile: %ld events\n", events);
@@ -514,7 +528,7 @@ int main(int argc, char** argv) {
     const long region_nf = static_cast<long>(RegionOctreeLeafCount(no_floor, scene.origin_m, scene.edge_m, 1.2 * 0.0254));
     long changes = 0, cycles = 0;
     for (const Motion& m : tasks) {
-      auto mm = Monitor::Create(scene).value();
+      auto mm = MustCreate(scene);
       for (std::size_t row = 0; row < m.q.size(); ++row) {
         const CycleReport r = mm.Step(m.q[row], {}, m.time_s[row]);
         changes += static_cast<long>(r.counters.splits + r.counters.merges);
@@ -579,7 +593,7 @@ int main(int argc, char** argv) {
       SceneResult r = RunScene(sc, {task3}, sub, false);
       long pairs = 0;
       {
-        auto mon = Monitor::Create(sc).value();
+        auto mon = MustCreate(sc);
         for (std::size_t row = 0; row < task3.q.size(); ++row) pairs += static_cast<long>(mon.Step(task3.q[row], {}, task3.time_s[row]).events.size());
       }
       Out("| %d |", total);

@@ -156,7 +156,7 @@ TEST_CASE("X7: a scene that cannot be monitored within its budget is refused wit
   const Scene s = MustParse(ArmScene(0.01, 10, OverlappingSpheres(6, 1.5, 0.5, 0.05), R"(, "entry_budget": 4)"));
   auto m = Monitor::Create(s);
   REQUIRE_FALSE(m.ok());
-  CHECK_THAT(m.error().message, Catch::Contains("cannot be monitored within its resource budget"));
+  CHECK_THAT(m.error().message, Catch::Contains("cannot be monitored by the octree index within its resource budget"));
   CHECK_THAT(m.error().message, Catch::Contains("octree.entry_budget 4"));
   CHECK_THAT(ParseError(ArmScene(0.01, 10, "", R"(, "node_budget": 1e300)")),
              Catch::Contains("octree.node_budget (line 2): 1e+300 is outside"));

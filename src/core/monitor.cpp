@@ -151,6 +151,13 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   // set-up, so that no cycle allocates and none can grow past it.
   ic.node_budget = scene.node_budget > 0 ? scene.node_budget : DefaultNodeBudget(nprims);
   ic.entry_budget = scene.entry_budget > 0 ? scene.entry_budget : DefaultEntryBudget(nprims);
+  if (scene.entry_budget == 0 && options.strategy == Strategy::kGrid) {
+    // The grid's cells are fixed: a primitive as wide as the workspace meets
+    // G^2 of them, and every cell may hold one more.
+    const auto g = static_cast<std::size_t>(std::max(options.grid_cells, 1));
+    ic.entry_budget = static_cast<int>(std::min<std::size_t>(std::size_t{1} << 24,
+                                                             static_cast<std::size_t>(ic.entry_budget) + g * g * g + nprims * g * g));
+  }
   ic.reserve_nodes = ic.node_budget;
   ic.reserve_entries = ic.entry_budget;
   // The report's reservation: every possible pair, up to 2^20 (docs/formats.md, "Limits").
@@ -228,14 +235,18 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
     if (failed && !failed->budget) return Error{scene.source + ": " + failed->message};
     const bool fits = !failed && !built.value().BudgetReached();
     const double coarser = 2 * ic.min_edge_m;
-    const bool can_coarsen = !scene.min_edge_m && coarser <= ic.root_edge_m && IsMultiple(ic.origin_m, coarser);
+    const bool tree = options.strategy == Strategy::kOctree || options.strategy == Strategy::kRebuild ||
+                      options.strategy == Strategy::kReinsert;
+    const bool can_coarsen =
+        tree && !scene.min_edge_m && coarser <= ic.root_edge_m && IsMultiple(ic.origin_m, coarser);
     if (fits || (!failed && !can_coarsen)) {  // a saturated structure at the coarsest edge is still complete
       s->index = std::move(built).value();
       s->budget.min_edge_m = ic.min_edge_m;
       break;
     }
     if (!can_coarsen)
-      return Error{scene.source + ": the scene cannot be monitored within its resource budget (octree.node_budget " +
+      return Error{scene.source + ": the scene cannot be monitored by the " + ToString(options.strategy) +
+                   " index within its resource budget (octree.node_budget " +
                    std::to_string(ic.node_budget) + ", octree.entry_budget " + std::to_string(ic.entry_budget) +
                    ", minimum edge " + Num(ic.min_edge_m) + " m): " + failed->message +
                    "; raise octree.entry_budget, or remove octree.min_edge_m so that a coarser edge can be chosen"};
