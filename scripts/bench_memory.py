@@ -52,7 +52,7 @@ for size, label in sizes:
     rows.append((label, actual, cycles, rss_r, t_r, rss_i, t_i))
     print(f"bench_memory: {label}: run {rss_r:.1f} MiB in {t_r:.1f} s, interpolate {rss_i:.1f} MiB", file=sys.stderr)
 
-print("## Memory against trace length\n")
+print("\n## Memory against trace length\n")
 print("`scripts/bench_memory.py` (run by `scripts/bench.sh`): the paper's task 3 padded to each length with")
 print("`octoguard interpolate --cycles`, then replayed with `octoguard run -q`; the peak resident set size")
 print("of each process (GNU `time`, `%M`). Both stream, so memory is flat in trace length; before issue 15 the reader")
