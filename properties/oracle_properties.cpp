@@ -96,7 +96,13 @@ rc::Gen<WorldParams> GenWorld(double step_scale, bool guard, bool broken_fallbac
     w.k = *gen::Uniform(3, 7);  // min edge 1 m .. 1/16 m
     w.step_scale = step_scale;
     w.guard = guard;
-    if (broken_fallback || *gen::Uniform(0, 3) == 0) {  // X7: budgets that refuse splits and put primitives on the fallback
+    if (broken_fallback) {  // X7's negative control: busy worlds, memberships scarce, nodes plenty
+      w.moving = *gen::Uniform(3, 8);
+      w.statics = *gen::Uniform(4, 14);
+      w.steps = *gen::Uniform(15, 30);
+      w.node_budget = *gen::Uniform(200, 600);
+      w.entry_budget = w.moving + w.statics + *gen::Uniform(2, 12);
+    } else if (*gen::Uniform(0, 3) == 0) {  // X7: budgets that refuse splits and put primitives on the fallback
       w.node_budget = *gen::Uniform(9, 120);
       w.entry_budget = w.moving + w.statics + *gen::Uniform(1, 40);
     }

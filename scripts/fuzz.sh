@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Runs the libFuzzer targets for a time budget.
-#   scripts/fuzz.sh [--minutes M] [--target NAME] [--jobs J]
+# Runs the libFuzzer targets for a time budget (each target in turn).
+#   scripts/fuzz.sh [--minutes M] [--target NAME]
+# Targets: geometry, scene_json, trace_csv, case_file (the readers run with
+# their JSON or CSV dictionary, -timeout=10 and -rss_limit_mb=2048).
 # Builds the 'fuzz' preset (clang, ASan + UBSan), copies the committed seed
 # corpus into build/fuzz-work/NAME (new inputs stay there, out of git), and
 # runs each target. A finding is written as build/fuzz-work/crash-* and the
@@ -8,12 +10,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 minutes=10
-targets=(geometry)
+targets=(geometry scene_json trace_csv case_file)
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) minutes="$2"; shift 2 ;;
     --target) targets=("$2"); shift 2 ;;
-    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
     *) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -26,8 +28,14 @@ for t in "${targets[@]}"; do
   cp -n "fuzz/corpus/$t/"* "$work/" 2>/dev/null || true
   seconds=$(( minutes * 60 ))
   echo "fuzz: $t for $minutes min ($(nproc) cores, clang $(clang++ --version | head -1 | sed 's/.*version //'))"
-  "build/fuzz/fuzz/octoguard_fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 \
-      -artifact_prefix="build/fuzz-work/crash-$t-" "$work" 2>&1 | grep -E "^#[0-9]+.*(DONE|pulse)|^stat::|^Done|ERROR|SUMMARY|geometry_fuzz:" || true
+  dict=()
+  case $t in
+    scene_json|case_file) dict=(-dict=fuzz/dict/json.dict) ;;
+    trace_csv) dict=(-dict=fuzz/dict/csv.dict) ;;
+  esac
+  # Bounded: a hang (10 s per input) or 2 GB of memory is a finding too.
+  "build/fuzz/fuzz/octoguard_fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+      "${dict[@]}" -artifact_prefix="build/fuzz-work/crash-$t-" "$work" 2>&1 | grep -E "^#[0-9]+.*(DONE|pulse)|^stat::|^Done|ERROR|SUMMARY|geometry_fuzz:|reader fuzz finding" || true
   if ls build/fuzz-work/crash-"$t"-* >/dev/null 2>&1; then
     echo "fuzz: $t FOUND a failing input: $(ls build/fuzz-work/crash-"$t"-*)"; exit 1
   fi

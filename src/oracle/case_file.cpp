@@ -335,7 +335,8 @@ std::optional<Divergence> Replay(const Case& c) {
       for (std::size_t i = 0; i < shapes.size(); ++i) flags[i] = moving[i] && ix.IsActive(static_cast<PrimId>(i));
       const auto exact = ImminentPairs(shapes, std::span<const bool>(flags.get(), shapes.size()),
                                        [&](int a, int b) { return ix.IsCompatible(a, b) || !ix.IsActive(a) || !ix.IsActive(b); });
-      for (const auto& [a, b] : exact) {
+      for (const auto& pair : exact) {
+        const int a = pair.first, b = pair.second;  // plain names: clang 14 cannot capture structured bindings
         if (!moved[a] && !moved[b]) continue;
         if (std::any_of(r.pairs.begin(), r.pairs.end(), [&](const PairHit& h) { return h.a == a && h.b == b; })) continue;
         return Divergence{t, "pair (" + std::to_string(a) + ", " + std::to_string(b) +
