@@ -53,11 +53,15 @@ namespace {
 std::string g_out;  // the page body; the summary is printed before it
 void Out(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 void Out(const char* fmt, ...) {
-  char buf[4096];
-  va_list ap;
+  // Sized to the text: a fixed buffer cut the agreement table at 4 KiB.
+  va_list ap, again;
   va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_copy(again, ap);
+  const int n = std::vsnprintf(nullptr, 0, fmt, ap);
   va_end(ap);
+  std::string buf(static_cast<std::size_t>(std::max(n, 0)), '\0');
+  std::vsnprintf(buf.data(), buf.size() + 1, fmt, again);
+  va_end(again);
   g_out += buf;
 }
 

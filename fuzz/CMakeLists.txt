@@ -1,7 +1,7 @@
 # Each fuzz target is built twice: as a plain executable that replays its
 # corpus (every compiler, run by the default ctest), and, with clang and
 # OCTOGUARD_BUILD_FUZZERS=ON, as a libFuzzer binary with ASan + UBSan.
-set(OCTOGUARD_FUZZ_TARGETS geometry scene_json trace_csv)
+set(OCTOGUARD_FUZZ_TARGETS geometry scene_json trace_csv index_ops)
 if(TARGET octoguard_oracle)
   list(APPEND OCTOGUARD_FUZZ_TARGETS case_file)
 endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets for a time budget (each target in turn).
 #   scripts/fuzz.sh [--minutes M] [--target NAME]
-# Targets: geometry, scene_json, trace_csv, case_file (the readers run with
+# Targets: geometry, scene_json, trace_csv, case_file, index_ops (the readers run with
 # their JSON or CSV dictionary, -timeout=10 and -rss_limit_mb=2048).
 # Builds the 'fuzz' preset (clang, ASan + UBSan), copies the committed seed
 # corpus into build/fuzz-work/NAME (new inputs stay there, out of git), and
@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 minutes=10
-targets=(geometry scene_json trace_csv case_file)
+targets=(geometry scene_json trace_csv case_file index_ops)
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) minutes="$2"; shift 2 ;;

@@ -1,0 +1,166 @@
+// libFuzzer target: the index's operation sequences. The bytes choose a
+// configuration (minimum edge, N, every optimization switch, and in one run
+// in two tight node and membership budgets, X7) and a sequence of
+// operations: add, remove, move within the speed bound, move beyond it, set
+// a compatible pair, change N, step. Every strategy runs side by side with a
+// reference (naive, every optimization off, no budget); after every step the
+// pairs must be identical (X1) and Validate() must hold (X2). A divergence
+// aborts with the step and the strategy.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "fuzz_check.h"
+#include "octoguard/index.h"
+
+using namespace octoguard;
+
+namespace {
+
+class Bytes {
+ public:
+  Bytes(const std::uint8_t* d, std::size_t n) : d_(d), n_(n) {}
+  [[nodiscard]] bool empty() const { return i_ >= n_; }
+  std::uint8_t U8() { return i_ < n_ ? d_[i_++] : 0; }
+  int Int(int lo, int hi) { return lo + static_cast<int>(U8() % static_cast<unsigned>(hi - lo + 1)); }
+  /// A dyadic value in [-range, range] on a 1/256 m grid.
+  double Coord(double range) {
+    const int v = static_cast<std::int16_t>(U8() | (U8() << 8));
+    return std::fmod(v / 256.0, range);
+  }
+  Vec3 Point(double range) {
+    const double x = Coord(range), y = Coord(range);
+    return Vec3(x, y, Coord(range));
+  }
+
+ private:
+  const std::uint8_t* d_;
+  std::size_t n_, i_ = 0;
+};
+
+Primitive RandomShape(Bytes& b) {
+  const int kind = b.Int(0, 2);
+  const Vec3 c = b.Point(3.0);
+  const double r = b.Int(0, 64) / 256.0;
+  if (kind == 0) return Primitive::Sphere(c, r).value();
+  if (kind == 1) return Primitive::Capsule(c, c + b.Point(0.75), r).value();
+  const Vec3 h(b.Int(0, 96) / 256.0, b.Int(0, 96) / 256.0, b.Int(0, 96) / 256.0);
+  return Primitive::Box(c, Mat3::Identity(), h, r).value();
+}
+
+// The shape moved by d (every point moves by |d|).
+Primitive Moved(const Primitive& p, const Vec3& d) {
+  Primitive q = p;
+  q.a += d;
+  q.b += d;
+  return q;
+}
+
+std::vector<std::pair<PrimId, PrimId>> Pairs(const StepReport& r) {
+  std::vector<std::pair<PrimId, PrimId>> out;
+  for (const PairHit& h : r.pairs) out.emplace_back(h.a, h.b);
+  return out;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Bytes b(data, size);
+  IndexConfig base;
+  base.origin_m = Vec3::Constant(-4);
+  base.root_edge_m = 8;
+  base.min_edge_m = std::ldexp(8.0, -b.Int(2, 6));
+  base.split_threshold = b.Int(1, 12);
+  base.grid_cells = b.Int(2, 16);
+  base.buffer_m = b.Int(0, 16) / 256.0;
+  const bool tight = b.U8() % 2;
+  std::vector<Index> ix;
+  for (const Strategy s : kAllStrategies) {
+    IndexConfig c = base;
+    c.strategy = s;
+    const std::uint8_t opt = b.U8();
+    c.optimizations = Optimizations{(opt & 1) != 0, (opt & 2) != 0, (opt & 4) != 0, (opt & 8) != 0, (opt & 16) != 0};
+    if (tight) {
+      c.node_budget = b.Int(9, 200);
+      c.entry_budget = b.Int(8, 400);
+    }
+    ix.push_back(Index::Create(c).value());
+  }
+  IndexConfig rc = base;
+  rc.strategy = Strategy::kNaive;
+  rc.optimizations = Optimizations{false, false, false, false, false};
+  ix.push_back(Index::Create(rc).value());
+  const std::size_t ref = ix.size() - 1;
+
+  std::vector<Primitive> shape;  // unextended, per id
+  std::vector<bool> moving, active;
+  for (int op = 0; op < 300 && !b.empty(); ++op) {
+    const int what = b.Int(0, 9);
+    if (what <= 2) {  // add
+      const Primitive p = RandomShape(b);
+      const bool mv = b.U8() % 3 != 0;
+      std::vector<bool> ok;
+      for (auto& x : ix) ok.push_back(x.Add(p, mv ? Mobility::kMoving : Mobility::kStatic).ok());
+      if (!ok[ref]) continue;  // outside the workspace: refused by every index alike (no id)
+      const auto id = static_cast<PrimId>(shape.size());
+      shape.push_back(p);
+      moving.push_back(mv);
+      active.push_back(true);
+      for (std::size_t s = 0; s < ix.size(); ++s) {
+        if (!ok[s] && ix[s].NumPrimitives() != static_cast<int>(shape.size()))
+          fuzzing::Finding("a refused add did not keep the ids aligned");
+        if (ok[s] != ok[ref]) {  // a budget refusal in one index: take it out of the others too
+          for (auto& x : ix)
+            if (x.IsActive(id)) (void)x.Remove(id);
+          active[id] = false;
+          break;
+        }
+      }
+    } else if (what == 3 && !shape.empty()) {  // remove
+      const auto id = static_cast<PrimId>(b.U8() % shape.size());
+      if (!active[id]) continue;
+      for (auto& x : ix)
+        if (!x.Remove(id).ok()) fuzzing::Finding("remove of an active primitive refused");
+      active[id] = false;
+    } else if (what == 4 && shape.size() >= 2) {  // compatible pair
+      const auto a = static_cast<PrimId>(b.U8() % shape.size()), c = static_cast<PrimId>(b.U8() % shape.size());
+      if (a == c) continue;
+      for (auto& x : ix) (void)x.SetCompatible(a, c);
+    } else if (what == 5) {  // change N
+      const int n = b.Int(1, 12);
+      for (auto& x : ix) (void)x.SetSplitThreshold(n);
+    } else {  // a step: some movers listed, moved within the bound or (rarely) beyond it
+      std::vector<Move> moves;
+      for (std::size_t id = 0; id < shape.size(); ++id) {
+        if (!active[id] || !moving[id]) continue;
+        const std::uint8_t how = b.U8();
+        if (how % 4 == 0) continue;  // not listed
+        if (how % 4 != 1) {          // 1: listed unchanged
+          const double scale = how >= 250 ? 3.0 : 0.99 / std::sqrt(3.0);
+          const Vec3 d = Vec3(b.Int(-64, 64), b.Int(-64, 64), b.Int(-64, 64)) / 64.0 * base.min_edge_m * scale;
+          const Primitive next = Moved(shape[id], d);
+          if ((BoundsOf(next.Inflated(base.buffer_m)).hi.array() >= 3.9).any() ||
+              (BoundsOf(next.Inflated(base.buffer_m)).lo.array() <= -3.9).any())
+            continue;  // stay inside the workspace
+          shape[id] = next;
+        }
+        moves.push_back({static_cast<PrimId>(id), shape[id]});
+      }
+      const auto want = Pairs(ix[ref].Step(moves));
+      for (std::size_t s = 0; s < ref; ++s) {
+        const auto got = Pairs(ix[s].Step(moves));
+        std::string why;
+        if (!ix[s].Validate(&why))
+          fuzzing::Finding(std::string("op ") + std::to_string(op) + ", " + ToString(kAllStrategies[s]) +
+                           ": Validate fails: " + why);
+        if (got != want)
+          fuzzing::Finding(std::string("op ") + std::to_string(op) + ", " + ToString(kAllStrategies[s]) + ": " +
+                           std::to_string(got.size()) + " pairs, the reference " + std::to_string(want.size()));
+      }
+    }
+  }
+  return 0;
+}
