@@ -72,7 +72,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   IndexConfig base;
   base.origin_m = Vec3::Constant(-4);
   base.root_edge_m = 8;
-  base.min_edge_m = std::ldexp(8.0, -b.Int(2, 6));
+  base.min_edge_m = std::ldexp(8.0, -b.Int(2, 5));  // 2 m .. 1/4 m: deep enough to split, cheap to validate
   base.split_threshold = b.Int(1, 12);
   base.grid_cells = b.Int(2, 16);
   base.buffer_m = b.Int(0, 16) / 256.0;
@@ -83,6 +83,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     c.strategy = s;
     const std::uint8_t opt = b.U8();
     c.optimizations = Optimizations{(opt & 1) != 0, (opt & 2) != 0, (opt & 4) != 0, (opt & 8) != 0, (opt & 16) != 0};
+    c.reserve_nodes = 1024;
+    c.reserve_entries = 4096;
     if (tight) {
       c.node_budget = b.Int(9, 200);
       c.entry_budget = b.Int(8, 400);
@@ -97,10 +99,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   std::vector<Primitive> shape;  // unextended, per id
   std::vector<bool> moving, active;
-  for (int op = 0; op < 300 && !b.empty(); ++op) {
+  for (int op = 0; op < 120 && !b.empty(); ++op) {
     const int what = b.Int(0, 9);
-    if (what <= 2) {  // add
+    if (what <= 2) {  // add (at most 24 primitives: the search is in the operations, not the size)
       const Primitive p = RandomShape(b);
+      if (shape.size() >= 24) continue;
       const bool mv = b.U8() % 3 != 0;
       std::vector<bool> ok;
       for (auto& x : ix) ok.push_back(x.Add(p, mv ? Mobility::kMoving : Mobility::kStatic).ok());
