@@ -46,7 +46,7 @@ class RowWriter {
     for (const double v : q) std::fprintf(f_, ",%.17g", v);
     std::fputc('\n', f_);
     ++rows_;
-    last_ = q;
+    if (&q != &last_) last_ = q;  // repeating the last row needs no copy
   }
   /// The last row written: holds and padding repeat it bit for bit.
   const std::vector<double>& last() const { return last_; }
@@ -176,18 +176,12 @@ int RunInterpolate(const InterpolateOptions& o) {
         rows.Write(step);
       }
     }
-    for (long k = 0; k < std::lround(std::ceil(hold / dt)) && !rows.Full(); ++k) {
-      const std::vector<double> again = rows.last();
-      rows.Write(again);
-    }
+    for (long k = 0; k < std::lround(std::ceil(hold / dt)) && !rows.Full(); ++k) rows.Write(rows.last());
     prev = q;
     ++waypoints;
   }
   if (waypoints == 0) return close_with(2, o.waypoints + ": no waypoints");
-  while (o.cycles > 0 && rows.rows() < o.cycles) {
-    const std::vector<double> again = rows.last();
-    rows.Write(again);
-  }
+  while (o.cycles > 0 && rows.rows() < o.cycles) rows.Write(rows.last());
   const bool write_failed = std::ferror(out) != 0;
   const int saved = errno;
   if (std::fclose(out) != 0 || write_failed) {
