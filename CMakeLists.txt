@@ -45,6 +45,19 @@ if(OCTOGUARD_SANITIZE)
   target_link_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
+# Structural coverage of the production core (scripts/evidence.py): only
+# octoguard_core is instrumented (src/core/CMakeLists.txt); every executable
+# links the runtime. gcov: g++ --coverage, read by gcovr (line, branch).
+# mcdc: clang 19's source-based coverage with MC/DC, read by llvm-cov-19.
+set(OCTOGUARD_COVERAGE "" CACHE STRING "Coverage instrumentation of the core: '', gcov or mcdc")
+if(OCTOGUARD_COVERAGE STREQUAL "gcov")
+  add_link_options(--coverage)
+elseif(OCTOGUARD_COVERAGE STREQUAL "mcdc")
+  add_link_options(-fprofile-instr-generate)
+elseif(NOT OCTOGUARD_COVERAGE STREQUAL "")
+  message(FATAL_ERROR "OCTOGUARD_COVERAGE must be empty, gcov or mcdc, not '${OCTOGUARD_COVERAGE}'")
+endif()
+
 if(OCTOGUARD_BUILD_FUZZERS)
   # Coverage instrumentation of the code under test, plus ASan + UBSan.
   target_compile_options(octoguard_sanitize INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)

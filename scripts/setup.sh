@@ -20,6 +20,10 @@ PACKAGES=(
   libz3-dev z3           # machine-checked proof obligations
   gcovr                  # coverage
   time                   # GNU time: peak memory in the benchmark (scripts/bench_memory.py)
+  # The evidence bundle (scripts/evidence.py, docs/evidence.md):
+  clang-19 llvm-19 libclang-rt-19-dev  # MC/DC coverage (-fcoverage-mcdc, llvm-cov-19)
+  python3-jsonschema python3-junitparser python3-jinja2  # bundle schema, JUnit merge, index.html
+  chromium               # index.html opened headless by a test (screenshot in the bundle)
 )
 
 missing=()

@@ -20,9 +20,11 @@ target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${
 catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit TIMEOUT 120)
 
 # The exact oracle's self-tests (CGAL is compiled in src/oracle only).
-add_executable(octoguard_oracle_tests oracle_test.cpp case_file_test.cpp)
-target_link_libraries(octoguard_oracle_tests PRIVATE octoguard::oracle octoguard_catch_main Catch2::Catch2 octoguard_warnings)
-catch_discover_tests(octoguard_oracle_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
+if(TARGET octoguard_oracle)
+  add_executable(octoguard_oracle_tests oracle_test.cpp case_file_test.cpp)
+  target_link_libraries(octoguard_oracle_tests PRIVATE octoguard::oracle octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+  catch_discover_tests(octoguard_oracle_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
+endif()
 
 # Replaces global operator new: its own executable.
 add_executable(octoguard_alloc_tests alloc_test.cpp)
@@ -106,4 +108,28 @@ if(TARGET octoguard_cli AND TARGET octoguard_oracle)
   add_test(NAME cli:reproduce:diverges COMMAND octoguard_cli reproduce ${CMAKE_CURRENT_BINARY_DIR}/guard-off-P6.json)
   set_tests_properties(cli:reproduce:diverges PROPERTIES LABELS cli
     PASS_REGULAR_EXPRESSION "first divergence at cycle 0: primitive 0 moved .* no speed-bound event was reported")
+endif()
+
+# The evidence tool (scripts/evidence.py): the generated requirement page is
+# current, and the tool's negative controls (tests/evidence_test.py). Debian's
+# python3, which has python3-jinja2, -jsonschema and -junitparser.
+find_program(OCTOGUARD_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(OCTOGUARD_DEBIAN_PYTHON)
+  add_test(NAME evidence:requirements-page-current
+    COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/requirements.py --check)
+  set(evidence_cases negative:orphaned=orphaned negative:failing-property=failing-property negative:unknown-id=unknown-id
+      negative:failing-test=failing-test negative:stage-error=stage-error
+      negative:negative-control-not-falsified=negative-not-falsified
+      merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser)
+  foreach(pair IN LISTS evidence_cases)
+    string(REPLACE "=" ";" pc ${pair})
+    list(GET pc 0 tname)
+    list(GET pc 1 tcase)
+    add_test(NAME evidence:${tname} COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/evidence_test.py ${tcase})
+    set_tests_properties(evidence:${tname} PROPERTIES LABELS evidence PASS_REGULAR_EXPRESSION "^ok: |\nok: "
+      FAIL_REGULAR_EXPRESSION "evidence_test FAILED: |Traceback")
+  endforeach()
+  set_tests_properties(evidence:requirements-page-current PROPERTIES LABELS evidence)
+else()
+  message(WARNING "/usr/bin/python3 not found: the evidence tests are not registered (scripts/setup.sh installs it)")
 endif()

@@ -22,4 +22,9 @@ target_link_libraries(octoguard_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERF
 target_link_libraries(octoguard_core PUBLIC $<BUILD_INTERFACE:octoguard_sanitize>)
 # Bit-reproducible results: no fused multiply-add contraction.
 target_compile_options(octoguard_core PRIVATE -ffp-contract=off)
+if(OCTOGUARD_COVERAGE STREQUAL "gcov")
+  target_compile_options(octoguard_core PRIVATE --coverage)
+elseif(OCTOGUARD_COVERAGE STREQUAL "mcdc")
+  target_compile_options(octoguard_core PRIVATE -fprofile-instr-generate -fcoverage-mapping -fcoverage-mcdc)
+endif()
 target_compile_features(octoguard_core PUBLIC cxx_std_20)

@@ -1,0 +1,261 @@
+#!/usr/bin/python3
+"""Builds the certification evidence bundle from this run.
+
+    scripts/evidence.py [--profile quick|full] [--out DIR] [--seed N] [--stages LIST]
+    scripts/evidence.py --merge DIR DIR ... --out DIR
+    scripts/evidence.py --verify DIR     exit 0: intact (whatever its verdict); 1: tampered or incomplete
+
+Builds what it needs, runs every stage (tests, properties, fuzz, proofs,
+coverage, mcdc, mutation, timing), and writes evidence/<commit>/ (or --out):
+evidence.json (validated against docs/evidence.schema.json), index.html (opened
+in headless Chromium, screenshot kept), the artefacts, and manifest.json with
+the SHA-256 of every other file. Exit 0 only when the verdict passes: every
+requirement of docs/requirements.toml has all its items passing in this
+bundle and nothing failed; otherwise exit 1 naming each failing or orphaned
+requirement and each test that names an unknown id. Exit 2: bad usage.
+docs/evidence.md describes every file and field. Runs with Debian's python3
+(python3-jsonschema, python3-junitparser, python3-jinja2).
+"""
+import argparse
+import datetime
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+import traceback
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from evidence_lib import browser, bundle, html, mutation  # noqa: E402
+from evidence_lib import requirements as rq  # noqa: E402
+from evidence_lib import stages as st  # noqa: E402
+
+STAGES = ("tests", "properties", "fuzz", "proofs", "coverage", "mcdc", "mutation", "timing")
+PROFILES = {
+    "quick": {"campaign_minutes": 1.0, "campaign_batch": 100, "fuzz_seconds": 15, "mutants": 8, "mutation_minutes": 6,
+              "bench_reps": 1, "bench_quick": True},
+    "full": {"campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
+             "bench_reps": 9, "bench_quick": False},
+}
+
+
+def say(msg):
+    print("evidence: " + msg, flush=True)
+
+
+def stage_mutation(r, prof, seed, shard):
+    ms = mutation.all_mutants()
+    eq = mutation.equivalents()
+    if prof["mutants"]:
+        chosen = mutation.sample([m for m in ms if m["id"] not in eq], prof["mutants"], seed)
+        selection = "a fixed sample of %d of the core's %d mutants (seed %d)" % (len(chosen), len(ms), seed)
+    else:
+        i, n = shard
+        chosen = [m for k, m in enumerate(ms) if k % n == i and m["id"] not in eq]
+        selection = "all %d mutants%s" % (len(ms), "" if n == 1 else ", shard %d of %d (%d)" % (i + 1, n, len(chosen)))
+    mdir = os.path.join(r.out, "mutation")
+    logdir = os.path.join(mdir, "logs")
+    os.makedirs(logdir, exist_ok=True)
+    t0 = time.time()
+    bdir = mutation.prepare(os.path.join(r.out, "logs", "mutation-prepare.log"))
+    r.commands.append({"cmd": "mutation: copy the tree, build and run the kill suite unmutated", "exit": 0,
+                       "seconds": round(time.time() - t0, 1), "log": "logs/mutation-prepare.log"})
+    results = []
+    deadline = time.time() + 60 * prof["mutation_minutes"] if prof["mutation_minutes"] else None
+    for k, m in enumerate(chosen):
+        if deadline and time.time() > deadline:
+            say("mutation: time budget spent after %d of %d mutants" % (k, len(chosen)))
+            break
+        res = mutation.run_one(m, bdir, logdir)
+        say("mutation: %d/%d %s %s (%.0f s)" % (k + 1, len(chosen), res["id"], res["status"], res["seconds"]))
+        results.append(res)
+    not_run = len(chosen) - len(results)
+    for m in ms:
+        if m["id"] in eq and (not prof["mutants"] or m in chosen):
+            results.append(dict(m, status="equivalent", argument=eq[m["id"]].get("argument", ""), seconds=0.0))
+    out = bundle.mutation_summary(results)
+    out.update({"selection": selection, "operators": sorted({m["operator"] for m in ms}), "population": len(ms),
+                "not_run": not_run, "kill_suite": "ctest " + " ".join(mutation.KILL_CTEST),
+                "source_sha256": mutation.source_hash(),
+                "survivors": [m["id"] for m in results if m["status"] == "survived"]})
+    bundle.write_json(os.path.join(mdir, "mutants.json"), results)
+    return out
+
+
+def run_stages(a, out):
+    prof = PROFILES[a.profile]
+    r = st.Runner(out)
+    commit, dirty = st.commit_info()
+    ev = {"schema_version": bundle.SCHEMA_VERSION, "commit": commit, "dirty": dirty, "profile": a.profile,
+          "made": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"), "seed": a.seed,
+          "machines": [st.machine()], "stages": {}}
+    wanted = a.stages.split(",") if a.stages else list(STAGES)
+    for w in wanted:
+        if w not in STAGES:
+            raise SystemExit("evidence: unknown stage %r (stages: %s)" % (w, ", ".join(STAGES)))
+    say("bundle %s, profile %s, stages %s" % (out, a.profile, ", ".join(wanted)))
+    for name in STAGES:
+        if name not in wanted:
+            continue
+        t0 = time.time()
+        say("stage %s ..." % name)
+        try:
+            if name == "tests":
+                res = st.stage_tests(r, prof)
+            elif name == "properties":
+                res = st.stage_properties(r, prof, a.seed)
+            elif name == "fuzz":
+                res = st.stage_fuzz(r, prof, a.seed)
+            elif name == "proofs":
+                res = st.stage_proofs(r, prof)
+            elif name == "coverage":
+                res = st.stage_coverage(r, prof)
+            elif name == "mcdc":
+                res = st.stage_mcdc(r, prof)
+            elif name == "mutation":
+                res = stage_mutation(r, prof, a.seed, a.mutation_shard)
+            else:
+                res = st.stage_timing(r, prof)
+            status, msg = "pass", ""
+            problem = res.pop("_problem", None)
+            if problem:
+                status, msg = "fail", problem
+        except st.StageError as e:
+            res, status, msg = None, "error", str(e)
+        except Exception as e:  # a bug in a stage is an error of that stage, never a pass
+            res, status, msg = None, "error", "%s: %s" % (type(e).__name__, e)
+            with open(os.path.join(out, "logs", "stage-%s-traceback.log" % name), "w") as f:
+                f.write(traceback.format_exc())
+        dt = time.time() - t0
+        ev["stages"][name] = {"status": status, "seconds": round(dt, 1), "message": msg}
+        say("stage %s: %s in %.0f s%s" % (name, status, dt, (": " + msg) if msg else ""))
+        if res is None:
+            continue
+        if name in ("coverage", "mcdc"):
+            cov = ev.setdefault("coverage", {"goals": html.GOALS})
+            cov["gcovr" if name == "coverage" else "mcdc"] = res
+        else:
+            ev[name] = res
+    ev["_commands"] = r.commands
+    return ev
+
+
+def finish(ev, out, commands, reqdata, extra_manifest=None):
+    """Verdict, evidence.json (schema-checked), index.html, the browser check,
+    manifest.json. Returns the exit code."""
+    bundle.verdict(ev, reqdata)
+    try:
+        bundle.validate(ev)
+    except Exception as e:
+        ev["verdict"]["pass"] = False
+        ev["verdict"]["reasons"].append("evidence.json does not follow its schema: %s" % getattr(e, "message", e))
+    bundle.write_json(os.path.join(out, "evidence.json"), ev)
+    html.render(ev, out)
+    t0 = time.time()
+    try:
+        b = browser.check(os.path.join(out, "index.html"), os.path.join(out, "index.png"))
+        problems = []
+        if b["console_messages"]:
+            problems.append("index.html wrote to the console: %s" % " | ".join(b["console_messages"][:3]))
+        if b["rows"] != len(ev["requirements"]) or b["script_rows"] != len(ev["requirements"]):
+            problems.append("index.html shows %s rows (its script counted %s), not one per requirement (%d)"
+                            % (b["rows"], b["script_rows"], len(ev["requirements"])))
+        ev["stages"]["browser"] = {"status": "fail" if problems else "pass", "seconds": round(time.time() - t0, 1),
+                                   "message": "; ".join(problems) or "%d rows, no console message, screenshot index.png (%s)"
+                                   % (b["rows"], b["chromium"])}
+    except (browser.BrowserError, OSError, subprocess.SubprocessError) as e:
+        ev["stages"]["browser"] = {"status": "error", "seconds": round(time.time() - t0, 1), "message": str(e)}
+    # The browser result is part of the verdict: judge again, write again.
+    bundle.verdict(ev, reqdata)
+    bundle.write_json(os.path.join(out, "evidence.json"), ev)
+    html.render(ev, out)
+    manifest = {"commit": ev["commit"], "dirty": ev["dirty"], "profile": ev["profile"], "made": ev["made"],
+                "machines": ev["machines"], "tools": st.tool_versions(), "build_flags": st.build_flags(),
+                "commands": commands, "python": sys.version.split()[0]}
+    manifest.update(extra_manifest or {})
+    bundle.seal(out, manifest)
+    v = ev["verdict"]
+    say("wrote %s: %d files, verdict %s (%d of %d requirements pass)" % (out, len(bundle.bundle_files(out)) + 1,
+        "PASS" if v["pass"] else "FAIL", v["passing"], v["requirements"]))
+    for reason in v["reasons"]:
+        say("  " + reason)
+    return 0 if v["pass"] else 1
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog=__doc__.split("\n\n", 1)[1])
+    ap.add_argument("--profile", choices=sorted(PROFILES), default="quick")
+    ap.add_argument("--out", help="the bundle folder (default evidence/<commit>)")
+    ap.add_argument("--seed", type=int, default=1, help="property campaign, fuzzing and mutation sample seed")
+    ap.add_argument("--stages", help="comma-separated subset of: " + ", ".join(STAGES) + " (a partial bundle fails)")
+    ap.add_argument("--mutation-shard", default="1/1", help="full profile: run shard I of N of the mutants (e.g. 2/8)")
+    ap.add_argument("--merge", nargs="+", metavar="DIR", help="merge bundles of one commit into --out")
+    ap.add_argument("--verify", metavar="DIR", help="re-check every hash, the schema and the verdict of a bundle")
+    a = ap.parse_args()
+    try:
+        i, n = (int(x) for x in a.mutation_shard.split("/"))
+        if not 1 <= i <= n:
+            raise ValueError
+        a.mutation_shard = (i - 1, n)
+    except ValueError:
+        ap.error("--mutation-shard must be I/N with 1 <= I <= N")
+    try:
+        reqdata = rq.load()
+    except (rq.RequirementError, OSError, ValueError) as e:
+        print("evidence: %s" % e, file=sys.stderr)
+        return 2
+    if a.verify:
+        problems = bundle.verify(a.verify, reqdata)
+        if problems:
+            for p in problems:
+                print("evidence: verify: %s" % p)
+            print("evidence: verify: %s FAILS (%d problems)" % (a.verify, len(problems)))
+            return 1
+        with open(os.path.join(a.verify, "evidence.json")) as f:
+            ev = json.load(f)
+        print("evidence: verify: %s: every hash, the schema and the verdict check out (the bundle's verdict: %s)"
+              % (a.verify, "PASS" if ev["verdict"]["pass"] else "FAIL"))
+        return 0
+    if a.merge:
+        if not a.out:
+            ap.error("--merge needs --out")
+        evs = []
+        for d in a.merge:
+            problems = bundle.verify(d)
+            if problems:
+                print("evidence: merge: %s does not verify: %s" % (d, problems[0]), file=sys.stderr)
+                return 1
+            with open(os.path.join(d, "evidence.json")) as f:
+                evs.append(json.load(f))
+        try:
+            ev = bundle.merge(evs)
+        except bundle.BundleError as e:
+            print("evidence: merge: %s" % e, file=sys.stderr)
+            return 1
+        if os.path.exists(a.out):
+            shutil.rmtree(a.out)
+        os.makedirs(a.out)
+        for k, d in enumerate(a.merge):
+            bundle.copy_tree(d, os.path.join(a.out, "parts", str(k + 1)))
+            shutil.copy(os.path.join(d, "manifest.json"), os.path.join(a.out, "parts", str(k + 1), "manifest.json"))
+        ev["made"] = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+        ev["stages"] = {k: v for k, v in ev["stages"].items() if not k.startswith("browser")}
+        return finish(ev, a.out, [{"cmd": "merge " + " ".join(a.merge), "exit": 0, "seconds": 0}], reqdata,
+                      {"merged_from": [os.path.abspath(d) for d in a.merge]})
+    commit, _ = st.commit_info()
+    out = a.out or os.path.join(rq.ROOT, "evidence", commit)
+    if os.path.exists(out):
+        shutil.rmtree(out)
+    os.makedirs(out)
+    t0 = time.time()
+    ev = run_stages(a, out)
+    commands = ev.pop("_commands")
+    code = finish(ev, out, commands, reqdata, {"seconds": round(time.time() - t0, 1)})
+    say("total %.1f min" % ((time.time() - t0) / 60))
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,312 @@
+"""The evidence bundle: the verdict, hashes, writing, verification, merging.
+
+A bundle is a folder: evidence.json (everything, validated against
+docs/evidence.schema.json), the artefacts it names, index.html, and
+manifest.json, which carries the SHA-256 of every other file. Nothing here
+runs a tool; scripts/evidence_lib/stages.py does that."""
+import copy
+import hashlib
+import json
+import os
+import shutil
+
+import jsonschema
+
+from . import requirements as rq
+
+SCHEMA = os.path.join(rq.ROOT, "docs", "evidence.schema.json")
+SCHEMA_VERSION = 1
+
+
+class BundleError(Exception):
+    pass
+
+
+# --- the verdict -------------------------------------------------------------
+
+def _item(kind, name, status, detail):
+    return {"kind": kind, "name": name, "status": status, "detail": detail}
+
+
+def judge_requirement(req, ev):
+    """Each verification item of one requirement against the bundle's results:
+    status pass, fail or missing (nothing in the bundle matches it)."""
+    tests = {c["name"]: c["status"] for c in ev.get("tests", {}).get("cases", [])}
+    props = ev.get("properties", {}).get("properties", {})
+    negs = {n["name"]: n for n in ev.get("properties", {}).get("negative_controls", [])}
+    fuzz = ev.get("fuzz", {}).get("targets", {})
+    proofs = {o["name"]: o for o in ev.get("proofs", {}).get("obligations", [])}
+    items = []
+    for kind in ("tests", "negative"):
+        for name in req.get(kind, []):
+            m = rq.match_tests(name, tests)
+            if not m:
+                items.append(_item(kind, name, "missing", "no test in this bundle has this name"))
+                continue
+            bad = sorted(n for n, s in m.items() if s != "pass")
+            if bad:
+                items.append(_item(kind, name, "fail", "%d of %d did not pass: %s" % (len(bad), len(m), "; ".join(bad))))
+            else:
+                items.append(_item(kind, name, "pass", "%d test%s passed" % (len(m), "" if len(m) == 1 else "s")))
+    for name in req.get("properties", []):
+        p = props.get(name)
+        if p is None or p.get("cases", 0) == 0:
+            items.append(_item("properties", name, "missing", "no case of this property ran in this bundle"))
+        elif p.get("failures"):
+            items.append(_item("properties", name, "fail", "%d failure(s) in %d cases" % (len(p["failures"]), p["cases"])))
+        else:
+            items.append(_item("properties", name, "pass", "%d cases, no failure" % p["cases"]))
+    for name in req.get("fuzz", []):
+        t = fuzz.get(name)
+        if t is None or t.get("executions", 0) == 0:
+            items.append(_item("fuzz", name, "missing", "this target was not fuzzed in this bundle"))
+        elif t.get("findings") or t.get("status") != "pass":
+            items.append(_item("fuzz", name, "fail", "%d finding(s); %s" % (len(t.get("findings", [])), t.get("message", ""))))
+        else:
+            items.append(_item("fuzz", name, "pass", "%d executions, no finding" % t["executions"]))
+    for name in req.get("proofs", []):
+        o = proofs.get(name)
+        if o is None:
+            items.append(_item("proofs", name, "missing", "this obligation was not checked in this bundle"))
+        elif o.get("result") != o.get("expected"):
+            items.append(_item("proofs", name, "fail", "z3 said %s, %s was required" % (o.get("result"), o.get("expected"))))
+        else:
+            items.append(_item("proofs", name, "pass", "z3: %s" % o["result"]))
+    if all(i["status"] == "missing" for i in items):
+        verdict = "orphaned"
+    elif all(i["status"] == "pass" for i in items):
+        verdict = "pass"
+    else:
+        verdict = "fail"
+    return {"id": req["id"], "area": req["area"], "text": req["text"], "contract": req.get("contract", []),
+            "proof": req.get("proof", []), "items": items, "verdict": verdict}
+
+
+def unknown_ids(ev, known):
+    """Tests and properties that name a requirement id the requirement set lacks."""
+    out = []
+    names = [c["name"] for c in ev.get("tests", {}).get("cases", [])]
+    names += [p.get("title", k) for k, p in ev.get("properties", {}).get("properties", {}).items()]
+    for n in names:
+        for rid in rq.ID_RE.findall(n):
+            if rid not in known:
+                out.append({"test": n, "id": rid})
+    return out
+
+
+def verdict(ev, reqdata):
+    """Recomputes ev['requirements'], ev['unknown_ids'] and ev['verdict']."""
+    reqs = [judge_requirement(r, ev) for r in reqdata["requirement"]]
+    known = {r["id"] for r in reqdata["requirement"]}
+    unk = unknown_ids(ev, known)
+    reasons = []
+    for r in reqs:
+        if r["verdict"] == "orphaned":
+            reasons.append("%s is orphaned: none of its items is in this bundle" % r["id"])
+        elif r["verdict"] == "fail":
+            bad = [i for i in r["items"] if i["status"] != "pass"]
+            reasons.append("%s fails: %s" % (r["id"], "; ".join("%s %r %s" % (i["kind"], i["name"], i["status"]) for i in bad)))
+    for u in unk:
+        reasons.append("test %r names %s, which is not a requirement" % (u["test"], u["id"]))
+    for c in ev.get("tests", {}).get("cases", []):
+        if c["status"] == "fail":
+            reasons.append("test %r failed" % c["name"])
+    for name, s in sorted(ev.get("stages", {}).items()):
+        if s["status"] != "pass":
+            reasons.append("stage %s: %s: %s" % (name, s["status"], s.get("message", "")))
+    for n in ev.get("properties", {}).get("negative_controls", []):
+        if not n.get("falsified"):
+            reasons.append("negative control %r was not falsified: the check it guards cannot be shown to fail" % n["name"])
+    ev["requirements"] = reqs
+    ev["unknown_ids"] = unk
+    ev["verdict"] = {"pass": not reasons, "reasons": reasons,
+                     "requirements": len(reqs), "passing": sum(r["verdict"] == "pass" for r in reqs)}
+    return ev["verdict"]
+
+
+# --- files and hashes --------------------------------------------------------
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def bundle_files(out):
+    files = []
+    for dirpath, _, names in os.walk(out):
+        for n in names:
+            rel = os.path.relpath(os.path.join(dirpath, n), out)
+            if rel != "manifest.json":
+                files.append(rel)
+    return sorted(files)
+
+
+def load_schema():
+    with open(SCHEMA, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def validate(ev):
+    jsonschema.validate(ev, load_schema())
+
+
+def write_json(path, obj):
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(obj, f, indent=1, sort_keys=True)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def seal(out, manifest):
+    """Writes manifest.json last: the hash of every other file. A bundle
+    without it is half-written and fails --verify."""
+    manifest = dict(manifest)
+    manifest["files"] = {rel: sha256(os.path.join(out, rel)) for rel in bundle_files(out)}
+    write_json(os.path.join(out, "manifest.json"), manifest)
+    return manifest
+
+
+def verify(out, reqdata=None):
+    """Problems found in a bundle (empty: it verifies): every hash, no file
+    added or missing, evidence.json against the schema, and the verdict in it
+    is the one its own results give."""
+    problems = []
+    mpath = os.path.join(out, "manifest.json")
+    try:
+        with open(mpath, encoding="utf-8") as f:
+            manifest = json.load(f)
+    except (OSError, ValueError) as e:
+        return ["manifest.json: %s (a bundle without it is incomplete)" % e]
+    listed = manifest.get("files", {})
+    present = set(bundle_files(out))
+    for rel in sorted(set(listed) - present):
+        problems.append("%s: listed in the manifest but missing" % rel)
+    for rel in sorted(present - set(listed)):
+        problems.append("%s: not in the manifest" % rel)
+    for rel in sorted(set(listed) & present):
+        if sha256(os.path.join(out, rel)) != listed[rel]:
+            problems.append("%s: SHA-256 differs from the manifest" % rel)
+    try:
+        with open(os.path.join(out, "evidence.json"), encoding="utf-8") as f:
+            ev = json.load(f)
+    except (OSError, ValueError) as e:
+        problems.append("evidence.json: %s" % e)
+        return problems
+    try:
+        validate(ev)
+    except jsonschema.ValidationError as e:
+        problems.append("evidence.json does not follow docs/evidence.schema.json: %s at %s"
+                        % (e.message, "/".join(str(p) for p in e.absolute_path)))
+        return problems
+    if manifest.get("commit") != ev.get("commit"):
+        problems.append("manifest.json and evidence.json name different commits")
+    if reqdata is not None:
+        again = copy.deepcopy(ev)
+        v = verdict(again, reqdata)
+        if v["pass"] != ev["verdict"]["pass"]:
+            problems.append("the verdict in evidence.json (%s) is not what its results give (%s)"
+                            % (ev["verdict"]["pass"], v["pass"]))
+    return problems
+
+
+# --- merging -----------------------------------------------------------------
+
+def merge(evs):
+    """One evidence record from several of the same commit: test statuses
+    combined (a failure anywhere is a failure), property cases and fuzz
+    executions added, seeds unioned, failures and findings kept, proofs and
+    coverage kept per part, timing and machines kept per part."""
+    commits = {e["commit"] for e in evs}
+    if len(commits) != 1:
+        raise BundleError("bundles of different commits cannot be merged: %s" % ", ".join(sorted(commits)))
+    out = copy.deepcopy(evs[0])
+    out["parts"] = [{"profile": e["profile"], "made": e["made"], "machine": e["machines"][0] if e.get("machines") else {},
+                     "seed": e.get("seed")} for e in evs]
+    out["machines"] = [m for e in evs for m in e.get("machines", [])]
+    out["profile"] = "+".join(sorted({e["profile"] for e in evs}))
+    rank = {"pass": 0, "skip": 1, "fail": 2}
+    cases = {}
+    for e in evs:
+        for c in e.get("tests", {}).get("cases", []):
+            have = cases.get(c["name"])
+            if have is None or rank[c["status"]] > rank[have["status"]]:
+                cases[c["name"]] = dict(c)
+    out["tests"] = summarize_tests(sorted(cases.values(), key=lambda c: c["name"]))
+    props = {}
+    seeds = set()
+    negs = {}
+    for e in evs:
+        P = e.get("properties", {})
+        seeds.update(P.get("seeds", []))
+        for k, p in P.get("properties", {}).items():
+            q = props.setdefault(k, {"title": p.get("title", k), "cases": 0, "classes": {}, "failures": []})
+            q["cases"] += p.get("cases", 0)
+            for cl, n in p.get("classes", {}).items():
+                q["classes"][cl] = q["classes"].get(cl, 0) + n
+            q["failures"] += p.get("failures", [])
+        for n in P.get("negative_controls", []):
+            have = negs.get(n["name"])
+            if have is None or not n.get("falsified"):
+                negs[n["name"]] = dict(n)
+    out["properties"] = {"seeds": sorted(seeds), "properties": props,
+                         "negative_controls": sorted(negs.values(), key=lambda n: n["name"])}
+    targets = {}
+    for e in evs:
+        for k, t in e.get("fuzz", {}).get("targets", {}).items():
+            q = targets.setdefault(k, {"executions": 0, "seconds": 0.0, "corpus": 0, "coverage": 0, "features": 0,
+                                       "findings": [], "status": "pass", "message": ""})
+            q["executions"] += t.get("executions", 0)
+            q["seconds"] += t.get("seconds", 0.0)
+            for f in ("corpus", "coverage", "features"):
+                q[f] = max(q[f], t.get(f, 0))
+            q["findings"] += t.get("findings", [])
+            if t.get("status") != "pass":
+                q["status"] = t.get("status", "fail")
+                q["message"] = (q["message"] + " " + t.get("message", "")).strip()
+            q["exec_per_s"] = q["executions"] / q["seconds"] if q["seconds"] else 0.0
+    out["fuzz"] = {"targets": targets}
+    obls = {}
+    for e in evs:
+        for o in e.get("proofs", {}).get("obligations", []):
+            have = obls.get(o["name"])
+            if have is None or o.get("result") != o.get("expected"):
+                obls[o["name"]] = dict(o)
+    out["proofs"] = dict(evs[0].get("proofs", {}), obligations=sorted(obls.values(), key=lambda o: o["name"]))
+    out["timing"] = {"per_machine": [t for e in evs for t in (e["timing"].get("per_machine") or [e["timing"]])
+                                     if e.get("timing")]} if any(e.get("timing") for e in evs) else {}
+    stages = {}
+    for i, e in enumerate(evs):
+        for k, s in e.get("stages", {}).items():
+            stages["%s#%d" % (k, i + 1)] = s
+    out["stages"] = stages
+    muts = {}
+    for e in evs:
+        for m in e.get("mutation", {}).get("mutants", []):
+            have = muts.get(m["id"])
+            if have is None or m["status"] == "killed":
+                muts[m["id"]] = m
+    if muts:
+        out["mutation"] = dict(evs[0].get("mutation", {}), **mutation_summary(sorted(muts.values(), key=lambda m: m["id"])))
+    return out
+
+
+def summarize_tests(cases):
+    return {"cases": cases, "total": len(cases), "passed": sum(c["status"] == "pass" for c in cases),
+            "failed": sum(c["status"] == "fail" for c in cases), "skipped": sum(c["status"] == "skip" for c in cases)}
+
+
+def mutation_summary(mutants):
+    count = lambda s: sum(m["status"] == s for m in mutants)
+    killed, survived, equivalent = count("killed"), count("survived"), count("equivalent")
+    scored = killed + survived
+    return {"mutants": mutants, "killed": killed, "survived": survived, "equivalent": equivalent,
+            "stillborn": count("stillborn"), "timeout": count("timeout"),
+            "score": (killed / scored) if scored else 0.0}
+
+
+def copy_tree(src, dst):
+    shutil.copytree(src, dst, dirs_exist_ok=True, ignore=shutil.ignore_patterns("manifest.json"))

@@ -1,0 +1,251 @@
+"""Mutation analysis of the production core (src/core, include/octoguard).
+
+A small runner of our own (Debian packages no mutation tool for C++). It
+lists mutants by operator, each a one-token change at a file, line and
+column, builds each in a copy of the tree (build/mutation/tree; the work
+tree is never touched), and runs the kill suite: ctest's unit, property,
+fuzz-replay and cli tests, stopping at the first failure. A mutant is
+killed when a test fails (or times out), survived when all pass, stillborn
+when it does not compile, equivalent when docs/mutation-equivalent.toml
+argues it so (those are not run).
+
+Operators: comparisons (< <= > >= == !=), boolean connectives (&& ||),
+arithmetic (+ - * /), constants (0 -> 1, 1 -> 0, n -> n + 1, x -> 2x for
+floating literals), returns (true <-> false) and dropped statements (an
+expression statement replaced by a no-op)."""
+import hashlib
+import os
+import random
+import re
+import shutil
+import subprocess
+import time
+import tomllib
+
+from . import requirements as rq
+
+ROOT = rq.ROOT
+TREE = os.path.join(ROOT, "build", "mutation", "tree")
+EQUIVALENT = os.path.join(ROOT, "docs", "mutation-equivalent.toml")
+KILL_CTEST = ["-L", "unit|property|fuzz|cli", "-E", "streaming-memory|reproduce", "--stop-on-failure", "--timeout", "120"]
+
+SWAPS = [
+    ("cmp", r"(?<=\s)<=(?=\s)", "<"), ("cmp", r"(?<=\s)<(?=\s)", "<="),
+    ("cmp", r"(?<=\s)>=(?=\s)", ">"), ("cmp", r"(?<=\s)>(?=\s)", ">="),
+    ("cmp", r"(?<=\s)==(?=\s)", "!="), ("cmp", r"(?<=\s)!=(?=\s)", "=="),
+    ("bool", r"(?<=\s)&&(?=\s)", "||"), ("bool", r"(?<=\s)\|\|(?=\s)", "&&"),
+    ("arith", r"(?<=\s)\+(?=\s)", "-"), ("arith", r"(?<=\s)-(?=\s)", "+"),
+    ("arith", r"(?<=\s)\*(?=\s)", "/"), ("arith", r"(?<=\s)/(?=\s)", "*"),
+    ("return", r"\breturn true;", "return false;"), ("return", r"\breturn false;", "return true;"),
+]
+NUMBER = re.compile(r"(?<![\w.])(\d+\.\d*(?:[eE][-+]?\d+)?|\d+[eE][-+]?\d+|\d+)(?![\w.])")
+STATEMENT = re.compile(r"^(\s*)((?:[A-Za-z_][\w.]*(?:->|\.|::)?)+(?:\[[^\]]*\])?\s*(?:\(.*\)|[-+*/|&]?=\s*[^=].*|\+\+|--));\s*$")
+DECL_START = re.compile(r"^\s*(return|const|auto|static|constexpr|using|typedef|template|case|default|goto|break|continue|"
+                        r"throw|delete|new|int|double|float|bool|char|unsigned|long|short|void|std::|struct|class|enum|"
+                        r"namespace|if|for|while|switch|do|else)\b")
+
+
+def core_files():
+    files = sorted(os.path.relpath(p, ROOT) for d in ("src/core", "include/octoguard")
+                   for p in (os.path.join(ROOT, d, n) for n in os.listdir(os.path.join(ROOT, d)))
+                   if p.endswith((".cpp", ".h")))
+    return files
+
+
+def code_mask(text):
+    """The text with comments, string and character literals blanked (same
+    length), so operators are searched in code only."""
+    out = list(text)
+    i, n = 0, len(text)
+    while i < n:
+        c = text[i]
+        if text.startswith("//", i):
+            j = text.find("\n", i)
+            j = n if j < 0 else j
+            for k in range(i, j):
+                out[k] = " "
+            i = j
+        elif text.startswith("/*", i):
+            j = text.find("*/", i + 2)
+            j = n if j < 0 else j + 2
+            for k in range(i, j):
+                if out[k] != "\n":
+                    out[k] = " "
+            i = j
+        elif c in "\"'":
+            if c == "'" and i > 0 and text[i - 1].isalnum():  # digit separator 1'000
+                i += 1
+                continue
+            j = i + 1
+            while j < n and text[j] != c:
+                j += 2 if text[j] == "\\" else 1
+            for k in range(i + 1, min(j, n)):
+                out[k] = " "
+            i = j + 1
+        else:
+            i += 1
+    return "".join(out)
+
+
+def mutants_of(rel):
+    with open(os.path.join(ROOT, rel), encoding="utf-8") as f:
+        text = f.read()
+    masked = code_mask(text)
+    lines = text.split("\n")
+    mlines = masked.split("\n")
+    out = []
+    for ln, (line, m) in enumerate(zip(lines, mlines), start=1):
+        s = m.strip()
+        if not s or s.startswith("#") or "static_assert" in m or "template" in m or "operator" in m:
+            continue
+        for op, rx, rep in SWAPS:
+            if op == "arith" and '"' in m:  # string concatenation: a '-' would not compile
+                continue
+            for mt in re.finditer(rx, m):
+                if op == "cmp" and mt.group(0) in "<>" and re.search(r"\w<\w|<[\w:]+>", m):
+                    continue
+                out.append((op, ln, mt.start(), mt.group(0), rep))
+        for mt in NUMBER.finditer(m):
+            tok = mt.group(0)
+            if "." in tok or "e" in tok.lower():
+                rep = repr(float(tok) * 2.0)
+            elif tok == "0":
+                rep = "1"
+            elif tok == "1":
+                rep = "0"
+            else:
+                rep = str(int(tok) + 1)
+            out.append(("const", ln, mt.start(), tok, rep))
+        st = STATEMENT.match(m)
+        if st and not DECL_START.match(m) and "{" not in m and "}" not in m and not re.match(r"\s*OG_TRY", m):
+            body = st.group(2)
+            out.append(("drop", ln, len(st.group(1)), body + ";", "(void)0;"))
+    res = []
+    for op, ln, col, old, new in out:
+        mid = "%s:%d:%d:%s" % (rel, ln, col + 1, op)
+        res.append({"id": mid, "file": rel, "line": ln, "column": col + 1, "operator": op, "from": old, "to": new,
+                    "source": lines[ln - 1].strip()})
+    return res
+
+
+def all_mutants():
+    ms = []
+    for f in core_files():
+        ms += mutants_of(f)
+    seen = set()
+    out = []
+    for m in ms:
+        if m["id"] in seen:
+            m["id"] += ":" + m["to"]
+        seen.add(m["id"])
+        out.append(m)
+    return out
+
+
+def equivalents():
+    if not os.path.exists(EQUIVALENT):
+        return {}
+    with open(EQUIVALENT, "rb") as f:
+        data = tomllib.load(f)
+    current = {m["id"]: m for m in all_mutants()}
+    out = {}
+    for e in data.get("mutant", []):
+        m = current.get(e["id"])
+        if m is not None and m["source"] == e.get("source", "").strip():
+            out[e["id"]] = e
+    return out
+
+
+def sample(mutants, n, seed):
+    """A fixed sample: the same n mutants for the same source and seed, spread
+    over the operators."""
+    rnd = random.Random(seed)
+    by_op = {}
+    for m in mutants:
+        by_op.setdefault(m["operator"], []).append(m)
+    for v in by_op.values():
+        rnd.shuffle(v)
+    out = []
+    ops = sorted(by_op)
+    while len(out) < n and any(by_op.values()):
+        for op in ops:
+            if by_op[op] and len(out) < n:
+                out.append(by_op[op].pop())
+    return sorted(out, key=lambda m: m["id"])
+
+
+def prepare(log):
+    """Copies the tree and builds the kill suite once, unmutated."""
+    if os.path.isdir(TREE):
+        for d in ("src", "include", "tests", "properties", "fuzz", "proofs", "scenarios", "docs", "bench", "scripts"):
+            shutil.rmtree(os.path.join(TREE, d), ignore_errors=True)
+    os.makedirs(TREE, exist_ok=True)
+    for d in ("src", "include", "tests", "properties", "fuzz", "proofs", "scenarios", "docs", "bench", "scripts"):
+        shutil.copytree(os.path.join(ROOT, d), os.path.join(TREE, d))
+    for f in ("CMakeLists.txt",):
+        shutil.copy(os.path.join(ROOT, f), os.path.join(TREE, f))
+    bdir = os.path.join(TREE, "build")
+    cfg = ["cmake", "-S", TREE, "-B", bdir, "-G", "Ninja", "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache",
+           "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=-O1", "-DOCTOGUARD_BUILD_ORACLE=OFF"]
+    with open(log, "w") as f:
+        subprocess.run(cfg, stdout=f, stderr=subprocess.STDOUT, check=True)
+        p = subprocess.run(["cmake", "--build", bdir, "-j2"], stdout=f, stderr=subprocess.STDOUT)
+        if p.returncode != 0:
+            raise RuntimeError("the unmutated copy does not build (%s)" % log)
+        p = subprocess.run(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=f, stderr=subprocess.STDOUT)
+        if p.returncode != 0:
+            raise RuntimeError("the kill suite fails on the unmutated core (%s): no mutant could be judged" % log)
+    return bdir
+
+
+def apply(m, text):
+    lines = text.split("\n")
+    line = lines[m["line"] - 1]
+    c = m["column"] - 1
+    if line[c:c + len(m["from"])] != m["from"]:
+        raise ValueError("mutant %s does not match its source" % m["id"])
+    lines[m["line"] - 1] = line[:c] + m["to"] + line[c + len(m["from"]):]
+    return "\n".join(lines)
+
+
+def run_one(m, bdir, logdir, timeout=900):
+    path = os.path.join(TREE, m["file"])
+    with open(path, encoding="utf-8") as f:
+        orig = f.read()
+    t0 = time.time()
+    log = os.path.join(logdir, re.sub(r"[^\w.-]", "_", m["id"]) + ".log")
+    try:
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(apply(m, orig))
+        with open(log, "w") as lf:
+            p = subprocess.run(["cmake", "--build", bdir, "-j2"], stdout=lf, stderr=subprocess.STDOUT, timeout=timeout)
+            if p.returncode != 0:
+                status = "stillborn"
+            else:
+                try:
+                    p = subprocess.run(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=lf, stderr=subprocess.STDOUT,
+                                       timeout=timeout)
+                    status = "killed" if p.returncode != 0 else "survived"
+                except subprocess.TimeoutExpired:
+                    status = "timeout"
+    finally:
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(orig)
+    killer = ""
+    if status == "killed":
+        with open(log, errors="replace") as lf:
+            for line in lf:
+                mt = re.search(r"\d+/\d+ Test\s+#\d+: (.+?) \.+\*+(Failed|Timeout|Exception)", line)
+                if mt:
+                    killer = mt.group(1).strip()
+                    break
+    return dict(m, status=status, seconds=round(time.time() - t0, 1), killed_by=killer,
+                log=os.path.relpath(log, os.path.dirname(logdir)))
+
+
+def source_hash():
+    h = hashlib.sha256()
+    for f in core_files():
+        with open(os.path.join(ROOT, f), "rb") as fh:
+            h.update(f.encode() + b"\0" + fh.read())
+    return h.hexdigest()

@@ -1,0 +1,274 @@
+#!/usr/bin/python3
+"""The evidence tool's own tests and negative controls (ctest: evidence:*).
+
+    tests/evidence_test.py CASE
+
+Each case builds a synthetic bundle from the real requirement set
+(docs/requirements.toml) in which every item passes, checks that its verdict
+passes (the positive control), then breaks one thing and checks that the
+verdict, --verify or --merge sees it. The bundles go through the same code
+as scripts/evidence.py's (bundle.verdict, bundle.seal, bundle.verify,
+bundle.merge, html.render, the browser check)."""
+import copy
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from evidence_lib import browser, bundle, html  # noqa: E402
+from evidence_lib import requirements as rq  # noqa: E402
+
+REQ = rq.load()
+EVIDENCE = [sys.executable, os.path.join(ROOT, "scripts", "evidence.py")]
+
+
+def fail(msg):
+    print("evidence_test FAILED: " + msg)
+    sys.exit(1)
+
+
+def synthetic(seed=1, cases=10):
+    """An evidence record in which every item of every requirement passes."""
+    tests, props, fuzz, proofs = {}, {}, {}, {}
+    for r in REQ["requirement"]:
+        for k in ("tests", "negative"):
+            for name in r.get(k, []):
+                tests[name.replace("*", "x")] = "pass"
+        for p in r.get("properties", []):
+            props[p] = {"title": p, "cases": cases, "classes": {"a class": cases}, "failures": []}
+        for t in r.get("fuzz", []):
+            fuzz[t] = {"executions": 100 * cases, "exec_per_s": 10.0, "seconds": 10.0 * cases, "corpus": 5, "coverage": 50,
+                       "features": 80, "findings": [], "status": "pass", "message": ""}
+        for o in r.get("proofs", []):
+            proofs[o] = {"name": o, "file": "proofs/%s.smt2" % o, "expected": "unsat", "result": "unsat"}
+    ev = {"schema_version": 1, "commit": "0" * 40, "dirty": False, "profile": "quick", "made": "2026-12-16T00:00:00+00:00",
+          "seed": seed, "machines": [{"cpu": "test cpu", "cores": 2, "memory_bytes": 1 << 30, "os": "test"}],
+          "stages": {"tests": {"status": "pass", "seconds": 1.0, "message": ""}},
+          "tests": bundle.summarize_tests([{"name": n, "status": s, "seconds": 0.1} for n, s in sorted(tests.items())]),
+          "properties": {"seeds": [seed], "properties": props,
+                         "negative_controls": [{"name": "negative P0 (a planted bug)", "falsified": True, "after_cases": 3,
+                                                "shrinks": 1}]},
+          "fuzz": {"targets": fuzz}, "proofs": {"z3": "Z3 version test", "obligations": list(proofs.values())}}
+    return ev
+
+
+def judged(ev):
+    ev = copy.deepcopy(ev)
+    v = bundle.verdict(ev, REQ)
+    bundle.validate(ev)
+    return ev, v
+
+
+def positive_control():
+    ev, v = judged(synthetic())
+    if not v["pass"]:
+        fail("the all-passing synthetic bundle does not pass: %s" % v["reasons"][:3])
+    return ev
+
+
+def write_bundle(ev, out):
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "artefact.txt"), "w") as f:
+        f.write("an artefact of seed %d\n" % ev["seed"])
+    bundle.write_json(os.path.join(out, "evidence.json"), ev)
+    html.render(ev, out)
+    bundle.seal(out, {"commit": ev["commit"], "dirty": False, "profile": ev["profile"], "made": ev["made"],
+                      "machines": ev["machines"], "commands": []})
+
+
+def case_orphaned():
+    """A requirement whose only test is removed is orphaned; the verdict fails."""
+    positive_control()
+    target = next(r for r in REQ["requirement"] if len(r.get("tests", [])) == 1 and not any(
+        r.get(k) for k in ("properties", "fuzz", "proofs", "negative")))
+    ev = synthetic()
+    only = rq.pattern(target["tests"][0])
+    ev["tests"] = bundle.summarize_tests([c for c in ev["tests"]["cases"] if not only.match(c["name"])])
+    ev, v = judged(ev)
+    r = next(r for r in ev["requirements"] if r["id"] == target["id"])
+    if r["verdict"] != "orphaned" or v["pass"]:
+        fail("%s with its only test removed: verdict %s, bundle %s" % (target["id"], r["verdict"], v["pass"]))
+    if not any(target["id"] in x and "orphaned" in x for x in v["reasons"]):
+        fail("the reasons do not name %s as orphaned: %s" % (target["id"], v["reasons"]))
+    print("ok: %s orphaned when its only test (%s) is removed; verdict FAIL: %s"
+          % (target["id"], target["tests"][0], [x for x in v["reasons"] if target["id"] in x][0]))
+
+
+def case_failing_property():
+    positive_control()
+    ev = synthetic()
+    ev["properties"]["properties"]["P3"]["failures"] = [{"seed": 7, "log": "x"}]
+    ev, v = judged(ev)
+    bad = [r["id"] for r in ev["requirements"] if r["verdict"] == "fail"]
+    if v["pass"] or "REQ-IDX-3" not in bad:
+        fail("a failing P3 did not fail REQ-IDX-3 (failing: %s)" % bad)
+    print("ok: a failure of P3 fails %s; verdict FAIL" % ", ".join(bad))
+
+
+def case_unknown_id():
+    positive_control()
+    ev = synthetic()
+    ev["tests"]["cases"].append({"name": "unit:REQ-NOPE-99 a test that names an id nobody wrote", "status": "pass",
+                                 "seconds": 0.0})
+    ev, v = judged(ev)
+    if v["pass"] or not ev["unknown_ids"] or ev["unknown_ids"][0]["id"] != "REQ-NOPE-99":
+        fail("a test naming REQ-NOPE-99 was not reported: %s" % ev["unknown_ids"])
+    print("ok: %s" % [x for x in v["reasons"] if "REQ-NOPE-99" in x][0])
+
+
+def case_failing_test():
+    positive_control()
+    ev = synthetic()
+    ev["tests"]["cases"][0]["status"] = "fail"
+    ev["tests"] = bundle.summarize_tests(ev["tests"]["cases"])
+    ev, v = judged(ev)
+    if v["pass"]:
+        fail("a failing test left the verdict passing")
+    print("ok: a failing test (%s) fails the verdict" % ev["tests"]["cases"][0]["name"])
+
+
+def case_stage_error():
+    """A missing tool is an error of the stage that needs it, never a pass."""
+    positive_control()
+    ev = synthetic()
+    ev["stages"]["mcdc"] = {"status": "error", "seconds": 0.0, "message": "clang++-19 not found (scripts/setup.sh installs it)"}
+    ev, v = judged(ev)
+    if v["pass"] or not any("clang++-19" in x for x in v["reasons"]):
+        fail("a stage error left the verdict passing")
+    print("ok: %s" % [x for x in v["reasons"] if "mcdc" in x][0])
+
+
+def case_negative_not_falsified():
+    positive_control()
+    ev = synthetic()
+    ev["properties"]["negative_controls"][0]["falsified"] = False
+    ev, v = judged(ev)
+    if v["pass"]:
+        fail("a negative control that was not falsified left the verdict passing")
+    print("ok: a negative control that passed fails the verdict")
+
+
+def case_verify_tampering():
+    ev = positive_control()
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "b")
+        write_bundle(ev, out)
+        if bundle.verify(out, REQ):
+            fail("a fresh bundle does not verify: %s" % bundle.verify(out, REQ))
+        rc = subprocess.run(EVIDENCE + ["--verify", out], capture_output=True, text=True).returncode
+        if rc != 0:
+            fail("--verify of a fresh bundle exited %d" % rc)
+        for rel in ("artefact.txt", "evidence.json", "index.html"):
+            t = os.path.join(d, "t-" + rel)
+            shutil.copytree(out, t)
+            p = os.path.join(t, rel)
+            with open(p, "rb") as f:
+                data = bytearray(f.read())
+            data[len(data) // 2] ^= 0x01
+            with open(p, "wb") as f:
+                f.write(data)
+            r = subprocess.run(EVIDENCE + ["--verify", t], capture_output=True, text=True)
+            if r.returncode != 1 or rel not in r.stdout:
+                fail("one byte changed in %s: --verify exited %d: %s" % (rel, r.returncode, r.stdout))
+            print("ok: one byte changed in %s: %s" % (rel, r.stdout.strip().splitlines()[0]))
+        # Half-written: no manifest.
+        h = os.path.join(d, "half")
+        shutil.copytree(out, h)
+        os.remove(os.path.join(h, "manifest.json"))
+        r = subprocess.run(EVIDENCE + ["--verify", h], capture_output=True, text=True)
+        if r.returncode != 1:
+            fail("a bundle without manifest.json verified")
+        # An added file.
+        x = os.path.join(d, "extra")
+        shutil.copytree(out, x)
+        with open(os.path.join(x, "smuggled.txt"), "w") as f:
+            f.write("x")
+        r = subprocess.run(EVIDENCE + ["--verify", x], capture_output=True, text=True)
+        if r.returncode != 1 or "smuggled.txt" not in r.stdout:
+            fail("an added file was not reported")
+        # A verdict edited to PASS with its hashes recomputed: the results say otherwise.
+        v = os.path.join(d, "forged")
+        bad = copy.deepcopy(ev)
+        bad["properties"]["properties"]["P3"]["failures"] = [{"seed": 1}]
+        bundle.verdict(bad, REQ)
+        bad["verdict"]["pass"] = True
+        write_bundle(bad, v)
+        r = subprocess.run(EVIDENCE + ["--verify", v], capture_output=True, text=True)
+        if r.returncode != 1 or "verdict" not in r.stdout:
+            fail("a forged verdict was not caught: %s" % r.stdout)
+        print("ok: a half-written bundle, an added file and a forged verdict fail --verify")
+
+
+def case_merge():
+    with tempfile.TemporaryDirectory() as d:
+        parts = []
+        for seed, cases in ((1, 10), (2, 25)):
+            ev, v = judged(synthetic(seed, cases))
+            out = os.path.join(d, "seed%d" % seed)
+            write_bundle(ev, out)
+            parts.append((out, ev))
+        m = os.path.join(d, "merged")
+        r = subprocess.run(EVIDENCE + ["--merge", parts[0][0], parts[1][0], "--out", m], capture_output=True, text=True)
+        if r.returncode != 0:
+            fail("merge exited %d: %s %s" % (r.returncode, r.stdout[-2000:], r.stderr[-2000:]))
+        with open(os.path.join(m, "evidence.json")) as f:
+            me = json.load(f)
+        for k, p in me["properties"]["properties"].items():
+            want = sum(e["properties"]["properties"][k]["cases"] for _, e in parts)
+            if p["cases"] != want:
+                fail("property %s: merged %d cases, the parts have %d" % (k, p["cases"], want))
+        for k, t in me["fuzz"]["targets"].items():
+            want = sum(e["fuzz"]["targets"][k]["executions"] for _, e in parts)
+            if t["executions"] != want:
+                fail("fuzz %s: merged %d executions, the parts have %d" % (k, t["executions"], want))
+        if me["properties"]["seeds"] != [1, 2] or len(me["machines"]) != 2:
+            fail("seeds %s, machines %d" % (me["properties"]["seeds"], len(me["machines"])))
+        if bundle.verify(m, REQ):
+            fail("the merged bundle does not verify: %s" % bundle.verify(m, REQ))
+        # Different commits do not merge.
+        ev3, _ = judged(synthetic(3))
+        ev3["commit"] = "1" * 40
+        o3 = os.path.join(d, "other")
+        write_bundle(ev3, o3)
+        r = subprocess.run(EVIDENCE + ["--merge", parts[0][0], o3, "--out", os.path.join(d, "no")], capture_output=True,
+                           text=True)
+        if r.returncode == 0 or "different commits" not in r.stderr:
+            fail("bundles of two commits merged")
+        print("ok: merged cases %s, seeds %s; two commits refused"
+              % ({k: p["cases"] for k, p in sorted(me["properties"]["properties"].items())[:3]}, me["properties"]["seeds"]))
+
+
+def case_browser():
+    ev = positive_control()
+    with tempfile.TemporaryDirectory() as d:
+        write_bundle(ev, d)
+        b = browser.check(os.path.join(d, "index.html"), os.path.join(d, "index.png"))
+        n = len(REQ["requirement"])
+        if b["console_messages"] or b["rows"] != n or b["script_rows"] != n or not os.path.getsize(os.path.join(d, "index.png")):
+            fail("index.html in chromium: %s (want %d rows, no console message)" % (b, n))
+        # Negative control: a page with a script error is caught.
+        with open(os.path.join(d, "index.html"), encoding="utf-8") as f:
+            page = f.read()
+        with open(os.path.join(d, "broken.html"), "w", encoding="utf-8") as f:
+            f.write(page.replace("document.body.dataset.requirements", "document.body.dataset.nothing.requirements"))
+        bb = browser.check(os.path.join(d, "broken.html"))
+        if not bb["console_messages"]:
+            fail("a page whose script throws showed no console message")
+        print("ok: %d rows, no console message, screenshot %d bytes; a throwing script is caught: %s"
+              % (b["rows"], os.path.getsize(os.path.join(d, "index.png")), bb["console_messages"][0][-90:]))
+
+
+CASES = {"orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
+         "failing-test": case_failing_test, "stage-error": case_stage_error,
+         "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
+         "browser": case_browser}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] not in CASES:
+        print("usage: evidence_test.py %s" % "|".join(CASES))
+        sys.exit(2)
+    CASES[sys.argv[1]]()
