@@ -141,9 +141,10 @@ def run_stages(a, out):
     return ev
 
 
-def finish(ev, out, commands, reqdata, extra_manifest=None):
+def finish(ev, out, commands, reqdata, extra_manifest=None, req_path=rq.TOML):
     """Verdict, evidence.json (schema-checked), index.html, the browser check,
     manifest.json. Returns the exit code."""
+    shutil.copy(req_path, os.path.join(out, "requirements.toml"))
     bundle.verdict(ev, reqdata)
     try:
         bundle.validate(ev)
@@ -242,8 +243,11 @@ def main():
             shutil.copy(os.path.join(d, "manifest.json"), os.path.join(a.out, "parts", str(k + 1), "manifest.json"))
         ev["made"] = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
         ev["stages"] = {k: v for k, v in ev["stages"].items() if not k.startswith("browser")}
+        # Judged by the requirement set the parts were judged by (one commit, one set).
+        req_path = os.path.join(a.merge[0], "requirements.toml")
+        reqdata = rq.load(req_path)
         return finish(ev, a.out, [{"cmd": "merge " + " ".join(a.merge), "exit": 0, "seconds": 0}], reqdata,
-                      {"merged_from": [os.path.abspath(d) for d in a.merge]})
+                      {"merged_from": [os.path.abspath(d) for d in a.merge]}, req_path)
     commit, _ = st.commit_info()
     out = a.out or os.path.join(rq.ROOT, "evidence", commit)
     if os.path.exists(out):

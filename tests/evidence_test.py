@@ -72,6 +72,7 @@ def positive_control():
 
 def write_bundle(ev, out):
     os.makedirs(out, exist_ok=True)
+    shutil.copy(rq.TOML, os.path.join(out, "requirements.toml"))
     with open(os.path.join(out, "artefact.txt"), "w") as f:
         f.write("an artefact of seed %d\n" % ev["seed"])
     bundle.write_json(os.path.join(out, "evidence.json"), ev)

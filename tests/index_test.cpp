@@ -593,6 +593,36 @@ TEST_CASE("speed guard off: a jump past the minimum edge corrupts the index (neg
   CHECK(guarded.Validate());
 }
 
+TEST_CASE("speed guard off: the grid's incremental update misses a jump too, and Validate names it (negative control)",
+          "[index][negative][grid]") {
+  // Found by mutation analysis: no test made the grid's Validate fail, so a
+  // Validate that always passed went unnoticed. The grid's incremental
+  // update moves a primitive between neighbouring cells (edge 1 m here); a
+  // jump of three cells with the guard off leaves it out of the cell it
+  // reached.
+  IndexConfig c = SmallConfig(Strategy::kGrid, 1);
+  c.speed_guard = false;
+  auto ix = Index::Create(c).value();
+  const PrimId m = ix.Add(Sph(0.5, 0.5, 0.5, 0.1), Mobility::kMoving).value();
+  (void)ix.Add(Sph(3.5, 0.5, 0.5, 0.1), Mobility::kStatic).value();
+  REQUIRE(ix.Validate());
+  const Move mv{m, Sph(3.5, 0.5, 0.5, 0.1)};
+  (void)ix.Step({&mv, 1});
+  std::string why;
+  CHECK_FALSE(ix.Validate(&why));
+  CHECK_THAT(why, Catch::Contains("meets grid cell") && Catch::Contains("but is not in it"));
+  c.speed_guard = true;
+  auto guarded = Index::Create(c).value();
+  const PrimId g = guarded.Add(Sph(0.5, 0.5, 0.5, 0.1), Mobility::kMoving).value();
+  (void)guarded.Add(Sph(3.5, 0.5, 0.5, 0.1), Mobility::kStatic).value();
+  const Move gm{g, Sph(3.5, 0.5, 0.5, 0.1)};
+  const auto r = guarded.Step({&gm, 1});
+  CHECK(guarded.Validate());
+  bool collision = false;
+  for (const auto& p : r.pairs) collision = collision || p.a == g || p.b == g;
+  CHECK(collision);  // it now overlaps the static one
+}
+
 TEST_CASE("region octree leaf count", "[index][region]") {
   CHECK(RegionOctreeLeafCount({}, Vec3::Zero(), 2, 1) == 1);
   const Primitive big = Primitive::Box(Vec3(1, 1, 1), Mat3::Identity(), Vec3::Constant(5)).value();

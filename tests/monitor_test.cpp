@@ -382,3 +382,43 @@ TEST_CASE("a movable object moved by the input is tracked and warned about", "[m
   const CycleReport r = m.Step(q, {&wall, 1});
   REQUIRE(r.Any(MonitorEventKind::kInputFault));
 }
+
+TEST_CASE("monitor options reach the index: every optimization off changes the work, not the report", "[monitor][options]") {
+  // Found by mutation analysis: with MonitorOptions::optimizations not passed
+  // on, the monitor silently ran the index's defaults and no test noticed.
+  auto scene = LoadScene(kPaper + "scene.json");
+  REQUIRE(scene.ok());
+  struct Run {
+    std::uint64_t hash = 0;
+    Counters counters;
+  };
+  const auto run = [&](const Optimizations& o) {
+    MonitorOptions mo;
+    mo.optimizations = o;
+    auto m = Monitor::Create(scene.value(), mo).value();
+    auto t = LoadTrace(kPaper + "task3.csv", m.JointNames(), m.MovableObjects());
+    REQUIRE(t.ok());
+    StreamHash hash;
+    Run out;
+    for (std::size_t row = 0; row < 600; ++row) {
+      const CycleReport r = m.Step(t.value().joints[row], {}, t.value().time_s[row]);
+      for (const MonitorEvent& ev : r.events) {
+        hash.Update(FormatEventRecord(m, r.cycle, ev));
+        hash.Update("\n");
+      }
+      out.counters.Add(r.counters);
+    }
+    out.hash = hash.value();
+    return out;
+  };
+  const Run on = run(Optimizations{});
+  const Run off = run(Optimizations{false, false, false, false, false});
+  CHECK(on.hash == off.hash);  // the same events, bit for bit
+  // Each optimization leaves its trace in the counters when on, none when off.
+  CHECK(on.counters.unchanged > 0);   // carry_unchanged: task 3 holds arms still
+  CHECK(off.counters.unchanged == 0);
+  CHECK(on.counters.bbox_rejections > 0);  // bbox_prefilter
+  CHECK(off.counters.bbox_rejections == 0);
+  CHECK(off.counters.prim_prim_tests > on.counters.prim_prim_tests);  // redundant-test elimination, carrying
+  CHECK(off.counters.neighbours > on.counters.neighbours);            // direction filter, inside-node check
+}

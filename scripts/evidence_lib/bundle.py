@@ -173,7 +173,8 @@ def seal(out, manifest):
 def verify(out, reqdata=None):
     """Problems found in a bundle (empty: it verifies): every hash, no file
     added or missing, evidence.json against the schema, and the verdict in it
-    is the one its own results give."""
+    is the one its own results give under the requirement set it was judged
+    by (its copy requirements.toml; reqdata when the bundle has none)."""
     problems = []
     mpath = os.path.join(out, "manifest.json")
     try:
@@ -204,6 +205,15 @@ def verify(out, reqdata=None):
         return problems
     if manifest.get("commit") != ev.get("commit"):
         problems.append("manifest.json and evidence.json name different commits")
+    own = os.path.join(out, "requirements.toml")
+    if os.path.exists(own):
+        try:
+            reqdata = rq.load(own)
+        except (rq.RequirementError, ValueError) as e:
+            problems.append("requirements.toml: %s" % e)
+            return problems
+    else:
+        problems.append("requirements.toml: missing (the requirement set the bundle was judged by)")
     if reqdata is not None:
         again = copy.deepcopy(ev)
         v = verdict(again, reqdata)

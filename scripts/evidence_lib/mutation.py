@@ -27,6 +27,8 @@ from . import requirements as rq
 ROOT = rq.ROOT
 TREE = os.path.join(ROOT, "build", "mutation", "tree")
 EQUIVALENT = os.path.join(ROOT, "docs", "mutation-equivalent.toml")
+SUITE_TARGETS = ["octoguard_unit_tests", "octoguard_alloc_tests", "octoguard_properties", "octoguard_cli",
+                 *("octoguard_fuzz_%s_replay" % t for t in ("geometry", "scene_json", "trace_csv", "index_ops"))]
 KILL_CTEST = ["-L", "unit|property|fuzz|cli", "-E", "streaming-memory|reproduce", "--stop-on-failure", "--timeout", "120"]
 
 SWAPS = [
@@ -185,11 +187,11 @@ def prepare(log):
     for f in ("CMakeLists.txt",):
         shutil.copy(os.path.join(ROOT, f), os.path.join(TREE, f))
     bdir = os.path.join(TREE, "build")
-    cfg = ["cmake", "-S", TREE, "-B", bdir, "-G", "Ninja", "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache",
+    cfg = ["cmake", "-S", TREE, "-B", bdir, "-G", "Ninja", "-DCMAKE_CXX_COMPILER_LAUNCHER=env;CCACHE_BASEDIR=" + TREE + ";ccache",
            "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=-O1", "-DOCTOGUARD_BUILD_ORACLE=OFF"]
     with open(log, "w") as f:
         subprocess.run(cfg, stdout=f, stderr=subprocess.STDOUT, check=True)
-        p = subprocess.run(["cmake", "--build", bdir, "-j2"], stdout=f, stderr=subprocess.STDOUT)
+        p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *SUITE_TARGETS], stdout=f, stderr=subprocess.STDOUT)
         if p.returncode != 0:
             raise RuntimeError("the unmutated copy does not build (%s)" % log)
         p = subprocess.run(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=f, stderr=subprocess.STDOUT)
@@ -218,7 +220,8 @@ def run_one(m, bdir, logdir, timeout=900):
         with open(path, "w", encoding="utf-8") as f:
             f.write(apply(m, orig))
         with open(log, "w") as lf:
-            p = subprocess.run(["cmake", "--build", bdir, "-j2"], stdout=lf, stderr=subprocess.STDOUT, timeout=timeout)
+            p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *SUITE_TARGETS], stdout=lf,
+                               stderr=subprocess.STDOUT, timeout=timeout)
             if p.returncode != 0:
                 status = "stillborn"
             else:

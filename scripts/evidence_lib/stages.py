@@ -349,6 +349,8 @@ def stage_proofs(r, prof):
 # --- stage: structural coverage ----------------------------------------------
 
 CORE_FILTERS = [r"src/core/", r"include/octoguard/"]
+# What the coverage, MC/DC and mutation builds need for the tests they run.
+SUITE_TARGETS = mutation.SUITE_TARGETS
 COVERAGE_CTEST = ["-L", "unit|fuzz|property|cli", "-E", "streaming-memory|reproduce"]
 
 
@@ -357,7 +359,7 @@ def stage_coverage(r, prof):
     bdir = os.path.join(ROOT, "build", "coverage")
     for g in glob.glob(os.path.join(bdir, "**", "*.gcda"), recursive=True):
         os.remove(g)
-    build(r, "coverage")
+    build(r, "coverage", SUITE_TARGETS)
     r.run(["ctest", "--test-dir", bdir, "-j2", "--timeout", "900", *COVERAGE_CTEST], "ctest-coverage.log", check=False)
     cdir = os.path.join(r.out, "coverage")
     os.makedirs(cdir, exist_ok=True)
@@ -442,7 +444,7 @@ def stage_mcdc(r, prof):
     raw = os.path.join(bdir, "profraw")
     shutil.rmtree(raw, ignore_errors=True)
     os.makedirs(raw)
-    build(r, "mcdc")
+    build(r, "mcdc", SUITE_TARGETS)
     env = dict(os.environ, LLVM_PROFILE_FILE=os.path.join(raw, "%p-%m.profraw"))
     r.run(["ctest", "--test-dir", bdir, "-j2", "--timeout", "900", *COVERAGE_CTEST], "ctest-mcdc.log", env=env, check=False)
     data = os.path.join(bdir, "merged.profdata")
