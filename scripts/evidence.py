@@ -3,6 +3,7 @@
 
     scripts/evidence.py [--profile quick|full] [--out DIR] [--seed N] [--stages LIST]
     scripts/evidence.py --merge DIR DIR ... --out DIR
+    scripts/evidence.py --write-docs DIR   the results section of docs/evidence.md from a bundle
     scripts/evidence.py --verify DIR     exit 0: intact (whatever its verdict); 1: tampered or incomplete
 
 Builds what it needs, runs every stage (tests, properties, fuzz, proofs,
@@ -194,6 +195,8 @@ def main():
     ap.add_argument("--mutation-shard", default="1/1", help="full profile: run shard I of N of the mutants (e.g. 2/8)")
     ap.add_argument("--merge", nargs="+", metavar="DIR", help="merge bundles of one commit into --out")
     ap.add_argument("--verify", metavar="DIR", help="re-check every hash, the schema and the verdict of a bundle")
+    ap.add_argument("--write-docs", metavar="DIR", help="rewrite the results section of docs/evidence.md from a bundle")
+    ap.add_argument("--note", default="", help="with --write-docs: a remark printed with the results (e.g. how it was run)")
     a = ap.parse_args()
     try:
         i, n = (int(x) for x in a.mutation_shard.split("/"))
@@ -218,6 +221,14 @@ def main():
             ev = json.load(f)
         print("evidence: verify: %s: every hash, the schema and the verdict check out (the bundle's verdict: %s)"
               % (a.verify, "PASS" if ev["verdict"]["pass"] else "FAIL"))
+        return 0
+    if a.write_docs:
+        problems = bundle.verify(a.write_docs)
+        if problems:
+            print("evidence: %s does not verify: %s" % (a.write_docs, problems[0]), file=sys.stderr)
+            return 1
+        html.write_results(a.write_docs, os.path.join(rq.ROOT, "docs", "evidence.md"), a.note)
+        print("evidence: docs/evidence.md results rewritten from %s" % a.write_docs)
         return 0
     if a.merge:
         if not a.out:

@@ -68,6 +68,80 @@ TEST_CASE("configuration errors are clear", "[index][errors]") {
   CHECK_THAT(ix.Add(Sph(9, 1, 1, 0.1), Mobility::kStatic).error().message, Catch::Contains("workspace"));
 }
 
+TEST_CASE("configuration: every field is checked at its boundary, on both sides", "[index][errors]") {
+  // Found by mutation analysis and MC/DC: each condition of Index::Create is
+  // shown to decide alone (a bad value is refused with its field's message,
+  // the boundary value next to it is accepted).
+  const auto err = [](const IndexConfig& c) {
+    auto r = Index::Create(c);
+    return r.ok() ? std::string("(accepted)") : r.error().message;
+  };
+  const auto ok = [](const IndexConfig& c) { return Index::Create(c).ok(); };
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  IndexConfig c = SmallConfig();
+  REQUIRE(ok(c));
+  c.origin_m = Vec3(nan, 0, 0);
+  CHECK_THAT(err(c), Catch::Contains("origin_m must be finite"));
+  for (double e : {0.0, -8.0, inf, 6.35}) {
+    c = SmallConfig();
+    c.root_edge_m = e;
+    CHECK_THAT(err(c), Catch::Contains("root_edge_m must be a power of two"));
+  }
+  for (double e : {0.0, -0.5, inf, nan, 16.0}) {
+    c = SmallConfig();
+    c.min_edge_m = e;
+    CHECK_THAT(err(c), Catch::Contains("min_edge_m must be in (0, root_edge_m]"));
+  }
+  c = SmallConfig();
+  c.min_edge_m = 8.0;  // = root edge: one leaf
+  CHECK(ok(c));
+  c.min_edge_m = 8.0 / double(1 << 24);
+  CHECK(ok(c));
+  c.min_edge_m = 8.0 / double(1 << 25);
+  CHECK_THAT(err(c), Catch::Contains("k <= 24"));
+  c = SmallConfig();
+  c.origin_m = Vec3(0, 0.25, 0);  // not a multiple of 0.5
+  CHECK_THAT(err(c), Catch::Contains("multiple of min_edge_m"));
+  c.origin_m = Vec3(0, 0, -0.5);
+  CHECK(ok(c));
+  c.origin_m = Vec3(0, 0, 0.5 * 2e16);  // a multiple, but past exact integers
+  CHECK_THAT(err(c), Catch::Contains("multiple of min_edge_m"));
+  c = SmallConfig();
+  c.split_threshold = 0;
+  CHECK_THAT(err(c), Catch::Contains("split_threshold (N) must be >= 1"));
+  c.split_threshold = 1;
+  CHECK(ok(c));
+  for (int g : {0, 513}) {
+    c = SmallConfig();
+    c.grid_cells = g;
+    CHECK_THAT(err(c), Catch::Contains("grid_cells (G) must be in [1, 512]"));
+  }
+  for (int g : {1, 512}) {
+    c = SmallConfig(Strategy::kGrid);
+    c.grid_cells = g;
+    CHECK(ok(c));
+  }
+  for (double b : {-1e-12, inf, nan}) {
+    c = SmallConfig();
+    c.buffer_m = b;
+    CHECK_THAT(err(c), Catch::Contains("buffer_m must be finite and >= 0"));
+  }
+  c = SmallConfig();
+  c.buffer_m = 0.0;
+  CHECK(ok(c));
+  for (int k = 0; k < 4; ++k) {
+    c = SmallConfig();
+    (k == 0 ? c.reserve_primitives : k == 1 ? c.reserve_nodes : k == 2 ? c.reserve_entries : c.reserve_pairs) = -1;
+    CHECK_THAT(err(c), Catch::Contains("reserve_* must be >= 0"));
+  }
+  for (int k = 0; k < 2; ++k) {
+    c = SmallConfig();
+    (k == 0 ? c.node_budget : c.entry_budget) = -1;
+    CHECK_THAT(err(c), Catch::Contains("node_budget and entry_budget must be >= 0"));
+  }
+}
+
 TEST_CASE("insertion splits a leaf holding more than N, merge undoes it", "[index][octree]") {
   auto ix = Index::Create(SmallConfig(Strategy::kOctree, 2)).value();
   CHECK(ix.Stats().nodes == 1);

@@ -422,3 +422,109 @@ TEST_CASE("monitor options reach the index: every optimization off changes the w
   CHECK(off.counters.prim_prim_tests > on.counters.prim_prim_tests);  // redundant-test elimination, carrying
   CHECK(off.counters.neighbours > on.counters.neighbours);            // direction filter, inside-node check
 }
+
+TEST_CASE("a scene file's attachments: checked when read, and the object follows its link from the start",
+          "[monitor][scene]") {
+  // Found by coverage: no test read "attachments" from a file.
+  const std::string with = Mutated(R"("objects": [)",
+                                   R"("attachments": [{"object": "crate", "robot": "arm", "link": "l2"}],
+  "objects": [)");
+  Scene s = Parse(with);
+  REQUIRE(s.attachments.size() == 1);
+  CHECK(s.attachments[0].object == "crate");
+  auto m = Monitor::Create(s).value();
+  const int crate = static_cast<int>(std::find(m.PrimitiveNames().begin(), m.PrimitiveNames().end(), "crate") -
+                                     m.PrimitiveNames().begin());
+  std::vector<double> q{0.0, 0.0};
+  (void)m.Step(q);
+  const Vec3 c0 = m.ShapeOf(crate).a;
+  CHECK((c0 - Vec3(1.5, 1.0, 0.5)).norm() < 1e-12);  // where the file put it
+  for (int k = 1; k <= 20; ++k) {
+    q[0] = 0.005 * k;
+    (void)m.Step(q);
+  }
+  CHECK((m.ShapeOf(crate).a - m.LinkPose(0, 2) * Vec3(0, -0.5, 0)).norm() < 1e-12);  // it rode along with l2
+  // Each bad attachment is a located error naming the field.
+  const auto bad = [&](const std::string& attachments) {
+    return SceneError(Mutated(R"("objects": [)", "\"attachments\": " + attachments + ",\n  \"objects\": ["));
+  };
+  CHECK_THAT(bad(R"({"object": "crate"})"), Catch::Contains("attachments") && Catch::Contains("expected an array"));
+  CHECK_THAT(bad(R"([{"object": "nothing", "robot": "arm", "link": "l2"}])"),
+             Catch::Contains("attachments[0].object") && Catch::Contains("no object named \"nothing\""));
+  CHECK_THAT(bad(R"([{"object": "crate", "robot": "nobody", "link": "l2"}])"),
+             Catch::Contains("attachments[0].robot") && Catch::Contains("no robot named \"nobody\""));
+  CHECK_THAT(bad(R"([{"object": "crate", "robot": "arm", "link": "l9"}])"),
+             Catch::Contains("attachments[0].link") && Catch::Contains("has no link named \"l9\""));
+  CHECK_THAT(bad(R"([{"object": "crate", "robot": "arm", "link": "l2", "extra": 1}])"),
+             Catch::Contains("attachments[0]") && Catch::Contains("unknown key \"extra\""));
+}
+
+TEST_CASE("the canonical record names every event kind with its subject, detail and values", "[monitor][report]") {
+  // Found by coverage: the golden hash covers collisions only.
+  Scene s = Parse(kTwoLink);
+  auto m = Monitor::Create(s).value();
+  std::vector<double> q{0.0, 0.0};
+  (void)m.Step(q);
+  // A joint beyond its limit: an input fault.
+  const CycleReport fault = m.Step(std::vector<double>{5.0, 0.0});
+  REQUIRE(fault.Any(MonitorEventKind::kInputFault));
+  for (const MonitorEvent& e : fault.events) {
+    const std::string rec = FormatEventRecord(m, fault.cycle, e);
+    const std::string text = FormatEventText(m, fault.cycle, e);
+    const std::string json = FormatEventJson(m, fault.cycle, e);
+    INFO(rec << "\n" << text << "\n" << json);
+    CHECK_THAT(rec, Catch::StartsWith("cycle " + std::to_string(fault.cycle) + "  " + ToString(e.kind) + "  "));
+    if (e.kind == MonitorEventKind::kInputFault) {
+      CHECK_THAT(rec, Catch::Contains(e.detail) && Catch::Contains("("));
+      CHECK_THAT(json, Catch::Contains("\"detail\":") && Catch::Contains("\"value\":") && Catch::Contains("\"bound\":"));
+    }
+  }
+  // Too fast: a speed-bound event (0.5 rad in one 10 ms cycle, limit 1 rad/s).
+  (void)m.Step(q);
+  const CycleReport fast = m.Step(std::vector<double>{0.5, 0.0});
+  bool speed = false;
+  for (const MonitorEvent& e : fast.events) {
+    if (e.kind != MonitorEventKind::kSpeedBound) continue;
+    speed = true;
+    const std::string rec = FormatEventRecord(m, fast.cycle, e);
+    INFO(rec);
+    CHECK_THAT(rec, Catch::Contains(" > ") && Catch::Contains(e.detail));
+    CHECK_THAT(FormatEventText(m, fast.cycle, e), Catch::Contains("> bound"));
+  }
+  CHECK(speed);
+}
+
+TEST_CASE("every event kind and strategy has its documented name; unknown strategies are refused", "[monitor][names]") {
+  // Found by coverage. The names are the "kind" field of the JSON output
+  // (docs/formats.md): changing one breaks every reader of it.
+  CHECK(std::string(ToString(MonitorEventKind::kImminentCollision)) == "imminent-collision");
+  CHECK(std::string(ToString(MonitorEventKind::kSpeedBound)) == "speed-bound");
+  CHECK(std::string(ToString(MonitorEventKind::kInputFault)) == "input-fault");
+  CHECK(std::string(ToString(MonitorEventKind::kOutsideWorkspace)) == "outside-workspace");
+  CHECK(std::string(ToString(MonitorEventKind::kIndexBudget)) == "index-budget");
+  CHECK(std::string(ToString(EventKind::kSpeedBound)) == "speed-bound");
+  CHECK(std::string(ToString(EventKind::kOutsideWorkspace)) == "outside-workspace");
+  CHECK(std::string(ToString(EventKind::kBadInput)) == "bad-input");
+  CHECK(std::string(ToString(EventKind::kBudget)) == "budget");
+  for (Strategy s : kAllStrategies) CHECK(ParseStrategy(ToString(s)).value() == s);
+  const auto bad = ParseStrategy("kdtree");
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error().message, Catch::Contains("unknown index strategy 'kdtree'") &&
+                                      Catch::Contains("octree, rebuild, reinsert, naive, grid"));
+}
+
+TEST_CASE("a time stamp that is not finite is an input fault; the cycle still runs", "[monitor][faults]") {
+  // Found by coverage: M3's tests gave bad time steps, never an infinite
+  // stamp (NaN means "no stamp": the nominal cycle is used).
+  Scene s = Parse(kTwoLink);
+  auto m = Monitor::Create(s).value();
+  const std::vector<double> q{0.0, 0.0};
+  (void)m.Step(q, {}, 0.0);
+  const CycleReport r = m.Step(q, {}, std::numeric_limits<double>::infinity());
+  bool named = false;
+  for (const MonitorEvent& e : r.events)
+    named = named || (e.kind == MonitorEventKind::kInputFault && e.detail == "time stamp is not finite");
+  CHECK(named);
+  const CycleReport next = m.Step(q, {}, 0.01);
+  CHECK_FALSE(next.Any(MonitorEventKind::kInputFault));
+}

@@ -128,3 +128,27 @@ def render(ev, out):
                        timing_svg=timing_svg(tables), timing_tables=tables, files=sorted(files))
     with open(os.path.join(out, "index.html"), "w", encoding="utf-8") as f:
         f.write(html)
+
+
+def write_results(bundle_dir, page, note=""):
+    """Replaces the results section of docs/evidence.md (between its markers)
+    with the figures of a bundle: the docs never carry a hand-kept number."""
+    import json
+    import re
+    with open(os.path.join(bundle_dir, "evidence.json"), encoding="utf-8") as f:
+        ev = json.load(f)
+    with open(os.path.join(bundle_dir, "manifest.json"), encoding="utf-8") as f:
+        manifest = json.load(f)
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(HERE), autoescape=False, trim_blocks=True, lstrip_blocks=True)
+    text = env.get_template("results.md.j2").render(
+        ev=ev, dir=os.path.basename(os.path.normpath(bundle_dir)), goals=coverage_goals(ev.get("coverage", {})),
+        coverage_rows=coverage_rows(ev.get("coverage", {})), note=note,
+        total_seconds=manifest.get("seconds", sum(s["seconds"] for s in ev["stages"].values())))
+    with open(page, encoding="utf-8") as f:
+        doc = f.read()
+    rx = re.compile(r"<!-- evidence:results:begin.*?<!-- evidence:results:end -->\n?", re.S)
+    if not rx.search(doc):
+        raise ValueError("%s has no evidence:results markers" % page)
+    doc = rx.sub(lambda _: text, doc)
+    with open(page, "w", encoding="utf-8") as f:
+        f.write(doc)

@@ -238,7 +238,7 @@ def run_one(m, bdir, logdir, timeout=900):
     if status == "killed":
         with open(log, errors="replace") as lf:
             for line in lf:
-                mt = re.search(r"\d+/\d+ Test\s+#\d+: (.+?) \.+\*+(Failed|Timeout|Exception)", line)
+                mt = re.search(r"\d+/\d+ Test\s+#\d+: (.+?) \.+\*+\S", line)
                 if mt:
                     killer = mt.group(1).strip()
                     break
