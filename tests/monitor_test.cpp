@@ -523,7 +523,7 @@ TEST_CASE("a time stamp that is not finite is an input fault; the cycle still ru
   const CycleReport r = m.Step(q, {}, std::numeric_limits<double>::infinity());
   bool named = false;
   for (const MonitorEvent& e : r.events)
-    named = named || (e.kind == MonitorEventKind::kInputFault && e.detail == "time stamp is not finite");
+    named = named || (e.kind == MonitorEventKind::kInputFault && std::string(e.detail) == "time stamp is not finite");
   CHECK(named);
   const CycleReport next = m.Step(q, {}, 0.01);
   CHECK_FALSE(next.Any(MonitorEventKind::kInputFault));
