@@ -85,7 +85,11 @@ def stage_mutation(r, prof, seed, shard):
 
 
 def run_stages(a, out):
-    prof = PROFILES[a.profile]
+    prof = dict(PROFILES[a.profile])
+    if a.mutants is not None:
+        prof["mutants"] = a.mutants
+    if a.mutation_minutes is not None:
+        prof["mutation_minutes"] = a.mutation_minutes
     r = st.Runner(out)
     commit, dirty = st.commit_info()
     ev = {"schema_version": bundle.SCHEMA_VERSION, "commit": commit, "dirty": dirty, "profile": a.profile,
@@ -192,6 +196,8 @@ def main():
     ap.add_argument("--out", help="the bundle folder (default evidence/<commit>)")
     ap.add_argument("--seed", type=int, default=1, help="property campaign, fuzzing and mutation sample seed")
     ap.add_argument("--stages", help="comma-separated subset of: " + ", ".join(STAGES) + " (a partial bundle fails)")
+    ap.add_argument("--mutants", type=int, help="mutation: a fixed sample of this many (overrides the profile; 0: all)")
+    ap.add_argument("--mutation-minutes", type=float, help="mutation: time budget in minutes (overrides the profile; 0: none)")
     ap.add_argument("--mutation-shard", default="1/1", help="full profile: run shard I of N of the mutants (e.g. 2/8)")
     ap.add_argument("--merge", nargs="+", metavar="DIR", help="merge bundles of one commit into --out")
     ap.add_argument("--verify", metavar="DIR", help="re-check every hash, the schema and the verdict of a bundle")
@@ -252,6 +258,20 @@ def main():
         for k, d in enumerate(a.merge):
             bundle.copy_tree(d, os.path.join(a.out, "parts", str(k + 1)))
             shutil.copy(os.path.join(d, "manifest.json"), os.path.join(a.out, "parts", str(k + 1), "manifest.json"))
+        # One JUnit file of every part's tests (each part's suite kept whole).
+        import junitparser
+        merged = junitparser.JUnitXml()
+        for k, d in enumerate(a.merge):
+            p = os.path.join(d, "tests", "junit.xml")
+            if os.path.exists(p):
+                x = junitparser.JUnitXml.fromfile(p)
+                for suite in ([x] if isinstance(x, junitparser.TestSuite) else list(x)):
+                    suite.name = "part %d: %s" % (k + 1, suite.name)
+                    merged.add_testsuite(suite)
+        if len(merged):
+            os.makedirs(os.path.join(a.out, "tests"), exist_ok=True)
+            merged.write(os.path.join(a.out, "tests", "junit.xml"))
+            ev["tests"]["junit"] = "tests/junit.xml"
         ev["made"] = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
         ev["stages"] = {k: v for k, v in ev["stages"].items() if not k.startswith("browser")}
         # Judged by the requirement set the parts were judged by (one commit, one set).

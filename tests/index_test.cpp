@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "../src/core/grid.h"
 #include "../src/core/octree.h"
 #include "octoguard/index.h"
 #include "support/random_world.h"
@@ -695,6 +696,82 @@ TEST_CASE("speed guard off: the grid's incremental update misses a jump too, and
   bool collision = false;
   for (const auto& p : r.pairs) collision = collision || p.a == g || p.b == g;
   CHECK(collision);  // it now overlaps the static one
+}
+
+TEST_CASE("Validate sees each corruption a bug could leave: the octree's and the grid's self-checks can fail",
+          "[index][validate][negative]") {
+  // Found by mutation analysis: Validate's failure paths never ran (no
+  // public operation corrupts the structure), so a Validate weakened to
+  // pass anything survived. Here the table under a standalone octree and
+  // grid is corrupted behind their backs, one way at a time, and each
+  // corruption is named.
+  struct World {
+    detail::Table table;
+    Counters counters;
+    World() {
+      table.counters = &counters;
+      std::mt19937_64 rng(11);
+      for (int i = 0; i < 20; ++i) {
+        detail::PrimRecord r;
+        r.shape = Sph(testing::D(rng, 0.3, 7.7), testing::D(rng, 0.3, 7.7), testing::D(rng, 0.3, 7.7), 0.1);
+        r.box = BoundsOf(r.shape);
+        r.active = true;
+        table.prims.push_back(r);
+      }
+    }
+  };
+  const auto move_away = [](detail::PrimRecord& r) {
+    r.shape = Sph(r.shape.a.x() < 4 ? 7.5 : 0.5, r.shape.a.y() < 4 ? 7.5 : 0.5, r.shape.a.z() < 4 ? 7.5 : 0.5, 0.1);
+    r.box = BoundsOf(r.shape);
+  };
+  const auto unlisted = [](detail::Table& t) {
+    detail::PrimRecord r = t.prims[0];
+    r.shape = Sph(4.1, 4.1, 4.1, 0.1);
+    r.box = BoundsOf(r.shape);
+    t.prims.push_back(r);  // active, in no leaf
+  };
+  for (int which = 0; which < 2; ++which) {
+    const bool grid = which == 1;
+    INFO((grid ? "grid" : "octree"));
+    for (int corruption = 0; corruption < (grid ? 3 : 4); ++corruption) {
+      INFO("corruption " << corruption);
+      World w;
+      detail::Octree tree;
+      detail::Grid g;
+      if (grid) {
+        g.Init(&w.table, Vec3(0, 0, 0), 1.0, 8, 4096, 64);
+        g.EnsurePrims(21);
+      } else {
+        tree.Init(&w.table, Vec3(0, 0, 0), 8, 5, 1, 512, 4096, 64);
+        tree.EnsurePrims(21);
+      }
+      for (int i = 0; i < 20; ++i) grid ? g.Insert(i) : tree.Insert(i);
+      std::string why;
+      REQUIRE((grid ? g.Validate(&why) : tree.Validate(&why)));
+      std::string want;
+      switch (corruption) {
+        case 0:  // removed without being taken out of its leaves
+          w.table.prims[3].active = false;
+          want = grid ? "holds primitive 3 wrongly" : "holds a removed primitive 3";
+          break;
+        case 1:  // moved without an update
+          move_away(w.table.prims[5]);
+          want = grid ? "wrongly" : "primitive 5";
+          break;
+        case 2:  // added without an insertion
+          unlisted(w.table);
+          want = "primitive 20 meets";
+          break;
+        default:  // the table lost a primitive a leaf still lists (octree only: the grid indexes by id)
+          w.table.prims.pop_back();
+          want = "holds a removed primitive 19";
+          break;
+      }
+      why.clear();
+      CHECK_FALSE((grid ? g.Validate(&why) : tree.Validate(&why)));
+      CHECK_THAT(why, Catch::Contains(want));
+    }
+  }
 }
 
 TEST_CASE("region octree leaf count", "[index][region]") {
