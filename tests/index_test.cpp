@@ -143,6 +143,21 @@ TEST_CASE("configuration: every field is checked at its boundary, on both sides"
   }
 }
 
+TEST_CASE("compatible pairs: each bad id is refused on its own", "[index][errors]") {
+  // Found by mutation analysis: one condition of the id check could be
+  // dropped unseen.
+  auto ix = Index::Create(SmallConfig()).value();
+  const PrimId a = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+  const PrimId b = ix.Add(Sph(2, 1, 1, 0.1), Mobility::kMoving).value();
+  for (const auto& [x, y] : {std::pair{-1, b}, std::pair{a, -1}, std::pair{2, b}, std::pair{a, 2}, std::pair{a, a}}) {
+    INFO(x << ", " << y);
+    const auto r = ix.SetCompatible(x, y);
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("unknown primitive"));
+  }
+  CHECK(ix.SetCompatible(a, b).ok());
+}
+
 TEST_CASE("insertion splits a leaf holding more than N, merge undoes it", "[index][octree]") {
   auto ix = Index::Create(SmallConfig(Strategy::kOctree, 2)).value();
   CHECK(ix.Stats().nodes == 1);

@@ -528,3 +528,22 @@ TEST_CASE("a time stamp that is not finite is an input fault; the cycle still ru
   const CycleReport next = m.Step(q, {}, 0.01);
   CHECK_FALSE(next.Any(MonitorEventKind::kInputFault));
 }
+
+TEST_CASE("a value without a unit is printed bare; attaching an unknown object is refused", "[monitor][report]") {
+  // Found by mutation analysis: no test printed a unitless value (a count),
+  // and no test attached an object that does not exist.
+  Scene s = Parse(kTwoLink);
+  auto m = Monitor::Create(s).value();
+  MonitorEvent e;
+  e.kind = MonitorEventKind::kInputFault;
+  e.detail = "a count";
+  e.value = 3;
+  e.unit = "";
+  CHECK_THAT(FormatEventText(m, 7, e), Catch::EndsWith("a count (3)"));
+  e.unit = "s";
+  CHECK_THAT(FormatEventText(m, 7, e), Catch::EndsWith("a count (3 s)"));
+  const auto r = m.Attach("nothing", "arm", "l2");
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().message == "no object named \"nothing\"");
+  CHECK_THAT(m.Detach("nothing").error().message, Catch::Contains("no object named \"nothing\""));
+}

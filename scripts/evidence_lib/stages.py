@@ -234,7 +234,7 @@ def stage_properties(r, prof, seed):
     os.makedirs(pdir, exist_ok=True)
     cjson = os.path.join(pdir, "campaign.json")
     r.run([PY, os.path.join(ROOT, "scripts", "campaign.py"), "--no-build", "--minutes", str(prof["campaign_minutes"]),
-           "--seed", str(seed), "--batch", str(prof["campaign_batch"]), "--json", cjson,
+           "--seed", str(seed * 1000), "--batch", str(prof["campaign_batch"]), "--json", cjson,
            "--out-dir", os.path.join(pdir, "campaign")], "campaign.log", check=False)
     if not os.path.exists(cjson):
         raise StageError("the campaign wrote no result (logs/campaign.log): killed or crashed")
@@ -298,7 +298,17 @@ def stage_fuzz(r, prof, seed):
     for t in FUZZ_TARGETS:
         work = os.path.join(ROOT, "build", "evidence-fuzz", "%s-%d" % (t, seed))
         shutil.rmtree(work, ignore_errors=True)
-        shutil.copytree(os.path.join(ROOT, "fuzz", "corpus", t), work)
+        os.makedirs(work)
+        # The quick profile starts from an evenly spread subset of the seed
+        # corpus: under ASan index_ops runs 4 inputs a second, and its whole
+        # corpus (replayed by ctest's fuzz:index_ops:replay anyway) would
+        # spend the budget before the first mutation.
+        seeds = sorted(os.listdir(os.path.join(ROOT, "fuzz", "corpus", t)))
+        limit = prof.get("fuzz_seed_inputs") or len(seeds)
+        step = max(1, -(-len(seeds) // limit))
+        used = seeds[::step]
+        for n in used:
+            shutil.copy(os.path.join(ROOT, "fuzz", "corpus", t, n), work)
         crash = os.path.join(fdir, "finding-%s-" % t)
         cmd = [os.path.join(ROOT, "build", "fuzz", "fuzz", "octoguard_fuzz_" + t), "-seed=%d" % seed,
                "-max_total_time=%d" % prof["fuzz_seconds"], "-print_final_stats=1", "-timeout=10", "-rss_limit_mb=2048",
@@ -310,7 +320,8 @@ def stage_fuzz(r, prof, seed):
         rc = r.run(cmd, log, check=False, timeout=prof["fuzz_seconds"] + 300)
         res = parse_libfuzzer(r.log_text(log))
         res["seconds"] = round(time.time() - t0, 1)
-        res["seed_corpus"] = len(os.listdir(os.path.join(ROOT, "fuzz", "corpus", t)))
+        res["seed_corpus"] = len(seeds)
+        res["seed_inputs_used"] = len(used)
         res["findings"] = sorted(os.path.basename(p) for p in glob.glob(crash + "*"))
         res["log"] = "logs/" + log
         if res["findings"]:
