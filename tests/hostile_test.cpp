@@ -327,3 +327,37 @@ TEST_CASE("limits: document size, JSON values and primitives per scene are refus
   REQUIRE_FALSE(m.ok());
   CHECK_THAT(m.error().message, Catch::Contains("more than the 65536 a scene may hold"));
 }
+
+TEST_CASE("JSON unicode escapes: the surrogate ranges at each boundary, and numbers at the grammar's edges", "[hostile][json]") {
+  // Found by mutation analysis: the surrogate range checks and the number
+  // grammar were tested inside one value only.
+  const auto str = [](const std::string& body) {
+    auto v = json::Parse("\"" + body + "\"");
+    return v.ok() ? v.value().string : "error: " + v.error().message;
+  };
+  CHECK(str(R"(\uD7FF)") == "\xED\x9F\xBF");            // just below the high surrogates: a 3-byte character
+  CHECK(str(R"(\uE000)") == "\xEE\x80\x80");            // just above the low surrogates
+  CHECK(str(R"(\uD800\uDC00)") == "\xF0\x90\x80\x80");  // the first pair: U+10000
+  CHECK(str(R"(\uDBFF\uDFFF)") == "\xF4\x8F\xBF\xBF");  // the last pair: U+10FFFF
+  for (const char* bad : {R"(\uDC00)", R"(\uDFFF)", R"(\uD800)", R"(\uDBFF)", R"(\uD800\uDBFF)", R"(\uD800\uE000)",
+                          R"(\uD800x)", R"(\uD800\u12)"}) {
+    INFO(bad);
+    CHECK_THAT(str(bad), Catch::Contains("surrogate") || Catch::Contains("escape"));
+  }
+  CHECK_THAT(str(R"(\u12G4)"), Catch::Contains("bad \\u escape"));
+  CHECK_THAT(str(R"(\u123)"), Catch::Contains("escape"));
+  const auto num = [](const std::string& text) {
+    auto v = json::Parse(text);
+    return v.ok() ? std::to_string(v.value().number) : "error";
+  };
+  for (const char* good : {"0", "-0", "0.5", "-1.25e2", "1E-2", "1e+2", "12"}) {
+    INFO(good);
+    CHECK(num(good) != "error");
+  }
+  CHECK(json::Parse("-1.25e2").value().number == -125.0);
+  CHECK(json::Parse("1E-2").value().number == 0.01);
+  for (const char* bad : {"01", "-", "1.", ".5", "1e", "1e+", "+1", "--1", "0x10", "1.5.2", "Infinity", "NaN", "1e400"}) {
+    INFO(bad);
+    CHECK(num(bad) == "error");
+  }
+}
