@@ -453,7 +453,8 @@ bool Octree::Validate(std::string* why) const {
         if (ch.IsSplit()) all_leaves = false;
         for (std::int32_t e = m_.FirstIn(n.first_child + c); e != kNull; e = m_.At(e).next_c) {
           const int p = m_.At(e).prim;
-          if (seen[p] != stamp) {
+          // An id the table no longer has is reported below, at its leaf.
+          if (p >= 0 && p < np && seen[p] != stamp) {
             seen[p] = stamp;
             ++distinct;
           }
