@@ -361,3 +361,29 @@ TEST_CASE("JSON unicode escapes: the surrogate ranges at each boundary, and numb
     CHECK(num(bad) == "error");
   }
 }
+
+TEST_CASE("raw UTF-8 at each limit, error columns, and whether a trace has a time column", "[hostile][json][trace]") {
+  // Found by mutation analysis: the decoder's three refusals were only ever
+  // seen together, no test read an error's column, and no test asked a
+  // trace whether it had time stamps.
+  CHECK(json::Utf8Length("\xF4\x8F\xBF\xBF") == 4);   // U+10FFFF, the last code point
+  CHECK(json::Utf8Length("\xF4\x90\x80\x80") == 0);   // U+110000: too large
+  CHECK(json::Utf8Length("\xED\x9F\xBF") == 3);       // U+D7FF, below the surrogates
+  CHECK(json::Utf8Length("\xED\xA0\x80") == 0);       // U+D800: a surrogate
+  CHECK(json::Utf8Length("\xED\xBF\xBF") == 0);       // U+DFFF: a surrogate
+  CHECK(json::Utf8Length("\xEE\x80\x80") == 3);       // U+E000, above them
+  CHECK(json::Utf8Length("\xC0\x80") == 0);           // overlong NUL
+  CHECK(json::Utf8Length("\xE0\x9F\xBF") == 0);       // overlong 3-byte form of U+07FF
+  CHECK(json::Utf8Length("\xF0\x8F\xBF\xBF") == 0);   // overlong 4-byte form of U+FFFF
+  CHECK(json::Utf8Length("\xC2\x80") == 2);           // U+0080, the first 2-byte one
+  // The column counts from the start of the line the error is on.
+  const auto v = json::Parse("{\n  \"a\": 1,\n  \"b\": tru\n}");
+  REQUIRE_FALSE(v.ok());
+  CHECK_THAT(v.error().message, Catch::StartsWith("line 3, column 8: "));
+  const auto w = json::Parse("[1, 2,, 3]");
+  REQUIRE_FALSE(w.ok());
+  CHECK_THAT(w.error().message, Catch::StartsWith("line 1, column 7: "));
+  const std::vector<std::string> joints{"arm/j1"};
+  CHECK(ParseTrace("time_s,arm/j1\n0,0.1\n", "t.csv", joints, {}).value().has_time);
+  CHECK_FALSE(ParseTrace("arm/j1\n0.1\n", "t.csv", joints, {}).value().has_time);
+}
