@@ -547,3 +547,31 @@ TEST_CASE("a value without a unit is printed bare; attaching an unknown object i
   CHECK(r.error().message == "no object named \"nothing\"");
   CHECK_THAT(m.Detach("nothing").error().message, Catch::Contains("no object named \"nothing\""));
 }
+
+TEST_CASE("an object pose is refused for each reason on its own: unknown index, fixed object, not finite",
+          "[monitor][faults]") {
+  // Found by MC/DC: the four conditions of the pose check were only ever
+  // false together.
+  Scene s = Parse(kTwoLink);
+  auto m = Monitor::Create(s).value();
+  const std::vector<double> q{0.0, 0.0};
+  (void)m.Step(q);
+  // kTwoLink's objects: 0 the movable crate, 1 the fixed wall.
+  Pose moved = Pose::Identity();
+  moved.translation() = Vec3(1.5, 1.0, 0.52);
+  const auto faults = [&](const ObjectPose& p) {
+    const CycleReport r = m.Step(q, {&p, 1});
+    int n = 0;
+    for (const MonitorEvent& e : r.events)
+      n += e.kind == MonitorEventKind::kInputFault &&
+           std::string(e.detail) == "object pose for an unknown or fixed object, or not finite";
+    return n;
+  };
+  CHECK(faults(ObjectPose{0, moved}) == 0);  // the crate, a finite pose: accepted
+  CHECK(faults(ObjectPose{-1, moved}) == 1);
+  CHECK(faults(ObjectPose{2, moved}) == 1);  // one past the last object
+  CHECK(faults(ObjectPose{1, moved}) == 1);  // the wall is fixed
+  Pose bad = moved;
+  bad.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  CHECK(faults(ObjectPose{0, bad}) == 1);
+}
