@@ -540,6 +540,8 @@ TEST_CASE("a value without a unit is printed bare; attaching an unknown object i
   e.value = 3;
   e.unit = "";
   CHECK_THAT(FormatEventText(m, 7, e), Catch::EndsWith("a count (3)"));
+  e.unit = nullptr;  // no unit at all
+  CHECK_THAT(FormatEventText(m, 7, e), Catch::EndsWith("a count (3)"));
   e.unit = "s";
   CHECK_THAT(FormatEventText(m, 7, e), Catch::EndsWith("a count (3 s)"));
   const auto r = m.Attach("nothing", "arm", "l2");
@@ -574,4 +576,51 @@ TEST_CASE("an object pose is refused for each reason on its own: unknown index, 
   Pose bad = moved;
   bad.translation().x() = std::numeric_limits<double>::quiet_NaN();
   CHECK(faults(ObjectPose{0, bad}) == 1);
+}
+
+TEST_CASE("a scene's links and compatible pairs: each malformed form is refused", "[monitor][scene]") {
+  // Found by MC/DC: "not an array" and "empty" were only ever false together.
+  const auto links = [](const std::string& value) {
+    std::string t = kTwoLink;
+    const auto from = t.find("\"links\": [");
+    const auto to = t.find("\"joints\":");
+    REQUIRE((from != std::string::npos && to != std::string::npos));
+    return SceneError(t.replace(from, to - from, "\"links\": " + value + ",\n    "));
+  };
+  CHECK_THAT(links("[]"), Catch::Contains("robots[0].links") && Catch::Contains("expected a non-empty array of links"));
+  CHECK_THAT(links(R"({"name": "base"})"),
+             Catch::Contains("robots[0].links") && Catch::Contains("expected a non-empty array of links"));
+  const auto compat = [&](const std::string& pairs) {
+    return SceneError(Mutated(R"("objects": [)", "\"compatible\": " + pairs + ",\n  \"objects\": ["));
+  };
+  CHECK_THAT(compat(R"([["crate"]])"), Catch::Contains("compatible[0]") && Catch::Contains("expected a pair [name, name]"));
+  CHECK_THAT(compat(R"(["crate"])"), Catch::Contains("compatible[0]") && Catch::Contains("expected a pair [name, name]"));
+  CHECK_THAT(compat(R"([["crate", "wall", "arm/l1"]])"), Catch::Contains("expected a pair [name, name]"));
+}
+
+TEST_CASE("a primitive is well formed only if every field is: each defect alone", "[geometry][factories]") {
+  // Found by MC/DC: IsWellFormed (which Index::Step applies to every moved
+  // shape) was only shown false for a NaN centre.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Primitive s = Primitive::Sphere(Vec3(1, 2, 3), 0.5).value();
+  const Primitive c = Primitive::Capsule(Vec3(0, 0, 0), Vec3(1, 0, 0), 0.1).value();
+  const Primitive b = Primitive::Box(Vec3(1, 1, 1), Mat3::Identity(), Vec3(0.1, 0.2, 0.3)).value();
+  CHECK(s.IsWellFormed());
+  CHECK(c.IsWellFormed());
+  CHECK(b.IsWellFormed());
+  const auto broken = [](Primitive p, auto&& f) {
+    f(p);
+    return p.IsWellFormed();
+  };
+  CHECK_FALSE(broken(c, [&](Primitive& p) { p.a.x() = nan; }));
+  CHECK_FALSE(broken(c, [&](Primitive& p) { p.b.y() = nan; }));
+  CHECK_FALSE(broken(c, [&](Primitive& p) { p.radius = nan; }));
+  CHECK_FALSE(broken(c, [&](Primitive& p) { p.radius = -1e-9; }));
+  CHECK(broken(c, [&](Primitive& p) { p.radius = 0.0; }));  // a bare segment
+  CHECK_FALSE(broken(s, [&](Primitive& p) { p.b = p.a + Vec3(1e-9, 0, 0); }));  // a point with two ends
+  CHECK_FALSE(broken(b, [&](Primitive& p) { p.b = p.a + Vec3(0, 1e-9, 0); }));
+  CHECK_FALSE(broken(b, [&](Primitive& p) { p.half.z() = nan; }));
+  CHECK_FALSE(broken(b, [&](Primitive& p) { p.half.y() = -1e-9; }));
+  CHECK(broken(b, [&](Primitive& p) { p.half.y() = 0.0; }));  // a flat box is a rectangle
+  CHECK_FALSE(broken(b, [&](Primitive& p) { p.R(0, 0) = 2.0; }));  // not a rotation
 }
