@@ -204,6 +204,8 @@ def main():
     ap.add_argument("--write-docs", metavar="DIR", help="rewrite the results section of docs/evidence.md from a bundle")
     ap.add_argument("--note", default="", help="with --write-docs: a remark printed with the results (e.g. how it was run)")
     a = ap.parse_args()
+    if a.out:
+        a.out = os.path.abspath(a.out)
     try:
         i, n = (int(x) for x in a.mutation_shard.split("/"))
         if not 1 <= i <= n:
@@ -280,7 +282,9 @@ def main():
         return finish(ev, a.out, [{"cmd": "merge " + " ".join(a.merge), "exit": 0, "seconds": 0}], reqdata,
                       {"merged_from": [os.path.abspath(d) for d in a.merge]}, req_path)
     commit, _ = st.commit_info()
-    out = a.out or os.path.join(rq.ROOT, "evidence", commit)
+    # Absolute: ctest resolves --output-junit against the build tree, and
+    # other tools against their own working directories.
+    out = os.path.abspath(a.out or os.path.join(rq.ROOT, "evidence", commit))
     if os.path.exists(out):
         shutil.rmtree(out)
     os.makedirs(out)
