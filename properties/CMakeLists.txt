@@ -7,6 +7,7 @@ target_link_libraries(octoguard_properties PRIVATE octoguard::core octoguard_cat
 target_include_directories(octoguard_properties PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 # Campaign size comes from RC_PARAMS in the environment; the default run is small.
 catch_discover_tests(octoguard_properties TEST_PREFIX "property:" PROPERTIES LABELS property
+  FAIL_REGULAR_EXPRESSION "No.test.cases.matched"
   ENVIRONMENT "RC_PARAMS=max_success=300")
 
 # Properties against the exact oracle (CGAL behind octoguard::oracle).
@@ -16,5 +17,6 @@ if(TARGET octoguard_oracle)
     rapidcheck_catch Catch2::Catch2 octoguard_warnings)
   target_include_directories(octoguard_oracle_properties PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   catch_discover_tests(octoguard_oracle_properties TEST_PREFIX "property:" PROPERTIES LABELS property
+    FAIL_REGULAR_EXPRESSION "No.test.cases.matched"
     ENVIRONMENT "RC_PARAMS=max_success=100")
 endif()

@@ -17,20 +17,31 @@ target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${
   OCTOGUARD_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 # TIMEOUT: a guard against hangs and quadratic work (the 400 000-key test
 # would need ~400 s with the old duplicate-key check), not a timing claim.
-catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit TIMEOUT 120)
+catch_discover_tests(octoguard_unit_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit TIMEOUT 120
+  FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
+
+# A test name holding ';' is cut there by catch_discover_tests (a CMake
+# list), and Catch exits 0 when its filter matches nothing: such a test
+# passed without running. Every discovered test fails on "No test cases
+# matched"; this negative control shows the guard works.
+add_test(NAME unit:guard:a-filter-that-matches-nothing-fails COMMAND octoguard_unit_tests "no test has this name")
+set_tests_properties(unit:guard:a-filter-that-matches-nothing-fails PROPERTIES LABELS unit
+  FAIL_REGULAR_EXPRESSION "No.test.cases.matched" WILL_FAIL TRUE)
 
 # The exact oracle's self-tests (CGAL is compiled in src/oracle only).
 if(TARGET octoguard_oracle)
   add_executable(octoguard_oracle_tests oracle_test.cpp case_file_test.cpp)
   target_link_libraries(octoguard_oracle_tests PRIVATE octoguard::oracle octoguard_catch_main Catch2::Catch2 octoguard_warnings)
-  catch_discover_tests(octoguard_oracle_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
+  catch_discover_tests(octoguard_oracle_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit
+    FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
 endif()
 
 # Replaces global operator new: its own executable.
 add_executable(octoguard_alloc_tests alloc_test.cpp)
 target_link_libraries(octoguard_alloc_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2 octoguard_warnings)
 target_compile_definitions(octoguard_alloc_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-catch_discover_tests(octoguard_alloc_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit)
+catch_discover_tests(octoguard_alloc_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit
+  FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
 
 # find_package(octoguard) from a separate project against the installed tree.
 add_test(NAME consumer:install

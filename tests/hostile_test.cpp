@@ -114,7 +114,7 @@ TEST_CASE("X7: overlapping spheres at 1 and 2 kHz set up and run within the node
   }
 }
 
-TEST_CASE("X7: a node budget too small for the speed's minimum edge coarsens the edge; reports stay naive's", "[hostile][budget]") {
+TEST_CASE("X7: a node budget too small for the speed's minimum edge coarsens the edge, reports stay naive's", "[hostile][budget]") {
   // Small separate spheres in a row: the fine edge wants many nodes; with a
   // budget of 40 the monitor picks a coarser edge (still >= the largest step).
   std::string row;

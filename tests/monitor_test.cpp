@@ -494,7 +494,7 @@ TEST_CASE("the canonical record names every event kind with its subject, detail 
   CHECK(speed);
 }
 
-TEST_CASE("every event kind and strategy has its documented name; unknown strategies are refused", "[monitor][names]") {
+TEST_CASE("every event kind and strategy has its documented name, unknown strategies are refused", "[monitor][names]") {
   // Found by coverage. The names are the "kind" field of the JSON output
   // (docs/formats.md): changing one breaks every reader of it.
   CHECK(std::string(ToString(MonitorEventKind::kImminentCollision)) == "imminent-collision");
@@ -513,7 +513,7 @@ TEST_CASE("every event kind and strategy has its documented name; unknown strate
                                       Catch::Contains("octree, rebuild, reinsert, naive, grid"));
 }
 
-TEST_CASE("a time stamp that is not finite is an input fault; the cycle still runs", "[monitor][faults]") {
+TEST_CASE("a time stamp that is not finite is an input fault, the cycle still runs", "[monitor][faults]") {
   // Found by coverage: M3's tests gave bad time steps, never an infinite
   // stamp (NaN means "no stamp": the nominal cycle is used).
   Scene s = Parse(kTwoLink);
@@ -529,7 +529,7 @@ TEST_CASE("a time stamp that is not finite is an input fault; the cycle still ru
   CHECK_FALSE(next.Any(MonitorEventKind::kInputFault));
 }
 
-TEST_CASE("a value without a unit is printed bare; attaching an unknown object is refused", "[monitor][report]") {
+TEST_CASE("a value without a unit is printed bare, attaching an unknown object is refused", "[monitor][report]") {
   // Found by mutation analysis: no test printed a unitless value (a count),
   // and no test attached an object that does not exist.
   Scene s = Parse(kTwoLink);
