@@ -182,10 +182,13 @@ def prepare(log):
         for d in ("src", "include", "tests", "properties", "fuzz", "proofs", "scenarios", "docs", "bench", "scripts"):
             shutil.rmtree(os.path.join(TREE, d), ignore_errors=True)
     os.makedirs(TREE, exist_ok=True)
+    # Fresh modification times (copyfile, not copy2): a source older than an
+    # object left by an earlier run would otherwise not be rebuilt, and the
+    # mutants would be judged against a stale core. ccache keeps it cheap.
     for d in ("src", "include", "tests", "properties", "fuzz", "proofs", "scenarios", "docs", "bench", "scripts"):
-        shutil.copytree(os.path.join(ROOT, d), os.path.join(TREE, d))
+        shutil.copytree(os.path.join(ROOT, d), os.path.join(TREE, d), copy_function=shutil.copyfile)
     for f in ("CMakeLists.txt",):
-        shutil.copy(os.path.join(ROOT, f), os.path.join(TREE, f))
+        shutil.copyfile(os.path.join(ROOT, f), os.path.join(TREE, f))
     bdir = os.path.join(TREE, "build")
     cfg = ["cmake", "-S", TREE, "-B", bdir, "-G", "Ninja", "-DCMAKE_CXX_COMPILER_LAUNCHER=env;CCACHE_BASEDIR=" + TREE + ";ccache",
            "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=-O1", "-DOCTOGUARD_BUILD_ORACLE=OFF"]
@@ -238,7 +241,7 @@ def run_one(m, bdir, logdir, timeout=900):
     if status == "killed":
         with open(log, errors="replace") as lf:
             for line in lf:
-                mt = re.search(r"\d+/\d+ Test\s+#\d+: (.+?) \.+\*+\S", line)
+                mt = re.search(r"\d+/\d+ Test\s+#\d+: (.+?) \.{3,}.*?(Failed|Exception|Timeout|aborted|SEGFAULT)", line)
                 if mt:
                     killer = mt.group(1).strip()
                     break
