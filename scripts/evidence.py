@@ -47,7 +47,7 @@ def say(msg):
 
 def stage_mutation(r, prof, seed, shard):
     ms = mutation.all_mutants()
-    eq = mutation.equivalents()
+    eq = mutation.equivalents(ms)
     if prof["mutants"]:
         chosen = mutation.sample([m for m in ms if m["id"] not in eq], prof["mutants"], seed)
         selection = "a fixed sample of %d of the core's %d mutants (seed %d)" % (len(chosen), len(ms), seed)
@@ -213,10 +213,8 @@ def main():
         a.mutation_shard = (i - 1, n)
     except ValueError:
         ap.error("--mutation-shard must be I/N with 1 <= I <= N")
-    try:
-        reqdata = rq.load()
-    except (rq.RequirementError, OSError, ValueError) as e:
-        print("evidence: %s" % e, file=sys.stderr)
+    reqdata = rq.load_or_report("evidence")
+    if reqdata is None:
         return 2
     if a.verify:
         problems = bundle.verify(a.verify, reqdata)

@@ -16,10 +16,8 @@ def main():
     g.add_argument("--write", action="store_true")
     g.add_argument("--check", action="store_true")
     a = ap.parse_args()
-    try:
-        data = rq.load()
-    except (rq.RequirementError, OSError, ValueError) as e:
-        print("requirements: %s" % e, file=sys.stderr)
+    data = rq.load_or_report("requirements")
+    if data is None:
         return 2
     if a.write:
         with open(rq.PAGE, "w", encoding="utf-8") as f:

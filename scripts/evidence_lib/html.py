@@ -1,6 +1,8 @@
 """index.html: one self-contained page (inline CSS, inline SVG, no external
 resource) rendered with Jinja2 from evidence.json."""
+import json
 import os
+import re
 
 import jinja2
 from markupsafe import Markup
@@ -133,8 +135,6 @@ def render(ev, out):
 def write_results(bundle_dir, page, note=""):
     """Replaces the results section of docs/evidence.md (between its markers)
     with the figures of a bundle: the docs never carry a hand-kept number."""
-    import json
-    import re
     with open(os.path.join(bundle_dir, "evidence.json"), encoding="utf-8") as f:
         ev = json.load(f)
     with open(os.path.join(bundle_dir, "manifest.json"), encoding="utf-8") as f:

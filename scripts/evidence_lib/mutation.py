@@ -144,12 +144,14 @@ def all_mutants():
     return out
 
 
-def equivalents():
+def equivalents(mutants):
+    """The entries of docs/mutation-equivalent.toml that still match a mutant
+    of the current source (by id and line text)."""
     if not os.path.exists(EQUIVALENT):
         return {}
     with open(EQUIVALENT, "rb") as f:
         data = tomllib.load(f)
-    current = {m["id"]: m for m in all_mutants()}
+    current = {m["id"]: m for m in mutants}
     out = {}
     for e in data.get("mutant", []):
         m = current.get(e["id"])

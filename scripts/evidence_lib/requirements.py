@@ -44,6 +44,16 @@ def load(path=TOML):
     return data
 
 
+def load_or_report(prog):
+    """load() for a command line: None after printing the error as `prog: ...`."""
+    try:
+        return load()
+    except (RequirementError, OSError, ValueError) as e:
+        import sys
+        print("%s: %s" % (prog, e), file=sys.stderr)
+        return None
+
+
 def pattern(name):
     """A test-name pattern: '*' matches any text, everything else is literal."""
     return re.compile("^" + ".*".join(re.escape(p) for p in name.split("*")) + "$", re.S)

@@ -9,7 +9,6 @@ import platform
 import re
 import shutil
 import subprocess
-import sys
 import time
 
 import junitparser
@@ -507,13 +506,12 @@ def stage_mcdc(r, prof):
     full = [d for d in decisions if d["percent"] is not None and d["percent"] >= 100.0]
     measured = [d for d in decisions if d["percent"] is not None]
     functions = parse_function_report(r.log_text("llvm-cov-report-functions.log"))
-    pct = lambda a: 100.0 * a[1] / a[0] if a[0] else 100.0
-    return {"tool": version([cov, "--version"]) if rc is not None else "", "show_exit": rc,
-            "conditions": {"total": tot["mcdc"][0], "covered": tot["mcdc"][1], "percent": round(pct(tot["mcdc"]), 2)},
+    def ratio(a):
+        return {"total": a[0], "covered": a[1], "percent": round(100.0 * a[1] / a[0] if a[0] else 100.0, 2)}
+    return {"tool": version([cov, "--version"]), "show_exit": rc, "conditions": ratio(tot["mcdc"]),
             "decisions": {"total": len(measured), "fully_covered": len(full),
                           "percent": round(100.0 * len(full) / len(measured), 2) if measured else 100.0},
-            "clang_branch": {"total": tot["branches"][0], "covered": tot["branches"][1], "percent": round(pct(tot["branches"]), 2)},
-            "clang_line": {"total": tot["lines"][0], "covered": tot["lines"][1], "percent": round(pct(tot["lines"]), 2)},
+            "clang_branch": ratio(tot["branches"]), "clang_line": ratio(tot["lines"]),
             "files": files, "functions": functions, "decision_list": "coverage/mcdc-decisions.json",
             "uncovered_conditions": sum(len(d["uncovered"]) for d in decisions),
             "profiles": len(raws), "profiles_unreadable": unreadable}
