@@ -45,9 +45,9 @@ if(OCTOGUARD_SANITIZE)
   target_link_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
-# Structural coverage of the production core (scripts/evidence.py): only
-# octoguard_core is instrumented (src/core/CMakeLists.txt); every executable
-# links the runtime. gcov: g++ --coverage, read by gcovr (line, branch).
+# Structural coverage of the production code (scripts/evidence.py): only
+# octoguard_core and octoguard_io are instrumented
+# (octoguard_production_flags below); every executable links the runtime. gcov: g++ --coverage, read by gcovr (line, branch).
 # mcdc: clang 19's source-based coverage with MC/DC, read by llvm-cov-19.
 set(OCTOGUARD_COVERAGE "" CACHE STRING "Coverage instrumentation of the core: '', gcov or mcdc")
 if(OCTOGUARD_COVERAGE STREQUAL "gcov")
@@ -64,7 +64,28 @@ if(OCTOGUARD_BUILD_FUZZERS)
   target_link_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Flags of the production libraries (the kernel and the file formats).
+function(octoguard_production_flags target)
+  # Bit-reproducible results: no fused multiply-add contraction.
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
+  if(OCTOGUARD_COVERAGE STREQUAL "gcov")
+    target_compile_options(${target} PRIVATE --coverage)
+  elseif(OCTOGUARD_COVERAGE STREQUAL "mcdc")
+    target_compile_options(${target} PRIVATE -fprofile-instr-generate -fcoverage-mapping -fcoverage-mcdc)
+  endif()
+endfunction()
+
+# The kernel boundary (docs/architecture.md): a kernel file that includes a
+# file-format header, CGAL or anything outside the standard library and Eigen
+# fails the configure (and the test layout:kernel-boundary).
+include(tests/layout/kernel_boundary.cmake)
+octoguard_check_kernel_boundary("${PROJECT_SOURCE_DIR}" kernel_boundary_errors)
+if(kernel_boundary_errors)
+  message(FATAL_ERROR "The kernel boundary is broken (docs/architecture.md):\n${kernel_boundary_errors}")
+endif()
+
 add_subdirectory(src/core)
+add_subdirectory(src/io)
 if(OCTOGUARD_BUILD_ORACLE)
   add_subdirectory(src/oracle)
 endif()
@@ -86,16 +107,25 @@ if(OCTOGUARD_TOP_LEVEL AND OCTOGUARD_BUILD_TESTS)
   add_subdirectory(proofs)
 endif()
 
-# --- install / export: find_package(octoguard) gives octoguard::core --------
+# The target graph: the kernel links Eigen alone (and build-only flag
+# targets); nothing it links may be a file format, the oracle or CGAL.
+octoguard_check_kernel_links(octoguard_core kernel_link_errors)
+if(kernel_link_errors)
+  string(REPLACE ";" "\n" kernel_link_errors "${kernel_link_errors}")
+  message(FATAL_ERROR "The kernel links what it must not (docs/architecture.md):\n${kernel_link_errors}")
+endif()
+
+# --- install / export: find_package(octoguard) gives octoguard::core and ---
+# octoguard::io.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS octoguard_core EXPORT octoguardTargets
+install(TARGETS octoguard_core octoguard_io EXPORT octoguardTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/octoguard DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT octoguardTargets NAMESPACE octoguard:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/octoguard)
-configure_package_config_file(src/core/octoguardConfig.cmake.in
+configure_package_config_file(src/octoguardConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/octoguardConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/octoguard)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/octoguardConfigVersion.cmake

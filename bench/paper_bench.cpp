@@ -23,9 +23,9 @@
 #include <unistd.h>
 #include <vector>
 
-#include "octoguard/monitor.h"
-#include "octoguard/scene.h"
-#include "octoguard/trace.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/trace.h"
 #include "peer.h"
 #include "scenes.h"
 #include "support/counting_new.h"

@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "octoguard/monitor.h"
-#include "octoguard/scene.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/core/scene.h"
 
 namespace octoguard::bench {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "octoguard/scene.h"
-#include "octoguard/trace.h"
+#include "octoguard/core/scene.h"
+#include "octoguard/io/trace.h"
 
 namespace octoguard::bench {
 

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <optional>
 
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 #include "support/reference_geometry.h"
 
 using namespace octoguard;

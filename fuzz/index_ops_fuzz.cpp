@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "fuzz_check.h"
-#include "octoguard/index.h"
+#include "octoguard/core/index.h"
 
 using namespace octoguard;
 

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "fuzz_check.h"
-#include "octoguard/monitor.h"
-#include "octoguard/report.h"
-#include "octoguard/scene.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/report.h"
+#include "octoguard/io/scene_file.h"
 
 using namespace octoguard;
 

@@ -7,9 +7,9 @@
 #include <string_view>
 
 #include "fuzz_check.h"
-#include "octoguard/monitor.h"
-#include "octoguard/scene.h"
-#include "octoguard/trace.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/trace.h"
 
 using namespace octoguard;
 

@@ -6,7 +6,7 @@
 
 #include <ostream>
 
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 
 namespace octoguard {
 

@@ -1,5 +1,5 @@
 // Metamorphic and differential properties of the geometry (contracts G1-G7 in
-// include/octoguard/geometry.h). Each generator checks its own hit rate.
+// include/octoguard/core/geometry.h). Each generator checks its own hit rate.
 #include <catch2/catch.hpp>
 #include <rapidcheck/catch.h>
 
@@ -11,7 +11,7 @@
 
 #include "generators.h"
 #include "support/reference_geometry.h"
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 
 using namespace octoguard;
 

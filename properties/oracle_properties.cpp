@@ -32,8 +32,8 @@
 #include <vector>
 
 #include "generators.h"
-#include "octoguard/index.h"
-#include "octoguard/monitor.h"
+#include "octoguard/core/index.h"
+#include "octoguard/core/monitor.h"
 #include "case_file.h"
 #include "oracle.h"
 #include "support/random_world.h"

@@ -9,8 +9,9 @@ add_executable(octoguard_unit_tests
   index_test.cpp
   monitor_test.cpp
   hostile_test.cpp
+  compat_headers_test.cpp
 )
-target_link_libraries(octoguard_unit_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2
+target_link_libraries(octoguard_unit_tests PRIVATE octoguard::io octoguard_catch_main Catch2::Catch2
   nlohmann_json::nlohmann_json octoguard_warnings)
 target_include_directories(octoguard_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -38,7 +39,7 @@ endif()
 
 # Replaces global operator new: its own executable.
 add_executable(octoguard_alloc_tests alloc_test.cpp)
-target_link_libraries(octoguard_alloc_tests PRIVATE octoguard::core octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+target_link_libraries(octoguard_alloc_tests PRIVATE octoguard::io octoguard_catch_main Catch2::Catch2 octoguard_warnings)
 target_compile_definitions(octoguard_alloc_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(octoguard_alloc_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit
   FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
@@ -56,7 +57,7 @@ set_tests_properties(consumer:install PROPERTIES FIXTURES_SETUP consumer_install
 set_tests_properties(consumer:configure PROPERTIES FIXTURES_REQUIRED consumer_installed FIXTURES_SETUP consumer_configured LABELS consumer)
 set_tests_properties(consumer:build PROPERTIES FIXTURES_REQUIRED consumer_configured FIXTURES_SETUP consumer_built LABELS consumer)
 set_tests_properties(consumer:run PROPERTIES FIXTURES_REQUIRED consumer_built LABELS consumer
-  PASS_REGULAR_EXPRESSION "consumer: distance 1 m")
+  PASS_REGULAR_EXPRESSION "consumer: distance 1 m.*consumer: scene with 1 object\\(s\\), monitor ready")
 if(OCTOGUARD_SANITIZE)
   # The installed static library carries sanitizer objects; the consumer
   # would need the same flags. The consumer check runs in the plain build.
@@ -144,3 +145,22 @@ if(OCTOGUARD_DEBIAN_PYTHON)
 else()
   message(WARNING "/usr/bin/python3 not found: the evidence tests are not registered (scripts/setup.sh installs it)")
 endif()
+
+# The kernel boundary (docs/architecture.md): src/core and
+# include/octoguard/core include the standard library, Eigen and the kernel's
+# own headers only, and never throw. The negative control runs the same check
+# over a planted tree (tests/layout/planted) and passes only when it finds all
+# seven planted violations.
+add_test(NAME layout:kernel-boundary
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/kernel_boundary.cmake)
+add_test(NAME layout:kernel-boundary-catches-planted-violations
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layout/planted -DEXPECT=7
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/kernel_boundary.cmake)
+set_tests_properties(layout:kernel-boundary layout:kernel-boundary-catches-planted-violations PROPERTIES LABELS "unit;layout")
+# The target graph (checked at configure time in the top-level CMakeLists):
+# its negative control configures a planted graph with three forbidden links.
+add_test(NAME layout:target-graph-check-catches-planted-links
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/layout/links_planted
+          -B ${CMAKE_CURRENT_BINARY_DIR}/links_planted)
+set_tests_properties(layout:target-graph-check-catches-planted-links PROPERTIES LABELS "unit;layout"
+  PASS_REGULAR_EXPRESSION "the check found all 3 planted links")

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "octoguard/index.h"
+#include "octoguard/core/index.h"
 
 #include "support/counting_new.h"
 
@@ -76,9 +76,9 @@ TEST_CASE("X6: zero heap allocations over 10 000 steady-state steps, every strat
   }
 }
 
-#include "octoguard/monitor.h"
-#include "octoguard/scene.h"
-#include "octoguard/trace.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/trace.h"
 
 TEST_CASE("M1: zero heap allocations in Monitor::Step over a whole task", "[monitor][alloc]") {
   const std::string dir = std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/paper/";

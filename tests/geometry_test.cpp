@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 
 using namespace octoguard;
 

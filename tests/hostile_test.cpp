@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "octoguard/json.h"
-#include "octoguard/monitor.h"
-#include "octoguard/report.h"
-#include "octoguard/scene.h"
-#include "octoguard/trace.h"
+#include "octoguard/io/json.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/report.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/trace.h"
 
 using namespace octoguard;
 

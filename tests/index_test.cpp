@@ -11,9 +11,9 @@
 #include <set>
 #include <string>
 
-#include "../src/core/grid.h"
-#include "../src/core/octree.h"
-#include "octoguard/index.h"
+#include "../src/core/index/grid.h"
+#include "../src/core/index/octree.h"
+#include "octoguard/core/index.h"
 #include "support/random_world.h"
 
 using namespace octoguard;

@@ -7,10 +7,10 @@
 #include <random>
 #include <string>
 
-#include "octoguard/monitor.h"
-#include "octoguard/report.h"
-#include "octoguard/scene.h"
-#include "octoguard/trace.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/report.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/trace.h"
 
 using namespace octoguard;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <memory>
 
-#include "octoguard/index.h"
+#include "octoguard/core/index.h"
 
 #include "oracle.h"
 

@@ -1,4 +1,4 @@
-"""Mutation analysis of the production core (src/core, include/octoguard).
+"""Mutation analysis of the production code (src/core, src/io, include/octoguard).
 
 A small runner of our own (Debian packages no mutation tool for C++). It
 lists mutants by operator, each a one-token change at a file, line and
@@ -47,10 +47,14 @@ DECL_START = re.compile(r"^\s*(return|const|auto|static|constexpr|using|typedef|
                         r"namespace|if|for|while|switch|do|else)\b")
 
 
+# The production code: the kernel, the file formats and the public headers.
+PRODUCTION_DIRS = ("src/core", "src/io", "include/octoguard")
+
+
 def core_files():
-    files = sorted(os.path.relpath(p, ROOT) for d in ("src/core", "include/octoguard")
-                   for p in (os.path.join(ROOT, d, n) for n in os.listdir(os.path.join(ROOT, d)))
-                   if p.endswith((".cpp", ".h")))
+    files = sorted(os.path.relpath(os.path.join(top, n), ROOT)
+                   for d in PRODUCTION_DIRS for top, _, names in os.walk(os.path.join(ROOT, d))
+                   for n in names if n.endswith((".cpp", ".h")))
     return files
 
 

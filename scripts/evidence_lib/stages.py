@@ -358,7 +358,7 @@ def stage_proofs(r, prof):
 
 # --- stage: structural coverage ----------------------------------------------
 
-CORE_FILTERS = [r"src/core/", r"include/octoguard/"]
+CORE_FILTERS = [r"src/core/", r"src/io/", r"include/octoguard/"]
 # What the coverage, MC/DC and mutation builds need for the tests they run.
 SUITE_TARGETS = mutation.SUITE_TARGETS
 COVERAGE_CTEST = ["-L", "unit|fuzz|property|cli", "-E", "streaming-memory|reproduce"]
@@ -472,7 +472,7 @@ def stage_mcdc(r, prof):
         if os.path.exists(p):
             objs.append(p)
     objargs = [objs[0]] + [a for o in objs[1:] for a in ("-object", o)]
-    ign = ["-ignore-filename-regex", r"^(?!%s/(src/core|include/octoguard)/)" % re.escape(ROOT)]
+    ign = ["-ignore-filename-regex", r"^(?!%s/(src/core|src/io|include/octoguard)/)" % re.escape(ROOT)]
     cdir = os.path.join(r.out, "coverage")
     os.makedirs(cdir, exist_ok=True)
     summ = os.path.join(cdir, "llvm-cov-summary.json")

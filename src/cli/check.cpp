@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "commands.h"
-#include "octoguard/monitor.h"
-#include "octoguard/report.h"
-#include "octoguard/scene.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/report.h"
+#include "octoguard/io/scene_file.h"
 
 namespace octoguard::cli {
 

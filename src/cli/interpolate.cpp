@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "commands.h"
-#include "octoguard/monitor.h"
-#include "octoguard/scene.h"
-#include "octoguard/trace.h"
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/trace.h"
 
 namespace octoguard::cli {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "case_file.h"
 #include "commands.h"
-#include "octoguard/scene.h"
+#include "octoguard/io/scene_file.h"
 
 namespace octoguard::cli {
 namespace {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 
 namespace octoguard::cli {
 namespace {

@@ -8,7 +8,7 @@
 #include <memory>
 #include <sstream>
 
-#include "octoguard/json.h"
+#include "octoguard/io/json.h"
 #include "oracle.h"
 
 namespace octoguard::oracle {

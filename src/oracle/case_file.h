@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "octoguard/index.h"
-#include "octoguard/result.h"
+#include "octoguard/core/index.h"
+#include "octoguard/core/result.h"
 
 namespace octoguard::oracle {
 

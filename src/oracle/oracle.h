@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 
 namespace octoguard::oracle {
 

@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "octoguard/geometry.h"
-#include "octoguard/index.h"
+#include "octoguard/core/geometry.h"
+#include "octoguard/core/index.h"
 
 namespace octoguard::testing {
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 
 namespace octoguard::reference {
 

@@ -1,5 +1,5 @@
-// The safety monitor: see include/octoguard/monitor.h.
-#include "octoguard/monitor.h"
+// The safety monitor: see include/octoguard/core/monitor.h.
+#include "octoguard/core/monitor.h"
 
 #include <algorithm>
 #include <cmath>

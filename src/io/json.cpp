@@ -1,5 +1,5 @@
-// The strict JSON reader: see include/octoguard/json.h.
-#include "octoguard/json.h"
+// The strict JSON reader: see include/octoguard/io/json.h.
+#include "octoguard/io/json.h"
 
 #include <algorithm>
 #include <cctype>

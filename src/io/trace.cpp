@@ -1,5 +1,5 @@
-// The trace reader: see include/octoguard/trace.h and docs/formats.md.
-#include "octoguard/trace.h"
+// The trace reader: see include/octoguard/io/trace.h and docs/formats.md.
+#include "octoguard/io/trace.h"
 
 #include <cerrno>
 #include <charconv>

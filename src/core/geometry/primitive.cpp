@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 
 namespace octoguard {
 namespace {

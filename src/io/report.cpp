@@ -1,5 +1,5 @@
-// Event formatting: see include/octoguard/report.h.
-#include "octoguard/report.h"
+// Event formatting: see include/octoguard/io/report.h.
+#include "octoguard/io/report.h"
 
 #include <cstdio>
 

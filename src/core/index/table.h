@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "octoguard/geometry.h"
-#include "octoguard/index.h"
+#include "octoguard/core/geometry.h"
+#include "octoguard/core/index.h"
 
 namespace octoguard::detail {
 

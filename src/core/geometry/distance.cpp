@@ -19,7 +19,7 @@
 #include <array>
 #include <cmath>
 
-#include "octoguard/geometry.h"
+#include "octoguard/core/geometry.h"
 
 namespace octoguard {
 namespace {

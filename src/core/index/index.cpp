@@ -1,6 +1,6 @@
 // octoguard::Index: the strategies behind one interface, the shared narrow
 // phase, the speed-bound guard and the step report.
-#include "octoguard/index.h"
+#include "octoguard/core/index.h"
 
 #include <algorithm>
 #include <cmath>

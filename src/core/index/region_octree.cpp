@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "octoguard/index.h"
+#include "octoguard/core/index.h"
 
 namespace octoguard {
 namespace {

@@ -1,5 +1,5 @@
 // Forward kinematics and the speed bound of a serial arm.
-#include "octoguard/robot.h"
+#include "octoguard/core/robot.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,230 @@
+// The spatial index over extended primitives (paper, Section III): the
+// N-objects octree with its incremental update, and the paper's rivals behind
+// one interface, all with the same narrow phase and the same results.
+//
+// Extension rule (paper, Section III): a moving primitive is indexed extended
+// by the full safety buffer, a static one unextended. Two primitives are an
+// imminent collision when their extended shapes may overlap (MayBeWithin with
+// threshold 0) and they are not compatible. Static-static pairs never warn.
+//
+// Contracts (numbered; tests and properties carry the number):
+//   X1  Every strategy reports the same pairs as kNaive on the same input.
+//   X2  After every Step, Validate() holds: each leaf holds every primitive
+//       that certainly meets it (except primitives on the budget fallback,
+//       X7) and only primitives the conservative cell test accepts; no leaf
+//       above N unless at the minimum edge or dense (its children separated
+//       no pair of its members when it was last decided, or the node budget
+//       refused the split: the split rule, src/core/index/octree.cpp); no internal
+//       node whose subtree holds <= N distinct primitives; children tile
+//       their parent; location links and leaf lists agree.
+//   X3  Completeness: when no primitive is displaced by more than the minimum
+//       node edge in a step, the incremental update finds every leaf the
+//       primitive entered (proofs/octree-completeness.md).
+//   X4  A displacement beyond the minimum edge is reported as a speed-bound
+//       event and the primitive is fully re-inserted, so X1-X2 still hold.
+//   X5  Deterministic: the same inputs give the same report, in the same order
+//       (pairs sorted by (a, b)).
+//   X6  A steady-state Step performs no heap allocation (capacity is reserved
+//       at set-up; growth is counted in Counters::capacity_growths).
+//   X7  Bounded resources: the node pool never exceeds node_budget and the
+//       memberships never exceed entry_budget. A split the budget cannot pay
+//       for is refused (the leaf stays whole: still complete, X3 does not
+//       depend on the split rule); a primitive whose memberships the budget
+//       cannot hold is put on the fallback: every mover tests it, and it
+//       tests every primitive (naive), until a re-insertion succeeds. Both
+//       are reported as kBudget events; the report stays complete (X1).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "octoguard/core/geometry.h"
+#include "octoguard/core/result.h"
+
+namespace octoguard {
+
+using PrimId = std::int32_t;
+
+enum class Strategy : std::uint8_t {
+  kOctree,    ///< the paper's incremental update (UpdateObj / UpdateNbr)
+  kRebuild,   ///< rebuild the octree from scratch every step
+  kReinsert,  ///< delete and re-insert each moving primitive
+  kNaive,     ///< each moving primitive against every other primitive
+  kGrid,      ///< uniform G x G x G grid with the 26-neighbour rule
+};
+inline constexpr Strategy kAllStrategies[] = {Strategy::kOctree, Strategy::kRebuild, Strategy::kReinsert,
+                                              Strategy::kNaive, Strategy::kGrid};
+const char* ToString(Strategy s) noexcept;
+Result<Strategy> ParseStrategy(std::string_view name);
+
+enum class Mobility : std::uint8_t { kStatic, kMoving };
+
+/// Switches for the paper's optimizations (all on by default; the ablation
+/// in the benchmarks turns each off in turn). None changes the result.
+struct Optimizations {
+  bool redundant_test_elimination = true;  ///< each pair tested at most once per step
+  bool direction_filter = true;            ///< only neighbours the primitive reaches towards
+  bool inside_node_check = true;           ///< no neighbour search when inside one leaf
+  bool bbox_prefilter = true;              ///< bounding-box rejection before exact tests
+  /// A listed primitive whose extended shape is bit-for-bit the one of the
+  /// previous step (it was listed then too) is neither updated nor retested:
+  /// its pairs with other unchanged primitives are carried from that step's
+  /// report, which held them. Same report, less work when arms stand still.
+  bool carry_unchanged = true;
+};
+
+struct IndexConfig {
+  Strategy strategy = Strategy::kOctree;
+  Vec3 origin_m = Vec3::Constant(-4.0);  ///< root cube's low corner (dyadic)
+  double root_edge_m = 8.0;              ///< a power of two
+  double min_edge_m = 1.0 / 32.0;        ///< root_edge_m / 2^k; >= the largest displacement per step
+  int split_threshold = 10;              ///< N: a leaf holding more than N splits
+  int grid_cells = 16;                   ///< G, for Strategy::kGrid
+  double buffer_m = 0.0;                 ///< safety buffer added to moving primitives
+  Optimizations optimizations;
+  /// Test-only: with the guard off a displacement beyond the bound is neither
+  /// reported nor repaired (negative controls show completeness then fails).
+  bool speed_guard = true;
+  /// Test-only: with the fallback off, a primitive whose memberships the
+  /// budget could not hold is not tested against everything (X7's negative
+  /// control: completeness then fails).
+  bool budget_fallback = true;
+  /// Capacities reserved at set-up, so that a steady-state step allocates nothing.
+  int reserve_primitives = 256;
+  int reserve_nodes = 4096;
+  int reserve_entries = 16384;
+  int reserve_pairs = 4096;
+  /// Resource budget (X7): the most node slots and memberships the index may
+  /// hold; 0 means the reservation above (so the pools never grow).
+  int node_budget = 0;
+  int entry_budget = 0;
+};
+
+/// Work done, per step and in total.
+struct Counters {
+  std::uint64_t prim_node_tests = 0;   ///< primitive-versus-cell tests
+  std::uint64_t prim_prim_tests = 0;   ///< candidate pairs tested (bounding boxes, compatibility, narrow phase)
+  std::uint64_t bbox_rejections = 0;   ///< pair or cell tests rejected by bounding boxes
+  std::uint64_t neighbours = 0;        ///< neighbours retrieved
+  std::uint64_t splits = 0;
+  std::uint64_t merges = 0;
+  std::uint64_t reinsertions = 0;      ///< full re-insertions (guard, strategy)
+  std::uint64_t unchanged = 0;         ///< listed but unchanged: pairs carried (carry_unchanged)
+  std::uint64_t capacity_growths = 0;  ///< slow path: a reserved pool had to grow
+  std::uint64_t budget_refusals = 0;   ///< splits refused by the node or membership budget (X7)
+  std::uint64_t fallback_prims = 0;    ///< primitives on the naive fallback at the end of the step (X7)
+  void Add(const Counters& o) noexcept;
+};
+
+struct TreeStats {
+  int nodes = 0;
+  int leaves = 0;
+  int depth = 0;  ///< levels below the root
+  int empty_leaves = 0;
+  double mean_prims_per_nonempty_leaf = 0.0;
+  double mean_leaves_per_prim = 0.0;
+};
+
+/// An imminent collision: the extended shapes of a and b may overlap.
+struct PairHit {
+  PrimId a = -1, b = -1;     ///< a < b
+  double distance_m = 0.0;   ///< estimated distance between the extended shapes (<= 0 overlapping)
+  friend bool operator==(const PairHit&, const PairHit&) = default;
+};
+
+enum class EventKind : std::uint8_t {
+  kSpeedBound,        ///< displaced farther than the minimum node edge in one step
+  kOutsideWorkspace,  ///< not inside the root cube: the index cannot vouch for it
+  kBadInput,          ///< unknown id, non-finite or malformed shape (ignored, shape kept)
+  kBudget,            ///< the resource budget was reached (X7): id -1 a refused split, else a primitive on the fallback
+};
+const char* ToString(EventKind k) noexcept;
+
+struct IndexEvent {
+  EventKind kind = EventKind::kBadInput;
+  PrimId id = -1;
+  double value_m = 0.0;  ///< the displacement (speed bound)
+  double bound_m = 0.0;  ///< the bound it broke
+};
+
+/// A new shape for a moving primitive (unextended; the index extends it).
+struct Move {
+  PrimId id = -1;
+  Primitive shape;
+};
+
+/// The report of one step; the spans stay valid until the next Step.
+struct StepReport {
+  std::span<const PairHit> pairs;   ///< sorted by (a, b), no duplicates
+  std::span<const IndexEvent> events;
+  Counters counters;
+};
+
+class Index {
+ public:
+  /// @return the index or an error naming the bad configuration field.
+  static Result<Index> Create(const IndexConfig& config);
+  Index(Index&&) noexcept;
+  Index& operator=(Index&&) noexcept;
+  ~Index();
+
+  /// Set-up: adds a primitive (unextended). Rejects malformed shapes.
+  Result<PrimId> Add(const Primitive& shape, Mobility mobility);
+  /// Set-up: the pair never warns (e.g. consecutive links of one arm).
+  Result<bool> SetCompatible(PrimId a, PrimId b);
+  /// Removes a primitive from the index (its id is not reused).
+  Result<bool> Remove(PrimId id);
+  /// Set-up: changes N and rebuilds the structure.
+  Result<bool> SetSplitThreshold(int n);
+
+  /// One cycle: moves the given primitives, updates the index, and reports
+  /// every incompatible pair involving a moved primitive whose extended
+  /// shapes may overlap. Never throws; bad input becomes an event.
+  StepReport Step(std::span<const Move> moves) noexcept;
+
+  /// Expensive check of every invariant (X2); `why` gets the first failure.
+  [[nodiscard]] bool Validate(std::string* why = nullptr) const;
+
+  [[nodiscard]] TreeStats Stats() const;
+  /// A split was refused by the budget since the structure was last built,
+  /// or a primitive is on the fallback (X7).
+  [[nodiscard]] bool BudgetReached() const noexcept;
+  /// The primitive is on the budget fallback (X7): its location links are
+  /// incomplete and it is tested against every primitive.
+  [[nodiscard]] bool OnFallback(PrimId id) const;
+  /// Node slots the octree's pool holds now (<= the node budget).
+  [[nodiscard]] int NodePoolSize() const noexcept;
+  [[nodiscard]] const Counters& Totals() const noexcept;
+  [[nodiscard]] const IndexConfig& Config() const noexcept;
+  [[nodiscard]] int NumPrimitives() const noexcept;
+  /// The indexed (extended) shape.
+  [[nodiscard]] const Primitive& Shape(PrimId id) const;
+  [[nodiscard]] bool IsCompatible(PrimId a, PrimId b) const;
+  /// False once removed (ids are not reused).
+  [[nodiscard]] bool IsActive(PrimId id) const;
+  /// The cells (leaves or grid cells) holding the primitive: its location links.
+  [[nodiscard]] std::vector<Cell> LocationsOf(PrimId id) const;
+  /// Every leaf (or grid cell) with its members, for tests and the oracle.
+  [[nodiscard]] std::vector<std::pair<Cell, std::vector<PrimId>>> Leaves() const;
+
+  /// Test-only: the visit-mark counter, to exercise its wrap (the paper's
+  /// 32-bit counter wraps after 2^32 updates; ours is 64-bit).
+  void SetCheckCounterForTest(std::uint64_t value);
+
+ private:
+  struct Impl;
+  explicit Index(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The number of leaves a region octree over the same primitives would need
+/// at the given resolution (paper, Section V: about 30 000 at 1.2 in). A cell
+/// is full when inside one primitive, empty when it meets none, else split.
+std::int64_t RegionOctreeLeafCount(std::span<const Primitive> primitives, const Vec3& origin_m,
+                                   double root_edge_m, double resolution_m);
+
+}  // namespace octoguard

@@ -1,0 +1,115 @@
+// The safety monitor (the paper's system): each cycle takes the robots' joint
+// positions (and the poses of movable objects), runs forward kinematics,
+// updates the index and reports every imminent collision, speed-bound
+// violation and input fault.
+//
+// Contracts:
+//   M1  Step is noexcept and allocates nothing (after Create).
+//   M2  Deterministic: identical inputs give identical reports, byte for byte.
+//   M3  An input fault (NaN, a joint beyond its limits, a time step far from
+//       the cycle) is reported as loudly as a collision and never corrupts the
+//       index: a robot with a non-finite joint keeps its last pose.
+//   M4  Cycle 0 (the first Step) places everything; it performs no speed
+//       check (there is no previous sample).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "octoguard/core/index.h"
+#include "octoguard/core/result.h"
+#include "octoguard/core/robot.h"
+#include "octoguard/core/scene.h"
+
+namespace octoguard {
+
+enum class MonitorEventKind : std::uint8_t {
+  kImminentCollision,  ///< two incompatible primitives within the required clearance
+  kSpeedBound,         ///< a primitive moved faster than its robot's speed bound
+  kInputFault,         ///< NaN, a joint beyond its limits, a bad time step
+  kOutsideWorkspace,   ///< a moving primitive left the workspace cube
+  kIndexBudget,        ///< the index reached its resource budget; the check fell back to a complete, slower path
+};
+const char* ToString(MonitorEventKind k) noexcept;
+
+struct MonitorEvent {
+  MonitorEventKind kind = MonitorEventKind::kInputFault;
+  int a = -1, b = -1;        ///< primitives (Monitor::PrimitiveName), a < b for collisions
+  int joint = -1;            ///< joint (Monitor::JointNames) for joint faults
+  double distance_m = 0.0;   ///< collision: estimated distance between the unextended primitives
+  double clearance_m = 0.0;  ///< collision: the clearance required (sum of the buffers)
+  double value = 0.0;        ///< speed (m/s), joint value, or time step (s)
+  double bound = 0.0;        ///< the bound it broke
+  const char* detail = "";   ///< a static description
+  const char* unit = "";     ///< the unit of value and bound ("m/s", "m", "s", "rad"; "" for a count)
+};
+
+struct CycleReport {
+  std::uint64_t cycle = 0;
+  std::span<const MonitorEvent> events;  ///< valid until the next Step
+  Counters counters;
+  [[nodiscard]] bool Any(MonitorEventKind k) const noexcept {
+    for (const auto& e : events)
+      if (e.kind == k) return true;
+    return false;
+  }
+};
+
+struct ObjectPose {
+  int object = -1;             ///< index in the scene's objects
+  Pose X_WO = Pose::Identity();
+};
+
+struct MonitorOptions {
+  Strategy strategy = Strategy::kOctree;
+  Optimizations optimizations;
+  int grid_cells = 16;  ///< G, for Strategy::kGrid
+};
+
+/// The default resource budget for a scene of this many primitives
+/// (docs/formats.md, "Limits"): nodes 64 per primitive, memberships 256 per
+/// primitive, at least 4096 and 16384, at most 2^22 and 2^24.
+int DefaultNodeBudget(std::size_t primitives);
+int DefaultEntryBudget(std::size_t primitives);
+
+class Monitor {
+ public:
+  static constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
+
+  static Result<Monitor> Create(const Scene& scene, const MonitorOptions& options = {});
+  Monitor(Monitor&&) noexcept;
+  Monitor& operator=(Monitor&&) noexcept;
+  ~Monitor();
+
+  /// One cycle. q holds every joint in JointNames() order.
+  CycleReport Step(std::span<const double> q, std::span<const ObjectPose> poses = {},
+                   double time_s = kNoTime) noexcept;
+
+  /// Attaches a movable object to a link (it keeps its current relative pose)
+  /// and makes them compatible; Detach leaves it where it is.
+  Result<bool> Attach(const std::string& object, const std::string& robot, const std::string& link);
+  Result<bool> Detach(const std::string& object);
+
+  [[nodiscard]] const std::vector<std::string>& JointNames() const noexcept;
+  [[nodiscard]] const std::vector<std::string>& PrimitiveNames() const noexcept;
+  [[nodiscard]] const std::string& PrimitiveName(int id) const;
+  /// Movable objects (name, scene object index), for traces.
+  [[nodiscard]] std::vector<std::pair<std::string, int>> MovableObjects() const;
+  [[nodiscard]] const SafetyBudget& Budget() const noexcept;
+  [[nodiscard]] const Index& index() const noexcept;
+  /// The current world-frame shape (unextended) of a primitive.
+  [[nodiscard]] const Primitive& ShapeOf(int id) const;
+  /// The current pose of a robot's link (robot and link indices of the scene).
+  [[nodiscard]] const Pose& LinkPose(int robot, int link) const;
+
+ private:
+  struct Impl;
+  explicit Monitor(std::unique_ptr<Impl>);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace octoguard

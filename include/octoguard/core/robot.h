@@ -1,0 +1,78 @@
+// Serial robot arms with URDF semantics: each joint has an origin (xyz,
+// roll-pitch-yaw) in its parent link's frame, an axis in its own frame,
+// position limits and a velocity limit; the child link's frame is the joint
+// frame moved by the joint (X_WC = X_WP * X_PJ * motion(q)).
+//
+// Contracts:
+//   K1  Forward: X_WL[0] = X_WB and X_WL[i+1] = X_WL[i] * X_PJ[i] * M_i(q_i),
+//       M a rotation of q about the axis (revolute) or a translation of q
+//       along it (prismatic).
+//   K2  SpeedBound: no point of any link primitive moves faster than the bound
+//       when every |dq_i/dt| <= its velocity limit and q stays in its limits
+//       (proof in docs/safety-buffer.md; tested by finite differences).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "octoguard/core/geometry.h"
+
+namespace octoguard {
+
+using Pose = Eigen::Isometry3d;
+
+/// X from xyz (m) and roll-pitch-yaw (rad), URDF convention:
+/// R = Rz(yaw) * Ry(pitch) * Rx(roll).
+Pose PoseFromXyzRpy(const Vec3& xyz_m, const Vec3& rpy_rad);
+
+enum class JointType : std::uint8_t { kRevolute, kPrismatic };
+
+struct JointSpec {
+  std::string name;
+  JointType type = JointType::kRevolute;
+  Pose X_PJ = Pose::Identity();  ///< joint origin in the parent link's frame
+  Vec3 axis_J = Vec3::UnitZ();   ///< unit axis in the joint frame
+  double lower = -M_PI, upper = M_PI;  ///< rad or m
+  double velocity = 1.0;         ///< rad/s or m/s
+};
+
+struct LinkPrimitive {
+  std::string name;    ///< full name, e.g. "left/link6"
+  Primitive shape_L;   ///< in the link's frame
+};
+
+struct LinkSpec {
+  std::string name;
+  std::vector<LinkPrimitive> primitives;
+};
+
+/// links[0] is fixed to the base; joints[i] moves links[i + 1] relative to links[i].
+struct RobotSpec {
+  std::string name;
+  Pose X_WB = Pose::Identity();
+  std::vector<LinkSpec> links;
+  std::vector<JointSpec> joints;
+  double max_speed_mps = 0.0;  ///< given bound; 0 means derive it (K2)
+};
+
+/// K1. @pre q.size() == joints.size(), X_WL.size() == links.size(). No allocation.
+void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> X_WL) noexcept;
+
+/// The primitive given in frame L, expressed in W.
+Primitive Transformed(const Primitive& p_L, const Pose& X_WL) noexcept;
+
+/// R_i for each joint: an upper bound of the distance from joint i's origin
+/// to any point of the links it moves (prismatic joints: 0, they add their
+/// velocity directly). A joint-space velocity dq then moves no point faster
+/// than sum_i |dq_i| R_i (revolute) + sum_i |dq_i| (prismatic).
+std::vector<double> JointReach(const RobotSpec& robot, std::span<const std::pair<int, Primitive>> attached_L = {});
+
+/// K2: the largest speed of any point of the robot's link primitives
+/// (and of the extra primitives attached to links, if given), from the joint
+/// velocity limits and the chain's geometry.
+double DerivedSpeedBound(const RobotSpec& robot,
+                         std::span<const std::pair<int, Primitive>> attached_L = {});
+
+}  // namespace octoguard

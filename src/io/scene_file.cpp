@@ -1,0 +1,451 @@
+// The scene file reader (docs/formats.md): see include/octoguard/io/scene_file.h.
+#include "octoguard/io/scene_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "octoguard/io/json.h"
+
+namespace octoguard {
+
+Result<std::string> ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path + ": cannot open the file"};
+  // Read at most one byte past the limit: a larger file is refused without
+  // being held (a pipe or a growing file included).
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxDocumentBytes)
+      return Error{path + ": the file is larger than " + std::to_string(kMaxDocumentBytes >> 20) +
+                   " MiB, the limit for a scene or case file (docs/formats.md, \"Limits\")"};
+  }
+  if (in.bad()) return Error{path + ": read error"};
+  return text;
+}
+
+namespace {
+
+using json::Value;
+using T = Value::Type;
+
+using json::Reader;
+
+constexpr double kMaxLength = 100.0;  // m: anything larger is not a workstation
+constexpr const char* kMetres = "lengths are in metres";
+constexpr const char* kRadians = "angles are in radians (is it in degrees?)";
+constexpr const char* kSeconds = "times are in seconds (is it in milliseconds?)";
+
+// Optional field helpers: `fn` runs only when the key is there.
+#define OG_TRY(var, expr)                \
+  auto var##_r = (expr);                 \
+  if (!var##_r) return var##_r.error();  \
+  auto var = std::move(var##_r).value()
+
+Result<Pose> ReadPose(const Reader& r, const std::string& path, const Value& v) {
+  if (auto e = r.Object(path, v, {"xyz_m", "rpy_rad"})) return *e;
+  Vec3 xyz = Vec3::Zero(), rpy = Vec3::Zero();
+  if (const Value* x = v.Find("xyz_m")) {
+    OG_TRY(p, r.Vector(path + ".xyz_m", *x, -kMaxLength, kMaxLength, kMetres));
+    xyz = p;
+  }
+  if (const Value* x = v.Find("rpy_rad")) {
+    OG_TRY(p, r.Vector(path + ".rpy_rad", *x, -2 * M_PI, 2 * M_PI, kRadians));
+    rpy = p;
+  }
+  return PoseFromXyzRpy(xyz, rpy);
+}
+
+Result<Primitive> ReadPrimitive(const Reader& r, const std::string& path, const Value& v, bool named) {
+  if (named) {
+    if (auto e = r.Object(path, v, {"name", "type", "center_m", "a_m", "b_m", "rpy_rad", "half_extents_m", "radius_m"}))
+      return *e;
+  } else if (auto e = r.Object(path, v, {"type", "center_m", "a_m", "b_m", "rpy_rad", "half_extents_m", "radius_m"})) {
+    return *e;
+  }
+  OG_TRY(tv, r.Field(path, v, "type"));
+  OG_TRY(type, r.String(path + ".type", *tv));
+  double radius = 0.0;
+  if (const Value* x = v.Find("radius_m")) {
+    OG_TRY(rad, r.Number(path + ".radius_m", *x, 0.0, 10.0, "a radius is in metres and at most 10 m"));
+    radius = rad;
+  }
+  const auto forbid = [&](std::initializer_list<const char*> keys) -> std::optional<Error> {
+    for (const char* k : keys)
+      if (const Value* x = v.Find(k)) return r.Err(path + "." + k, *x, "\"" + std::string(k) + "\" does not apply to a " + type);
+    return std::nullopt;
+  };
+  Result<Primitive> out = Error{""};
+  if (type == "sphere") {
+    if (auto e = forbid({"a_m", "b_m", "rpy_rad", "half_extents_m"})) return *e;
+    OG_TRY(cv, r.Field(path, v, "center_m"));
+    OG_TRY(c, r.Vector(path + ".center_m", *cv, -kMaxLength, kMaxLength, kMetres));
+    out = Primitive::Sphere(c, radius);
+  } else if (type == "capsule") {
+    if (auto e = forbid({"center_m", "rpy_rad", "half_extents_m"})) return *e;
+    OG_TRY(av, r.Field(path, v, "a_m"));
+    OG_TRY(bv, r.Field(path, v, "b_m"));
+    OG_TRY(a, r.Vector(path + ".a_m", *av, -kMaxLength, kMaxLength, kMetres));
+    OG_TRY(b, r.Vector(path + ".b_m", *bv, -kMaxLength, kMaxLength, kMetres));
+    out = Primitive::Capsule(a, b, radius);
+  } else if (type == "box") {
+    if (auto e = forbid({"a_m", "b_m"})) return *e;
+    OG_TRY(hv, r.Field(path, v, "half_extents_m"));
+    OG_TRY(h, r.Vector(path + ".half_extents_m", *hv, 0.0, kMaxLength, "half-extents are in metres and >= 0"));
+    Vec3 c = Vec3::Zero(), rpy = Vec3::Zero();
+    if (const Value* x = v.Find("center_m")) {
+      OG_TRY(cc, r.Vector(path + ".center_m", *x, -kMaxLength, kMaxLength, kMetres));
+      c = cc;
+    }
+    if (const Value* x = v.Find("rpy_rad")) {
+      OG_TRY(rr, r.Vector(path + ".rpy_rad", *x, -2 * M_PI, 2 * M_PI, kRadians));
+      rpy = rr;
+    }
+    out = Primitive::Box(c, PoseFromXyzRpy(Vec3::Zero(), rpy).linear(), h, radius);
+  } else {
+    return r.Err(path + ".type", *tv, "unknown primitive type \"" + type + "\" (expected sphere, capsule or box)");
+  }
+  if (!out) return r.Err(path, v, out.error().message);
+  return out;
+}
+
+// One function per section of the file (docs/formats.md). Each returns the
+// first located error of its section, or nothing; the messages are pinned by
+// the tests.
+class SceneReader {
+ public:
+  SceneReader(const Reader& r, Scene* s) : r_(r), s_(*s) {}
+
+  std::optional<Error> Format(const Value& root) {
+    if (const Value* f = root.Find("format")) {
+      OG_TRY(fmt, r_.String("format", *f));
+      if (fmt != "octoguard-scene/1")
+        return r_.Err("format", *f, "unsupported format \"" + fmt + "\" (expected \"octoguard-scene/1\")");
+    }
+    return std::nullopt;
+  }
+
+  std::optional<Error> Workspace(const Value& root) {
+    OG_TRY(ws, r_.Field("scene", root, "workspace"));
+    if (auto e = r_.Object("workspace", *ws, {"origin_m", "edge_m"})) return *e;
+    OG_TRY(ov, r_.Field("workspace", *ws, "origin_m"));
+    OG_TRY(origin, r_.Vector("workspace.origin_m", *ov, -1000, 1000, kMetres));
+    OG_TRY(ev, r_.Field("workspace", *ws, "edge_m"));
+    OG_TRY(edge, r_.Number("workspace.edge_m", *ev, 1e-3, 1000, kMetres));
+    s_.origin_m = origin;
+    s_.edge_m = edge;
+    s_.lines.emplace_back("workspace.origin_m", ov->line);
+    s_.lines.emplace_back("workspace.edge_m", ev->line);
+    return std::nullopt;
+  }
+
+  std::optional<Error> Octree(const Value& root) {
+    const Value* oc = root.Find("octree");
+    if (!oc) return std::nullopt;
+    if (auto e = r_.Object("octree", *oc, {"split_threshold", "min_edge_m", "node_budget", "entry_budget"})) return *e;
+    if (const Value* n = oc->Find("split_threshold")) {
+      OG_TRY(nn, r_.Integer("octree.split_threshold", *n, 1, 10000, "N is a count of primitives"));
+      s_.split_threshold = static_cast<int>(nn);
+      s_.lines.emplace_back("octree.split_threshold", n->line);
+    }
+    if (const Value* m = oc->Find("min_edge_m")) {
+      OG_TRY(me, r_.Number("octree.min_edge_m", *m, 1e-6, 1000, kMetres));
+      s_.min_edge_m = me;
+      s_.lines.emplace_back("octree.min_edge_m", m->line);
+    }
+    if (const Value* nb = oc->Find("node_budget")) {
+      OG_TRY(x, r_.Integer("octree.node_budget", *nb, 1, std::int64_t{1} << 24, "a count of octree nodes"));
+      s_.node_budget = static_cast<int>(x);
+      s_.lines.emplace_back("octree.node_budget", nb->line);
+    }
+    if (const Value* eb = oc->Find("entry_budget")) {
+      OG_TRY(x, r_.Integer("octree.entry_budget", *eb, 1, std::int64_t{1} << 26, "a count of memberships"));
+      s_.entry_budget = static_cast<int>(x);
+      s_.lines.emplace_back("octree.entry_budget", eb->line);
+    }
+    return std::nullopt;
+  }
+
+  std::optional<Error> TimingSection(const Value& root) {
+    OG_TRY(tv, r_.Field("scene", root, "timing"));
+    if (auto e = r_.Object("timing", *tv, {"cycle_s", "latency_s", "stop_issue_s", "braking_s", "position_uncertainty_m",
+                                           "time_tolerance"}))
+      return *e;
+    OG_TRY(cv, r_.Field("timing", *tv, "cycle_s"));
+    OG_TRY(cycle, r_.Number("timing.cycle_s", *cv, 1e-5, 10, kSeconds));
+    s_.timing.cycle_s = cycle;
+    s_.lines.emplace_back("timing.cycle_s", cv->line);
+    const auto opt = [&](const char* key, double hi, const char* hint, double* out) -> std::optional<Error> {
+      if (const Value* x = tv->Find(key)) {
+        auto n = r_.Number(std::string("timing.") + key, *x, 0, hi, hint);
+        if (!n) return n.error();
+        *out = n.value();
+      }
+      return std::nullopt;
+    };
+    if (auto e = opt("latency_s", 10, kSeconds, &s_.timing.latency_s)) return *e;
+    if (auto e = opt("stop_issue_s", 10, kSeconds, &s_.timing.stop_issue_s)) return *e;
+    if (auto e = opt("braking_s", 10, kSeconds, &s_.timing.braking_s)) return *e;
+    if (auto e = opt("position_uncertainty_m", 1, "metres, at most 1", &s_.timing.position_uncertainty_m)) return *e;
+    if (auto e = opt("time_tolerance", 10, "a share of the cycle", &s_.timing.time_tolerance)) return *e;
+    return std::nullopt;
+  }
+
+  std::optional<Error> Buffer(const Value& root) {
+    if (const Value* b = root.Find("buffer_m")) {
+      OG_TRY(buf, r_.Number("buffer_m", *b, 0, 10, "a safety buffer is in metres and at most 10 m"));
+      s_.buffer_m = buf;
+    }
+    return std::nullopt;
+  }
+
+  std::optional<Error> Robots(const Value& root) {
+    const Value* robots = root.Find("robots");
+    if (!robots) return std::nullopt;
+    if (robots->type != T::kArray) return r_.Err("robots", *robots, "expected an array");
+    for (std::size_t ri = 0; ri < robots->array.size(); ++ri)
+      if (auto e = Robot("robots[" + std::to_string(ri) + "]", robots->array[ri])) return *e;
+    return std::nullopt;
+  }
+
+  std::optional<Error> Objects(const Value& root) {
+    const Value* objects = root.Find("objects");
+    if (!objects) return std::nullopt;
+    if (objects->type != T::kArray) return r_.Err("objects", *objects, "expected an array");
+    for (std::size_t oi = 0; oi < objects->array.size(); ++oi)
+      if (auto e = Object("objects[" + std::to_string(oi) + "]", objects->array[oi])) return *e;
+    return std::nullopt;
+  }
+
+  std::optional<Error> Attachments(const Value& root) {
+    const Value* at = root.Find("attachments");
+    if (!at) return std::nullopt;
+    if (at->type != T::kArray) return r_.Err("attachments", *at, "expected an array");
+    for (std::size_t ai = 0; ai < at->array.size(); ++ai)
+      if (auto e = AttachmentEntry("attachments[" + std::to_string(ai) + "]", at->array[ai])) return *e;
+    return std::nullopt;
+  }
+
+  std::optional<Error> Compatible(const Value& root) {
+    const Value* cp = root.Find("compatible");
+    if (!cp) return std::nullopt;
+    if (cp->type != T::kArray) return r_.Err("compatible", *cp, "expected an array of [name, name] pairs");
+    for (std::size_t ci = 0; ci < cp->array.size(); ++ci) {
+      const Value& c = cp->array[ci];
+      const std::string pp = "compatible[" + std::to_string(ci) + "]";
+      if (c.type != T::kArray || c.array.size() != 2) return r_.Err(pp, c, "expected a pair [name, name]");
+      OG_TRY(a, r_.String(pp + "[0]", c.array[0]));
+      OG_TRY(b, r_.String(pp + "[1]", c.array[1]));
+      for (int k = 0; k < 2; ++k) {
+        const std::string& n = k == 0 ? a : b;
+        if (!names_.count(n))
+          return r_.Err(pp + "[" + std::to_string(k) + "]", c.array[k], "no primitive named \"" + n + "\"");
+      }
+      s_.compatible.emplace_back(a, b);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  // Every primitive name is unique across robots and objects.
+  std::optional<Error> Unique(const std::string& path, const Value& v, const std::string& name) {
+    if (!names_.insert(name).second) return r_.Err(path, v, "duplicate name \"" + name + "\"");
+    return std::nullopt;
+  }
+
+  std::optional<Error> Robot(const std::string& rp, const Value& rv) {
+    if (auto e = r_.Object(rp, rv, {"name", "base", "max_speed_mps", "links", "joints"})) return *e;
+    RobotSpec robot;
+    OG_TRY(nv, r_.Field(rp, rv, "name"));
+    OG_TRY(name, r_.Name(rp + ".name", *nv, "/,"));
+    if (!robot_names_.insert(name).second) return r_.Err(rp + ".name", *nv, "duplicate robot name \"" + name + "\"");
+    robot.name = name;
+    if (const Value* b = rv.Find("base")) {
+      OG_TRY(X, ReadPose(r_, rp + ".base", *b));
+      robot.X_WB = X;
+    }
+    if (const Value* sp = rv.Find("max_speed_mps")) {
+      OG_TRY(v, r_.Number(rp + ".max_speed_mps", *sp, 1e-6, 20, "a speed is in m/s and at most 20 m/s"));
+      robot.max_speed_mps = v;
+    }
+    OG_TRY(lv, r_.Field(rp, rv, "links"));
+    if (lv->type != T::kArray || lv->array.empty()) return r_.Err(rp + ".links", *lv, "expected a non-empty array of links");
+    for (std::size_t li = 0; li < lv->array.size(); ++li)
+      if (auto e = Link(rp + ".links[" + std::to_string(li) + "]", lv->array[li], &robot)) return *e;
+    OG_TRY(jv, r_.Field(rp, rv, "joints"));
+    if (jv->type != T::kArray) return r_.Err(rp + ".joints", *jv, "expected an array");
+    if (jv->array.size() + 1 != robot.links.size())
+      return r_.Err(rp + ".joints", *jv,
+                    "a serial chain of " + std::to_string(robot.links.size()) + " links needs " +
+                        std::to_string(robot.links.size() - 1) + " joints, got " + std::to_string(jv->array.size()));
+    std::set<std::string> jnames;
+    for (std::size_t ji = 0; ji < jv->array.size(); ++ji)
+      if (auto e = Joint(rp + ".joints[" + std::to_string(ji) + "]", jv->array[ji], ji, &jnames, &robot)) return *e;
+    s_.robots.push_back(std::move(robot));
+    return std::nullopt;
+  }
+
+  std::optional<Error> Link(const std::string& lp, const Value& l, RobotSpec* robot) {
+    if (auto e = r_.Object(lp, l, {"name", "primitives"})) return *e;
+    LinkSpec link;
+    OG_TRY(lnv, r_.Field(lp, l, "name"));
+    OG_TRY(lname, r_.Name(lp + ".name", *lnv, "/"));
+    link.name = lname;
+    if (const Value* pv = l.Find("primitives")) {
+      if (pv->type != T::kArray) return r_.Err(lp + ".primitives", *pv, "expected an array");
+      for (std::size_t pi = 0; pi < pv->array.size(); ++pi) {
+        const std::string pp = lp + ".primitives[" + std::to_string(pi) + "]";
+        OG_TRY(prim, ReadPrimitive(r_, pp, pv->array[pi], true));
+        std::string full = robot->name + "/" + link.name;
+        if (const Value* pn = pv->array[pi].Find("name")) {
+          OG_TRY(pname, r_.Name(pp + ".name", *pn));
+          full += "/" + pname;
+        } else if (pv->array.size() > 1) {
+          full += "/" + std::to_string(pi);
+        }
+        if (auto e = Unique(pp, pv->array[pi], full)) return *e;
+        link.primitives.push_back({full, prim});
+      }
+    }
+    robot->links.push_back(std::move(link));
+    return std::nullopt;
+  }
+
+  // Joint ji joins links[ji] to links[ji + 1].
+  std::optional<Error> Joint(const std::string& jp, const Value& j, std::size_t ji, std::set<std::string>* jnames,
+                             RobotSpec* robot) {
+    if (auto e = r_.Object(jp, j, {"name", "type", "parent", "child", "origin", "axis", "lower", "upper", "velocity"}))
+      return *e;
+    JointSpec js;
+    OG_TRY(jn, r_.Field(jp, j, "name"));
+    OG_TRY(jname, r_.Name(jp + ".name", *jn, ","));
+    if (!jnames->insert(jname).second) return r_.Err(jp + ".name", *jn, "duplicate joint name \"" + jname + "\"");
+    js.name = jname;
+    OG_TRY(jt, r_.Field(jp, j, "type"));
+    OG_TRY(jtype, r_.String(jp + ".type", *jt));
+    if (jtype == "revolute") js.type = JointType::kRevolute;
+    else if (jtype == "prismatic") js.type = JointType::kPrismatic;
+    else return r_.Err(jp + ".type", *jt, "unknown joint type \"" + jtype + "\" (expected revolute or prismatic)");
+    OG_TRY(pv, r_.Field(jp, j, "parent"));
+    OG_TRY(parent, r_.String(jp + ".parent", *pv));
+    OG_TRY(cv, r_.Field(jp, j, "child"));
+    OG_TRY(child, r_.String(jp + ".child", *cv));
+    if (parent != robot->links[ji].name)
+      return r_.Err(jp + ".parent", *pv, "expected \"" + robot->links[ji].name + "\" (joint i joins links[i] to links[i+1])");
+    if (child != robot->links[ji + 1].name)
+      return r_.Err(jp + ".child", *cv, "expected \"" + robot->links[ji + 1].name + "\" (joint i joins links[i] to links[i+1])");
+    if (const Value* o = j.Find("origin")) {
+      OG_TRY(X, ReadPose(r_, jp + ".origin", *o));
+      js.X_PJ = X;
+    }
+    OG_TRY(av, r_.Field(jp, j, "axis"));
+    OG_TRY(axis, r_.Vector(jp + ".axis", *av, -1e3, 1e3, nullptr));
+    if (axis.norm() < 1e-9) return r_.Err(jp + ".axis", *av, "the axis must not be zero");
+    js.axis_J = axis.normalized();
+    const bool rev = js.type == JointType::kRevolute;
+    const double lim = rev ? 4 * M_PI : kMaxLength;
+    const char* lh = rev ? "revolute limits are in radians (is it in degrees?)" : "prismatic limits are in metres";
+    OG_TRY(lov, r_.Field(jp, j, "lower"));
+    OG_TRY(lo, r_.Number(jp + ".lower", *lov, -lim, lim, lh));
+    OG_TRY(upv, r_.Field(jp, j, "upper"));
+    OG_TRY(up, r_.Number(jp + ".upper", *upv, -lim, lim, lh));
+    if (lo > up) return r_.Err(jp + ".upper", *upv, "upper limit " + Num(up) + " is below lower limit " + Num(lo));
+    OG_TRY(vv, r_.Field(jp, j, "velocity"));
+    OG_TRY(vel, r_.Number(jp + ".velocity", *vv, 1e-9, rev ? 50.0 : 20.0,
+                          rev ? "rad/s, at most 50 (is it in degrees per second?)" : "m/s, at most 20"));
+    js.lower = lo;
+    js.upper = up;
+    js.velocity = vel;
+    robot->joints.push_back(std::move(js));
+    return std::nullopt;
+  }
+
+  std::optional<Error> Object(const std::string& op, const Value& o) {
+    if (auto e = r_.Object(op, o, {"name", "pose", "movable", "max_speed_mps", "shape"})) return *e;
+    SceneObject obj;
+    OG_TRY(nv, r_.Field(op, o, "name"));
+    OG_TRY(name, r_.Name(op + ".name", *nv, ","));
+    if (auto e = Unique(op + ".name", *nv, name)) return *e;
+    obj.name = name;
+    if (const Value* p = o.Find("pose")) {
+      OG_TRY(X, ReadPose(r_, op + ".pose", *p));
+      obj.X_WO = X;
+    }
+    if (const Value* m = o.Find("movable")) {
+      if (m->type != T::kBool) return r_.Err(op + ".movable", *m, "expected true or false");
+      obj.movable = m->boolean;
+    }
+    if (const Value* sp = o.Find("max_speed_mps")) {
+      OG_TRY(v, r_.Number(op + ".max_speed_mps", *sp, 0, 20, "a speed is in m/s and at most 20 m/s"));
+      obj.max_speed_mps = v;
+    }
+    OG_TRY(sv, r_.Field(op, o, "shape"));
+    OG_TRY(shape, ReadPrimitive(r_, op + ".shape", *sv, false));
+    obj.shape_O = shape;
+    s_.objects.push_back(std::move(obj));
+    return std::nullopt;
+  }
+
+  std::optional<Error> AttachmentEntry(const std::string& ap, const Value& a) {
+    if (auto e = r_.Object(ap, a, {"object", "robot", "link"})) return *e;
+    OG_TRY(objv, r_.Field(ap, a, "object"));
+    OG_TRY(obj, r_.String(ap + ".object", *objv));
+    OG_TRY(rv, r_.Field(ap, a, "robot"));
+    OG_TRY(rob, r_.String(ap + ".robot", *rv));
+    OG_TRY(lv, r_.Field(ap, a, "link"));
+    OG_TRY(link, r_.String(ap + ".link", *lv));
+    const auto it = std::find_if(s_.objects.begin(), s_.objects.end(), [&](const SceneObject& o) { return o.name == obj; });
+    if (it == s_.objects.end()) return r_.Err(ap + ".object", *objv, "no object named \"" + obj + "\"");
+    it->movable = true;  // an attached object moves with its link
+    const auto rit = std::find_if(s_.robots.begin(), s_.robots.end(), [&](const RobotSpec& q) { return q.name == rob; });
+    if (rit == s_.robots.end()) return r_.Err(ap + ".robot", *rv, "no robot named \"" + rob + "\"");
+    if (std::none_of(rit->links.begin(), rit->links.end(), [&](const LinkSpec& l) { return l.name == link; }))
+      return r_.Err(ap + ".link", *lv, "robot \"" + rob + "\" has no link named \"" + link + "\"");
+    s_.attachments.push_back({obj, rob, link});
+    return std::nullopt;
+  }
+
+  const Reader& r_;
+  Scene& s_;
+  std::set<std::string> names_;
+  std::set<std::string> robot_names_;
+};
+
+}  // namespace
+
+Result<Scene> ParseScene(std::string_view text, const std::string& source) {
+  auto doc = json::Parse(text);
+  if (!doc) return Error{source + ": " + doc.error().message};
+  const Value& root = doc.value();
+  const Reader r(source);
+  Scene s;
+  s.source = source;
+  if (auto e = r.Object("scene", root, {"format", "workspace", "octree", "timing", "buffer_m", "robots", "objects",
+                                        "attachments", "compatible"}))
+    return *e;
+  // The sections in the order of the file format; each stops at its first error.
+  SceneReader sr(r, &s);
+  if (auto e = sr.Format(root)) return *e;
+  if (auto e = sr.Workspace(root)) return *e;
+  if (auto e = sr.Octree(root)) return *e;
+  if (auto e = sr.TimingSection(root)) return *e;
+  if (auto e = sr.Buffer(root)) return *e;
+  if (auto e = sr.Robots(root)) return *e;
+  if (auto e = sr.Objects(root)) return *e;
+  if (auto e = sr.Attachments(root)) return *e;
+  if (auto e = sr.Compatible(root)) return *e;
+  return s;
+}
+
+Result<Scene> LoadScene(const std::string& path) {
+  auto text = ReadFile(path);
+  if (!text) return text.error();
+  return ParseScene(text.value(), path);
+}
+
+}  // namespace octoguard

@@ -1,0 +1,3 @@
+// Beside planted.cpp: allowed.
+#pragma once
+#include <cstdint>
