@@ -17,7 +17,7 @@ PACKAGES=(
   python3                # benchmark shares, campaign script
   libfcl-dev libbullet-dev  # benchmark peers (optional at build time; never in the library)
   gnuplot-nox valgrind   # benchmark plots and the instruction profile
-  libz3-dev z3           # machine-checked proof obligations
+  libz3-dev z3 cvc5      # machine-checked proof obligations (proofs/README.md)
   gcovr                  # coverage
   time                   # GNU time: peak memory in the benchmark (scripts/bench_memory.py)
   # The evidence bundle (scripts/evidence.py, docs/evidence.md):

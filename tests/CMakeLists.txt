@@ -164,3 +164,30 @@ add_test(NAME layout:target-graph-check-catches-planted-links
           -B ${CMAKE_CURRENT_BINARY_DIR}/links_planted)
 set_tests_properties(layout:target-graph-check-catches-planted-links PROPERTIES LABELS "unit;layout"
   PASS_REGULAR_EXPRESSION "the check found all 3 planted links")
+
+# The bounded exhaustive check of the real octree (proofs/README.md): the quick
+# bound in the default run; the large bound is a campaign
+# (scripts/exhaustive.sh). The negative control plants a bug in the update
+# (edge and corner neighbours skipped) and passes only when the check catches
+# it, prints the smallest failing world and writes it as a case file, which
+# `octoguard reproduce` must find diverging.
+add_executable(octoguard_exhaustive exhaustive_check.cpp)
+target_link_libraries(octoguard_exhaustive PRIVATE octoguard::core octoguard_warnings)
+if(TARGET octoguard_oracle)
+  target_link_libraries(octoguard_exhaustive PRIVATE octoguard::oracle)
+  target_compile_definitions(octoguard_exhaustive PRIVATE OCTOGUARD_HAVE_ORACLE=1)
+endif()
+add_test(NAME exhaustive:quick COMMAND octoguard_exhaustive --bound quick)
+set_tests_properties(exhaustive:quick PROPERTIES LABELS exhaustive TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "exhaustive: passed" FAIL_REGULAR_EXPRESSION "FAILED|INCOMPLETE")
+add_test(NAME exhaustive:negative:planted-bug-is-caught
+  COMMAND octoguard_exhaustive --bound quick --planted --case-out ${CMAKE_CURRENT_BINARY_DIR}/exhaustive-planted.json)
+set_tests_properties(exhaustive:negative:planted-bug-is-caught PROPERTIES LABELS exhaustive TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "negative control caught")
+if(TARGET octoguard_oracle AND TARGET octoguard_cli)
+  set_tests_properties(exhaustive:negative:planted-bug-is-caught PROPERTIES FIXTURES_SETUP exhaustive_case)
+  add_test(NAME exhaustive:negative:the-smallest-case-reproduces
+    COMMAND octoguard_cli reproduce ${CMAKE_CURRENT_BINARY_DIR}/exhaustive-planted.json)
+  set_tests_properties(exhaustive:negative:the-smallest-case-reproduces PROPERTIES LABELS exhaustive
+    FIXTURES_REQUIRED exhaustive_case PASS_REGULAR_EXPRESSION "diverge")
+endif()

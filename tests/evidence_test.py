@@ -44,7 +44,8 @@ def synthetic(seed=1, cases=10):
             fuzz[t] = {"executions": 100 * cases, "exec_per_s": 10.0, "seconds": 10.0 * cases, "corpus": 5, "coverage": 50,
                        "features": 80, "findings": [], "status": "pass", "message": ""}
         for o in r.get("proofs", []):
-            proofs[o] = {"name": o, "file": "proofs/%s.smt2" % o, "expected": "unsat", "result": "unsat"}
+            proofs[o] = {"name": o, "file": "proofs/%s.smt2" % o, "prover": "z3", "queries": 1, "expected": "unsat",
+                         "result": "unsat"}
     ev = {"schema_version": 1, "commit": "0" * 40, "dirty": False, "profile": "quick", "made": "2026-12-16T00:00:00+00:00",
           "seed": seed, "machines": [{"cpu": "test cpu", "cores": 2, "memory_bytes": 1 << 30, "os": "test"}],
           "stages": {"tests": {"status": "pass", "seconds": 1.0, "message": ""}},
@@ -52,7 +53,8 @@ def synthetic(seed=1, cases=10):
           "properties": {"seeds": [seed], "properties": props,
                          "negative_controls": [{"name": "negative P0 (a planted bug)", "falsified": True, "after_cases": 3,
                                                 "shrinks": 1}]},
-          "fuzz": {"targets": fuzz}, "proofs": {"z3": "Z3 version test", "obligations": list(proofs.values())}}
+          "fuzz": {"targets": fuzz}, "proofs": {"z3": "Z3 version test", "cvc5": "cvc5 version test",
+                                                     "obligations": list(proofs.values())}}
     return ev
 
 

@@ -1,8 +1,11 @@
 // Hand-computed cases for every core pair, the predicates and the factories.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "octoguard/core/geometry.h"
 
@@ -324,4 +327,88 @@ TEST_CASE("cell test: the cheap decisions never contradict the certified test", 
   // Passes the edge (1, 1, z) at 0.5/sqrt2 - r = 0.0536 m: the axis core x z separates.
   CHECK_FALSE(MayIntersectCell(C(Vec3(2.5, 0, 0.5), Vec3(0, 2.5, 0.5), 0.3), unit));
   CHECK_FALSE(MayIntersectCell(S(1.5, 1.5, 1.5, 0.8), unit));                        // sphere off the corner
+}
+
+// Assumptions A-DISP and A-DISP-ERR of proofs/displacement_lemma.smt2 and
+// proofs/guard_margin.smt2: Displacement returns the largest core-vertex
+// displacement plus the radius change, within 1e-15 relative plus
+// kDisplacementAbsError * L absolute (L the largest coordinate magnitude),
+// and it bounds the distance from every point of the new shape to its
+// partner in the old one (same parameter, offset min(r, r') w).
+TEST_CASE("A-DISP Displacement is the largest core-vertex displacement plus the radius change, and bounds every point",
+          "[geometry][proof]") {
+  std::mt19937_64 rng(16122026);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto vec = [&](double s) -> Vec3 { return Vec3(u(rng), u(rng), u(rng)) * s; };
+  const auto rot = [&] { return Eigen::AngleAxisd(3.2 * u(rng), vec(1).normalized()).toRotationMatrix(); };
+  const double L = 8.0;  // coordinates in [-8, 8]
+  int checked = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    const int kind = trial % 3;
+    const double scale = trial % 4 == 0 ? 1e-6 : (trial % 4 == 1 ? 1e-3 : 0.1);  // small steps too
+    const Vec3 c = vec(L - 1);
+    const double r = 0.2 * (u(rng) + 1), r2 = std::max(0.0, r + scale * u(rng));
+    Primitive from, to;
+    if (kind == 0) {
+      from = Primitive::Sphere(c, r).value();
+      to = Primitive::Sphere(c + vec(scale), r2).value();
+    } else if (kind == 1) {
+      const Vec3 d = vec(0.5);
+      from = Primitive::Capsule(c, c + d, r).value();
+      to = Primitive::Capsule(c + vec(scale), c + d + vec(scale), r2).value();
+    } else {
+      const Vec3 h = (vec(0.3).cwiseAbs().array() + 0.01).matrix();
+      const Mat3 R = rot();
+      const Mat3 dR = Eigen::AngleAxisd(scale * u(rng), vec(1).normalized()).toRotationMatrix();
+      const Mat3 R2 = dR * R;
+      auto f = Primitive::Box(c, R, h, r), t2 = Primitive::Box(c + vec(scale), R2, h, r2);
+      INFO((f.ok() ? std::string() : f.error().message) << (t2.ok() ? std::string() : t2.error().message));
+      REQUIRE((f.ok() && t2.ok()));
+      from = f.value();
+      to = t2.value();
+    }
+    const double got = Displacement(from, to);
+    // The reference in long double, from the definition.
+    using LV = Eigen::Matrix<long double, 3, 1>;
+    const auto verts = [](const Primitive& p) {
+      std::vector<LV> v;
+      const LV a = p.a.cast<long double>(), b = p.b.cast<long double>();
+      const Eigen::Matrix<long double, 3, 3> R = p.R.cast<long double>();
+      if (p.kind == CoreKind::kPoint) v.push_back(a);
+      if (p.kind == CoreKind::kSegment) {
+        v.push_back(a);
+        v.push_back(b);
+      }
+      if (p.kind == CoreKind::kBox)
+        for (int i = 0; i < 8; ++i) {
+          const LV s((i & 1) ? p.half[0] : -p.half[0], (i & 2) ? p.half[1] : -p.half[1], (i & 4) ? p.half[2] : -p.half[2]);
+          const LV x = a + R * s;
+          v.push_back(x);
+        }
+      return v;
+    };
+    const auto vf = verts(from), vt = verts(to);
+    long double ref = 0;
+    for (std::size_t i = 0; i < vf.size(); ++i) ref = std::max(ref, (vt[i] - vf[i]).norm());
+    ref += std::fabs(static_cast<long double>(to.radius) - static_cast<long double>(from.radius));
+    INFO("trial " << trial << " kind " << kind << " computed " << got << " reference " << static_cast<double>(ref));
+    REQUIRE(std::fabs(static_cast<long double>(got) - ref) <= 1e-15L * ref + static_cast<long double>(kDisplacementAbsError * L));
+    // Every sampled point of the new shape is within the displacement of its partner.
+    for (int k = 0; k < 20; ++k) {
+      Vec3 w = vec(1);
+      if (w.norm() > 1) w.normalize();
+      const double t = 0.5 * (u(rng) + 1);
+      const Vec3 uu = vec(1);
+      const auto core = [&](const Primitive& p) -> Vec3 {
+        if (p.kind == CoreKind::kPoint) return p.a;
+        if (p.kind == CoreKind::kSegment) return p.a + t * (p.b - p.a);
+        return p.a + p.R * uu.cwiseProduct(p.half);
+      };
+      const Vec3 y2 = core(to) + to.radius * w;
+      const Vec3 y1 = core(from) + std::min(from.radius, to.radius) * w;
+      REQUIRE((y2 - y1).norm() <= got + 1e-12);
+      ++checked;
+    }
+  }
+  CHECK(checked == 120000);
 }

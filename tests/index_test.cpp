@@ -484,6 +484,9 @@ void DifferentialRun(std::uint64_t seed, int steps, double step_scale, long* tot
       c.optimizations.bbox_prefilter = rng() % 2;
       c.optimizations.carry_unchanged = rng() % 2;
     }
+    // The paying split rule (d) in one world in four (no rng draw: the other
+    // worlds stay as they were).
+    c.optimizations.split_must_pay = !budget && seed % 4 == 2;
     if (budget) {
       c.node_budget = node_budget;
       c.entry_budget = entry_budget;
@@ -796,4 +799,56 @@ TEST_CASE("region octree leaf count", "[index][region]") {
   const Primitive s = Sph(0.5, 0.5, 0.5, 0.1);
   CHECK(RegionOctreeLeafCount({&s, 1}, Vec3::Zero(), 2, 1) == 8);  // one mixed child at the resolution
   CHECK(RegionOctreeLeafCount({&s, 1}, Vec3::Zero(), 2, 0.5) == 15);
+}
+
+// Assumption A-GRID of proofs/grid_gap_lemma.smt2, theorem_case_split.smt2,
+// inside_node_tiling.smt2 and dyadic_grid_and_min_edge.smt2: every leaf is a
+// dyadic cell of the root whose edge is a power-of-two multiple (>= 1) of the
+// minimum edge and whose low corner is a multiple of its own edge from the
+// origin; the leaves tile the root (their volumes add up to its volume).
+TEST_CASE("A-GRID every leaf of the octree lies on the dyadic grid of the minimum edge", "[index][octree][proof]") {
+  std::mt19937_64 rng(20261216);
+  int leaves_checked = 0;
+  for (int world = 0; world < 40; ++world) {
+    IndexConfig c = SmallConfig(Strategy::kOctree, 1 + world % 4);
+    c.origin_m = Vec3(-4, -2, 0);
+    c.min_edge_m = world % 2 ? 0.25 : 0.5;
+    c.optimizations.direction_filter = world % 3 != 0;
+    c.optimizations.inside_node_check = world % 5 != 0;
+    auto ix = Index::Create(c).value();
+    std::vector<Primitive> shapes;
+    for (int i = 0; i < 12; ++i) {
+      const Vec3 p = c.origin_m + Vec3(testing::D(rng, 0.5, 7.5), testing::D(rng, 0.5, 7.5), testing::D(rng, 0.5, 7.5));
+      shapes.push_back(Sph(p.x(), p.y(), p.z(), testing::D(rng, 0, 0.4)));
+      REQUIRE(ix.Add(shapes.back(), Mobility::kMoving).ok());
+    }
+    for (int step = 0; step < 30; ++step) {
+      std::vector<Move> moves;
+      for (int i = 0; i < 12; ++i) {
+        shapes[i] = testing::Step(rng, shapes[i], 0.9 * c.min_edge_m, 0.0);
+        const Vec3 lo = c.origin_m + Vec3::Constant(0.5), hi = c.origin_m + Vec3::Constant(7.5);
+        shapes[i].a = shapes[i].a.cwiseMax(lo).cwiseMin(hi);
+        shapes[i].b = shapes[i].a;
+        moves.push_back({i, shapes[i]});
+      }
+      (void)ix.Step(moves);
+      double volume = 0;
+      for (const auto& [cell, members] : ix.Leaves()) {
+        const double k = cell.edge / c.min_edge_m;
+        INFO("world " << world << " step " << step << " leaf at " << cell.lo.transpose() << " edge " << cell.edge);
+        REQUIRE(k >= 1);
+        REQUIRE(std::exp2(std::round(std::log2(k))) == k);  // a power of two
+        for (int a = 0; a < 3; ++a) {
+          const double q = (cell.lo[a] - c.origin_m[a]) / cell.edge;
+          REQUIRE(q == std::floor(q));  // dyadic: a multiple of its own edge (hence of e)
+          REQUIRE(q >= 0);
+          REQUIRE(cell.lo[a] + cell.edge <= c.origin_m[a] + c.root_edge_m);
+        }
+        volume += cell.edge * cell.edge * cell.edge;
+        ++leaves_checked;
+      }
+      REQUIRE(volume == c.root_edge_m * c.root_edge_m * c.root_edge_m);  // exact: dyadic volumes
+    }
+  }
+  CHECK(leaves_checked > 10000);
 }

@@ -127,12 +127,12 @@ def tool_versions():
         "g++": version(["g++", "--version"]), "clang++ (libFuzzer)": version(["clang++", "--version"]),
         "clang++-19 (MC/DC)": version(["clang++-19", "--version"]), "llvm-cov-19": version(["llvm-cov-19", "--version"]),
         "cmake": version(["cmake", "--version"]), "ninja": version(["ninja", "--version"]),
-        "ctest": version(["ctest", "--version"]), "z3": version(["z3", "--version"]),
+        "ctest": version(["ctest", "--version"]), "z3": version(["z3", "--version"]), "cvc5": version(["cvc5", "--version"]),
         "gcovr": version(["gcovr", "--version"]), "python3": version([PY, "--version"]),
         "chromium": version(["chromium", "--version"]),
     }
     for pkg in ("libeigen3-dev", "libcgal-dev", "libgmp-dev", "libmpfr-dev", "librapidcheck-dev", "catch2",
-                "nlohmann-json3-dev", "libcli11-dev", "libfcl-dev", "libbullet-dev", "libbenchmark-dev", "libz3-dev",
+                "nlohmann-json3-dev", "libcli11-dev", "libfcl-dev", "libbullet-dev", "libbenchmark-dev", "libz3-dev", "cvc5",
                 "libclang-rt-14-dev", "clang-19", "llvm-19", "python3-jsonschema", "python3-junitparser", "python3-jinja2"):
         v["deb:" + pkg] = dpkg_version(pkg)
     return v
@@ -183,6 +183,35 @@ def parse_junit(path):
     return cases
 
 
+EXHAUSTIVE_COUNTS = re.compile(
+    r"exhaustive: (\d+) worlds x (\d+) configurations = (\d+) runs, (\d+) distinct octree states, (\d+) moves within "
+    r"the bound and (\d+) at or beyond it \((\d+) steps")
+
+
+def exhaustive_counts(junit):
+    """The counts the bounded exhaustive check printed (proofs/README.md), from
+    the test output the JUnit file keeps: the quick bound, and whether the
+    planted bug was caught and where."""
+    out = {}
+    xml = junitparser.JUnitXml.fromfile(junit)
+    suites = [xml] if isinstance(xml, junitparser.TestSuite) else list(xml)
+    for s in suites:
+        for c in s:
+            if not c.name.startswith("exhaustive:"):
+                continue
+            text = c.system_out or ""
+            m = EXHAUSTIVE_COUNTS.search(text)
+            entry = {"test": c.name, "passed": not any(isinstance(x, (junitparser.Failure, junitparser.Error)) for x in c.result)}
+            if m:
+                keys = ("worlds", "configurations", "runs", "states", "moves_within", "moves_beyond", "steps")
+                entry.update({k: int(v) for k, v in zip(keys, m.groups())})
+            f = re.search(r"exhaustive: FAILED: (.*)", text)
+            if f:
+                entry["first_failure"] = f.group(1).strip()
+            out[c.name.split(":", 1)[1]] = entry
+    return out
+
+
 def stage_tests(r, prof):
     need("ctest")
     build(r, "release")
@@ -197,6 +226,7 @@ def stage_tests(r, prof):
     res = bundle.summarize_tests(cases)
     res["ctest_exit"] = rc if isinstance(rc, int) else -1
     res["junit"] = "tests/junit.xml"
+    res["exhaustive"] = exhaustive_counts(junit)
     if rc != 0 and res["failed"] == 0:
         raise StageError("ctest exited %s but no test is marked failed (logs/ctest.log)" % rc)
     return res
@@ -335,8 +365,16 @@ def stage_fuzz(r, prof, seed):
 
 # --- stage: proof obligations ------------------------------------------------
 
+def prover_of(path):
+    """The prover a query file asks for: its first line "; prover: cvc5", else z3."""
+    with open(path, encoding="utf-8") as f:
+        first = f.readline()
+    return "cvc5" if re.match(r"^;\s*prover:\s*cvc5", first) else "z3"
+
+
 def stage_proofs(r, prof):
-    z3 = need("z3")
+    provers = {"z3": need("z3"), "cvc5": need("cvc5")}
+    args = {"z3": ["-T:120"], "cvc5": ["--incremental", "--tlimit-per=120000"]}
     obls = []
     files = [(f, "unsat") for f in sorted(glob.glob(os.path.join(ROOT, "proofs", "*.smt2")))]
     files += [(f, "sat") for f in sorted(glob.glob(os.path.join(ROOT, "proofs", "negative", "*.smt2")))]
@@ -344,16 +382,26 @@ def stage_proofs(r, prof):
         name = os.path.splitext(os.path.basename(f))[0]
         if expected == "sat":
             name = "negative:" + name
-        log = "z3-%s.log" % name.replace(":", "-")
+        prover = prover_of(f)
+        log = "%s-%s.log" % (prover, name.replace(":", "-"))
         t0 = time.time()
-        r.run([z3, "-T:120", f], log, check=False)
+        r.run([provers[prover], *args[prover], f], log, check=False)
         lines = [l.strip() for l in r.log_text(log).splitlines() if l.strip()]
-        result = next((l for l in lines if l in ("sat", "unsat", "unknown", "timeout")), "error")
-        obls.append({"name": name, "file": os.path.relpath(f, ROOT), "expected": expected, "result": result,
-                     "seconds": round(time.time() - t0, 2), "log": "logs/" + log})
+        results = [l for l in lines if l in ("sat", "unsat", "unknown", "timeout")]
+        # Every query of the file must give the expected answer; an error line
+        # (a query that did not run) makes the file an error.
+        if any(l.startswith("(error") for l in lines) or not results:
+            result = "error"
+        elif all(x == expected for x in results):
+            result = expected
+        else:
+            result = next(x for x in results if x != expected)
+        obls.append({"name": name, "file": os.path.relpath(f, ROOT), "prover": prover, "queries": len(results),
+                     "expected": expected, "result": result, "seconds": round(time.time() - t0, 2), "log": "logs/" + log})
     if not obls:
         raise StageError("no proof obligation found under proofs/")
-    return {"z3": version([z3, "--version"]), "obligations": obls}
+    return {"z3": version([provers["z3"], "--version"]), "cvc5": version([provers["cvc5"], "--version"]),
+            "obligations": obls}
 
 
 # --- stage: structural coverage ----------------------------------------------

@@ -136,6 +136,19 @@ std::string WriteCase(const Case& c) {
     << ", \"speed_guard\": " << (c.config.speed_guard ? "true" : "false");
   if (c.config.node_budget > 0) o << ", \"node_budget\": " << c.config.node_budget;
   if (c.config.entry_budget > 0) o << ", \"entry_budget\": " << c.config.entry_budget;
+  // Written only when not the default, so older case files read the same.
+  const Optimizations& op = c.config.optimizations;
+  const Optimizations def;
+  if (op.redundant_test_elimination != def.redundant_test_elimination || op.direction_filter != def.direction_filter ||
+      op.inside_node_check != def.inside_node_check || op.bbox_prefilter != def.bbox_prefilter ||
+      op.carry_unchanged != def.carry_unchanged || op.split_must_pay != def.split_must_pay) {
+    const auto b = [](bool x) { return x ? "true" : "false"; };
+    o << ", \"optimizations\": {\"redundant_test_elimination\": " << b(op.redundant_test_elimination)
+      << ", \"direction_filter\": " << b(op.direction_filter) << ", \"inside_node_check\": " << b(op.inside_node_check)
+      << ", \"bbox_prefilter\": " << b(op.bbox_prefilter) << ", \"carry_unchanged\": " << b(op.carry_unchanged)
+      << ", \"split_must_pay\": " << b(op.split_must_pay) << "}";
+  }
+  if (c.config.planted_skip_diagonal_neighbours) o << ", \"planted_skip_diagonal_neighbours\": true";
   o << "},\n  \"primitives\": [";
   for (std::size_t i = 0; i < c.prims.size(); ++i)
     o << (i ? ",\n    " : "\n    ") << "{\"moving\": " << (c.prims[i].second ? "true" : "false")
@@ -180,7 +193,8 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
   }
   OG_CASE_TRY(cf, r.Field("case", root, "config"));
   if (auto e = r.Object("config", *cf, {"strategy", "origin_m", "root_edge_m", "min_edge_m", "split_threshold", "buffer_m",
-                                         "speed_guard", "node_budget", "entry_budget"}))
+                                         "speed_guard", "node_budget", "entry_budget", "optimizations",
+                                         "planted_skip_diagonal_neighbours"}))
     return *e;
   if (const Value* st = cf->Find("strategy")) {
     OG_CASE_TRY(name, r.String("config.strategy", *st));
@@ -207,6 +221,27 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
   if (const Value* g = cf->Find("speed_guard")) {
     OG_CASE_TRY(guard, r.Bool("config.speed_guard", *g));
     c.config.speed_guard = guard;
+  }
+  if (const Value* ov = cf->Find("optimizations")) {
+    Optimizations& op = c.config.optimizations;
+    const std::pair<const char*, bool*> flags[] = {{"redundant_test_elimination", &op.redundant_test_elimination},
+                                                   {"direction_filter", &op.direction_filter},
+                                                   {"inside_node_check", &op.inside_node_check},
+                                                   {"bbox_prefilter", &op.bbox_prefilter},
+                                                   {"carry_unchanged", &op.carry_unchanged},
+                                                   {"split_must_pay", &op.split_must_pay}};
+    if (auto e = r.Object("config.optimizations", *ov, {"redundant_test_elimination", "direction_filter", "inside_node_check",
+                                                        "bbox_prefilter", "carry_unchanged", "split_must_pay"}))
+      return *e;
+    for (const auto& [key, out] : flags)
+      if (const Value* f = ov->Find(key)) {
+        OG_CASE_TRY(x, r.Bool(std::string("config.optimizations.") + key, *f));
+        *out = x;
+      }
+  }
+  if (const Value* pb = cf->Find("planted_skip_diagonal_neighbours")) {
+    OG_CASE_TRY(x, r.Bool("config.planted_skip_diagonal_neighbours", *pb));
+    c.config.planted_skip_diagonal_neighbours = x;
   }
   for (const auto& [key, out] : {std::pair{"node_budget", &c.config.node_budget}, std::pair{"entry_budget", &c.config.entry_budget}})
     if (const Value* b = cf->Find(key)) {

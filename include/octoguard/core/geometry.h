@@ -144,6 +144,12 @@ struct Proximity {
 /// norm over an affine map, the vertices bound every point (see
 /// proofs/octree-completeness.md).
 [[nodiscard]] double Displacement(const Primitive& from, const Primitive& to) noexcept;
+/// The rounding of `Displacement` for shapes whose coordinates are at most L
+/// in magnitude: at most 1e-15 of the value plus kDisplacementAbsError * L
+/// (64 units of 2^-53: the box vertices are rounded absolutely, and the
+/// roundings of two poses do not cancel). Checked by unit:A-DISP ...; used by
+/// the speed guard (GuardBound, proofs/guard_margin.smt2).
+inline constexpr double kDisplacementAbsError = 64.0 * 0x1p-53;
 
 /// Conservative primitive-versus-cell test: false only if the primitive
 /// (core swept by its radius) certainly does not meet the closed cell (G7).

@@ -75,6 +75,12 @@ struct Optimizations {
   /// its pairs with other unchanged primitives are carried from that step's
   /// report, which held them. Same report, less work when arms stand still.
   bool carry_unchanged = true;
+  /// The split rule also asks that a split pay: fewer candidate pairs plus
+  /// memberships after it than before (docs/architecture.md, rule (d)), so
+  /// that a large primitive among small ones is not copied into every child
+  /// down to the minimum edge. Off by default while its effect on every
+  /// workload is measured (docs/benchmarks.md, "Users' cells with overlaps").
+  bool split_must_pay = false;
 };
 
 struct IndexConfig {
@@ -93,6 +99,11 @@ struct IndexConfig {
   /// budget could not hold is not tested against everything (X7's negative
   /// control: completeness then fails).
   bool budget_fallback = true;
+  /// Test-only, a planted bug: the octree's update visits the 6 face
+  /// neighbours only and skips the 20 edge and corner directions. The
+  /// negative control of the bounded exhaustive check (proofs/README.md)
+  /// shows that the check catches it. Never set outside that control.
+  bool planted_skip_diagonal_neighbours = false;
   /// Capacities reserved at set-up, so that a steady-state step allocates nothing.
   int reserve_primitives = 256;
   int reserve_nodes = 4096;
@@ -150,6 +161,12 @@ struct IndexEvent {
   double value_m = 0.0;  ///< the displacement (speed bound)
   double bound_m = 0.0;  ///< the bound it broke
 };
+
+/// The speed guard's bound on a computed displacement (X4): the minimum edge
+/// less a relative 1e-12 and kDisplacementAbsError * L. A computed value at
+/// or below it means the exact displacement is at most the minimum edge
+/// (proofs/guard_margin.smt2).
+[[nodiscard]] double GuardBound(const IndexConfig& config) noexcept;
 
 /// A new shape for a moving primitive (unextended; the index extends it).
 struct Move {

@@ -241,6 +241,7 @@ Result<Index> Index::Create(const IndexConfig& c) {
   impl->max_depth = static_cast<int>(std::lround(std::log2(ratio)));
   impl->table.counters = &impl->step;
   impl->table.opt = c.optimizations;
+  impl->table.planted_skip_diagonal = c.planted_skip_diagonal_neighbours;
   impl->table.prims.reserve(c.reserve_primitives);
   impl->pairs.reserve(c.reserve_pairs);
   impl->prev_pairs.reserve(c.reserve_pairs);
@@ -326,6 +327,22 @@ Result<bool> Index::SetSplitThreshold(int n) {
   return true;
 }
 
+namespace {
+// The guard's bound for cells of `edge` (the octree's minimum edge, the grid's cell).
+double GuardBoundFor(double edge, const IndexConfig& c) noexcept {
+  // The computed displacement is within 1e-15 of the exact one relative to
+  // itself plus kDisplacementAbsError * L absolute, L the largest coordinate
+  // magnitude in the root (the rounding of the box vertices does not cancel
+  // between the two poses). Passing this bound implies an exact displacement
+  // of at most the minimum edge (proofs/guard_margin.smt2).
+  double L = 0.0;
+  for (int k = 0; k < 3; ++k) L = std::max({L, std::abs(c.origin_m[k]), std::abs(c.origin_m[k] + c.root_edge_m)});
+  return edge * (1.0 - 1e-12) - kDisplacementAbsError * L;
+}
+}  // namespace
+
+double GuardBound(const IndexConfig& c) noexcept { return GuardBoundFor(c.min_edge_m, c); }
+
 StepReport Index::Step(std::span<const Move> moves) noexcept {
   Impl& s = *impl_;
   ++s.step_no;
@@ -335,7 +352,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
   const bool may_carry = s.cfg.optimizations.carry_unchanged && s.step_no - 1 > s.invalidated_at;
   s.events.clear();
   s.movers.clear();
-  const double bound = s.cfg.min_edge_m * (1.0 - 1e-12);
+  const double bound = GuardBound(s.cfg);
 
   // 1. New shapes, with the input checks and the speed-bound guard.
   for (const Move& mv : moves) {
@@ -421,7 +438,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     case Strategy::kNaive:
       for (const auto& mv : s.movers) commit(mv);
       break;
-    case Strategy::kGrid: incremental(s.grid, s.grid.cell_edge() * (1.0 - 1e-12)); break;
+    case Strategy::kGrid: incremental(s.grid, GuardBoundFor(s.grid.cell_edge(), s.cfg)); break;
   }
   if (!s.table.overflowed.empty()) s.CompactOverflowed();
   s.step.fallback_prims = s.table.overflowed.size();

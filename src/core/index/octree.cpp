@@ -152,9 +152,22 @@ bool Octree::WouldSplit(const Cell& cell) const {
   int d = 0;
   for (int m = 1; m < 256; ++m)
     if (present[m]) distinct[d++] = static_cast<std::uint8_t>(m);
+  // (d) With Optimizations::split_must_pay, the split must pay: fewer candidate pairs plus memberships after it
+  // than before (each membership costs the update of a mover and a slot;
+  // each pair a test). A large primitive among small ones would otherwise be
+  // copied into every child, down to the minimum edge, for a few pairs
+  // saved. Rule (b) follows a cluster down whatever the count.
+  std::int64_t child_n[8] = {};
+  for (const std::uint8_t m : masks_)
+    for (int c = 0; c < 8; ++c) child_n[c] += (m >> c) & 1;
+  const auto pairs = [](std::int64_t n) { return n * (n - 1) / 2; };
+  const auto kk = static_cast<std::int64_t>(k);
+  std::int64_t after = 0;
+  for (int c = 0; c < 8; ++c) after += pairs(child_n[c]) + child_n[c];
+  const bool pays = !t_->opt.split_must_pay || after < pairs(kk) + kk;
   for (int i = 0; i < d; ++i)  // (a)
     for (int j = i + 1; j < d; ++j)
-      if ((distinct[i] & distinct[j]) == 0) return true;
+      if ((distinct[i] & distinct[j]) == 0) return pays;
   const double half = 0.5 * cell.edge;
   if (d == 1 && std::popcount(distinct[0]) == 1) {  // (b): one child meets all; do their bounds lie inside it?
     const int c = std::countr_zero(distinct[0]);
@@ -169,7 +182,7 @@ bool Octree::WouldSplit(const Cell& cell) const {
     for (std::size_t j = i + 1; j < k; ++j) {
       const PrimRecord& b = t_->prims[members_[j]];
       if ((b.box.hi - b.box.lo).maxCoeff() > half) continue;
-      if (!a.box.Overlaps(b.box) || !ProximityOf(a.shape, b.shape, 0.0, true).may_be_within) return true;
+      if (!a.box.Overlaps(b.box) || !ProximityOf(a.shape, b.shape, 0.0, true).may_be_within) return pays;
     }
   }
   return false;
@@ -401,6 +414,7 @@ void Octree::Update(std::int32_t id) {
     const Cell cell = nodes_[loc].cell();
     if (!inside_locations) {
       ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const int d[3]) {
+        if (t_->planted_skip_diagonal && (d[0] != 0) + (d[1] != 0) + (d[2] != 0) > 1) return;  // test-only bug
         const std::int32_t nb = Neighbour(loc, d);
         if (nb == kNull) return;
         ++t_->counters->neighbours;

@@ -34,6 +34,7 @@ struct Table {
   std::vector<PrimRecord> prims;
   Counters* counters = nullptr;  ///< the current step's counters
   Optimizations opt;
+  bool planted_skip_diagonal = false;  ///< IndexConfig::planted_skip_diagonal_neighbours (test-only)
   /// The primitives with overflow set (capacity reserved for every primitive).
   std::vector<std::int32_t> overflowed;
   void MarkOverflow(std::int32_t id) {

@@ -1,0 +1,2 @@
+; planted: named in the map
+(check-sat)

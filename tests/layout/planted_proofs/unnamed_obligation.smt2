@@ -1,0 +1,2 @@
+; planted: not named in the map
+(check-sat)
