@@ -4,6 +4,10 @@
 add_executable(octoguard_bench paper_bench.cpp scenes.cpp peer.cpp)
 target_link_libraries(octoguard_bench PRIVATE octoguard::io octoguard_warnings)
 target_include_directories(octoguard_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# The benchmark replaces the global operator new to count allocations
+# (tests/support/counting_new.h); GCC 12 then reports inlined std::map nodes
+# as a mismatched new/delete, a false positive (the replacement pairs them).
+target_compile_options(octoguard_bench PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 
 find_package(fcl 0.7 QUIET)
 if(fcl_FOUND)

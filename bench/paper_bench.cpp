@@ -394,6 +394,7 @@ int main(int argc, char** argv) {
   int reps = 5;
   std::string data_dir, shares_file;
   bool quick = false, profile = false, profile_crowded = false, profile_moving = false;
+  int diagnose_family = -1;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
@@ -403,6 +404,7 @@ int main(int argc, char** argv) {
     else if (a == "--profile") profile = true;
     else if (a == "--profile-crowded") profile_crowded = true;
     else if (a == "--profile-moving") profile = profile_moving = true;
+    else if (a == "--diagnose-family" && i + 1 < argc) diagnose_family = std::atoi(argv[++i]);
     else {
       std::fprintf(stderr, "octoguard_bench: unknown argument %s\n", a.c_str());
       return 2;
@@ -435,6 +437,30 @@ int main(int argc, char** argv) {
         for (std::size_t row = 0; row < m.q.size(); ++row) pairs += static_cast<long>(mon.Step(m.q[row], {}, m.time_s[row]).events.size());
       }
     std::printf("profile: %ld events\n", pairs);
+    return 0;
+  }
+  if (diagnose_family >= 0) {  // one scene of the overlap family: the structure and the work per cycle
+    const Scene sc = OverlapFamilyScene(static_cast<std::uint32_t>(diagnose_family));
+    const Motion mm = AllJointsMoving(sc, 200, 1.0, 0.9, 0.61);
+    for (Strategy st : {Strategy::kOctree, Strategy::kNaive, Strategy::kGrid}) {
+      MonitorOptions mo;
+      mo.strategy = st;
+      auto mon = MustCreate(sc, mo);
+      Counters total;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (std::size_t row = 0; row < mm.q.size(); ++row) total.Add(mon.Step(mm.q[row], {}, mm.time_s[row]).counters);
+      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / static_cast<double>(mm.q.size());
+      const TreeStats ts = mon.index().Stats();
+      const double c = static_cast<double>(mm.q.size());
+      std::printf("%s: %.2f us/cycle; primitives %d, nodes %d, leaves %d, depth %d, leaves/prim %.2f, prims/leaf %.2f, N %d, "
+                  "min edge %.4f m; per cycle: prim-node %.1f, prim-prim %.1f, neighbours %.1f, splits %.2f, merges %.2f, "
+                  "reinsertions %.2f\n",
+                  ToString(st), us, mon.index().NumPrimitives(), ts.nodes, ts.leaves, ts.depth, ts.mean_leaves_per_prim,
+                  ts.mean_prims_per_nonempty_leaf, sc.split_threshold, mon.index().Config().min_edge_m,
+                  static_cast<double>(total.prim_node_tests) / c, static_cast<double>(total.prim_prim_tests) / c,
+                  static_cast<double>(total.neighbours) / c, static_cast<double>(total.splits) / c,
+                  static_cast<double>(total.merges) / c, static_cast<double>(total.reinsertions) / c);
+    }
     return 0;
   }
   if (profile_crowded) {  // the crowded cell, 1 000 spread statics, 400 cycles
@@ -735,6 +761,105 @@ int main(int argc, char** argv) {
     Out("\n");
   }
 
+  // 8b. Users' cells with overlaps (issue 13): a seeded family of random
+  // multi-arm cells, octree against naive, as a user would run them.
+  const int family = quick ? 40 : 200;
+  std::vector<double> family_ratio, family_pay_ratio;
+  int family_worst_seed = -1, family_refused = 0;
+  double family_worst = 0, family_pay_worst = 0;
+  {
+    const int fam_cycles = quick ? 60 : 200;
+    std::vector<std::pair<double, int>> by_ratio;
+    for (int k = 0; k < family; ++k) {
+      const Scene sc = OverlapFamilyScene(static_cast<std::uint32_t>(k));
+      auto created = Monitor::Create(sc);
+      if (!created) {
+        ++family_refused;
+        continue;
+      }
+      const Motion mm = AllJointsMoving(sc, fam_cycles, 1.0, 0.9, 0.61);
+      MonitorOptions oct, nai, pay;
+      nai.strategy = Strategy::kNaive;
+      pay.optimizations.split_must_pay = true;
+      const std::vector<double> t = RunVariants({{sc, oct}, {sc, nai}, {sc, pay}}, {mm}, std::max(1, sub / 2 + 1));
+      const double ratio = t[0] / t[1];
+      family_ratio.push_back(ratio);
+      family_pay_ratio.push_back(t[2] / t[1]);
+      family_pay_worst = std::max(family_pay_worst, t[2] / t[1]);
+      by_ratio.emplace_back(ratio, k);
+      if (ratio > family_worst) {
+        family_worst = ratio;
+        family_worst_seed = k;
+      }
+    }
+    std::sort(family_ratio.begin(), family_ratio.end());
+    std::sort(family_pay_ratio.begin(), family_pay_ratio.end());
+    std::sort(by_ratio.rbegin(), by_ratio.rend());
+    const auto qv = [](const std::vector<double>& v, double f) {
+      return v.empty() ? 0.0 : v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
+    };
+    const auto q = [&](double f) { return qv(family_ratio, f); };
+    const auto qp = [&](double f) { return qv(family_pay_ratio, f); };
+    Out("\n## Users' cells with overlaps: a family of %d random cells, octree against naive\n\n"
+        "`OverlapFamilyScene(seed)` for seeds 0-%d (`bench/scenes.cpp`): 1-4 arms of 3-7 capsule links whose "
+        "consecutive links overlap at every joint, 5-30 static boxes, capsules and spheres near the arms (a third "
+        "overlapping the one before, some at an arm's base), cycles of 1-10 ms, N = 2, 4 or 10 by the seed; every "
+        "joint in continuous motion at 90 %% of the speed bound, %d cycles, octree and naive in interleaved rounds. "
+        "The ratio is the octree's mean cycle over naive's (below 1: the octree is faster).%s\n\n"
+        "The third column is the octree with the paying split rule (`Optimizations::split_must_pay`, rule (d) of "
+        "`docs/architecture.md`, off by default), measured in the same rounds.\n\n"
+        "| quantile over scenes | octree / naive | octree, split_must_pay / naive |\n|---|---|---|\n| best | %.2f | %.2f |\n"
+        "| 10 %% | %.2f | %.2f |\n| median | %.2f | %.2f |\n"
+        "| 90 %% | %.2f | %.2f |\n| worst | %.2f (seed %d) | %.2f |\n\nThe five slowest scenes (default rule), relative to naive:\n\n"
+        "| seed | arms | links | statics | N | cycle ms | octree / naive |\n|---|---|---|---|---|---|---|\n",
+        family, family - 1, fam_cycles,
+        family_refused ? (" " + std::to_string(family_refused) + " scenes were refused at set-up and are not counted.").c_str() : "",
+        q(0), qp(0), q(0.1), qp(0.1), q(0.5), qp(0.5), q(0.9), qp(0.9), family_worst, family_worst_seed, qp(1.0));
+    for (std::size_t i = 0; i < by_ratio.size() && i < 5; ++i) {
+      const Scene sc = OverlapFamilyScene(static_cast<std::uint32_t>(by_ratio[i].second));
+      std::size_t links = 0;
+      for (const auto& r : sc.robots) links += r.links.size();
+      Out("| %d | %zu | %zu | %zu | %d | %.0f | %.2f |\n", by_ratio[i].second, sc.robots.size(), links, sc.objects.size(),
+          sc.split_threshold, 1000 * sc.timing.cycle_s, by_ratio[i].first);
+    }
+  }
+
+  // 8c. Scaling: 2 to 64 arms in one cell.
+  std::map<std::string, double> scaling_slope;
+  {
+    const std::vector<int> arm_counts = quick ? std::vector<int>{2, 8, 32} : std::vector<int>{2, 4, 8, 16, 32, 64};
+    const int sc_cycles = quick ? 40 : 150;
+    Out("\n## Scaling: 2 to 64 arms in one cell\n\n`ScalingScene(arms)`: copies of the paper's left arm (7 links) on a "
+        "square grid 1.6 m apart in a 32 m root, every joint in continuous motion at 90 %% of the speed bound, %d "
+        "cycles, %d rounds; up to %d moving links. No peer result covered this yet.\n\n![scaling](bench/scaling.svg)\n\n",
+        sc_cycles, sub, 7 * arm_counts.back());
+    std::vector<Method> ms = Methods(false);
+    MethodTableHeader({"arms", "moving links"}, ms, {});
+    std::FILE* f = OpenDataWithHeader(data_dir, "scaling.dat", "moving_links", ms);
+    std::map<std::string, std::vector<double>> ys;
+    std::vector<double> xs;
+    for (int arms : arm_counts) {
+      const Scene sc = ScalingScene(scene, arms);
+      const Motion mm = AllJointsMoving(sc, sc_cycles, 0.5, 0.9, 0.37);
+      SceneResult r = RunScene(sc, {mm}, sub, false);
+      xs.push_back(7.0 * arms);
+      Out("| %d | %d |", arms, 7 * arms);
+      for (const Method& m : ms) {
+        Out(" %.2f |", r.mean_us[m.name]);
+        ys[m.name].push_back(r.mean_us[m.name]);
+      }
+      Out("\n");
+      DataRow(f, 7 * arms, ms, r);
+      agreement += AgreementRows("scaling, " + std::to_string(arms) + " arms", r);
+    }
+    if (f) std::fclose(f);
+    Out("\nSlope of the mean cycle in moving links (least squares, us per moving link):\n\n| method | us per moving link |\n|---|---|\n");
+    for (const Method& m : ms) {
+      scaling_slope[m.name] = Slope(xs, ys[m.name]);
+      Out("| %s | %.4f |\n", m.name.c_str(), scaling_slope[m.name]);
+    }
+  }
+
   // 9. Allocations.
   Out("\n## Heap allocations per cycle\n\nCounted by replacing `operator new` in the benchmark (and, for Bullet, its "
       "`btAlignedAllocSetCustom` hook), over every timed cycle.\n\n| scene | ");
@@ -856,6 +981,63 @@ int main(int argc, char** argv) {
               g_compared - g_different, g_compared, g_different == 0 ? "met" : "differences listed");
   std::printf("| allocations per steady-state cycle, octree | %.3f (paper), %.3f (crowded 10k spread) | %s |\n\n", paper.allocs["octree"],
               crowded["spread"][static_counts.back()].allocs["octree"], paper.allocs["octree"] == 0 ? "met" : "missed");
+
+  // Issue 13's targets, each measured above in this run.
+  std::printf("## Summary against the targets of issue 13\n\n| workload | measured | target | verdict |\n|---|---|---|---|\n");
+  const auto ratio_row = [&](const char* what, double x, double target) {
+    std::printf("| %s | %.2f | >= %.1f | %s |\n", what, x, target, verdict(x >= target, target / x).c_str());
+  };
+  if (paper_moving.mean_us.count("FCL"))
+    ratio_row("paper tasks, every link moving: FCL / octoguard", paper_moving.mean_us["FCL"] / paper_moving.mean_us["octree"], 5);
+  ratio_row("paper tasks, every link moving: naive / octree", paper_moving.mean_us["naive"] / paper_moving.mean_us["octree"], 1.5);
+  std::printf("| paper tasks, every link moving: median cycle | %.2f us | <= 1 us | %s |\n", paper_moving.median_us["octree"],
+              verdict(paper_moving.median_us["octree"] <= 1.0, paper_moving.median_us["octree"]).c_str());
+  if (crowded["spread"][static_counts.back()].mean_us.count("FCL"))
+    ratio_row("crowded, 10 000 spread: FCL / octoguard",
+              crowded["spread"][static_counts.back()].mean_us["FCL"] / crowded["spread"][static_counts.back()].mean_us["octree"], 3);
+  for (const char* peer : {"FCL", "Bullet"})
+    if (crowded["packed"][static_counts.back()].mean_us.count(peer))
+      ratio_row((std::string("crowded, 10 000 packed: ") + peer + " / octoguard").c_str(),
+                crowded["packed"][static_counts.back()].mean_us[peer] / crowded["packed"][static_counts.back()].mean_us["octree"], 3);
+  if (paper.mean_us.count("FCL")) ratio_row("paper tasks as recorded: FCL / octoguard", paper.mean_us["FCL"] / paper.mean_us["octree"], 8);
+  {
+    double worst = 0;
+    std::string where;
+    const auto consider = [&](const std::string& name, SceneResult& r) {
+      if (r.worst_steady_us["octree"] > worst) {
+        worst = r.worst_steady_us["octree"];
+        where = name;
+      }
+    };
+    consider("paper, as recorded", paper);
+    consider("paper, every link moving", paper_moving);
+    consider("paper, continuous motion", paper_synth);
+    for (const char* pl : {"spread", "packed"})
+      for (auto& [n, r] : crowded[pl]) consider(std::string("crowded, ") + pl + ", " + std::to_string(n) + " statics", r);
+    std::printf("| worst cycle, every workload (after the first; the fastest round of each cycle) | %.2f us (%s) | <= 5 us | %s |\n",
+                worst, where.c_str(), verdict(worst <= 5, worst / 5).c_str());
+  }
+  std::printf("| allocations per steady-state cycle | %.3f (paper), %.3f (crowded 10 000 spread) | 0 | %s |\n",
+              paper.allocs["octree"], crowded["spread"][static_counts.back()].allocs["octree"],
+              paper.allocs["octree"] == 0 && crowded["spread"][static_counts.back()].allocs["octree"] == 0 ? "met" : "missed");
+  if (!family_ratio.empty()) {
+    const double med = family_ratio[family_ratio.size() / 2];
+    std::printf("| users' cells with overlaps (%zu scenes): octree / naive mean cycle, median | %.2f | <= 0.7 | %s |\n",
+                family_ratio.size(), med, verdict(med <= 0.7, med / 0.7).c_str());
+    std::printf("| users' cells with overlaps: octree / naive, worst scene | %.2f (seed %d) | <= 1.5 | %s |\n", family_worst,
+                family_worst_seed, verdict(family_worst <= 1.5, family_worst / 1.5).c_str());
+    const double pmed = family_pay_ratio[family_pay_ratio.size() / 2];
+    std::printf("| (the same with `split_must_pay`, off by default: median, worst) | %.2f, %.2f | <= 0.7, <= 1.5 | %s, %s |\n",
+                pmed, family_pay_worst, verdict(pmed <= 0.7, pmed / 0.7).c_str(),
+                verdict(family_pay_worst <= 1.5, family_pay_worst / 1.5).c_str());
+  }
+  std::printf("| scaling, 2 to 64 arms: slope per moving link | octoguard %.4f us, FCL %s us, Bullet %s us | reported | - |\n\n",
+              scaling_slope["octree"],
+              scaling_slope.count("FCL") ? std::to_string(scaling_slope["FCL"]).substr(0, 6).c_str() : "-",
+              scaling_slope.count("Bullet") ? std::to_string(scaling_slope["Bullet"]).substr(0, 6).c_str() : "-");
+  std::printf("A missed target's factor is how far it is from the target (measured / target for times, target / measured "
+              "for ratios). Where the time goes, per phase of the cycle: the section *Where the octree's cycle goes (callgrind)* below "
+              "(callgrind, instruction shares) and the forward-kinematics measurement beside it.\n\n");
   std::fputs(g_out.c_str(), stdout);
   return 0;
 }

@@ -52,3 +52,13 @@ set xlabel "moving links"
 set ylabel "mean cycle time (us)"
 set logscale y
 plot for [i=2:*] "moving.dat" using 1:i lw 2 pt 7
+unset logscale
+
+set terminal svg size 640,420 dynamic font "sans,11" background "white"
+set output "scaling.svg"
+set title "scaling: cycle time against moving links (2 to 64 arms, every joint moving)"
+set xlabel "moving links"
+set ylabel "mean cycle time (us)"
+set logscale xy
+plot for [i=2:*] "scaling.dat" using 1:i lw 2 pt 7
+unset logscale

@@ -193,3 +193,120 @@ Scene NearArmsScene(const Scene& paper, int total, std::uint32_t seed) {
 }
 
 }  // namespace octoguard::bench
+
+namespace octoguard::bench {
+
+Scene OverlapFamilyScene(std::uint32_t seed) {
+  Rng rng(seed * 2654435761u + 17u);
+  Scene s;
+  s.source = "overlap family #" + std::to_string(seed);
+  s.origin_m = Vec3::Constant(-4);
+  s.edge_m = 8;
+  const int ns[3] = {2, 4, 10};
+  s.split_threshold = ns[seed % 3];
+  s.timing.cycle_s = 0.001 * (1 + static_cast<int>(rng.U(0, 10)));  // 1-10 ms
+  s.timing.latency_s = 0.005;
+  s.timing.braking_s = 0.01;
+  const int arms = 1 + static_cast<int>(rng.U(0, 4));
+  std::vector<Vec3> bases;
+  for (int a = 0; a < arms; ++a) {
+    RobotSpec r;
+    r.name = "arm" + std::to_string(a);
+    const Vec3 base(rng.U(-1.5, 1.5), rng.U(-1.5, 1.5), 0.0);
+    bases.push_back(base);
+    r.X_WB = PoseFromXyzRpy(base, Vec3(0, 0, rng.U(-M_PI, M_PI)));
+    const int links = 3 + static_cast<int>(rng.U(0, 5));  // 3-7
+    std::vector<double> len;
+    for (int l = 0; l < links; ++l) {
+      LinkSpec link;
+      link.name = "link" + std::to_string(l);
+      const double L = rng.U(0.15, 0.4), rad = rng.U(0.03, 0.07);
+      len.push_back(L);
+      // A capsule from the link's origin along its z axis: consecutive links
+      // overlap at every joint (the case that subdivided to the minimum edge).
+      link.primitives.push_back({r.name + "/" + link.name, Primitive::Capsule(Vec3::Zero(), Vec3(0, 0, L), rad).value()});
+      r.links.push_back(std::move(link));
+    }
+    for (int j = 0; j + 1 < links; ++j) {
+      JointSpec js;
+      js.name = "j" + std::to_string(j + 1);
+      js.X_PJ = PoseFromXyzRpy(Vec3(0, 0, len[j]), Vec3::Zero());
+      js.axis_J = j % 2 == 0 ? Vec3::UnitZ() : Vec3::UnitY();
+      js.lower = -2.5;
+      js.upper = 2.5;
+      js.velocity = 1.5;
+      r.joints.push_back(js);
+    }
+    s.robots.push_back(std::move(r));
+  }
+  // Statics: boxes, capsules and spheres near the arms; a third of them on
+  // (overlapping) the one before (a box on a table, a stack of parts), some
+  // touching an arm's base link (it stands on them).
+  const int statics = 5 + static_cast<int>(rng.U(0, 26));  // 5-30
+  Vec3 prev = bases[0] + Vec3(0.5, 0, 0.3);
+  for (int k = 0; k < statics; ++k) {
+    Vec3 p;
+    const double pick = rng.U(0, 1);
+    if (k > 0 && pick < 0.33) {
+      p = prev + 0.08 * rng.UnitVector();  // overlaps the previous one
+    } else if (pick < 0.45) {
+      p = bases[k % bases.size()] + Vec3(rng.U(-0.08, 0.08), rng.U(-0.08, 0.08), rng.U(0.0, 0.1));  // at a base
+    } else {
+      const Vec3& b = bases[static_cast<std::size_t>(rng.U(0, static_cast<double>(bases.size()))) % bases.size()];
+      Vec3 d = rng.UnitVector();
+      d.z() = std::abs(d.z());
+      p = b + rng.U(0.3, 1.2) * d;
+    }
+    p = p.cwiseMax(Vec3::Constant(-3.3)).cwiseMin(Vec3::Constant(3.3));
+    prev = p;
+    SceneObject o;
+    o.name = "static" + std::to_string(k);
+    const double kind = rng.U(0, 3);
+    if (kind < 1) {
+      o.shape_O = Primitive::Box(Vec3::Zero(), PoseFromXyzRpy(Vec3::Zero(), Vec3(0, 0, rng.U(-1, 1))).linear(),
+                                 Vec3(rng.U(0.03, 0.3), rng.U(0.03, 0.3), rng.U(0.02, 0.1)))
+                      .value();
+    } else if (kind < 2) {
+      o.shape_O = Primitive::Capsule(Vec3(-rng.U(0.05, 0.3), 0, 0), Vec3(rng.U(0.05, 0.3), 0, 0), rng.U(0.02, 0.06)).value();
+    } else {
+      o.shape_O = Primitive::Sphere(Vec3::Zero(), rng.U(0.03, 0.12)).value();
+    }
+    o.X_WO = Pose::Identity();
+    o.X_WO.translation() = p;
+    s.objects.push_back(std::move(o));
+  }
+  return s;
+}
+
+Scene ScalingScene(const Scene& paper, int arms) {
+  Scene s = paper;
+  s.source = "scaling cell, " + std::to_string(arms) + " arms";
+  s.robots.clear();
+  s.objects.clear();
+  s.attachments.clear();
+  s.compatible.clear();
+  // A square grid of the paper's left arm, 1.6 m apart (beyond two reaches:
+  // arms do not meet each other), in a 32 m root centred on the grid.
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(arms))));
+  s.origin_m = Vec3::Constant(-16);
+  s.edge_m = 32;
+  const RobotSpec& arm = paper.robots.front();
+  for (int k = 0; k < arms; ++k) {
+    RobotSpec r = arm;
+    r.name = "arm" + std::to_string(k);
+    r.X_WB.translation() = Vec3(1.6 * (k % side - 0.5 * (side - 1)), 1.6 * (k / side - 0.5 * (side - 1)), 0.0);
+    for (auto& l : r.links)
+      for (auto& p : l.primitives) p.name = r.name + p.name.substr(p.name.find('/'));
+    s.robots.push_back(std::move(r));
+  }
+  for (const auto& [a, b] : paper.compatible) {
+    const std::string prefix = arm.name + "/";
+    if (a.rfind(prefix, 0) != 0 || b.rfind(prefix, 0) != 0) continue;
+    for (int k = 0; k < arms; ++k)
+      s.compatible.emplace_back("arm" + std::to_string(k) + a.substr(arm.name.size()),
+                                "arm" + std::to_string(k) + b.substr(arm.name.size()));
+  }
+  return s;
+}
+
+}  // namespace octoguard::bench

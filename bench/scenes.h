@@ -54,6 +54,19 @@ Motion Dithered(const Motion& m, double amp = 1e-9);
 /// at q = 0 when phase = 0; `phase` offsets the robots (robot k: k * phase).
 Motion AllJointsMoving(const Scene& scene, int cycles, double amplitude_rad, double speed_fraction, double phase);
 
+/// One scene of a seeded family of users' cells (issue 13): 1-4 arms of 3-7
+/// capsule links whose consecutive links overlap at every joint, 5-30 static
+/// boxes, capsules and spheres near the arms, a third of them overlapping the
+/// one before and some at an arm's base; cycles of 1-10 ms; N = 2, 4 or 10
+/// by the seed. The workload on which the old split rule subdivided every
+/// overlap to the minimum edge.
+Scene OverlapFamilyScene(std::uint32_t seed);
+
+/// `arms` copies of the paper's left arm (7 links) on a square grid 1.6 m
+/// apart in a 32 m root: the scaling workload (2 to 64 arms, up to 448
+/// moving links).
+Scene ScalingScene(const Scene& paper, int arms);
+
 /// The pair offsets CrowdedScene uses (for the text).
 std::string CrowdedLayout();
 
