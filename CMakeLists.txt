@@ -58,7 +58,11 @@ elseif(NOT OCTOGUARD_COVERAGE STREQUAL "")
   message(FATAL_ERROR "OCTOGUARD_COVERAGE must be empty, gcov or mcdc, not '${OCTOGUARD_COVERAGE}'")
 endif()
 
-if(OCTOGUARD_BUILD_FUZZERS)
+# OSS-Fuzz / ClusterFuzzLite (.clusterfuzzlite/build.sh): the sanitizer and
+# coverage flags come in CFLAGS/CXXFLAGS, and the fuzz targets link this
+# engine (e.g. -fsanitize=fuzzer) instead of our own flags.
+set(OCTOGUARD_LIB_FUZZING_ENGINE "" CACHE STRING "Link fuzz targets with this engine (OSS-Fuzz's LIB_FUZZING_ENGINE)")
+if(OCTOGUARD_BUILD_FUZZERS AND OCTOGUARD_LIB_FUZZING_ENGINE STREQUAL "")
   # Coverage instrumentation of the code under test, plus ASan + UBSan.
   target_compile_options(octoguard_sanitize INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
   target_link_options(octoguard_sanitize INTERFACE -fsanitize=address,undefined)
@@ -105,6 +109,8 @@ if(OCTOGUARD_TOP_LEVEL AND OCTOGUARD_BUILD_TESTS)
   add_subdirectory(properties)
   add_subdirectory(fuzz)
   add_subdirectory(proofs)
+elseif(OCTOGUARD_TOP_LEVEL AND OCTOGUARD_BUILD_FUZZERS)
+  add_subdirectory(fuzz)  # the fuzz targets alone (ClusterFuzzLite builds no tests)
 endif()
 
 # The target graph: the kernel links Eigen alone (and build-only flag

@@ -28,7 +28,21 @@ foreach(name IN LISTS OCTOGUARD_FUZZ_TARGETS)
       target_link_libraries(octoguard_fuzz_${name} PRIVATE octoguard::oracle)
     endif()
     target_include_directories(octoguard_fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-    target_compile_options(octoguard_fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
-    target_link_options(octoguard_fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    if(OCTOGUARD_LIB_FUZZING_ENGINE STREQUAL "")
+      target_compile_options(octoguard_fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+      target_link_options(octoguard_fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    else()  # OSS-Fuzz / ClusterFuzzLite: its flags in CXXFLAGS, its engine at link time
+      separate_arguments(engine UNIX_COMMAND "${OCTOGUARD_LIB_FUZZING_ENGINE}")
+      target_link_options(octoguard_fuzz_${name} PRIVATE ${engine})
+    endif()
   endif()
 endforeach()
+
+# The planted-bug control of index_ops: with OCTOGUARD_FUZZ_PLANTED set, the
+# octree's update skips edge and corner neighbours; replaying the committed
+# corpus must find it (the replay aborts with the finding; the shell keeps
+# the abort from failing the test, the expression decides).
+add_test(NAME fuzz:index_ops:negative:planted-bug-found-by-the-corpus
+  COMMAND sh -c "OCTOGUARD_FUZZ_PLANTED=1 $<TARGET_FILE:octoguard_fuzz_index_ops_replay> ${CMAKE_CURRENT_SOURCE_DIR}/corpus/index_ops 2>&1; exit 0")
+set_tests_properties(fuzz:index_ops:negative:planted-bug-found-by-the-corpus PROPERTIES LABELS fuzz
+  PASS_REGULAR_EXPRESSION "fuzz finding: op [0-9]+, (octree|rebuild|reinsert)" FAIL_REGULAR_EXPRESSION "no finding")

@@ -65,6 +65,14 @@ std::vector<std::pair<PrimId, PrimId>> Pairs(const StepReport& r) {
   return out;
 }
 
+// The negative control (docs/fuzzing.md): with OCTOGUARD_FUZZ_PLANTED set,
+// every index but the reference has the planted bug of the octree's update
+// (edge and corner neighbours skipped); the target must find it.
+bool Planted() {
+  static const bool planted = std::getenv("OCTOGUARD_FUZZ_PLANTED") != nullptr;
+  return planted;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -83,6 +91,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     c.strategy = s;
     const std::uint8_t opt = b.U8();
     c.optimizations = Optimizations{(opt & 1) != 0, (opt & 2) != 0, (opt & 4) != 0, (opt & 8) != 0, (opt & 16) != 0};
+    c.optimizations.split_must_pay = (opt & 32) != 0;  // the paying split rule (d), off by default
+    c.planted_skip_diagonal_neighbours = Planted();
     c.reserve_nodes = 1024;
     c.reserve_entries = 4096;
     if (tight) {

@@ -2,6 +2,8 @@
 """Property campaign with a time budget.
 
     scripts/campaign.py --minutes 10 --seed 1 [--batch 300] [--json FILE] [--out-dir DIR]
+                        [--rounds R] [--shard I/N]
+    scripts/campaign.py --merge A.json B.json ... --json OUT.json
 
 Runs every property (not the negative controls) of the property executables
 again and again, each round with a new rapidcheck seed (seed, seed+1, ...)
@@ -13,6 +15,14 @@ build/campaign/cases/ (replay it with `octoguard reproduce`). Exit code 1 if
 anything failed. --json FILE writes the same results as JSON (the evidence
 bundle's property campaign, scripts/evidence.py); --out-dir moves
 build/campaign elsewhere.
+
+Sharding (campaigns past one machine): round r uses seed + r; --shard I/N
+runs only the rounds r with r mod N = I, so N shards (machines, or jobs of a
+CI matrix) draw disjoint seeds. --rounds R stops after the rounds r < R (with
+--shard, those of the shard), so R rounds split over N shards cover exactly
+the seeds of one run with --rounds R. --merge adds the JSON results of shards
+(cases and classes add, seeds are unioned and must be disjoint, failures are
+kept) into one result of the same form.
 """
 import argparse, collections, json, os, re, subprocess, sys, time
 
@@ -28,7 +38,20 @@ def main():
     ap.add_argument("--out-dir", help="failures and case files go here (default build/campaign)")
     ap.add_argument("--build-dir", default=os.path.join(ROOT, "build", "release"),
                     help="where the property executables are (copy them elsewhere to keep building meanwhile)")
+    ap.add_argument("--rounds", type=int, help="stop after the rounds r < ROUNDS (of this shard)")
+    ap.add_argument("--shard", help="I/N: run the rounds r with r mod N = I")
+    ap.add_argument("--merge", nargs="+", metavar="JSON", help="merge shard results into --json")
     a = ap.parse_args()
+    if a.merge:
+        if not a.json:
+            ap.error("--merge needs --json OUT")
+        return merge(a.merge, a.json)
+    shard, shards = 0, 1
+    if a.shard:
+        m = re.match(r"^(\d+)/(\d+)$", a.shard)
+        if not m or not 0 <= int(m.group(1)) < int(m.group(2)):
+            ap.error("--shard must be I/N with 0 <= I < N, got %r" % a.shard)
+        shard, shards = int(m.group(1)), int(m.group(2))
     EXES = [os.path.join(a.build_dir, "properties", "octoguard_properties"),
             os.path.join(a.build_dir, "properties", "octoguard_oracle_properties")]
     if not a.no_build:
@@ -45,10 +68,13 @@ def main():
     failures = []
     deadline = time.time() + 60 * a.minutes
     start = time.time()
-    rnd = 0
+    rnd = 0           # rounds run by this shard
+    r = shard         # the campaign's round number: seed + r
+    seeds = []
     progress = []
-    while time.time() < deadline:
-        seed = a.seed + rnd
+    while time.time() < deadline and (a.rounds is None or r < a.rounds):
+        seed = a.seed + r
+        seeds.append(seed)
         for exe in EXES:
             env["RC_PARAMS"] = "seed=%d max_success=%d" % (seed, a.batch)
             p = subprocess.run([exe, "~[negative]"], env=env, capture_output=True, text=True)
@@ -79,11 +105,20 @@ def main():
                 if not any(s == seed for _, s in failures):
                     failures.append(("(see %s)" % path, seed))
         rnd += 1
-        progress.append([round((time.time() - start) / 60, 3), sum(cases.values())])
-        print("campaign: round %d (seed %d) done, %.1f min, %d cases so far, %d failures"
-              % (rnd, seed, (time.time() - start) / 60, sum(cases.values()), len(failures)), flush=True)
-    print("\ncampaign: %d rounds, seeds %d..%d, %.1f minutes, batch %d" % (rnd, a.seed, a.seed + rnd - 1,
-                                                                      (time.time() - start) / 60, a.batch))
+        r += shards
+        elapsed = time.time() - start
+        progress.append([round(elapsed / 60, 3), sum(cases.values())])
+        if a.rounds is not None:
+            left_rounds = len(range(r, a.rounds, shards))
+            remaining = min(deadline - time.time(), elapsed / rnd * left_rounds)
+        else:
+            remaining = deadline - time.time()
+        print("campaign: round %d (seed %d) done, %d cases so far (%.0f cases/s), %d failures, %.1f min elapsed, "
+              "at most %.1f min left" % (rnd, seed, sum(cases.values()), sum(cases.values()) / max(elapsed, 1e-9),
+                                         len(failures), elapsed / 60, max(0.0, remaining) / 60), flush=True)
+    print("\ncampaign: %d rounds%s, seeds %s, %.1f minutes, batch %d" % (
+        rnd, " (shard %d of %d)" % (shard, shards) if shards > 1 else "", seed_text(seeds), (time.time() - start) / 60,
+        a.batch))
     for prop in sorted(cases):
         top = ", ".join("%s %d" % (k, v) for k, v in classes[prop].most_common(8))
         print("  %-4s %8d cases   classes: %s" % (prop, cases[prop], top or "-"))
@@ -95,7 +130,7 @@ def main():
             props[prop] = {"title": "; ".join(sorted(titles[prop])) or prop, "cases": cases[prop],
                            "classes": dict(classes[prop]),
                            "failures": [{"seed": s, "log": "see campaign failures"} for p, s in failures if p == prop]}
-        res = {"complete": True, "seeds": list(range(a.seed, a.seed + rnd)), "minutes": round((time.time() - start) / 60, 3),
+        res = {"complete": True, "seeds": seeds, "minutes": round((time.time() - start) / 60, 3),
                "batch": a.batch, "rounds": rnd, "properties": props, "progress": progress,
                "unattributed_failures": [{"what": p, "seed": s} for p, s in failures if p not in props],
                "case_files": sorted(before)}
@@ -103,6 +138,58 @@ def main():
             json.dump(res, f, indent=1)
         os.replace(a.json + ".tmp", a.json)
     return 1 if failures else 0
+
+def seed_text(seeds):
+    if not seeds:
+        return "none"
+    if seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return "%d..%d" % (seeds[0], seeds[-1])
+    return ", ".join(str(x) for x in seeds) if len(seeds) <= 8 else "%d seeds from %d to %d" % (len(seeds), seeds[0], seeds[-1])
+
+
+def merge(paths, out):
+    """Adds the results of campaign shards (their JSON files) into one."""
+    results = []
+    for p in paths:
+        with open(p, encoding="utf-8") as f:
+            results.append(json.load(f))
+    seen = {}
+    for p, res in zip(paths, results):
+        for s in res["seeds"]:
+            if s in seen:
+                print("campaign: seed %d is in both %s and %s: shards must draw disjoint seeds" % (s, seen[s], p),
+                      file=sys.stderr)
+                return 2
+            seen[s] = p
+    if len({r["batch"] for r in results}) != 1:
+        print("campaign: the shards ran different batches (%s)" % sorted({r["batch"] for r in results}), file=sys.stderr)
+        return 2
+    props = {}
+    for res in results:
+        for name, pr in res["properties"].items():
+            m = props.setdefault(name, {"title": pr["title"], "cases": 0, "classes": collections.Counter(), "failures": []})
+            m["cases"] += pr["cases"]
+            m["classes"].update(pr["classes"])
+            m["failures"] += pr["failures"]
+            if pr["title"] not in m["title"].split("; "):
+                m["title"] = "; ".join(sorted(set(m["title"].split("; ")) | set(pr["title"].split("; "))))
+    for m in props.values():
+        m["classes"] = dict(m["classes"])
+    merged = {"complete": all(r.get("complete", False) for r in results), "seeds": sorted(seen),
+              "minutes": round(max(r["minutes"] for r in results), 3), "batch": results[0]["batch"],
+              "rounds": sum(r["rounds"] for r in results), "properties": {k: props[k] for k in sorted(props)},
+              "progress": [pt for r in results for pt in r.get("progress", [])],
+              "unattributed_failures": [u for r in results for u in r.get("unattributed_failures", [])],
+              "case_files": sorted({c for r in results for c in r.get("case_files", [])}), "shards": len(results)}
+    with open(out + ".tmp", "w") as f:
+        json.dump(merged, f, indent=1)
+    os.replace(out + ".tmp", out)
+    total = sum(m["cases"] for m in props.values())
+    nf = sum(len(m["failures"]) for m in props.values()) + len(merged["unattributed_failures"])
+    print("campaign: merged %d shards: %d rounds, seeds %s, %d cases, %d failures -> %s"
+          % (len(results), merged["rounds"], seed_text(merged["seeds"]), total, nf, out))
+    return 1 if nf else 0
+
 
 if __name__ == "__main__":
     sys.exit(main())

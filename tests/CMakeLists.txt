@@ -191,3 +191,25 @@ if(TARGET octoguard_oracle AND TARGET octoguard_cli)
   set_tests_properties(exhaustive:negative:the-smallest-case-reproduces PROPERTIES LABELS exhaustive
     FIXTURES_REQUIRED exhaustive_case PASS_REGULAR_EXPRESSION "diverge")
 endif()
+
+# Property campaigns sharded by seed (scripts/campaign.py --shard, --merge):
+# two shards merged equal one run over the union of their seeds; merging
+# overlapping seeds is refused (the negative control).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND AND TARGET octoguard_oracle)
+  add_test(NAME campaign:two-shards-merge-equal-one-run
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_shard_test.py ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/campaign-shards)
+  add_test(NAME campaign:negative:overlapping-shards-are-refused
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_shard_test.py ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/campaign-shards-negative negative)
+  set_tests_properties(campaign:two-shards-merge-equal-one-run campaign:negative:overlapping-shards-are-refused
+    PROPERTIES LABELS campaign TIMEOUT 600)
+endif()
+
+# ClusterFuzzLite's build.sh, run locally with OSS-Fuzz's environment (label
+# clusterfuzzlite: a full clang + ASan build, run by .ci/run, not by default).
+add_test(NAME fuzz:clusterfuzzlite-build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clusterfuzzlite_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/clusterfuzzlite)
+set_tests_properties(fuzz:clusterfuzzlite-build PROPERTIES LABELS clusterfuzzlite TIMEOUT 2400
+  PASS_REGULAR_EXPRESSION "build.sh built and packaged every fuzzer")
