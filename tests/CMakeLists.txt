@@ -208,8 +208,9 @@ if(Python3_FOUND AND TARGET octoguard_oracle)
 endif()
 
 # ClusterFuzzLite's build.sh, run locally with OSS-Fuzz's environment (label
-# clusterfuzzlite: a full clang + ASan build, run by .ci/run, not by default).
+# cflite, a name no other label regex matches: a full clang + ASan build, run
+# by .ci/run, not by the default run nor the suites that select "fuzz").
 add_test(NAME fuzz:clusterfuzzlite-build
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clusterfuzzlite_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/clusterfuzzlite)
-set_tests_properties(fuzz:clusterfuzzlite-build PROPERTIES LABELS clusterfuzzlite TIMEOUT 2400
+set_tests_properties(fuzz:clusterfuzzlite-build PROPERTIES LABELS cflite TIMEOUT 2400
   PASS_REGULAR_EXPRESSION "build.sh built and packaged every fuzzer")
