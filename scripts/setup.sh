@@ -18,6 +18,7 @@ PACKAGES=(
   libfcl-dev libbullet-dev  # benchmark peers (optional at build time; never in the library)
   gnuplot-nox valgrind   # benchmark plots and the instruction profile
   libz3-dev z3 cvc5      # machine-checked proof obligations (proofs/README.md)
+  zip unzip              # ClusterFuzzLite seed corpora (.clusterfuzzlite/build.sh, fuzz:clusterfuzzlite-build)
   gcovr                  # coverage
   time                   # GNU time: peak memory in the benchmark (scripts/bench_memory.py)
   # The evidence bundle (scripts/evidence.py, docs/evidence.md):
