@@ -182,6 +182,7 @@ std::uint64_t Signature(const Index& ix) {
 struct Failure {
   std::string what;
   IndexConfig config;
+  int combo = 0;  // the optimization combination (Combo's bits)
   std::vector<Placed> world;
   Placed to{};
   bool back = false;  // the failing step was the return move
@@ -275,6 +276,7 @@ class Checker {
           cfg.reserve_entries = 1024;
           combos_seen_ |= std::uint64_t{1} << combo;
           ++stats_.configs;
+          combo_ = combo;
           if (!World(cfg, world)) return false;
         }
     return true;
@@ -326,7 +328,7 @@ class Checker {
   }
 
   bool Fail(const IndexConfig& cfg, const std::vector<Placed>& world, const Placed& to, bool back, const std::string& what) {
-    failure_ = Failure{what, cfg, world, to, back};
+    failure_ = Failure{what, cfg, combo_, world, to, back};
     return false;
   }
 
@@ -334,6 +336,7 @@ class Checker {
   bool planted_;
   int shard_, shards_;
   std::uint64_t world_no_ = 0;
+  int combo_ = 0;  // the combination of the run in progress
   std::vector<LatticeMove> moves_;
   Stats stats_;
   std::optional<Failure> failure_;
@@ -351,17 +354,7 @@ std::string PlacedText(const Placed& p) {
 void PrintFailure(const Failure& f) {
   std::printf("exhaustive: FAILED: %s\n", f.what.c_str());
   std::printf("  world (root [0, 1]^3 m, minimum edge %g m, N = %d, buffer %g m, %s):\n", kE, f.config.split_threshold,
-              f.config.buffer_m, ComboText([&] {
-                int bits = 0;
-                const auto& o = f.config.optimizations;
-                bits |= !o.redundant_test_elimination ? 1 : 0;
-                bits |= !o.direction_filter ? 2 : 0;
-                bits |= !o.inside_node_check ? 4 : 0;
-                bits |= !o.bbox_prefilter ? 8 : 0;
-                bits |= !o.carry_unchanged ? 16 : 0;
-                bits |= o.split_must_pay ? 32 : 0;
-                return bits;
-              }()).c_str());
+              f.config.buffer_m, ComboText(f.combo).c_str());
   for (std::size_t i = 0; i < f.world.size(); ++i)
     std::printf("    primitive %zu: %s%s\n", i, PlacedText(f.world[i]).c_str(), i + 1 == f.world.size() ? " (the mover)" : "");
   std::printf("  move: primitive %zu to %s%s\n", f.world.size() - 1, PlacedText(f.to).c_str(), f.back ? ", then back (the return failed)" : "");

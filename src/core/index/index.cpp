@@ -104,6 +104,8 @@ struct Index::Impl {
   CompatibleSet compatible;
   Cell root;
   int max_depth = 0;
+  double guard_bound = 0.0;         // GuardBound(cfg): the octree's and rebuild's speed guard, fixed at set-up
+  double grid_guard_bound = 0.0;    // the same for the grid's cell edge
   std::vector<PairHit> pairs;       // this step's report
   std::vector<PairHit> prev_pairs;  // the previous step's report (carry_unchanged)
   std::vector<PairHit> merged;      // scratch for merging carried and fresh pairs
@@ -213,6 +215,22 @@ Index::Index(Index&&) noexcept = default;
 Index& Index::operator=(Index&&) noexcept = default;
 Index::~Index() = default;
 
+namespace {
+// The guard's bound for cells of `edge` (the octree's minimum edge, the grid's cell).
+double GuardBoundFor(double edge, const IndexConfig& c) noexcept {
+  // The computed displacement is within 1e-15 of the exact one relative to
+  // itself plus kDisplacementAbsError * L absolute, L the largest coordinate
+  // magnitude in the root (the rounding of the box vertices does not cancel
+  // between the two poses). Passing this bound implies an exact displacement
+  // of at most the minimum edge (proofs/guard_margin.smt2).
+  double L = 0.0;
+  for (int k = 0; k < 3; ++k) L = std::max({L, std::abs(c.origin_m[k]), std::abs(c.origin_m[k] + c.root_edge_m)});
+  return edge * (1.0 - 1e-12) - kDisplacementAbsError * L;
+}
+}  // namespace
+
+double GuardBound(const IndexConfig& c) noexcept { return GuardBoundFor(c.min_edge_m, c); }
+
 Result<Index> Index::Create(const IndexConfig& c) {
   if (!c.origin_m.allFinite()) return Error{"index origin_m must be finite"};
   if (!IsPowerOfTwo(c.root_edge_m)) return Error{"index root_edge_m must be a power of two (m), got " + std::to_string(c.root_edge_m)};
@@ -257,6 +275,8 @@ Result<Index> Index::Create(const IndexConfig& c) {
   const double ge = std::ldexp(std::ceil(std::ldexp(c.root_edge_m / c.grid_cells, 20)), -20);
   impl->grid.Init(&impl->table, c.origin_m, ge, c.grid_cells, std::min(c.reserve_entries, entry_budget),
                   c.reserve_primitives, entry_budget);
+  impl->guard_bound = GuardBound(c);
+  impl->grid_guard_bound = GuardBoundFor(ge, c);
   return Index(std::move(impl));
 }
 
@@ -327,21 +347,6 @@ Result<bool> Index::SetSplitThreshold(int n) {
   return true;
 }
 
-namespace {
-// The guard's bound for cells of `edge` (the octree's minimum edge, the grid's cell).
-double GuardBoundFor(double edge, const IndexConfig& c) noexcept {
-  // The computed displacement is within 1e-15 of the exact one relative to
-  // itself plus kDisplacementAbsError * L absolute, L the largest coordinate
-  // magnitude in the root (the rounding of the box vertices does not cancel
-  // between the two poses). Passing this bound implies an exact displacement
-  // of at most the minimum edge (proofs/guard_margin.smt2).
-  double L = 0.0;
-  for (int k = 0; k < 3; ++k) L = std::max({L, std::abs(c.origin_m[k]), std::abs(c.origin_m[k] + c.root_edge_m)});
-  return edge * (1.0 - 1e-12) - kDisplacementAbsError * L;
-}
-}  // namespace
-
-double GuardBound(const IndexConfig& c) noexcept { return GuardBoundFor(c.min_edge_m, c); }
 
 StepReport Index::Step(std::span<const Move> moves) noexcept {
   Impl& s = *impl_;
@@ -352,7 +357,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
   const bool may_carry = s.cfg.optimizations.carry_unchanged && s.step_no - 1 > s.invalidated_at;
   s.events.clear();
   s.movers.clear();
-  const double bound = GuardBound(s.cfg);
+  const double bound = s.guard_bound;
 
   // 1. New shapes, with the input checks and the speed-bound guard.
   for (const Move& mv : moves) {
@@ -438,7 +443,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     case Strategy::kNaive:
       for (const auto& mv : s.movers) commit(mv);
       break;
-    case Strategy::kGrid: incremental(s.grid, GuardBoundFor(s.grid.cell_edge(), s.cfg)); break;
+    case Strategy::kGrid: incremental(s.grid, s.grid_guard_bound); break;
   }
   if (!s.table.overflowed.empty()) s.CompactOverflowed();
   s.step.fallback_prims = s.table.overflowed.size();
