@@ -122,10 +122,14 @@ if(kernel_link_errors)
 endif()
 
 # --- install / export: find_package(octoguard) gives octoguard::core and ---
-# octoguard::io.
+# octoguard::io (and octoguard::urdf when it is built).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS octoguard_core octoguard_io EXPORT octoguardTargets
+set(octoguard_installed octoguard_core octoguard_io)
+if(TARGET octoguard_urdf)
+  list(APPEND octoguard_installed octoguard_urdf)
+endif()
+install(TARGETS ${octoguard_installed} EXPORT octoguardTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -12,6 +12,7 @@ PACKAGES=(
   catch2                 # unit tests (v2)
   clang libclang-rt-14-dev  # libFuzzer targets
   nlohmann-json3-dev     # scene files, reports
+  liburdfdom-dev libtinyxml2-dev libassimp-dev  # robots from URDF/SRDF and their meshes (octoguard::urdf)
   libcli11-dev           # command line
   libbenchmark-dev       # benchmarks
   python3                # benchmark shares, campaign script

@@ -33,8 +33,32 @@ set_tests_properties(unit:guard:a-filter-that-matches-nothing-fails PROPERTIES L
 if(TARGET octoguard_oracle)
   add_executable(octoguard_oracle_tests oracle_test.cpp case_file_test.cpp)
   target_link_libraries(octoguard_oracle_tests PRIVATE octoguard::oracle octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+  target_compile_definitions(octoguard_oracle_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   catch_discover_tests(octoguard_oracle_tests TEST_PREFIX "unit:" PROPERTIES LABELS unit
     FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
+endif()
+
+# URDF/SRDF import against the robots of scenarios/robots (REQ-URDF-*):
+# tinyxml2 reads the URDFs a second time for the independent forward
+# kinematics; the exact oracle judges mesh containment and the dual-arm
+# scenario (a second executable, built with the oracle).
+if(TARGET octoguard_urdf)
+  find_package(tinyxml2 REQUIRED)
+  add_executable(octoguard_urdf_tests urdf_test.cpp)
+  target_link_libraries(octoguard_urdf_tests PRIVATE octoguard::io tinyxml2::tinyxml2
+    octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+  target_compile_definitions(octoguard_urdf_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    OCTOGUARD_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  catch_discover_tests(octoguard_urdf_tests TEST_PREFIX "urdf:" PROPERTIES LABELS urdf TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
+  if(TARGET octoguard_oracle)
+    add_executable(octoguard_urdf_oracle_tests urdf_oracle_test.cpp)
+    target_link_libraries(octoguard_urdf_oracle_tests PRIVATE octoguard::io octoguard::oracle
+      octoguard_catch_main Catch2::Catch2 octoguard_warnings)
+    target_compile_definitions(octoguard_urdf_oracle_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    catch_discover_tests(octoguard_urdf_oracle_tests TEST_PREFIX "urdf:" PROPERTIES LABELS urdf TIMEOUT 300
+      FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
+  endif()
 endif()
 
 # Replaces global operator new: its own executable.
@@ -103,6 +127,57 @@ if(TARGET octoguard_cli)
   endforeach()
   set_tests_properties(cli:run:task1 cli:run:task2 cli:run:task3:jsonl cli:run:bad-trace cli:run:bad-trace-message
     cli:selfcheck cli:interpolate:task1 cli:interpolate:task2 cli:interpolate:task3 PROPERTIES LABELS cli)
+endif()
+
+# Robots from URDF, end to end (REQ-URDF-3, REQ-URDF-5): `octoguard import`,
+# and the dual-arm iiwa scenario (a scene naming the URDF) replayed.
+if(TARGET octoguard_cli AND TARGET octoguard_urdf)
+  set(robots ${PROJECT_SOURCE_DIR}/scenarios/robots)
+  set(panda_dir ${robots}/franka_panda/moveit_resources)
+  add_test(NAME cli:import:panda-moveit
+    COMMAND octoguard_cli import ${panda_dir}/panda_description/urdf/panda.urdf
+            --srdf ${panda_dir}/panda_moveit_config/config/panda.srdf
+            --package moveit_resources_panda_description=${panda_dir}/panda_description
+            -o ${CMAKE_CURRENT_BINARY_DIR}/panda-imported.json)
+  set_tests_properties(cli:import:panda-moveit PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "robot \"panda\", 10 links .fixed joints merged., 9 joints, 11 primitives, 34 compatible pairs(.|\n)*mimics(.|\n)*written to")
+  # The written scene is a scene: `octoguard check` reads it and samples it.
+  add_test(NAME cli:import:panda-moveit-checks COMMAND octoguard_cli check ${CMAKE_CURRENT_BINARY_DIR}/panda-imported.json --samples 50)
+  set_tests_properties(cli:import:panda-moveit-checks PROPERTIES LABELS cli DEPENDS cli:import:panda-moveit
+    PASS_REGULAR_EXPRESSION "1 robots, 9 joints, 11 primitives")
+  add_test(NAME cli:import:missing-package
+    COMMAND octoguard_cli import ${panda_dir}/panda_description/urdf/panda.urdf -o ${CMAKE_CURRENT_BINARY_DIR}/nope.json)
+  set_tests_properties(cli:import:missing-package PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "panda.urdf:[0-9]+: link \"panda_link0\", <collision> 0: \"package://moveit_resources_panda_description/meshes/collision/link0.stl\": package \"moveit_resources_panda_description\" has no folder")
+  set(dual ${PROJECT_SOURCE_DIR}/scenarios/dual_iiwa)
+  add_test(NAME cli:run:dual-iiwa COMMAND octoguard_cli run ${dual}/scene.json ${dual}/approach.csv --format jsonl -q)
+  set_tests_properties(cli:run:dual-iiwa PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "\"imminent_collision\":235,.*\"first_collision_cycle\":736,.*\"report_hash\":\"d49a634b85c09e78\"")
+  add_test(NAME cli:interpolate:dual-iiwa
+    COMMAND ${CMAKE_COMMAND} -DOG=$<TARGET_FILE:octoguard_cli> -DSCENE=${dual}/scene.json
+            -DWAYPOINTS=${dual}/approach.waypoints.csv -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dual-approach.csv
+            -DCYCLES=0 -DEXPECTED=${dual}/approach.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/interpolate_check.cmake)
+  set_tests_properties(cli:interpolate:dual-iiwa PROPERTIES LABELS cli)
+endif()
+
+find_package(Python3 COMPONENTS Interpreter)
+# Pictures (REQ-PIC-1, REQ-PIC-2): render, reproduce --picture, run --pictures;
+# the SVG parsed and checked, and opened in headless Chromium.
+if(TARGET octoguard_cli)
+  set(picture_cases render-task3 readme-picture-current negative-checker-catches-broken-svg)
+  if(TARGET octoguard_urdf)
+    list(APPEND picture_cases run-pictures)  # the dual-arm scenario names a URDF
+  endif()
+  if(TARGET octoguard_oracle)
+    list(APPEND picture_cases reproduce-shrunk)  # reproduce needs the oracle
+  endif()
+  foreach(c IN LISTS picture_cases)
+    add_test(NAME picture:${c}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/picture_test.py ${c} $<TARGET_FILE:octoguard_cli>
+              $<TARGET_FILE:octoguard_exhaustive> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/picture/${c})
+    set_tests_properties(picture:${c} PROPERTIES LABELS picture TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS ${c}"
+      FAIL_REGULAR_EXPRESSION "FAIL: ")
+  endforeach()
 endif()
 
 # Fixed counterexamples: each must replay with the core and the oracle agreeing.

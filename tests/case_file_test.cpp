@@ -3,6 +3,8 @@
 // cast or ignored and then reported as agreeing.
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "case_file.h"
@@ -92,4 +94,31 @@ TEST_CASE("case files: an invalid configuration is bad input naming the field, n
              Catch::Contains("config (line 5): index root_edge_m must be a power of two"));
   CHECK_THAT(Err(With(R"("a": ["0x1p+0", "0x0p+0", "0x0p+0"])", R"("a": ["0x1p+4", "0x0p+0", "0x0p+0"])")),
              Catch::Contains("primitives[1] (line 9): primitive (extended) is not inside the workspace cube"));
+}
+
+TEST_CASE("case files: shrinking keeps the same failure, never trades it for a set-up failure", "[case][shrink]") {
+  // The exhaustive check's planted bug (a skipped diagonal neighbour): a
+  // membership divergence at cycle 0. Rounding its mover's coordinates used
+  // to "shrink" it into a case whose primitive lies outside the workspace
+  // (a set-up failure, cycle -1): another failure, not a smaller one.
+  const std::string path = std::string(OCTOGUARD_SOURCE_DIR) + "/tests/inputs/planted-diagonal-skip.case.json";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto c = oracle::ParseCase(text.str(), path);
+  REQUIRE(c);
+  const auto d = oracle::Replay(c.value());
+  REQUIRE(d);
+  REQUIRE(d->cycle == 0);
+  CHECK(d->what.find("invariants fail") != std::string::npos);
+  // The divergence names its primitive and leaf (for reproduce --picture).
+  CHECK(d->a == 1);
+  CHECK(d->leaf.has_value());
+  int rounds = 0;
+  const oracle::Case small = oracle::Shrink(c.value(), &rounds);
+  const auto ds = oracle::Replay(small);
+  REQUIRE(ds);
+  CHECK(ds->cycle >= 0);
+  CHECK(ds->what.find("invariants fail") != std::string::npos);
+  CHECK(small.NumMoves() <= c.value().NumMoves());
 }

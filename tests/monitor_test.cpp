@@ -624,3 +624,81 @@ TEST_CASE("a primitive is well formed only if every field is: each defect alone"
   CHECK(broken(b, [&](Primitive& p) { p.half.y() = 0.0; }));  // a flat box is a rectangle
   CHECK_FALSE(broken(b, [&](Primitive& p) { p.R(0, 0) = 2.0; }));  // not a rotation
 }
+
+TEST_CASE("K1 K2 on a tree: two fingers on one hand, read from a scene file", "[monitor][kinematics][tree]") {
+  // joints[2] moves "f2" relative to "hand" (links[1]), not to "f1": a tree.
+  const std::string text = R"({
+    "workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+    "robots": [{"name": "g",
+      "links": [{"name": "base"},
+                {"name": "hand", "primitives": [{"type": "box", "half_extents_m": [0.05, 0.1, 0.02]}]},
+                {"name": "f1", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [0, 0, 0.1], "radius_m": 0.01}]},
+                {"name": "f2", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [0, 0, 0.1], "radius_m": 0.01}]}],
+      "joints": [{"name": "spin", "type": "continuous", "parent": "base", "child": "hand", "origin": {"xyz_m": [0, 0, 1]},
+                  "axis": [0, 0, 1], "velocity": 1},
+                 {"name": "s1", "type": "prismatic", "parent": "hand", "child": "f1", "origin": {"xyz_m": [0, 0.05, 0.02]},
+                  "axis": [0, 1, 0], "lower": 0, "upper": 0.04, "velocity": 0.1},
+                 {"name": "s2", "type": "prismatic", "parent": "hand", "child": "f2", "origin": {"xyz_m": [0, -0.05, 0.02]},
+                  "axis": [0, -1, 0], "lower": 0, "upper": 0.04, "velocity": 0.1}]}]
+  })";
+  const Scene s = Parse(text);
+  const RobotSpec& g = s.robots[0];
+  REQUIRE(g.joints[2].parent_link == 1);
+  CHECK(g.joints[1].parent_link == -1);  // a chain step is stored as -1
+  CHECK(std::isinf(g.joints[0].lower));
+  std::vector<Pose> X(4);
+  const double q[3] = {M_PI / 2, 0.01, 0.02};
+  Forward(g, q, X);
+  // The hand turned 90 deg about z: its +y is world -x.
+  CheckPose(X[2], Vec3(-0.06, 0, 1.02), Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix());
+  CheckPose(X[3], Vec3(0.07, 0, 1.02), Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix());
+  // The speed bound: the largest sum over one link's ancestors, not the sum
+  // over every joint (the two fingers never add up).
+  const std::vector<double> R = JointReach(g);
+  CHECK(DerivedSpeedBound(g) == Approx(1.0 * R[0] + 0.1));
+  // ... and it holds under finite differences, spin and both slides at their limits.
+  std::vector<Pose> X1(4);
+  double worst = 0;
+  std::mt19937_64 rng(5);
+  for (int t = 0; t < 500; ++t) {
+    double q0[3], q1[3];
+    q0[0] = std::uniform_real_distribution<double>(-10, 10)(rng);
+    q0[1] = std::uniform_real_distribution<double>(0, 0.04)(rng);
+    q0[2] = std::uniform_real_distribution<double>(0, 0.04)(rng);
+    const double h = 1e-7;
+    q1[0] = q0[0] + h * (rng() % 2 ? 1 : -1);
+    q1[1] = q0[1] + h * 0.1;
+    q1[2] = q0[2] + h * 0.1;
+    Forward(g, q0, X);
+    Forward(g, q1, X1);
+    for (std::size_t l = 1; l < 4; ++l)
+      for (const auto& lp : g.links[l].primitives)
+        for (const Vec3& p : {lp.shape_L.a, lp.shape_L.b, Vec3(lp.shape_L.a + lp.shape_L.half)})
+          worst = std::max(worst, (X1[l] * p - X[l] * p).norm() / h / DerivedSpeedBound(g));
+  }
+  CHECK(worst <= 1.0 + 1e-6);
+  CHECK(worst > 0.3);  // not vacuous
+  // Compatibility follows the tree: each finger with the hand, not with the other finger.
+  auto m = Monitor::Create(s);
+  REQUIRE(m);
+  const Index& ix = m.value().index();
+  CHECK(ix.IsCompatible(0, 1));
+  CHECK(ix.IsCompatible(0, 2));
+  CHECK_FALSE(ix.IsCompatible(1, 2));
+  // A parent after its child is refused.
+  RobotSpec bad = g;
+  bad.joints[0].parent_link = 2;
+  Scene sb = s;
+  sb.robots[0] = bad;
+  auto b = DeriveSafetyBudget(sb);
+  REQUIRE_FALSE(b);
+  CHECK(b.error().message.find("topological order") != std::string::npos);
+  // A joint naming a later link as its parent: a located error.
+  std::string later = text;
+  const std::string from = "\"parent\": \"hand\", \"child\": \"f1\"";
+  later.replace(later.find(from), from.size(), "\"parent\": \"f2\", \"child\": \"f1\"");
+  auto e = ParseScene(later, "tree.json");
+  REQUIRE_FALSE(e);
+  INFO(e.error().message);
+  CHECK(e.error().message.find("robots[0].joints[1].parent") != std::string::npos);
+}

@@ -5,6 +5,7 @@
 // SRDF, the pairs that collide in every sample (parts that touch by design:
 // propose them as compatible) and those that collide in some.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <random>
@@ -37,8 +38,9 @@ int RunCheck(const CheckOptions& o) {
   std::vector<double> lower, upper, q;
   for (const auto& r : s.robots)
     for (const auto& j : r.joints) {
-      lower.push_back(j.lower);
-      upper.push_back(j.upper);
+      // A continuous joint (no limits) is sampled over one turn.
+      lower.push_back(std::isfinite(j.lower) ? j.lower : -M_PI);
+      upper.push_back(std::isfinite(j.upper) ? j.upper : M_PI);
       q.push_back(std::clamp(0.0, j.lower, j.upper));
     }
   // The home pose: overlaps of the unextended shapes (gap <= 0).

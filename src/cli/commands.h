@@ -4,8 +4,19 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/trace.h"
 
 namespace octoguard::cli {
+
+/// Writes the file whole (to a temporary name, then renamed): no half-written
+/// file is left; false on any failure.
+bool WriteWhole(const std::string& path, const std::string& text);
+
+/// The movable objects' poses of a trace row (resized; no allocation once sized).
+void PosesOfRow(const TraceReader& t, const TraceRow& row, std::vector<ObjectPose>* poses);
 
 int RunSelfCheck(bool verbose);
 
@@ -15,6 +26,7 @@ struct RunOptions {
   std::string format = "text";
   bool stop_at_first = false;
   bool quiet = false;  ///< summary only
+  std::string pictures;  ///< a folder: an SVG of the first cycle of each new imminent pair
 };
 int RunTrace(const RunOptions& o);
 
@@ -34,6 +46,23 @@ int RunCheck(const CheckOptions& o);
 
 /// Replays a case file with the core and the exact oracle side by side;
 /// with `shrink_out`, minimizes it and writes the smaller case.
-int RunReproduce(const std::string& case_path, const std::string& shrink_out);
+struct ImportOptions {
+  std::string urdf, srdf, out, name, prefix;
+  std::vector<std::string> packages;  ///< NAME=DIR
+  double cycle_s = 0.01;
+};
+/// Writes the scene equivalent to a robot entry {"urdf": ...} (ImportUrdf).
+int RunImport(const ImportOptions& o);
+
+int RunReproduce(const std::string& case_path, const std::string& shrink_out, const std::string& picture = "");
+
+struct RenderOptions {
+  std::string scene, trace, out;
+  long cycle = -1;          ///< -1: the first imminent collision (or the last row)
+  bool octree = false;
+  std::vector<std::string> pair;  ///< two primitive names
+};
+/// An SVG picture of the workspace at a cycle.
+int RunRender(const RenderOptions& o);
 
 }  // namespace octoguard::cli

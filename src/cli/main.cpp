@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"text", "jsonl"}));
   run_cmd->add_flag("--stop-at-first", run.stop_at_first, "Stop at the first imminent collision, as the paper's program did");
   run_cmd->add_flag("-q,--quiet", run.quiet, "Print the summary only");
+  run_cmd->add_option("--pictures", run.pictures, "Folder for an SVG picture of the first cycle of each new imminent pair");
   run_cmd->footer("Exit code: 0 no event, 1 an imminent collision or a fault was seen, 2 bad usage or input.");
 
   octoguard::cli::InterpolateOptions ip;
@@ -33,6 +34,18 @@ int main(int argc, char** argv) {
   ip_cmd->add_option("-o,--out", ip.out, "Trace file to write")->required();
   ip_cmd->add_option("--cycles", ip.cycles, "Pad (holding the last pose) or cut to this many cycles")->check(CLI::NonNegativeNumber);
 
+  octoguard::cli::RenderOptions rd;
+  auto* rd_cmd = app.add_subcommand("render", "Draw the workspace (SVG): top, front, side and oblique views to scale, the "
+                                              "imminent pairs with their distance and clearance, optionally the octree's leaves");
+  rd_cmd->add_option("scene", rd.scene, "Scene file")->required()->check(CLI::ExistingFile);
+  rd_cmd->add_option("trace", rd.trace, "Trace file: replayed up to --cycle")->check(CLI::ExistingFile);
+  rd_cmd->add_option("--cycle", rd.cycle, "Cycle to draw (default: the first imminent collision, else the last row)")
+      ->check(CLI::NonNegativeNumber);
+  rd_cmd->add_flag("--octree", rd.octree, "Draw the octree's leaves that hold a primitive");
+  rd_cmd->add_option("--pair", rd.pair, "Two primitive names: draw that pair's distance and leaves")->expected(2);
+  rd_cmd->add_option("-o,--out", rd.out, "SVG file to write")->required();
+  rd_cmd->footer("Exit code: 0 written, 2 bad usage or input.");
+
   octoguard::cli::CheckOptions ck;
   auto* ck_cmd = app.add_subcommand("check", "Check a scene: pairs that overlap in the home pose, and pairs that collide in "
                                              "every sampled configuration (propose them as compatible)");
@@ -41,11 +54,28 @@ int main(int argc, char** argv) {
   ck_cmd->add_option("--seed", ck.seed, "Seed of the sampler");
   ck_cmd->footer("Exit code: 0 nothing to look at, 1 pairs overlap at home or in every sample, 2 bad usage or input.");
 
+#ifdef OCTOGUARD_HAVE_URDF
+  octoguard::cli::ImportOptions im;
+  auto* im_cmd = app.add_subcommand("import", "Write the scene of a robot described by a URDF (and an SRDF): links, joints, "
+                                              "conservative collision primitives, compatible pairs");
+  im_cmd->add_option("urdf", im.urdf, "URDF file")->required()->check(CLI::ExistingFile);
+  im_cmd->add_option("--srdf", im.srdf, "SRDF file (MoveIt): <disable_collisions> become compatible pairs")
+      ->check(CLI::ExistingFile);
+  im_cmd->add_option("--package", im.packages, "Folder of a package:// URI, NAME=DIR (repeatable)");
+  im_cmd->add_option("--name", im.name, "Robot name in the scene (default: the URDF's)");
+  im_cmd->add_option("--prefix", im.prefix, "Prepended to every link and joint name");
+  im_cmd->add_option("--cycle", im.cycle_s, "timing.cycle_s of the scene written (s)")->check(CLI::Range(1e-5, 10.0));
+  im_cmd->add_option("-o,--out", im.out, "Scene file to write")->required();
+  im_cmd->footer("Exit code: 0 written, 2 bad usage or input.");
+#endif
+
 #ifdef OCTOGUARD_HAVE_ORACLE
   std::string case_path, shrink_out;
   auto* rp_cmd = app.add_subcommand("reproduce", "Replay a counterexample case file with the core and the exact oracle side by side");
   rp_cmd->add_option("case", case_path, "Case file (JSON, docs/formats.md)")->required()->check(CLI::ExistingFile);
   rp_cmd->add_option("--shrink", shrink_out, "Minimize the case while it still diverges and write it here");
+  std::string picture;
+  rp_cmd->add_option("--picture", picture, "SVG of the divergence: the primitives, their leaves, the exact distance");
   rp_cmd->footer("Exit code: 0 the core and the oracle agree, 1 they diverge, 2 bad usage or input.");
 #endif
 
@@ -73,8 +103,12 @@ int main(int argc, char** argv) {
   if (*run_cmd) return octoguard::cli::RunTrace(run);
   if (*ip_cmd) return octoguard::cli::RunInterpolate(ip);
   if (*ck_cmd) return octoguard::cli::RunCheck(ck);
+  if (*rd_cmd) return octoguard::cli::RunRender(rd);
+#ifdef OCTOGUARD_HAVE_URDF
+  if (*im_cmd) return octoguard::cli::RunImport(im);
+#endif
 #ifdef OCTOGUARD_HAVE_ORACLE
-  if (*rp_cmd) return octoguard::cli::RunReproduce(case_path, shrink_out);
+  if (*rp_cmd) return octoguard::cli::RunReproduce(case_path, shrink_out, picture);
 #endif
   return 2;
 }

@@ -3,7 +3,11 @@
 // come, cycle times go to a fixed histogram).
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -14,6 +18,7 @@
 
 #include "commands.h"
 #include "octoguard/core/monitor.h"
+#include "octoguard/io/picture.h"
 #include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
 #include "octoguard/io/trace.h"
@@ -65,6 +70,13 @@ std::string OrderHint(const std::string& scene_path, const std::string& message)
   return "";
 }
 
+// A primitive name as part of a file name: letters, digits, '-', '.' and '_' kept.
+std::string FileSafe(const std::string& name) {
+  std::string s;
+  for (const char c : name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '_') ? c : '_';
+  return s.substr(0, 80);
+}
+
 }  // namespace
 
 int RunTrace(const RunOptions& o) {
@@ -92,14 +104,20 @@ int RunTrace(const RunOptions& o) {
   std::size_t cycles = 0;
   double t0 = 0;
   long overlapping_at_start = 0;
+  // --pictures: the pairs of the previous cycle, to picture each new one once.
+  std::vector<std::pair<int, int>> previous, current;
+  long pictures = 0;
+  constexpr long kMaxPictures = 1000;
+  if (!o.pictures.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.pictures, ec);
+    if (ec) return Fail(o.pictures + ": cannot make the folder: " + ec.message());
+  }
   for (;;) {
     auto more = t.Next(&row);
     if (!more) return Fail(more.error().message);
     if (!more.value()) break;
-    for (std::size_t k = 0; k < poses.size(); ++k) {
-      const auto& p = row.poses[k];
-      poses[k] = {t.object_ids()[k], PoseFromXyzRpy(Vec3(p[0], p[1], p[2]), Vec3(p[3], p[4], p[5]))};
-    }
+    PosesOfRow(t, row, &poses);
     const auto start = std::chrono::steady_clock::now();
     const CycleReport r = m.Step(row.joints, poses, t.has_time() ? row.time_s : Monitor::kNoTime);
     times.Add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
@@ -120,6 +138,27 @@ int RunTrace(const RunOptions& o) {
         if (o.stop_at_first) stop = true;
       }
       if (r.cycle == 0 && e.kind == MonitorEventKind::kImminentCollision && e.distance_m <= 0) ++overlapping_at_start;
+    }
+    if (!o.pictures.empty()) {
+      current.clear();
+      for (const MonitorEvent& e : r.events)
+        if (e.kind == MonitorEventKind::kImminentCollision) current.emplace_back(e.a, e.b);
+      for (const auto& [a, b] : current) {
+        if (std::find(previous.begin(), previous.end(), std::pair{a, b}) != previous.end()) continue;
+        if (pictures == kMaxPictures) {
+          std::fprintf(stderr, "octoguard: note: %ld pictures written; no more are (--pictures)\n", kMaxPictures);
+          ++pictures;
+        }
+        if (pictures >= kMaxPictures) break;
+        ++pictures;
+        Picture pic = PictureOfMonitor(m, scene.value(), &r, false, a, b);
+        pic.title = "cycle " + std::to_string(r.cycle) + ": imminent collision " + m.PrimitiveName(a) + " <-> " + m.PrimitiveName(b);
+        pic.subtitle = o.scene + ", " + o.trace + " (the first cycle of this pair)";
+        const std::string file = o.pictures + "/cycle-" + std::to_string(r.cycle) + "-" + FileSafe(m.PrimitiveName(a)) + "--" +
+                                 FileSafe(m.PrimitiveName(b)) + ".svg";
+        if (!WriteWhole(file, RenderSvg(pic))) return Fail(file + ": cannot write the picture");
+      }
+      std::swap(previous, current);
     }
     if (r.cycle == 0 && overlapping_at_start > 0)
       std::fprintf(stderr,

@@ -5,10 +5,16 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
 #include "octoguard/io/json.h"
+#ifdef OCTOGUARD_HAVE_URDF
+#include <filesystem>
+
+#include "octoguard/io/urdf.h"
+#endif
 
 namespace octoguard {
 
@@ -259,7 +265,11 @@ class SceneReader {
   }
 
   std::optional<Error> Robot(const std::string& rp, const Value& rv) {
-    if (auto e = r_.Object(rp, rv, {"name", "base", "max_speed_mps", "links", "joints"})) return *e;
+    if (rv.type == T::kObject && rv.Find("urdf")) return UrdfRobotEntry(rp, rv);
+    if (auto e = r_.Object(rp, rv, {"name", "base", "max_speed_mps", "links", "joints", "urdf", "srdf", "packages", "prefix"}))
+      return *e;
+    for (const char* k : {"srdf", "packages", "prefix"})
+      if (const Value* x = rv.Find(k)) return r_.Err(rp + "." + k, *x, "\"" + std::string(k) + "\" goes with \"urdf\"");
     RobotSpec robot;
     OG_TRY(nv, r_.Field(rp, rv, "name"));
     OG_TRY(name, r_.Name(rp + ".name", *nv, "/,"));
@@ -281,13 +291,73 @@ class SceneReader {
     if (jv->type != T::kArray) return r_.Err(rp + ".joints", *jv, "expected an array");
     if (jv->array.size() + 1 != robot.links.size())
       return r_.Err(rp + ".joints", *jv,
-                    "a serial chain of " + std::to_string(robot.links.size()) + " links needs " +
+                    "a robot of " + std::to_string(robot.links.size()) + " links needs " +
                         std::to_string(robot.links.size() - 1) + " joints, got " + std::to_string(jv->array.size()));
     std::set<std::string> jnames;
     for (std::size_t ji = 0; ji < jv->array.size(); ++ji)
       if (auto e = Joint(rp + ".joints[" + std::to_string(ji) + "]", jv->array[ji], ji, &jnames, &robot)) return *e;
     s_.robots.push_back(std::move(robot));
     return std::nullopt;
+  }
+
+  // A robot read from a URDF (docs/formats.md, "Robots from URDF"): the
+  // files are relative to the scene file's folder.
+  std::optional<Error> UrdfRobotEntry(const std::string& rp, const Value& rv) {
+    if (auto e = r_.Object(rp, rv, {"name", "base", "max_speed_mps", "urdf", "srdf", "packages", "prefix"})) return *e;
+#ifdef OCTOGUARD_HAVE_URDF
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(s_.source).parent_path();
+    const auto in_dir = [&](const std::string& f) { return fs::path(f).is_absolute() ? f : (dir / f).string(); };
+    UrdfOptions o;
+    const Value* uv = rv.Find("urdf");
+    OG_TRY(urdf, r_.String(rp + ".urdf", *uv));
+    if (const Value* nv = rv.Find("name")) {
+      OG_TRY(name, r_.Name(rp + ".name", *nv, "/,"));
+      o.robot_name = name;
+    }
+    if (const Value* b = rv.Find("base")) {
+      OG_TRY(X, ReadPose(r_, rp + ".base", *b));
+      o.X_WB = X;
+    }
+    if (const Value* sp = rv.Find("max_speed_mps")) {
+      OG_TRY(v, r_.Number(rp + ".max_speed_mps", *sp, 1e-6, 20, "a speed is in m/s and at most 20 m/s"));
+      o.max_speed_mps = v;
+    }
+    if (const Value* sv = rv.Find("srdf")) {
+      OG_TRY(srdf, r_.String(rp + ".srdf", *sv));
+      o.srdf = in_dir(srdf);
+    }
+    if (const Value* pv = rv.Find("prefix")) {
+      OG_TRY(prefix, r_.String(rp + ".prefix", *pv));
+      o.prefix = prefix;
+    }
+    if (const Value* pk = rv.Find("packages")) {
+      if (pk->type != T::kObject) return r_.Err(rp + ".packages", *pk, "expected an object {\"package\": \"folder\"}");
+      for (std::size_t k = 0; k < pk->keys.size(); ++k) {
+        OG_TRY(f, r_.String(rp + ".packages." + pk->keys[k], pk->values[k]));
+        o.packages.emplace_back(pk->keys[k], in_dir(f));
+      }
+    }
+    auto imported = ImportUrdf(in_dir(urdf), o);
+    if (!imported) return r_.Err(rp + ".urdf", *uv, imported.error().message);
+    UrdfRobot& u = imported.value();
+    const Value& where = rv.Find("name") ? *rv.Find("name") : *uv;
+    if (!robot_names_.insert(u.robot.name).second)
+      return r_.Err(rp + ".name", where, "duplicate robot name \"" + u.robot.name + "\"");
+    for (const LinkSpec& l : u.robot.links)
+      for (const LinkPrimitive& p : l.primitives)
+        if (auto e = Unique(rp + ".urdf", *uv, p.name)) return *e;
+    for (auto& c : u.compatible) s_.compatible.push_back(std::move(c));
+    for (auto& n : u.notes) s_.notes.push_back(u.robot.name + ": " + n);
+    for (const MeshFit& f : u.fits)
+      s_.notes.push_back(u.robot.name + ": mesh " + f.file + " (" + std::to_string(f.vertices) + " vertices) -> " + f.shape + " " +
+                         f.primitive + ", slack " + Num(f.slack_m) + " m");
+    s_.robots.push_back(std::move(u.robot));
+    return std::nullopt;
+#else
+    return r_.Err(rp + ".urdf", *rv.Find("urdf"),
+                  "this build of octoguard reads no URDF (urdfdom, tinyxml2 or assimp was missing: run scripts/setup.sh)");
+#endif
   }
 
   std::optional<Error> Link(const std::string& lp, const Value& l, RobotSpec* robot) {
@@ -316,7 +386,8 @@ class SceneReader {
     return std::nullopt;
   }
 
-  // Joint ji joins links[ji] to links[ji + 1].
+  // Joint ji moves links[ji + 1] relative to an earlier link: links[ji] (a
+  // serial chain) or any links[k], k <= ji (a tree, e.g. two fingers on a hand).
   std::optional<Error> Joint(const std::string& jp, const Value& j, std::size_t ji, std::set<std::string>* jnames,
                              RobotSpec* robot) {
     if (auto e = r_.Object(jp, j, {"name", "type", "parent", "child", "origin", "axis", "lower", "upper", "velocity"}))
@@ -328,17 +399,24 @@ class SceneReader {
     js.name = jname;
     OG_TRY(jt, r_.Field(jp, j, "type"));
     OG_TRY(jtype, r_.String(jp + ".type", *jt));
-    if (jtype == "revolute") js.type = JointType::kRevolute;
+    const bool continuous = jtype == "continuous";
+    if (jtype == "revolute" || continuous) js.type = JointType::kRevolute;
     else if (jtype == "prismatic") js.type = JointType::kPrismatic;
-    else return r_.Err(jp + ".type", *jt, "unknown joint type \"" + jtype + "\" (expected revolute or prismatic)");
+    else return r_.Err(jp + ".type", *jt, "unknown joint type \"" + jtype + "\" (expected revolute, continuous or prismatic)");
     OG_TRY(pv, r_.Field(jp, j, "parent"));
     OG_TRY(parent, r_.String(jp + ".parent", *pv));
     OG_TRY(cv, r_.Field(jp, j, "child"));
     OG_TRY(child, r_.String(jp + ".child", *cv));
-    if (parent != robot->links[ji].name)
-      return r_.Err(jp + ".parent", *pv, "expected \"" + robot->links[ji].name + "\" (joint i joins links[i] to links[i+1])");
+    int parent_link = -1;
+    for (std::size_t k = 0; k <= ji; ++k)
+      if (robot->links[k].name == parent) parent_link = static_cast<int>(k);
+    if (parent_link < 0)
+      return r_.Err(jp + ".parent", *pv,
+                    "expected one of links[0.." + std::to_string(ji) + "], usually \"" + robot->links[ji].name +
+                        "\" (joint i moves links[i+1] relative to an earlier link)");
     if (child != robot->links[ji + 1].name)
-      return r_.Err(jp + ".child", *cv, "expected \"" + robot->links[ji + 1].name + "\" (joint i joins links[i] to links[i+1])");
+      return r_.Err(jp + ".child", *cv, "expected \"" + robot->links[ji + 1].name + "\" (joint i moves links[i+1])");
+    js.parent_link = parent_link == static_cast<int>(ji) ? -1 : parent_link;
     if (const Value* o = j.Find("origin")) {
       OG_TRY(X, ReadPose(r_, jp + ".origin", *o));
       js.X_PJ = X;
@@ -350,11 +428,19 @@ class SceneReader {
     const bool rev = js.type == JointType::kRevolute;
     const double lim = rev ? 4 * M_PI : kMaxLength;
     const char* lh = rev ? "revolute limits are in radians (is it in degrees?)" : "prismatic limits are in metres";
-    OG_TRY(lov, r_.Field(jp, j, "lower"));
-    OG_TRY(lo, r_.Number(jp + ".lower", *lov, -lim, lim, lh));
-    OG_TRY(upv, r_.Field(jp, j, "upper"));
-    OG_TRY(up, r_.Number(jp + ".upper", *upv, -lim, lim, lh));
-    if (lo > up) return r_.Err(jp + ".upper", *upv, "upper limit " + Num(up) + " is below lower limit " + Num(lo));
+    double lo = -std::numeric_limits<double>::infinity(), up = std::numeric_limits<double>::infinity();
+    if (continuous) {
+      for (const char* k : {"lower", "upper"})
+        if (const Value* x = j.Find(k)) return r_.Err(jp + "." + k, *x, "a continuous joint has no limits");
+    } else {
+      OG_TRY(lov, r_.Field(jp, j, "lower"));
+      OG_TRY(lo_v, r_.Number(jp + ".lower", *lov, -lim, lim, lh));
+      OG_TRY(upv, r_.Field(jp, j, "upper"));
+      OG_TRY(up_v, r_.Number(jp + ".upper", *upv, -lim, lim, lh));
+      if (lo_v > up_v) return r_.Err(jp + ".upper", *upv, "upper limit " + Num(up_v) + " is below lower limit " + Num(lo_v));
+      lo = lo_v;
+      up = up_v;
+    }
     OG_TRY(vv, r_.Field(jp, j, "velocity"));
     OG_TRY(vel, r_.Number(jp + ".velocity", *vv, 1e-9, rev ? 50.0 : 20.0,
                           rev ? "rad/s, at most 50 (is it in degrees per second?)" : "m/s, at most 20"));

@@ -306,7 +306,9 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
   return c;
 }
 
-std::optional<std::string> FindMissingMember(const Index& ix) {
+namespace {
+
+std::optional<std::string> MissingMember(const Index& ix, int* id_out, Cell* cell_out) {
   for (const auto& [cell, members] : ix.Leaves()) {
     for (int id = 0; id < ix.NumPrimitives(); ++id) {
       if (!ix.IsActive(id) || ix.OnFallback(id) || std::binary_search(members.begin(), members.end(), id)) continue;
@@ -316,6 +318,8 @@ std::optional<std::string> FindMissingMember(const Index& ix) {
       const DistanceResult core = CoreDistance(s, CellAsBox(cell));
       if (core.lower > s.radius * (1 + 1e-12) + 1e-12) continue;  // certified apart
       if (!MeetsCell(s, cell)) continue;
+      if (id_out) *id_out = id;
+      if (cell_out) *cell_out = cell;
       return "primitive " + std::to_string(id) + " (" + ToString(s.kind) + ", extended radius " +
              std::to_string(s.radius) + " m) meets " + CellText(cell) +
              " exactly, but the index does not hold it: core-to-cell distance, core [" + std::to_string(core.lower) +
@@ -325,6 +329,10 @@ std::optional<std::string> FindMissingMember(const Index& ix) {
   }
   return std::nullopt;
 }
+
+}  // namespace
+
+std::optional<std::string> FindMissingMember(const Index& ix) { return MissingMember(ix, nullptr, nullptr); }
 
 std::optional<Divergence> Replay(const Case& c) {
   auto created = Index::Create(c.config);
@@ -341,10 +349,34 @@ std::optional<Divergence> Replay(const Case& c) {
   const bool completeness = c.property == "P3" || c.property == "P6";
   const bool pairs = c.property == "P4" || c.property == "P6";
   const bool violations = c.property == "P6";
+  // The world at a divergence, for its picture.
+  const auto world = [&](Divergence d, int a, int b, std::optional<Cell> leaf) {
+    d.a = a;
+    d.b = b;
+    d.leaf = leaf;
+    d.shapes = now;  // after this cycle's moves
+    for (const Move& mv : c.steps[static_cast<std::size_t>(d.cycle)])
+      if (mv.id >= 0 && mv.id < static_cast<int>(now.size())) d.shapes[mv.id] = mv.shape;
+    d.moving = moving;
+    for (int id = 0; id < ix.NumPrimitives(); ++id) d.extension_m.push_back(ix.Shape(id).radius - d.shapes[id].radius);
+    for (const int id : {a, b})
+      if (id >= 0 && id < ix.NumPrimitives())
+        for (const Cell& cl : ix.LocationsOf(id)) d.cells.push_back(cl);
+    if (a >= 0 && b >= 0) d.exact_squared = CoreSquaredDistance(ix.Shape(a), ix.Shape(b)).exact;
+    else if (a >= 0 && leaf) d.exact_squared = CoreSquaredDistance(ix.Shape(a), CellAsBox(*leaf)).exact;
+    return d;
+  };
   for (int t = 0; t < static_cast<int>(c.steps.size()); ++t) {
     const auto& moves = c.steps[t];
     const StepReport r = ix.Step(moves);
-    if (std::string why; !ix.Validate(&why)) return Divergence{t, "the index's invariants fail: " + why};
+    if (std::string why; !ix.Validate(&why)) {
+      // The primitive and leaf behind it, when a membership is what fails.
+      int id = -1;
+      Cell leaf;
+      const bool missing = MissingMember(ix, &id, &leaf).has_value();
+      return world(Divergence{t, "the index's invariants fail: " + why}, missing ? id : -1, -1,
+                   missing ? std::optional<Cell>(leaf) : std::nullopt);
+    }
     std::vector<char> moved(now.size(), 0);
     for (const Move& m : moves) {
       if (m.id < 0 || m.id >= static_cast<int>(now.size())) continue;
@@ -354,15 +386,19 @@ std::optional<Divergence> Replay(const Case& c) {
           return e.kind == EventKind::kSpeedBound && e.id == m.id;
         });
         if (d > c.config.min_edge_m * (1 + 1e-9) && !reported)
-          return Divergence{t, "primitive " + std::to_string(m.id) + " moved " + std::to_string(d) +
+          return world(Divergence{t, "primitive " + std::to_string(m.id) + " moved " + std::to_string(d) +
                                    " m, beyond the minimum edge " + std::to_string(c.config.min_edge_m) +
-                                   " m, and no speed-bound event was reported"};
+                                   " m, and no speed-bound event was reported"},
+                       m.id, -1, std::nullopt);
       }
       now[m.id] = m.shape;
       moved[m.id] = 1;
     }
-    if (completeness)
-      if (auto missing = FindMissingMember(ix)) return Divergence{t, *missing};
+    if (completeness) {
+      int id = -1;
+      Cell leaf;
+      if (auto missing = MissingMember(ix, &id, &leaf)) return world(Divergence{t, *missing}, id, -1, leaf);
+    }
     if (pairs) {
       std::vector<Primitive> shapes;
       for (int id = 0; id < ix.NumPrimitives(); ++id) shapes.push_back(ix.Shape(id));
@@ -374,17 +410,19 @@ std::optional<Divergence> Replay(const Case& c) {
         const int a = pair.first, b = pair.second;  // plain names: clang 14 cannot capture structured bindings
         if (!moved[a] && !moved[b]) continue;
         if (std::any_of(r.pairs.begin(), r.pairs.end(), [&](const PairHit& h) { return h.a == a && h.b == b; })) continue;
-        return Divergence{t, "pair (" + std::to_string(a) + ", " + std::to_string(b) +
-                                 ") is an imminent collision exactly but was not reported: core distance " +
-                                 std::to_string(Distance(shapes[a], shapes[b])) + " m, exact squared core distance " +
-                                 CoreSquaredDistance(shapes[a], shapes[b]).exact + " m^2, radii " +
-                                 std::to_string(shapes[a].radius) + " + " + std::to_string(shapes[b].radius) + " m"};
+        return world(Divergence{t, "pair (" + std::to_string(a) + ", " + std::to_string(b) +
+                                       ") is an imminent collision exactly but was not reported: core distance " +
+                                       std::to_string(Distance(shapes[a], shapes[b])) + " m, exact squared core distance " +
+                                       CoreSquaredDistance(shapes[a], shapes[b]).exact + " m^2, radii " +
+                                       std::to_string(shapes[a].radius) + " + " + std::to_string(shapes[b].radius) + " m"},
+                     a, b, std::nullopt);
       }
       for (const PairHit& h : r.pairs)
         if (!Within(shapes[h.a], shapes[h.b], 1e-9))
-          return Divergence{t, "pair (" + std::to_string(h.a) + ", " + std::to_string(h.b) +
-                                   ") was reported but is farther than the 1e-9 m band: exact squared core distance " +
-                                   CoreSquaredDistance(shapes[h.a], shapes[h.b]).exact + " m^2"};
+          return world(Divergence{t, "pair (" + std::to_string(h.a) + ", " + std::to_string(h.b) +
+                                         ") was reported but is farther than the 1e-9 m band: exact squared core distance " +
+                                         CoreSquaredDistance(shapes[h.a], shapes[h.b]).exact + " m^2"},
+                       h.a, h.b, std::nullopt);
     }
   }
   return std::nullopt;
@@ -423,10 +461,26 @@ Primitive Rounded(const Primitive& p, double grid) {
 
 }  // namespace
 
+namespace {
+
+// The kind of a divergence: a reduction is kept only while the case still
+// fails the same way (a smaller case that fails at set-up, e.g. a primitive
+// rounded out of the workspace, is another failure, not a smaller one).
+std::string KindOf(const std::optional<Divergence>& d) {
+  if (!d) return "";
+  if (d->cycle < 0) return "set-up";
+  for (const char* k : {"invariants fail", "does not hold it", "was not reported", "was reported but", "no speed-bound event"})
+    if (d->what.find(k) != std::string::npos) return k;
+  return "other";
+}
+
+}  // namespace
+
 Case Shrink(const Case& c, int* rounds) {
   int accepted = 0;
   Case best = c;
-  const auto fails = [](const Case& x) { return Replay(x).has_value(); };
+  const std::string kind = KindOf(Replay(c));
+  const auto fails = [&](const Case& x) { return kind != "set-up" && KindOf(Replay(x)) == kind; };
   if (!fails(best)) {
     if (rounds) *rounds = 0;
     return best;

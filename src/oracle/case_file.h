@@ -32,8 +32,18 @@ std::string WriteCase(const Case& c);
 Result<Case> ParseCase(std::string_view text, const std::string& source);
 
 struct Divergence {
+  Divergence() = default;
+  Divergence(int c, std::string w) : cycle(c), what(std::move(w)) {}
   int cycle = -1;
   std::string what;  ///< the primitive, pair or leaf, the core's value and the exact rational
+  // The world at the divergence, for a picture (octoguard reproduce --picture).
+  int a = -1, b = -1;               ///< the primitive(s) involved (b = -1: one primitive)
+  std::optional<Cell> leaf;         ///< the leaf that lacks `a` (completeness)
+  std::vector<Primitive> shapes;    ///< every primitive at that cycle, unextended
+  std::vector<bool> moving;
+  std::vector<double> extension_m;  ///< each primitive's extension (its buffer)
+  std::vector<Cell> cells;          ///< the leaves that hold a and b
+  std::string exact_squared;        ///< the exact squared core distance (pair, or primitive and leaf), "num/den"
 };
 
 /// The first leaf that lacks a primitive meeting it exactly (completeness of
@@ -46,7 +56,8 @@ std::optional<std::string> FindMissingMember(const Index& ix);
 /// oracle, or nothing when they agree at every cycle.
 std::optional<Divergence> Replay(const Case& c);
 
-/// Greedy minimization while Replay still diverges: fewer cycles, fewer
+/// Greedy minimization while Replay still diverges the same way (the same
+/// kind of divergence, never a set-up failure): fewer cycles, fewer
 /// primitives, fewer moves, then simpler numbers (coordinates rounded to
 /// coarser dyadic grids). `rounds` gets the number of accepted reductions.
 Case Shrink(const Case& c, int* rounds = nullptr);

@@ -96,7 +96,8 @@ function(_octoguard_links_beyond target allowed out)
 endfunction()
 
 # The target graph: the kernel links Eigen alone; the file formats link the
-# kernel alone (plus the build-only flag targets).
+# kernel and the URDF import, which links the kernel and its three readers
+# (plus the build-only flag targets).
 function(octoguard_check_kernel_links kernel out)
   # The flag targets, as CMake records them: plain, $<BUILD_INTERFACE:...>,
   # or $<LINK_ONLY:$<BUILD_INTERFACE:...>>.
@@ -104,9 +105,15 @@ function(octoguard_check_kernel_links kernel out)
   _octoguard_links_beyond(${kernel} "^Eigen3::Eigen$|${flags}" a)
   set(b "")
   if(TARGET octoguard_io)
-    _octoguard_links_beyond(octoguard_io "^octoguard_core$|^octoguard::core$|${flags}" b)
+    _octoguard_links_beyond(octoguard_io "^octoguard_core$|^octoguard::core$|^octoguard_urdf$|${flags}" b)
   endif()
-  set(all ${a} ${b})
+  # The URDF import: the kernel and its three readers (urdfdom, tinyxml2, assimp).
+  set(c "")
+  if(TARGET octoguard_urdf)
+    _octoguard_links_beyond(octoguard_urdf
+      "^octoguard_core$|^(\\$<LINK_ONLY:)?(urdfdom::urdfdom_model|tinyxml2::tinyxml2|assimp::assimp)>?$|${flags}" c)
+  endif()
+  set(all ${a} ${b} ${c})
   set(${out} "${all}" PARENT_SCOPE)
 endfunction()
 

@@ -4,9 +4,11 @@
 // frame moved by the joint (X_WC = X_WP * X_PJ * motion(q)).
 //
 // Contracts:
-//   K1  Forward: X_WL[0] = X_WB and X_WL[i+1] = X_WL[i] * X_PJ[i] * M_i(q_i),
-//       M a rotation of q about the axis (revolute) or a translation of q
-//       along it (prismatic).
+//   K1  Forward: X_WL[0] = X_WB and X_WL[i+1] = X_WL[p(i)] * X_PJ[i] * M_i(q_i),
+//       p(i) = ParentLink(robot, i) (i for a chain), M a rotation of q about
+//       the axis (revolute, continuous) or a translation of q along it
+//       (prismatic). A robot is a tree of links (a URDF's, with its fixed
+//       joints merged): links are in topological order, p(i) <= i.
 //   K2  SpeedBound: no point of any link primitive moves faster than the bound
 //       when every |dq_i/dt| <= its velocity limit and q stays in its limits
 //       (proof in docs/safety-buffer.md; tested by finite differences).
@@ -27,6 +29,7 @@ using Pose = Eigen::Isometry3d;
 /// R = Rz(yaw) * Ry(pitch) * Rx(roll).
 Pose PoseFromXyzRpy(const Vec3& xyz_m, const Vec3& rpy_rad);
 
+/// A continuous joint is a revolute joint without limits (lower = -inf, upper = +inf).
 enum class JointType : std::uint8_t { kRevolute, kPrismatic };
 
 struct JointSpec {
@@ -36,6 +39,9 @@ struct JointSpec {
   Vec3 axis_J = Vec3::UnitZ();   ///< unit axis in the joint frame
   double lower = -M_PI, upper = M_PI;  ///< rad or m
   double velocity = 1.0;         ///< rad/s or m/s
+  /// The link this joint moves its child relative to: -1 means links[i]
+  /// (a serial chain); else an earlier link, parent_link <= i (a tree).
+  int parent_link = -1;
 };
 
 struct LinkPrimitive {
@@ -48,7 +54,8 @@ struct LinkSpec {
   std::vector<LinkPrimitive> primitives;
 };
 
-/// links[0] is fixed to the base; joints[i] moves links[i + 1] relative to links[i].
+/// links[0] is fixed to the base; joints[i] moves links[i + 1] relative to
+/// links[ParentLink(robot, i)] (links[i] in a serial chain).
 struct RobotSpec {
   std::string name;
   Pose X_WB = Pose::Identity();
@@ -56,6 +63,13 @@ struct RobotSpec {
   std::vector<JointSpec> joints;
   double max_speed_mps = 0.0;  ///< given bound; 0 means derive it (K2)
 };
+
+/// The index of the link joint i moves relative to (joints[i].parent_link, or
+/// i when it is -1).
+[[nodiscard]] inline int ParentLink(const RobotSpec& robot, std::size_t i) noexcept {
+  const int p = robot.joints[i].parent_link;
+  return p < 0 ? static_cast<int>(i) : p;
+}
 
 /// K1. @pre q.size() == joints.size(), X_WL.size() == links.size(). No allocation.
 void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> X_WL) noexcept;

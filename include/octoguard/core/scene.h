@@ -59,6 +59,9 @@ struct Scene {
   std::vector<SceneObject> objects;
   std::vector<Attachment> attachments;
   std::vector<std::pair<std::string, std::string>> compatible;  ///< primitive names
+  /// What the reader approximated or ignored (e.g. a URDF's meshes, mimic
+  /// joints), one line each, for the user; no bearing on the monitor.
+  std::vector<std::string> notes;
 };
 
 /// The derived quantities of docs/safety-buffer.md, with each term.

@@ -252,12 +252,16 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
                    "; raise octree.entry_budget, or remove octree.min_edge_m so that a coarser edge can be chosen"};
     ic.min_edge_m = coarser;
   }
-  // Compatibility: primitives of one link, and of consecutive links.
+  // Compatibility: primitives of one link, and of a parent link and its child.
   for (std::size_t a = 0; a < s->prims.size(); ++a)
     for (std::size_t b = a + 1; b < s->prims.size(); ++b) {
       const auto& pa = s->prims[a];
       const auto& pb = s->prims[b];
-      if (pa.robot >= 0 && pa.robot == pb.robot && std::abs(pa.link - pb.link) <= 1)
+      if (pa.robot < 0 || pa.robot != pb.robot) continue;
+      // One link, or a parent and its child (consecutive links of a chain).
+      const RobotSpec& spec = scene.robots[static_cast<std::size_t>(pa.robot)];
+      const auto parent = [&](int l) { return l > 0 ? ParentLink(spec, static_cast<std::size_t>(l - 1)) : -1; };
+      if (pa.link == pb.link || parent(pa.link) == pb.link || parent(pb.link) == pa.link)
         (void)s->index.SetCompatible(static_cast<PrimId>(a), static_cast<PrimId>(b));
     }
   const auto id_of = [&](const std::string& n) {

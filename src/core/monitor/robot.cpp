@@ -16,13 +16,13 @@ Pose PoseFromXyzRpy(const Vec3& xyz_m, const Vec3& rpy_rad) {
 }
 
 void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> X_WL) noexcept {
-  // X_WL[i+1] = X_WL[i] * X_PJ * M(q), composed as rotations and
+  // X_WL[i+1] = X_WL[p(i)] * X_PJ * M(q), composed as rotations and
   // translations (a rigid transform's last row is known; a 4x4 product would
   // spend half its work on it).
   X_WL[0] = robot.X_WB;
   for (std::size_t i = 0; i < robot.joints.size(); ++i) {
     const JointSpec& j = robot.joints[i];
-    const Pose& X_WP = X_WL[i];
+    const Pose& X_WP = X_WL[static_cast<std::size_t>(ParentLink(robot, i))];
     // Joint origins without a rotation (the usual URDF case) skip a 3x3 product.
     const Mat3 R_WJ = j.X_PJ.linear() == Mat3::Identity() ? Mat3(X_WP.linear()) : Mat3(X_WP.linear() * j.X_PJ.linear());
     Vec3 p_WJ = X_WP.linear() * j.X_PJ.translation() + X_WP.translation();
@@ -77,11 +77,14 @@ double Extent(const Primitive& p) {
 }  // namespace
 
 // For revolute joint i (origin o_i, the origin of link i+1), a point p of a
-// link m > i moves at |w_i| dist(p, axis) <= v_i |p - o_i|, and
-// |p - o_i| <= sum_{k=i+1}^{m-1} (|t_k| + travel_k) + extent_m, where t_k is
-// joint k's origin offset and travel_k a prismatic joint's largest extension.
-// A prismatic joint adds v_i. Summing over the joints above the point bounds
-// its speed (triangle inequality on the sum of joint contributions).
+// link m in the subtree of link i+1 moves at |w_i| dist(p, axis) <= v_i |p - o_i|,
+// and |p - o_i| <= sum_k (|t_k| + travel_k) + extent_m over the joints k on
+// the path from link i+1 down to link m, where t_k is joint k's origin offset
+// and travel_k a prismatic joint's largest extension. A prismatic joint adds
+// v_i. A point of link m moves only by the joints above it (its ancestors):
+// summing their contributions bounds its speed (triangle inequality), and the
+// largest such sum over the links bounds the robot. For a serial chain every
+// joint is above the last link, so the bound is the sum over all joints.
 std::vector<double> JointReach(const RobotSpec& robot, std::span<const std::pair<int, Primitive>> attached_L) {
   const std::size_t n = robot.joints.size();
   std::vector<double> extent(robot.links.size(), 0.0);
@@ -94,13 +97,17 @@ std::vector<double> JointReach(const RobotSpec& robot, std::span<const std::pair
   for (std::size_t i = 0; i < n; ++i) {
     if (robot.joints[i].type == JointType::kPrismatic) continue;
     for (std::size_t m = i + 1; m < robot.links.size(); ++m) {
+      // Walk up from link m to link i+1, summing the joints in between (the
+      // joint that moves link c is joints[c - 1]).
       double r = extent[m];
-      for (std::size_t k = i + 1; k < m; ++k) {
-        r += robot.joints[k].X_PJ.translation().norm();
-        if (robot.joints[k].type == JointType::kPrismatic)
-          r += std::max(std::abs(robot.joints[k].lower), std::abs(robot.joints[k].upper));
+      std::size_t c = m;
+      while (c > i + 1) {
+        const JointSpec& k = robot.joints[c - 1];
+        r += k.X_PJ.translation().norm();
+        if (k.type == JointType::kPrismatic) r += std::max(std::abs(k.lower), std::abs(k.upper));
+        c = static_cast<std::size_t>(ParentLink(robot, c - 1));
       }
-      reach[i] = std::max(reach[i], r);
+      if (c == i + 1) reach[i] = std::max(reach[i], r);  // m is in joint i's subtree
     }
   }
   return reach;
@@ -108,9 +115,16 @@ std::vector<double> JointReach(const RobotSpec& robot, std::span<const std::pair
 
 double DerivedSpeedBound(const RobotSpec& robot, std::span<const std::pair<int, Primitive>> attached_L) {
   const std::vector<double> reach = JointReach(robot, attached_L);
+  // The largest sum over one link's ancestor joints.
   double v = 0.0;
-  for (std::size_t i = 0; i < robot.joints.size(); ++i)
-    v += robot.joints[i].velocity * (robot.joints[i].type == JointType::kPrismatic ? 1.0 : reach[i]);
+  for (std::size_t m = 1; m <= robot.joints.size(); ++m) {
+    double vm = 0.0;
+    for (std::size_t c = m; c > 0; c = static_cast<std::size_t>(ParentLink(robot, c - 1))) {
+      const JointSpec& j = robot.joints[c - 1];
+      vm += j.velocity * (j.type == JointType::kPrismatic ? 1.0 : reach[c - 1]);
+    }
+    v = std::max(v, vm);
+  }
   return v;
 }
 

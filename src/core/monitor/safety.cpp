@@ -14,6 +14,13 @@ Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene) {
   for (const RobotSpec& robot : scene.robots) {
     SafetyBudget::PerRobot p;
     p.name = robot.name;
+    if (robot.links.empty() || robot.joints.size() + 1 != robot.links.size())
+      return Error{scene.source + ": robot \"" + robot.name + "\" has " + std::to_string(robot.links.size()) + " links and " +
+                   std::to_string(robot.joints.size()) + " joints; each link after the first is moved by one joint"};
+    for (std::size_t i = 0; i < robot.joints.size(); ++i)
+      if (robot.joints[i].parent_link > static_cast<int>(i))
+        return Error{scene.source + ": robot \"" + robot.name + "\", joint \"" + robot.joints[i].name +
+                     "\": its parent link comes after its child (links must be in topological order)"};
     std::vector<std::pair<int, Primitive>> attached;
     for (const Attachment& a : scene.attachments) {
       if (a.robot != robot.name) continue;

@@ -1,0 +1,88 @@
+// URDF and SRDF import (target octoguard::urdf; docs/formats.md, "Robots
+// from URDF"). The URDF is read with urdfdom, the SRDF and the line numbers
+// with tinyxml2, collision meshes with assimp. The result is a kernel
+// RobotSpec (a tree of links with the fixed joints merged) and the pairs that
+// never warn; the scene reader (a robot with a "urdf" key) and
+// `octoguard import` both call ImportUrdf.
+//
+// Collision geometry (conservative: every imported primitive contains the
+// URDF's shape):
+//   sphere, box                -> sphere, box (exact)
+//   cylinder (radius r, length l) -> the capsule with the same axis, radius
+//                                 and core length l (adds two caps of r)
+//   Drake <capsule>            -> capsule (exact)
+//   mesh (OBJ, STL, DAE, scaled) -> the smallest of a capsule (on each
+//                                 principal axis), a box (principal axes and
+//                                 the link's axes) and a sphere that contains
+//                                 every vertex; its radius is raised until
+//                                 the kernel's certified distance bound
+//                                 shows every vertex inside (MeshFit).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "octoguard/core/result.h"
+#include "octoguard/core/robot.h"
+
+namespace octoguard {
+
+struct UrdfOptions {
+  std::string robot_name;  ///< the robot's name in the scene (default: the URDF's <robot name>)
+  std::string prefix;      ///< prepended to every link and joint name (like a xacro prefix)
+  /// package:// roots: package name -> folder.
+  std::vector<std::pair<std::string, std::string>> packages;
+  std::string srdf;        ///< optional SRDF (MoveIt): its <disable_collisions> add compatible pairs
+  Pose X_WB = Pose::Identity();
+  double max_speed_mps = 0.0;     ///< 0: derived from the joint velocity limits
+  bool keep_mesh_vertices = false;  ///< MeshFit::vertices_L, for tests
+};
+
+/// One mesh collision and the primitive that replaced it.
+struct MeshFit {
+  std::string link;        ///< the URDF link (with the prefix)
+  int collision = 0;       ///< index of the <collision> in that link
+  std::string file;        ///< the resolved mesh file
+  std::string primitive;   ///< the primitive's full name
+  const char* shape = "";  ///< "capsule", "box" or "sphere"
+  std::size_t vertices = 0;
+  double volume_m3 = 0.0;  ///< of the primitive
+  /// How far the primitive reaches beyond the mesh: the largest distance
+  /// from a point of the primitive's surface (sampled) to the mesh's
+  /// triangles. The primitive contains the mesh, so this is the one-sided
+  /// Hausdorff distance (as sampled; the true one is at least this).
+  double slack_m = 0.0;
+  std::vector<Vec3> vertices_L;  ///< every vertex in the link frame (with keep_mesh_vertices)
+};
+
+/// Where a URDF link went: fixed joints are merged into their parent.
+struct UrdfLinkFrame {
+  std::string urdf_link;  ///< the URDF's link name (with the prefix)
+  int link = 0;           ///< index in RobotSpec::links
+  Pose X_LU = Pose::Identity();  ///< the URDF link's frame in that link's frame
+};
+
+struct UrdfRobot {
+  RobotSpec robot;
+  /// Pairs of primitive names that never warn, beyond the automatic ones
+  /// (one link; a link and its parent): SRDF <disable_collisions> and Drake
+  /// collision filter groups.
+  std::vector<std::pair<std::string, std::string>> compatible;
+  std::vector<UrdfLinkFrame> frames;
+  std::vector<MeshFit> fits;
+  /// What was ignored, approximated or interpreted, one line each (e.g. a
+  /// mimic joint, <self_collision_checking>, an SRDF virtual joint).
+  std::vector<std::string> notes;
+};
+
+/// Reads the URDF (and the SRDF, the meshes). Errors name the file, the
+/// element and its line; nothing is half-loaded.
+Result<UrdfRobot> ImportUrdf(const std::string& urdf_path, const UrdfOptions& options);
+
+/// Resolves a URDF file name: package://NAME/rest through `packages`,
+/// file:///abs, or a path relative to the URDF's folder.
+Result<std::string> ResolveUrdfUri(const std::string& uri, const std::string& urdf_path,
+                                   const std::vector<std::pair<std::string, std::string>>& packages);
+
+}  // namespace octoguard

@@ -1,0 +1,83 @@
+// `octoguard import URDF [--srdf FILE] [--package NAME=DIR]... -o SCENE`:
+// writes the scene that a robot entry {"urdf": ...} in a scene file reads to
+// (the same ImportUrdf), with the robot written out link by link, and prints
+// what was approximated: each mesh's primitive and its slack.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <vector>
+
+#include "commands.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/urdf.h"
+
+namespace octoguard::cli {
+namespace {
+
+int Fail(const std::string& m) {
+  std::fprintf(stderr, "octoguard: %s\n", m.c_str());
+  return 2;
+}
+
+// The farthest any primitive can be from the base: along each link's path
+// to the root, joint offsets and prismatic travel, plus its extent.
+double Reach(const RobotSpec& r) {
+  std::vector<double> path(r.links.size(), 0.0);
+  for (std::size_t j = 0; j < r.joints.size(); ++j) {
+    const JointSpec& js = r.joints[j];
+    path[j + 1] = path[static_cast<std::size_t>(ParentLink(r, j))] + js.X_PJ.translation().norm() +
+                  (js.type == JointType::kPrismatic ? std::max(std::abs(js.lower), std::abs(js.upper)) : 0.0);
+  }
+  double reach = 0;
+  for (std::size_t l = 0; l < r.links.size(); ++l)
+    for (const LinkPrimitive& p : r.links[l].primitives) {
+      const Primitive& s = p.shape_L;
+      double e = std::max(s.a.norm(), s.b.norm()) + s.radius;
+      if (s.kind == CoreKind::kBox) e = s.a.norm() + s.half.norm() + s.radius;
+      reach = std::max(reach, path[l] + e);
+    }
+  return reach;
+}
+
+}  // namespace
+
+int RunImport(const ImportOptions& o) {
+  UrdfOptions u;
+  u.robot_name = o.name;
+  u.prefix = o.prefix;
+  u.srdf = o.srdf;
+  for (const std::string& p : o.packages) {
+    const std::size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+      return Fail("--package \"" + p + "\": expected NAME=DIR, e.g. --package drake=../drake");
+    u.packages.emplace_back(p.substr(0, eq), p.substr(eq + 1));
+  }
+  auto imported = ImportUrdf(o.urdf, u);
+  if (!imported) return Fail(imported.error().message);
+  const UrdfRobot& r = imported.value();
+  Scene s;
+  s.timing.cycle_s = o.cycle_s;
+  // A root cube centred on the base that holds everything the robot can reach.
+  const double reach = Reach(r.robot) + 0.5;
+  s.edge_m = 1;
+  while (s.edge_m < 2 * reach) s.edge_m *= 2;
+  s.origin_m = Vec3::Constant(-s.edge_m / 2);
+  s.robots.push_back(r.robot);
+  s.compatible = r.compatible;
+  s.source = o.out;
+  std::size_t prims = 0;
+  for (const LinkSpec& l : r.robot.links) prims += l.primitives.size();
+  std::printf("import %s: robot \"%s\", %zu links (fixed joints merged), %zu joints, %zu primitives, %zu compatible pairs\n",
+              o.urdf.c_str(), r.robot.name.c_str(), r.robot.links.size(), r.robot.joints.size(), prims, r.compatible.size());
+  for (const MeshFit& f : r.fits)
+    std::printf("  mesh %s: %zu vertices -> %s %s, volume %.6g m^3, slack %.4f m\n", f.file.c_str(), f.vertices, f.shape,
+                f.primitive.c_str(), f.volume_m3, f.slack_m);
+  for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
+  // Written whole to a temporary name, then renamed: no half-written scene.
+  if (!WriteWhole(o.out, WriteScene(s))) return Fail(o.out + ": cannot write the file");
+  std::printf("written to %s (workspace %g m cube; timing.cycle_s %g s: set the timing of your cell)\n", o.out.c_str(), s.edge_m,
+              o.cycle_s);
+  return 0;
+}
+
+}  // namespace octoguard::cli

@@ -1,0 +1,144 @@
+// URDF import against the exact oracle (REQ-URDF-2, REQ-URDF-5): every mesh
+// vertex lies inside its fitted primitive, and the dual-arm iiwa scenario is
+// reported exactly as the oracle finds, cycle by cycle.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <memory>
+#include <string>
+
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/trace.h"
+#include "octoguard/io/urdf.h"
+#include "oracle.h"
+#include "urdf_support.h"
+
+using namespace octoguard;
+using namespace octoguard::test;
+
+namespace {
+
+// The distance from a point to a primitive's core, written here (not the
+// kernel's): segment by projection, box by clamping in its frame.
+double PlainDistance(const Primitive& p, const Vec3& x) {
+  if (p.kind == CoreKind::kBox) {
+    const Vec3 l = p.R.transpose() * (x - p.a);
+    return (l - l.cwiseMax(-p.half).cwiseMin(p.half)).norm();
+  }
+  const Vec3 ab = p.b - p.a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((x - p.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (x - (p.a + t * ab)).norm();
+}
+
+}  // namespace
+
+TEST_CASE("URDF REQ-URDF-2: every mesh vertex lies inside its primitive, exactly, and each fit reports its slack",
+          "[urdf][oracle]") {
+  std::size_t fits = 0, vertices = 0;
+  for (const RobotCase& rc : AllRobots()) {
+    const UrdfRobot r = Import(rc, true);
+    for (const MeshFit& f : r.fits) {
+      INFO(rc.label << ": " << f.file << " -> " << f.primitive);
+      const LinkPrimitive* lp = nullptr;
+      for (const LinkSpec& l : r.robot.links)
+        for (const LinkPrimitive& p : l.primitives)
+          if (p.name == f.primitive) lp = &p;
+      REQUIRE(lp);
+      REQUIRE(f.vertices_L.size() == f.vertices);
+      // Inside, judged independently: a plain double distance settles the
+      // vertices deeper than 1e-9 m (its rounding is ~1e-16 m), the exact
+      // oracle every other one.
+      const auto outside_of = [&](const Primitive& shape, bool first_only) {
+        Primitive core = shape;
+        core.radius = 0;
+        std::size_t out = 0;
+        for (const Vec3& v : f.vertices_L) {
+          if (PlainDistance(shape, v) < shape.radius - 1e-9) continue;
+          Primitive pt;
+          pt.a = pt.b = v;
+          out += oracle::CompareCoreDistance(pt, core, shape.radius) > 0;
+          if (first_only && out > 0) break;
+        }
+        return out;
+      };
+      const std::size_t outside = outside_of(lp->shape_L, false);
+      // Negative control: the primitive shrunk by 0.1 % about its centre leaves
+      // some vertex out (the fit is tight, and the check can fail).
+      Primitive shrunk = lp->shape_L;
+      const Vec3 mid = (shrunk.a + shrunk.b) / 2;
+      shrunk.a = mid + 0.999 * (shrunk.a - mid);
+      shrunk.b = mid + 0.999 * (shrunk.b - mid);
+      shrunk.half *= 0.999;
+      shrunk.radius *= 0.999;
+      const std::size_t outside_shrunk = outside_of(shrunk, true);
+      CHECK(outside == 0);
+      CHECK(outside_shrunk > 0);
+      CHECK(f.slack_m >= 0);
+      CHECK(f.slack_m < 0.15);  // a swept-sphere fit of an arm link: centimetres, not decimetres
+      ++fits;
+      vertices += f.vertices;
+    }
+  }
+  CHECK(fits == 22);
+  INFO(vertices << " vertices");
+  CHECK(vertices > 60000);
+}
+
+namespace {
+
+// Replays the dual-arm scenario; the first cycle where the monitor's
+// imminent pairs differ from the exact oracle's, or -1. `drop_after` (a
+// negative control) drops the monitor's reports from that cycle on.
+int FirstMismatch(std::size_t* cycles_with_pairs, std::size_t* pairs, std::size_t* rows, int drop_after = -1) {
+  const std::string dir = std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/dual_iiwa/";
+  auto scene = LoadScene(dir + "scene.json");
+  INFO((scene ? "" : scene.error().message));
+  REQUIRE(scene);
+  auto monitor = Monitor::Create(scene.value());
+  REQUIRE(monitor);
+  Monitor& m = monitor.value();
+  auto trace = LoadTrace(dir + "approach.csv", m.JointNames(), m.MovableObjects());
+  INFO((trace ? "" : trace.error().message));
+  REQUIRE(trace);
+  *rows = trace.value().rows();
+  const Index& ix = m.index();
+  for (std::size_t t = 0; t < trace.value().rows(); ++t) {
+    const CycleReport r = m.Step(trace.value().joints[t], {}, trace.value().time_s[t]);
+    std::vector<std::pair<int, int>> reported;
+    for (const MonitorEvent& e : r.events) {
+      REQUIRE(e.kind == MonitorEventKind::kImminentCollision);  // no fault, no speed event in this trace
+      if (drop_after < 0 || static_cast<int>(t) < drop_after) reported.emplace_back(e.a, e.b);
+    }
+    std::vector<Primitive> shapes;
+    std::unique_ptr<bool[]> moving(new bool[ix.NumPrimitives()]);
+    for (int id = 0; id < ix.NumPrimitives(); ++id) {
+      shapes.push_back(ix.Shape(id));
+      moving[id] = true;  // both link_7s move
+    }
+    auto exact = oracle::ImminentPairs(shapes, std::span<const bool>(moving.get(), shapes.size()),
+                                       [&](int a, int b) { return ix.IsCompatible(a, b); });
+    std::sort(reported.begin(), reported.end());
+    std::sort(exact.begin(), exact.end());
+    if (reported != exact) return static_cast<int>(t);
+    *cycles_with_pairs += !exact.empty();
+    *pairs += exact.size();
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("URDF REQ-URDF-5: the dual-arm iiwa scenario's report matches the exact oracle at every cycle", "[urdf][oracle]") {
+  std::size_t cycles_with_pairs = 0, pairs = 0, rows = 0;
+  CHECK(FirstMismatch(&cycles_with_pairs, &pairs, &rows) == -1);
+  INFO(cycles_with_pairs << " of " << rows << " cycles with imminent pairs");
+  // The arms do come within the buffer, and part again.
+  CHECK(cycles_with_pairs > 100);
+  CHECK(cycles_with_pairs < rows / 2);
+  CHECK(pairs == cycles_with_pairs);  // one pair: the two link_7s
+  // Negative control: a monitor that stops reporting at cycle 800 (inside the
+  // approach) is caught there.
+  std::size_t c2 = 0, p2 = 0, r2 = 0;
+  CHECK(FirstMismatch(&c2, &p2, &r2, 800) == 800);
+}

@@ -1,0 +1,409 @@
+// URDF/SRDF import (REQ-URDF-1, 3, 4): every robot of scenarios/robots
+// imports; its forward kinematics matches a second, independent evaluation of
+// the URDF chain (tinyxml2 and 4x4 matrices, written here) to 1e-12 m; no
+// mesh vertex is dropped; the scene route ("urdf" key) and `octoguard
+// import` give the same robot; bad input is refused with the file, the
+// element and the line. The exact-oracle checks are in urdf_oracle_test.cpp.
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "octoguard/core/monitor.h"
+#include "octoguard/io/scene_file.h"
+#include "octoguard/io/urdf.h"
+#include "urdf_support.h"
+
+using namespace octoguard;
+using namespace octoguard::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// --- The independent evaluation: tinyxml2 and 4x4 matrices. ---
+using M4 = Eigen::Matrix4d;
+
+Vec3 Triple(const tinyxml2::XMLElement* e, const char* attr, Vec3 def) {
+  if (!e || !e->Attribute(attr)) return def;
+  std::istringstream in(e->Attribute(attr));
+  in >> def.x() >> def.y() >> def.z();
+  return def;
+}
+
+M4 Origin(const tinyxml2::XMLElement* parent) {
+  const tinyxml2::XMLElement* o = parent->FirstChildElement("origin");
+  const Vec3 xyz = Triple(o, "xyz", Vec3::Zero()), rpy = Triple(o, "rpy", Vec3::Zero());
+  const auto rot = [](int axis, double a) {
+    M4 m = M4::Identity();
+    const double c = std::cos(a), s = std::sin(a);
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    m(u, u) = c;
+    m(u, v) = -s;
+    m(v, u) = s;
+    m(v, v) = c;
+    return m;
+  };
+  M4 t = M4::Identity();
+  t.block<3, 1>(0, 3) = xyz;
+  return t * rot(2, rpy.z()) * rot(1, rpy.y()) * rot(0, rpy.x());
+}
+
+struct RefJoint {
+  std::string name, type, parent;
+  M4 origin;
+  Vec3 axis;
+  double lower = -M_PI, upper = M_PI;
+};
+
+struct RefModel {
+  std::map<std::string, RefJoint> by_child;  // the joint above each link
+  std::vector<std::string> links;
+  std::map<std::string, std::vector<std::pair<M4, double>>> spheres;  // link -> (origin, radius)
+};
+
+RefModel ReadRef(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  REQUIRE(doc.LoadFile(path.c_str()) == tinyxml2::XML_SUCCESS);
+  RefModel m;
+  for (const tinyxml2::XMLElement* e = doc.RootElement()->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const std::string tag = e->Name();
+    if (tag == "link") {
+      m.links.push_back(e->Attribute("name"));
+      for (const tinyxml2::XMLElement* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
+        const tinyxml2::XMLElement* s = c->FirstChildElement("geometry")->FirstChildElement("sphere");
+        if (s) m.spheres[m.links.back()].emplace_back(Origin(c), s->DoubleAttribute("radius"));
+      }
+    } else if (tag == "joint") {
+      RefJoint j;
+      j.name = e->Attribute("name");
+      j.type = e->Attribute("type");
+      j.parent = e->FirstChildElement("parent")->Attribute("link");
+      j.origin = Origin(e);
+      j.axis = Triple(e->FirstChildElement("axis"), "xyz", Vec3(1, 0, 0));
+      if (const tinyxml2::XMLElement* l = e->FirstChildElement("limit")) {
+        j.lower = l->DoubleAttribute("lower", -M_PI);
+        j.upper = l->DoubleAttribute("upper", M_PI);
+      }
+      if (j.type == "continuous") j.lower = -M_PI, j.upper = M_PI;
+      m.by_child[e->FirstChildElement("child")->Attribute("link")] = j;
+    }
+  }
+  return m;
+}
+
+M4 RefPose(const RefModel& m, const std::string& link, const std::map<std::string, double>& q) {
+  const auto it = m.by_child.find(link);
+  if (it == m.by_child.end()) return M4::Identity();  // the root
+  const RefJoint& j = it->second;
+  M4 motion = M4::Identity();
+  if (j.type == "revolute" || j.type == "continuous") {
+    motion.block<3, 3>(0, 0) = Eigen::AngleAxisd(q.at(j.name), j.axis.normalized()).toRotationMatrix();
+  } else if (j.type == "prismatic") {
+    motion.block<3, 1>(0, 3) = q.at(j.name) * j.axis.normalized();
+  }
+  return RefPose(m, j.parent, q) * j.origin * motion;
+}
+
+}  // namespace
+
+TEST_CASE("URDF REQ-URDF-1: every robot of scenarios/robots imports, with the expected links, joints and primitives",
+          "[urdf]") {
+  for (const RobotCase& rc : AllRobots()) {
+    INFO(rc.label);
+    const UrdfRobot r = Import(rc);
+    CHECK(r.robot.links.size() == rc.links);
+    CHECK(r.robot.joints.size() == rc.joints);
+    std::size_t prims = 0;
+    for (const LinkSpec& l : r.robot.links) prims += l.primitives.size();
+    CHECK(prims == rc.primitives);
+    CHECK(r.fits.size() == rc.meshes);
+    // A monitor takes it: the scene is well formed (limits, tree order).
+    Scene s;
+    s.robots.push_back(r.robot);
+    s.compatible = r.compatible;
+    auto m = Monitor::Create(s);
+    INFO((m ? "" : m.error().message));
+    CHECK(m);
+  }
+}
+
+TEST_CASE("URDF REQ-URDF-1: forward kinematics matches an independent evaluation of the URDF chain to 1e-12 m",
+          "[urdf]") {
+  std::mt19937_64 rng(20261216);
+  for (const RobotCase& rc : AllRobots()) {
+    INFO(rc.label);
+    const UrdfRobot r = Import(rc);
+    const RefModel ref = ReadRef(rc.urdf);
+    REQUIRE(r.frames.size() == ref.links.size());  // every URDF link has a frame
+    std::vector<Pose> X_WL(r.robot.links.size());
+    double worst = 0;
+    for (int sample = 0; sample < 50; ++sample) {
+      std::map<std::string, double> q;
+      for (const auto& [child, j] : ref.by_child)
+        q[j.name] = std::uniform_real_distribution<double>(j.lower, j.upper)(rng);
+      std::vector<double> qi;
+      for (const JointSpec& js : r.robot.joints) qi.push_back(q.at(js.name));
+      Forward(r.robot, qi, X_WL);
+      for (const UrdfLinkFrame& f : r.frames) {
+        const Pose X = X_WL[f.link] * f.X_LU;
+        const M4 R = RefPose(ref, f.urdf_link, q);
+        worst = std::max(worst, (X.matrix() - R).cwiseAbs().maxCoeff());
+      }
+      // Every URDF sphere is an imported sphere at the same place.
+      for (const auto& [link, spheres] : ref.spheres)
+        for (const auto& [origin, radius] : spheres) {
+          const Vec3 c = (RefPose(ref, link, q) * origin).block<3, 1>(0, 3);
+          double best = INFINITY;
+          for (std::size_t l = 0; l < r.robot.links.size(); ++l)
+            for (const LinkPrimitive& p : r.robot.links[l].primitives)
+              if (p.shape_L.kind == CoreKind::kPoint && p.shape_L.radius == radius)
+                best = std::min(best, (Transformed(p.shape_L, X_WL[l]).a - c).norm());
+          worst = std::max(worst, best);
+        }
+    }
+    INFO("largest difference " << worst);
+    CHECK(worst <= 1e-12);
+  }
+}
+
+
+TEST_CASE("URDF REQ-URDF-2: no vertex of the mesh files is dropped (triangle counts read independently)", "[urdf]") {
+  // Binary STL: an 80-byte header and a 32-bit triangle count; OBJ: "f" lines.
+  const auto triangles = [](const std::string& file) -> std::size_t {
+    std::ifstream in(file, std::ios::binary);
+    if (file.size() > 4 && file.substr(file.size() - 4) == ".stl") {
+      char header[84];
+      in.read(header, 84);
+      std::uint32_t n = 0;
+      std::memcpy(&n, header + 80, 4);
+      return n;
+    }
+    std::size_t n = 0;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("f ", 0) != 0) continue;
+      std::istringstream ls(line.substr(2));
+      std::size_t corners = 0;
+      for (std::string w; ls >> w;) ++corners;
+      n += corners - 2;  // a polygon of k corners is k - 2 triangles
+    }
+    return n;
+  };
+  for (const RobotCase& rc : AllRobots())
+    for (const MeshFit& f : Import(rc).fits) {
+      INFO(f.file);
+      CHECK(f.vertices == 3 * triangles(f.file));
+    }
+}
+
+TEST_CASE("URDF REQ-URDF-3: the scene's \"urdf\" robot and `octoguard import`'s written scene are the same robot",
+          "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
+  fs::create_directories(dir);
+  const std::string scene_json = (dir / "panda_urdf.json").string();
+  std::ofstream(scene_json) << R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+    "robots": [{"urdf": ")" << kPandaMoveit << R"(panda_description/urdf/panda.urdf", "srdf": ")" << kPandaSrdf
+                            << R"(", "packages": {"moveit_resources_panda_description": ")" << kPandaMoveit
+                            << R"(panda_description"}, "name": "arm", "base": {"xyz_m": [0.5, 0, 0]}}]})";
+  auto a = LoadScene(scene_json);
+  INFO((a ? "" : a.error().message));
+  REQUIRE(a);
+  const std::string written = (dir / "panda_written.json").string();
+  std::ofstream(written) << WriteScene(a.value());
+  auto b = LoadScene(written);
+  INFO((b ? "" : b.error().message));
+  REQUIRE(b);
+  const RobotSpec& ra = a.value().robots.at(0);
+  const RobotSpec& rb = b.value().robots.at(0);
+  REQUIRE(ra.links.size() == rb.links.size());
+  REQUIRE(ra.joints.size() == rb.joints.size());
+  CHECK(a.value().compatible == b.value().compatible);
+  CHECK(a.value().compatible.size() > 30);  // the SRDF's pairs
+  std::mt19937_64 rng(7);
+  std::vector<Pose> xa(ra.links.size()), xb(rb.links.size());
+  double worst = 0;
+  for (int k = 0; k < 20; ++k) {
+    std::vector<double> q;
+    for (const JointSpec& j : ra.joints) q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+    Forward(ra, q, xa);
+    Forward(rb, q, xb);
+    for (std::size_t l = 0; l < ra.links.size(); ++l) {
+      REQUIRE(ra.links[l].primitives.size() == rb.links[l].primitives.size());
+      for (std::size_t p = 0; p < ra.links[l].primitives.size(); ++p) {
+        CHECK(ra.links[l].primitives[p].name == rb.links[l].primitives[p].name);
+        const Primitive pa = Transformed(ra.links[l].primitives[p].shape_L, xa[l]);
+        const Primitive pb = Transformed(rb.links[l].primitives[p].shape_L, xb[l]);
+        worst = std::max({worst, (pa.a - pb.a).norm(), (pa.b - pb.b).norm(), (pa.R - pb.R).cwiseAbs().maxCoeff(),
+                          std::abs(pa.radius - pb.radius)});
+      }
+    }
+  }
+  CHECK(worst <= 1e-12);
+}
+
+TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and the line, nothing half-loaded", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
+  fs::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const std::string p = (dir / name).string();
+    std::ofstream(p) << text;
+    return p;
+  };
+  const std::string head = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n";
+  const std::string links =
+      "<link name=\"a\"/>\n<link name=\"b\"><collision><geometry><sphere radius=\"0.1\"/></geometry></collision></link>\n";
+  const std::string joint =
+      "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/>"
+      "<limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>\n";
+  struct Bad {
+    std::string name, text, expect;
+  };
+  const std::vector<Bad> bad = {
+      {"malformed.urdf", head + "<link name=\"a\">\n</robot>\n", "malformed.urdf:3: malformed XML"},
+      {"missing_mesh.urdf",
+       head + "<link name=\"a\"/>\n<link name=\"b\">\n<collision><geometry><mesh filename=\"nope.stl\"/></geometry></collision></link>\n" +
+           joint + "</robot>\n",
+       "missing_mesh.urdf:5: link \"b\", <collision> 0: \"nope.stl\": no such file"},
+      {"missing_parent.urdf",
+       head + links +
+           "<joint name=\"j\" type=\"revolute\"><parent link=\"zz\"/><child link=\"b\"/><limit velocity=\"1\"/></joint>\n</robot>\n",
+       "missing_parent.urdf:5: joint \"j\": its parent link \"zz\" is not defined"},
+      {"loop.urdf",
+       head + links + joint +
+           "<joint name=\"k\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/><limit velocity=\"1\"/></joint>\n</robot>\n",
+       "loop.urdf: the joints form a kinematic loop"},
+      {"nan_origin.urdf",
+       head + links +
+           "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n<origin xyz=\"0 nan 0\"/>"
+           "<limit velocity=\"1\"/></joint>\n</robot>\n",
+       "nan_origin.urdf:6: joint \"j\", <origin>: xyz and rpy must be three finite numbers"},
+      {"negative_radius.urdf",
+       head + "<link name=\"a\"/>\n<link name=\"b\">\n<collision><geometry><sphere radius=\"-0.1\"/></geometry></collision></link>\n" +
+           joint + "</robot>\n",
+       "negative_radius.urdf:5: link \"b\", <collision>: <sphere> radius must be a positive number"},
+      {"floating.urdf",
+       head + links + "<joint name=\"j\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint>\n</robot>\n",
+       "floating.urdf:5: joint \"j\": floating joints are not supported"},
+      {"unknown_geometry.urdf",
+       head + "<link name=\"a\">\n<collision><geometry><cone radius=\"1\"/></geometry></collision></link>\n</robot>\n",
+       "unknown_geometry.urdf:4: link \"a\", <collision>: unknown geometry <cone>"},
+      {"no_velocity.urdf",
+       head + links +
+           "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"1\" "
+           "velocity=\"0\" effort=\"1\"/></joint>\n</robot>\n",
+       "no_velocity.urdf:5: joint \"j\": <limit> velocity must be positive"},
+  };
+  for (const Bad& b : bad) {
+    INFO(b.name);
+    auto r = ImportUrdf(write(b.name, b.text), {});
+    REQUIRE_FALSE(r);
+    INFO(r.error().message);
+    CHECK(r.error().message.find(b.expect) != std::string::npos);
+  }
+  // The same robot without the fault imports (the cases differ from it in one place).
+  auto good = ImportUrdf(write("good.urdf", head + links + joint + "</robot>\n"), {});
+  INFO((good ? "" : good.error().message));
+  REQUIRE(good);
+  CHECK(good.value().robot.joints.size() == 1);
+  // An SRDF naming links the URDF lacks: an error naming every one of them.
+  const std::string srdf = write("bad.srdf", "<robot name=\"r\">\n<disable_collisions link1=\"a\" link2=\"q1\"/>\n"
+                                             "<disable_collisions link1=\"q2\" link2=\"b\"/>\n</robot>\n");
+  UrdfOptions o;
+  o.srdf = srdf;
+  auto s = ImportUrdf(write("good2.urdf", head + links + joint + "</robot>\n"), o);
+  REQUIRE_FALSE(s);
+  INFO(s.error().message);
+  CHECK(s.error().message.find("\"q1\" (line 2), \"q2\" (line 3)") != std::string::npos);
+  // A scene naming a URDF that fails: the scene file, the JSON path and the URDF's own message.
+  const std::string scene = write("scene.json", "{\"workspace\": {\"origin_m\": [-4,-4,-4], \"edge_m\": 8}, \"timing\": "
+                                                "{\"cycle_s\": 0.01},\n \"robots\": [{\"urdf\": \"loop.urdf\"}]}");
+  auto sc = LoadScene(scene);
+  REQUIRE_FALSE(sc);
+  INFO(sc.error().message);
+  CHECK(sc.error().message.find("scene.json: robots[0].urdf (line 2)") != std::string::npos);
+  CHECK(sc.error().message.find("kinematic loop") != std::string::npos);
+}
+
+TEST_CASE("URDF: Drake's <capsule>, mimic joints, continuous joints and fixed-joint merging", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
+  fs::create_directories(dir);
+  const std::string p = (dir / "features.urdf").string();
+  std::ofstream(p) << R"(<?xml version="1.0"?>
+<robot name="r" xmlns:drake="http://drake.mit.edu">
+  <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
+  <link name="arm"><collision><origin xyz="0 0 0.25"/><geometry><capsule radius="0.05" length="0.4"/></geometry></collision>
+    <collision><geometry><cylinder radius="0.04" length="0.1"/></geometry></collision></link>
+  <link name="tool"><collision><geometry><sphere radius="0.03"/></geometry></collision></link>
+  <link name="f1"/><link name="f2"/>
+  <joint name="spin" type="continuous"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/><limit velocity="2" effort="1"/></joint>
+  <joint name="weld" type="fixed"><parent link="arm"/><child link="tool"/><origin xyz="0 0 0.5"/><axis xyz="0 0 0"/></joint>
+  <joint name="g1" type="prismatic"><parent link="tool"/><child link="f1"/><axis xyz="1 0 0"/><limit lower="0" upper="0.04" velocity="0.1" effort="1"/></joint>
+  <joint name="g2" type="prismatic"><parent link="tool"/><child link="f2"/><axis xyz="-1 0 0"/><limit lower="0" upper="0.04" velocity="0.1" effort="1"/><mimic joint="g1"/></joint>
+</robot>
+)";
+  auto r = ImportUrdf(p, {});
+  INFO((r ? "" : r.error().message));
+  REQUIRE(r);
+  const RobotSpec& rb = r.value().robot;
+  REQUIRE(rb.links.size() == 4);  // base, arm (+ tool merged), f1, f2
+  CHECK(rb.links[1].name == "arm");
+  CHECK(rb.links[1].primitives.size() == 3);  // the capsule, the cylinder's capsule, the tool's sphere
+  CHECK(std::isinf(rb.joints[0].lower));     // continuous
+  CHECK(rb.joints[2].parent_link == 1);      // f2 hangs on the arm, not on f1: a tree
+  // The tool's sphere sits 0.5 m up the arm's frame; Drake's capsule is exact.
+  const auto& prims = rb.links[1].primitives;
+  CHECK((prims[2].shape_L.a - Vec3(0, 0, 0.5)).norm() < 1e-15);
+  CHECK(prims[0].shape_L.kind == CoreKind::kSegment);
+  CHECK((prims[0].shape_L.b - prims[0].shape_L.a).norm() == Approx(0.4));
+  bool mimic_noted = false;
+  for (const std::string& n : r.value().notes) mimic_noted = mimic_noted || n.find("\"g2\" mimics \"g1\"") != std::string::npos;
+  CHECK(mimic_noted);
+  // The speed bound of a tree: the largest over the links of their ancestors' sum,
+  // not the sum over every joint (both fingers do not add up).
+  const std::vector<double> reach = JointReach(rb);
+  CHECK(DerivedSpeedBound(rb) == Approx(2 * reach[0] + 0.1));
+}
+
+
+TEST_CASE("URDF REQ-URDF-1: the derived speed bound of every imported robot holds under finite differences", "[urdf]") {
+  std::mt19937_64 rng(11);
+  for (const RobotCase& rc : AllRobots()) {
+    INFO(rc.label);
+    const RobotSpec robot = Import(rc).robot;
+    const double bound = DerivedSpeedBound(robot);
+    const std::size_t n = robot.joints.size();
+    std::vector<Pose> X0(robot.links.size()), X1(robot.links.size());
+    double worst = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+      std::vector<double> q(n), q1(n);
+      const double h = 1e-7;
+      for (std::size_t j = 0; j < n; ++j) {
+        const JointSpec& js = robot.joints[j];
+        const double lo = std::isfinite(js.lower) ? js.lower : -M_PI, hi = std::isfinite(js.upper) ? js.upper : M_PI;
+        q[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+        q1[j] = q[j] + h * (rng() % 2 ? 1.0 : -1.0) * js.velocity;  // every joint at its velocity limit
+      }
+      Forward(robot, q, X0);
+      Forward(robot, q1, X1);
+      for (std::size_t l = 1; l < robot.links.size(); ++l)
+        for (const LinkPrimitive& lp : robot.links[l].primitives) {
+          const Primitive& p = lp.shape_L;
+          std::vector<Vec3> pts = {p.a, p.b};
+          if (p.kind == CoreKind::kBox)
+            for (int k = 0; k < 8; ++k)
+              pts.push_back(p.a + p.R * Vec3((k & 1 ? 1 : -1) * p.half.x(), (k & 2 ? 1 : -1) * p.half.y(),
+                                             (k & 4 ? 1 : -1) * p.half.z()));
+          for (const Vec3& x : pts) worst = std::max(worst, (X1[l] * x - X0[l] * x).norm() / h / bound);
+        }
+    }
+    INFO("bound " << bound << " m/s, worst finite-difference share " << worst);
+    CHECK(worst <= 1.0 + 1e-6);
+    CHECK(worst > 0.2);  // not vacuous
+  }
+}
