@@ -4,6 +4,7 @@
 FROM gcr.io/oss-fuzz-base/base-builder
 RUN apt-get update && apt-get install -y --no-install-recommends \
       ninja-build zip libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev nlohmann-json3-dev \
+      liburdfdom-dev libtinyxml2-dev libassimp-dev \
     && rm -rf /var/lib/apt/lists/*
 COPY . $SRC/octoguard
 WORKDIR $SRC/octoguard

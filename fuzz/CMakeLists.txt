@@ -3,14 +3,17 @@
 # OCTOGUARD_BUILD_FUZZERS=ON, as a libFuzzer binary with ASan + UBSan.
 set(OCTOGUARD_FUZZ_TARGETS geometry scene_json trace_csv index_ops)
 if(TARGET octoguard_oracle)
-  list(APPEND OCTOGUARD_FUZZ_TARGETS case_file)
+  list(APPEND OCTOGUARD_FUZZ_TARGETS case_file monitor_motion)  # both judge with the exact oracle
+endif()
+if(TARGET octoguard_urdf)
+  list(APPEND OCTOGUARD_FUZZ_TARGETS urdf)  # the URDF import (urdfdom, tinyxml2, assimp found)
 endif()
 find_package(nlohmann_json 3 REQUIRED)
 
 foreach(name IN LISTS OCTOGUARD_FUZZ_TARGETS)
   add_executable(octoguard_fuzz_${name}_replay ${name}_fuzz.cpp replay_main.cpp)
   target_link_libraries(octoguard_fuzz_${name}_replay PRIVATE octoguard::io nlohmann_json::nlohmann_json octoguard_warnings)
-  if(name STREQUAL "case_file")
+  if(name STREQUAL "case_file" OR name STREQUAL "monitor_motion")
     target_link_libraries(octoguard_fuzz_${name}_replay PRIVATE octoguard::oracle)
   endif()
   target_include_directories(octoguard_fuzz_${name}_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -24,7 +27,7 @@ foreach(name IN LISTS OCTOGUARD_FUZZ_TARGETS)
     endif()
     add_executable(octoguard_fuzz_${name} ${name}_fuzz.cpp)
     target_link_libraries(octoguard_fuzz_${name} PRIVATE octoguard::io nlohmann_json::nlohmann_json)
-    if(name STREQUAL "case_file")
+    if(name STREQUAL "case_file" OR name STREQUAL "monitor_motion")
       target_link_libraries(octoguard_fuzz_${name} PRIVATE octoguard::oracle)
     endif()
     target_include_directories(octoguard_fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -46,3 +49,12 @@ add_test(NAME fuzz:index_ops:negative:planted-bug-found-by-the-corpus
   COMMAND sh -c "OCTOGUARD_FUZZ_PLANTED=1 $<TARGET_FILE:octoguard_fuzz_index_ops_replay> ${CMAKE_CURRENT_SOURCE_DIR}/corpus/index_ops 2>&1; exit 0")
 set_tests_properties(fuzz:index_ops:negative:planted-bug-found-by-the-corpus PROPERTIES LABELS fuzz
   PASS_REGULAR_EXPRESSION "fuzz finding: op [0-9]+, (octree|rebuild|reinsert)" FAIL_REGULAR_EXPRESSION "no finding")
+
+# The planted-bug control of monitor_motion (the same planted update bug, in
+# the monitor's octree): replaying the committed corpus must find it.
+if(TARGET octoguard_fuzz_monitor_motion_replay)
+  add_test(NAME fuzz:monitor_motion:negative:planted-bug-found-by-the-corpus
+    COMMAND sh -c "OCTOGUARD_FUZZ_PLANTED=1 OCTOGUARD_FUZZ_CASE_OUT=${CMAKE_CURRENT_BINARY_DIR}/monitor_motion-planted.case.json $<TARGET_FILE:octoguard_fuzz_monitor_motion_replay> ${CMAKE_CURRENT_SOURCE_DIR}/corpus/monitor_motion 2>&1; exit 0")
+  set_tests_properties(fuzz:monitor_motion:negative:planted-bug-found-by-the-corpus PROPERTIES LABELS fuzz
+    PASS_REGULAR_EXPRESSION "reader fuzz finding: cycle [0-9]+: .*case file" FAIL_REGULAR_EXPRESSION "no finding")
+endif()

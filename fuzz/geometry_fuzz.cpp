@@ -66,8 +66,11 @@ std::optional<Primitive> MakePrimitive(Bytes& in) {
     Vec3 h = in.Point().cwiseAbs();
     for (int j = 0; j < 3; ++j)
       if (in.U8() % 5 == 0) h[j] = 0;  // flat and degenerate boxes
-    Eigen::Quaterniond q(static_cast<std::int8_t>(in.U8()), static_cast<std::int8_t>(in.U8()),
-                         static_cast<std::int8_t>(in.U8()), static_cast<std::int8_t>(in.U8()));
+    // Reads sequenced (z, y, x, w: the order GCC gave the committed corpus);
+    // the order of a call's arguments is unspecified, and clang's differs.
+    const double qz = static_cast<std::int8_t>(in.U8()), qy = static_cast<std::int8_t>(in.U8());
+    const double qx = static_cast<std::int8_t>(in.U8()), qw = static_cast<std::int8_t>(in.U8());
+    Eigen::Quaterniond q(qw, qx, qy, qz);
     Mat3 R = Mat3::Identity();
     if (q.norm() > 0) R = q.normalized().toRotationMatrix();
     if (in.U8() % 16 == 0) R(0, 0) += 1e-3;  // not a rotation: must be rejected

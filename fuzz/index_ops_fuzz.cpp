@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz_bytes.h"
 #include "fuzz_check.h"
 #include "octoguard/core/index.h"
 
@@ -20,34 +21,18 @@ using namespace octoguard;
 
 namespace {
 
-class Bytes {
- public:
-  Bytes(const std::uint8_t* d, std::size_t n) : d_(d), n_(n) {}
-  [[nodiscard]] bool empty() const { return i_ >= n_; }
-  std::uint8_t U8() { return i_ < n_ ? d_[i_++] : 0; }
-  int Int(int lo, int hi) { return lo + static_cast<int>(U8() % static_cast<unsigned>(hi - lo + 1)); }
-  /// A dyadic value in [-range, range] on a 1/256 m grid.
-  double Coord(double range) {
-    const int v = static_cast<std::int16_t>(U8() | (U8() << 8));
-    return std::fmod(v / 256.0, range);
-  }
-  Vec3 Point(double range) {
-    const double x = Coord(range), y = Coord(range);
-    return Vec3(x, y, Coord(range));
-  }
-
- private:
-  const std::uint8_t* d_;
-  std::size_t n_, i_ = 0;
-};
+using fuzzing::Bytes;
 
 Primitive RandomShape(Bytes& b) {
   const int kind = b.Int(0, 2);
-  const Vec3 c = b.Point(3.0);
+  const Vec3 c = b.Point256(3.0);
   const double r = b.Int(0, 64) / 256.0;
   if (kind == 0) return Primitive::Sphere(c, r).value();
-  if (kind == 1) return Primitive::Capsule(c, c + b.Point(0.75), r).value();
-  const Vec3 h(b.Int(0, 96) / 256.0, b.Int(0, 96) / 256.0, b.Int(0, 96) / 256.0);
+  if (kind == 1) return Primitive::Capsule(c, c + b.Point256(0.75), r).value();
+  // Reads sequenced (z, y, x: the order GCC gave the committed corpus); the
+  // order of a call's arguments is unspecified, and clang's differs.
+  const double hz = b.Int(0, 96) / 256.0, hy = b.Int(0, 96) / 256.0, hx = b.Int(0, 96) / 256.0;
+  const Vec3 h(hx, hy, hz);
   return Primitive::Box(c, Mat3::Identity(), h, r).value();
 }
 
@@ -153,7 +138,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (how % 4 == 0) continue;  // not listed
         if (how % 4 != 1) {          // 1: listed unchanged
           const double scale = how >= 250 ? 3.0 : 0.99 / std::sqrt(3.0);
-          const Vec3 d = Vec3(b.Int(-64, 64), b.Int(-64, 64), b.Int(-64, 64)) / 64.0 * base.min_edge_m * scale;
+          const int dz = b.Int(-64, 64), dy = b.Int(-64, 64), dx = b.Int(-64, 64);  // sequenced, as above
+          const Vec3 d = Vec3(dx, dy, dz) / 64.0 * base.min_edge_m * scale;
           const Primitive next = Moved(shape[id], d);
           if ((BoundsOf(next.Inflated(base.buffer_m)).hi.array() >= 3.9).any() ||
               (BoundsOf(next.Inflated(base.buffer_m)).lo.array() <= -3.9).any())

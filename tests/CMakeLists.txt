@@ -49,6 +49,7 @@ if(TARGET octoguard_urdf)
     octoguard_catch_main Catch2::Catch2 octoguard_warnings)
   target_compile_definitions(octoguard_urdf_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     OCTOGUARD_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  target_include_directories(octoguard_urdf_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)  # urdf/mesh.h
   catch_discover_tests(octoguard_urdf_tests TEST_PREFIX "urdf:" PROPERTIES LABELS urdf TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
   if(TARGET octoguard_oracle)

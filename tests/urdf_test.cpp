@@ -19,6 +19,7 @@
 #include "octoguard/core/monitor.h"
 #include "octoguard/io/scene_file.h"
 #include "octoguard/io/urdf.h"
+#include "urdf/mesh.h"  // src/io: the fit itself
 #include "urdf_support.h"
 
 using namespace octoguard;
@@ -277,7 +278,7 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
       {"loop.urdf",
        head + links + joint +
            "<joint name=\"k\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/><limit velocity=\"1\"/></joint>\n</robot>\n",
-       "loop.urdf: the joints form a kinematic loop"},
+       "loop.urdf: the joints form a kinematic loop (joint \"k\" (line 6), joint \"j\" (line 5))"},
       {"nan_origin.urdf",
        head + links +
            "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n<origin xyz=\"0 nan 0\"/>"
@@ -293,6 +294,15 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
       {"unknown_geometry.urdf",
        head + "<link name=\"a\">\n<collision><geometry><cone radius=\"1\"/></geometry></collision></link>\n</robot>\n",
        "unknown_geometry.urdf:4: link \"a\", <collision>: unknown geometry <cone>"},
+      {"bad_utf8.urdf",  // a fuzz finding (fuzz/corpus/urdf/a2961b28...): the name could not be written as a scene
+       head + links +
+           "<joint name=\"j\x96\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"1\" "
+           "velocity=\"1\" effort=\"1\"/></joint>\n</robot>\n",
+       "bad_utf8.urdf:5: joint \"j\x96\": a name must be valid UTF-8"},
+      {"far_sphere.urdf",  // a fuzz finding (fuzz/corpus/urdf/41122bf3...): written as a scene, it did not read back
+       head + "<link name=\"a\"/>\n<link name=\"b\">\n<collision><origin xyz=\"0 8502 0\"/><geometry><sphere radius=\"0.1\"/>"
+              "</geometry></collision></link>\n" + joint + "</robot>\n",
+       "far_sphere.urdf:5: link \"b\", <collision> 0: the shape reaches more than 100 m from its link's frame"},
       {"no_velocity.urdf",
        head + links +
            "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"1\" "
@@ -311,6 +321,15 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
   INFO((good ? "" : good.error().message));
   REQUIRE(good);
   CHECK(good.value().robot.joints.size() == 1);
+  // A huge axis (a fuzz finding: its norm overflowed and the axis became zero) is a direction like any other.
+  auto huge = ImportUrdf(write("huge_axis.urdf", head + links +
+                                                     "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>"
+                                                     "<axis xyz=\"1e308 1e308 0\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" "
+                                                     "effort=\"1\"/></joint>\n</robot>\n"),
+                         {});
+  INFO((huge ? "" : huge.error().message));
+  REQUIRE(huge);
+  CHECK((huge.value().robot.joints[0].axis_J - Vec3(1, 1, 0).normalized()).norm() < 1e-15);
   // An SRDF naming links the URDF lacks: an error naming every one of them.
   const std::string srdf = write("bad.srdf", "<robot name=\"r\">\n<disable_collisions link1=\"a\" link2=\"q1\"/>\n"
                                              "<disable_collisions link1=\"q2\" link2=\"b\"/>\n</robot>\n");
@@ -406,4 +425,83 @@ TEST_CASE("URDF REQ-URDF-1: the derived speed bound of every imported robot hold
     CHECK(worst <= 1.0 + 1e-6);
     CHECK(worst > 0.2);  // not vacuous
   }
+}
+
+TEST_CASE("URDF REQ-URDF-3: two robots from one URDF in one scene, told apart by name and prefix", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
+  fs::create_directories(dir);
+  const std::string scene_json = (dir / "two_pandas.json").string();
+  const std::string robot = R"("urdf": ")" + kPandaMoveit + R"(panda_description/urdf/panda.urdf", "srdf": ")" + kPandaSrdf +
+                            R"(", "packages": {"moveit_resources_panda_description": ")" + kPandaMoveit + R"(panda_description"})";
+  std::ofstream(scene_json) << R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+    "robots": [{"name": "left", "prefix": "l_", "base": {"xyz_m": [0, 0.4, 0]}, )" << robot << R"(},
+               {"name": "right", "prefix": "r_", "base": {"xyz_m": [0, -0.4, 0]}, "max_speed_mps": 1.5, )" << robot << R"(}]})";
+  auto s = LoadScene(scene_json);
+  INFO((s ? "" : s.error().message));
+  REQUIRE(s);
+  REQUIRE(s.value().robots.size() == 2);
+  const RobotSpec& l = s.value().robots[0];
+  CHECK(l.links[1].name == "l_panda_link1");
+  CHECK(l.joints[0].name == "l_panda_joint1");
+  CHECK(s.value().robots[1].max_speed_mps == 1.5);
+  CHECK((s.value().robots[1].X_WB.translation() - Vec3(0, -0.4, 0)).norm() == 0);
+  // The SRDF's names were matched with the prefix: 34 pairs per robot.
+  CHECK(s.value().compatible.size() == 68);
+  auto m = Monitor::Create(s.value());
+  INFO((m ? "" : m.error().message));
+  REQUIRE(m);
+  CHECK(m.value().JointNames()[0] == "left/l_panda_joint1");
+  CHECK(m.value().PrimitiveNames().size() == 22);
+  // The same robot name twice is refused.
+  std::string twice = scene_json + ".twice.json";
+  std::ofstream(twice) << R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+    "robots": [{"name": "a", )" << robot << R"(}, {"name": "a", )" << robot << R"(}]})";
+  auto t = LoadScene(twice);
+  REQUIRE_FALSE(t);
+  CHECK(t.error().message.find("duplicate robot name \"a\"") != std::string::npos);
+}
+
+TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive is known", "[urdf]") {
+  // Points on a tilted cylinder (radius 0.1 m, length 0.6 m): the fit is the
+  // capsule of that radius (its caps past the ends) or a box no larger.
+  const Vec3 axis = Vec3(1, 2, 2).normalized(), e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+  const Vec3 c(0.3, -0.2, 0.5);
+  std::vector<Vec3> cyl;
+  for (int i = 0; i <= 12; ++i)
+    for (int k = 0; k < 48; ++k) {
+      const double phi = 2 * M_PI * k / 48, t = -0.3 + 0.6 * i / 12;
+      cyl.push_back(c + t * axis + 0.1 * (std::cos(phi) * e1 + std::sin(phi) * e2));
+    }
+  const urdf_detail::Fit fc = urdf_detail::FitPrimitive(cyl);
+  INFO(fc.kind << " volume " << fc.volume_m3);
+  CHECK(std::string(fc.kind) == "capsule");
+  CHECK(fc.shape.radius == Approx(0.1).epsilon(1e-6));
+  // The core is the axis, shortened by the caps: |b - a| = 0.6 - 2 * 0.1... at most 0.6.
+  CHECK((fc.shape.b - fc.shape.a).normalized().cross(axis).norm() < 1e-6);
+  CHECK((fc.shape.b - fc.shape.a).norm() <= 0.6 + 1e-9);
+  CHECK(fc.volume_m3 < M_PI * 0.01 * 0.6 + 4.0 / 3.0 * M_PI * 1e-3 + 1e-6);
+  // The corners of a rotated box: the fit is that box (volume 0.2 * 0.4 * 0.6).
+  const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(0, 1, 1).normalized()).toRotationMatrix();
+  std::vector<Vec3> box;
+  for (int k = 0; k < 8; ++k) box.push_back(c + R * Vec3(k & 1 ? 0.1 : -0.1, k & 2 ? 0.2 : -0.2, k & 4 ? 0.3 : -0.3));
+  const urdf_detail::Fit fb = urdf_detail::FitPrimitive(box);
+  INFO(fb.kind << " volume " << fb.volume_m3);
+  CHECK(std::string(fb.kind) == "box");
+  CHECK(fb.volume_m3 == Approx(0.048).epsilon(1e-6));
+  // Points on a sphere: a sphere of that radius.
+  std::vector<Vec3> ball;
+  for (int i = 0; i < 400; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / 400, rr = std::sqrt(1 - z * z), phi = 2.399963 * i;
+    ball.push_back(c + 0.25 * Vec3(rr * std::cos(phi), rr * std::sin(phi), z));
+  }
+  const urdf_detail::Fit fs = urdf_detail::FitPrimitive(ball);
+  INFO(fs.kind << " radius " << fs.shape.radius);
+  CHECK(fs.shape.radius <= 0.25 * 1.01);
+  CHECK(fs.volume_m3 <= 4.0 / 3.0 * M_PI * std::pow(0.25 * 1.01, 3));
+  // The slack of a fit to a mesh's own box is about zero; of a sphere around a cube, its gap.
+  const std::vector<std::array<int, 3>> tri = {{0, 1, 3}, {0, 3, 2}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                                               {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 3, 7}, {1, 7, 5}};
+  CHECK(urdf_detail::Slack(fb.shape, box, tri) < 1e-6);
+  const Primitive around = Primitive::Sphere(c, Vec3(0.1, 0.2, 0.3).norm()).value();
+  CHECK(urdf_detail::Slack(around, box, tri) > 0.1);
 }

@@ -68,6 +68,10 @@ struct MonitorOptions {
   Strategy strategy = Strategy::kOctree;
   Optimizations optimizations;
   int grid_cells = 16;  ///< G, for Strategy::kGrid
+  /// Test-only, the planted bug of IndexConfig (the octree's update skips
+  /// edge and corner neighbours): the negative control of the monitor_motion
+  /// fuzz target. Never set in production.
+  bool planted_skip_diagonal_neighbours = false;
 };
 
 /// The default resource budget for a scene of this many primitives

@@ -80,6 +80,11 @@ struct UrdfRobot {
 /// element and its line; nothing is half-loaded.
 Result<UrdfRobot> ImportUrdf(const std::string& urdf_path, const UrdfOptions& options);
 
+/// The same over the URDF's text; `urdf_path` names it in messages and is
+/// where relative mesh paths start (the fuzz target, tools that hold the
+/// text already).
+Result<UrdfRobot> ImportUrdfText(const std::string& text, const std::string& urdf_path, const UrdfOptions& options);
+
 /// Resolves a URDF file name: package://NAME/rest through `packages`,
 /// file:///abs, or a path relative to the URDF's folder.
 Result<std::string> ResolveUrdfUri(const std::string& uri, const std::string& urdf_path,

@@ -64,12 +64,41 @@ struct Capture : console_bridge::OutputHandler {
   }
 };
 
+// The length of the valid UTF-8 sequence at the start of s, or 0 (overlong
+// forms, surrogates and code points past U+10FFFF are invalid).
+std::size_t Utf8At(const std::string& s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return i + k < s.size() ? static_cast<unsigned char>(s[i + k]) : 0u; };
+  const unsigned c = b(0);
+  if (c < 0x80) return 1;
+  const auto cont = [&](std::size_t k) { return (b(k) & 0xC0u) == 0x80u; };
+  if (c >= 0xC2 && c <= 0xDF) return cont(1) ? 2 : 0;
+  if (c >= 0xE0 && c <= 0xEF) {
+    if (!cont(1) || !cont(2)) return 0;
+    if (c == 0xE0 && b(1) < 0xA0) return 0;   // overlong
+    if (c == 0xED && b(1) >= 0xA0) return 0;  // surrogates
+    return 3;
+  }
+  if (c >= 0xF0 && c <= 0xF4) {
+    if (!cont(1) || !cont(2) || !cont(3)) return 0;
+    if (c == 0xF0 && b(1) < 0x90) return 0;   // overlong
+    if (c == 0xF4 && b(1) >= 0x90) return 0;  // past U+10FFFF
+    return 4;
+  }
+  return 0;
+}
+
+// The scene file's name rules (docs/formats.md, "Names"), so that what is
+// imported can be written as a scene and read back.
 std::string NameIssue(const std::string& name, const char* forbidden) {
   if (name.empty()) return "a name may not be empty";
   if (name.size() > 256) return "a name is at most 256 bytes";
-  for (const char c : name) {
+  for (std::size_t i = 0; i < name.size();) {
+    const char c = name[i];
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) return "a name may not hold control characters";
     if (std::strchr(forbidden, c) && c != '\0') return std::string("a name here may not contain '") + c + "'";
+    const std::size_t n = Utf8At(name, i);
+    if (n == 0) return "a name must be valid UTF-8 (offset " + std::to_string(i) + ")";
+    i += n;
   }
   if (name.front() == ' ' || name.back() == ' ') return "a name may not begin or end with a space";
   return "";
@@ -143,10 +172,16 @@ class Importer {
   Result<UrdfRobot> Run() {
     std::error_code ec;
     if (!fs::is_regular_file(path_, ec)) return Error{path_ + ": no such file (a URDF)"};
-    if (!o_.srdf.empty() && !fs::is_regular_file(o_.srdf, ec)) return Error{o_.srdf + ": no such file (an SRDF)"};
     std::optional<Error> err;
     const std::string text = ReadText(path_, &err);
     if (err) return *err;
+    return Run(text);
+  }
+
+  Result<UrdfRobot> Run(const std::string& text) {
+    std::error_code ec;
+    if (!o_.srdf.empty() && !fs::is_regular_file(o_.srdf, ec)) return Error{o_.srdf + ": no such file (an SRDF)"};
+    if (text.find('\0') != std::string::npos) return Error{path_ + ": the file holds a NUL byte (is it a URDF?)"};
     tinyxml2::XMLDocument doc;
     if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS)
       return Error{path_ + Line(doc.ErrorLineNum()) + ": malformed XML: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : "")};
@@ -298,8 +333,7 @@ class Importer {
     std::vector<std::string> roots;
     for (const auto& [ln, lx] : xml_.links)
       if (!parent_joint.count(ln)) roots.push_back(ln);
-    if (roots.empty() && !xml_.links.empty())
-      return Error{path_ + ": the joints form a kinematic loop (every link has a parent): a URDF is a tree"};
+    if (roots.empty() && !xml_.links.empty()) return Error{path_ + Loop(xml_.links.begin()->first, parent_joint)};
     if (roots.size() > 1)
       return Error{path_ + ": " + std::to_string(roots.size()) + " links have no parent (\"" + roots[0] + "\", \"" + roots[1] +
                    "\"...): a URDF has one root"};
@@ -307,12 +341,27 @@ class Importer {
       // A loop not through the root: walk up; more steps than links is a cycle.
       std::string c = ln;
       for (std::size_t steps = 0; parent_joint.count(c); ++steps) {
-        if (steps > xml_.links.size())
-          return Error{At(xml_.links[ln].line) + ": link \"" + ln + "\" is on a kinematic loop: a URDF is a tree"};
+        if (steps > xml_.links.size()) return Error{path_ + Loop(c, parent_joint)};
         c = xml_.joints[parent_joint[c]].parent;
       }
     }
     return std::nullopt;
+  }
+
+  // The joints of the kinematic loop that `start` leads into, with their lines.
+  std::string Loop(const std::string& start, const std::map<std::string, std::string>& parent_joint) {
+    std::vector<std::string> seen;
+    std::string c = start;
+    while (std::find(seen.begin(), seen.end(), c) == seen.end() && parent_joint.count(c)) {
+      seen.push_back(c);
+      c = xml_.joints[parent_joint.at(c)].parent;
+    }
+    std::string list;
+    for (auto it = std::find(seen.begin(), seen.end(), c); it != seen.end(); ++it) {
+      const std::string& j = parent_joint.at(*it);
+      list += (list.empty() ? "" : ", ") + ("joint \"" + j + "\" (line " + std::to_string(xml_.joints[j].line) + ")");
+    }
+    return ": the joints form a kinematic loop (" + list + "): a URDF is a tree";
   }
 
   // Link u of the URDF goes into kernel link `kept`, at X_KU.
@@ -344,6 +393,8 @@ class Importer {
       JointSpec js;
       js.name = jname;
       js.X_PJ = X_KU * X_UJ;
+      if (!(js.X_PJ.translation().cwiseAbs().maxCoeff() <= kMaxLength))
+        return Error{where + ": with the fixed joints above it, its origin is more than 100 m from its parent link"};
       const double inf = std::numeric_limits<double>::infinity();
       switch (j->type) {
         case urdf::Joint::REVOLUTE: js.type = JointType::kRevolute; break;
@@ -355,9 +406,11 @@ class Importer {
           return Error{where + ": planar joints are not supported (a mobile base is not an arm; model it as a movable object)"};
         default: return Error{where + ": unknown joint type"};
       }
+      // Scaled before normalizing: the norm of (1e308, 1e308, 0) overflows (a fuzz finding).
       const Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
-      if (!axis.allFinite() || axis.norm() < 1e-9) return Error{where + ": its <axis> must be a non-zero vector"};
-      js.axis_J = axis.normalized();
+      const double big = axis.cwiseAbs().maxCoeff();
+      if (!axis.allFinite() || !(big > 0)) return Error{where + ": its <axis> must be a non-zero vector"};
+      js.axis_J = (axis / big).normalized();
       if (!j->limits) return Error{where + ": it has no <limit>: its velocity limit is needed for the speed bound"};
       const bool rev = js.type == JointType::kRevolute;
       if (j->type == urdf::Joint::CONTINUOUS) {
@@ -467,7 +520,14 @@ class Importer {
         }
       }
       if (!prim) return Error{where + ": " + prim.error().message};
-      pend.shape = prim.value();
+      // Within the scene file's ranges, so that the robot can be written as a
+      // scene and read back (a fuzz finding: fixed joints' offsets add up).
+      const Primitive& p = prim.value();
+      const auto far = [](const Vec3& v) { return !(v.cwiseAbs().maxCoeff() <= kMaxLength); };
+      if (far(p.a) || far(p.b) || far(p.half))
+        return Error{where + ": the shape reaches more than 100 m from its link's frame (lengths are in metres)"};
+      if (!(p.radius <= 10.0)) return Error{where + ": a radius of " + Num(p.radius) + " m, over 10 m (lengths are in metres)"};
+      pend.shape = p;
       pending_.push_back(pend);
     }
     return std::nullopt;
@@ -638,6 +698,11 @@ Result<std::string> ResolveUrdfUri(const std::string& uri, const std::string& ur
 Result<UrdfRobot> ImportUrdf(const std::string& urdf_path, const UrdfOptions& options) {
   Importer imp(urdf_path, options);
   return imp.Run();
+}
+
+Result<UrdfRobot> ImportUrdfText(const std::string& text, const std::string& urdf_path, const UrdfOptions& options) {
+  Importer imp(urdf_path, options);
+  return imp.Run(text);
 }
 
 }  // namespace octoguard
