@@ -17,6 +17,12 @@ foreach(name IN LISTS OCTOGUARD_FUZZ_TARGETS)
     target_link_libraries(octoguard_fuzz_${name}_replay PRIVATE octoguard::oracle)
   endif()
   target_include_directories(octoguard_fuzz_${name}_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  if(name STREQUAL "monitor_motion")
+    # GCC 12 under ASan (-O1) reports Eigen's assignment of Mat3::Identity()
+    # as maybe-uninitialized here: a false positive (the matrix is written
+    # whole before it is read).
+    target_compile_options(octoguard_fuzz_${name}_replay PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  endif()
   add_test(NAME fuzz:${name}:replay
     COMMAND octoguard_fuzz_${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set_tests_properties(fuzz:${name}:replay PROPERTIES LABELS fuzz PASS_REGULAR_EXPRESSION "no finding")

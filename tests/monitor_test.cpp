@@ -693,6 +693,12 @@ TEST_CASE("K1 K2 on a tree: two fingers on one hand, read from a scene file", "[
   auto b = DeriveSafetyBudget(sb);
   REQUIRE_FALSE(b);
   CHECK(b.error().message.find("topological order") != std::string::npos);
+  // A robot whose links and joints do not pair up is refused as well.
+  Scene sc = s;
+  sc.robots[0].joints.pop_back();
+  auto bc = DeriveSafetyBudget(sc);
+  REQUIRE_FALSE(bc);
+  CHECK(bc.error().message.find("4 links and 2 joints") != std::string::npos);
   // A joint naming a later link as its parent: a located error.
   std::string later = text;
   const std::string from = "\"parent\": \"hand\", \"child\": \"f1\"";

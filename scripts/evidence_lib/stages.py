@@ -409,7 +409,7 @@ def stage_proofs(r, prof):
 CORE_FILTERS = [r"src/core/", r"src/io/", r"include/octoguard/"]
 # What the coverage, MC/DC and mutation builds need for the tests they run.
 SUITE_TARGETS = mutation.SUITE_TARGETS
-COVERAGE_CTEST = ["-L", "unit|fuzz|property|cli", "-E", "streaming-memory|reproduce"]
+COVERAGE_CTEST = ["-L", "unit|fuzz|property|cli|urdf|picture", "-E", "streaming-memory|reproduce"]
 
 
 def stage_coverage(r, prof):
