@@ -13,7 +13,7 @@ cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_C_FLAGS="$CFLAGS" -DCMAKE_CXX_FLAGS="$CXXFLAGS" -DCMAKE_CXX_FLAGS_RELEASE="-DNDEBUG" \
   -DOCTOGUARD_BUILD_TESTS=OFF -DOCTOGUARD_BUILD_CLI=OFF -DOCTOGUARD_BUILD_FUZZERS=ON \
   -DOCTOGUARD_LIB_FUZZING_ENGINE="$LIB_FUZZING_ENGINE"
-targets=(geometry scene_json trace_csv index_ops case_file monitor_motion)
+targets=(geometry scene_json trace_csv waypoints index_ops case_file monitor_motion)
 # The URDF import's target, when the image has urdfdom, tinyxml2 and assimp.
 if grep -q "octoguard_fuzz_urdf:" "$build/build.ninja"; then targets+=(urdf); fi
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]/#/octoguard_fuzz_}"
@@ -23,7 +23,7 @@ for t in "${targets[@]}"; do
   dict=""
   case "$t" in
     scene_json|case_file) dict=json.dict ;;
-    trace_csv) dict=csv.dict ;;
+    trace_csv|waypoints) dict=csv.dict ;;
     urdf) dict=urdf.dict ;;
   esac
   {

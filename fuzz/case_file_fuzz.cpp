@@ -22,6 +22,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto again = oracle::ParseCase(once, "written.json");
   if (!again) fuzzing::Finding("a written case does not read back: " + again.error().message);
   if (oracle::WriteCase(again.value()) != once) fuzzing::Finding("write-read-write is not byte-identical");
-  if (c.value().prims.size() <= 8 && c.value().NumMoves() <= 32) (void)oracle::Replay(c.value());
+  if (c.value().prims.size() + c.value().NumOps() <= 12 && c.value().NumMoves() <= 32) (void)oracle::Replay(c.value());
   return 0;
 }

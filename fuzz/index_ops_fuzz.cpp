@@ -5,17 +5,24 @@
 // a compatible pair, change N, step. Every strategy runs side by side with a
 // reference (naive, every optimization off, no budget); after every step the
 // pairs must be identical (X1) and Validate() must hold (X2). A divergence
-// aborts with the step and the strategy.
+// aborts with the step and the strategy and, where the exact oracle is built,
+// writes the sequence as a case file (property X1: the failing strategy beside
+// the reference; OCTOGUARD_FUZZ_CASE_OUT, default index_ops-finding.case.json)
+// that `octoguard reproduce` replays and `--shrink` minimizes.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "fuzz_bytes.h"
 #include "fuzz_check.h"
 #include "octoguard/core/index.h"
+#ifdef OCTOGUARD_FUZZ_HAVE_ORACLE
+#include "case_file.h"
+#endif
 
 using namespace octoguard;
 
@@ -58,6 +65,55 @@ bool Planted() {
   return planted;
 }
 
+// The operations so far, as a case file's cycles: each step's moves, with
+// the operations since the step before.
+struct OpLog {
+#ifdef OCTOGUARD_FUZZ_HAVE_ORACLE
+  std::vector<std::vector<oracle::CaseOp>> ops;
+  std::vector<std::vector<Move>> steps;
+  std::vector<oracle::CaseOp> pending;
+  void Add(const Primitive& p, bool moving) { pending.push_back({oracle::CaseOp::Kind::kAdd, p, moving, -1, -1, 0}); }
+  void Remove(int id) { pending.push_back({oracle::CaseOp::Kind::kRemove, Primitive{}, false, id, -1, 0}); }
+  void Compatible(int a, int b) { pending.push_back({oracle::CaseOp::Kind::kCompatible, Primitive{}, false, a, b, 0}); }
+  void SplitThreshold(int n) { pending.push_back({oracle::CaseOp::Kind::kSplitThreshold, Primitive{}, false, -1, -1, n}); }
+  void Step(const std::vector<Move>& moves) {
+    ops.push_back(std::move(pending));
+    pending.clear();
+    steps.push_back(moves);
+  }
+#else
+  void Add(const Primitive&, bool) {}
+  void Remove(int) {}
+  void Compatible(int, int) {}
+  void SplitThreshold(int) {}
+  void Step(const std::vector<Move>&) {}
+#endif
+};
+
+// A finding in the index configured as `cfg`: the sequence as a case file
+// (operations not yet followed by a step end in a cycle with no moves).
+[[noreturn]] void Found(const std::string& what, const OpLog& log, const IndexConfig& cfg) {
+#ifdef OCTOGUARD_FUZZ_HAVE_ORACLE
+  oracle::Case c;
+  c.property = "X1";
+  c.config = cfg;
+  c.ops = log.ops;
+  c.steps = log.steps;
+  if (!log.pending.empty()) {
+    c.ops.push_back(log.pending);
+    c.steps.emplace_back();
+  }
+  const char* out = std::getenv("OCTOGUARD_FUZZ_CASE_OUT");
+  const std::string path = out ? out : "index_ops-finding.case.json";
+  std::ofstream(path) << oracle::WriteCase(c);
+  fuzzing::Finding(what + " (case file " + path + ": octoguard reproduce " + path + " --shrink small.json)");
+#else
+  (void)log;
+  (void)cfg;
+  fuzzing::Finding(what);
+#endif
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -94,6 +150,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   std::vector<Primitive> shape;  // unextended, per id
   std::vector<bool> moving, active;
+  OpLog log;
   for (int op = 0; op < 120 && !b.empty(); ++op) {
     const int what = b.Int(0, 9);
     if (what <= 2) {  // add (at most 24 primitives: the search is in the operations, not the size)
@@ -104,15 +161,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (auto& x : ix) ok.push_back(x.Add(p, mv ? Mobility::kMoving : Mobility::kStatic).ok());
       if (!ok[ref]) continue;  // outside the workspace: refused by every index alike (no id)
       const auto id = static_cast<PrimId>(shape.size());
+      log.Add(p, mv);
       shape.push_back(p);
       moving.push_back(mv);
       active.push_back(true);
       for (std::size_t s = 0; s < ix.size(); ++s) {
         if (!ok[s] && ix[s].NumPrimitives() != static_cast<int>(shape.size()))
-          fuzzing::Finding("a refused add did not keep the ids aligned");
+          Found("a refused add did not keep the ids aligned", log, ix[s].Config());
         if (ok[s] != ok[ref]) {  // a budget refusal in one index: take it out of the others too
           for (auto& x : ix)
             if (x.IsActive(id)) (void)x.Remove(id);
+          log.Remove(id);
           active[id] = false;
           break;
         }
@@ -120,15 +179,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } else if (what == 3 && !shape.empty()) {  // remove
       const auto id = static_cast<PrimId>(b.U8() % shape.size());
       if (!active[id]) continue;
+      log.Remove(id);
       for (auto& x : ix)
-        if (!x.Remove(id).ok()) fuzzing::Finding("remove of an active primitive refused");
+        if (!x.Remove(id).ok()) Found("remove of an active primitive refused", log, x.Config());
       active[id] = false;
     } else if (what == 4 && shape.size() >= 2) {  // compatible pair
       const auto a = static_cast<PrimId>(b.U8() % shape.size()), c = static_cast<PrimId>(b.U8() % shape.size());
       if (a == c) continue;
+      log.Compatible(a, c);
       for (auto& x : ix) (void)x.SetCompatible(a, c);
     } else if (what == 5) {  // change N
       const int n = b.Int(1, 12);
+      log.SplitThreshold(n);
       for (auto& x : ix) (void)x.SetSplitThreshold(n);
     } else {  // a step: some movers listed, moved within the bound or (rarely) beyond it
       std::vector<Move> moves;
@@ -148,16 +210,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         moves.push_back({static_cast<PrimId>(id), shape[id]});
       }
+      log.Step(moves);
       const auto want = Pairs(ix[ref].Step(moves));
       for (std::size_t s = 0; s < ref; ++s) {
         const auto got = Pairs(ix[s].Step(moves));
         std::string why;
         if (!ix[s].Validate(&why))
-          fuzzing::Finding(std::string("op ") + std::to_string(op) + ", " + ToString(kAllStrategies[s]) +
-                           ": Validate fails: " + why);
+          Found(std::string("op ") + std::to_string(op) + ", " + ToString(kAllStrategies[s]) + ": Validate fails: " + why,
+                log, ix[s].Config());
         if (got != want)
-          fuzzing::Finding(std::string("op ") + std::to_string(op) + ", " + ToString(kAllStrategies[s]) + ": " +
-                           std::to_string(got.size()) + " pairs, the reference " + std::to_string(want.size()));
+          Found(std::string("op ") + std::to_string(op) + ", " + ToString(kAllStrategies[s]) + ": " +
+                    std::to_string(got.size()) + " pairs, the reference " + std::to_string(want.size()),
+                log, ix[s].Config());
       }
     }
   }

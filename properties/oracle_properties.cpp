@@ -579,7 +579,8 @@ void P4mMonitorVsOracle(bool first_per_link = false) {
     }
     const auto exact = oracle::ImminentPairs(shapes, std::span<const bool>(moving.get(), shapes.size()),
                                              [&](int a, int b) { return ix.IsCompatible(a, b); });
-    for (const auto& [a, b] : exact) {
+    for (const auto& pair : exact) {
+      const int a = pair.first, b = pair.second;  // plain names: clang 14 cannot capture structured bindings
       const bool found = std::any_of(r.events.begin(), r.events.end(), [&](const MonitorEvent& e) {
         return e.kind == MonitorEventKind::kImminentCollision && e.a == a && e.b == b;
       });

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets for a time budget (each target in turn).
 #   scripts/fuzz.sh [--minutes M] [--target NAME]
-# Targets: geometry, scene_json, trace_csv, case_file, index_ops, monitor_motion, urdf (the readers run with
+# Targets: geometry, scene_json, trace_csv, waypoints, case_file, index_ops, monitor_motion, urdf (the readers run with
 # their JSON, CSV or URDF dictionary, -timeout=10 and -rss_limit_mb=2048).
 # Builds the 'fuzz' preset (clang, ASan + UBSan), copies the committed seed
 # corpus into build/fuzz-work/NAME (new inputs stay there, out of git), and
@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 minutes=10
-targets=(geometry scene_json trace_csv case_file index_ops monitor_motion urdf)
+targets=(geometry scene_json trace_csv waypoints case_file index_ops monitor_motion urdf)
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) minutes="$2"; shift 2 ;;
@@ -31,7 +31,7 @@ for t in "${targets[@]}"; do
   dict=()
   case $t in
     scene_json|case_file) dict=(-dict=fuzz/dict/json.dict) ;;
-    trace_csv) dict=(-dict=fuzz/dict/csv.dict) ;;
+    trace_csv|waypoints) dict=(-dict=fuzz/dict/csv.dict) ;;
     urdf) dict=(-dict=fuzz/dict/urdf.dict) ;;
   esac
   # Bounded: a hang (10 s per input) or 2 GB of memory is a finding too.

@@ -6,10 +6,11 @@
 # 2. commits-ready: copies the smallest failing input into
 #    fuzz/corpus/TARGET/<sha1> (the replay test fuzz:TARGET:replay then runs
 #    it in every ctest run, and under ASan + UBSan in CI);
-# 3. for monitor_motion, whose findings are worlds, replays the input once
-#    more to write its case file, shrinks it with `octoguard reproduce
-#    --shrink`, and writes tests/regression/NAME.json, which ctest's
-#    regression:NAME replays against the exact oracle.
+# 3. for monitor_motion and index_ops, whose findings are worlds and
+#    operation sequences, replays the input once more to write its case file,
+#    shrinks it with `octoguard reproduce --shrink`, and writes
+#    tests/regression/NAME.json, which ctest's regression:NAME replays
+#    (against the exact oracle, or for index_ops beside the reference index).
 # Until the bug is fixed, fuzz:TARGET:replay and regression:NAME fail: that
 # is the point. Fix the code, then both pass.
 set -euo pipefail
@@ -32,7 +33,7 @@ if [ -s "$work/min" ] && [ "$(stat -c %s "$work/min")" -lt "$(stat -c %s "$small
 sha=$(sha1sum "$small" | cut -c1-40)
 cp "$small" "fuzz/corpus/$target/$sha"
 echo "fuzz_finding: fuzz/corpus/$target/$sha ($(stat -c %s "$small") bytes, from $(stat -c %s "$crash"))"
-if [ "$target" = "monitor_motion" ]; then
+if [ "$target" = "monitor_motion" ] || [ "$target" = "index_ops" ]; then
   cmake --preset release >/dev/null
   cmake --build --preset release --target octoguard_cli >/dev/null
   OCTOGUARD_FUZZ_CASE_OUT="$work/case.json" "$fuzzer" "$small" > "$work/replay.log" 2>&1 || true

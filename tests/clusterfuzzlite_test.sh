@@ -19,14 +19,14 @@ export CFLAGS="$flags" CXXFLAGS="$flags" LIB_FUZZING_ENGINE="-fsanitize=fuzzer"
 if command -v ccache >/dev/null; then export CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache; fi
 bash "$source_dir/.clusterfuzzlite/build.sh"
 status=0
-targets="geometry scene_json trace_csv index_ops case_file monitor_motion"
+targets="geometry scene_json trace_csv waypoints index_ops case_file monitor_motion"
 # The URDF import's target is built when urdfdom, tinyxml2 and assimp are found (scripts/setup.sh).
 if [ -e "$OUT/urdf.options" ] || grep -q "octoguard_fuzz_urdf:" "$WORK/octoguard-build/build.ninja"; then targets="$targets urdf"; fi
 for t in $targets; do
   for f in "$t" "${t}_seed_corpus.zip" "$t.options"; do
     [ -s "$OUT/$f" ] || { echo "clusterfuzzlite: missing $OUT/$f"; status=1; }
   done
-  case "$t" in scene_json|case_file|trace_csv|urdf) [ -s "$OUT/$t.dict" ] || { echo "clusterfuzzlite: missing $OUT/$t.dict"; status=1; } ;; esac
+  case "$t" in scene_json|case_file|trace_csv|waypoints|urdf) [ -s "$OUT/$t.dict" ] || { echo "clusterfuzzlite: missing $OUT/$t.dict"; status=1; } ;; esac
   [ -x "$OUT/$t" ] || continue
   corpus="$WORK/corpus-$t"
   mkdir -p "$corpus"

@@ -28,7 +28,7 @@ ROOT = rq.ROOT
 TREE = os.path.join(ROOT, "build", "mutation", "tree")
 EQUIVALENT = os.path.join(ROOT, "docs", "mutation-equivalent.toml")
 SUITE_TARGETS = ["octoguard_unit_tests", "octoguard_alloc_tests", "octoguard_properties", "octoguard_cli", "octoguard_urdf_tests",
-                 *("octoguard_fuzz_%s_replay" % t for t in ("geometry", "scene_json", "trace_csv", "index_ops", "urdf"))]
+                 *("octoguard_fuzz_%s_replay" % t for t in ("geometry", "scene_json", "trace_csv", "waypoints", "index_ops", "urdf"))]
 KILL_CTEST = ["-L", "unit|property|fuzz|cli|urdf|picture", "-E", "streaming-memory|reproduce", "--stop-on-failure", "--timeout", "120"]
 
 SWAPS = [

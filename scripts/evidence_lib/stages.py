@@ -294,8 +294,8 @@ def stage_properties(r, prof, seed):
 
 # --- stage: fuzzing ----------------------------------------------------------
 
-FUZZ_TARGETS = ("geometry", "scene_json", "trace_csv", "case_file", "index_ops", "monitor_motion", "urdf")
-FUZZ_DICT = {"scene_json": "json.dict", "case_file": "json.dict", "trace_csv": "csv.dict", "urdf": "urdf.dict"}
+FUZZ_TARGETS = ("geometry", "scene_json", "trace_csv", "waypoints", "case_file", "index_ops", "monitor_motion", "urdf")
+FUZZ_DICT = {"scene_json": "json.dict", "case_file": "json.dict", "trace_csv": "csv.dict", "waypoints": "csv.dict", "urdf": "urdf.dict"}
 
 
 def parse_libfuzzer(text):

@@ -11,7 +11,9 @@ namespace octoguard::cli {
 namespace {
 
 void Sizes(const char* label, const oracle::Case& c) {
-  std::printf("%s: %zu primitives, %zu cycles, %zu moves\n", label, c.prims.size(), c.steps.size(), c.NumMoves());
+  std::printf("%s: %zu primitives, %zu cycles, %zu moves", label, c.prims.size(), c.steps.size(), c.NumMoves());
+  if (c.NumOps() > 0) std::printf(", %zu operations", c.NumOps());
+  std::printf("\n");
 }
 
 // The counterexample at its divergence: the primitive(s) involved, the
@@ -78,7 +80,8 @@ int RunReproduce(const std::string& case_path, const std::string& shrink_out, co
   Sizes("size", c.value());
   const auto d = oracle::Replay(c.value());
   if (!d) {
-    std::printf("agree: the core and the exact oracle agree at every cycle\n");
+    std::printf(c.value().property == "X1" ? "agree: the index and the reference agree at every cycle\n"
+                                           : "agree: the core and the exact oracle agree at every cycle\n");
     if (!shrink_out.empty()) std::printf("nothing to shrink\n");
     return 0;
   }

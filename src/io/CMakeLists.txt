@@ -6,6 +6,7 @@ add_library(octoguard_io STATIC
   scene_file.cpp    # scene files -> Scene
   scene_writer.cpp  # Scene -> scene file (octoguard import)
   trace.cpp         # CSV traces, streamed
+  waypoints.cpp     # waypoint files -> traces (octoguard interpolate)
   report.cpp        # event text, JSON Lines, the report hash
   picture.cpp       # SVG pictures of a workspace (octoguard render)
 )

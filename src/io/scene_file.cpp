@@ -275,14 +275,7 @@ class SceneReader {
     OG_TRY(name, r_.Name(rp + ".name", *nv, "/,"));
     if (!robot_names_.insert(name).second) return r_.Err(rp + ".name", *nv, "duplicate robot name \"" + name + "\"");
     robot.name = name;
-    if (const Value* b = rv.Find("base")) {
-      OG_TRY(X, ReadPose(r_, rp + ".base", *b));
-      robot.X_WB = X;
-    }
-    if (const Value* sp = rv.Find("max_speed_mps")) {
-      OG_TRY(v, r_.Number(rp + ".max_speed_mps", *sp, 1e-6, 20, "a speed is in m/s and at most 20 m/s"));
-      robot.max_speed_mps = v;
-    }
+    if (auto e = BaseAndSpeed(rp, rv, &robot.X_WB, &robot.max_speed_mps)) return *e;
     OG_TRY(lv, r_.Field(rp, rv, "links"));
     if (lv->type != T::kArray || lv->array.empty()) return r_.Err(rp + ".links", *lv, "expected a non-empty array of links");
     for (std::size_t li = 0; li < lv->array.size(); ++li)
@@ -297,6 +290,19 @@ class SceneReader {
     for (std::size_t ji = 0; ji < jv->array.size(); ++ji)
       if (auto e = Joint(rp + ".joints[" + std::to_string(ji) + "]", jv->array[ji], ji, &jnames, &robot)) return *e;
     s_.robots.push_back(std::move(robot));
+    return std::nullopt;
+  }
+
+  // What a robot entry and a URDF entry share: the base pose and the speed bound.
+  std::optional<Error> BaseAndSpeed(const std::string& rp, const Value& rv, Pose* X_WB, double* max_speed_mps) {
+    if (const Value* b = rv.Find("base")) {
+      OG_TRY(X, ReadPose(r_, rp + ".base", *b));
+      *X_WB = X;
+    }
+    if (const Value* sp = rv.Find("max_speed_mps")) {
+      OG_TRY(v, r_.Number(rp + ".max_speed_mps", *sp, 1e-6, 20, "a speed is in m/s and at most 20 m/s"));
+      *max_speed_mps = v;
+    }
     return std::nullopt;
   }
 
@@ -315,14 +321,7 @@ class SceneReader {
       OG_TRY(name, r_.Name(rp + ".name", *nv, "/,"));
       o.robot_name = name;
     }
-    if (const Value* b = rv.Find("base")) {
-      OG_TRY(X, ReadPose(r_, rp + ".base", *b));
-      o.X_WB = X;
-    }
-    if (const Value* sp = rv.Find("max_speed_mps")) {
-      OG_TRY(v, r_.Number(rp + ".max_speed_mps", *sp, 1e-6, 20, "a speed is in m/s and at most 20 m/s"));
-      o.max_speed_mps = v;
-    }
+    if (auto e = BaseAndSpeed(rp, rv, &o.X_WB, &o.max_speed_mps)) return *e;
     if (const Value* sv = rv.Find("srdf")) {
       OG_TRY(srdf, r_.String(rp + ".srdf", *sv));
       o.srdf = in_dir(srdf);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <span>
 #include <sstream>
 
 #include "octoguard/io/json.h"
@@ -127,6 +128,27 @@ std::size_t Case::NumMoves() const {
   return n;
 }
 
+std::size_t Case::NumOps() const {
+  std::size_t n = 0;
+  for (const auto& o : ops) n += o.size();
+  return n;
+}
+
+namespace {
+
+std::string OpJson(const CaseOp& op) {
+  switch (op.kind) {
+    case CaseOp::Kind::kAdd:
+      return std::string("{\"add\": {\"moving\": ") + (op.moving ? "true" : "false") + ", \"shape\": " + ShapeJson(op.shape) + "}}";
+    case CaseOp::Kind::kRemove: return "{\"remove\": " + std::to_string(op.a) + "}";
+    case CaseOp::Kind::kCompatible: return "{\"compatible\": [" + std::to_string(op.a) + ", " + std::to_string(op.b) + "]}";
+    case CaseOp::Kind::kSplitThreshold: return "{\"split_threshold\": " + std::to_string(op.n) + "}";
+  }
+  return "{}";
+}
+
+}  // namespace
+
 std::string WriteCase(const Case& c) {
   std::ostringstream o;
   o << "{\n  \"format\": \"octoguard-case/1\",\n  \"property\": \"" << c.property << "\",\n  \"seed\": " << c.seed
@@ -134,6 +156,7 @@ std::string WriteCase(const Case& c) {
     << ", \"root_edge_m\": " << Hex(c.config.root_edge_m) << ", \"min_edge_m\": " << Hex(c.config.min_edge_m)
     << ", \"split_threshold\": " << c.config.split_threshold << ", \"buffer_m\": " << Hex(c.config.buffer_m)
     << ", \"speed_guard\": " << (c.config.speed_guard ? "true" : "false");
+  if (c.config.grid_cells != IndexConfig{}.grid_cells) o << ", \"grid_cells\": " << c.config.grid_cells;
   if (c.config.node_budget > 0) o << ", \"node_budget\": " << c.config.node_budget;
   if (c.config.entry_budget > 0) o << ", \"entry_budget\": " << c.config.entry_budget;
   // Written only when not the default, so older case files read the same.
@@ -158,10 +181,17 @@ std::string WriteCase(const Case& c) {
     o << (i ? ", " : "") << "[" << c.compatible[i].first << ", " << c.compatible[i].second << "]";
   o << "],\n  \"steps\": [";
   for (std::size_t t = 0; t < c.steps.size(); ++t) {
-    o << (t ? ",\n    [" : "\n    [");
+    const bool with_ops = t < c.ops.size() && !c.ops[t].empty();
+    o << (t ? ",\n    " : "\n    ");
+    if (with_ops) {
+      o << "{\"ops\": [";
+      for (std::size_t k = 0; k < c.ops[t].size(); ++k) o << (k ? ",\n      " : "\n      ") << OpJson(c.ops[t][k]);
+      o << "],\n     \"moves\": ";
+    }
+    o << "[";
     for (std::size_t k = 0; k < c.steps[t].size(); ++k)
       o << (k ? ", " : "") << "{\"id\": " << c.steps[t][k].id << ", \"shape\": " << ShapeJson(c.steps[t][k].shape) << "}";
-    o << "]";
+    o << "]" << (with_ops ? "}" : "");
   }
   o << "\n  ]\n}\n";
   return o.str();
@@ -184,7 +214,8 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
   Case c;
   if (const Value* p = root.Find("property")) {
     OG_CASE_TRY(prop, r.String("property", *p));
-    if (prop != "P3" && prop != "P4" && prop != "P6") return r.Err("property", *p, "expected P3, P4 or P6, got \"" + prop + "\"");
+    if (prop != "P3" && prop != "P4" && prop != "P6" && prop != "X1")
+      return r.Err("property", *p, "expected P3, P4, P6 or X1, got \"" + prop + "\"");
     c.property = prop;
   }
   if (const Value* sv = root.Find("seed")) {
@@ -193,7 +224,7 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
   }
   OG_CASE_TRY(cf, r.Field("case", root, "config"));
   if (auto e = r.Object("config", *cf, {"strategy", "origin_m", "root_edge_m", "min_edge_m", "split_threshold", "buffer_m",
-                                         "speed_guard", "node_budget", "entry_budget", "optimizations",
+                                         "speed_guard", "grid_cells", "node_budget", "entry_budget", "optimizations",
                                          "planted_skip_diagonal_neighbours"}))
     return *e;
   if (const Value* st = cf->Find("strategy")) {
@@ -243,13 +274,22 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
     OG_CASE_TRY(x, r.Bool("config.planted_skip_diagonal_neighbours", *pb));
     c.config.planted_skip_diagonal_neighbours = x;
   }
+  if (const Value* g = cf->Find("grid_cells")) {
+    OG_CASE_TRY(x, r.Integer("config.grid_cells", *g, 1, 512, "G is a count of cells per axis, in [1, 512]"));
+    c.config.grid_cells = static_cast<int>(x);
+  }
   for (const auto& [key, out] : {std::pair{"node_budget", &c.config.node_budget}, std::pair{"entry_budget", &c.config.entry_budget}})
     if (const Value* b = cf->Find(key)) {
       OG_CASE_TRY(x, r.Integer(std::string("config.") + key, *b, 0, std::int64_t{1} << 26, "0 (the default) or a count"));
       *out = static_cast<int>(x);
     }
   // The configuration itself: a bad one is bad input, named here.
-  auto probe = Index::Create(c.config);
+  if (auto valid = Index::Create(c.config); !valid) return r.Err("config", *cf, valid.error().message);
+  // Shapes are checked against the workspace by an index without budgets: a
+  // budget refusal is what a replay shows, not bad input.
+  IndexConfig unbounded = c.config;
+  unbounded.node_budget = unbounded.entry_budget = 0;
+  auto probe = Index::Create(unbounded);
   if (!probe) return r.Err("config", *cf, probe.error().message);
 
   OG_CASE_TRY(prims, r.Field("case", root, "primitives"));
@@ -266,7 +306,7 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
       return r.Err(path, p, added.error().message);
     c.prims.emplace_back(shape, moving);
   }
-  const auto nprims = static_cast<std::int64_t>(c.prims.size());
+  auto nprims = static_cast<std::int64_t>(c.prims.size());  // grows with each add
   const auto id_at = [&](const std::string& path, const Value& v) -> Result<std::int64_t> {
     if (nprims == 0) return r.Err(path, v, "there are no primitives to name");
     return r.Integer(path, v, 0, nprims - 1, "an id names a primitive (its index in primitives)");
@@ -286,13 +326,70 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
   OG_CASE_TRY(steps, r.Field("case", root, "steps"));
   if (steps->type != Value::Type::kArray) return r.Err("steps", *steps, "expected an array of cycles");
   for (std::size_t t = 0; t < steps->array.size(); ++t) {
-    const Value& step = steps->array[t];
     const std::string sp = "steps[" + std::to_string(t) + "]";
-    if (step.type != Value::Type::kArray) return r.Err(sp, step, "expected an array of moves (one cycle)");
+    const Value* stepp = &steps->array[t];
+    std::vector<CaseOp> ops;
+    std::string mp = sp;  // the path of the cycle's moves
+    if (stepp->type == Value::Type::kObject) {  // {"ops": [...], "moves": [...]}
+      const Value& cyc = *stepp;
+      if (auto e = r.Object(sp, cyc, {"ops", "moves"})) return *e;
+      OG_CASE_TRY(ov, r.Field(sp, cyc, "ops"));
+      if (ov->type != Value::Type::kArray) return r.Err(sp + ".ops", *ov, "expected an array of operations");
+      for (std::size_t k = 0; k < ov->array.size(); ++k) {
+        const Value& opv = ov->array[k];
+        const std::string op_path = sp + ".ops[" + std::to_string(k) + "]";
+        if (opv.type != Value::Type::kObject || opv.keys.size() != 1)
+          return r.Err(op_path, opv, "expected an object with one of add, remove, compatible, split_threshold");
+        if (auto e = r.Object(op_path, opv, {"add", "remove", "compatible", "split_threshold"})) return *e;
+        CaseOp op;
+        if (const Value* av = opv.Find("add")) {
+          const std::string ap = op_path + ".add";
+          if (auto e = r.Object(ap, *av, {"moving", "shape"})) return *e;
+          OG_CASE_TRY(mvv, r.Field(ap, *av, "moving"));
+          OG_CASE_TRY(mov, r.Bool(ap + ".moving", *mvv));
+          OG_CASE_TRY(shv, r.Field(ap, *av, "shape"));
+          OG_CASE_TRY(shape, ShapeFrom(r, *shv, ap + ".shape"));
+          if (auto added = probe.value().Add(shape, mov ? Mobility::kMoving : Mobility::kStatic); !added)
+            return r.Err(ap, *av, added.error().message);
+          op.kind = CaseOp::Kind::kAdd;
+          op.shape = shape;
+          op.moving = mov;
+          ++nprims;
+        } else if (const Value* rv = opv.Find("remove")) {
+          OG_CASE_TRY(id, id_at(op_path + ".remove", *rv));
+          op.kind = CaseOp::Kind::kRemove;
+          op.a = static_cast<int>(id);
+        } else if (const Value* pv = opv.Find("compatible")) {
+          if (pv->type != Value::Type::kArray || pv->array.size() != 2)
+            return r.Err(op_path + ".compatible", *pv, "expected a pair [id, id]");
+          OG_CASE_TRY(a, id_at(op_path + ".compatible[0]", pv->array[0]));
+          OG_CASE_TRY(b, id_at(op_path + ".compatible[1]", pv->array[1]));
+          if (a == b) return r.Err(op_path + ".compatible", *pv, "a primitive is not paired with itself");
+          op.kind = CaseOp::Kind::kCompatible;
+          op.a = static_cast<int>(a);
+          op.b = static_cast<int>(b);
+        } else {
+          const Value& nv2 = *opv.Find("split_threshold");
+          OG_CASE_TRY(n2, r.Integer(op_path + ".split_threshold", nv2, 1, 10000, "N is a count of primitives"));
+          op.kind = CaseOp::Kind::kSplitThreshold;
+          op.n = static_cast<int>(n2);
+        }
+        ops.push_back(op);
+      }
+      OG_CASE_TRY(mv2, r.Field(sp, cyc, "moves"));
+      stepp = mv2;
+      mp = sp + ".moves";
+    }
+    const Value& step = *stepp;
+    if (step.type != Value::Type::kArray) return r.Err(mp, step, "expected an array of moves (one cycle)");
+    if (!ops.empty()) {
+      c.ops.resize(t);
+      c.ops.push_back(std::move(ops));
+    }
     std::vector<Move> moves;
     for (std::size_t k = 0; k < step.array.size(); ++k) {
       const Value& mv = step.array[k];
-      const std::string where = sp + "[" + std::to_string(k) + "]";
+      const std::string where = mp + "[" + std::to_string(k) + "]";
       if (auto e = r.Object(where, mv, {"id", "shape"})) return *e;
       OG_CASE_TRY(iv, r.Field(where, mv, "id"));
       OG_CASE_TRY(id, id_at(where + ".id", *iv));
@@ -302,6 +399,7 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
     }
     c.steps.push_back(std::move(moves));
   }
+  if (!c.ops.empty()) c.ops.resize(c.steps.size());  // one list per cycle
 #undef OG_CASE_TRY
   return c;
 }
@@ -334,18 +432,47 @@ std::optional<std::string> MissingMember(const Index& ix, int* id_out, Cell* cel
 
 std::optional<std::string> FindMissingMember(const Index& ix) { return MissingMember(ix, nullptr, nullptr); }
 
+IndexConfig ReferenceConfig(const IndexConfig& c) {
+  IndexConfig r = c;
+  r.strategy = Strategy::kNaive;
+  r.optimizations = Optimizations{false, false, false, false, false};
+  r.planted_skip_diagonal_neighbours = false;
+  r.node_budget = r.entry_budget = 0;
+  return r;
+}
+
+std::string PairsText(std::span<const PairHit> v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size() && i < 8; ++i)
+    s += (i ? " " : "") + std::string("(") + std::to_string(v[i].a) + ", " + std::to_string(v[i].b) + ")";
+  return v.size() > 8 ? s + " ..." : s;
+}
+
 std::optional<Divergence> Replay(const Case& c) {
   auto created = Index::Create(c.config);
   if (!created) return Divergence{-1, "the configuration is invalid: " + created.error().message};
   Index ix = std::move(created).value();
+  // X1: a reference index beside it, fed the same operations.
+  const bool differential = c.property == "X1";
+  std::optional<Index> ref;
+  if (differential) {
+    auto r = Index::Create(ReferenceConfig(c.config));
+    if (!r) return Divergence{-1, "the reference configuration is invalid: " + r.error().message};
+    ref.emplace(std::move(r).value());
+  }
   std::vector<Primitive> now;
   std::vector<bool> moving;
   for (const auto& [shape, mv] : c.prims) {
     if (!ix.Add(shape, mv ? Mobility::kMoving : Mobility::kStatic)) return Divergence{-1, "a primitive is outside the workspace"};
+    if (ref && !ref->Add(shape, mv ? Mobility::kMoving : Mobility::kStatic))
+      return Divergence{-1, "a primitive is outside the workspace"};
     now.push_back(shape);
     moving.push_back(mv);
   }
-  for (const auto& [a, b] : c.compatible) (void)ix.SetCompatible(a, b);
+  for (const auto& [a, b] : c.compatible) {
+    (void)ix.SetCompatible(a, b);
+    if (ref) (void)ref->SetCompatible(a, b);
+  }
   const bool completeness = c.property == "P3" || c.property == "P6";
   const bool pairs = c.property == "P4" || c.property == "P6";
   const bool violations = c.property == "P6";
@@ -367,8 +494,54 @@ std::optional<Divergence> Replay(const Case& c) {
     return d;
   };
   for (int t = 0; t < static_cast<int>(c.steps.size()); ++t) {
+    // The cycle's operations, as the index_ops fuzz target applies them.
+    if (static_cast<std::size_t>(t) < c.ops.size()) {
+      for (const CaseOp& op : c.ops[t]) {
+        const int n = static_cast<int>(now.size());
+        const auto named = [n](int id) { return id >= 0 && id < n; };
+        if (op.kind == CaseOp::Kind::kAdd) {
+          const Mobility mob = op.moving ? Mobility::kMoving : Mobility::kStatic;
+          const auto got = ix.Add(op.shape, mob);
+          if (!got && !got.error().budget) return Divergence{-1, "an added primitive is outside the workspace"};
+          if (ref && !ref->Add(op.shape, mob)) return Divergence{-1, "an added primitive is outside the workspace"};
+          if (ix.NumPrimitives() != n + 1 || (ref && ref->NumPrimitives() != n + 1))
+            return Divergence{t, "a refused add did not keep the ids aligned: the index has " +
+                                     std::to_string(ix.NumPrimitives()) + " ids, " + std::to_string(n + 1) + " expected"};
+          // A budget refusal: the id exists, inactive; the reference drops it too.
+          if (!got && ref && ref->IsActive(n)) (void)ref->Remove(n);
+          now.push_back(op.shape);
+          moving.push_back(op.moving);
+        } else if (op.kind == CaseOp::Kind::kRemove) {
+          if (!named(op.a)) continue;
+          if (ix.IsActive(op.a) && !ix.Remove(op.a))
+            return Divergence{t, "remove of an active primitive refused: primitive " + std::to_string(op.a)};
+          if (ref && ref->IsActive(op.a) && !ref->Remove(op.a))
+            return Divergence{t, "remove of an active primitive refused by the reference: primitive " + std::to_string(op.a)};
+        } else if (op.kind == CaseOp::Kind::kCompatible) {
+          if (!named(op.a) || !named(op.b)) continue;
+          (void)ix.SetCompatible(op.a, op.b);
+          if (ref) (void)ref->SetCompatible(op.a, op.b);
+        } else {
+          (void)ix.SetSplitThreshold(op.n);
+          if (ref) (void)ref->SetSplitThreshold(op.n);
+        }
+      }
+    }
     const auto& moves = c.steps[t];
     const StepReport r = ix.Step(moves);
+    if (ref) {
+      const StepReport want = ref->Step(moves);
+      if (std::string why; !ref->Validate(&why))
+        return Divergence{t, "the reference's invariants fail: " + why};
+      const auto same = [](const PairHit& x, const PairHit& y) { return x.a == y.a && x.b == y.b; };
+      if (!std::equal(r.pairs.begin(), r.pairs.end(), want.pairs.begin(), want.pairs.end(), same)) {
+        if (std::string why; !ix.Validate(&why)) return world(Divergence{t, "the index's invariants fail: " + why}, -1, -1, std::nullopt);
+        return world(Divergence{t, std::string("the pairs differ from the reference's: ") + ToString(c.config.strategy) + " " +
+                                       std::to_string(r.pairs.size()) + " pairs [" + PairsText(r.pairs) + "], the reference " +
+                                       std::to_string(want.pairs.size()) + " [" + PairsText(want.pairs) + "]"},
+                     -1, -1, std::nullopt);
+      }
+    }
     if (std::string why; !ix.Validate(&why)) {
       // The primitive and leaf behind it, when a membership is what fails.
       int id = -1;
@@ -430,13 +603,51 @@ std::optional<Divergence> Replay(const Case& c) {
 
 namespace {
 
+int NumIds(const Case& c) {
+  int n = static_cast<int>(c.prims.size());
+  for (const auto& cyc : c.ops)
+    for (const CaseOp& op : cyc) n += op.kind == CaseOp::Kind::kAdd;
+  return n;
+}
+
+// The shape of primitive `id` as the case gives it first: an initial
+// primitive, or the shape of its add.
+Primitive* FirstShape(Case& c, int id) {
+  if (id < static_cast<int>(c.prims.size())) return &c.prims[id].first;
+  int next = static_cast<int>(c.prims.size());
+  for (auto& cyc : c.ops)
+    for (CaseOp& op : cyc)
+      if (op.kind == CaseOp::Kind::kAdd && next++ == id) return &op.shape;
+  return nullptr;
+}
+
+// The case without primitive `drop` (an initial one or an add): every later
+// id is one less, and what names `drop` goes.
 Case WithoutPrimitive(const Case& c, int drop) {
   Case o = c;
-  o.prims.erase(o.prims.begin() + drop);
   const auto renum = [drop](int id) { return id > drop ? id - 1 : id; };
+  if (drop < static_cast<int>(c.prims.size())) o.prims.erase(o.prims.begin() + drop);
   o.compatible.clear();
   for (const auto& [a, b] : c.compatible)
     if (a != drop && b != drop) o.compatible.emplace_back(renum(a), renum(b));
+  int next = static_cast<int>(c.prims.size());
+  for (auto& cyc : o.ops) {
+    std::vector<CaseOp> kept;
+    for (CaseOp op : cyc) {
+      if (op.kind == CaseOp::Kind::kAdd) {
+        if (next++ == drop) continue;
+      } else if (op.kind == CaseOp::Kind::kRemove) {
+        if (op.a == drop) continue;
+        op.a = renum(op.a);
+      } else if (op.kind == CaseOp::Kind::kCompatible) {
+        if (op.a == drop || op.b == drop) continue;
+        op.a = renum(op.a);
+        op.b = renum(op.b);
+      }
+      kept.push_back(op);
+    }
+    cyc = kept;
+  }
   for (auto& step : o.steps) {
     std::vector<Move> kept;
     for (const Move& m : step)
@@ -469,7 +680,8 @@ namespace {
 std::string KindOf(const std::optional<Divergence>& d) {
   if (!d) return "";
   if (d->cycle < 0) return "set-up";
-  for (const char* k : {"invariants fail", "does not hold it", "was not reported", "was reported but", "no speed-bound event"})
+  for (const char* k : {"reference's invariants", "invariants fail", "does not hold it", "was not reported", "was reported but",
+                        "no speed-bound event", "differ from the reference", "ids aligned", "remove of an active"})
     if (d->what.find(k) != std::string::npos) return k;
   return "other";
 }
@@ -491,10 +703,11 @@ Case Shrink(const Case& c, int* rounds) {
     // Cycles after the first divergence are never needed.
     if (const auto d = Replay(best); d && d->cycle >= 0 && d->cycle + 1 < static_cast<int>(best.steps.size())) {
       best.steps.resize(d->cycle + 1);
+      if (!best.ops.empty()) best.ops.resize(best.steps.size());
       ++accepted;
       progress = true;
     }
-    for (int i = static_cast<int>(best.prims.size()) - 1; i >= 0; --i) {
+    for (int i = NumIds(best) - 1; i >= 0; --i) {
       Case x = WithoutPrimitive(best, i);
       if (fails(x)) {
         best = x;
@@ -504,8 +717,14 @@ Case Shrink(const Case& c, int* rounds) {
     }
     for (int t = static_cast<int>(best.steps.size()) - 1; t >= 0; --t) {
       if (best.steps.size() > 1) {
+        // The cycle goes; its operations move to the next cycle (ids stay put).
         Case x = best;
         x.steps.erase(x.steps.begin() + t);
+        if (!x.ops.empty()) {
+          if (t + 1 < static_cast<int>(x.ops.size()))
+            x.ops[t + 1].insert(x.ops[t + 1].begin(), x.ops[t].begin(), x.ops[t].end());
+          x.ops.erase(x.ops.begin() + t);
+        }
         if (fails(x)) {
           best = x;
           ++accepted;
@@ -513,6 +732,18 @@ Case Shrink(const Case& c, int* rounds) {
           continue;
         }
       }
+      // Operations other than adds (an add is a primitive, dropped above).
+      if (static_cast<std::size_t>(t) < best.ops.size())
+        for (int k = static_cast<int>(best.ops[t].size()) - 1; k >= 0; --k) {
+          if (best.ops[t][k].kind == CaseOp::Kind::kAdd) continue;
+          Case x = best;
+          x.ops[t].erase(x.ops[t].begin() + k);
+          if (fails(x)) {
+            best = x;
+            ++accepted;
+            progress = true;
+          }
+        }
       for (int k = static_cast<int>(best.steps[t].size()) - 1; k >= 0 && best.steps[t].size() > 1; --k) {
         Case x = best;
         x.steps[t].erase(x.steps[t].begin() + k);
@@ -525,7 +756,7 @@ Case Shrink(const Case& c, int* rounds) {
     }
     // Simpler numbers: one primitive at a time, coarsest grid first; boxes
     // also try the identity rotation.
-    for (int i = 0; i < static_cast<int>(best.prims.size()); ++i) {
+    for (int i = 0; i < NumIds(best); ++i) {
       for (double grid : {0.5, 0.25, 0.125, 1.0 / 16, 1.0 / 64, 1.0 / 256}) {
         Case x = best;
         bool changed = false;
@@ -535,7 +766,7 @@ Case Shrink(const Case& c, int* rounds) {
           changed |= !(q.a == p.a && q.b == p.b && q.half == p.half && q.radius == p.radius);
           p = q;
         };
-        simplify(x.prims[i].first);
+        simplify(*FirstShape(x, i));
         for (auto& step : x.steps)
           for (Move& m : step)
             if (m.id == i) simplify(m.shape);
@@ -546,9 +777,9 @@ Case Shrink(const Case& c, int* rounds) {
           break;
         }
       }
-      if (best.prims[i].first.kind == CoreKind::kBox && best.prims[i].first.R != Mat3::Identity()) {
+      if (const Primitive* first = FirstShape(best, i); first->kind == CoreKind::kBox && first->R != Mat3::Identity()) {
         Case x = best;
-        x.prims[i].first.R = Mat3::Identity();
+        FirstShape(x, i)->R = Mat3::Identity();
         for (auto& step : x.steps)
           for (Move& m : step)
             if (m.id == i) m.shape.R = Mat3::Identity();
@@ -558,6 +789,28 @@ Case Shrink(const Case& c, int* rounds) {
           progress = true;
         }
       }
+    }
+  }
+  // A simpler configuration, once the world is small: no budgets, the
+  // default switches and grid, one reduction at a time.
+  for (int k = 0; k < 9; ++k) {
+    Case x = best;
+    IndexConfig& cf = x.config;
+    const IndexConfig def;
+    bool* flags[] = {&cf.optimizations.redundant_test_elimination, &cf.optimizations.direction_filter,
+                     &cf.optimizations.inside_node_check,          &cf.optimizations.bbox_prefilter,
+                     &cf.optimizations.carry_unchanged,            &cf.optimizations.split_must_pay};
+    const bool defs[] = {def.optimizations.redundant_test_elimination, def.optimizations.direction_filter,
+                         def.optimizations.inside_node_check,          def.optimizations.bbox_prefilter,
+                         def.optimizations.carry_unchanged,            def.optimizations.split_must_pay};
+    if (k == 0) cf.node_budget = 0;
+    else if (k == 1) cf.entry_budget = 0;
+    else if (k == 2) cf.grid_cells = def.grid_cells;
+    else *flags[k - 3] = defs[k - 3];
+    const bool changed = WriteCase(x) != WriteCase(best);
+    if (changed && fails(x)) {
+      best = x;
+      ++accepted;
     }
   }
   if (rounds) *rounds = accepted;

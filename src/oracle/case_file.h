@@ -16,15 +16,32 @@
 
 namespace octoguard::oracle {
 
+/// An operation between cycles (the index_ops fuzz target's sequences): it is
+/// applied before the moves of its cycle. An added primitive takes the next
+/// id (after the initial primitives and the earlier adds).
+struct CaseOp {
+  enum class Kind { kAdd, kRemove, kCompatible, kSplitThreshold };
+  Kind kind = Kind::kAdd;
+  Primitive shape;      ///< kAdd: unextended
+  bool moving = false;  ///< kAdd
+  int a = -1, b = -1;   ///< kRemove: a; kCompatible: a and b
+  int n = 0;            ///< kSplitThreshold: the new N
+};
+
 struct Case {
-  std::string property = "P4";  ///< which checks: P3 completeness, P4 pairs, P6 both + violations
+  /// Which checks: P3 completeness, P4 pairs, P6 both + violations; X1 the
+  /// pairs equal those of a reference index (naive, every optimization off,
+  /// no budget) replayed beside it. Validate() is checked after every cycle.
+  std::string property = "P4";
   std::uint64_t seed = 0;       ///< the generator's seed, for the record
   IndexConfig config;
   std::vector<std::pair<Primitive, bool>> prims;  ///< unextended shape, moving
   std::vector<std::pair<int, int>> compatible;
   std::vector<std::vector<Move>> steps;
+  std::vector<std::vector<CaseOp>> ops;  ///< per cycle, before its moves; empty, or one list per cycle
 
   [[nodiscard]] std::size_t NumMoves() const;
+  [[nodiscard]] std::size_t NumOps() const;
 };
 
 /// JSON; every double as a hex float string ("0x1.8p+0"), so it reads back bit-exact.

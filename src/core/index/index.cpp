@@ -329,6 +329,13 @@ Result<bool> Index::Remove(PrimId id) {
   s.step = Counters{};
   s.RemoveFromStructure(id);
   s.table.prims[id].active = false;
+  // Off the fallback too (X7): a removed primitive is no longer tested
+  // against the movers nor reported as on the fallback (index_ops finding,
+  // docs/fuzzing.md).
+  if (s.table.prims[id].overflow) {
+    s.table.prims[id].overflow = false;
+    s.CompactOverflowed();
+  }
   s.totals.Add(s.step);
   return true;
 }
