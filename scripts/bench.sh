@@ -41,7 +41,12 @@ out=docs/benchmarks.md
 echo "bench: memory against trace length"
 python3 scripts/bench_memory.py ./build/release/src/cli/octoguard build/release/bench/memory "${extra[@]}" >> "$out.tmp"
 if [ -f docs/bench/notes.md ]; then cat docs/bench/notes.md >> "$out.tmp"; fi
-mv "$out.tmp" "$out"
+# The commit measured, under the page's first line.
+commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+if ! git diff --quiet HEAD -- src include bench 2>/dev/null; then commit="$commit with uncommitted changes to src, include or bench"; fi
+awk -v c="Measured on commit $commit, $(date -u +%Y-%m-%d)." 'NR==3 {print; print ""; print c; next} {print}' "$out.tmp" > "$out.tmp2"
+rm "$out.tmp"
+mv "$out.tmp2" "$out"
 if command -v gnuplot >/dev/null; then
   (cd docs/bench && gnuplot ../../bench/plots.gp)
   echo "bench: plots in docs/bench/*.svg"

@@ -387,3 +387,22 @@ TEST_CASE("raw UTF-8 at each limit, error columns, and whether a trace has a tim
   CHECK(ParseTrace("time_s,arm/j1\n0,0.1\n", "t.csv", joints, {}).value().has_time);
   CHECK_FALSE(ParseTrace("arm/j1\n0.1\n", "t.csv", joints, {}).value().has_time);
 }
+
+TEST_CASE("JSON: a document cut anywhere is refused, never read as the part before the cut", "[hostile][json]") {
+  // Every strict prefix of a document that opens with '{' is incomplete: the
+  // parser must refuse each one, whichever value (array item, object member,
+  // string, literal, number) the cut falls in, and name a line and column.
+  const std::string doc = R"({"a": [1, {"b": [true, null, "s", -2.5e3]}, []], "c": {"d": false, "e": {}}, "f": "\u00e9"})";
+  REQUIRE(json::Parse(doc).ok());
+  for (std::size_t n = 0; n < doc.size(); ++n) {
+    const auto cut = json::Parse(doc.substr(0, n));
+    INFO("prefix of " << n << " bytes: " << doc.substr(0, n));
+    REQUIRE_FALSE(cut.ok());
+    CHECK_THAT(cut.error().message, Catch::StartsWith("line 1, column "));
+  }
+  // The same inside an array at the top level.
+  for (const char* text : {"[1,", "[1, [2,", "[[", "[1, {\"a\": 1},", "[\"x\", tr", "[1, 2"}) {
+    INFO(text);
+    CHECK_FALSE(json::Parse(text).ok());
+  }
+}
