@@ -1,7 +1,9 @@
 // libFuzzer target: a scene file. Never a crash, a hang or unbounded memory
 // (run with -rss_limit_mb and -timeout); every rejection names the file; a
 // scene that loads sets up a monitor (or is refused with a message) and runs
-// a few cycles whose events are written as JSON Lines a parser reads back.
+// a few cycles whose events are written as JSON Lines a parser reads back;
+// a scene that reads is written (WriteScene), reads back, and written again
+// is the same text.
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -22,6 +24,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!scene) {
     fuzzing::CheckLocated(scene.error().message, "fuzz.json");
     return 0;
+  }
+  {
+    const std::string once = WriteScene(scene.value());
+    auto back = ParseScene(once, "written.json");
+    if (!back) fuzzing::Finding("a written scene does not read back: " + back.error().message);
+    if (WriteScene(back.value()) != once) fuzzing::Finding("scene write-read-write is not byte-identical");
   }
   auto m = Monitor::Create(scene.value());
   if (!m) {

@@ -423,7 +423,11 @@ class SceneReader {
     OG_TRY(av, r_.Field(jp, j, "axis"));
     OG_TRY(axis, r_.Vector(jp + ".axis", *av, -1e3, 1e3, nullptr));
     if (axis.norm() < 1e-9) return r_.Err(jp + ".axis", *av, "the axis must not be zero");
-    js.axis_J = axis.normalized();
+    // An axis already of unit length to rounding is kept bit for bit (as
+    // good as normalizing it again, which is not idempotent in floating
+    // point), so a written scene reads back to the same axis.
+    const double axis_norm = axis.norm();
+    js.axis_J = std::abs(axis_norm - 1.0) <= 4 * std::numeric_limits<double>::epsilon() ? axis : Vec3(axis / axis_norm);
     const bool rev = js.type == JointType::kRevolute;
     const double lim = rev ? 4 * M_PI : kMaxLength;
     const char* lh = rev ? "revolute limits are in radians (is it in degrees?)" : "prismatic limits are in metres";
