@@ -158,6 +158,34 @@ TEST_CASE("compatible pairs: each bad id is refused on its own", "[index][errors
   CHECK(ix.SetCompatible(a, b).ok());
 }
 
+TEST_CASE("remove and the id queries: each id that names nothing is refused on its own", "[index][errors]") {
+  // Found by MC/DC: no test removed a bad id, nor asked about one.
+  for (const Strategy st : kAllStrategies) {
+    INFO(ToString(st));
+    auto ix = Index::Create(SmallConfig(st)).value();
+    const PrimId a = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+    const PrimId b = ix.Add(Sph(2, 1, 1, 0.1), Mobility::kMoving).value();
+    REQUIRE(ix.Remove(a).ok());
+    for (const PrimId id : {-1, 2, a}) {  // below the ids, past them, removed already
+      INFO("id " << id);
+      const auto r = ix.Remove(id);
+      REQUIRE_FALSE(r.ok());
+      CHECK_THAT(r.error().message, Catch::Contains("no such primitive to remove"));
+      CHECK_FALSE(ix.IsActive(id));
+      CHECK_FALSE(ix.OnFallback(id));
+      CHECK_FALSE(ix.IsCompatible(id, b));
+      CHECK_FALSE(ix.IsCompatible(b, id));
+    }
+    CHECK(ix.IsActive(b));
+    CHECK_FALSE(ix.OnFallback(b));
+    CHECK_FALSE(ix.BudgetReached());
+    std::string why;
+    CHECK(ix.Validate(&why));
+    CHECK(ix.Remove(b).ok());
+    CHECK(ix.NumPrimitives() == 2);  // ids are never reused
+  }
+}
+
 TEST_CASE("insertion splits a leaf holding more than N, merge undoes it", "[index][octree]") {
   auto ix = Index::Create(SmallConfig(Strategy::kOctree, 2)).value();
   CHECK(ix.Stats().nodes == 1);

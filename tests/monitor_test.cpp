@@ -459,6 +459,34 @@ TEST_CASE("a scene file's attachments: checked when read, and the object follows
              Catch::Contains("attachments[0]") && Catch::Contains("unknown key \"extra\""));
 }
 
+TEST_CASE("the speed bound counts an attached object, and only an attachment that names its robot, object and link",
+          "[monitor][safety]") {
+  // Found by MC/DC: no test gave DeriveSafetyBudget an attachment it skips.
+  // The scene reader refuses an attachment that names nothing; a Scene built
+  // in code can hold one, and it must add nothing (Monitor::Create refuses it).
+  const Scene plain = Parse(kTwoLink);
+  // The crate beyond l2's tip (the arm points along +y), carried by l2.
+  std::string text = Mutated(R"("objects": [)", R"("attachments": [{"object": "crate", "robot": "arm", "link": "l2"}],
+  "objects": [)");
+  text.replace(text.find("[1.5, 1.0, 0.5]"), 15, "[1.0, 2.5, 0.5]");
+  const Scene with = Parse(text);
+  const double v0 = DeriveSafetyBudget(plain).value().robots[0].derived_speed_mps;
+  const double v1 = DeriveSafetyBudget(with).value().robots[0].derived_speed_mps;
+  CHECK(v1 > v0);  // the crate reaches farther from j1's axis than the links
+  for (const Attachment& bad : {Attachment{"nothing", "arm", "l2"}, Attachment{"crate", "arm", "l9"},
+                                Attachment{"crate", "someone-else", "l2"}}) {
+    Scene s = with;
+    s.attachments = {bad};
+    INFO(bad.object << " on " << bad.robot << "/" << bad.link);
+    CHECK(DeriveSafetyBudget(s).value().robots[0].derived_speed_mps == v0);
+  }
+  // A robot without links is refused like any link/joint mismatch.
+  Scene none = plain;
+  none.robots[0].links.clear();
+  none.robots[0].joints.clear();
+  CHECK_THAT(DeriveSafetyBudget(none).error().message, Catch::Contains("has 0 links and 0 joints"));
+}
+
 TEST_CASE("the canonical record names every event kind with its subject, detail and values", "[monitor][report]") {
   // Found by coverage: the golden hash covers collisions only.
   Scene s = Parse(kTwoLink);

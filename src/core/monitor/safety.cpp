@@ -14,7 +14,7 @@ Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene) {
   for (const RobotSpec& robot : scene.robots) {
     SafetyBudget::PerRobot p;
     p.name = robot.name;
-    if (robot.links.empty() || robot.joints.size() + 1 != robot.links.size())
+    if (robot.joints.size() + 1 != robot.links.size())  // a robot without links fails this too
       return Error{scene.source + ": robot \"" + robot.name + "\" has " + std::to_string(robot.links.size()) + " links and " +
                    std::to_string(robot.joints.size()) + " joints; each link after the first is moved by one joint"};
     for (std::size_t i = 0; i < robot.joints.size(); ++i)
