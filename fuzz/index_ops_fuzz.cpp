@@ -2,7 +2,8 @@
 // configuration (minimum edge, N, every optimization switch, and in one run
 // in two tight node and membership budgets, X7) and a sequence of
 // operations: add, remove, move within the speed bound, move beyond it, set
-// a compatible pair, change N, step. Every strategy runs side by side with a
+// a compatible pair or clear it (a pair already set is cleared), change N,
+// step. Every strategy runs side by side with a
 // reference (naive, every optimization off, no budget); after every step the
 // pairs must be identical (X1) and Validate() must hold (X2). A divergence
 // aborts with the step and the strategy and, where the exact oracle is built,
@@ -74,7 +75,9 @@ struct OpLog {
   std::vector<oracle::CaseOp> pending;
   void Add(const Primitive& p, bool moving) { pending.push_back({oracle::CaseOp::Kind::kAdd, p, moving, -1, -1, 0}); }
   void Remove(int id) { pending.push_back({oracle::CaseOp::Kind::kRemove, Primitive{}, false, id, -1, 0}); }
-  void Compatible(int a, int b) { pending.push_back({oracle::CaseOp::Kind::kCompatible, Primitive{}, false, a, b, 0}); }
+  void Compatible(int a, int b, bool set) {
+    pending.push_back({set ? oracle::CaseOp::Kind::kCompatible : oracle::CaseOp::Kind::kClearCompatible, Primitive{}, false, a, b, 0});
+  }
   void SplitThreshold(int n) { pending.push_back({oracle::CaseOp::Kind::kSplitThreshold, Primitive{}, false, -1, -1, n}); }
   void Step(const std::vector<Move>& moves) {
     ops.push_back(std::move(pending));
@@ -84,7 +87,7 @@ struct OpLog {
 #else
   void Add(const Primitive&, bool) {}
   void Remove(int) {}
-  void Compatible(int, int) {}
+  void Compatible(int, int, bool) {}
   void SplitThreshold(int) {}
   void Step(const std::vector<Move>&) {}
 #endif
@@ -183,11 +186,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (auto& x : ix)
         if (!x.Remove(id).ok()) Found("remove of an active primitive refused", log, x.Config());
       active[id] = false;
-    } else if (what == 4 && shape.size() >= 2) {  // compatible pair
+    } else if (what == 4 && shape.size() >= 2) {  // a compatible pair set, or cleared when it is set
       const auto a = static_cast<PrimId>(b.U8() % shape.size()), c = static_cast<PrimId>(b.U8() % shape.size());
       if (a == c) continue;
-      log.Compatible(a, c);
-      for (auto& x : ix) (void)x.SetCompatible(a, c);
+      const bool set = !ix[ref].IsCompatible(a, c);
+      log.Compatible(a, c, set);
+      for (auto& x : ix) (void)(set ? x.SetCompatible(a, c) : x.ClearCompatible(a, c));
     } else if (what == 5) {  // change N
       const int n = b.Int(1, 12);
       log.SplitThreshold(n);

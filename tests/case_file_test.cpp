@@ -153,7 +153,7 @@ const char* kOpsCase = R"({
     {"ops": [{"add": {"moving": true, "shape": {"kind": "capsule", "a": ["0x1p+0", "0x1p-2", "0x0p+0"], "b": ["0x1p+0", "0x1p-1", "0x0p+0"], "radius": "0x1p-4"}}},
              {"compatible": [0, 2]}, {"split_threshold": 3}],
      "moves": [{"id": 2, "shape": {"kind": "capsule", "a": ["0x1p+0", "0x1p-3", "0x0p+0"], "b": ["0x1p+0", "0x1p-1", "0x0p+0"], "radius": "0x1p-4"}}]},
-    {"ops": [{"remove": 1}],
+    {"ops": [{"remove": 1}, {"incompatible": [0, 2]}],
      "moves": [{"id": 0, "shape": {"kind": "sphere", "a": ["0x1.4p-1", "0x0p+0", "0x0p+0"], "radius": "0x1p-3"}}]}
   ]
 })";
@@ -179,7 +179,8 @@ TEST_CASE("case files: operations between cycles (add, remove, compatible, N) re
   CHECK(c.value().ops[1][1].kind == oracle::CaseOp::Kind::kCompatible);
   CHECK(c.value().ops[1][2].n == 3);
   CHECK(c.value().ops[2][0].kind == oracle::CaseOp::Kind::kRemove);
-  CHECK(c.value().NumOps() == 4);
+  CHECK(c.value().ops[2][1].kind == oracle::CaseOp::Kind::kClearCompatible);
+  CHECK(c.value().NumOps() == 5);
   CHECK(c.value().config.grid_cells == 4);
   const std::string once = oracle::WriteCase(c.value());
   auto again = oracle::ParseCase(once, "again.json");
@@ -204,7 +205,9 @@ TEST_CASE("case files: a bad operation is a located error", "[case][ops][hostile
              Catch::Contains("steps[1].ops[2].split_threshold (line 15): 0 is outside [1, 10000]"));
   CHECK_THAT(OpsErr(R"("a": ["0x1p+0", "0x1p-2", "0x0p+0"])", R"("a": ["0x1p+3", "0x1p-2", "0x0p+0"])"),
              Catch::Contains("steps[1].ops[0].add (line 14): primitive (extended) is not inside the workspace cube"));
-  CHECK_THAT(OpsErr(R"({"ops": [{"remove": 1}],)", R"({"ops": [{"remove": 1}], "colour": 1,)"),
+  CHECK_THAT(OpsErr(R"({"incompatible": [0, 2]})", R"({"incompatible": [0]})"),
+             Catch::Contains("steps[2].ops[1].incompatible (line 17): expected a pair [id, id]"));
+  CHECK_THAT(OpsErr(R"({"ops": [{"remove": 1}, {"incompatible": [0, 2]}],)", R"({"ops": [{"remove": 1}, {"incompatible": [0, 2]}], "colour": 1,)"),
              Catch::Contains("steps[2].colour (line 17): unknown key"));
   CHECK_THAT(OpsErr(R"("grid_cells": 4)", R"("grid_cells": 0)"), Catch::Contains("config.grid_cells (line 6): 0 is outside [1, 512]"));
   // A move may name the primitive added in its own cycle, not one added later.

@@ -158,6 +158,40 @@ TEST_CASE("compatible pairs: each bad id is refused on its own", "[index][errors
   CHECK(ix.SetCompatible(a, b).ok());
 }
 
+TEST_CASE("a compatible pair cleared warns again at once, carried pairs or not", "[index][compatible]") {
+  // Issue 11: the index_ops operations set and clear compatibility.
+  for (const Strategy st : kAllStrategies) {
+    for (const bool carry : {false, true}) {
+      INFO(ToString(st) << ", carry_unchanged " << carry);
+      IndexConfig c = SmallConfig(st);
+      c.optimizations.carry_unchanged = carry;
+      auto ix = Index::Create(c).value();
+      const PrimId a = ix.Add(Sph(1, 1, 1, 0.2), Mobility::kMoving).value();
+      const PrimId b = ix.Add(Sph(1.3, 1, 1, 0.2), Mobility::kMoving).value();
+      const std::vector<Move> same{{a, ix.Shape(a)}, {b, ix.Shape(b)}};
+      const std::vector<std::pair<PrimId, PrimId>> both{{a, b}};
+      // Unextended shapes for the moves (the index holds them extended; buffer 0 here).
+      CHECK(Pairs(ix.Step(same)) == both);
+      REQUIRE(ix.SetCompatible(a, b).ok());
+      CHECK(Pairs(ix.Step(same)).empty());
+      CHECK(Pairs(ix.Step(same)).empty());  // listed unchanged: carried, still none
+      REQUIRE(ix.ClearCompatible(b, a).ok());
+      CHECK_FALSE(ix.IsCompatible(a, b));
+      CHECK(Pairs(ix.Step(same)) == both);
+      CHECK(Pairs(ix.Step(same)) == both);
+      // Clearing a pair that is not compatible changes nothing; bad ids are refused.
+      CHECK(ix.ClearCompatible(a, b).ok());
+      CHECK(Pairs(ix.Step(same)) == both);
+      for (const auto& [x, y] : {std::pair{-1, b}, std::pair{a, 2}, std::pair{a, a}}) {
+        INFO(x << ", " << y);
+        CHECK_THAT(ix.ClearCompatible(x, y).error().message, Catch::Contains("unknown primitive"));
+      }
+      std::string why;
+      CHECK(ix.Validate(&why));
+    }
+  }
+}
+
 TEST_CASE("remove and the id queries: each id that names nothing is refused on its own", "[index][errors]") {
   // Found by MC/DC: no test removed a bad id, nor asked about one.
   for (const Strategy st : kAllStrategies) {

@@ -142,6 +142,8 @@ std::string OpJson(const CaseOp& op) {
       return std::string("{\"add\": {\"moving\": ") + (op.moving ? "true" : "false") + ", \"shape\": " + ShapeJson(op.shape) + "}}";
     case CaseOp::Kind::kRemove: return "{\"remove\": " + std::to_string(op.a) + "}";
     case CaseOp::Kind::kCompatible: return "{\"compatible\": [" + std::to_string(op.a) + ", " + std::to_string(op.b) + "]}";
+    case CaseOp::Kind::kClearCompatible:
+      return "{\"incompatible\": [" + std::to_string(op.a) + ", " + std::to_string(op.b) + "]}";
     case CaseOp::Kind::kSplitThreshold: return "{\"split_threshold\": " + std::to_string(op.n) + "}";
   }
   return "{}";
@@ -339,8 +341,8 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
         const Value& opv = ov->array[k];
         const std::string op_path = sp + ".ops[" + std::to_string(k) + "]";
         if (opv.type != Value::Type::kObject || opv.keys.size() != 1)
-          return r.Err(op_path, opv, "expected an object with one of add, remove, compatible, split_threshold");
-        if (auto e = r.Object(op_path, opv, {"add", "remove", "compatible", "split_threshold"})) return *e;
+          return r.Err(op_path, opv, "expected an object with one of add, remove, compatible, incompatible, split_threshold");
+        if (auto e = r.Object(op_path, opv, {"add", "remove", "compatible", "incompatible", "split_threshold"})) return *e;
         CaseOp op;
         if (const Value* av = opv.Find("add")) {
           const std::string ap = op_path + ".add";
@@ -359,13 +361,16 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
           OG_CASE_TRY(id, id_at(op_path + ".remove", *rv));
           op.kind = CaseOp::Kind::kRemove;
           op.a = static_cast<int>(id);
-        } else if (const Value* pv = opv.Find("compatible")) {
+        } else if (opv.Find("compatible") || opv.Find("incompatible")) {
+          const bool set = opv.Find("compatible") != nullptr;
+          const std::string key = set ? "compatible" : "incompatible";
+          const Value* pv = opv.Find(key);
           if (pv->type != Value::Type::kArray || pv->array.size() != 2)
-            return r.Err(op_path + ".compatible", *pv, "expected a pair [id, id]");
-          OG_CASE_TRY(a, id_at(op_path + ".compatible[0]", pv->array[0]));
-          OG_CASE_TRY(b, id_at(op_path + ".compatible[1]", pv->array[1]));
-          if (a == b) return r.Err(op_path + ".compatible", *pv, "a primitive is not paired with itself");
-          op.kind = CaseOp::Kind::kCompatible;
+            return r.Err(op_path + "." + key, *pv, "expected a pair [id, id]");
+          OG_CASE_TRY(a, id_at(op_path + "." + key + "[0]", pv->array[0]));
+          OG_CASE_TRY(b, id_at(op_path + "." + key + "[1]", pv->array[1]));
+          if (a == b) return r.Err(op_path + "." + key, *pv, "a primitive is not paired with itself");
+          op.kind = set ? CaseOp::Kind::kCompatible : CaseOp::Kind::kClearCompatible;
           op.a = static_cast<int>(a);
           op.b = static_cast<int>(b);
         } else {
@@ -521,6 +526,10 @@ std::optional<Divergence> Replay(const Case& c) {
           if (!named(op.a) || !named(op.b)) continue;
           (void)ix.SetCompatible(op.a, op.b);
           if (ref) (void)ref->SetCompatible(op.a, op.b);
+        } else if (op.kind == CaseOp::Kind::kClearCompatible) {
+          if (!named(op.a) || !named(op.b)) continue;
+          (void)ix.ClearCompatible(op.a, op.b);
+          if (ref) (void)ref->ClearCompatible(op.a, op.b);
         } else {
           (void)ix.SetSplitThreshold(op.n);
           if (ref) (void)ref->SetSplitThreshold(op.n);
@@ -639,7 +648,7 @@ Case WithoutPrimitive(const Case& c, int drop) {
       } else if (op.kind == CaseOp::Kind::kRemove) {
         if (op.a == drop) continue;
         op.a = renum(op.a);
-      } else if (op.kind == CaseOp::Kind::kCompatible) {
+      } else if (op.kind == CaseOp::Kind::kCompatible || op.kind == CaseOp::Kind::kClearCompatible) {
         if (op.a == drop || op.b == drop) continue;
         op.a = renum(op.a);
         op.b = renum(op.b);

@@ -20,11 +20,11 @@ namespace octoguard::oracle {
 /// applied before the moves of its cycle. An added primitive takes the next
 /// id (after the initial primitives and the earlier adds).
 struct CaseOp {
-  enum class Kind { kAdd, kRemove, kCompatible, kSplitThreshold };
+  enum class Kind { kAdd, kRemove, kCompatible, kClearCompatible, kSplitThreshold };
   Kind kind = Kind::kAdd;
   Primitive shape;      ///< kAdd: unextended
   bool moving = false;  ///< kAdd
-  int a = -1, b = -1;   ///< kRemove: a; kCompatible: a and b
+  int a = -1, b = -1;   ///< kRemove: a; kCompatible, kClearCompatible: a and b
   int n = 0;            ///< kSplitThreshold: the new N
 };
 

@@ -193,6 +193,9 @@ class Index {
   Result<PrimId> Add(const Primitive& shape, Mobility mobility);
   /// Set-up: the pair never warns (e.g. consecutive links of one arm).
   Result<bool> SetCompatible(PrimId a, PrimId b);
+  /// Set-up: the pair warns again (e.g. a gripper lets go of what it held);
+  /// a pair that was not compatible stays as it is.
+  Result<bool> ClearCompatible(PrimId a, PrimId b);
   /// Removes a primitive from the index (its id is not reused).
   Result<bool> Remove(PrimId id);
   /// Set-up: changes N and rebuilds the structure.

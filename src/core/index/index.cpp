@@ -82,6 +82,13 @@ class CompatibleSet {
     partners_[a].push_back(b);
     partners_[b].push_back(a);
   }
+  void Remove(PrimId a, PrimId b) {
+    if (!Contains(a, b)) return;
+    auto& pa = partners_[a];
+    auto& pb = partners_[b];
+    pa.erase(std::find(pa.begin(), pa.end(), b));
+    pb.erase(std::find(pb.begin(), pb.end(), a));
+  }
   [[nodiscard]] bool Contains(PrimId a, PrimId b) const {
     const auto n = static_cast<PrimId>(partners_.size());
     if (a < 0 || b < 0 || a >= n || b >= n) return false;
@@ -319,6 +326,14 @@ Result<bool> Index::SetCompatible(PrimId a, PrimId b) {
   if (a < 0 || b < 0 || a >= n || b >= n || a == b) return Error{"compatible pair names an unknown primitive"};
   impl_->compatible.Add(a, b);
   impl_->invalidated_at = impl_->step_no;
+  return true;
+}
+
+Result<bool> Index::ClearCompatible(PrimId a, PrimId b) {
+  const int n = NumPrimitives();
+  if (a < 0 || b < 0 || a >= n || b >= n || a == b) return Error{"compatible pair names an unknown primitive"};
+  impl_->compatible.Remove(a, b);
+  impl_->invalidated_at = impl_->step_no;  // the carried pairs did not list it
   return true;
 }
 
