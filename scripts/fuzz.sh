@@ -50,7 +50,8 @@ for t in "${targets[@]}"; do
     el=$(( $(date +%s) - start ))
     n=$(grep -aoE "^#[0-9]+" "$log" | tail -1 | tr -d '#')
     n=${n:-0}
-    echo "fuzz: $t ${el} s of ${seconds} s, ${n} executions ($(( n / (el > 0 ? el : 1) ))/s), $(( seconds > el ? seconds - el : 0 )) s left"
+    # libFuzzer reports its count at powers of two and at new inputs: "at least".
+    echo "fuzz: $t ${el} s of ${seconds} s, at least ${n} executions (at least $(( n / (el > 0 ? el : 1) ))/s), $(( seconds > el ? seconds - el : 0 )) s left"
   done
   wait "$pid" || true
   grep -aE "^#[0-9]+.*(DONE|pulse)|^stat::|^Done|ERROR|SUMMARY|geometry_fuzz:|reader fuzz finding" "$log" || true

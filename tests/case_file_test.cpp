@@ -42,6 +42,14 @@ std::string Err(const std::string& text) {
   return c.ok() ? "(no error)" : c.error().message;
 }
 
+// A file of the source tree, whole (tests/inputs, tests/regression).
+std::string ReadSource(const std::string& relative) {
+  std::ifstream in(std::string(OCTOGUARD_SOURCE_DIR) + "/" + relative);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 }  // namespace
 
 TEST_CASE("case files: the well-formed case reads back and round-trips", "[case][hostile]") {
@@ -104,11 +112,7 @@ TEST_CASE("case files: shrinking keeps the same failure, never trades it for a s
   // membership divergence at cycle 0. Rounding its mover's coordinates used
   // to "shrink" it into a case whose primitive lies outside the workspace
   // (a set-up failure, cycle -1): another failure, not a smaller one.
-  const std::string path = std::string(OCTOGUARD_SOURCE_DIR) + "/tests/inputs/planted-diagonal-skip.case.json";
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  auto c = oracle::ParseCase(text.str(), path);
+  auto c = oracle::ParseCase(ReadSource("tests/inputs/planted-diagonal-skip.case.json"), "planted-diagonal-skip.case.json");
   REQUIRE(c);
   const auto d = oracle::Replay(c.value());
   REQUIRE(d);
@@ -127,13 +131,6 @@ TEST_CASE("case files: shrinking keeps the same failure, never trades it for a s
 }
 
 namespace {
-
-std::string ReadInput(const std::string& name) {
-  std::ifstream in(std::string(OCTOGUARD_SOURCE_DIR) + "/tests/inputs/" + name);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Every kind of operation between cycles: an add mid-run, a compatible pair,
 // a change of N, a remove; property X1 (beside the reference).
@@ -219,7 +216,7 @@ TEST_CASE("case files: the index_ops fuzz target's planted-bug case diverges fro
           "[case][ops][shrink]") {
   // Written by fuzz/index_ops_fuzz.cpp (OCTOGUARD_FUZZ_PLANTED) from its
   // committed corpus and shrunk by `octoguard reproduce --shrink`.
-  const std::string text = ReadInput("index-ops-planted.case.json");
+  const std::string text = ReadSource("tests/inputs/index-ops-planted.case.json");
   auto c = oracle::ParseCase(text, "index-ops-planted.case.json");
   REQUIRE(c);
   CHECK(c.value().property == "X1");
@@ -244,11 +241,8 @@ TEST_CASE("X7: a removed primitive leaves the budget fallback (the index_ops fin
   // tests/regression/removed-primitive-on-fallback-not-paired.json, driven by
   // hand: primitive 1 overflows the grid's membership budget, is removed, and
   // must then be neither paired nor reported as on the fallback.
-  const std::string path = std::string(OCTOGUARD_SOURCE_DIR) + "/tests/regression/removed-primitive-on-fallback-not-paired.json";
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  auto c = oracle::ParseCase(text.str(), path);
+  auto c = oracle::ParseCase(ReadSource("tests/regression/removed-primitive-on-fallback-not-paired.json"),
+                             "removed-primitive-on-fallback-not-paired.json");
   REQUIRE(c);
   auto ix = Index::Create(c.value().config).value();
   bool removed_while_on_fallback = false;
