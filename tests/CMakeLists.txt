@@ -165,7 +165,7 @@ find_package(Python3 COMPONENTS Interpreter)
 # Pictures (REQ-PIC-1, REQ-PIC-2): render, reproduce --picture, run --pictures;
 # the SVG parsed and checked, and opened in headless Chromium.
 if(TARGET octoguard_cli)
-  set(picture_cases render-task3 readme-picture-current negative-checker-catches-broken-svg)
+  set(picture_cases render-task3 render-whole-scene readme-picture-current negative-checker-catches-broken-svg)
   if(TARGET octoguard_urdf)
     list(APPEND picture_cases run-pictures)  # the dual-arm scenario names a URDF
   endif()

@@ -49,6 +49,27 @@ def check_svg(path, primitives=None, highlight=(), pairs_min=1, cells=False, mar
         prims = [e for e in g.iter(NS + "g") if (e.get("class") or "").startswith("primitive")]
         if primitives is not None and len(prims) != primitives:
             problems.append("%s holds %d primitives, expected %d" % (g.get("id"), len(prims), primitives))
+        # The whole scene is shown: every primitive's drawn points (polygon
+        # corners, circle centres, segment ends) lie inside its view's panel.
+        panel = next((e for e in g if e.tag == NS + "rect"), None)
+        if panel is None:
+            problems.append("%s has no panel" % g.get("id"))
+        else:
+            x0, y0 = float(panel.get("x")), float(panel.get("y"))
+            x1, y1 = x0 + float(panel.get("width")), y0 + float(panel.get("height"))
+            for prim in prims:
+                pts = []
+                for e in prim.iter():
+                    if e.tag == NS + "polygon":
+                        pts += [tuple(float(c) for c in xy.split(",")) for xy in e.get("points").split()]
+                    elif e.tag == NS + "circle":
+                        pts.append((float(e.get("cx")), float(e.get("cy"))))
+                    elif e.tag == NS + "line":
+                        pts += [(float(e.get("x1")), float(e.get("y1"))), (float(e.get("x2")), float(e.get("y2")))]
+                out = [(x, y) for x, y in pts if not (x0 - 0.5 <= x <= x1 + 0.5 and y0 - 0.5 <= y <= y1 + 0.5)]
+                if out:
+                    problems.append("%s: %s is drawn outside its panel, at %s" % (g.get("id"), prim.get("data-name"), out[0]))
+                    break
         names = {e.get("data-name") for e in prims if "highlight" in e.get("class")}
         for h in highlight:
             if h not in names:
@@ -141,6 +162,23 @@ def browser(svg, png):
         fail("the screenshot shows no highlighted pair (%d red pixels)" % red)
 
 
+def outside_panel(text):
+    """The picture with the first drawn point of its first primitive moved far out of its panel."""
+    ET.register_namespace("", NS[1:-1])
+    root = ET.fromstring(text)
+    for g in root.iter(NS + "g"):
+        if not (g.get("class") or "").startswith("primitive"):
+            continue
+        for e in g.iter():
+            if e.tag == NS + "polygon":
+                e.set("points", "-500,-500 " + e.get("points"))
+                return ET.tostring(root, encoding="unicode")
+            if e.tag in (NS + "circle", NS + "line"):
+                e.set("cx" if e.tag == NS + "circle" else "x1", "-500")
+                return ET.tostring(root, encoding="unicode")
+    return text
+
+
 def main():
     case, og, exhaustive, src, work = sys.argv[1:6]
     shutil.rmtree(work, ignore_errors=True)
@@ -193,6 +231,22 @@ def main():
                              highlight=("dual/left_iiwa_link_7", "dual/right_iiwa_link_7"), marked=True)
         if problems:
             fail("; ".join(problems))
+    elif case == "render-whole-scene":
+        # The whole scene is in every view at one scale, also when it is tall
+        # and lies below the origin (the scale follows each view's extent,
+        # not its coordinates; found by mutation analysis, picture.cpp:226).
+        scene = os.path.join(work, "tall.json")
+        with open(scene, "w") as f:
+            f.write('{"format": "octoguard-scene/1", "workspace": {"origin_m": [-4, -4, -4], "edge_m": 8},\n'
+                    ' "timing": {"cycle_s": 0.01}, "robots": [],\n'
+                    ' "objects": [{"name": "post", "pose": {"xyz_m": [0, 0, -1]}, "shape": {"type": "box", "half_extents_m": [0.2, 0.2, 2]}},\n'
+                    '             {"name": "ball", "pose": {"xyz_m": [0.5, 0, -2.5]},\n'
+                    '              "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.2}}]}\n')
+        svg = os.path.join(work, "tall.svg")
+        run([og, "render", scene, "-o", svg])
+        problems = check_svg(svg, primitives=2, pairs_min=0)
+        if problems:
+            fail("; ".join(problems))
     elif case == "readme-picture-current":
         # The picture the README and docs/formats.md show is what `render` makes now.
         svg = os.path.join(work, "task3.svg")
@@ -203,7 +257,8 @@ def main():
             fail("docs/pictures/task3-first-collision.svg is stale: run `octoguard render scenarios/paper/scene.json "
                  "scenarios/paper/task3.csv --octree -o docs/pictures/task3-first-collision.svg` in the source tree")
     elif case == "negative-checker-catches-broken-svg":
-        # The checks can fail: a truncated picture, one without a view, one without the pair.
+        # The checks can fail: a truncated picture, one without a view, one without the pair,
+        # one without the highlight, one with a primitive outside its panel.
         svg = os.path.join(work, "task3.svg")
         run([og, "render", os.path.join(paper, "scene.json"), os.path.join(paper, "task3.csv"), "-o", svg])
         text = open(svg).read()
@@ -212,6 +267,8 @@ def main():
             "no-oblique": text.replace('id="view-oblique"', 'id="view-other"'),
             "no-pair": re.sub(r'<g class="pair">.*?</g>\n', "", text),
             "no-highlight": text.replace("primitive highlight", "primitive static"),
+            # A primitive moved out of its panel (the whole-scene check).
+            "outside-panel": outside_panel(text),
         }
         for name, t in broken.items():
             p = os.path.join(work, name + ".svg")
