@@ -62,19 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const std::vector<std::string> names = WaypointJointNames(scene);
   const double dt = scene.timing.cycle_s;
   static const double tighter = std::getenv("OCTOGUARD_FUZZ_PLANTED") ? 0.9 : 1.0;
-  std::vector<double> lower, upper, vel, reach;
-  std::vector<int> robot_of;
-  for (std::size_t r = 0; r < scene.robots.size(); ++r) {
-    const auto R = JointReach(scene.robots[r]);
-    for (std::size_t j = 0; j < scene.robots[r].joints.size(); ++j) {
-      const JointSpec& js = scene.robots[r].joints[j];
-      lower.push_back(js.lower);
-      upper.push_back(js.upper);
-      vel.push_back(js.velocity);
-      reach.push_back(js.type == JointType::kPrismatic ? 1.0 : R[j]);
-      robot_of.push_back(static_cast<int>(r));
-    }
-  }
+  static const std::vector<WaypointJoint> joints = WaypointJoints(scene);
 
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   LineSource in = LineSource::OfText(text, "fuzz.csv");
@@ -87,16 +75,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (t != static_cast<double>(index) * dt) fuzzing::Finding("row " + std::to_string(index) + " has the time " + std::to_string(t));
     if (q.size() != names.size()) fuzzing::Finding("a row without every joint");
     for (std::size_t j = 0; j < q.size(); ++j)
-      if (!(q[j] >= lower[j] && q[j] <= upper[j]))
+      if (!(q[j] >= joints[j].lower && q[j] <= joints[j].upper))
         fuzzing::Finding("row " + std::to_string(index) + ": " + names[j] + " = " + std::to_string(q[j]) + " is beyond its limits");
     if (!rows.empty()) {
       const std::vector<double>& p = rows.back();
       std::vector<double> path(scene.robots.size(), 0.0);
       for (std::size_t j = 0; j < q.size(); ++j) {
         const double d = std::abs(q[j] - p[j]);
-        if (d > tighter * vel[j] * dt * (1 + 1e-12))
+        if (d > tighter * joints[j].velocity * dt * (1 + 1e-12))
           fuzzing::Finding("row " + std::to_string(index) + ": " + names[j] + " moves faster than its velocity limit");
-        path[robot_of[j]] += d * reach[j];
+        path[joints[j].robot] += d * joints[j].reach_m;
       }
       for (std::size_t r = 0; r < path.size(); ++r)
         if (path[r] > tighter * budget.robots[r].speed_mps * dt * (1 + 1e-12))

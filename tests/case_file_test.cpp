@@ -29,13 +29,15 @@ const char* kCase = R"({
   ]
 })";
 
-std::string With(const std::string& from, const std::string& to) {
-  std::string s = kCase;
-  const auto at = s.find(from);
+// `text` with its first `from` replaced by `to`.
+std::string Edited(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
-  s.replace(at, from.size(), to);
-  return s;
+  text.replace(at, from.size(), to);
+  return text;
 }
+
+std::string With(const std::string& from, const std::string& to) { return Edited(kCase, from, to); }
 
 std::string Err(const std::string& text) {
   auto c = oracle::ParseCase(text, "case.json");
@@ -155,13 +157,7 @@ const char* kOpsCase = R"({
   ]
 })";
 
-std::string OpsErr(const std::string& from, const std::string& to) {
-  std::string s = kOpsCase;
-  const auto at = s.find(from);
-  REQUIRE(at != std::string::npos);
-  s.replace(at, from.size(), to);
-  return Err(s);
-}
+std::string OpsErr(const std::string& from, const std::string& to) { return Err(Edited(kOpsCase, from, to)); }
 
 }  // namespace
 

@@ -44,10 +44,22 @@ class Rows {
 
 }  // namespace
 
+std::vector<WaypointJoint> WaypointJoints(const Scene& s) {
+  std::vector<WaypointJoint> out;
+  for (std::size_t r = 0; r < s.robots.size(); ++r) {
+    const auto R = JointReach(s.robots[r]);
+    for (std::size_t j = 0; j < s.robots[r].joints.size(); ++j) {
+      const JointSpec& js = s.robots[r].joints[j];
+      out.push_back({s.robots[r].name + "/" + js.name, js.lower, js.upper, js.velocity,
+                     js.type == JointType::kPrismatic ? 1.0 : R[j], static_cast<int>(r)});
+    }
+  }
+  return out;
+}
+
 std::vector<std::string> WaypointJointNames(const Scene& s) {
   std::vector<std::string> names;
-  for (const RobotSpec& r : s.robots)
-    for (const JointSpec& j : r.joints) names.push_back(r.name + "/" + j.name);
+  for (const WaypointJoint& j : WaypointJoints(s)) names.push_back(j.name);
   return names;
 }
 
@@ -56,21 +68,8 @@ Result<InterpolationStats> InterpolateWaypoints(const Scene& s, LineSource& in, 
   auto budget = DeriveSafetyBudget(s);
   if (!budget) return budget.error();
   if (cycles < 0) return Error{"the number of cycles must not be negative"};
-  // Joint names, velocity limits, reaches, limits, and each joint's robot.
+  const std::vector<WaypointJoint> joints = WaypointJoints(s);
   const std::vector<std::string> names = WaypointJointNames(s);
-  std::vector<double> vel, reach, lower, upper;
-  std::vector<int> robot_of;
-  for (std::size_t r = 0; r < s.robots.size(); ++r) {
-    const auto R = JointReach(s.robots[r]);
-    for (std::size_t j = 0; j < s.robots[r].joints.size(); ++j) {
-      const JointSpec& js = s.robots[r].joints[j];
-      vel.push_back(js.velocity);
-      reach.push_back(js.type == JointType::kPrismatic ? 1.0 : R[j]);
-      lower.push_back(js.lower);
-      upper.push_back(js.upper);
-      robot_of.push_back(static_cast<int>(r));
-    }
-  }
   const auto where = [&](int line) { return source + ":" + std::to_string(line) + ": "; };
   std::string_view ln;
   std::vector<std::string_view> f;
@@ -114,9 +113,9 @@ Result<InterpolationStats> InterpolateWaypoints(const Scene& s, LineSource& in, 
       return Error{where(line) + "expected " + std::to_string(header.size()) + " columns, got " + std::to_string(f.size())};
     for (std::size_t j = 0; j < names.size(); ++j) {
       const std::string_view v = f[col[j]];
-      if (!ParseNumber(v, &q[j]) || !std::isfinite(q[j]) || q[j] < lower[j] || q[j] > upper[j]) {
+      if (!ParseNumber(v, &q[j]) || !std::isfinite(q[j]) || q[j] < joints[j].lower || q[j] > joints[j].upper) {
         char b[64];
-        std::snprintf(b, sizeof b, "[%g, %g]", lower[j], upper[j]);
+        std::snprintf(b, sizeof b, "[%g, %g]", joints[j].lower, joints[j].upper);
         return Error{where(line) + names[j] + " = \"" + std::string(v) + "\" is not a joint position within its limits " + b};
       }
     }
@@ -135,8 +134,8 @@ Result<InterpolationStats> InterpolateWaypoints(const Scene& s, LineSource& in, 
       std::fill(path.begin(), path.end(), 0.0);
       for (std::size_t j = 0; j < names.size(); ++j) {
         const double d = std::abs(q[j] - prev[j]);
-        T = std::max(T, d / vel[j]);
-        path[robot_of[j]] += d * reach[j];
+        T = std::max(T, d / joints[j].velocity);
+        path[joints[j].robot] += d * joints[j].reach_m;
       }
       for (std::size_t r = 0; r < s.robots.size(); ++r) T = std::max(T, path[r] / budget.value().robots[r].speed_mps);
       const double cycles_needed = std::ceil(T * 1.01 / dt);

@@ -707,6 +707,14 @@ Case Shrink(const Case& c, int* rounds) {
     return best;
   }
   bool progress = true;
+  // A reduction is kept when the smaller case still fails the same way.
+  const auto accept = [&](Case&& x) {
+    if (!fails(x)) return false;
+    best = std::move(x);
+    ++accepted;
+    progress = true;
+    return true;
+  };
   while (progress) {
     progress = false;
     // Cycles after the first divergence are never needed.
@@ -716,14 +724,7 @@ Case Shrink(const Case& c, int* rounds) {
       ++accepted;
       progress = true;
     }
-    for (int i = NumIds(best) - 1; i >= 0; --i) {
-      Case x = WithoutPrimitive(best, i);
-      if (fails(x)) {
-        best = x;
-        ++accepted;
-        progress = true;
-      }
-    }
+    for (int i = NumIds(best) - 1; i >= 0; --i) accept(WithoutPrimitive(best, i));
     for (int t = static_cast<int>(best.steps.size()) - 1; t >= 0; --t) {
       if (best.steps.size() > 1) {
         // The cycle goes; its operations move to the next cycle (ids stay put).
@@ -734,12 +735,7 @@ Case Shrink(const Case& c, int* rounds) {
             x.ops[t + 1].insert(x.ops[t + 1].begin(), x.ops[t].begin(), x.ops[t].end());
           x.ops.erase(x.ops.begin() + t);
         }
-        if (fails(x)) {
-          best = x;
-          ++accepted;
-          progress = true;
-          continue;
-        }
+        if (accept(std::move(x))) continue;
       }
       // Operations other than adds (an add is a primitive, dropped above).
       if (static_cast<std::size_t>(t) < best.ops.size())
@@ -747,20 +743,12 @@ Case Shrink(const Case& c, int* rounds) {
           if (best.ops[t][k].kind == CaseOp::Kind::kAdd) continue;
           Case x = best;
           x.ops[t].erase(x.ops[t].begin() + k);
-          if (fails(x)) {
-            best = x;
-            ++accepted;
-            progress = true;
-          }
+          accept(std::move(x));
         }
       for (int k = static_cast<int>(best.steps[t].size()) - 1; k >= 0 && best.steps[t].size() > 1; --k) {
         Case x = best;
         x.steps[t].erase(x.steps[t].begin() + k);
-        if (fails(x)) {
-          best = x;
-          ++accepted;
-          progress = true;
-        }
+        accept(std::move(x));
       }
     }
     // Simpler numbers: one primitive at a time, coarsest grid first; boxes
@@ -779,12 +767,7 @@ Case Shrink(const Case& c, int* rounds) {
         for (auto& step : x.steps)
           for (Move& m : step)
             if (m.id == i) simplify(m.shape);
-        if (changed && fails(x)) {
-          best = x;
-          ++accepted;
-          progress = true;
-          break;
-        }
+        if (changed && accept(std::move(x))) break;
       }
       if (const Primitive* first = FirstShape(best, i); first->kind == CoreKind::kBox && first->R != Mat3::Identity()) {
         Case x = best;
@@ -792,36 +775,25 @@ Case Shrink(const Case& c, int* rounds) {
         for (auto& step : x.steps)
           for (Move& m : step)
             if (m.id == i) m.shape.R = Mat3::Identity();
-        if (fails(x)) {
-          best = x;
-          ++accepted;
-          progress = true;
-        }
+        accept(std::move(x));
       }
     }
   }
   // A simpler configuration, once the world is small: no budgets, the
-  // default switches and grid, one reduction at a time.
-  for (int k = 0; k < 9; ++k) {
+  // default grid and switches, one reduction at a time.
+  const IndexConfig def;
+  const auto reduce = [&](auto&& change) {
     Case x = best;
-    IndexConfig& cf = x.config;
-    const IndexConfig def;
-    bool* flags[] = {&cf.optimizations.redundant_test_elimination, &cf.optimizations.direction_filter,
-                     &cf.optimizations.inside_node_check,          &cf.optimizations.bbox_prefilter,
-                     &cf.optimizations.carry_unchanged,            &cf.optimizations.split_must_pay};
-    const bool defs[] = {def.optimizations.redundant_test_elimination, def.optimizations.direction_filter,
-                         def.optimizations.inside_node_check,          def.optimizations.bbox_prefilter,
-                         def.optimizations.carry_unchanged,            def.optimizations.split_must_pay};
-    if (k == 0) cf.node_budget = 0;
-    else if (k == 1) cf.entry_budget = 0;
-    else if (k == 2) cf.grid_cells = def.grid_cells;
-    else *flags[k - 3] = defs[k - 3];
-    const bool changed = WriteCase(x) != WriteCase(best);
-    if (changed && fails(x)) {
-      best = x;
-      ++accepted;
-    }
-  }
+    change(x.config);
+    if (WriteCase(x) != WriteCase(best)) accept(std::move(x));
+  };
+  reduce([](IndexConfig& cf) { cf.node_budget = 0; });
+  reduce([](IndexConfig& cf) { cf.entry_budget = 0; });
+  reduce([&](IndexConfig& cf) { cf.grid_cells = def.grid_cells; });
+  for (bool Optimizations::*f : {&Optimizations::redundant_test_elimination, &Optimizations::direction_filter,
+                                 &Optimizations::inside_node_check, &Optimizations::bbox_prefilter,
+                                 &Optimizations::carry_unchanged, &Optimizations::split_must_pay})
+    reduce([&](IndexConfig& cf) { cf.optimizations.*f = def.optimizations.*f; });
   if (rounds) *rounds = accepted;
   return best;
 }

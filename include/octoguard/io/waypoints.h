@@ -28,6 +28,18 @@ struct InterpolationStats {
   long rows = 0;       ///< trace rows made
 };
 
+/// A joint as the interpolation paces it.
+struct WaypointJoint {
+  std::string name;  ///< "robot/joint": the column of the waypoint file and of the trace
+  double lower = 0, upper = 0;
+  double velocity = 0;  ///< its limit, rad/s or m/s
+  double reach_m = 0;   ///< how fast a point of the robot moves per unit of joint speed (1 for prismatic)
+  int robot = 0;        ///< index in Scene::robots
+};
+
+/// The scene's joints in its joint order.
+std::vector<WaypointJoint> WaypointJoints(const Scene& s);
+
 /// The joint column names of the scene ("robot/joint"), in its joint order:
 /// the waypoint file's columns (with hold_s) and the trace's.
 std::vector<std::string> WaypointJointNames(const Scene& s);
