@@ -764,9 +764,9 @@ int main(int argc, char** argv) {
   // 8b. Users' cells with overlaps (issue 13): a seeded family of random
   // multi-arm cells, octree against naive, as a user would run them.
   const int family = quick ? 40 : 200;
-  std::vector<double> family_ratio, family_pay_ratio;
+  std::vector<double> family_ratio, family_old_ratio;
   int family_worst_seed = -1, family_refused = 0;
-  double family_worst = 0, family_pay_worst = 0;
+  double family_worst = 0, family_old_worst = 0;
   {
     const int fam_cycles = quick ? 60 : 200;
     std::vector<std::pair<double, int>> by_ratio;
@@ -778,14 +778,14 @@ int main(int argc, char** argv) {
         continue;
       }
       const Motion mm = AllJointsMoving(sc, fam_cycles, 1.0, 0.9, 0.61);
-      MonitorOptions oct, nai, pay;
+      MonitorOptions oct, nai, old;
       nai.strategy = Strategy::kNaive;
-      pay.optimizations.split_must_pay = true;
-      const std::vector<double> t = RunVariants({{sc, oct}, {sc, nai}, {sc, pay}}, {mm}, std::max(1, sub / 2 + 1));
+      old.optimizations.split_must_pay = false;
+      const std::vector<double> t = RunVariants({{sc, oct}, {sc, nai}, {sc, old}}, {mm}, std::max(1, sub / 2 + 1));
       const double ratio = t[0] / t[1];
       family_ratio.push_back(ratio);
-      family_pay_ratio.push_back(t[2] / t[1]);
-      family_pay_worst = std::max(family_pay_worst, t[2] / t[1]);
+      family_old_ratio.push_back(t[2] / t[1]);
+      family_old_worst = std::max(family_old_worst, t[2] / t[1]);
       by_ratio.emplace_back(ratio, k);
       if (ratio > family_worst) {
         family_worst = ratio;
@@ -793,22 +793,24 @@ int main(int argc, char** argv) {
       }
     }
     std::sort(family_ratio.begin(), family_ratio.end());
-    std::sort(family_pay_ratio.begin(), family_pay_ratio.end());
+    std::sort(family_old_ratio.begin(), family_old_ratio.end());
     std::sort(by_ratio.rbegin(), by_ratio.rend());
     const auto qv = [](const std::vector<double>& v, double f) {
       return v.empty() ? 0.0 : v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
     };
     const auto q = [&](double f) { return qv(family_ratio, f); };
-    const auto qp = [&](double f) { return qv(family_pay_ratio, f); };
+    const auto qp = [&](double f) { return qv(family_old_ratio, f); };
     Out("\n## Users' cells with overlaps: a family of %d random cells, octree against naive\n\n"
         "`OverlapFamilyScene(seed)` for seeds 0-%d (`bench/scenes.cpp`): 1-4 arms of 3-7 capsule links whose "
         "consecutive links overlap at every joint, 5-30 static boxes, capsules and spheres near the arms (a third "
         "overlapping the one before, some at an arm's base), cycles of 1-10 ms, N = 2, 4 or 10 by the seed; every "
         "joint in continuous motion at 90 %% of the speed bound, %d cycles, octree and naive in interleaved rounds. "
         "The ratio is the octree's mean cycle over naive's (below 1: the octree is faster).%s\n\n"
-        "The third column is the octree with the paying split rule (`Optimizations::split_must_pay`, rule (d) of "
-        "`docs/architecture.md`, off by default), measured in the same rounds.\n\n"
-        "| quantile over scenes | octree / naive | octree, split_must_pay / naive |\n|---|---|---|\n| best | %.2f | %.2f |\n"
+        "The octree runs with the paying split rule (rule (d) of `docs/architecture.md`, the default: "
+        "`Optimizations::split_must_pay`, a moving membership weighing `moving_membership_weight` = 20 pairs); the "
+        "third column is the octree under the rule without (d) (`split_must_pay = false`, the default before this "
+        "family was measured), in the same rounds.\n\n"
+        "| quantile over scenes | octree / naive | octree without rule (d) / naive |\n|---|---|---|\n| best | %.2f | %.2f |\n"
         "| 10 %% | %.2f | %.2f |\n| median | %.2f | %.2f |\n"
         "| 90 %% | %.2f | %.2f |\n| worst | %.2f (seed %d) | %.2f |\n\nThe five slowest scenes (default rule), relative to naive:\n\n"
         "| seed | arms | links | statics | N | cycle ms | octree / naive |\n|---|---|---|---|---|---|---|\n",
@@ -858,6 +860,76 @@ int main(int argc, char** argv) {
       scaling_slope[m.name] = Slope(xs, ys[m.name]);
       Out("| %s | %.4f |\n", m.name.c_str(), scaling_slope[m.name]);
     }
+  }
+
+  // 8d. The paying split rule's weight: W, a moving membership against a
+  // pair, swept on the workloads it trades between.
+  {
+    const std::vector<int> weights = {1, 5, 10, 20, 40};
+    const int fam = quick ? 20 : 60, fam_cycles = quick ? 60 : 120, wc = quick ? 60 : 150;
+    Out("\n## The paying split rule's weight\n\nRule (d) weighs a moving primitive's membership as W candidate pairs "
+        "(`Optimizations::moving_membership_weight`). Each row is one W, in the same rounds as the others: the family of "
+        "users' cells (seeds 0-%d, %d cycles; octree / naive), the scaling cell with 32 arms, the crowded cell with 5 000 "
+        "packed statics and the paper's tasks with every link moving (octree mean cycle). The rule without (d) is the "
+        "last row. The default is W = 20.\n\n"
+        "| W | family median | family worst | scaling, 32 arms us | crowded, 5 000 packed us | paper, every link moving us |\n"
+        "|---|---|---|---|---|---|\n", fam - 1, fam_cycles);
+    std::vector<MonitorOptions> opts;
+    for (int w : weights) {
+      MonitorOptions o;
+      o.optimizations.moving_membership_weight = w;
+      opts.push_back(o);
+    }
+    MonitorOptions without;
+    without.optimizations.split_must_pay = false;
+    opts.push_back(without);
+    MonitorOptions nai;
+    nai.strategy = Strategy::kNaive;
+    std::vector<std::vector<double>> fam_ratio(opts.size());
+    for (int k = 0; k < fam; ++k) {
+      const Scene sc = OverlapFamilyScene(static_cast<std::uint32_t>(k));
+      if (!Monitor::Create(sc)) continue;
+      const Motion mm = AllJointsMoving(sc, fam_cycles, 1.0, 0.9, 0.61);
+      std::vector<Variant> vs;
+      for (const MonitorOptions& o : opts) vs.push_back({sc, o});
+      vs.push_back({sc, nai});
+      const std::vector<double> t = RunVariants(vs, {mm}, std::max(1, sub / 2 + 1));
+      for (std::size_t i = 0; i < opts.size(); ++i) fam_ratio[i].push_back(t[i] / t.back());
+    }
+    const Scene sc32 = ScalingScene(scene, 32);
+    const Motion m32 = AllJointsMoving(sc32, wc, 0.5, 0.9, 0.37);
+    const Scene packed = CrowdedScene(scene, 4, 5000, Placement::kPacked, 7000u + 5000u);
+    const Motion mp = Dithered(CrowdedMotion(long_tasks, 4, quick ? 60 : 150));
+    std::vector<Variant> v32, vp, vpaper;
+    for (const MonitorOptions& o : opts) {
+      v32.push_back({sc32, o});
+      vp.push_back({packed, o});
+      vpaper.push_back({scene, o});
+    }
+    const std::vector<double> t32 = RunVariants(v32, {m32}, sub), tp = RunVariants(vp, {mp}, sub),
+                              tpaper = RunVariants(vpaper, dithered, sub);
+    for (std::size_t i = 0; i < opts.size(); ++i) {
+      std::vector<double>& r = fam_ratio[i];
+      std::sort(r.begin(), r.end());
+      const std::string label = i < weights.size() ? std::to_string(weights[i]) + (weights[i] == 20 ? " (default)" : "")
+                                                   : std::string("without (d)");
+      Out("| %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", label.c_str(), r.empty() ? 0.0 : r[r.size() / 2],
+          r.empty() ? 0.0 : r.back(), t32[i], tp[i], tpaper[i]);
+    }
+    // Which W is best in each column (this run; the differences between
+    // neighbouring weights are often within the machine's noise).
+    const auto best = [&](auto value) {
+      std::size_t b = 0;
+      for (std::size_t i = 1; i < weights.size(); ++i)
+        if (value(i) < value(b)) b = i;
+      return weights[b];
+    };
+    Out("\nLowest in this run: family median at W = %d, family worst at W = %d, scaling at W = %d, crowded at W = %d, "
+        "paper at W = %d.\n",
+        best([&](std::size_t i) { return fam_ratio[i].empty() ? 0.0 : fam_ratio[i][fam_ratio[i].size() / 2]; }),
+        best([&](std::size_t i) { return fam_ratio[i].empty() ? 0.0 : fam_ratio[i].back(); }),
+        best([&](std::size_t i) { return t32[i]; }), best([&](std::size_t i) { return tp[i]; }),
+        best([&](std::size_t i) { return tpaper[i]; }));
   }
 
   // 9. Allocations.
@@ -1026,10 +1098,10 @@ int main(int argc, char** argv) {
                 family_ratio.size(), med, verdict(med <= 0.7, med / 0.7).c_str());
     std::printf("| users' cells with overlaps: octree / naive, worst scene | %.2f (seed %d) | <= 1.5 | %s |\n", family_worst,
                 family_worst_seed, verdict(family_worst <= 1.5, family_worst / 1.5).c_str());
-    const double pmed = family_pay_ratio[family_pay_ratio.size() / 2];
-    std::printf("| (the same with `split_must_pay`, off by default: median, worst) | %.2f, %.2f | <= 0.7, <= 1.5 | %s, %s |\n",
-                pmed, family_pay_worst, verdict(pmed <= 0.7, pmed / 0.7).c_str(),
-                verdict(family_pay_worst <= 1.5, family_pay_worst / 1.5).c_str());
+    const double pmed = family_old_ratio[family_old_ratio.size() / 2];
+    std::printf("| (the same under the split rule without (d), the default before: median, worst) | %.2f, %.2f | <= 0.7, <= 1.5 | %s, %s |\n",
+                pmed, family_old_worst, verdict(pmed <= 0.7, pmed / 0.7).c_str(),
+                verdict(family_old_worst <= 1.5, family_old_worst / 1.5).c_str());
   }
   std::printf("| scaling, 2 to 64 arms: slope per moving link | octoguard %.4f us, FCL %s us, Bullet %s us | reported | - |\n\n",
               scaling_slope["octree"],

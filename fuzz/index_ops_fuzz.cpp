@@ -135,7 +135,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     c.strategy = s;
     const std::uint8_t opt = b.U8();
     c.optimizations = Optimizations{(opt & 1) != 0, (opt & 2) != 0, (opt & 4) != 0, (opt & 8) != 0, (opt & 16) != 0};
-    c.optimizations.split_must_pay = (opt & 32) != 0;  // the paying split rule (d), off by default
+    c.optimizations.split_must_pay = (opt & 32) != 0;  // the paying split rule (d) (the index's default) or the rule without it
+    if (opt & 64) c.optimizations.moving_membership_weight = 1;  // (d) with every membership weighed alike
     c.planted_skip_diagonal_neighbours = Planted();
     c.reserve_nodes = 1024;
     c.reserve_entries = 4096;

@@ -144,7 +144,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     s.entry_budget = b.Int(256, 8192);
   }
   MonitorOptions mo;
-  mo.strategy = b.U8() % 4 == 0 ? Strategy::kGrid : Strategy::kOctree;
+  // One byte: the strategy (one input in four the grid) and, from its next
+  // bit, the split rule (d) or the rule without it: both shapes of tree.
+  const std::uint8_t how = b.U8();
+  mo.strategy = how % 4 == 0 ? Strategy::kGrid : Strategy::kOctree;
+  mo.optimizations.split_must_pay = (how >> 2) % 2 == 0;
   mo.planted_skip_diagonal_neighbours = Planted();
   auto created = Monitor::Create(s, mo);
   if (!created) return 0;  // e.g. a primitive outside the workspace: refused at set-up

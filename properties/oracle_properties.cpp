@@ -81,6 +81,7 @@ struct WorldParams {
   double buffer_nudge = 0.0;  // P7 mutant: a different buffer on the second run
   int node_budget = 0, entry_budget = 0;  // X7: tight in about one world in three (0: the defaults)
   bool budget_fallback = true;             // X7's negative control switches the fallback off
+  bool split_must_pay = true;              // the split rule (d) or the rule without it, one world in two
 };
 
 // broken_fallback: X7's negative control, every world tight and the budget
@@ -107,6 +108,11 @@ rc::Gen<WorldParams> GenWorld(double step_scale, bool guard, bool broken_fallbac
       w.entry_budget = w.moving + w.statics + *gen::Uniform(1, 40);
     }
     w.budget_fallback = !broken_fallback;
+    // Both split rules: the paying rule (d), the default, and the rule
+    // without it, whose deeper trees exercise more of the update (and fill
+    // the budgets of X7's worlds).
+    w.split_must_pay = !broken_fallback && *rc::gen::arbitrary<bool>();
+    RC_CLASSIFY(w.split_must_pay, "split rule (d)");
     return w;
   });
 }
@@ -130,6 +136,7 @@ oracle::Case BuildCase(const WorldParams& p, const char* property) {
   c.config.split_threshold = p.n;
   c.config.buffer_m = 0.03 + p.buffer_nudge;
   c.config.speed_guard = p.guard;
+  c.config.optimizations.split_must_pay = p.split_must_pay;
   testing::WorldSpec w;
   w.moving = p.moving;
   w.statics = p.statics;
@@ -251,6 +258,7 @@ struct Model {
   std::vector<P> prims;
   double step_scale = 1.0;  // the negative control jumps further than the edge
   bool guard = true;
+  bool split_must_pay = true;  // drawn per run: both split rules
 };
 
 constexpr double kP2Edge = 0.25;
@@ -262,6 +270,7 @@ IndexConfig P2Config(const Model& m) {
   c.split_threshold = 2;
   c.buffer_m = 0.0;
   c.speed_guard = m.guard;
+  c.optimizations.split_must_pay = m.split_must_pay;
   return c;
 }
 
@@ -382,6 +391,8 @@ void P2StateMachine(double step_scale, bool guard) {
   Model m;
   m.step_scale = step_scale;
   m.guard = guard;
+  m.split_must_pay = *rc::gen::arbitrary<bool>();
+  RC_CLASSIFY(m.split_must_pay, "split rule (d)");
   auto ix = Index::Create(P2Config(m)).value();
   rc::state::check(m, ix, rc::state::gen::execOneOfWithArgs<Insert, Insert, MoveOne, MoveOne, RemoveOne, ChangeN, CycleAll>());
 }

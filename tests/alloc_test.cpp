@@ -32,9 +32,15 @@ void Arms(int t, std::vector<Move>& moves, const std::vector<PrimId>& ids) {
 }  // namespace
 
 TEST_CASE("X6: zero heap allocations over 10 000 steady-state steps, every strategy", "[index][alloc]") {
-  for (Strategy strategy : kAllStrategies) {
+  // Every strategy, and the octree also under the split rule without (d),
+  // whose tree splits and merges as the arms move (under (d) it may not).
+  std::vector<std::pair<Strategy, bool>> variants;
+  for (Strategy strategy : kAllStrategies) variants.emplace_back(strategy, true);
+  variants.emplace_back(Strategy::kOctree, false);
+  for (const auto& [strategy, pays] : variants) {
     IndexConfig cfg;
     cfg.strategy = strategy;
+    cfg.optimizations.split_must_pay = pays;
     cfg.buffer_m = 0.03;
     cfg.min_edge_m = 1.0 / 16;
     auto ix = Index::Create(cfg).value();
@@ -68,11 +74,11 @@ TEST_CASE("X6: zero heap allocations over 10 000 steady-state steps, every strat
       splits_merges += r.counters.splits + r.counters.merges;
     }
     const long allocations = octoguard::testing::AllocationCount().load() - before;
-    INFO(ToString(strategy) << ": " << pairs << " pairs, " << splits_merges << " splits+merges");
+    INFO(ToString(strategy) << (pays ? "" : " (rule without (d))") << ": " << pairs << " pairs, " << splits_merges << " splits+merges");
     CHECK(allocations == 0);
     CHECK(ix.Totals().capacity_growths == growths_before);
     CHECK(pairs > 0);  // the arms do come close to the boxes
-    if (strategy == Strategy::kOctree) CHECK(splits_merges > 0);  // the structure does change
+    if (strategy == Strategy::kOctree && !pays) CHECK(splits_merges > 0);  // the structure does change
   }
 }
 

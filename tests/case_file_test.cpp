@@ -263,3 +263,32 @@ TEST_CASE("X7: a removed primitive leaves the budget fallback (the index_ops fin
   CHECK(removed_while_on_fallback);  // the case still exercises the fallback
   CHECK_FALSE(oracle::Replay(c.value()).has_value());
 }
+
+TEST_CASE("case files: the split rule and its weight read back; a file without them keeps its old meaning", "[case][hostile]") {
+  // A file without "optimizations" stands for the switches of the format's
+  // first version: every switch on, the paying split rule (d) off.
+  auto plain = oracle::ParseCase(kCase, "case.json");
+  REQUIRE(plain.ok());
+  CHECK_FALSE(plain.value().config.optimizations.split_must_pay);
+  CHECK(plain.value().config.optimizations.direction_filter);
+  CHECK(oracle::WriteCase(plain.value()).find("optimizations") == std::string::npos);
+  // Rule (d) with a weight of its own: written, read back, written the same.
+  oracle::Case c = plain.value();
+  c.config.optimizations.split_must_pay = true;
+  c.config.optimizations.moving_membership_weight = 5;
+  const std::string once = oracle::WriteCase(c);
+  CHECK_THAT(once, Catch::Contains("\"split_must_pay\": true, \"moving_membership_weight\": 5"));
+  auto again = oracle::ParseCase(once, "again.json");
+  REQUIRE(again.ok());
+  CHECK(again.value().config.optimizations.split_must_pay);
+  CHECK(again.value().config.optimizations.moving_membership_weight == 5);
+  CHECK(oracle::WriteCase(again.value()) == once);
+  CHECK_FALSE(oracle::Replay(again.value()).has_value());
+  // The default weight is not written.
+  c.config.optimizations.moving_membership_weight = Optimizations{}.moving_membership_weight;
+  CHECK(oracle::WriteCase(c).find("moving_membership_weight") == std::string::npos);
+  CHECK_THAT(Err(With(R"("speed_guard": true})", R"("speed_guard": true, "optimizations": {"moving_membership_weight": 0}})")),
+             Catch::Contains("config.optimizations.moving_membership_weight (line 6): 0 is outside [1, 1000000]"));
+  CHECK_THAT(Err(With(R"("speed_guard": true})", R"("speed_guard": true, "optimizations": {"moving_membership_weight": 2.5}})")),
+             Catch::Contains("config.optimizations.moving_membership_weight (line 6): 2.5 is not a whole number"));
+}

@@ -147,7 +147,7 @@ octoguard::Optimizations Combo(int bits) {  // bit set: that switch off; 0 = all
   o.inside_node_check = !(bits & 4);
   o.bbox_prefilter = !(bits & 8);
   o.carry_unchanged = !(bits & 16);
-  o.split_must_pay = (bits & 32) != 0;  // off by default: bit set = on
+  o.split_must_pay = (bits & 32) != 0;  // bit set: rule (d) (the index's default); clear: the rule without it
   return o;
 }
 std::string ComboText(int bits) {

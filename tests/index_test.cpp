@@ -251,8 +251,11 @@ TEST_CASE("X7 split rule: primitives that all overlap stay in one dense leaf", "
   // Five spheres around one point, each overlapping every other (N = 1):
   // the paper's rule would split the overlap down to the minimum edge; the
   // split rule keeps them whole once they spread over several children.
+  // Clauses (a) to (c) alone: the paying rule (d) is off here (it is tested
+  // on the same scene below).
   IndexConfig cfg = SmallConfig(Strategy::kOctree, 1);
   cfg.min_edge_m = 1.0 / 1024;
+  cfg.optimizations.split_must_pay = false;
   auto ix = Index::Create(cfg).value();
   for (int i = 0; i < 5; ++i) (void)ix.Add(Sph(4 + 0.01 * i, 4, 4, 0.3), Mobility::kStatic).value();
   REQUIRE(ix.Validate());
@@ -272,6 +275,50 @@ TEST_CASE("X7 split rule: primitives that all overlap stay in one dense leaf", "
   REQUIRE(ix.Remove(far).ok());
   REQUIRE(ix.Validate());
   CHECK(ix.Stats().nodes == 1);
+}
+
+TEST_CASE("split rule (d): a split that costs more than it saves is refused, one that pays is made", "[index][octree][budget]") {
+  // The scene of the test before, under the paying rule (the default). Six
+  // statics: cost W m + s + (m + s)(m + s - 1) / 2 = 0 + 6 + 15 = 21 in the
+  // root. Splitting it would copy the cluster (it straddles the root's
+  // centre) into all eight children: 40 memberships and 80 pairs, far more.
+  // So the root stays one leaf, dense, with the far sphere in it.
+  IndexConfig cfg = SmallConfig(Strategy::kOctree, 1);
+  cfg.min_edge_m = 1.0 / 1024;
+  REQUIRE(cfg.optimizations.split_must_pay);  // the default
+  auto ix = Index::Create(cfg).value();
+  for (int i = 0; i < 5; ++i) (void)ix.Add(Sph(4 + 0.01 * i, 4, 4, 0.3), Mobility::kStatic).value();
+  const PrimId far = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+  REQUIRE(ix.Validate());
+  CHECK(ix.Stats().nodes == 1);
+  CHECK(ix.Totals().splits == 0);
+  // Small spheres apart from each other, all in one octant: every split
+  // separates them (each child's cost is its own few members), so the
+  // tree follows them down; the first split puts every member in one and
+  // the same child, which costs nothing and passes the decision down.
+  REQUIRE(ix.Remove(far).ok());
+  auto iy = Index::Create(cfg).value();
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) (void)iy.Add(Sph(0.125 + 0.25 * i, 0.125 + 0.25 * j, 0.625, 0.05), Mobility::kStatic).value();
+  REQUIRE(iy.Validate());
+  CHECK(iy.Stats().depth == 5);  // [0, 4]^3, [0, 2]^3, [0, 1]^3 (one child each), then cells of 0.5 and 0.25
+  for (const auto& [cell, members] : iy.Leaves()) CHECK(members.size() <= 1);
+  // A long moving capsule across the same spheres: separating them would
+  // copy the capsule into every child it crosses, W = 20 per membership, so
+  // the paying rule stops sooner than with every membership weighed alike.
+  int memberships[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    IndexConfig ck = cfg;
+    ck.optimizations.moving_membership_weight = k == 0 ? 20 : 1;
+    auto iz = Index::Create(ck).value();
+    (void)iz.Add(Primitive::Capsule(Vec3(0.1, 0.1, 0.625), Vec3(0.9, 0.9, 0.625), 0.05).value(), Mobility::kMoving).value();
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) (void)iz.Add(Sph(0.125 + 0.25 * i, 0.125 + 0.25 * j, 0.625, 0.05), Mobility::kStatic).value();
+    REQUIRE(iz.Validate());
+    memberships[k] = static_cast<int>(iz.LocationsOf(0).size());
+  }
+  INFO("the capsule's leaves: W = 20 " << memberships[0] << ", W = 1 " << memberships[1]);
+  CHECK(memberships[0] < memberships[1]);
 }
 
 TEST_CASE("X7 split rule: a cluster inside one child is followed down until it spreads", "[index][octree][budget]") {
@@ -877,6 +924,7 @@ TEST_CASE("A-GRID every leaf of the octree lies on the dyadic grid of the minimu
     c.min_edge_m = world % 2 ? 0.25 : 0.5;
     c.optimizations.direction_filter = world % 3 != 0;
     c.optimizations.inside_node_check = world % 5 != 0;
+    c.optimizations.split_must_pay = world % 4 >= 2;  // both split rules
     auto ix = Index::Create(c).value();
     std::vector<Primitive> shapes;
     for (int i = 0; i < 12; ++i) {

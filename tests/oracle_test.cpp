@@ -74,6 +74,10 @@ int SweepUnderBudget(bool fallback, int entry_budget, int* fallback_steps, int* 
   c.buffer_m = 0.02;
   c.entry_budget = entry_budget;  // set-up takes 200 memberships; the sweeping capsule needs up to 244 more
   c.budget_fallback = fallback;
+  // The split rule without (d): its deep tree around the row is what the
+  // budget must refuse (the paying rule keeps the row in a few leaves; the
+  // X7 property worlds run both rules).
+  c.optimizations.split_must_pay = false;
   auto ix = Index::Create(c).value();
   std::vector<Primitive> shapes;
   std::vector<bool> moving;

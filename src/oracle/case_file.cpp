@@ -15,6 +15,16 @@
 namespace octoguard::oracle {
 namespace {
 
+// The switches a case file without "optimizations" (or without one of its
+// keys) stands for: every switch on and the paying split rule off, the
+// defaults when the format was fixed. Rule (d) became the index's default
+// later; case files keep their meaning.
+Optimizations CaseFileOptimizations() {
+  Optimizations o;
+  o.split_must_pay = false;
+  return o;
+}
+
 std::string Hex(double x) {
   char b[40];
   std::snprintf(b, sizeof b, "\"%a\"", x);
@@ -161,17 +171,23 @@ std::string WriteCase(const Case& c) {
   if (c.config.grid_cells != IndexConfig{}.grid_cells) o << ", \"grid_cells\": " << c.config.grid_cells;
   if (c.config.node_budget > 0) o << ", \"node_budget\": " << c.config.node_budget;
   if (c.config.entry_budget > 0) o << ", \"entry_budget\": " << c.config.entry_budget;
-  // Written only when not the default, so older case files read the same.
+  // Written when not as a file without them reads (the switches on, the
+  // paying split rule off: its default before it was measured), so older
+  // case files read the same.
   const Optimizations& op = c.config.optimizations;
-  const Optimizations def;
+  const Optimizations def = CaseFileOptimizations();
   if (op.redundant_test_elimination != def.redundant_test_elimination || op.direction_filter != def.direction_filter ||
       op.inside_node_check != def.inside_node_check || op.bbox_prefilter != def.bbox_prefilter ||
-      op.carry_unchanged != def.carry_unchanged || op.split_must_pay != def.split_must_pay) {
+      op.carry_unchanged != def.carry_unchanged || op.split_must_pay != def.split_must_pay ||
+      op.moving_membership_weight != def.moving_membership_weight) {
     const auto b = [](bool x) { return x ? "true" : "false"; };
     o << ", \"optimizations\": {\"redundant_test_elimination\": " << b(op.redundant_test_elimination)
       << ", \"direction_filter\": " << b(op.direction_filter) << ", \"inside_node_check\": " << b(op.inside_node_check)
       << ", \"bbox_prefilter\": " << b(op.bbox_prefilter) << ", \"carry_unchanged\": " << b(op.carry_unchanged)
-      << ", \"split_must_pay\": " << b(op.split_must_pay) << "}";
+      << ", \"split_must_pay\": " << b(op.split_must_pay);
+    if (op.moving_membership_weight != def.moving_membership_weight)
+      o << ", \"moving_membership_weight\": " << op.moving_membership_weight;
+    o << "}";
   }
   if (c.config.planted_skip_diagonal_neighbours) o << ", \"planted_skip_diagonal_neighbours\": true";
   o << "},\n  \"primitives\": [";
@@ -214,6 +230,7 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
   if (fmt != "octoguard-case/1")
     return r.Err("format", *fv, "not an octoguard case file (expected \"octoguard-case/1\", got \"" + fmt + "\")");
   Case c;
+  c.config.optimizations = CaseFileOptimizations();
   if (const Value* p = root.Find("property")) {
     OG_CASE_TRY(prop, r.String("property", *p));
     if (prop != "P3" && prop != "P4" && prop != "P6" && prop != "X1")
@@ -264,13 +281,19 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
                                                    {"carry_unchanged", &op.carry_unchanged},
                                                    {"split_must_pay", &op.split_must_pay}};
     if (auto e = r.Object("config.optimizations", *ov, {"redundant_test_elimination", "direction_filter", "inside_node_check",
-                                                        "bbox_prefilter", "carry_unchanged", "split_must_pay"}))
+                                                        "bbox_prefilter", "carry_unchanged", "split_must_pay",
+                                                        "moving_membership_weight"}))
       return *e;
     for (const auto& [key, out] : flags)
       if (const Value* f = ov->Find(key)) {
         OG_CASE_TRY(x, r.Bool(std::string("config.optimizations.") + key, *f));
         *out = x;
       }
+    if (const Value* wv = ov->Find("moving_membership_weight")) {
+      OG_CASE_TRY(wt, r.Integer("config.optimizations.moving_membership_weight", *wv, 1, 1000000,
+                                "a moving membership's weight against a pair"));
+      op.moving_membership_weight = static_cast<int>(wt);
+    }
   }
   if (const Value* pb = cf->Find("planted_skip_diagonal_neighbours")) {
     OG_CASE_TRY(x, r.Bool("config.planted_skip_diagonal_neighbours", *pb));
@@ -440,7 +463,7 @@ std::optional<std::string> FindMissingMember(const Index& ix) { return MissingMe
 IndexConfig ReferenceConfig(const IndexConfig& c) {
   IndexConfig r = c;
   r.strategy = Strategy::kNaive;
-  r.optimizations = Optimizations{false, false, false, false, false};
+  r.optimizations = Optimizations{false, false, false, false, false, false};
   r.planted_skip_diagonal_neighbours = false;
   r.node_budget = r.entry_budget = 0;
   return r;
@@ -782,6 +805,7 @@ Case Shrink(const Case& c, int* rounds) {
   // A simpler configuration, once the world is small: no budgets, the
   // default grid and switches, one reduction at a time.
   const IndexConfig def;
+  const Optimizations file_def = CaseFileOptimizations();
   const auto reduce = [&](auto&& change) {
     Case x = best;
     change(x.config);
@@ -793,7 +817,8 @@ Case Shrink(const Case& c, int* rounds) {
   for (bool Optimizations::*f : {&Optimizations::redundant_test_elimination, &Optimizations::direction_filter,
                                  &Optimizations::inside_node_check, &Optimizations::bbox_prefilter,
                                  &Optimizations::carry_unchanged, &Optimizations::split_must_pay})
-    reduce([&](IndexConfig& cf) { cf.optimizations.*f = def.optimizations.*f; });
+    reduce([&](IndexConfig& cf) { cf.optimizations.*f = file_def.*f; });
+  reduce([&](IndexConfig& cf) { cf.optimizations.moving_membership_weight = file_def.moving_membership_weight; });
   if (rounds) *rounds = accepted;
   return best;
 }

@@ -75,12 +75,21 @@ struct Optimizations {
   /// its pairs with other unchanged primitives are carried from that step's
   /// report, which held them. Same report, less work when arms stand still.
   bool carry_unchanged = true;
-  /// The split rule also asks that a split pay: fewer candidate pairs plus
-  /// memberships after it than before (docs/architecture.md, rule (d)), so
-  /// that a large primitive among small ones is not copied into every child
-  /// down to the minimum edge. Off by default while its effect on every
-  /// workload is measured (docs/benchmarks.md, "Users' cells with overlaps").
-  bool split_must_pay = false;
+  /// The split rule also asks that a split pay (docs/architecture.md, rule
+  /// (d)): its cost after, summed over the children, below the leaf's before,
+  /// where a leaf's cost is its candidate pairs plus its memberships, a moving
+  /// primitive's membership weighing `moving_membership_weight` (it is
+  /// updated every cycle; a static one's is not). A split in which every
+  /// member meets one and the same child costs nothing and passes the
+  /// decision down. So a large moving primitive among small ones is not
+  /// copied into every child down to the minimum edge. On by default since
+  /// the family of users' cells was measured (docs/benchmarks.md).
+  bool split_must_pay = true;
+  /// The weight of a moving membership against one candidate pair in rule
+  /// (d), chosen by the sweep in docs/benchmarks.md ("The paying split
+  /// rule's weight"). A positive whole number; 1 weighs every membership
+  /// alike. Never changes a report, only the tree's shape.
+  int moving_membership_weight = 20;
 };
 
 struct IndexConfig {

@@ -152,19 +152,33 @@ bool Octree::WouldSplit(const Cell& cell) const {
   int d = 0;
   for (int m = 1; m < 256; ++m)
     if (present[m]) distinct[d++] = static_cast<std::uint8_t>(m);
-  // (d) With Optimizations::split_must_pay, the split must pay: fewer candidate pairs plus memberships after it
-  // than before (each membership costs the update of a mover and a slot;
-  // each pair a test). A large primitive among small ones would otherwise be
-  // copied into every child, down to the minimum edge, for a few pairs
-  // saved. Rule (b) follows a cluster down whatever the count.
-  std::int64_t child_n[8] = {};
-  for (const std::uint8_t m : masks_)
-    for (int c = 0; c < 8; ++c) child_n[c] += (m >> c) & 1;
-  const auto pairs = [](std::int64_t n) { return n * (n - 1) / 2; };
-  const auto kk = static_cast<std::int64_t>(k);
+  // (d) With Optimizations::split_must_pay (the default), the split must
+  // pay: its cost after, summed over the children, below the leaf's cost
+  // before. A leaf's cost is W m + s + (m + s)(m + s - 1) / 2 for m moving
+  // and s static members: a moving membership is updated every cycle (its
+  // neighbour search, its cell tests), a static one is not; each pair is a
+  // candidate test (static pairs are never tested, but they are counted, so
+  // that the shape around static clutter does not depend on whether a mover
+  // is near: no split and merge as an arm passes). Otherwise a large moving
+  // primitive among small ones would be copied into every child, down to the
+  // minimum edge, for a few pairs saved. A split in which every member meets
+  // one and the same child costs nothing (the same sets, one level down) and
+  // passes the decision to that child. Rule (b) follows a cluster down
+  // whatever the cost.
+  std::int64_t child_m[8] = {}, child_s[8] = {};
+  std::int64_t km = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    const bool moving = t_->prims[members_[i]].moving;
+    km += moving ? 1 : 0;
+    for (int c = 0; c < 8; ++c)
+      if ((masks_[i] >> c) & 1) ++(moving ? child_m : child_s)[c];
+  }
+  const std::int64_t w = std::max(1, t_->opt.moving_membership_weight);
+  const auto cost = [w](std::int64_t m, std::int64_t s) { return w * m + s + (m + s) * (m + s - 1) / 2; };
   std::int64_t after = 0;
-  for (int c = 0; c < 8; ++c) after += pairs(child_n[c]) + child_n[c];
-  const bool pays = !t_->opt.split_must_pay || after < pairs(kk) + kk;
+  for (int c = 0; c < 8; ++c) after += cost(child_m[c], child_s[c]);
+  const bool one_child = d == 1 && std::popcount(distinct[0]) == 1;
+  const bool pays = !t_->opt.split_must_pay || one_child || after < cost(km, static_cast<std::int64_t>(k) - km);
   for (int i = 0; i < d; ++i)  // (a)
     for (int j = i + 1; j < d; ++j)
       if ((distinct[i] & distinct[j]) == 0) return pays;
