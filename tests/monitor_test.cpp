@@ -736,3 +736,52 @@ TEST_CASE("K1 K2 on a tree: two fingers on one hand, read from a scene file", "[
   INFO(e.error().message);
   CHECK(e.error().message.find("robots[0].joints[1].parent") != std::string::npos);
 }
+
+TEST_CASE("K1: an axis a hair off a coordinate axis turns about itself, not about the coordinate axis", "[monitor][kinematics]") {
+  // Forward takes a two-column shortcut only for an axis exactly equal to
+  // +x, +y or +z; every other unit axis (here unit to the last bit, but
+  // 1e-9 off, or a coordinate axis reversed) takes the general rotation.
+  // Each must agree with Eigen's angle-axis rotation about the axis as read.
+  const std::vector<std::string> axes = {"[1, 1e-9, 0]", "[1, 0, 1e-9]", "[1e-9, 1, 0]", "[0, 1, 1e-9]",
+                                         "[0, 1e-9, 1]", "[0, 0, -1]", "[1, 0, 0]", "[0, 0, 1]"};
+  for (const std::string& axis : axes) {
+    const std::string text = R"({
+      "workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+      "robots": [{"name": "r",
+        "links": [{"name": "base"},
+                  {"name": "arm", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [0.5, 0.2, 0.1], "radius_m": 0.02}]}],
+        "joints": [{"name": "j", "type": "continuous", "parent": "base", "child": "arm", "origin": {"xyz_m": [0.1, 0.2, 0.3]},
+                    "axis": )" + axis + R"(, "velocity": 1}]}]
+    })";
+    INFO("axis " << axis);
+    const Scene s = Parse(text);
+    const RobotSpec& r = s.robots[0];
+    const Vec3 a = r.joints[0].axis_J;
+    REQUIRE(a.norm() == 1.0);
+    std::vector<Pose> X(2);
+    for (const double q : {0.7, -2.1}) {
+      const double qs[1] = {q};
+      Forward(r, qs, X);
+      CheckPose(X[1], Vec3(0.1, 0.2, 0.3), Eigen::AngleAxisd(q, a).toRotationMatrix());
+    }
+  }
+}
+
+TEST_CASE("K3: an attachment naming no link of the robot adds nothing to its reach", "[monitor][kinematics]") {
+  const Scene s = Parse(R"({
+    "workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+    "robots": [{"name": "r",
+      "links": [{"name": "base"},
+                {"name": "arm", "primitives": [{"type": "capsule", "a_m": [0, 0, 0], "b_m": [0.5, 0, 0], "radius_m": 0.02}]}],
+      "joints": [{"name": "j", "type": "continuous", "parent": "base", "child": "arm", "axis": [0, 0, 1], "velocity": 1}]}]
+  })");
+  const RobotSpec& r = s.robots[0];
+  const Primitive big = Primitive::Sphere(Vec3(3, 0, 0), 0.5).value();
+  const std::vector<double> plain = JointReach(r);
+  // Link -1 and one past the last link: ignored, never read out of range.
+  const std::pair<int, Primitive> stray[2] = {{-1, big}, {2, big}};
+  CHECK(JointReach(r, stray) == plain);
+  // The same object on the arm's link does count.
+  const std::pair<int, Primitive> held[1] = {{1, big}};
+  CHECK(JointReach(r, held)[0] > plain[0] + 2.0);
+}
