@@ -264,7 +264,7 @@ TEST_CASE("X7: a removed primitive leaves the budget fallback (the index_ops fin
   CHECK_FALSE(oracle::Replay(c.value()).has_value());
 }
 
-TEST_CASE("case files: the split rule and its weight read back; a file without them keeps its old meaning", "[case][hostile]") {
+TEST_CASE("case files: the split rule and its weight read back, and a file without them keeps its old meaning", "[case][hostile]") {
   // A file without "optimizations" stands for the switches of the format's
   // first version: every switch on, the paying split rule (d) off.
   auto plain = oracle::ParseCase(kCase, "case.json");
