@@ -152,6 +152,53 @@ TEST_CASE("X7: a node budget too small for the speed's minimum edge coarsens the
   CHECK(pairs > 0);
 }
 
+TEST_CASE("X7: a hand-set minimum edge is never coarsened, and a chosen one grows until the tree fits", "[hostile][budget]") {
+  // Found by MC/DC: no test gave a tight node budget together with a
+  // minimum edge fixed by hand.
+  std::string row;
+  for (int i = 0; i < 30; ++i) {
+    char b[200];
+    std::snprintf(b, sizeof b, R"(%s{"name": "r%d", "pose": {"xyz_m": [%.3f, 0.3, 0.2]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.01}})",
+                  i ? ", " : "", i, -0.9 + 0.06 * i);
+    row += b;
+  }
+  MonitorOptions naive;
+  naive.strategy = Strategy::kNaive;
+  auto reference = Monitor::Create(MustParse(ArmScene(0.002, 1, row)), naive);
+  REQUIRE(reference.ok());
+  // Fixed by hand: kept as set, the structure saturated at it (complete, slower).
+  auto fixed = Monitor::Create(MustParse(ArmScene(0.002, 1, row, R"(, "node_budget": 40, "min_edge_m": 0.00390625)")));
+  REQUIRE(fixed.ok());
+  CHECK(fixed.value().Budget().min_edge_m == 0.00390625);
+  CHECK(fixed.value().index().NodePoolSize() <= 40);
+  CHECK(fixed.value().index().BudgetReached());
+  // Nine slots hold the root and one split: the edge grows (by powers of
+  // two, never past the root) until the tree fits.
+  auto half = Monitor::Create(MustParse(ArmScene(0.002, 1, row, R"(, "node_budget": 9)")));
+  REQUIRE(half.ok());
+  CHECK(half.value().Budget().min_edge_m > 64 * half.value().Budget().speed_min_edge_m);
+  CHECK(half.value().Budget().min_edge_m <= 8.0);
+  CHECK(half.value().index().NodePoolSize() <= 9);
+  // Both report naive's pairs.
+  std::vector<double> q(3, 0.0);
+  long pairs = 0;
+  for (int k = 0; k < 300; ++k) {
+    q[0] = 3.0 * std::sin(0.002 * k * 0.3);
+    q[1] = 0.8 * std::sin(0.002 * k * 0.5);
+    std::vector<std::pair<int, int>> want;
+    for (const auto& e : reference.value().Step(q, {}, 0.002 * k).events)
+      if (e.kind == MonitorEventKind::kImminentCollision) want.emplace_back(e.a, e.b);
+    for (Monitor* m : {&fixed.value(), &half.value()}) {
+      std::vector<std::pair<int, int>> got;
+      for (const auto& e : m->Step(q, {}, 0.002 * k).events)
+        if (e.kind == MonitorEventKind::kImminentCollision) got.emplace_back(e.a, e.b);
+      REQUIRE(got == want);
+    }
+    pairs += static_cast<long>(want.size());
+  }
+  CHECK(pairs > 0);
+}
+
 TEST_CASE("X7: a scene that cannot be monitored within its budget is refused with a located message", "[hostile][budget]") {
   const Scene s = MustParse(ArmScene(0.01, 10, OverlappingSpheres(6, 1.5, 0.5, 0.05), R"(, "entry_budget": 4)"));
   auto m = Monitor::Create(s);

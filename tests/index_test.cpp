@@ -220,6 +220,102 @@ TEST_CASE("remove and the id queries: each id that names nothing is refused on i
   }
 }
 
+TEST_CASE("a compatible pair naming nothing is refused on its own, set or cleared", "[index][errors]") {
+  // Found by MC/DC: no test cleared a pair whose second id, or first id past
+  // the last, names nothing.
+  auto ix = Index::Create(SmallConfig(Strategy::kOctree)).value();
+  const PrimId a = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kMoving).value();
+  const PrimId b = ix.Add(Sph(2, 1, 1, 0.1), Mobility::kMoving).value();
+  const std::pair<PrimId, PrimId> bad[] = {{-1, b}, {a, -1}, {2, a}, {a, 2}, {a, a}};
+  for (const auto& [x, y] : bad) {
+    INFO("pair " << x << ", " << y);
+    const auto set = ix.SetCompatible(x, y);
+    REQUIRE_FALSE(set.ok());
+    CHECK_THAT(set.error().message, Catch::Contains("names an unknown primitive"));
+    const auto cleared = ix.ClearCompatible(x, y);
+    REQUIRE_FALSE(cleared.ok());
+    CHECK_THAT(cleared.error().message, Catch::Contains("names an unknown primitive"));
+  }
+  REQUIRE(ix.SetCompatible(a, b).ok());
+  CHECK(ix.IsCompatible(a, b));
+  REQUIRE(ix.ClearCompatible(b, a).ok());  // either order
+  CHECK_FALSE(ix.IsCompatible(a, b));
+}
+
+TEST_CASE("each bad move is refused on its own, and the good moves of its step still count", "[index][errors]") {
+  // Found by MC/DC: no step listed a negative id, a removed primitive or
+  // one primitive twice next to good moves. Each bad move is a kBadInput
+  // event naming its id; the good move of the same step is still made.
+  for (const Strategy st : kAllStrategies) {
+    INFO(ToString(st));
+    auto ix = Index::Create(SmallConfig(st)).value();
+    const PrimId m = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kMoving).value();
+    const PrimId gone = ix.Add(Sph(6, 6, 6, 0.1), Mobility::kMoving).value();
+    const PrimId fixed = ix.Add(Sph(1.3, 1, 1, 0.1), Mobility::kStatic).value();
+    REQUIRE(ix.Remove(gone).ok());
+    const Primitive near = Sph(1.15, 1, 1, 0.1);  // overlaps `fixed`
+    const Primitive nan_radius = [] {
+      Primitive p = Sph(1, 1, 1, 0.1);
+      p.radius = std::nan("");
+      return p;
+    }();
+    const Primitive capsule = Primitive::Capsule(Vec3(1, 1, 1), Vec3(1.1, 1, 1), 0.1).value();
+    const std::pair<Move, const char*> bad[] = {
+        {{-1, near}, "a negative id"},          {{3, near}, "an id past the last"},
+        {{gone, near}, "a removed primitive"},  {{fixed, near}, "a static primitive"},
+        {{m, nan_radius}, "a malformed shape"}, {{m, capsule}, "another kind of shape"}};
+    int step = 0;
+    for (const auto& [mv, what] : bad) {
+      INFO(what);
+      // The bad move first, then (unless it names m itself) m's good move.
+      std::vector<Move> moves = {mv};
+      const bool names_m = mv.id == m;
+      if (!names_m) moves.push_back({m, step % 2 ? Sph(1, 1, 1, 0.1) : near});
+      const StepReport r = ix.Step(moves);
+      REQUIRE(r.events.size() == 1);
+      CHECK(r.events[0].kind == EventKind::kBadInput);
+      CHECK(r.events[0].id == mv.id);
+      if (!names_m) CHECK(r.pairs.size() == (step % 2 ? 0u : 1u));
+      std::string why;
+      CHECK(ix.Validate(&why));
+      ++step;
+    }
+    // One primitive listed twice in a step: the first is made, the second refused.
+    const Move twice[] = {{m, near}, {m, Sph(1, 1, 1, 0.1)}};
+    const StepReport r = ix.Step(twice);
+    REQUIRE(r.events.size() == 1);
+    CHECK(r.events[0].kind == EventKind::kBadInput);
+    CHECK(r.events[0].id == m);
+    REQUIRE(r.pairs.size() == 1);  // the first move, into `fixed`
+    CHECK(ix.Shape(m).a == near.a);
+  }
+}
+
+TEST_CASE("X7: the grid's membership budget puts a primitive on the fallback, and BudgetReached says so", "[index][budget]") {
+  // Found by MC/DC: BudgetReached had never been asked while a primitive was
+  // on the fallback of a structure that is not a tree (the grid).
+  IndexConfig c = SmallConfig(Strategy::kGrid);
+  c.entry_budget = 3;  // three memberships; the grid's cells are 1 m
+  auto ix = Index::Create(c).value();
+  const PrimId small = ix.Add(Sph(4.25, 4.25, 4.25, 0.1), Mobility::kStatic).value();  // one cell
+  const PrimId big = ix.Add(Sph(3.5, 3.5, 3.5, 0.4), Mobility::kMoving).value();       // one cell
+  CHECK_FALSE(ix.BudgetReached());
+  CHECK_FALSE(ix.OnFallback(big));
+  // Onto the corner of eight cells: eight memberships, the budget holds two more.
+  const Move mv{big, Sph(4, 4, 4, 0.4)};
+  const StepReport r = ix.Step({&mv, 1});
+  CHECK(ix.OnFallback(big));
+  CHECK_FALSE(ix.OnFallback(small));
+  CHECK(ix.BudgetReached());
+  CHECK(std::any_of(r.events.begin(), r.events.end(), [&](const IndexEvent& e) { return e.kind == EventKind::kBudget && e.id == big; }));
+  // Still complete: the mover on the fallback is tested against everything.
+  REQUIRE(r.pairs.size() == 1);
+  CHECK(r.pairs[0].a == small);
+  REQUIRE(ix.Remove(big).ok());
+  CHECK_FALSE(ix.OnFallback(big));
+  CHECK_FALSE(ix.BudgetReached());
+}
+
 TEST_CASE("insertion splits a leaf holding more than N, merge undoes it", "[index][octree]") {
   auto ix = Index::Create(SmallConfig(Strategy::kOctree, 2)).value();
   CHECK(ix.Stats().nodes == 1);
