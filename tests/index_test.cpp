@@ -316,6 +316,44 @@ TEST_CASE("X7: the grid's membership budget puts a primitive on the fallback, an
   CHECK_FALSE(ix.BudgetReached());
 }
 
+TEST_CASE("X6: a pool reserved below its budget grows on the slow path, counted, and the pairs stay naive's", "[index][alloc]") {
+  // Found by MC/DC: no test let the membership pool fill its reservation.
+  // The budget (here 4096) bounds the pool; the reservation (here 4) is
+  // what set-up allocates. Growing between them is the counted slow path.
+  for (const Strategy st : {Strategy::kOctree, Strategy::kGrid}) {
+    INFO(ToString(st));
+    IndexConfig c = SmallConfig(st, 1);
+    c.reserve_entries = 4;
+    c.entry_budget = 4096;
+    auto ix = Index::Create(c).value();
+    IndexConfig cn = SmallConfig(Strategy::kNaive, 1);
+    auto ref = Index::Create(cn).value();
+    for (int i = 0; i < 12; ++i) {
+      const Primitive p = Sph(1 + 0.5 * i, 2 + 0.3 * (i % 3), 3, 0.2);
+      const Mobility mob = i % 2 ? Mobility::kMoving : Mobility::kStatic;
+      REQUIRE(ix.Add(p, mob).value() == ref.Add(p, mob).value());
+    }
+    CHECK(ix.Totals().capacity_growths > 0);
+    std::string why;
+    CHECK(ix.Validate(&why));
+    std::size_t pairs = 0;
+    for (int t = 0; t < 20; ++t) {
+      std::vector<Move> moves;
+      for (int i = 1; i < 12; i += 2) moves.push_back({i, Sph(1 + 0.5 * i + 0.02 * t, 2 + 0.3 * (i % 3), 3, 0.2)});
+      const StepReport a = ix.Step(moves);
+      const StepReport b = ref.Step(moves);
+      REQUIRE(a.pairs.size() == b.pairs.size());
+      pairs += b.pairs.size();
+      for (std::size_t k = 0; k < b.pairs.size(); ++k) {
+        CHECK(a.pairs[k].a == b.pairs[k].a);
+        CHECK(a.pairs[k].b == b.pairs[k].b);
+      }
+    }
+    CHECK(pairs > 0);  // the movers do reach the statics beside them
+    CHECK(ix.Validate(&why));
+  }
+}
+
 TEST_CASE("insertion splits a leaf holding more than N, merge undoes it", "[index][octree]") {
   auto ix = Index::Create(SmallConfig(Strategy::kOctree, 2)).value();
   CHECK(ix.Stats().nodes == 1);
