@@ -303,6 +303,11 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
        head + "<link name=\"a\"/>\n<link name=\"b\">\n<collision><origin xyz=\"0 8502 0\"/><geometry><sphere radius=\"0.1\"/>"
               "</geometry></collision></link>\n" + joint + "</robot>\n",
        "far_sphere.urdf:5: link \"b\", <collision> 0: the shape reaches more than 100 m from its link's frame"},
+      {"slash_link.urdf",  // the error names the link's own line
+       head + "<link name=\"a\"/>\n<link name=\"b/c\"><collision><geometry><sphere radius=\"0.1\"/></geometry></collision></link>\n" +
+           "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b/c\"/><axis xyz=\"0 0 1\"/>"
+           "<limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>\n</robot>\n",
+       "slash_link.urdf:4: link \"b/c\": a name here may not contain '/'"},
       {"no_velocity.urdf",
        head + links +
            "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"1\" "
@@ -380,6 +385,12 @@ TEST_CASE("URDF: Drake's <capsule>, mimic joints, continuous joints and fixed-jo
   CHECK((prims[2].shape_L.a - Vec3(0, 0, 0.5)).norm() < 1e-15);
   CHECK(prims[0].shape_L.kind == CoreKind::kSegment);
   CHECK((prims[0].shape_L.b - prims[0].shape_L.a).norm() == Approx(0.4));
+  // The cylinder (length 0.1, radius 0.04, about the link's z axis) is the
+  // capsule of its axis, radius and core length: ends at z = -0.05 and +0.05.
+  CHECK(prims[1].shape_L.kind == CoreKind::kSegment);
+  CHECK(prims[1].shape_L.radius == 0.04);
+  CHECK((prims[1].shape_L.a - Vec3(0, 0, -0.05)).norm() < 1e-15);
+  CHECK((prims[1].shape_L.b - Vec3(0, 0, 0.05)).norm() < 1e-15);
   bool mimic_noted = false;
   for (const std::string& n : r.value().notes) mimic_noted = mimic_noted || n.find("\"g2\" mimics \"g1\"") != std::string::npos;
   CHECK(mimic_noted);
