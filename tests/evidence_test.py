@@ -84,21 +84,27 @@ def write_bundle(ev, out):
 
 
 def case_orphaned():
-    """A requirement whose only test is removed is orphaned; the verdict fails."""
+    """A requirement whose only test is removed is orphaned; the verdict fails.
+    The requirement verified by tests alone with the fewest tests is chosen
+    (one, where there is such a requirement), and all its tests are removed."""
     positive_control()
-    target = next(r for r in REQ["requirement"] if len(r.get("tests", [])) == 1 and not any(
-        r.get(k) for k in ("properties", "fuzz", "proofs", "negative")))
+    candidates = [r for r in REQ["requirement"] if r.get("tests") and not any(
+        r.get(k) for k in ("properties", "fuzz", "proofs", "negative"))]
+    if not candidates:
+        fail("no requirement is verified by tests alone: the control has nothing to orphan")
+    target = min(candidates, key=lambda r: len(r["tests"]))
     ev = synthetic()
-    only = rq.pattern(target["tests"][0])
-    ev["tests"] = bundle.summarize_tests([c for c in ev["tests"]["cases"] if not only.match(c["name"])])
+    patterns = [rq.pattern(t) for t in target["tests"]]
+    ev["tests"] = bundle.summarize_tests([c for c in ev["tests"]["cases"] if not any(p.match(c["name"]) for p in patterns)])
     ev, v = judged(ev)
     r = next(r for r in ev["requirements"] if r["id"] == target["id"])
     if r["verdict"] != "orphaned" or v["pass"]:
         fail("%s with its only test removed: verdict %s, bundle %s" % (target["id"], r["verdict"], v["pass"]))
     if not any(target["id"] in x and "orphaned" in x for x in v["reasons"]):
         fail("the reasons do not name %s as orphaned: %s" % (target["id"], v["reasons"]))
-    print("ok: %s orphaned when its only test (%s) is removed; verdict FAIL: %s"
-          % (target["id"], target["tests"][0], [x for x in v["reasons"] if target["id"] in x][0]))
+    print("ok: %s orphaned when its %s (%s) removed; verdict FAIL: %s"
+          % (target["id"], "only test is" if len(target["tests"]) == 1 else "%d tests are" % len(target["tests"]),
+             ", ".join(target["tests"]), [x for x in v["reasons"] if target["id"] in x][0]))
 
 
 def case_failing_property():
