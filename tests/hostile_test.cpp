@@ -69,6 +69,27 @@ std::string OverlappingSpheres(int n, double x, double z, double r) {
   return out;
 }
 
+// 30 small separate spheres in a row along x (JSON objects): the fine edge
+// wants many nodes for them.
+std::string SphereRow() {
+  std::string row;
+  for (int i = 0; i < 30; ++i) {
+    char b[200];
+    std::snprintf(b, sizeof b, R"(%s{"name": "r%d", "pose": {"xyz_m": [%.3f, 0.3, 0.2]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.01}})",
+                  i ? ", " : "", i, -0.9 + 0.06 * i);
+    row += b;
+  }
+  return row;
+}
+
+// The imminent-collision pairs of a cycle's report, in report order.
+std::vector<std::pair<int, int>> Imminent(const CycleReport& r) {
+  std::vector<std::pair<int, int>> out;
+  for (const auto& e : r.events)
+    if (e.kind == MonitorEventKind::kImminentCollision) out.emplace_back(e.a, e.b);
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("X7: two overlapping boxes with N = 1 (the 274-byte scene) set up in one node", "[hostile][budget]") {
@@ -117,13 +138,7 @@ TEST_CASE("X7: overlapping spheres at 1 and 2 kHz set up and run within the node
 TEST_CASE("X7: a node budget too small for the speed's minimum edge coarsens the edge, reports stay naive's", "[hostile][budget]") {
   // Small separate spheres in a row: the fine edge wants many nodes; with a
   // budget of 40 the monitor picks a coarser edge (still >= the largest step).
-  std::string row;
-  for (int i = 0; i < 30; ++i) {
-    char b[200];
-    std::snprintf(b, sizeof b, R"(%s{"name": "r%d", "pose": {"xyz_m": [%.3f, 0.3, 0.2]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.01}})",
-                  i ? ", " : "", i, -0.9 + 0.06 * i);
-    row += b;
-  }
+  const std::string row = SphereRow();
   const Scene tight = MustParse(ArmScene(0.002, 1, row, R"(, "node_budget": 40)"));
   const Scene loose = MustParse(ArmScene(0.002, 1, row));
   auto a = Monitor::Create(tight);
@@ -139,13 +154,8 @@ TEST_CASE("X7: a node budget too small for the speed's minimum edge coarsens the
   for (int k = 0; k < 600; ++k) {
     q[0] = 3.0 * std::sin(0.002 * k * 0.3);
     q[1] = 0.8 * std::sin(0.002 * k * 0.5);
-    const CycleReport ra = a.value().Step(q, {}, 0.002 * k);
-    const CycleReport rb = b.value().Step(q, {}, 0.002 * k);
-    std::vector<std::pair<int, int>> pa, pb;
-    for (const auto& e : ra.events)
-      if (e.kind == MonitorEventKind::kImminentCollision) pa.emplace_back(e.a, e.b);
-    for (const auto& e : rb.events)
-      if (e.kind == MonitorEventKind::kImminentCollision) pb.emplace_back(e.a, e.b);
+    const auto pa = Imminent(a.value().Step(q, {}, 0.002 * k));
+    const auto pb = Imminent(b.value().Step(q, {}, 0.002 * k));
     REQUIRE(pa == pb);
     pairs += static_cast<long>(pa.size());
   }
@@ -155,13 +165,7 @@ TEST_CASE("X7: a node budget too small for the speed's minimum edge coarsens the
 TEST_CASE("X7: a hand-set minimum edge is never coarsened, and a chosen one grows until the tree fits", "[hostile][budget]") {
   // Found by MC/DC: no test gave a tight node budget together with a
   // minimum edge fixed by hand.
-  std::string row;
-  for (int i = 0; i < 30; ++i) {
-    char b[200];
-    std::snprintf(b, sizeof b, R"(%s{"name": "r%d", "pose": {"xyz_m": [%.3f, 0.3, 0.2]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.01}})",
-                  i ? ", " : "", i, -0.9 + 0.06 * i);
-    row += b;
-  }
+  const std::string row = SphereRow();
   MonitorOptions naive;
   naive.strategy = Strategy::kNaive;
   auto reference = Monitor::Create(MustParse(ArmScene(0.002, 1, row)), naive);
@@ -185,15 +189,8 @@ TEST_CASE("X7: a hand-set minimum edge is never coarsened, and a chosen one grow
   for (int k = 0; k < 300; ++k) {
     q[0] = 3.0 * std::sin(0.002 * k * 0.3);
     q[1] = 0.8 * std::sin(0.002 * k * 0.5);
-    std::vector<std::pair<int, int>> want;
-    for (const auto& e : reference.value().Step(q, {}, 0.002 * k).events)
-      if (e.kind == MonitorEventKind::kImminentCollision) want.emplace_back(e.a, e.b);
-    for (Monitor* m : {&fixed.value(), &half.value()}) {
-      std::vector<std::pair<int, int>> got;
-      for (const auto& e : m->Step(q, {}, 0.002 * k).events)
-        if (e.kind == MonitorEventKind::kImminentCollision) got.emplace_back(e.a, e.b);
-      REQUIRE(got == want);
-    }
+    const auto want = Imminent(reference.value().Step(q, {}, 0.002 * k));
+    for (Monitor* m : {&fixed.value(), &half.value()}) REQUIRE(Imminent(m->Step(q, {}, 0.002 * k)) == want);
     pairs += static_cast<long>(want.size());
   }
   CHECK(pairs > 0);

@@ -183,7 +183,7 @@ bool Octree::WouldSplit(const Cell& cell) const {
     for (int j = i + 1; j < d; ++j)
       if ((distinct[i] & distinct[j]) == 0) return pays;
   const double half = 0.5 * cell.edge;
-  if (d == 1 && std::popcount(distinct[0]) == 1) {  // (b): one child meets all; do their bounds lie inside it?
+  if (one_child) {  // (b): one child meets all; do their bounds lie inside it?
     const int c = std::countr_zero(distinct[0]);
     const Cell child{cell.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
     bool inside = true;
