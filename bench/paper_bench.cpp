@@ -51,6 +51,7 @@ octoguard::Monitor MustCreate(const octoguard::Scene& scene, const octoguard::Mo
 namespace {
 
 std::string g_out;  // the page body; the summary is printed before it
+std::string g_worst_table;  // the worst cycle per workload, printed after the summaries
 void Out(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 void Out(const char* fmt, ...) {
   // Sized to the text: a fixed buffer cut the agreement table at 4 KiB.
@@ -238,7 +239,6 @@ struct SceneResult {
   std::map<std::string, double> worst_us;  // max over cycles of the cycle's fastest round (filters interrupts)
   std::map<std::string, double> worst_steady_us;  // the same without each motion's first cycle (initial placement)
   std::map<std::string, Agreement> agreement;  // peer -> agreement
-  long pairs_per_cycle_x1000 = 0;
 };
 
 struct Method {
@@ -1088,6 +1088,35 @@ int main(int argc, char** argv) {
       for (auto& [n, r] : crowded[pl]) consider(std::string("crowded, ") + pl + ", " + std::to_string(n) + " statics", r);
     std::printf("| worst cycle, every workload (after the first; the fastest round of each cycle) | %.2f us (%s) | <= 5 us | %s |\n",
                 worst, where.c_str(), verdict(worst <= 5, worst / 5).c_str());
+    // Where the worst cycle comes from: per workload, the worst cycle beside
+    // the mean, and the peers' worst on the same cycles (the appended table).
+    std::string t =
+        "\n### The worst cycle per workload\n\nThe slowest cycle after the first (the fastest round of each cycle), per workload and "
+        "method, beside the octree's mean. Where the worst cycle is a small multiple of the mean and the peers' worst grows alike, "
+        "the worst cycle is the workload's own cost (the pairs it reports), not a stall of the structure.\n\n"
+        "| workload | pairs/cycle | octree mean us | octree worst us | worst / mean | naive worst us | FCL worst us | Bullet worst us |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+    const auto row = [&](const std::string& name, SceneResult& r) {
+      char buf[400];
+      const auto w = [&](const char* m) {
+        char v[32] = "-";
+        if (r.worst_steady_us.count(m)) std::snprintf(v, sizeof v, "%.2f", r.worst_steady_us[m]);
+        return std::string(v);
+      };
+      double ppc = 0;
+      for (const auto& [peer, ag] : r.agreement) ppc = ag.cycles ? static_cast<double>(ag.pairs) / static_cast<double>(ag.cycles) : 0.0;
+      std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %.2f | %.1f | %s | %s | %s |\n", name.c_str(), ppc,
+                    r.mean_us["octree"], r.worst_steady_us["octree"], r.worst_steady_us["octree"] / r.mean_us["octree"], w("naive").c_str(),
+                    w("FCL").c_str(), w("Bullet").c_str());
+      t += buf;
+    };
+    row("paper, as recorded", paper);
+    row("paper, every link moving", paper_moving);
+    row("paper, continuous motion", paper_synth);
+    for (const char* pl : {"spread", "packed"})
+      for (auto& [n, r] : crowded[pl])
+        if (n > 0 || std::string(pl) == "spread") row(std::string("crowded, ") + pl + ", " + std::to_string(n) + " statics", r);
+    g_worst_table = t;
   }
   std::printf("| allocations per steady-state cycle | %.3f (paper), %.3f (crowded 10 000 spread) | 0 | %s |\n",
               paper.allocs["octree"], crowded["spread"][static_counts.back()].allocs["octree"],
@@ -1110,6 +1139,8 @@ int main(int argc, char** argv) {
   std::printf("A missed target's factor is how far it is from the target (measured / target for times, target / measured "
               "for ratios). Where the time goes, per phase of the cycle: the section *Where the octree's cycle goes (callgrind)* below "
               "(callgrind, instruction shares) and the forward-kinematics measurement beside it.\n\n");
+  std::fputs(g_worst_table.c_str(), stdout);
+  std::fputs("\n", stdout);
   std::fputs(g_out.c_str(), stdout);
   return 0;
 }
