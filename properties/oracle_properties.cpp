@@ -648,16 +648,35 @@ TEST_CASE("P5 REQ-MON-2: the derived buffer is enough for continuous motion and 
   rc::prop("P5: warned in time, stopped before contact", [] { P5BufferEnough(1.0); });
 }
 
+// rc::check without shrinking: a negative control has only to show that the
+// property can fail (the first falsifying case is the evidence). Shrinking a
+// failure of the exact-oracle state machine (P2) re-runs GMP predicates on
+// every candidate and, with an unlucky seed, took over nine minutes.
+template <typename Testable>
+bool CheckNoShrink(const std::string& description, Testable&& testable) {
+  using namespace rc::detail;
+  TestParams params = configuration().testParams;
+  params.disableShrinking = true;
+  std::cerr << std::endl << "- " << description << std::endl;
+  TestMetadata metadata;
+  metadata.id = description;
+  metadata.description = description;
+  const auto result = checkTestable(std::forward<Testable>(testable), metadata, params);
+  printResultMessage(result, std::cerr);
+  std::cerr << std::endl;
+  return result.template is<SuccessResult>();
+}
+
 TEST_CASE("negative controls: every oracle property can fail", "[property][oracle][negative]") {
-  CHECK_FALSE(rc::check("negative P2 (guard off, moves of 4 minimum edges)", [] { P2StateMachine(4.0, false); }));
-  CHECK_FALSE(rc::check("negative P5 (a buffer of 40 % of the derived one)", [] { P5BufferEnough(0.4); }));
-  CHECK_FALSE(rc::check("negative P4m (a monitor that reports one collision per link)", [] { P4mMonitorVsOracle(true); }));
-  CHECK_FALSE(rc::check("negative P1 (a lower bound forged by 1e-12 m)", [] { P1Geometry(Forged); }));
-  CHECK_FALSE(rc::check("negative P3 (guard off, steps of 4 minimum edges)", [] { P3Completeness(*GenWorld(4.0, false)); }));
-  CHECK_FALSE(rc::check("negative P4 (guard off, steps of 4 minimum edges)", [] { P4MonitorVsOracle(*GenWorld(4.0, false)); }));
-  CHECK_FALSE(rc::check("negative P6 (guard off: nothing reported)", [] { P6BeyondBound(*GenWorld(3.0, false)); }));
-  CHECK_FALSE(rc::check("negative P4 X7 (tight budgets, the fallback switched off)",
+  CHECK_FALSE(CheckNoShrink("negative P2 (guard off, moves of 4 minimum edges)", [] { P2StateMachine(4.0, false); }));
+  CHECK_FALSE(CheckNoShrink("negative P5 (a buffer of 40 % of the derived one)", [] { P5BufferEnough(0.4); }));
+  CHECK_FALSE(CheckNoShrink("negative P4m (a monitor that reports one collision per link)", [] { P4mMonitorVsOracle(true); }));
+  CHECK_FALSE(CheckNoShrink("negative P1 (a lower bound forged by 1e-12 m)", [] { P1Geometry(Forged); }));
+  CHECK_FALSE(CheckNoShrink("negative P3 (guard off, steps of 4 minimum edges)", [] { P3Completeness(*GenWorld(4.0, false)); }));
+  CHECK_FALSE(CheckNoShrink("negative P4 (guard off, steps of 4 minimum edges)", [] { P4MonitorVsOracle(*GenWorld(4.0, false)); }));
+  CHECK_FALSE(CheckNoShrink("negative P6 (guard off: nothing reported)", [] { P6BeyondBound(*GenWorld(3.0, false)); }));
+  CHECK_FALSE(CheckNoShrink("negative P4 X7 (tight budgets, the fallback switched off)",
                         [] { P4MonitorVsOracle(*GenWorld(1.0, true, true)); }));
-  CHECK_FALSE(rc::check("negative P7 (a second run with a buffer 1e-12 m wider)",
+  CHECK_FALSE(CheckNoShrink("negative P7 (a second run with a buffer 1e-12 m wider)",
                         [] { P7Determinism(*GenWorld(1.5, true), 1e-12); }));
 }

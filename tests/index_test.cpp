@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <random>
@@ -959,6 +960,25 @@ TEST_CASE("speed guard off: the grid's incremental update misses a jump too, and
   CHECK(collision);  // it now overlaps the static one
 }
 
+// A table of 20 spheres of radius 0.1 m spread over [0.3, 7.7]^3 (seed 11),
+// for the tests that build a standalone octree or grid over it and corrupt
+// it behind its back.
+struct TwentySpheres {
+  detail::Table table;
+  Counters counters;
+  TwentySpheres() {
+    table.counters = &counters;
+    std::mt19937_64 rng(11);
+    for (int i = 0; i < 20; ++i) {
+      detail::PrimRecord r;
+      r.shape = Sph(testing::D(rng, 0.3, 7.7), testing::D(rng, 0.3, 7.7), testing::D(rng, 0.3, 7.7), 0.1);
+      r.box = BoundsOf(r.shape);
+      r.active = true;
+      table.prims.push_back(r);
+    }
+  }
+};
+
 TEST_CASE("Validate sees each corruption a bug could leave: the octree's and the grid's self-checks can fail",
           "[index][validate][negative]") {
   // Found by mutation analysis: Validate's failure paths never ran (no
@@ -966,21 +986,7 @@ TEST_CASE("Validate sees each corruption a bug could leave: the octree's and the
   // pass anything survived. Here the table under a standalone octree and
   // grid is corrupted behind their backs, one way at a time, and each
   // corruption is named.
-  struct World {
-    detail::Table table;
-    Counters counters;
-    World() {
-      table.counters = &counters;
-      std::mt19937_64 rng(11);
-      for (int i = 0; i < 20; ++i) {
-        detail::PrimRecord r;
-        r.shape = Sph(testing::D(rng, 0.3, 7.7), testing::D(rng, 0.3, 7.7), testing::D(rng, 0.3, 7.7), 0.1);
-        r.box = BoundsOf(r.shape);
-        r.active = true;
-        table.prims.push_back(r);
-      }
-    }
-  };
+  using World = TwentySpheres;
   const auto move_away = [](detail::PrimRecord& r) {
     r.shape = Sph(r.shape.a.x() < 4 ? 7.5 : 0.5, r.shape.a.y() < 4 ? 7.5 : 0.5, r.shape.a.z() < 4 ? 7.5 : 0.5, 0.1);
     r.box = BoundsOf(r.shape);
@@ -1032,6 +1038,174 @@ TEST_CASE("Validate sees each corruption a bug could leave: the octree's and the
       CHECK_FALSE((grid ? g.Validate(&why) : tree.Validate(&why)));
       CHECK_THAT(why, Catch::Contains(want));
     }
+  }
+}
+
+// The test-only access that octree.h and membership.h befriend: the octree's
+// nodes and the membership pool, writable, so that one invariant at a time can
+// be broken behind the structure's back.
+namespace octoguard::detail {
+struct OctreeTestAccess {
+  static std::vector<Octree::Node>& Nodes(Octree& t) { return t.nodes_; }
+  static Membership& Links(Octree& t) { return t.m_; }
+};
+struct MembershipTestAccess {
+  static Membership::Entry& At(Membership& m, std::int32_t e) { return m.e_[e]; }
+  static std::int32_t& CountIn(Membership& m, std::int32_t c) { return m.c_[c].count; }
+  static std::int32_t& CountOf(Membership& m, std::int32_t p) { return m.p_[p].count; }
+  static std::int32_t& HeadOf(Membership& m, std::int32_t p) { return m.p_[p].head; }
+  static std::int32_t Push(Membership& m, const Membership::Entry& x) {
+    m.e_.push_back(x);
+    return static_cast<std::int32_t>(m.e_.size()) - 1;
+  }
+};
+}  // namespace octoguard::detail
+
+TEST_CASE("Validate names every broken invariant of the octree: its nodes and their tiling and the leaf lists and the location links",
+          "[index][validate][negative]") {
+  // Each check of Octree::Validate, shown failing alone (MC/DC of its
+  // decisions; mutation analysis found them never failing): a tree of 20
+  // spheres (N = 1, root edge 8 m, minimum edge 0.25 m), seven of them
+  // removed so that merges leave free node slots, then one field broken.
+  using detail::MembershipTestAccess;
+  using detail::Octree;
+  using detail::OctreeTestAccess;
+  using MA = MembershipTestAccess;
+  using detail::Membership;
+  struct Case {
+    const char* what;
+    std::function<void(Octree&, detail::Table&)> corrupt;
+    std::string want;  // a part of Validate's message; "" = any
+  };
+  // Nodes the cases need, found in the tree they corrupt.
+  const auto leaf_with_members = [](Octree& t, int at_least) {
+    auto& nodes = OctreeTestAccess::Nodes(t);
+    for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
+      if (nodes[i].in_use && !nodes[i].IsSplit() && t.links().CountIn(i) >= at_least) return i;
+    return -1;
+  };
+  const auto free_slot = [](Octree& t) {
+    auto& nodes = OctreeTestAccess::Nodes(t);
+    for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
+      if (!nodes[i].in_use) return i;
+    return -1;
+  };
+  const auto tile = [](const char* what, std::function<void(Octree::Node&)> f) {
+    return Case{what,
+                [f](Octree& t, detail::Table&) {
+                  auto& nodes = OctreeTestAccess::Nodes(t);
+                  f(nodes[nodes[0].first_child + 3]);
+                },
+                "children of node 0 do not tile it (child 3)"};
+  };
+  // A location entry of primitive 2 naming container c, put first on its list.
+  const auto location_to = [](std::function<std::int32_t(Octree&)> container) {
+    return [container](Octree& t, detail::Table&) {
+      Membership& m = OctreeTestAccess::Links(t);
+      const std::int32_t c = container(t);
+      REQUIRE(c != -2);
+      Membership::Entry x;
+      x.prim = 2;
+      x.container = c;
+      x.next_p = MA::HeadOf(m, 2);
+      MA::HeadOf(m, 2) = MA::Push(m, x);
+    };
+  };
+  const std::vector<Case> cases = {
+      {"root not in use", [](Octree& t, detail::Table&) { OctreeTestAccess::Nodes(t)[0].in_use = false; }, "root not in use"},
+      {"root with a parent", [](Octree& t, detail::Table&) { OctreeTestAccess::Nodes(t)[0].parent = 1; }, "root not in use"},
+      {"an internal node holds a primitive",
+       [](Octree& t, detail::Table&) { OctreeTestAccess::Links(t).Add(0, 4, nullptr); }, "internal node 0 holds 1 primitives"},
+      tile("a child not in use", [](Octree::Node& c) { c.in_use = false; }),
+      tile("a child with another parent", [](Octree::Node& c) { c.parent = 12345; }),
+      tile("a child with another number", [](Octree::Node& c) { c.child_no = 4; }),
+      tile("a child at another depth", [](Octree::Node& c) { c.depth += 1; }),
+      tile("a child of another edge", [](Octree::Node& c) { c.edge *= 2; }),
+      tile("a child moved", [](Octree::Node& c) { c.lo.y() += 1e-9; }),
+      tile("a child with another x index", [](Octree::Node& c) { c.ix += 1; }),
+      tile("a child with another y index", [](Octree::Node& c) { c.iy += 1; }),
+      tile("a child with another z index", [](Octree::Node& c) { c.iz += 1; }),
+      {"a split node that should have merged", [](Octree& t, detail::Table&) { t.SetSplitThreshold(1000); }, "is mergeable"},
+      {"a leaf above N, not dense, above the minimum edge", [](Octree& t, detail::Table&) { t.SetSplitThreshold(0); },
+       "> N primitives above the minimum edge"},
+      {"an entry on the wrong leaf's list",
+       [&](Octree& t, detail::Table&) {
+         const int l = leaf_with_members(t, 1);
+         REQUIRE(l >= 0);
+         MA::At(OctreeTestAccess::Links(t), t.links().FirstIn(l)).container = l == 1 ? 2 : 1;
+       },
+       "in the wrong leaf list"},
+      {"a leaf lists a negative id",
+       [&](Octree& t, detail::Table&) {
+         // A leaf with members whose parent also has a split child, so the
+         // parent stays unmergeable whatever the leaf lists.
+         int l = -1;
+         for (int i = 1; i < t.NumNodeSlots() && l < 0; ++i) {
+           if (!t.node(i).in_use || t.node(i).IsSplit() || t.links().CountIn(i) == 0) continue;
+           const Octree::Node& parent = t.node(t.node(i).parent);
+           for (int c = 0; c < 8; ++c)
+             if (t.node(parent.first_child + c).IsSplit()) l = i;
+         }
+         REQUIRE(l >= 0);
+         MA::At(OctreeTestAccess::Links(t), t.links().FirstIn(l)).prim = -1;
+       },
+       "holds a removed primitive -1"},
+      {"a leaf lists a primitive twice",
+       [&](Octree& t, detail::Table&) {
+         const int l = leaf_with_members(t, 1);
+         REQUIRE(l >= 0);
+         Membership& m = OctreeTestAccess::Links(t);
+         m.Add(l, m.At(m.FirstIn(l)).prim, nullptr);
+       },
+       "twice"},
+      {"a leaf's count is wrong",
+       [&](Octree& t, detail::Table&) {
+         const int l = leaf_with_members(t, 1);
+         REQUIRE(l >= 0);
+         MA::CountIn(OctreeTestAccess::Links(t), l) -= 1;
+       },
+       "count mismatch"},
+      {"a location list holds another primitive's entry",
+       [](Octree& t, detail::Table&) {
+         Membership& m = OctreeTestAccess::Links(t);
+         MA::HeadOf(m, 2) = m.FirstOf(3);
+       },
+       "location link of 2 names another primitive"},
+      {"a location link to a negative node", location_to([](Octree&) { return -1; }), "location link of 2 names a node -1"},
+      {"a location link past the pool",
+       location_to([](Octree& t) { return static_cast<std::int32_t>(OctreeTestAccess::Nodes(t).size()); }),
+       "that is not a leaf"},
+      {"a location link to a free node slot", location_to([&](Octree& t) { return free_slot(t) < 0 ? -2 : free_slot(t); }),
+       "that is not a leaf"},
+      {"a location link to a split node", location_to([](Octree&) { return 0; }), "location link of 2 names a node 0"},
+      {"a location count is wrong", [](Octree& t, detail::Table&) { MA::CountOf(OctreeTestAccess::Links(t), 2) += 1; },
+       "location count of 2 is wrong"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    TwentySpheres w;
+    detail::Table& table = w.table;
+    Octree tree;
+    tree.Init(&table, Vec3(0, 0, 0), 8, 5, 1, 512, 4096, 64);
+    tree.EnsurePrims(20);
+    for (int i = 0; i < 20; ++i) tree.Insert(i);
+    for (int i = 7; i < 20; i += 2) {  // merges free node slots
+      tree.Remove(i);
+      table.prims[i].active = false;
+    }
+    std::string why;
+    REQUIRE(tree.Validate(&why));
+    REQUIRE(tree.node(0).IsSplit());
+    REQUIRE(free_slot(tree) >= 0);
+    c.corrupt(tree, table);
+    why.clear();
+    CHECK_FALSE(tree.Validate(&why));
+    INFO(why);
+    CHECK_THAT(why, Catch::Contains(c.want));
+    CHECK_FALSE(tree.Validate(nullptr));  // no message asked for: the verdict alone
+    std::string earlier = "an earlier message";
+    CHECK_FALSE(tree.Validate(&earlier));
+    CHECK(earlier == "an earlier message");  // the first message is kept
   }
 }
 

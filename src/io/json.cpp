@@ -1,6 +1,8 @@
 // The strict JSON reader: see include/octoguard/io/json.h.
 #include "octoguard/io/json.h"
 
+#include "names.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cstring>
@@ -29,25 +31,7 @@ const char* Value::TypeName(Type t) {
   return "?";
 }
 
-std::size_t Utf8Length(std::string_view s) {
-  if (s.empty()) return 0;
-  const auto b0 = static_cast<unsigned char>(s[0]);
-  if (b0 < 0x80) return 1;
-  std::size_t n = 0;
-  unsigned cp = 0, min = 0;
-  if ((b0 & 0xE0) == 0xC0) n = 2, cp = b0 & 0x1Fu, min = 0x80;
-  else if ((b0 & 0xF0) == 0xE0) n = 3, cp = b0 & 0x0Fu, min = 0x800;
-  else if ((b0 & 0xF8) == 0xF0) n = 4, cp = b0 & 0x07u, min = 0x10000;
-  else return 0;
-  if (s.size() < n) return 0;
-  for (std::size_t k = 1; k < n; ++k) {
-    const auto b = static_cast<unsigned char>(s[k]);
-    if ((b & 0xC0) != 0x80) return 0;
-    cp = (cp << 6) | (b & 0x3Fu);
-  }
-  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;  // overlong, too large, surrogate
-  return n;
-}
+std::size_t Utf8Length(std::string_view s) { return names::Utf8Length(s); }
 
 namespace {
 
@@ -351,25 +335,7 @@ Result<std::string> Reader::String(const std::string& path, const Value& v) cons
   return v.string;
 }
 
-std::string NameProblem(std::string_view name, const char* forbidden) {
-  if (name.empty()) return "a name may not be empty";
-  if (name.size() > 256) return "a name is at most 256 bytes, this one has " + std::to_string(name.size());
-  for (std::size_t i = 0; i < name.size();) {
-    const auto u = static_cast<unsigned char>(name[i]);
-    if (u < 0x20 || u == 0x7F) {
-      char b[8];
-      std::snprintf(b, sizeof b, "0x%02x", static_cast<unsigned>(u));
-      return std::string("a name may not hold control characters (byte ") + b + " at offset " + std::to_string(i) + ")";
-    }
-    if (std::strchr(forbidden, name[i]) && name[i] != '\0')
-      return std::string("a name here may not contain '") + name[i] + "'";
-    const std::size_t n = Utf8Length(name.substr(i));
-    if (n == 0) return "a name must be valid UTF-8 (offset " + std::to_string(i) + ")";
-    i += n;
-  }
-  if (name.front() == ' ' || name.back() == ' ') return "a name may not begin or end with a space";
-  return "";
-}
+std::string NameProblem(std::string_view name, const char* forbidden) { return names::NameProblem(name, forbidden); }
 
 Result<std::string> Reader::Name(const std::string& path, const Value& v, const char* forbidden) const {
   auto s = String(path, v);

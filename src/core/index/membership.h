@@ -96,6 +96,7 @@ class Membership {
   }
 
  private:
+  friend struct MembershipTestAccess;  ///< tests/index_test.cpp only (see OctreeTestAccess)
   struct Head {
     std::int32_t head = kNull, tail = kNull, count = 0;
   };

@@ -65,6 +65,10 @@ class Octree {
   [[nodiscard]] std::uint64_t CheckCounter() const { return check_no_; }
 
  private:
+  /// Defined only in tests/index_test.cpp, which corrupts a tree through it
+  /// to show that each of Validate's checks can fail; no production code
+  /// names it.
+  friend struct OctreeTestAccess;
   bool AtMinSize(const Node& n) const { return n.depth >= max_depth_; }
   void AddToLeaf(std::int32_t node, std::int32_t id);
   /// Adds id to the leaf, then refines the leaf if it is above N.

@@ -8,6 +8,8 @@
 // merged into their parent link; every other joint becomes a kernel joint.
 #include "octoguard/io/urdf.h"
 
+#include "../names.h"
+
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
@@ -64,45 +66,10 @@ struct Capture : console_bridge::OutputHandler {
   }
 };
 
-// The length of the valid UTF-8 sequence at the start of s, or 0 (overlong
-// forms, surrogates and code points past U+10FFFF are invalid).
-std::size_t Utf8At(const std::string& s, std::size_t i) {
-  const auto b = [&](std::size_t k) { return i + k < s.size() ? static_cast<unsigned char>(s[i + k]) : 0u; };
-  const unsigned c = b(0);
-  if (c < 0x80) return 1;
-  const auto cont = [&](std::size_t k) { return (b(k) & 0xC0u) == 0x80u; };
-  if (c >= 0xC2 && c <= 0xDF) return cont(1) ? 2 : 0;
-  if (c >= 0xE0 && c <= 0xEF) {
-    if (!cont(1) || !cont(2)) return 0;
-    if (c == 0xE0 && b(1) < 0xA0) return 0;   // overlong
-    if (c == 0xED && b(1) >= 0xA0) return 0;  // surrogates
-    return 3;
-  }
-  if (c >= 0xF0 && c <= 0xF4) {
-    if (!cont(1) || !cont(2) || !cont(3)) return 0;
-    if (c == 0xF0 && b(1) < 0x90) return 0;   // overlong
-    if (c == 0xF4 && b(1) >= 0x90) return 0;  // past U+10FFFF
-    return 4;
-  }
-  return 0;
-}
-
-// The scene file's name rules (docs/formats.md, "Names"), so that what is
-// imported can be written as a scene and read back.
-std::string NameIssue(const std::string& name, const char* forbidden) {
-  if (name.empty()) return "a name may not be empty";
-  if (name.size() > 256) return "a name is at most 256 bytes";
-  for (std::size_t i = 0; i < name.size();) {
-    const char c = name[i];
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) return "a name may not hold control characters";
-    if (std::strchr(forbidden, c) && c != '\0') return std::string("a name here may not contain '") + c + "'";
-    const std::size_t n = Utf8At(name, i);
-    if (n == 0) return "a name must be valid UTF-8 (offset " + std::to_string(i) + ")";
-    i += n;
-  }
-  if (name.front() == ' ' || name.back() == ' ') return "a name may not begin or end with a space";
-  return "";
-}
+// The scene file's name rules (docs/formats.md, "Names"; octoguard::io's
+// names.h: the same rules and decoder the scene reader uses), so that what
+// is imported can be written as a scene and read back.
+std::string NameIssue(const std::string& name, const char* forbidden) { return names::NameProblem(name, forbidden); }
 
 bool Finite(const Pose& X) { return X.matrix().allFinite(); }
 
