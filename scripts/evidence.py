@@ -45,10 +45,17 @@ def say(msg):
     print("evidence: " + msg, flush=True)
 
 
-def stage_mutation(r, prof, seed, shard):
+def stage_mutation(r, prof, seed, shard, ids=None):
     ms = mutation.all_mutants()
     eq = mutation.equivalents(ms)
-    if prof["mutants"]:
+    if ids:
+        by_id = {m["id"]: m for m in ms}
+        unknown = [i for i in ids if i not in by_id]
+        if unknown:
+            raise st.StageError("no such mutant in the current source: " + ", ".join(unknown))
+        chosen = [by_id[i] for i in ids if i not in eq]
+        selection = "the %d mutants named by --mutant, of the core's %d" % (len(ids), len(ms))
+    elif prof["mutants"]:
         chosen = mutation.sample([m for m in ms if m["id"] not in eq], prof["mutants"], seed)
         selection = "a fixed sample of %d of the core's %d mutants (seed %d)" % (len(chosen), len(ms), seed)
     else:
@@ -59,7 +66,8 @@ def stage_mutation(r, prof, seed, shard):
     logdir = os.path.join(mdir, "logs")
     os.makedirs(logdir, exist_ok=True)
     t0 = time.time()
-    bdir = mutation.prepare(os.path.join(r.out, "logs", "mutation-prepare.log"))
+    bdir, baseline = mutation.prepare(os.path.join(r.out, "logs", "mutation-prepare.log"))
+    cap = mutation.test_cap(baseline)
     r.commands.append({"cmd": "mutation: copy the tree, build and run the kill suite unmutated", "exit": 0,
                        "seconds": round(time.time() - t0, 1), "log": "logs/mutation-prepare.log"})
     results = []
@@ -68,16 +76,17 @@ def stage_mutation(r, prof, seed, shard):
         if deadline and time.time() > deadline:
             say("mutation: time budget spent after %d of %d mutants" % (k, len(chosen)))
             break
-        res = mutation.run_one(m, bdir, logdir)
+        res = mutation.run_one(m, bdir, logdir, cap)
         say("mutation: %d/%d %s %s (%.0f s)" % (k + 1, len(chosen), res["id"], res["status"], res["seconds"]))
         results.append(res)
     not_run = len(chosen) - len(results)
     for m in ms:
-        if m["id"] in eq and (not prof["mutants"] or m in chosen):
+        if m["id"] in eq and ((not prof["mutants"] and not ids) or m in chosen or m["id"] in (ids or [])):
             results.append(dict(m, status="equivalent", argument=eq[m["id"]].get("argument", ""), seconds=0.0))
     out = bundle.mutation_summary(results)
     out.update({"selection": selection, "operators": sorted({m["operator"] for m in ms}), "population": len(ms),
                 "not_run": not_run, "kill_suite": "ctest " + " ".join(mutation.KILL_CTEST),
+                "suite_seconds_unmutated": round(baseline, 1), "suite_cap_seconds": round(cap, 1),
                 "source_sha256": mutation.source_hash(),
                 "survivors": [m["id"] for m in results if m["status"] == "survived"]})
     bundle.write_json(os.path.join(mdir, "mutants.json"), results)
@@ -119,7 +128,7 @@ def run_stages(a, out):
             elif name == "mcdc":
                 res = st.stage_mcdc(r, prof)
             elif name == "mutation":
-                res = stage_mutation(r, prof, a.seed, a.mutation_shard)
+                res = stage_mutation(r, prof, a.seed, a.mutation_shard, a.mutant)
             else:
                 res = st.stage_timing(r, prof)
             status, msg = "pass", ""
@@ -199,6 +208,9 @@ def main():
     ap.add_argument("--mutants", type=int, help="mutation: a fixed sample of this many (overrides the profile; 0: all)")
     ap.add_argument("--mutation-minutes", type=float, help="mutation: time budget in minutes (overrides the profile; 0: none)")
     ap.add_argument("--mutation-shard", default="1/1", help="full profile: run shard I of N of the mutants (e.g. 2/8)")
+    ap.add_argument("--mutant", action="append", metavar="ID",
+                    help="mutation: run this mutant (file:line:column:operator, as mutants.json names it); repeatable, "
+                         "replaces the sample (to re-judge survivors after a fix)")
     ap.add_argument("--merge", nargs="+", metavar="DIR", help="merge bundles of one commit into --out")
     ap.add_argument("--verify", metavar="DIR", help="re-check every hash, the schema and the verdict of a bundle")
     ap.add_argument("--write-docs", metavar="DIR", help="rewrite the results section of docs/evidence.md from a bundle")

@@ -102,3 +102,45 @@ TEST_CASE("M1: zero heap allocations in Monitor::Step over a whole task", "[moni
     CHECK(allocations == 0);
   }
 }
+
+TEST_CASE("M1: the cycle with the most events a scene allows allocates nothing", "[monitor][alloc]") {
+  // The report's reservation (Monitor::Create) is the worst case: every
+  // possible pair, two events per primitive, one per joint, and a few more.
+  // Here 48 movable spheres sit in one place, then all jump to the cube's
+  // edge in one cycle: every pair collides (1128 pairs, above the reservation's
+  // floor of 1024), and each sphere breaks its speed bound and leaves the
+  // workspace. Found by mutation analysis (the reservation without its two
+  // events per primitive survived: no test reached the bound).
+  std::string objects;
+  for (int i = 0; i < 48; ++i)
+    objects += std::string(i ? ", " : "") + "{\"name\": \"o" + std::to_string(i) +
+               "\", \"movable\": true, \"pose\": {\"xyz_m\": [0, 0, 0]}, \"shape\": {\"type\": \"sphere\", \"center_m\": [0, 0, 0], \"radius_m\": 0.05}}";
+  const std::string text = "{\"format\": \"octoguard-scene/1\", \"workspace\": {\"origin_m\": [-4, -4, -4], \"edge_m\": 8}, "
+                           "\"timing\": {\"cycle_s\": 0.01}, \"objects\": [" + objects + "]}";
+  auto scene = ParseScene(text, "crowd.json");
+  INFO((scene.ok() ? std::string() : scene.error().message));
+  REQUIRE(scene.ok());
+  auto made = Monitor::Create(scene.value());
+  INFO((made.ok() ? std::string() : made.error().message));
+  REQUIRE(made.ok());
+  Monitor m = std::move(made.value());
+  std::vector<ObjectPose> poses;
+  for (int i = 0; i < 48; ++i) poses.push_back({i, PoseFromXyzRpy(Vec3(0, 0, 0), Vec3::Zero())});
+  const std::vector<double> q;
+  (void)m.Step(q, poses, 0.0);
+  for (ObjectPose& p : poses) p.X_WO = PoseFromXyzRpy(Vec3(3.99, 0, 0), Vec3::Zero());
+  const long before = octoguard::testing::AllocationCount().load();
+  const CycleReport r = m.Step(q, poses, 0.01);
+  const long allocations = octoguard::testing::AllocationCount().load() - before;
+  int collisions = 0, speed = 0, outside = 0;
+  for (const MonitorEvent& e : r.events) {
+    collisions += e.kind == MonitorEventKind::kImminentCollision;
+    speed += e.kind == MonitorEventKind::kSpeedBound;
+    outside += e.kind == MonitorEventKind::kOutsideWorkspace;
+  }
+  INFO(r.events.size() << " events: " << collisions << " collisions, " << speed << " speed, " << outside << " outside");
+  CHECK(collisions == 48 * 47 / 2);
+  CHECK(speed == 48);
+  CHECK(outside == 48);
+  CHECK(allocations == 0);
+}

@@ -197,6 +197,16 @@ TEST_CASE("cell tests", "[geometry][cell]") {
     CHECK(MayIntersectCell(S(1.5, 0.5, 0.5, 0.5), cell));
     CHECK_FALSE(MayIntersectCell(S(1.5, 0.5, 0.5, 0.49), cell));
   }
+  SECTION("a point on a face at 0: its bounds are not padded and touch the closed cell exactly") {
+    // Found by mutation analysis (the prefilter's > and < made >= and <=
+    // survived): at coordinate 0 with radius 0 BoundsOf pads nothing, so the
+    // bounds equal the face and only a strict comparison keeps the point.
+    CHECK(BoundsOf(S(0, 0.5, 0.5, 0)).lo.x() == 0.0);
+    CHECK(MayIntersectCell(S(0, 0.5, 0.5, 0), Cell{Vec3(-1, 0, 0), 1.0}));  // bounds' lo on the cell's high face
+    CHECK(MayIntersectCell(S(0, 0.5, 0.5, 0), cell));                      // bounds' hi on the cell's low face
+    CHECK(MayIntersectCell(C(Vec3(0, 0.2, 0.5), Vec3(0, 0.8, 0.5), 0), Cell{Vec3(-1, 0, 0), 1.0}));
+    CHECK_FALSE(MayIntersectCell(S(0, 0.5, 0.5, 0), Cell{Vec3(-2, 0, 0), 1.0}));  // a cell short of it
+  }
   SECTION("sphere near a corner: the bounding box overlaps, the sphere does not") {
     const double touch = std::sqrt(0.75);
     CHECK(MayIntersectCell(S(1.5, 1.5, 1.5, touch + 1e-12), cell));
@@ -255,6 +265,15 @@ TEST_CASE("factories reject bad input with a clear error", "[geometry][errors]")
   Mat3 reflect = Mat3::Identity();
   reflect(2, 2) = -1;
   CHECK_FALSE(Primitive::Box(Vec3(0, 0, 0), reflect, kUnit).ok());
+  // A rotation with a NaN or an infinity in it is refused as such (found by
+  // mutation analysis: the finiteness test made to pass everything survived).
+  for (const double bad : {nan, inf}) {
+    Mat3 R = Mat3::Identity();
+    R(1, 2) = bad;
+    auto r = Primitive::Box(Vec3(0, 0, 0), R, kUnit);
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("rotation matrix"));
+  }
   CHECK_FALSE(Primitive::Sphere(Vec3(0, 0, 0), nan).ok());
   CHECK_FALSE(Primitive::Sphere(Vec3(2e6, 0, 0), 1).ok());
   CHECK(Primitive::Sphere(Vec3(0, 0, 0), 0).ok());  // zero radius is defined

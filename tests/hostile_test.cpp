@@ -13,6 +13,7 @@
 
 #include "octoguard/io/json.h"
 #include "octoguard/core/monitor.h"
+#include "octoguard/io/picture.h"
 #include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
 #include "octoguard/io/trace.h"
@@ -370,6 +371,97 @@ TEST_CASE("limits: document size, JSON values and primitives per scene are refus
   auto m = Monitor::Create(s);
   REQUIRE_FALSE(m.ok());
   CHECK_THAT(m.error().message, Catch::Contains("more than the 65536 a scene may hold"));
+}
+
+TEST_CASE("pictures: markup is escaped and control characters XML forbids become '?' and a pair naming no shape is not drawn",
+          "[hostile][picture]") {
+  // Found by MC/DC (picture.cpp: the control-character test and the pair
+  // guards were never decided both ways): a picture is built in code here,
+  // as a caller of RenderSvg may, with text the scene reader would refuse.
+  CHECK(XmlEscape("a&b<c>d\"e'f") == "a&amp;b&lt;c&gt;d&quot;e&apos;f");
+  CHECK(XmlEscape(std::string("x\x01y\tz\nw\x1f") + "\x7f") == "x?y\tz\nw?\x7f");  // tab and newline are allowed
+  Picture pic;
+  pic.title = "t\x02itle";
+  pic.shapes.push_back({"one", Primitive::Sphere(Vec3(0, 0, 0), 0.1).value(), PictureShape::Role::kMoving, 0.0});
+  pic.shapes.push_back({"two", Primitive::Sphere(Vec3(1, 0, 0), 0.1).value(), PictureShape::Role::kStatic, 0.0});
+  pic.pairs.push_back({0, 1, 0.8, 0.0, ""});
+  pic.pairs.push_back({-1, 1, 0.5, 0.0, "left out"});
+  pic.pairs.push_back({0, -1, 0.5, 0.0, "left out"});
+  const std::string svg = RenderSvg(pic);
+  CHECK(svg.find("t?itle") != std::string::npos);
+  CHECK(svg.find("one &#8596; two") != std::string::npos);
+  CHECK(svg.find("left out") == std::string::npos);
+  const auto pair_groups = [](const std::string& text) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find("<g class=\"pair\">"); at != std::string::npos; at = text.find("<g class=\"pair\">", at + 1)) ++n;
+    return n;
+  };
+  Picture only_good = pic;
+  only_good.pairs.resize(1);
+  CHECK(pair_groups(svg) > 0);
+  CHECK(pair_groups(svg) == pair_groups(RenderSvg(only_good)));  // one per view, the bad pairs in none
+}
+
+TEST_CASE("JSON: a vector is exactly three numbers: shorter, longer and non-arrays are refused", "[hostile][json]") {
+  // Found by mutation analysis (json.cpp: Vector's `||` made `&&` survived:
+  // [1, 2] would then be read past its end, [1, 2, 3, 4] accepted).
+  const json::Reader reader("v.json");
+  for (const char* text : {"[1, 2]", "[1, 2, 3, 4]", "[]", "5", "{\"x\": 1}", "\"xyz\""}) {
+    INFO(text);
+    auto doc = json::Parse(text);
+    REQUIRE(doc);
+    auto v = reader.Vector("p", doc.value(), -10, 10, "");
+    REQUIRE_FALSE(v);
+    CHECK(v.error().message == "v.json: p (line 1): expected an array of 3 numbers");
+  }
+  auto ok = reader.Vector("p", json::Parse("[1, -2, 3.5]").value(), -10, 10, "");
+  REQUIRE(ok);
+  CHECK(ok.value() == Vec3(1, -2, 3.5));
+}
+
+TEST_CASE("pictures: a box is drawn with its corners where they are", "[hostile][picture]") {
+  // No test looked at where a box's outline lies (mutation analysis found
+  // the corners' code unobserved). A point placed on the box's corner (0.25, 0.25, 0.25) is
+  // drawn at a vertex of the box's outline in the views where that corner
+  // is on the outline (the views along the axes).
+  Picture pic;
+  pic.shapes.push_back({"box", Primitive::Box(Vec3(0, 0, 0), Mat3::Identity(), Vec3::Constant(0.25)).value(),
+                        PictureShape::Role::kStatic, 0.0});
+  pic.shapes.push_back({"corner", Primitive::Sphere(Vec3(0.25, 0.25, 0.25), 0.0).value(), PictureShape::Role::kStatic, 0.0});
+  const std::string svg = RenderSvg(pic);
+  const auto after = [&](std::size_t from, const std::string& key) {
+    const std::size_t at = svg.find(key, from);
+    if (at == std::string::npos) return std::string();
+    const std::size_t b = at + key.size();
+    return svg.substr(b, svg.find('"', b) - b);
+  };
+  int panels = 0, at_vertex = 0;
+  std::size_t box = svg.find("data-name=\"box\""), corner = svg.find("data-name=\"corner\"");
+  while (box != std::string::npos && corner != std::string::npos) {
+    ++panels;
+    const std::string points = " " + after(box, "points=\"") + " ";
+    const std::string centre = after(corner, "cx=\"") + "," + after(corner, "cy=\"");
+    if (points.find(" " + centre + " ") != std::string::npos) ++at_vertex;
+    box = svg.find("data-name=\"box\"", box + 1);
+    corner = svg.find("data-name=\"corner\"", corner + 1);
+  }
+  INFO(svg);
+  CHECK(panels >= 3);
+  CHECK(at_vertex >= 3);
+}
+
+TEST_CASE("JSON: a value built in code has line 0 and a parsed one its 1-based line", "[hostile][json]") {
+  // Found by mutation analysis (json.h: `int line = 0` made 1 survived).
+  const json::Value made;
+  CHECK(made.line == 0);
+  const json::Reader reader("made.json");
+  CHECK(reader.Err("x", made, "what").message == "made.json: x (line 0): what");
+  auto doc = json::Parse("\n\n  {\"a\":\n 5}");
+  REQUIRE(doc);
+  CHECK(doc.value().line == 3);
+  REQUIRE(doc.value().Find("a"));
+  CHECK(doc.value().Find("a")->line == 4);
+  CHECK_THAT(reader.Number("a", *doc.value().Find("a"), 0, 1, "").error().message, Catch::StartsWith("made.json: a (line 4): "));
 }
 
 TEST_CASE("JSON unicode escapes: the surrogate ranges at each boundary, and numbers at the grammar's edges", "[hostile][json]") {

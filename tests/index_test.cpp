@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <iterator>
@@ -1206,6 +1207,35 @@ TEST_CASE("Validate names every broken invariant of the octree: its nodes and th
     std::string earlier = "an earlier message";
     CHECK_FALSE(tree.Validate(&earlier));
     CHECK(earlier == "an earlier message");  // the first message is kept
+  }
+}
+
+TEST_CASE("a move of exactly the guard bound is an incremental update: one beyond it is reported and re-inserted",
+          "[index][guard]") {
+  // Found by mutation analysis (index.cpp: the update's `displacement >
+  // limit` made >= survived): the bound is inclusive, as Octree::Update's
+  // contract (a change of at most the minimum edge) and the speed event are.
+  // At x = 0 the displacement of a sphere moved by b along x is b exactly.
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.origin_m = Vec3(-4, -4, -4);
+  const double b = GuardBound(c);
+  REQUIRE(b > 0);
+  REQUIRE(b < c.min_edge_m);
+  for (const double d : {b, std::nextafter(b, 1.0)}) {
+    INFO("move of " << d << " m, bound " << b << " m");
+    auto ix = Index::Create(c).value();
+    const PrimId s = ix.Add(Sph(0, 0.1, 0.1, 0.05), Mobility::kMoving).value();
+    REQUIRE(ix.Add(Sph(0.3, 0.1, 0.1, 0.05), Mobility::kStatic).ok());  // a leaf-mate: the tree is split
+    Move m{s, Sph(0, 0.1, 0.1, 0.05)};
+    (void)ix.Step({&m, 1});
+    m.shape = Sph(d, 0.1, 0.1, 0.05);
+    const auto r = ix.Step({&m, 1});
+    int speed_events = 0;
+    for (const auto& e : r.events) speed_events += e.kind == EventKind::kSpeedBound;
+    const bool beyond = d > b;
+    CHECK(speed_events == (beyond ? 1 : 0));
+    CHECK(r.counters.reinsertions == (beyond ? 1u : 0u));
+    CHECK(ix.Validate());
   }
 }
 

@@ -353,6 +353,38 @@ TEST_CASE("M2: task 3's report stream has a pinned golden hash", "[monitor][pape
   CHECK(hash.value() == 0x3cab858b210e2135ULL);
 }
 
+TEST_CASE("M3: an object moved out of the workspace cube is reported: its primitive and the cube's edge and no other value",
+          "[monitor][faults]") {
+  // Found by mutation analysis (monitor.cpp: a 0 of the outside-workspace
+  // event made 1 survived): no test read the event's fields.
+  auto m = Monitor::Create(Parse(kTwoLink)).value();
+  const auto names = m.PrimitiveNames();
+  const int crate = static_cast<int>(std::find(names.begin(), names.end(), "crate") - names.begin());
+  std::vector<double> q{0.0, 0.0};
+  (void)m.Step(q);
+  // The crate's half extent is 0.1 m: at x = 3.95 it pokes 5 cm out of the cube [-4, 4]^3.
+  const ObjectPose out{0, PoseFromXyzRpy(Vec3(3.95, 1.0, 0.5), Vec3::Zero())};
+  const CycleReport r = m.Step(q, {&out, 1});
+  int found = 0;
+  for (const MonitorEvent& e : r.events) {
+    if (e.kind != MonitorEventKind::kOutsideWorkspace) continue;
+    ++found;
+    CHECK(e.a == crate);
+    CHECK(e.b == -1);
+    CHECK(e.joint == -1);
+    CHECK(e.distance_m == 0.0);
+    CHECK(e.clearance_m == 0.0);
+    CHECK(e.value == 0.0);
+    CHECK(e.bound == 8.0);
+    CHECK(std::string(e.detail) == "left the workspace cube");
+    CHECK(std::string(e.unit) == "m");
+  }
+  CHECK(found == 1);
+  // Back well inside (its extended shape too): no such event.
+  const ObjectPose in{0, PoseFromXyzRpy(Vec3(3.0, 1.0, 0.5), Vec3::Zero())};
+  CHECK_FALSE(m.Step(q, {&in, 1}).Any(MonitorEventKind::kOutsideWorkspace));
+}
+
 TEST_CASE("a movable object moved by the input is tracked and warned about", "[monitor]") {
   // "If somebody walks into the robot's work area and moves a box, its new
   // position must be made available" (paper, Section VI).

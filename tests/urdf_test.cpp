@@ -308,6 +308,18 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
            "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b/c\"/><axis xyz=\"0 0 1\"/>"
            "<limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>\n</robot>\n",
        "slash_link.urdf:4: link \"b/c\": a name here may not contain '/'"},
+      // Each half of <parent link=...> and <child link=...> missing alone (found by
+      // mutation analysis: an `||` of the test made `&&` survived).
+      {"no_parent.urdf", head + links + "<joint name=\"j\" type=\"fixed\"><child link=\"b\"/></joint>\n</robot>\n",
+       "no_parent.urdf:5: joint \"j\" needs <parent link=...> and <child link=...>"},
+      {"parent_without_link.urdf",
+       head + links + "<joint name=\"j\" type=\"fixed\"><parent/><child link=\"b\"/></joint>\n</robot>\n",
+       "parent_without_link.urdf:5: joint \"j\" needs <parent link=...> and <child link=...>"},
+      {"no_child.urdf", head + links + "<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/></joint>\n</robot>\n",
+       "no_child.urdf:5: joint \"j\" needs <parent link=...> and <child link=...>"},
+      {"child_without_link.urdf",
+       head + links + "<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child/></joint>\n</robot>\n",
+       "child_without_link.urdf:5: joint \"j\" needs <parent link=...> and <child link=...>"},
       {"no_velocity.urdf",
        head + links +
            "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"1\" "
@@ -385,6 +397,11 @@ TEST_CASE("URDF: Drake's <capsule>, mimic joints, continuous joints and fixed-jo
   CHECK((prims[2].shape_L.a - Vec3(0, 0, 0.5)).norm() < 1e-15);
   CHECK(prims[0].shape_L.kind == CoreKind::kSegment);
   CHECK((prims[0].shape_L.b - prims[0].shape_L.a).norm() == Approx(0.4));
+  // At its <origin> (0.25 m up), along z: ends at z = 0.05 and 0.45 (found by
+  // mutation analysis: the capsule's origin dropped survived).
+  CHECK(prims[0].shape_L.radius == 0.05);
+  CHECK((prims[0].shape_L.a - Vec3(0, 0, 0.05)).norm() < 1e-15);
+  CHECK((prims[0].shape_L.b - Vec3(0, 0, 0.45)).norm() < 1e-15);
   // The cylinder (length 0.1, radius 0.04, about the link's z axis) is the
   // capsule of its axis, radius and core length: ends at z = -0.05 and +0.05.
   CHECK(prims[1].shape_L.kind == CoreKind::kSegment);
@@ -515,4 +532,12 @@ TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive
   CHECK(urdf_detail::Slack(fb.shape, box, tri) < 1e-6);
   const Primitive around = Primitive::Sphere(c, Vec3(0.1, 0.2, 0.3).norm()).value();
   CHECK(urdf_detail::Slack(around, box, tri) > 0.1);
+  // The slack of a sphere around points on its own surface is the gap
+  // between those points, a few centimetres here; the sphere's surface
+  // samples (a Fibonacci lattice) must lie on it. Found by mutation analysis
+  // (mesh.cpp: the lattice's rr * cos made rr / cos survived).
+  const Primitive own = Primitive::Sphere(c, 0.25).value();
+  const double gap = urdf_detail::Slack(own, ball, {});
+  CHECK(gap > 0);
+  CHECK(gap < 0.05);
 }

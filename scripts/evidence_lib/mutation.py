@@ -5,8 +5,9 @@ lists mutants by operator, each a one-token change at a file, line and
 column, builds each in a copy of the tree (build/mutation/tree; the work
 tree is never touched), and runs the kill suite: ctest's unit, property,
 fuzz-replay and cli tests, stopping at the first failure. A mutant is
-killed when a test fails (or times out), survived when all pass, stillborn
-when it does not compile, equivalent when docs/mutation-equivalent.toml
+killed when a test fails (the suite is stopped there), timed out when the
+suite runs past its cap (three times the unmutated suite, at least 90 s),
+survived when all pass, stillborn when it does not compile, equivalent when docs/mutation-equivalent.toml
 argues it so (those are not run).
 
 Operators: comparisons (< <= > >= == !=), boolean connectives (&& ||),
@@ -17,6 +18,7 @@ import hashlib
 import os
 import random
 import re
+import select
 import shutil
 import subprocess
 import time
@@ -203,10 +205,21 @@ def prepare(log):
         p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *SUITE_TARGETS], stdout=f, stderr=subprocess.STDOUT)
         if p.returncode != 0:
             raise RuntimeError("the unmutated copy does not build (%s)" % log)
+        t0 = time.time()
         p = subprocess.run(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=f, stderr=subprocess.STDOUT)
         if p.returncode != 0:
             raise RuntimeError("the kill suite fails on the unmutated core (%s): no mutant could be judged" % log)
-    return bdir
+        baseline = time.time() - t0
+    return bdir, baseline
+
+
+def test_cap(baseline):
+    """The most a mutant's kill suite may take: a mutant that makes the suite
+    run this long (a loop that no longer ends, work gone quadratic) is
+    stopped and counted as timed out. Three times the unmutated suite, and
+    at least 90 s: well beyond the machine's noise, far below the tests' own
+    TIMEOUT properties (120-300 s), which would otherwise be waited out."""
+    return max(90.0, 3.0 * baseline)
 
 
 def apply(m, text):
@@ -219,38 +232,83 @@ def apply(m, text):
     return "\n".join(lines)
 
 
-def run_one(m, bdir, logdir, timeout=900):
+FAILED_LINE = re.compile(r"\d+/\d+ Test\s+#\d+: (.+?) \.{3,}.*?(Failed|Exception|Timeout|aborted|SEGFAULT|Not Run)")
+
+
+def kill_suite(bdir, lf, cap):
+    """Runs the kill suite and stops it at the first failing test: ctest's
+    --stop-on-failure waits for the tests still running (a mutant that hangs
+    two tests would cost both their TIMEOUTs), so the output is read line by
+    line and the whole process group is ended at the first failure. Returns
+    (status, the failing test's name)."""
+    p = subprocess.Popen(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         start_new_session=True)
+    deadline = time.time() + cap
+    killer, status = "", None
+    fd = p.stdout.fileno()
+    buf = b""
+    ended = False
+    try:
+        while status is None:
+            left = deadline - time.time()
+            if left <= 0:
+                status = "timeout"
+                break
+            ready, _, _ = select.select([fd], [], [], min(left, 1.0))
+            if not ready:
+                continue
+            chunk = os.read(fd, 65536)
+            if not chunk:  # the suite ended by itself
+                ended = True
+                break
+            lf.write(chunk.decode("utf-8", "replace"))
+            buf += chunk
+            *lines, buf = buf.split(b"\n")
+            for line in lines:
+                mt = FAILED_LINE.search(line.decode("utf-8", "replace"))
+                if mt:
+                    killer, status = mt.group(1).strip(), "killed"
+                    break
+    finally:
+        if not ended:
+            try:
+                os.killpg(p.pid, 9)
+            except ProcessLookupError:
+                pass
+        p.wait()
+        p.stdout.close()
+    if status is None:
+        status = "killed" if p.returncode != 0 else "survived"
+    if status == "timeout":
+        lf.write("\nmutation: the kill suite ran past its cap of %.0f s and was stopped\n" % cap)
+    return status, killer
+
+
+def run_one(m, bdir, logdir, cap=90.0, build_timeout=900):
     path = os.path.join(TREE, m["file"])
     with open(path, encoding="utf-8") as f:
         orig = f.read()
     t0 = time.time()
     log = os.path.join(logdir, re.sub(r"[^\w.-]", "_", m["id"]) + ".log")
+    killer = ""
     try:
         with open(path, "w", encoding="utf-8") as f:
             f.write(apply(m, orig))
         with open(log, "w") as lf:
-            p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *SUITE_TARGETS], stdout=lf,
-                               stderr=subprocess.STDOUT, timeout=timeout)
-            if p.returncode != 0:
+            try:
+                p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *SUITE_TARGETS], stdout=lf,
+                                   stderr=subprocess.STDOUT, timeout=build_timeout)
+                built = p.returncode == 0
+            except subprocess.TimeoutExpired:
+                built = False
+            if not built:
                 status = "stillborn"
             else:
-                try:
-                    p = subprocess.run(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=lf, stderr=subprocess.STDOUT,
-                                       timeout=timeout)
-                    status = "killed" if p.returncode != 0 else "survived"
-                except subprocess.TimeoutExpired:
-                    status = "timeout"
+                lf.flush()
+                status, killer = kill_suite(bdir, lf, cap)
     finally:
         with open(path, "w", encoding="utf-8") as f:
             f.write(orig)
-    killer = ""
-    if status == "killed":
-        with open(log, errors="replace") as lf:
-            for line in lf:
-                mt = re.search(r"\d+/\d+ Test\s+#\d+: (.+?) \.{3,}.*?(Failed|Exception|Timeout|aborted|SEGFAULT)", line)
-                if mt:
-                    killer = mt.group(1).strip()
-                    break
     return dict(m, status=status, seconds=round(time.time() - t0, 1), killed_by=killer,
                 log=os.path.relpath(log, os.path.dirname(logdir)))
 

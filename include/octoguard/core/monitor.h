@@ -4,7 +4,9 @@
 // violation and input fault.
 //
 // Contracts:
-//   M1  Step is noexcept and allocates nothing (after Create).
+//   M1  Step is noexcept and allocates nothing (after Create), even in the
+//       cycle with the most events (every pair imminent, every primitive too
+//       fast and outside the cube), given at most one ObjectPose per object.
 //   M2  Deterministic: identical inputs give identical reports, byte for byte.
 //   M3  An input fault (NaN, a joint beyond its limits, a time step far from
 //       the cycle) is reported as loudly as a collision and never corrupts the

@@ -32,6 +32,8 @@ struct Value {
   // incomplete type is allowed since C++17.)
   std::vector<std::string> keys;
   std::vector<Value> values;
+  /// The 1-based line of the value in the parsed document; 0 for a value
+  /// built in code (its errors then say "(line 0)").
   int line = 0;
 
   [[nodiscard]] const Value* Find(std::string_view key) const;

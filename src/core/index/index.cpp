@@ -271,7 +271,11 @@ Result<Index> Index::Create(const IndexConfig& c) {
   impl->pairs.reserve(c.reserve_pairs);
   impl->prev_pairs.reserve(c.reserve_pairs);
   impl->merged.reserve(c.reserve_pairs);
-  impl->events.reserve(c.reserve_primitives + 16);
+  // A step's events: per primitive at most three (a bad move alone; or a
+  // speed-bound and an outside-workspace event; and a budget event), and one
+  // for the node budget. Reserved so that even the worst step does not
+  // allocate (unit:M1 "the cycle with the most events...").
+  impl->events.reserve(3 * static_cast<std::size_t>(c.reserve_primitives) + 16);
   impl->movers.reserve(c.reserve_primitives);
   impl->table.overflowed.reserve(static_cast<std::size_t>(c.reserve_primitives));
   impl->tree.Init(&impl->table, c.origin_m, c.root_edge_m, impl->max_depth, c.split_threshold,

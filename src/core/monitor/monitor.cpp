@@ -274,7 +274,11 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   for (std::size_t o = 0; o < s->objects.size(); ++o)
     if (s->objects[o].movable) s->movable_objects.push_back(static_cast<int>(o));
   s->moves.reserve(s->prims.size());
-  s->events.reserve(static_cast<std::size_t>(ic.reserve_pairs) + 2 * s->prims.size() + njoints + 16);
+  // The worst cycle's events (unit:M1 "the cycle with the most events..."):
+  // every possible pair; per primitive a speed-bound, an outside-workspace
+  // and a budget event; a fault per joint and per object pose (one pose per
+  // object: more poses than objects may allocate); a few for the time stamp.
+  s->events.reserve(static_cast<std::size_t>(ic.reserve_pairs) + 3 * s->prims.size() + njoints + s->objects.size() + 16);
   s->speed_flag.assign(s->prims.size(), ~std::uint64_t{0});
   Monitor m(std::move(s));
   for (const Attachment& a : scene.attachments) {
