@@ -16,6 +16,7 @@
 #include "octoguard/io/picture.h"
 #include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
+#include "octoguard/io/waypoints.h"
 #include "octoguard/io/trace.h"
 
 using namespace octoguard;
@@ -400,6 +401,14 @@ TEST_CASE("pictures: markup is escaped and control characters XML forbids become
   only_good.pairs.resize(1);
   CHECK(pair_groups(svg) > 0);
   CHECK(pair_groups(svg) == pair_groups(RenderSvg(only_good)));  // one per view, the bad pairs in none
+  // A monitor's picture shows the pair asked for only when both are named.
+  const Scene scene = MustParse(ArmScene(
+      0.002, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
+  Monitor m = Monitor::Create(scene).value();
+  (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
+  CHECK(PictureOfMonitor(m, scene, nullptr, true, 0, 3).pairs.size() == 1);
+  CHECK(PictureOfMonitor(m, scene, nullptr, true, 0, -1).pairs.empty());
+  CHECK(PictureOfMonitor(m, scene, nullptr, true, -1, 3).pairs.empty());
 }
 
 TEST_CASE("JSON: a vector is exactly three numbers: shorter, longer and non-arrays are refused", "[hostile][json]") {
@@ -448,6 +457,47 @@ TEST_CASE("pictures: a box is drawn with its corners where they are", "[hostile]
   INFO(svg);
   CHECK(panels >= 3);
   CHECK(at_vertex >= 3);
+}
+
+TEST_CASE("report text: lines are escaped and a value without a unit has no trailing space", "[hostile][output]") {
+  // Found by MC/DC (report.cpp: DEL and a unit absent or empty were never
+  // decided on their own).
+  CHECK(EscapeLine("a\\b\nc\rd\te\x01" "f\x7f" "g") == "a\\\\b\\nc\\rd\\te\\x01f\\x7fg");
+  Monitor m = Monitor::Create(MustParse(ArmScene(0.002, 2, ""))).value();
+  const std::vector<double> two = {0.0, 0.0};  // the arm has three joints
+  const CycleReport r = m.Step(two);
+  REQUIRE(r.events.size() == 1);
+  MonitorEvent e = r.events[0];
+  REQUIRE(e.kind == MonitorEventKind::kInputFault);
+  REQUIRE(std::string(e.unit).empty());
+  const std::string text = FormatEventText(m, r.cycle, e);
+  CHECK_THAT(text, Catch::EndsWith("wrong number of joint positions (2)"));
+  e.unit = nullptr;  // built in code: no unit at all
+  CHECK(FormatEventText(m, r.cycle, e) == text);
+  e.unit = "rad";
+  CHECK_THAT(FormatEventText(m, r.cycle, e), Catch::EndsWith("wrong number of joint positions (2 rad)"));
+}
+
+TEST_CASE("waypoints: blank lines of spaces and tabs and carriage returns and comments are skipped", "[hostile][waypoints]") {
+  // Found by mutation analysis (waypoints.cpp: the blank-line test's `||`
+  // made `&&` survived: a line holding only a tab, or the CR of a CRLF
+  // blank line, would have been read as a waypoint).
+  const Scene scene = MustParse(ArmScene(0.002, 2, ""));
+  const auto rows = [&](const std::string& text, std::vector<std::vector<double>>* out) {
+    LineSource in = LineSource::OfText(text, "w.csv");
+    return InterpolateWaypoints(scene, in, "w.csv", 0, [&](double, const std::vector<double>& q) { out->push_back(q); });
+  };
+  const std::string head = "arm/j1,arm/j2,arm/j3,hold_s\n";
+  std::vector<std::vector<double>> clean, noisy;
+  auto a = rows(head + "0,0,0,0\n0.1,0,0,0\n", &clean);
+  INFO((a ? std::string() : a.error().message));
+  REQUIRE(a);
+  auto b = rows(head + "0,0,0,0\n\t\n\r\n \t\r\n# a comment\n\n0.1,0,0,0\n", &noisy);
+  INFO((b ? std::string() : b.error().message));
+  REQUIRE(b);
+  CHECK(b.value().waypoints == 2);
+  CHECK(noisy == clean);
+  CHECK(clean.size() > 2);  // interpolated between the two
 }
 
 TEST_CASE("JSON: a value built in code has line 0 and a parsed one its 1-based line", "[hostile][json]") {
