@@ -241,6 +241,14 @@ struct SceneResult {
   std::map<std::string, Agreement> agreement;  // peer -> agreement
 };
 
+// Imminent pairs per cycle, as the peers' comparison counted them (any
+// peer: they agree pair for pair, or the last section says where not).
+double PairsPerCycle(const SceneResult& r) {
+  double ppc = 0;
+  for (const auto& [peer, ag] : r.agreement) ppc = ag.cycles ? static_cast<double>(ag.pairs) / static_cast<double>(ag.cycles) : 0.0;
+  return ppc;
+}
+
 struct Method {
   std::string name;
   bool is_peer;
@@ -712,11 +720,9 @@ int main(int argc, char** argv) {
           crowded[ToString(pl)][n] = RunScene(sc, {motion}, sub, false);
         }
         SceneResult& r = crowded[ToString(pl)][n];
-        long pairs = 0;
-        for (const auto& [peer, ag] : r.agreement) pairs = ag.pairs;
         Out("| %s | %d |", ToString(pl), n);
         for (const Method& m : ms) Out(" %.2f |", r.mean_us[m.name]);
-        Out(" %.1f | %.2f | %.2f |\n", static_cast<double>(pairs) / crowded_cycles, r.mean_us["FCL"] / r.mean_us["octree"],
+        Out(" %.1f | %.2f | %.2f |\n", PairsPerCycle(r), r.mean_us["FCL"] / r.mean_us["octree"],
             r.mean_us["Bullet"] / r.mean_us["octree"]);
         DataRow(f, n, ms, r);
         agreement += AgreementRows(std::string("crowded, ") + ToString(pl) + ", " + std::to_string(n) + " statics", r);
@@ -1103,9 +1109,7 @@ int main(int argc, char** argv) {
         if (r.worst_steady_us.count(m)) std::snprintf(v, sizeof v, "%.2f", r.worst_steady_us[m]);
         return std::string(v);
       };
-      double ppc = 0;
-      for (const auto& [peer, ag] : r.agreement) ppc = ag.cycles ? static_cast<double>(ag.pairs) / static_cast<double>(ag.cycles) : 0.0;
-      std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %.2f | %.1f | %s | %s | %s |\n", name.c_str(), ppc,
+      std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %.2f | %.1f | %s | %s | %s |\n", name.c_str(), PairsPerCycle(r),
                     r.mean_us["octree"], r.worst_steady_us["octree"], r.worst_steady_us["octree"] / r.mean_us["octree"], w("naive").c_str(),
                     w("FCL").c_str(), w("Bullet").c_str());
       t += buf;
