@@ -36,7 +36,7 @@ STAGES = ("tests", "properties", "fuzz", "proofs", "coverage", "mcdc", "mutation
 PROFILES = {
     "quick": {"campaign_minutes": 1.0, "campaign_batch": 100, "fuzz_seconds": 15, "fuzz_seed_inputs": 64, "mutants": 8, "mutation_minutes": 6,
               "bench_reps": 1, "bench_quick": True},
-    "full": {"campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
+    "full": {"gcovr": True, "campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
              "bench_reps": 9, "bench_quick": False},
 }
 
@@ -148,7 +148,10 @@ def run_stages(a, out):
             continue
         if name in ("coverage", "mcdc"):
             cov = ev.setdefault("coverage", {"goals": html.GOALS})
-            cov["gcovr" if name == "coverage" else "mcdc"] = res
+            if name == "coverage":
+                cov.update(res)  # "source" (llvm-cov), and "gcovr" in the full profile
+            else:
+                cov["mcdc"] = res
         else:
             ev[name] = res
     ev["_commands"] = r.commands

@@ -89,10 +89,14 @@ def timing_svg(tables):
 
 def coverage_goals(cov):
     out = []
+    src = cov.get("source")
+    if src:
+        out.append({"name": "line (llvm-cov 19, source-based)", **src["line"], "goal": GOALS["line"]})
+        out.append({"name": "branch: each outcome of each source condition (llvm-cov 19)", **src["branch"], "goal": GOALS["branch"]})
     g = cov.get("gcovr")
     if g:
-        out.append({"name": "line (gcovr)", **g["line"], "goal": GOALS["line"]})
-        out.append({"name": "branch (gcovr)", **g["branch"], "goal": GOALS["branch"]})
+        out.append({"name": "line (g++ --coverage, gcovr)", **g["line"], "goal": GOALS["line"]})
+        out.append({"name": "branch: g++'s object-code edges (gcovr)", **g["branch"], "goal": GOALS["branch"]})
     m = cov.get("mcdc")
     if m:
         d = m["decisions"]
@@ -107,7 +111,7 @@ def coverage_goals(cov):
 def coverage_rows(cov):
     mc = {f["file"]: f for f in cov.get("mcdc", {}).get("files", [])}
     rows = []
-    for f in cov.get("gcovr", {}).get("files", []):
+    for f in (cov.get("source") or cov.get("gcovr") or {}).get("files", []):
         m = mc.get(f["file"])
         pct = lambda a, b: 100.0 * a / b if b else 100.0
         rows.append(dict(f, line_pct=pct(f["lines_covered"], f["lines"]), branch_pct=pct(f["branches_covered"], f["branches"]),

@@ -2,6 +2,7 @@
 its artefacts into the bundle and returns its part of evidence.json. A stage
 that cannot run (a missing tool, a build that fails, a crash) raises
 StageError: the stage is recorded as an error and the verdict fails."""
+import concurrent.futures
 import glob
 import json
 import os
@@ -141,7 +142,7 @@ def tool_versions():
 def build_flags():
     """Compilers and flags of every build tree the bundle used."""
     out = {}
-    for tree in ("release", "coverage", "mcdc", "fuzz"):
+    for tree in ("release", "coverage", "fuzz"):
         cache = os.path.join(ROOT, "build", tree, "CMakeCache.txt")
         if not os.path.exists(cache):
             continue
@@ -323,8 +324,12 @@ def stage_fuzz(r, prof, seed):
     build(r, "fuzz", ["octoguard_fuzz_%s" % t for t in FUZZ_TARGETS], "build-fuzz.log")
     fdir = os.path.join(r.out, "fuzz")
     os.makedirs(fdir, exist_ok=True)
-    targets = {}
-    for t in FUZZ_TARGETS:
+    # One campaign per core at a time: each libFuzzer process is single-threaded
+    # and runs for a fixed time, so two cores halve the stage's wall time
+    # without changing any campaign's budget.
+    jobs = max(1, min(prof.get("fuzz_jobs") or (os.cpu_count() or 1), len(FUZZ_TARGETS)))
+
+    def campaign(t):
         work = os.path.join(ROOT, "build", "evidence-fuzz", "%s-%d" % (t, seed))
         shutil.rmtree(work, ignore_errors=True)
         os.makedirs(work)
@@ -359,8 +364,11 @@ def stage_fuzz(r, prof, seed):
             res["status"], res["message"] = "error", "libFuzzer exited %s with %d executions" % (rc, res["executions"])
         else:
             res["status"], res["message"] = "pass", ""
-        targets[t] = res
-    return {"targets": targets}
+        return res
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+        results = list(pool.map(campaign, FUZZ_TARGETS))
+    return {"targets": dict(zip(FUZZ_TARGETS, results)), "parallel_campaigns": jobs}
 
 
 # --- stage: proof obligations ------------------------------------------------
@@ -412,21 +420,167 @@ SUITE_TARGETS = mutation.SUITE_TARGETS
 COVERAGE_CTEST = ["-L", "unit|fuzz|property|cli|urdf|picture", "-E", "streaming-memory|reproduce"]
 
 
+def instrumented_run(r):
+    """The clang 19 tree of the mcdc preset (source-based coverage with MC/DC
+    of the core), one run of the tests in it, and the merged profile. The
+    coverage stage (line and branch) and the mcdc stage read this one run:
+    whichever of them runs first builds and runs it."""
+    if getattr(r, "_instrumented", None):
+        return r._instrumented
+    need("clang++-19")
+    need("llvm-cov-19")
+    prof_tool = need("llvm-profdata-19")
+    bdir = os.path.join(ROOT, "build", "mcdc")
+    raw = os.path.join(bdir, "profraw")
+    shutil.rmtree(raw, ignore_errors=True)
+    os.makedirs(raw)
+    build(r, "mcdc", SUITE_TARGETS)
+    env = dict(os.environ, LLVM_PROFILE_FILE=os.path.join(raw, "%p-%m.profraw"))
+    r.run(["ctest", "--test-dir", bdir, "-j2", "--timeout", "900", *COVERAGE_CTEST], "ctest-mcdc.log", env=env, check=False)
+    data = os.path.join(bdir, "merged.profdata")
+    raws = glob.glob(os.path.join(raw, "*.profraw"))
+    if not raws:
+        raise StageError("the instrumented tests wrote no profile")
+    # A process a test kills on purpose (a memory limit, a closed pipe) leaves
+    # a truncated profile: merged without it, and counted in the result.
+    r.run([prof_tool, "merge", "-sparse", "--failure-mode=all", "-o", data, *raws], "profdata.log")
+    unreadable = r.log_text("profdata.log").count("invalid instrumentation profile")
+    objs = []
+    for exe in ("tests/octoguard_unit_tests", "tests/octoguard_alloc_tests", "properties/octoguard_properties",
+                "src/cli/octoguard", *("fuzz/octoguard_fuzz_%s_replay" % t for t in FUZZ_TARGETS if t != "case_file")):
+        p = os.path.join(bdir, exe)
+        if os.path.exists(p):
+            objs.append(p)
+    if not objs:
+        raise StageError("the mcdc build made none of the instrumented executables")
+    objargs = [objs[0]] + [a for o in objs[1:] for a in ("-object", o)]
+    r._instrumented = {"data": data, "objargs": objargs, "profiles": len(raws), "unreadable": unreadable}
+    return r._instrumented
+
+
+def llvm_export(r, run, fmt, name):
+    """llvm-cov-19 export FMT of the instrumented run, the core only, into
+    coverage/NAME. Returns the file's path."""
+    cov = need("llvm-cov-19")
+    cdir = os.path.join(r.out, "coverage")
+    os.makedirs(cdir, exist_ok=True)
+    path = os.path.join(cdir, name)
+    t0 = time.time()
+    with open(path, "w") as f:
+        p = subprocess.run([cov, "export", fmt, "-instr-profile", run["data"], *run["objargs"], *core_ignore()],
+                           stdout=f, stderr=subprocess.PIPE, text=True)
+    r.commands.append({"cmd": "llvm-cov-19 export %s -instr-profile merged.profdata <the instrumented executables>"
+                       " -ignore-filename-regex <all but the core>" % fmt, "exit": p.returncode,
+                       "seconds": round(time.time() - t0, 2)})
+    if p.returncode != 0:
+        raise StageError("llvm-cov export %s failed: %s" % (fmt, p.stderr.strip()[:300]))
+    return path
+
+
+def llvm_summary(r, run):
+    """llvm-cov-19 export -summary-only of the instrumented run (once per
+    bundle): per file of the core, lines, branches and MC/DC conditions."""
+    if "summary" in run:
+        return run["summary"]
+    summ = llvm_export(r, run, "-summary-only", "llvm-cov-summary.json")
+    with open(summ) as f:
+        run["summary"] = json.load(f)
+    return run["summary"]
+
+
+def core_ignore():
+    return ["-ignore-filename-regex", r"^(?!%s/(src/core|src/io|include/octoguard)/)" % re.escape(ROOT)]
+
+
+def parse_lcov(text):
+    """llvm-cov export -format=lcov: per source file, the lines (DA) and the
+    branch outcomes (BRDA) with their counts."""
+    files, cur = [], None
+    for line in text.splitlines():
+        if line.startswith("SF:"):
+            cur = {"file": os.path.relpath(line[3:], ROOT), "lines": {}, "branches": []}
+            files.append(cur)
+        elif cur is None:
+            continue
+        elif line.startswith("DA:"):
+            ln, cnt = line[3:].split(",")[:2]
+            cur["lines"][int(ln)] = max(int(cnt), cur["lines"].get(int(ln), 0))  # a line of several instantiations
+        elif line.startswith("BRDA:"):
+            ln, block, br, taken = line[5:].split(",")
+            cur["branches"].append((int(ln), "%s.%s" % (block, br), 0 if taken == "-" else int(taken)))
+        elif line == "end_of_record":
+            cur = None
+    return files
+
+
 def stage_coverage(r, prof):
+    """Line and branch coverage of the core. Always: clang 19's source-based
+    coverage (llvm-cov-19, of the same run the mcdc stage reads): a branch is
+    each outcome, true and false, of each condition in the source. The full
+    profile adds g++ --coverage read by gcovr, whose branches are g++'s
+    object-code edges."""
+    cov = need("llvm-cov-19")
+    run = instrumented_run(r)
+    cdir = os.path.join(r.out, "coverage")
+    lcov = llvm_export(r, run, "-format=lcov", "llvm-cov.lcov")
+    with open(lcov, encoding="utf-8") as f:
+        parsed = parse_lcov(f.read())
+    if not parsed:
+        raise StageError("llvm-cov exported no source file of the core")
+    # The figures are llvm-cov's own (its summary merges the instantiations
+    # of a template); the lcov export gives the uncovered lines and branches.
+    files = []
+    tl = tlc = tb = tbc = 0
+    for fs in llvm_summary(r, run)["data"][0]["files"]:
+        sm = fs["summary"]
+        files.append({"file": os.path.relpath(fs["filename"], ROOT), "lines": sm["lines"]["count"],
+                      "lines_covered": sm["lines"]["covered"], "branches": sm["branches"]["count"],
+                      "branches_covered": sm["branches"]["covered"]})
+        tl, tlc = tl + sm["lines"]["count"], tlc + sm["lines"]["covered"]
+        tb, tbc = tb + sm["branches"]["count"], tbc + sm["branches"]["covered"]
+    files.sort(key=lambda f: f["file"])
+    uncovered = []
+    for fd in sorted(parsed, key=lambda x: x["file"]):
+        for ln in sorted(fd["lines"]):
+            if fd["lines"][ln] == 0:
+                uncovered.append({"file": fd["file"], "line": ln, "kind": "line"})
+        by_line = {}
+        for ln, _, taken in fd["branches"]:
+            by_line.setdefault(ln, []).append(taken)
+        for ln in sorted(by_line):
+            nt = sum(1 for t in by_line[ln] if t == 0)
+            if nt and fd["lines"].get(ln, 0) > 0:
+                uncovered.append({"file": fd["file"], "line": ln, "kind": "branch", "not_taken": nt, "of": len(by_line[ln])})
+    with open(os.path.join(cdir, "uncovered-lines-and-branches.json"), "w") as f:
+        json.dump(uncovered, f, indent=0)
+    def ratio(c, t):
+        return {"total": t, "covered": c, "percent": round(100.0 * c / t, 2) if t else 100.0}
+    out = {"source": {"tool": version([cov, "--version"]), "measure": "clang 19 source-based coverage: a line is covered when"
+                      " it ran; a branch is one outcome (true or false) of one condition of the source",
+                      "line": ratio(tlc, tl), "branch": ratio(tbc, tb), "files": files,
+                      "lcov": "coverage/llvm-cov.lcov", "uncovered": "coverage/uncovered-lines-and-branches.json",
+                      "tests_run": " ".join(COVERAGE_CTEST)}}
+    if prof.get("gcovr"):
+        out["gcovr"] = gcovr_coverage(r, cdir)
+    return out
+
+
+def gcovr_coverage(r, cdir):
+    """The full profile's second measure: g++ --coverage of the core, read by
+    gcovr; its branches are the edges g++ emits, inlined Result<T> paths
+    included."""
     need("gcovr")
     bdir = os.path.join(ROOT, "build", "coverage")
     for g in glob.glob(os.path.join(bdir, "**", "*.gcda"), recursive=True):
         os.remove(g)
     build(r, "coverage", SUITE_TARGETS)
     r.run(["ctest", "--test-dir", bdir, "-j2", "--timeout", "900", *COVERAGE_CTEST], "ctest-coverage.log", check=False)
-    cdir = os.path.join(r.out, "coverage")
-    os.makedirs(cdir, exist_ok=True)
     detail = os.path.join(cdir, "gcovr.json")
     summary = os.path.join(cdir, "gcovr-summary.json")
     filt = []
     for f in CORE_FILTERS:
         filt += ["--filter", os.path.join(ROOT, f)]
-    r.run(["gcovr", "--root", ROOT, *filt, "--exclude-unreachable-branches", "--exclude-throw-branches",
+    r.run(["gcovr", "-j", "2", "--root", ROOT, *filt, "--exclude-unreachable-branches", "--exclude-throw-branches",
            "--json", detail, "--json-summary", summary, "--print-summary", bdir], "gcovr.log")
     with open(summary, encoding="utf-8") as f:
         s = json.load(f)
@@ -449,11 +603,12 @@ def stage_coverage(r, prof):
                 if nb:
                     uncovered.append({"file": fd["file"], "line": ln["line_number"], "kind": "branch",
                                       "not_taken": len(nb), "of": len(ln["branches"])})
-    with open(os.path.join(cdir, "uncovered-lines-and-branches.json"), "w") as f:
+    with open(os.path.join(cdir, "gcovr-uncovered-lines-and-branches.json"), "w") as f:
         json.dump(uncovered, f, indent=0)
-    return {"tool": version(["gcovr", "--version"]), "line": {"total": s["line_total"], "covered": s["line_covered"],
+    return {"tool": version(["gcovr", "--version"]), "compiler": version(["g++", "--version"]),
+            "measure": "g++ --coverage read by gcovr: a branch is an object-code edge g++ emits", "line": {"total": s["line_total"], "covered": s["line_covered"],
             "percent": s["line_percent"]}, "branch": {"total": s["branch_total"], "covered": s["branch_covered"],
-            "percent": s["branch_percent"]}, "files": files, "uncovered": "coverage/uncovered-lines-and-branches.json",
+            "percent": s["branch_percent"]}, "files": files, "uncovered": "coverage/gcovr-uncovered-lines-and-branches.json",
             "tests_run": " ".join(COVERAGE_CTEST)}
 
 
@@ -495,41 +650,12 @@ def parse_mcdc_show(text):
 
 
 def stage_mcdc(r, prof):
-    need("clang++-19")
     cov = need("llvm-cov-19")
-    prof_tool = need("llvm-profdata-19")
-    bdir = os.path.join(ROOT, "build", "mcdc")
-    raw = os.path.join(bdir, "profraw")
-    shutil.rmtree(raw, ignore_errors=True)
-    os.makedirs(raw)
-    build(r, "mcdc", SUITE_TARGETS)
-    env = dict(os.environ, LLVM_PROFILE_FILE=os.path.join(raw, "%p-%m.profraw"))
-    r.run(["ctest", "--test-dir", bdir, "-j2", "--timeout", "900", *COVERAGE_CTEST], "ctest-mcdc.log", env=env, check=False)
-    data = os.path.join(bdir, "merged.profdata")
-    raws = glob.glob(os.path.join(raw, "*.profraw"))
-    if not raws:
-        raise StageError("the instrumented tests wrote no profile")
-    # A process a test kills on purpose (a memory limit, a closed pipe) leaves
-    # a truncated profile: merged without it, and counted in the result.
-    r.run([prof_tool, "merge", "-sparse", "--failure-mode=all", "-o", data, *raws], "profdata.log")
-    unreadable = r.log_text("profdata.log").count("invalid instrumentation profile")
-    objs = []
-    for exe in ("tests/octoguard_unit_tests", "tests/octoguard_alloc_tests", "properties/octoguard_properties",
-                "src/cli/octoguard", *("fuzz/octoguard_fuzz_%s_replay" % t for t in FUZZ_TARGETS if t != "case_file")):
-        p = os.path.join(bdir, exe)
-        if os.path.exists(p):
-            objs.append(p)
-    objargs = [objs[0]] + [a for o in objs[1:] for a in ("-object", o)]
-    ign = ["-ignore-filename-regex", r"^(?!%s/(src/core|src/io|include/octoguard)/)" % re.escape(ROOT)]
+    run = instrumented_run(r)
+    data, objargs, unreadable = run["data"], run["objargs"], run["unreadable"]
+    ign = core_ignore()
     cdir = os.path.join(r.out, "coverage")
-    os.makedirs(cdir, exist_ok=True)
-    summ = os.path.join(cdir, "llvm-cov-summary.json")
-    with open(summ, "w") as f:
-        p = subprocess.run([cov, "export", "-summary-only", "-instr-profile", data, *objargs, *ign], stdout=f,
-                           stderr=subprocess.PIPE, text=True)
-    r.commands.append({"cmd": "llvm-cov-19 export -summary-only ...", "exit": p.returncode, "seconds": 0})
-    if p.returncode != 0:
-        raise StageError("llvm-cov export failed: %s" % p.stderr.strip()[:300])
+    s = llvm_summary(r, run)
     rc = r.run([cov, "show", "--show-mcdc", "-instr-profile", data, *objargs, *ign], "llvm-cov-show-mcdc.log", check=False)
     decisions = parse_mcdc_show(r.log_text("llvm-cov-show-mcdc.log"))
     with open(os.path.join(cdir, "mcdc-decisions.json"), "w") as f:
@@ -537,8 +663,6 @@ def stage_mcdc(r, prof):
     sources = sorted(os.path.join(ROOT, f) for f in mutation.core_files())
     r.run([cov, "report", "--show-mcdc-summary", "--show-functions", "-Xdemangler=c++filt", "-instr-profile", data, *objargs, *sources],
           "llvm-cov-report-functions.log", check=False)
-    with open(summ) as f:
-        s = json.load(f)
     files = []
     tot = {"mcdc": [0, 0], "branches": [0, 0], "lines": [0, 0]}
     for fs in s["data"][0]["files"]:
@@ -562,7 +686,7 @@ def stage_mcdc(r, prof):
             "clang_branch": ratio(tot["branches"]), "clang_line": ratio(tot["lines"]),
             "files": files, "functions": functions, "decision_list": "coverage/mcdc-decisions.json",
             "uncovered_conditions": sum(len(d["uncovered"]) for d in decisions),
-            "profiles": len(raws), "profiles_unreadable": unreadable}
+            "profiles": run["profiles"], "profiles_unreadable": unreadable}
 
 
 def parse_function_report(text):
