@@ -21,6 +21,7 @@ import argparse
 import datetime
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -36,7 +37,7 @@ STAGES = ("tests", "properties", "fuzz", "proofs", "coverage", "mcdc", "mutation
 PROFILES = {
     "quick": {"campaign_minutes": 1.0, "campaign_batch": 100, "fuzz_seconds": 15, "fuzz_seed_inputs": 64, "mutants": 8, "mutation_minutes": 6,
               "bench_reps": 1, "bench_quick": True},
-    "full": {"gcovr": True, "campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
+    "full": {"gcovr": True, "mutation_tests": "covering", "campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
              "bench_reps": 9, "bench_quick": False},
 }
 
@@ -45,8 +46,13 @@ def say(msg):
     print("evidence: " + msg, flush=True)
 
 
-def stage_mutation(r, prof, seed, shard, ids=None):
+def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     ms = mutation.all_mutants()
+    if files:
+        rx = re.compile(files)
+        ms = [m for m in ms if rx.search(m["file"])]
+        if not ms:
+            raise st.StageError("--mutation-files %r matches no file of the core" % files)
     eq = mutation.equivalents(ms)
     if ids:
         by_id = {m["id"]: m for m in ms}
@@ -61,7 +67,8 @@ def stage_mutation(r, prof, seed, shard, ids=None):
     else:
         i, n = shard
         chosen = [m for k, m in enumerate(ms) if k % n == i and m["id"] not in eq]
-        selection = "all %d mutants%s" % (len(ms), "" if n == 1 else ", shard %d of %d (%d)" % (i + 1, n, len(chosen)))
+        selection = "all %d mutants%s%s" % (len(ms), " of the files matching %r" % files if files else "",
+                                             "" if n == 1 else ", shard %d of %d (%d)" % (i + 1, n, len(chosen)))
     mdir = os.path.join(r.out, "mutation")
     logdir = os.path.join(mdir, "logs")
     os.makedirs(logdir, exist_ok=True)
@@ -70,14 +77,38 @@ def stage_mutation(r, prof, seed, shard, ids=None):
     cap = mutation.test_cap(baseline)
     r.commands.append({"cmd": "mutation: copy the tree, build and run the kill suite unmutated", "exit": 0,
                        "seconds": round(time.time() - t0, 1), "log": "logs/mutation-prepare.log"})
+    cov, numbers = None, None
+    if prof.get("mutation_tests") == "covering":
+        t0 = time.time()
+        st.build(r, "mcdc", st.SUITE_TARGETS)
+        cbdir = os.path.join(st.ROOT, "build", "mcdc")
+        cov = mutation.test_coverage(cbdir, st.instrumented_objects(cbdir), os.path.join(cbdir, "per-test"),
+                                     st.need("llvm-cov-19"), st.need("llvm-profdata-19"))
+        bundle.write_json(os.path.join(mdir, "test-coverage.json"), cov)
+        cov["instrumented_set"] = set(cov["instrumented"])
+        numbers = mutation.kill_tests(bdir)
+        r.commands.append({"cmd": "mutation: each kill-suite test alone in the mcdc tree, the lines it executes", "exit": 0,
+                           "seconds": round(time.time() - t0, 1)})
+        say("mutation: per-test coverage of %d tests in %.0f s (%d without a profile)" % (cov["tests"], time.time() - t0,
+                                                                                         len(cov["no_profile"])))
     results = []
     deadline = time.time() + 60 * prof["mutation_minutes"] if prof["mutation_minutes"] else None
     for k, m in enumerate(chosen):
         if deadline and time.time() > deadline:
             say("mutation: time budget spent after %d of %d mutants" % (k, len(chosen)))
             break
-        res = mutation.run_one(m, bdir, logdir, cap)
-        say("mutation: %d/%d %s %s (%.0f s)" % (k + 1, len(chosen), res["id"], res["status"], res["seconds"]))
+        if cov is None:
+            res = mutation.run_one(m, bdir, logdir, cap)
+            res["tests"] = "all"
+        else:
+            how, nums = mutation.selection_for(m, cov, numbers)
+            if how == "none":  # no test executes the line: none can observe the mutant
+                res = dict(m, status="survived", seconds=0.0, killed_by="", tests="none: no test executes this line")
+            else:
+                res = mutation.run_one(m, bdir, logdir, cap, numbers=nums)
+                res["tests"] = "all" if how == "all" else "the %d that execute this line" % len(nums)
+        say("mutation: %d/%d %s %s (%.0f s, %s tests)" % (k + 1, len(chosen), res["id"], res["status"], res["seconds"],
+                                                          res["tests"].split(":")[0]))
         results.append(res)
     not_run = len(chosen) - len(results)
     for m in ms:
@@ -99,6 +130,8 @@ def run_stages(a, out):
         prof["mutants"] = a.mutants
     if a.mutation_minutes is not None:
         prof["mutation_minutes"] = a.mutation_minutes
+    if a.mutation_tests:
+        prof["mutation_tests"] = a.mutation_tests
     r = st.Runner(out)
     commit, dirty = st.commit_info()
     ev = {"schema_version": bundle.SCHEMA_VERSION, "commit": commit, "dirty": dirty, "profile": a.profile,
@@ -128,7 +161,7 @@ def run_stages(a, out):
             elif name == "mcdc":
                 res = st.stage_mcdc(r, prof)
             elif name == "mutation":
-                res = stage_mutation(r, prof, a.seed, a.mutation_shard, a.mutant)
+                res = stage_mutation(r, prof, a.seed, a.mutation_shard, a.mutant, a.mutation_files)
             else:
                 res = st.stage_timing(r, prof)
             status, msg = "pass", ""
@@ -211,6 +244,10 @@ def main():
     ap.add_argument("--mutants", type=int, help="mutation: a fixed sample of this many (overrides the profile; 0: all)")
     ap.add_argument("--mutation-minutes", type=float, help="mutation: time budget in minutes (overrides the profile; 0: none)")
     ap.add_argument("--mutation-shard", default="1/1", help="full profile: run shard I of N of the mutants (e.g. 2/8)")
+    ap.add_argument("--mutation-files", metavar="REGEX", help="mutation: only the mutants of the core's files matching REGEX")
+    ap.add_argument("--mutation-tests", choices=("covering", "all"),
+                    help="mutation: run each mutant against the tests that execute its line (default of the full profile)"
+                         " or against the whole kill suite (default of the quick profile)")
     ap.add_argument("--mutant", action="append", metavar="ID",
                     help="mutation: run this mutant (file:line:column:operator, as mutants.json names it); repeatable, "
                          "replaces the sample (to re-judge survivors after a fix)")

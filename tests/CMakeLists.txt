@@ -208,7 +208,8 @@ if(OCTOGUARD_DEBIAN_PYTHON)
   set(evidence_cases negative:orphaned=orphaned negative:failing-property=failing-property negative:unknown-id=unknown-id
       negative:failing-test=failing-test negative:stage-error=stage-error
       negative:negative-control-not-falsified=negative-not-falsified
-      merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser)
+      merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser
+      mutation-test-selection=mutation-selection)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)

@@ -19,7 +19,7 @@ import tempfile
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from evidence_lib import browser, bundle, html  # noqa: E402
+from evidence_lib import browser, bundle, html, mutation  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 
 REQ = rq.load()
@@ -271,7 +271,48 @@ def case_browser():
               % (b["rows"], os.path.getsize(os.path.join(d, "index.png")), bb["console_messages"][0][-90:]))
 
 
-CASES = {"orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
+def case_mutation_selection():
+    """The full profile's test selection (mutation.selection_for): a mutant
+    runs the tests that execute its line, plus every test that wrote no
+    profile; the whole suite where the coverage argument does not hold."""
+    lcov = "\n".join(["SF:%s/src/core/a.cpp" % ROOT, "DA:10,3", "DA:11,0", "DA:12,0", "end_of_record",
+                      "SF:%s/src/core/b.h" % ROOT, "DA:5,1", "end_of_record"])
+    seen, ran = mutation.lcov_lines(lcov)
+    if seen != {"src/core/a.cpp:10", "src/core/a.cpp:11", "src/core/a.cpp:12", "src/core/b.h:5"} or \
+            ran != {"src/core/a.cpp:10", "src/core/b.h:5"}:
+        fail("lcov_lines read %s / %s" % (sorted(seen), sorted(ran)))
+    cov = {"instrumented_set": seen, "by_line": {"src/core/a.cpp:10": ["t1", "t3"], "src/core/b.h:5": ["t2"]},
+           "no_profile": []}
+    numbers = {"t1": 1, "t2": 2, "t3": 3, "t4": 4}
+
+    def m(f, line, source="x = y + 1;"):
+        return {"file": f, "line": line, "source": source}
+    cases = [
+        (m("src/core/a.cpp", 10), ("covering", [1, 3]), "a line two tests execute"),
+        (m("src/core/a.cpp", 11), ("none", []), "an instrumented line no test executes"),
+        (m("src/core/a.cpp", 13), ("all", None), "a line the coverage build did not instrument"),
+        (m("src/core/b.h", 5), ("all", None), "a header line (inline code)"),
+        (m("src/core/a.cpp", 10, "constexpr double k = 2.0;"), ("all", None), "a constexpr line"),
+    ]
+    for mut, want, what in cases:
+        got = mutation.selection_for(mut, cov, numbers)
+        if got != want:
+            fail("%s: selected %s, not %s" % (what, got, want))
+    # A test that wrote no profile joins every selection, and a line no
+    # profiled test runs is then not skipped.
+    cov2 = dict(cov, no_profile=["t4"])
+    if mutation.selection_for(m("src/core/a.cpp", 10), cov2, numbers) != ("covering", [1, 3, 4]):
+        fail("a test without a profile was left out of a selection")
+    if mutation.selection_for(m("src/core/a.cpp", 11), cov2, numbers) != ("covering", [4]):
+        fail("a line was skipped although a test without a profile might run it")
+    # A covering test the mutation tree does not have: the whole suite.
+    if mutation.selection_for(m("src/core/a.cpp", 10), cov, {"t1": 1}) != ("all", None):
+        fail("a covering test missing from the mutation tree was dropped silently")
+    print("ok: %d selections as argued; a test without a profile joins every selection; a missing covering test "
+          "means the whole suite" % (len(cases) + 3))
+
+
+CASES = {"mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser}

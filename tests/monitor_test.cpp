@@ -199,6 +199,59 @@ TEST_CASE("safety budget follows docs/safety-buffer.md", "[monitor][buffer]") {
   CHECK_THAT(DeriveSafetyBudget(fixed).error().message, Catch::Contains("below the largest step"));
 }
 
+// Found by the full mutation run of safety.cpp: each term and each boundary
+// of the derivation, on its own.
+TEST_CASE("safety budget: every term and every boundary of the derivation", "[monitor][buffer]") {
+  auto loaded = LoadScene(kPaper + "scene.json");
+  REQUIRE(loaded.ok());
+  const Scene paper = loaded.value();
+  const auto base = DeriveSafetyBudget(paper).value();
+  REQUIRE(base.robots.size() == paper.robots.size());
+  for (std::size_t i = 0; i < paper.robots.size(); ++i) CHECK(base.robots[i].name == paper.robots[i].name);
+
+  // Z_r, the position uncertainty, is the third term of the buffer.
+  Scene z = paper;
+  z.timing.position_uncertainty_m = 0.01;
+  const auto bz = DeriveSafetyBudget(z).value();
+  CHECK(bz.robots[0].uncertainty_m == 0.01);
+  CHECK(bz.robots[0].buffer_m == bz.robots[0].reaction_m + bz.robots[0].stopping_m + 0.01);
+  CHECK(bz.buffer_m == Approx(base.buffer_m + 0.01).epsilon(1e-12));
+
+  // A fixed buffer equal to the derived one is enough; a fixed edge equal to
+  // the largest step is enough, and is the edge in use.
+  Scene eq = paper;
+  eq.buffer_m = base.derived_buffer_m;
+  REQUIRE(DeriveSafetyBudget(eq).ok());
+  CHECK(DeriveSafetyBudget(eq).value().buffer_m == base.derived_buffer_m);
+  eq.min_edge_m = base.max_step_m;
+  const auto be = DeriveSafetyBudget(eq);
+  REQUIRE(be.ok());
+  CHECK(be.value().min_edge_m == base.max_step_m);
+  CHECK(be.value().speed_min_edge_m == base.max_step_m);
+  eq.min_edge_m = 0.1;
+  CHECK(DeriveSafetyBudget(eq).value().min_edge_m == 0.1);
+  CHECK(DeriveSafetyBudget(eq).value().speed_min_edge_m == 0.1);
+
+  // A step of exactly root / 2^8: that edge is the smallest root / 2^k at
+  // least the step (1 m/s over a 1/32 s cycle: 8 m / 256, all exact).
+  Scene dy = paper;
+  for (auto& r : dy.robots) r.max_speed_mps = 1.0;
+  for (auto& o : dy.objects) o.max_speed_mps = 0.0;
+  dy.timing.cycle_s = 0.03125;
+  const auto bd = DeriveSafetyBudget(dy).value();
+  REQUIRE(bd.max_step_m == 0.03125);
+  CHECK(bd.min_edge_m == dy.edge_m / 256);
+
+  // Nothing moves: the halving stops at its floor, root / 2^24.
+  Scene still = paper;
+  still.robots.clear();
+  still.attachments.clear();
+  for (auto& o : still.objects) o.movable = false;
+  const auto bs = DeriveSafetyBudget(still).value();
+  CHECK(bs.max_step_m == 0.0);
+  CHECK(bs.min_edge_m == still.edge_m / double(1 << 24));
+}
+
 TEST_CASE("bad scene input gets a clear, located error", "[monitor][errors]") {
   CHECK_THAT(SceneError(Mutated(R"("timing")", R"("timeing")")),
              Catch::Contains("bad.json: scene.timeing (line 4): unknown key \"timeing\""));
@@ -505,6 +558,24 @@ TEST_CASE("the speed bound counts an attached object, and only an attachment tha
   const double v0 = DeriveSafetyBudget(plain).value().robots[0].derived_speed_mps;
   const double v1 = DeriveSafetyBudget(with).value().robots[0].derived_speed_mps;
   CHECK(v1 > v0);  // the crate reaches farther from j1's axis than the links
+  // Exactly: the crate's extent is taken in l2's frame at the zero
+  // configuration, where its world pose is given (found by mutation: the
+  // zero configuration replaced by q = 1 rad went unseen).
+  {
+    const RobotSpec& arm = with.robots[0];
+    std::vector<Pose> X(arm.links.size());
+    const std::vector<double> zero(arm.joints.size(), 0.0);
+    Forward(arm, zero, X);
+    const auto crate = std::find_if(with.objects.begin(), with.objects.end(), [](const SceneObject& o) { return o.name == "crate"; });
+    REQUIRE(crate != with.objects.end());
+    const std::pair<int, Primitive> held{2, Transformed(crate->shape_O, X[2].inverse() * crate->X_WO)};
+    CHECK(v1 == DerivedSpeedBound(arm, std::span(&held, 1)));
+    std::vector<Pose> X1(arm.links.size());
+    const std::vector<double> one(arm.joints.size(), 1.0);
+    Forward(arm, one, X1);
+    const std::pair<int, Primitive> moved{2, Transformed(crate->shape_O, X1[2].inverse() * crate->X_WO)};
+    CHECK(DerivedSpeedBound(arm, std::span(&moved, 1)) != v1);  // the check above can tell q = 0 from q = 1
+  }
   for (const Attachment& bad : {Attachment{"nothing", "arm", "l2"}, Attachment{"crate", "arm", "l9"},
                                 Attachment{"crate", "someone-else", "l2"}}) {
     Scene s = with;

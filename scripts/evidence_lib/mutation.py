@@ -14,7 +14,10 @@ Operators: comparisons (< <= > >= == !=), boolean connectives (&& ||),
 arithmetic (+ - * /), constants (0 -> 1, 1 -> 0, n -> n + 1, x -> 2x for
 floating literals), returns (true <-> false) and dropped statements (an
 expression statement replaced by a no-op)."""
+import concurrent.futures
+import glob
 import hashlib
+import json
 import os
 import random
 import re
@@ -31,7 +34,8 @@ TREE = os.path.join(ROOT, "build", "mutation", "tree")
 EQUIVALENT = os.path.join(ROOT, "docs", "mutation-equivalent.toml")
 SUITE_TARGETS = ["octoguard_unit_tests", "octoguard_alloc_tests", "octoguard_properties", "octoguard_cli", "octoguard_urdf_tests",
                  *("octoguard_fuzz_%s_replay" % t for t in ("geometry", "scene_json", "trace_csv", "waypoints", "index_ops", "urdf"))]
-KILL_CTEST = ["-L", "unit|property|fuzz|cli|urdf|picture", "-E", "streaming-memory|reproduce", "--stop-on-failure", "--timeout", "120"]
+KILL_FILTER = ["-L", "unit|property|fuzz|cli|urdf|picture", "-E", "streaming-memory|reproduce"]
+KILL_CTEST = [*KILL_FILTER, "--stop-on-failure", "--timeout", "120"]
 
 SWAPS = [
     ("cmp", r"(?<=\s)<=(?=\s)", "<"), ("cmp", r"(?<=\s)<(?=\s)", "<="),
@@ -116,7 +120,7 @@ def mutants_of(rel):
         for mt in NUMBER.finditer(m):
             tok = mt.group(0)
             if "." in tok or "e" in tok.lower():
-                rep = repr(float(tok) * 2.0)
+                rep = repr(float(tok) * 2.0) if float(tok) != 0.0 else "1.0"  # 2 x 0.0 would be no change
             elif tok == "0":
                 rep = "1"
             elif tok == "1":
@@ -235,14 +239,15 @@ def apply(m, text):
 FAILED_LINE = re.compile(r"\d+/\d+ Test\s+#\d+: (.+?) \.{3,}.*?(Failed|Exception|Timeout|aborted|SEGFAULT|Not Run)")
 
 
-def kill_suite(bdir, lf, cap):
+def kill_suite(bdir, lf, cap, numbers=None):
     """Runs the kill suite and stops it at the first failing test: ctest's
     --stop-on-failure waits for the tests still running (a mutant that hangs
     two tests would cost both their TIMEOUTs), so the output is read line by
     line and the whole process group is ended at the first failure. Returns
     (status, the failing test's name)."""
-    p = subprocess.Popen(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         start_new_session=True)
+    select_args = ["-I", "0,0,0," + ",".join(str(n) for n in numbers)] if numbers else []
+    p = subprocess.Popen(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST, *select_args], stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, start_new_session=True)
     deadline = time.time() + cap
     killer, status = "", None
     fd = p.stdout.fileno()
@@ -284,7 +289,9 @@ def kill_suite(bdir, lf, cap):
     return status, killer
 
 
-def run_one(m, bdir, logdir, cap=90.0, build_timeout=900):
+def run_one(m, bdir, logdir, cap=90.0, build_timeout=900, numbers=None):
+    """Builds mutant m and runs the kill suite on it: the whole suite, or
+    only the tests numbered `numbers` (the ones that execute its line)."""
     path = os.path.join(TREE, m["file"])
     with open(path, encoding="utf-8") as f:
         orig = f.read()
@@ -305,12 +312,110 @@ def run_one(m, bdir, logdir, cap=90.0, build_timeout=900):
                 status = "stillborn"
             else:
                 lf.flush()
-                status, killer = kill_suite(bdir, lf, cap)
+                status, killer = kill_suite(bdir, lf, cap, numbers)
     finally:
         with open(path, "w", encoding="utf-8") as f:
             f.write(orig)
     return dict(m, status=status, seconds=round(time.time() - t0, 1), killed_by=killer,
                 log=os.path.relpath(log, os.path.dirname(logdir)))
+
+
+# --- test selection by per-test coverage --------------------------------------
+#
+# The full profile runs each mutant against the tests that execute its line,
+# not the whole suite (Stryker's "perTest" coverage analysis): a test that
+# never executes the mutated line runs the same code as on the unmutated
+# core, so it cannot tell the mutant apart. Three kinds of line have no such
+# argument, and their mutants run the whole suite: lines of headers (inline
+# and template code, compiled into many units), lines that say constexpr
+# (evaluated at compile time, where no counter sees them) and lines the
+# coverage build did not instrument (a declaration, a constant's initializer).
+# A mutant on an instrumented line that no test executes survives without
+# being built or run: no test can observe it.
+
+
+def kill_tests(bdir):
+    """The kill suite's tests in a build tree: name -> ctest number."""
+    out = subprocess.run(["ctest", "--test-dir", bdir, "-N", *KILL_FILTER], capture_output=True, text=True, check=True).stdout
+    return {mt.group(2).strip(): int(mt.group(1)) for mt in re.finditer(r"^\s*Test\s+#(\d+): (.+)$", out, re.M)}
+
+
+def lcov_lines(text):
+    """From an lcov export: the instrumented lines and the executed ones, as
+    "file:line" keys (file relative to the repository)."""
+    seen, ran = set(), set()
+    cur = None
+    for line in text.splitlines():
+        if line.startswith("SF:"):
+            cur = os.path.relpath(line[3:], ROOT)
+        elif line.startswith("DA:") and cur:
+            ln, cnt = line[3:].split(",")[:2]
+            key = "%s:%s" % (cur, ln)
+            seen.add(key)
+            if int(cnt) > 0:
+                ran.add(key)
+    return seen, ran
+
+
+def test_coverage(cov_bdir, objargs, work, llvm_cov, llvm_profdata, jobs=2, log=None):
+    """Runs each kill-suite test alone in the coverage tree (clang 19,
+    -fprofile-instr-generate) and records the lines of the core it executes.
+    Returns {"tests": n, "instrumented": [keys], "by_line": {key: [test names]},
+    "no_profile": [tests that wrote no profile]}."""
+    tests = kill_tests(cov_bdir)
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    ignore = ["-ignore-filename-regex", r"^(?!%s/(src/core|src/io|include/octoguard)/)" % re.escape(ROOT)]
+
+    def one(item):
+        name, num = item
+        d = os.path.join(work, "t%d" % num)
+        os.makedirs(d)
+        env = dict(os.environ, LLVM_PROFILE_FILE=os.path.join(d, "%p-%m.profraw"))
+        subprocess.run(["ctest", "--test-dir", cov_bdir, "-I", "%d,%d" % (num, num), "--timeout", "900"], env=env,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        raws = glob.glob(os.path.join(d, "*.profraw"))
+        if not raws:
+            return name, None, None
+        data = os.path.join(d, "t.profdata")
+        subprocess.run([llvm_profdata, "merge", "-sparse", "--failure-mode=all", "-o", data, *raws],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        p = subprocess.run([llvm_cov, "export", "-format=lcov", "-instr-profile", data, *objargs, *ignore],
+                           capture_output=True, text=True)
+        seen, ran = lcov_lines(p.stdout)
+        shutil.rmtree(d, ignore_errors=True)
+        return name, seen, ran
+
+    instrumented, by_line, missing = set(), {}, []
+    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+        for name, seen, ran in pool.map(one, sorted(tests.items(), key=lambda kv: kv[1])):
+            if seen is None:
+                missing.append(name)
+                continue
+            instrumented |= seen
+            for k in ran:
+                by_line.setdefault(k, []).append(name)
+    return {"tests": len(tests), "instrumented": sorted(instrumented), "by_line": {k: sorted(v) for k, v in sorted(by_line.items())},
+            "no_profile": missing}
+
+
+def selection_for(m, cov, numbers):
+    """The tests mutant m runs against: ("all", None) for the whole suite,
+    ("none", []) when no test executes its line, else ("covering", [ctest
+    numbers in the mutation tree])."""
+    if m["file"].endswith(".h") or "constexpr" in m["source"]:
+        return "all", None
+    key = "%s:%d" % (m["file"], m["line"])
+    if key not in cov["instrumented_set"]:
+        return "all", None
+    # A test that wrote no profile (its process killed on purpose) may run
+    # any line: it is in every selection.
+    names = sorted(set(cov["by_line"].get(key, [])) | set(cov["no_profile"]))
+    if not names:
+        return "none", []
+    if any(n not in numbers for n in names):
+        return "all", None  # a covering test the mutation tree lacks: be safe
+    return "covering", sorted(numbers[n] for n in names)
 
 
 def source_hash():

@@ -445,6 +445,13 @@ def instrumented_run(r):
     # a truncated profile: merged without it, and counted in the result.
     r.run([prof_tool, "merge", "-sparse", "--failure-mode=all", "-o", data, *raws], "profdata.log")
     unreadable = r.log_text("profdata.log").count("invalid instrumentation profile")
+    objargs = instrumented_objects(bdir)
+    r._instrumented = {"data": data, "objargs": objargs, "profiles": len(raws), "unreadable": unreadable}
+    return r._instrumented
+
+
+def instrumented_objects(bdir):
+    """llvm-cov's object arguments: every instrumented executable of the mcdc tree."""
     objs = []
     for exe in ("tests/octoguard_unit_tests", "tests/octoguard_alloc_tests", "properties/octoguard_properties",
                 "src/cli/octoguard", *("fuzz/octoguard_fuzz_%s_replay" % t for t in FUZZ_TARGETS if t != "case_file")):
@@ -453,9 +460,7 @@ def instrumented_run(r):
             objs.append(p)
     if not objs:
         raise StageError("the mcdc build made none of the instrumented executables")
-    objargs = [objs[0]] + [a for o in objs[1:] for a in ("-object", o)]
-    r._instrumented = {"data": data, "objargs": objargs, "profiles": len(raws), "unreadable": unreadable}
-    return r._instrumented
+    return [objs[0]] + [a for o in objs[1:] for a in ("-object", o)]
 
 
 def llvm_export(r, run, fmt, name):
