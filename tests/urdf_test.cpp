@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "octoguard/core/monitor.h"
@@ -110,6 +111,16 @@ M4 RefPose(const RefModel& m, const std::string& link, const std::map<std::strin
     motion.block<3, 1>(0, 3) = q.at(j.name) * j.axis.normalized();
   }
   return RefPose(m, j.parent, q) * j.origin * motion;
+}
+
+// Writes test inputs into dir (made if missing); returns each file's path.
+auto FileWriter(const fs::path& dir) {
+  fs::create_directories(dir);
+  return [dir](const std::string& name, const std::string& text) {
+    const std::string p = (dir / name).string();
+    std::ofstream(p) << text;
+    return p;
+  };
 }
 
 }  // namespace
@@ -250,12 +261,7 @@ TEST_CASE("URDF REQ-URDF-3: the scene's \"urdf\" robot and `octoguard import`'s 
 
 TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and the line, nothing half-loaded", "[urdf]") {
   const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
-  fs::create_directories(dir);
-  const auto write = [&](const std::string& name, const std::string& text) {
-    const std::string p = (dir / name).string();
-    std::ofstream(p) << text;
-    return p;
-  };
+  const auto write = FileWriter(dir);
   const std::string head = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n";
   const std::string links =
       "<link name=\"a\"/>\n<link name=\"b\"><collision><geometry><sphere radius=\"0.1\"/></geometry></collision></link>\n";
@@ -364,6 +370,186 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
   INFO(sc.error().message);
   CHECK(sc.error().message.find("scene.json: robots[0].urdf (line 2)") != std::string::npos);
   CHECK(sc.error().message.find("kinematic loop") != std::string::npos);
+}
+
+// Found by MC/DC: each condition of the reader's checks decides the result
+// on its own. Every case differs from the good robot in one place, and the
+// error must be the check's own message (not urdfdom's, not another check's).
+TEST_CASE("URDF REQ-URDF-4: each condition of each size, limit, origin and SRDF check refuses alone", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test_mcdc";
+  const auto write = FileWriter(dir);
+  const std::string head = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\"/>\n";
+  const auto link_b = [](const std::string& collision) {
+    return "<link name=\"b\"><collision>" + collision + "</collision></link>\n";
+  };
+  const std::string sphere = "<geometry><sphere radius=\"0.1\"/></geometry>";
+  const auto joint = [](const std::string& type, const std::string& inner) {
+    return "<joint name=\"j\" type=\"" + type + "\"><parent link=\"a\"/><child link=\"b\"/>" + inner + "</joint>\n";
+  };
+  const std::string axis = "<axis xyz=\"0 0 1\"/>";
+  const auto limit = [](const std::string& lower, const std::string& upper, const std::string& velocity) {
+    return "<limit lower=\"" + lower + "\" upper=\"" + upper + "\" velocity=\"" + velocity + "\" effort=\"1\"/>";
+  };
+  const std::string good_joint = joint("revolute", axis + limit("-1", "1", "1"));
+  const auto robot = [&](const std::string& collision, const std::string& j) {
+    return head + link_b(collision) + j + "</robot>\n";
+  };
+  struct Bad {
+    std::string name, text, expect;
+  };
+  const std::string sizes = "must be a positive number of metres up to 100";
+  const std::string box = "<box> size must be three numbers of metres in [0, 100]";
+  const std::string corigin = "<origin> xyz and rpy must be three finite numbers each";
+  const std::string jorigin = "<origin>: xyz and rpy must be three finite numbers each";
+  const std::string lim = "must be finite, ordered and within";
+  const std::vector<Bad> bad = {
+      {"radius_inf", robot("<geometry><sphere radius=\"inf\"/></geometry>", good_joint), sizes},
+      {"radius_zero", robot("<geometry><sphere radius=\"0\"/></geometry>", good_joint), sizes},
+      {"radius_large", robot("<geometry><sphere radius=\"200\"/></geometry>", good_joint), sizes},
+      {"length_large", robot("<geometry><cylinder radius=\"0.1\" length=\"101\"/></geometry>", good_joint), sizes},
+      {"box_two", robot("<geometry><box size=\"1 2\"/></geometry>", good_joint), box},
+      {"box_inf", robot("<geometry><box size=\"1 inf 1\"/></geometry>", good_joint), box},
+      {"box_negative", robot("<geometry><box size=\"1 -1 1\"/></geometry>", good_joint), box},
+      {"box_large", robot("<geometry><box size=\"1 200 1\"/></geometry>", good_joint), box},
+      {"origin_xyz_two", robot("<origin xyz=\"1 2\"/>" + sphere, good_joint), corigin},
+      {"origin_xyz_four", robot("<origin xyz=\"1 2 3 4\"/>" + sphere, good_joint), corigin},
+      {"origin_rpy_two", robot("<origin rpy=\"1 2\"/>" + sphere, good_joint), corigin},
+      {"origin_xyz_nan", robot("<origin xyz=\"0 nan 0\"/>" + sphere, good_joint), corigin},
+      {"origin_rpy_nan", robot("<origin rpy=\"0 nan 0\"/>" + sphere, good_joint), corigin},
+      {"capsule_xyz_two", robot("<origin xyz=\"1 2\"/><geometry><capsule radius=\"0.1\" length=\"0.5\"/></geometry>", good_joint),
+       "<origin> needs three numbers in xyz and rpy"},
+      {"capsule_rpy_two", robot("<origin rpy=\"1 2\"/><geometry><capsule radius=\"0.1\" length=\"0.5\"/></geometry>", good_joint),
+       "<origin> needs three numbers in xyz and rpy"},
+      {"joint_xyz_two", robot(sphere, joint("revolute", "<origin xyz=\"1 2\"/>" + axis + limit("-1", "1", "1"))), jorigin},
+      {"joint_rpy_two", robot(sphere, joint("revolute", "<origin rpy=\"1 2\"/>" + axis + limit("-1", "1", "1"))), jorigin},
+      {"joint_rpy_nan", robot(sphere, joint("revolute", "<origin rpy=\"0 nan 0\"/>" + axis + limit("-1", "1", "1"))), jorigin},
+      {"lower_beyond", robot(sphere, joint("revolute", axis + limit("-20", "1", "1"))), lim},
+      {"upper_beyond", robot(sphere, joint("revolute", axis + limit("-1", "20", "1"))), lim},
+      {"unordered", robot(sphere, joint("revolute", axis + limit("1", "-1", "1"))), lim},
+      {"prismatic_beyond", robot(sphere, joint("prismatic", axis + limit("0", "200", "1"))), lim},
+      {"velocity_fast", robot(sphere, joint("revolute", axis + limit("-1", "1", "60"))), "at most 50 rad/s"},
+      {"prismatic_fast", robot(sphere, joint("prismatic", axis + limit("0", "1", "30"))), "at most 20 m/s"},
+      {"far_end", robot("<origin xyz=\"0 0 60\"/><geometry><cylinder radius=\"0.1\" length=\"100\"/></geometry>", good_joint),
+       "the shape reaches more than 100 m from its link's frame"},
+      {"not_robot", "<?xml version=\"1.0\"?>\n<robotx name=\"r\"/>\n", "expected a <robot> element at the top (is this a URDF?)"},
+      {"axis_zero", robot(sphere, joint("revolute", "<axis xyz=\"0 0 0\"/>" + limit("-1", "1", "1"))), "its <axis> must be a non-zero vector"},
+      {"axis_nan", robot(sphere, joint("revolute", "<axis xyz=\"nan 0 1\"/>" + limit("-1", "1", "1"))), "urdfdom refused the URDF"},
+      {"axis_inf", robot(sphere, joint("revolute", "<axis xyz=\"inf 0 1\"/>" + limit("-1", "1", "1"))), "urdfdom refused the URDF"},
+      // urdfdom itself refuses a non-finite axis, limit or mesh scale; the
+      // reader's own finite checks behind it are defence in depth, which no
+      // file reaches (their MC/DC conditions stay uncovered).
+      {"lower_inf", robot(sphere, joint("revolute", axis + limit("-inf", "1", "1"))), "urdfdom refused the URDF"},
+      {"upper_nan", robot(sphere, joint("revolute", axis + limit("-1", "nan", "1"))), "urdfdom refused the URDF"},
+      {"mesh_scale_zero", robot("<geometry><mesh filename=\"tri.stl\" scale=\"1 0 1\"/></geometry>", good_joint),
+       "mesh scale must be three non-zero finite numbers"},
+      {"mesh_scale_nan", robot("<geometry><mesh filename=\"tri.stl\" scale=\"1 nan 1\"/></geometry>", good_joint),
+       "urdfdom lost this collision"},
+  };
+  write("tri.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.1 0 0\nvertex 0 0.1 0\nendloop\nendfacet\n"
+                   "endsolid t\n");
+  for (const Bad& b : bad) {
+    INFO(b.name);
+    auto r = ImportUrdf(write(b.name + ".urdf", b.text), {});
+    REQUIRE_FALSE(r);
+    INFO(r.error().message);
+    CHECK(r.error().message.find(b.expect) != std::string::npos);
+  }
+  // The good robot imports, and so do the limits and sizes at their bounds.
+  const std::vector<std::pair<std::string, std::string>> good = {
+      {"good", robot(sphere, good_joint)},
+      {"mesh", robot("<geometry><mesh filename=\"tri.stl\" scale=\"1 -1 1\"/></geometry>", good_joint)},
+      {"at_bounds", robot("<geometry><box size=\"0 100 1\"/></geometry>", joint("revolute", axis + limit("-12.5", "12.5", "50")))},
+      {"prismatic_at_bounds", robot("<geometry><cylinder radius=\"0.1\" length=\"100\"/></geometry>",
+                                    joint("prismatic", axis + limit("-100", "100", "20")))},
+  };
+  for (const auto& [name, text] : good) {
+    auto r = ImportUrdf(write(name + ".urdf", text), {});
+    INFO(name << ": " << (r ? "" : r.error().message));
+    CHECK(r);
+  }
+  // A file over one read buffer (64 KiB) is read whole.
+  std::string big = robot(sphere, good_joint);
+  big.insert(big.find("<link"), "<!--" + std::string(70000, 'x') + "-->\n");
+  auto rb = ImportUrdf(write("big.urdf", big), {});
+  INFO((rb ? "" : rb.error().message));
+  CHECK(rb);
+  // The SRDF: missing, not an SRDF, a <disable_collisions> without one of its links.
+  const std::string urdf = write("srdf_robot.urdf", robot(sphere, good_joint));
+  const std::vector<Bad> srdfs = {
+      {"", "", "missing.srdf: no such file (an SRDF)"},
+      {"root.srdf", "<?xml version=\"1.0\"?>\n<foo/>\n", "expected a <robot> element at the top (is this an SRDF?)"},
+      {"no_link1.srdf", "<robot name=\"r\">\n<disable_collisions link2=\"b\"/>\n</robot>\n", "needs link1 and link2"},
+      {"no_link2.srdf", "<robot name=\"r\">\n<disable_collisions link1=\"a\"/>\n</robot>\n", "needs link1 and link2"},
+  };
+  for (const Bad& b : srdfs) {
+    INFO(b.name);
+    UrdfOptions o;
+    o.srdf = b.name.empty() ? (dir / "missing.srdf").string() : write(b.name, b.text);
+    auto r = ImportUrdf(urdf, o);
+    REQUIRE_FALSE(r);
+    INFO(r.error().message);
+    CHECK(r.error().message.find(b.expect) != std::string::npos);
+  }
+  UrdfOptions ok;
+  ok.srdf = write("ok.srdf", "<robot name=\"r\">\n<disable_collisions link1=\"a\" link2=\"b\"/>\n</robot>\n");
+  auto rs = ImportUrdf(urdf, ok);
+  INFO((rs ? "" : rs.error().message));
+  CHECK(rs);
+}
+
+TEST_CASE("URDF REQ-URDF-3: Drake's collision filter groups make their members compatible with the groups they ignore", "[urdf]") {
+  // Found by MC/DC: no test read a <drake:collision_filter_group>.
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test_groups";
+  fs::create_directories(dir);
+  const auto import = [&](const std::string& name, const std::string& groups) {
+    const std::string p = (dir / name).string();
+    const std::string ball = "<collision><geometry><sphere radius=\"0.1\"/></geometry></collision>";
+    const auto joint = [](const std::string& j, const std::string& parent, const std::string& child) {
+      return "<joint name=\"" + j + "\" type=\"revolute\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+             "\"/><origin xyz=\"0 0 0.5\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>\n";
+    };
+    std::ofstream(p) << "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:drake=\"http://drake.mit.edu\">\n<link name=\"a\">" + ball +
+                            "</link>\n<link name=\"b\">" + ball + "</link>\n<link name=\"c\">" + ball + "</link>\n" +
+                            joint("j1", "a", "b") + joint("j2", "b", "c") + groups + "</robot>\n";
+    return ImportUrdf(p, {});
+  };
+  const auto pairs = [](const UrdfRobot& r) {
+    std::set<std::pair<std::string, std::string>> out(r.compatible.begin(), r.compatible.end());
+    return out;
+  };
+  auto none = import("none.urdf", "");
+  REQUIRE(none);
+  // g1 = {a} ignores g2 = {c}; an element of another kind inside a group is skipped.
+  auto g = import("groups.urdf",
+                  "<drake:collision_filter_group name=\"g1\">\n<drake:member link=\"a\"/>\n"
+                  "<drake:ignored_collision_filter_group name=\"g2\"/>\n<drake:note text=\"skipped\"/>\n"
+                  "</drake:collision_filter_group>\n"
+                  "<drake:collision_filter_group name=\"g2\">\n<drake:member link=\"c\"/>\n</drake:collision_filter_group>\n");
+  INFO((g ? "" : g.error().message));
+  REQUIRE(g);
+  const auto added = pairs(g.value());
+  CHECK(added.size() == pairs(none.value()).size() + 1);
+  CHECK(std::any_of(added.begin(), added.end(), [](const auto& p) {
+    return p.first.find("a") != std::string::npos && p.second.find("c") != std::string::npos;
+  }));
+  CHECK(std::any_of(g.value().notes.begin(), g.value().notes.end(),
+                    [](const std::string& n) { return n.find("2 Drake collision filter group(s) read") != std::string::npos; }));
+  // Refused: a member without its link, a member naming no link, an ignored group that does not exist.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"<drake:collision_filter_group name=\"g\"><drake:member/></drake:collision_filter_group>\n", "<drake:member> without its attribute"},
+      {"<drake:collision_filter_group name=\"g\"><drake:member link=\"zz\"/></drake:collision_filter_group>\n",
+       "<drake:member link=\"zz\">: no such link"},
+      {"<drake:collision_filter_group name=\"g\"><drake:member link=\"a\"/><drake:ignored_collision_filter_group name=\"h\"/>"
+       "</drake:collision_filter_group>\n",
+       "<drake:ignored_collision_filter_group name=\"h\">: no such group"},
+  };
+  int k = 0;
+  for (const auto& [groups, expect] : bad) {
+    auto r = import("bad" + std::to_string(k++) + ".urdf", groups);
+    REQUIRE_FALSE(r);
+    INFO(r.error().message);
+    CHECK(r.error().message.find(expect) != std::string::npos);
+  }
 }
 
 TEST_CASE("URDF: Drake's <capsule>, mimic joints, continuous joints and fixed-joint merging", "[urdf]") {

@@ -20,7 +20,11 @@ std::string Subject(const Monitor& m, const MonitorEvent& e) {
 
 // The value with its unit, e.g. "0.92 m/s".
 std::string WithUnit(const char* f, double x, const char* unit) {
-  return Fmt(f, x) + (unit && *unit ? std::string(" ") + unit : std::string());
+  // An if, not a conditional operator: clang 19 records no MC/DC test vector
+  // for this decision as the condition of a ?: (executed 2 330 times, "None").
+  std::string s = Fmt(f, x);
+  if (unit && *unit) s += std::string(" ") + unit;
+  return s;
 }
 
 }  // namespace
