@@ -209,7 +209,7 @@ if(OCTOGUARD_DEBIAN_PYTHON)
       negative:failing-test=failing-test negative:stage-error=stage-error
       negative:negative-control-not-falsified=negative-not-falsified
       merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser
-      mutation-test-selection=mutation-selection)
+      mutation-test-selection=mutation-selection mutants-apply=mutants-apply)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)

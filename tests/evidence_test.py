@@ -312,7 +312,35 @@ def case_mutation_selection():
           "means the whole suite" % (len(cases) + 3))
 
 
-CASES = {"mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
+def case_mutants_apply():
+    """Every mutant of the current source applies to it and changes it (a
+    drop of a statement holding a string literal once took its text from
+    the masked line: 65 such mutants could not apply and would have made
+    the mutation stage an error)."""
+    ms = mutation.all_mutants()
+    texts = {}
+    for m in ms:
+        if m["file"] not in texts:
+            with open(os.path.join(ROOT, m["file"]), encoding="utf-8") as f:
+                texts[m["file"]] = f.read()
+        try:
+            out = mutation.apply(m, texts[m["file"]])
+        except ValueError as e:
+            fail(str(e))
+        if out == texts[m["file"]]:
+            fail("mutant %s changes nothing (%r -> %r)" % (m["id"], m["from"], m["to"]))
+    # The check can fail: a mutant whose text is not at its place is refused.
+    wrong = dict(ms[0], **{"from": ms[0]["from"] + "@"})
+    try:
+        mutation.apply(wrong, texts[wrong["file"]])
+        fail("a mutant that does not match its source was applied")
+    except ValueError:
+        pass
+    print("ok: all %d mutants of %d files apply and change their source; a mismatched one is refused"
+          % (len(ms), len(texts)))
+
+
+CASES = {"mutants-apply": case_mutants_apply, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser}

@@ -130,8 +130,10 @@ def mutants_of(rel):
             out.append(("const", ln, mt.start(), tok, rep))
         st = STATEMENT.match(m)
         if st and not DECL_START.match(m) and "{" not in m and "}" not in m and not re.match(r"\s*OG_TRY", m):
-            body = st.group(2)
-            out.append(("drop", ln, len(st.group(1)), body + ";", "(void)0;"))
+            # The statement as written: the masked line has its string
+            # literals blanked (same length), so take the span from the source.
+            col = len(st.group(1))
+            out.append(("drop", ln, col, line[col:col + len(st.group(2))] + ";", "(void)0;"))
     res = []
     for op, ln, col, old, new in out:
         mid = "%s:%d:%d:%s" % (rel, ln, col + 1, op)
