@@ -87,6 +87,8 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
         bundle.write_json(os.path.join(mdir, "test-coverage.json"), cov)
         cov["instrumented_set"] = set(cov["instrumented"])
         numbers = mutation.kill_tests(bdir)
+        targets = mutation.test_targets(bdir)
+        names_by_number = {v: k for k, v in numbers.items()}
         r.commands.append({"cmd": "mutation: each kill-suite test alone in the mcdc tree, the lines it executes", "exit": 0,
                            "seconds": round(time.time() - t0, 1)})
         say("mutation: per-test coverage of %d tests in %.0f s (%d without a profile)" % (cov["tests"], time.time() - t0,
@@ -105,8 +107,10 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
             if how == "none":  # no test executes the line: none can observe the mutant
                 res = dict(m, status="survived", seconds=0.0, killed_by="", tests="none: no test executes this line")
             else:
-                res = mutation.run_one(m, bdir, logdir, cap, numbers=nums)
+                build = mutation.targets_for(nums, names_by_number, targets) if nums else None
+                res = mutation.run_one(m, bdir, logdir, cap, numbers=nums, targets=build)
                 res["tests"] = "all" if how == "all" else "the %d that execute this line" % len(nums)
+                res["built"] = "all" if build is None else " ".join(build)
         say("mutation: %d/%d %s %s (%.0f s, %s tests)" % (k + 1, len(chosen), res["id"], res["status"], res["seconds"],
                                                           res["tests"].split(":")[0]))
         results.append(res)

@@ -308,8 +308,16 @@ def case_mutation_selection():
     # A covering test the mutation tree does not have: the whole suite.
     if mutation.selection_for(m("src/core/a.cpp", 10), cov, {"t1": 1}) != ("all", None):
         fail("a covering test missing from the mutation tree was dropped silently")
+    # What is built for a selection: the executables its tests run, or all
+    # of the suite's when one of them runs a script.
+    names_by_number = {1: "t1", 2: "t2", 3: "t3"}
+    targets = {"t1": "octoguard_unit_tests", "t2": "octoguard_cli", "t3": None}
+    if mutation.targets_for([1, 2], names_by_number, targets) != ["octoguard_cli", "octoguard_unit_tests"]:
+        fail("the targets of two tests are not the two executables they run")
+    if mutation.targets_for([1, 3], names_by_number, targets) is not None:
+        fail("a test that runs a script did not mean building every executable")
     print("ok: %d selections as argued; a test without a profile joins every selection; a missing covering test "
-          "means the whole suite" % (len(cases) + 3))
+          "means the whole suite; a script's test means building everything" % (len(cases) + 3))
 
 
 def case_mutants_apply():

@@ -194,6 +194,38 @@ TEST_CASE("a compatible pair cleared warns again at once, carried pairs or not",
   }
 }
 
+TEST_CASE("a primitive that only grows or shrinks in place is not carried as unchanged", "[index][carry]") {
+  // Found by MC/DC: SameShape's radius and half-extent terms never decided
+  // alone. A sphere whose radius grows at the same centre, or a box whose
+  // half extents grow at the same pose, must be re-tested, not carried.
+  const Primitive box0 = Primitive::Box(Vec3(1, 1, 1), Mat3::Identity(), Vec3::Constant(0.1)).value();
+  const Primitive box1 = Primitive::Box(Vec3(1, 1, 1), Mat3::Identity(), Vec3::Constant(0.45)).value();
+  for (const Strategy st : kAllStrategies) {
+    for (const auto& [small, large, what] : {std::tuple{Sph(1, 1, 1, 0.1), Sph(1, 1, 1, 0.45), "sphere"},
+                                             std::tuple{box0, box1, "box"}}) {
+      INFO(ToString(st) << ", " << what);
+      IndexConfig c = SmallConfig(st);
+      c.optimizations.carry_unchanged = true;
+      auto ix = Index::Create(c).value();
+      const PrimId a = ix.Add(small, Mobility::kMoving).value();
+      const PrimId b = ix.Add(Sph(1.5, 1, 1, 0.1), Mobility::kStatic).value();
+      const std::vector<Move> same{{a, small}};
+      CHECK(Pairs(ix.Step(same)).empty());
+      const StepReport carried = ix.Step(same);
+      CHECK(Pairs(carried).empty());
+      CHECK(carried.counters.unchanged == 1);  // listed in the step before and unchanged: carried
+      const std::vector<Move> grown{{a, large}};
+      const StepReport r = ix.Step(grown);
+      CHECK(r.counters.unchanged == 0);
+      CHECK(Pairs(r) == std::vector<std::pair<PrimId, PrimId>>{{a, b}});
+      CHECK(ix.Shape(a).radius == large.radius);
+      CHECK(ix.Shape(a).half == large.half);
+      std::string why;
+      CHECK(ix.Validate(&why));
+    }
+  }
+}
+
 TEST_CASE("remove and the id queries: each id that names nothing is refused on its own", "[index][errors]") {
   // Found by MC/DC: no test removed a bad id, nor asked about one.
   for (const Strategy st : kAllStrategies) {

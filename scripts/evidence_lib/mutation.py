@@ -291,9 +291,12 @@ def kill_suite(bdir, lf, cap, numbers=None):
     return status, killer
 
 
-def run_one(m, bdir, logdir, cap=90.0, build_timeout=900, numbers=None):
+def run_one(m, bdir, logdir, cap=90.0, build_timeout=900, numbers=None, targets=None):
     """Builds mutant m and runs the kill suite on it: the whole suite, or
-    only the tests numbered `numbers` (the ones that execute its line)."""
+    only the tests numbered `numbers` (the ones that execute its line). Only
+    `targets` are built when given: ninja brings every requested target up
+    to date with the mutated source, and the executables not requested are
+    not run."""
     path = os.path.join(TREE, m["file"])
     with open(path, encoding="utf-8") as f:
         orig = f.read()
@@ -305,7 +308,7 @@ def run_one(m, bdir, logdir, cap=90.0, build_timeout=900, numbers=None):
             f.write(apply(m, orig))
         with open(log, "w") as lf:
             try:
-                p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *SUITE_TARGETS], stdout=lf,
+                p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *(targets or SUITE_TARGETS)], stdout=lf,
                                    stderr=subprocess.STDOUT, timeout=build_timeout)
                 built = p.returncode == 0
             except subprocess.TimeoutExpired:
@@ -340,6 +343,33 @@ def kill_tests(bdir):
     """The kill suite's tests in a build tree: name -> ctest number."""
     out = subprocess.run(["ctest", "--test-dir", bdir, "-N", *KILL_FILTER], capture_output=True, text=True, check=True).stdout
     return {mt.group(2).strip(): int(mt.group(1)) for mt in re.finditer(r"^\s*Test\s+#(\d+): (.+)$", out, re.M)}
+
+
+def test_targets(bdir):
+    """The build target each kill-suite test runs: name -> target, or None
+    when the test runs something else (a script, cmake), which may use any
+    executable."""
+    p = subprocess.run(["ctest", "--test-dir", bdir, "--show-only=json-v1", *KILL_FILTER], capture_output=True, text=True, check=True)
+    exe_target = {"octoguard": "octoguard_cli"}
+    for t in SUITE_TARGETS:
+        exe_target.setdefault(t, t)
+    out = {}
+    for t in json.loads(p.stdout).get("tests", []):
+        cmd = t.get("command") or [""]
+        out[t["name"]] = exe_target.get(os.path.basename(cmd[0]))
+    return out
+
+
+def targets_for(numbers_selected, names_by_number, targets):
+    """The targets to build for the selected tests: SUITE_TARGETS when any
+    of them runs something other than one of the suite's executables."""
+    need = set()
+    for n in numbers_selected:
+        t = targets.get(names_by_number.get(n))
+        if t is None:
+            return None
+        need.add(t)
+    return sorted(need)
 
 
 def lcov_lines(text):
