@@ -310,8 +310,10 @@ def case_mutation_selection():
         fail("a covering test missing from the mutation tree was dropped silently")
     # What is built for a selection: the executables its tests run, or all
     # of the suite's when one of them runs a script.
-    names_by_number = {1: "t1", 2: "t2", 3: "t3"}
-    targets = {"t1": "octoguard_unit_tests", "t2": "octoguard_cli", "t3": None}
+    names_by_number = {1: "t1", 2: "t2", 3: "t3", 4: "layout"}
+    targets = {"t1": "octoguard_unit_tests", "t2": "octoguard_cli", "t3": None, "layout": ""}
+    if mutation.targets_for([1, 4], names_by_number, targets) != ["octoguard_unit_tests"]:
+        fail("a test that runs no executable of ours added a target or meant building everything")
     if mutation.targets_for([1, 2], names_by_number, targets) != ["octoguard_cli", "octoguard_unit_tests"]:
         fail("the targets of two tests are not the two executables they run")
     if mutation.targets_for([1, 3], names_by_number, targets) is not None:

@@ -574,6 +574,63 @@ TEST_CASE("raw UTF-8 at each limit, error columns, and whether a trace has a tim
   CHECK_FALSE(ParseTrace("arm/j1\n0.1\n", "t.csv", joints, {}).value().has_time);
 }
 
+TEST_CASE("JSON: the nesting limit, raw UTF-8 kept byte for byte, exponents without digits, an escape cut short", "[hostile][json]") {
+  // Found by the full mutation run of json.cpp: the nesting limit's boundary,
+  // the bytes a raw UTF-8 sequence adds, the lowest byte that starts one,
+  // an exponent's missing digits with more document after it, and a \u
+  // escape that the end of the text cuts short.
+  const auto nested = [](int n) { return std::string(static_cast<std::size_t>(n), '[') + std::string(static_cast<std::size_t>(n), ']'); };
+  CHECK(json::Parse(nested(65)).ok());  // the root and 64 levels below it
+  const auto deep = json::Parse(nested(66));
+  REQUIRE_FALSE(deep.ok());
+  CHECK_THAT(deep.error().message, Catch::Contains("nesting deeper than 64 levels"));
+  CHECK(json::Parse("\"a\xC3\xA9" "b\"").value().string == "a\xC3\xA9" "b");
+  CHECK(json::Parse("\"\xF0\x9F\x99\x82!\"").value().string == "\xF0\x9F\x99\x82!");
+  const auto lone = json::Parse("\"a\x80\"");
+  REQUIRE_FALSE(lone.ok());
+  CHECK_THAT(lone.error().message, Catch::Contains("invalid UTF-8"));
+  for (const char* bad : {"[1e,2]", "[1e+,2]", "[1.5e]", "{\"a\": 1E}"}) {
+    INFO(bad);
+    const auto v = json::Parse(bad);
+    REQUIRE_FALSE(v.ok());
+    CHECK_THAT(v.error().message, Catch::Contains("invalid number"));
+  }
+  const auto cut = json::Parse("\"\\u12");
+  REQUIRE_FALSE(cut.ok());
+  CHECK_THAT(cut.error().message, Catch::Contains("bad \\u escape"));
+}
+
+TEST_CASE("JSON Reader: a number at each bound is in range, a bool is only a bool, empty containers may hold space", "[hostile][json]") {
+  // Found by the full mutation run of json.cpp: no test read a number equal
+  // to its upper bound, none called Reader::Bool, none read "{ }", and none
+  // read the message of an item followed by neither ',' nor the closer.
+  const json::Reader r("r.json");
+  const auto num = [](const char* text) { return json::Parse(text).value(); };
+  CHECK(r.Number("x", num("2.5"), 0.0, 2.5, nullptr).value() == 2.5);
+  CHECK(r.Number("x", num("0"), 0.0, 2.5, nullptr).value() == 0.0);
+  CHECK_THAT(r.Number("x", num("2.5000001"), 0.0, 2.5, "in metres").error().message,
+             Catch::Contains("is outside [0, 2.5]: in metres"));
+  CHECK_THAT(r.Number("x", num("-1e-9"), 0.0, 2.5, nullptr).error().message, Catch::Contains("is outside [0, 2.5]"));
+  CHECK(r.Integer("n", num("7"), 0, 7, nullptr).value() == 7);
+  CHECK(r.Bool("b", num("true")).value());
+  CHECK_FALSE(r.Bool("b", num("false")).value());
+  for (const char* notbool : {"1", "\"true\"", "null", "[]"}) {
+    INFO(notbool);
+    CHECK_THAT(r.Bool("b", num(notbool)).error().message, Catch::Contains("expected true or false, got"));
+  }
+  for (const char* empty : {"{ }", "{\n\t}", "[ ]", "{}", "[]"}) {
+    INFO(empty);
+    CHECK(json::Parse(empty).ok());
+  }
+  for (const auto& [text, expect] : {std::pair{"[1 2]", "expected ',' or ']' in an array"},
+                                     std::pair{"{\"a\": 1 \"b\": 2}", "expected ',' or '}' in an object"}}) {
+    INFO(text);
+    const auto v = json::Parse(text);
+    REQUIRE_FALSE(v.ok());
+    CHECK_THAT(v.error().message, Catch::Contains(expect));
+  }
+}
+
 TEST_CASE("JSON: a document cut anywhere is refused, never read as the part before the cut", "[hostile][json]") {
   // Every strict prefix of a document that opens with '{' is incomplete: the
   // parser must refuse each one, whichever value (array item, object member,

@@ -53,6 +53,13 @@ DECL_START = re.compile(r"^\s*(return|const|auto|static|constexpr|using|typedef|
                         r"namespace|if|for|while|switch|do|else)\b")
 
 
+# The mutation build: -O1 to rebuild fast, and libstdc++'s bounds checks, so
+# that a mutant that reads past the end of a vector, string or string_view
+# (a `<` made `<=` in a loop) aborts the test that runs it instead of
+# reading whatever lies beyond: found by the full run of json.cpp, where
+# two such mutants survived silently.
+MUTATION_FLAGS = "-O1 -D_GLIBCXX_ASSERTIONS"
+
 # The production code: the kernel, the file formats and the public headers.
 PRODUCTION_DIRS = ("src/core", "src/io", "include/octoguard")
 
@@ -205,7 +212,7 @@ def prepare(log):
         shutil.copyfile(os.path.join(ROOT, f), os.path.join(TREE, f))
     bdir = os.path.join(TREE, "build")
     cfg = ["cmake", "-S", TREE, "-B", bdir, "-G", "Ninja", "-DCMAKE_CXX_COMPILER_LAUNCHER=env;CCACHE_BASEDIR=" + TREE + ";ccache",
-           "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=-O1", "-DOCTOGUARD_BUILD_ORACLE=OFF"]
+           "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=" + MUTATION_FLAGS, "-DOCTOGUARD_BUILD_ORACLE=OFF"]
     with open(log, "w") as f:
         subprocess.run(cfg, stdout=f, stderr=subprocess.STDOUT, check=True)
         p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *SUITE_TARGETS], stdout=f, stderr=subprocess.STDOUT)
@@ -356,7 +363,10 @@ def test_targets(bdir):
     out = {}
     for t in json.loads(p.stdout).get("tests", []):
         cmd = t.get("command") or [""]
-        out[t["name"]] = exe_target.get(os.path.basename(cmd[0]))
+        if os.path.basename(cmd[0]) == "cmake" and any("/tests/layout/" in a for a in cmd[1:]):
+            out[t["name"]] = ""  # the layout checks read the sources and run no executable of ours
+        else:
+            out[t["name"]] = exe_target.get(os.path.basename(cmd[0]))
     return out
 
 
@@ -368,7 +378,8 @@ def targets_for(numbers_selected, names_by_number, targets):
         t = targets.get(names_by_number.get(n))
         if t is None:
             return None
-        need.add(t)
+        if t:
+            need.add(t)
     return sorted(need)
 
 
