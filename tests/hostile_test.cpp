@@ -622,8 +622,13 @@ TEST_CASE("JSON Reader: a number at each bound is in range, a bool is only a boo
     INFO(empty);
     CHECK(json::Parse(empty).ok());
   }
+  // Found by the second shard of json.cpp: the messages of text after the
+  // value and of a character that starts no value were never read.
   for (const auto& [text, expect] : {std::pair{"[1 2]", "expected ',' or ']' in an array"},
-                                     std::pair{"{\"a\": 1 \"b\": 2}", "expected ',' or '}' in an object"}}) {
+                                     std::pair{"{\"a\": 1 \"b\": 2}", "expected ',' or '}' in an object"},
+                                     std::pair{"[1] 2", "unexpected text after the JSON value"},
+                                     std::pair{"[x]", "unexpected character 'x'"},
+                                     std::pair{"[:]", "unexpected character ':'"}}) {
     INFO(text);
     const auto v = json::Parse(text);
     REQUIRE_FALSE(v.ok());
