@@ -383,19 +383,41 @@ def targets_for(numbers_selected, names_by_number, targets):
     return sorted(need)
 
 
+def core_ignore():
+    """llvm-cov's filter: every file but the production code."""
+    return ["-ignore-filename-regex", r"^(?!%s/(src/core|src/io|include/octoguard)/)" % re.escape(ROOT)]
+
+
+def parse_lcov(text):
+    """llvm-cov export -format=lcov: per source file, the lines (DA) and the
+    branch outcomes (BRDA) with their counts."""
+    files, cur = [], None
+    for line in text.splitlines():
+        if line.startswith("SF:"):
+            cur = {"file": os.path.relpath(line[3:], ROOT), "lines": {}, "branches": []}
+            files.append(cur)
+        elif cur is None:
+            continue
+        elif line.startswith("DA:"):
+            ln, cnt = line[3:].split(",")[:2]
+            cur["lines"][int(ln)] = max(int(cnt), cur["lines"].get(int(ln), 0))  # a line of several instantiations
+        elif line.startswith("BRDA:"):
+            ln, block, br, taken = line[5:].split(",")
+            cur["branches"].append((int(ln), "%s.%s" % (block, br), 0 if taken == "-" else int(taken)))
+        elif line == "end_of_record":
+            cur = None
+    return files
+
+
 def lcov_lines(text):
     """From an lcov export: the instrumented lines and the executed ones, as
     "file:line" keys (file relative to the repository)."""
     seen, ran = set(), set()
-    cur = None
-    for line in text.splitlines():
-        if line.startswith("SF:"):
-            cur = os.path.relpath(line[3:], ROOT)
-        elif line.startswith("DA:") and cur:
-            ln, cnt = line[3:].split(",")[:2]
-            key = "%s:%s" % (cur, ln)
+    for fd in parse_lcov(text):
+        for ln, cnt in fd["lines"].items():
+            key = "%s:%d" % (fd["file"], ln)
             seen.add(key)
-            if int(cnt) > 0:
+            if cnt > 0:
                 ran.add(key)
     return seen, ran
 
@@ -408,7 +430,7 @@ def test_coverage(cov_bdir, objargs, work, llvm_cov, llvm_profdata, jobs=2, log=
     tests = kill_tests(cov_bdir)
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    ignore = ["-ignore-filename-regex", r"^(?!%s/(src/core|src/io|include/octoguard)/)" % re.escape(ROOT)]
+    ignore = core_ignore()
 
     def one(item):
         name, num = item

@@ -493,29 +493,8 @@ def llvm_summary(r, run):
     return run["summary"]
 
 
-def core_ignore():
-    return ["-ignore-filename-regex", r"^(?!%s/(src/core|src/io|include/octoguard)/)" % re.escape(ROOT)]
-
-
-def parse_lcov(text):
-    """llvm-cov export -format=lcov: per source file, the lines (DA) and the
-    branch outcomes (BRDA) with their counts."""
-    files, cur = [], None
-    for line in text.splitlines():
-        if line.startswith("SF:"):
-            cur = {"file": os.path.relpath(line[3:], ROOT), "lines": {}, "branches": []}
-            files.append(cur)
-        elif cur is None:
-            continue
-        elif line.startswith("DA:"):
-            ln, cnt = line[3:].split(",")[:2]
-            cur["lines"][int(ln)] = max(int(cnt), cur["lines"].get(int(ln), 0))  # a line of several instantiations
-        elif line.startswith("BRDA:"):
-            ln, block, br, taken = line[5:].split(",")
-            cur["branches"].append((int(ln), "%s.%s" % (block, br), 0 if taken == "-" else int(taken)))
-        elif line == "end_of_record":
-            cur = None
-    return files
+core_ignore = mutation.core_ignore
+parse_lcov = mutation.parse_lcov
 
 
 def stage_coverage(r, prof):
