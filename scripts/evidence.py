@@ -29,7 +29,7 @@ import time
 import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from evidence_lib import browser, bundle, html, mutation  # noqa: E402
+from evidence_lib import browser, bundle, html, mutation, schemata  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 from evidence_lib import stages as st  # noqa: E402
 
@@ -37,7 +37,7 @@ STAGES = ("tests", "properties", "fuzz", "proofs", "coverage", "mcdc", "mutation
 PROFILES = {
     "quick": {"campaign_minutes": 1.0, "campaign_batch": 100, "fuzz_seconds": 15, "fuzz_seed_inputs": 64, "mutants": 8, "mutation_minutes": 6,
               "bench_reps": 1, "bench_quick": True},
-    "full": {"gcovr": True, "mutation_tests": "covering", "campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
+    "full": {"gcovr": True, "mutation_tests": "covering", "mutation_engine": "schemata", "campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
              "bench_reps": 9, "bench_quick": False},
 }
 
@@ -48,6 +48,8 @@ def say(msg):
 
 def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     ms = mutation.all_mutants()
+    for k, m in enumerate(ms):
+        m["number"] = k + 1  # the schema's switch value: the mutant's place in the whole population
     if files:
         rx = re.compile(files)
         ms = [m for m in ms if rx.search(m["file"])]
@@ -93,27 +95,91 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
                            "seconds": round(time.time() - t0, 1)})
         say("mutation: per-test coverage of %d tests in %.0f s (%d without a profile)" % (cov["tests"], time.time() - t0,
                                                                                          len(cov["no_profile"])))
-    results = []
-    deadline = time.time() + 60 * prof["mutation_minutes"] if prof["mutation_minutes"] else None
-    for k, m in enumerate(chosen):
-        if deadline and time.time() > deadline:
-            say("mutation: time budget spent after %d of %d mutants" % (k, len(chosen)))
-            break
+    plan = []
+    for m in chosen:
         if cov is None:
-            res = mutation.run_one(m, bdir, logdir, cap)
-            res["tests"] = "all"
+            plan.append((m, "all", None))
         else:
             how, nums = mutation.selection_for(m, cov, numbers)
+            plan.append((m, how, nums))
+    engine = prof.get("mutation_engine", "classic")
+    held, seconds = set(), {}
+    if engine == "schemata":
+        # Every mutant to run written into one build (schemata.py); the
+        # ones no switch can hold go to the classic runner after it.
+        t0 = time.time()
+        switch = [m for m, how, _ in plan if how != "none"]
+        originals = {}
+        for f in sorted({m["file"] for m in switch}):
+            with open(os.path.join(st.ROOT, f), encoding="utf-8") as fh:
+                originals[f] = fh.read()
+        slog = os.path.join(r.out, "logs", "mutation-schemata-build.log")
+        held, left_out = schemata.build(switch, originals, mutation.TREE, schemata.cmake_build(bdir, mutation.SUITE_TARGETS), slog)
+        t1 = time.time()
+        ulog = os.path.join(r.out, "logs", "mutation-schemata-unswitched.log")
+        with open(ulog, "w") as lf:
+            status, killer = mutation.kill_suite(bdir, lf, 10 * cap, None, env=mutation.unswitched_env())
+        with open(ulog, encoding="utf-8", errors="replace") as lf:
+            seconds = mutation.test_seconds(lf.read())
+        if status != "survived":
+            raise st.StageError("the kill suite fails on the schematized core with no mutant chosen (%s %s): no mutant could be "
+                                "judged by the schema (logs/mutation-schemata-unswitched.log)" % (status, killer))
+        cap = max(cap, mutation.test_cap(time.time() - t1))
+        r.commands.append({"cmd": "mutation: build the schematized tree (%d of %d mutants behind a switch) and run the kill suite "
+                                  "with none chosen" % (len(held), len(switch)), "exit": 0,
+                           "seconds": round(time.time() - t0, 1), "log": "logs/mutation-schemata-build.log"})
+        say("mutation: schemata hold %d of %d mutants (built in %.0f s, the unswitched suite passed in %.0f s); %d go to the "
+            "classic runner" % (len(held), len(switch), t1 - t0, time.time() - t1, len(switch) - len(held)))
+    results = {}
+    deadline = time.time() + 60 * prof["mutation_minutes"] if prof["mutation_minutes"] else None
+    # the switched mutants first (nothing to build), then the classic ones
+    passes = [True, False] if held else [False]
+    done = 0
+    for switched in passes:
+        if not switched and held:
+            schemata.restore(mutation.TREE, sorted({m["file"] for m, _, _ in plan}))
+            with open(os.path.join(r.out, "logs", "mutation-schemata-restore.log"), "w") as lf:
+                p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *mutation.SUITE_TARGETS], stdout=lf,
+                                   stderr=subprocess.STDOUT)
+            if p.returncode != 0:
+                raise st.StageError("the restored tree does not build (logs/mutation-schemata-restore.log)")
+        for m, how, nums in plan:
+            if m["id"] in results or (switched and m["number"] not in held):
+                continue
+            if deadline and time.time() > deadline:
+                break
             if how == "none":  # no test executes the line: none can observe the mutant
-                res = dict(m, status="survived", seconds=0.0, killed_by="", tests="none: no test executes this line")
+                res = dict(m, status="survived", seconds=0.0, killed_by="", tests="none: no test executes this line", engine="none")
+            elif switched:
+                res = mutation.run_switched(m, bdir, logdir, mutation.cap_for(nums, seconds, cap), numbers=nums)
+                res["tests"] = "all" if how == "all" else "the %d that execute this line" % len(nums)
+                if how == "confirm" and res["status"] == "survived":
+                    first = res["seconds"]
+                    res = mutation.run_switched(m, bdir, logdir, cap)
+                    res["seconds"] = round(res["seconds"] + first, 1)
+                    res["tests"] = "all, after surviving the %d that execute this line" % len(nums)
+            elif cov is None:
+                res = mutation.run_one(m, bdir, logdir, cap)
+                res["tests"] = "all"
             else:
                 build = mutation.targets_for(nums, names_by_number, targets) if nums else None
                 res = mutation.run_one(m, bdir, logdir, cap, numbers=nums, targets=build)
                 res["tests"] = "all" if how == "all" else "the %d that execute this line" % len(nums)
                 res["built"] = "all" if build is None else " ".join(build)
-        say("mutation: %d/%d %s %s (%.0f s, %s tests)" % (k + 1, len(chosen), res["id"], res["status"], res["seconds"],
-                                                          res["tests"].split(":")[0]))
-        results.append(res)
+                if how == "confirm" and res["status"] == "survived":
+                    first = res["seconds"]
+                    res = mutation.run_one(m, bdir, logdir, cap)
+                    res["seconds"] = round(res["seconds"] + first, 1)
+                    res["tests"] = "all, after surviving the %d that execute this line" % len(nums)
+                    res["built"] = "all"
+            done += 1
+            say("mutation: %d/%d %s %s (%.0f s, %s tests, %s)" % (done, len(chosen), res["id"], res["status"], res["seconds"],
+                                                                 res["tests"].split(":")[0], res["engine"]))
+            results[m["id"]] = res
+        if deadline and time.time() > deadline:
+            say("mutation: time budget spent after %d of %d mutants" % (done, len(chosen)))
+            break
+    results = [results[m["id"]] for m in chosen if m["id"] in results]
     not_run = len(chosen) - len(results)
     for m in ms:
         if m["id"] in eq and ((not prof["mutants"] and not ids) or m in chosen or m["id"] in (ids or [])):
@@ -122,7 +188,8 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     out.update({"selection": selection, "operators": sorted({m["operator"] for m in ms}), "population": len(ms),
                 "not_run": not_run, "kill_suite": "ctest " + " ".join(mutation.KILL_CTEST),
                 "suite_seconds_unmutated": round(baseline, 1), "suite_cap_seconds": round(cap, 1),
-                "source_sha256": mutation.source_hash(),
+                "source_sha256": mutation.source_hash(), "engine": engine,
+                "engines": {e: sum(m.get("engine") == e for m in results) for e in ("schemata", "classic", "none")},
                 "survivors": [m["id"] for m in results if m["status"] == "survived"]})
     bundle.write_json(os.path.join(mdir, "mutants.json"), results)
     return out
@@ -136,6 +203,8 @@ def run_stages(a, out):
         prof["mutation_minutes"] = a.mutation_minutes
     if a.mutation_tests:
         prof["mutation_tests"] = a.mutation_tests
+    if a.mutation_engine:
+        prof["mutation_engine"] = a.mutation_engine
     r = st.Runner(out)
     commit, dirty = st.commit_info()
     ev = {"schema_version": bundle.SCHEMA_VERSION, "commit": commit, "dirty": dirty, "profile": a.profile,
@@ -249,6 +318,9 @@ def main():
     ap.add_argument("--mutation-minutes", type=float, help="mutation: time budget in minutes (overrides the profile; 0: none)")
     ap.add_argument("--mutation-shard", default="1/1", help="full profile: run shard I of N of the mutants (e.g. 2/8)")
     ap.add_argument("--mutation-files", metavar="REGEX", help="mutation: only the mutants of the core's files matching REGEX")
+    ap.add_argument("--mutation-engine", choices=("schemata", "classic"),
+                    help="mutation: build every mutant into one schematized tree and choose each at run time (default of the "
+                         "full profile), or build each mutant alone (classic, default of the quick profile)")
     ap.add_argument("--mutation-tests", choices=("covering", "all"),
                     help="mutation: run each mutant against the tests that execute its line (default of the full profile)"
                          " or against the whole kill suite (default of the quick profile)")

@@ -209,7 +209,7 @@ if(OCTOGUARD_DEBIAN_PYTHON)
       negative:failing-test=failing-test negative:stage-error=stage-error
       negative:negative-control-not-falsified=negative-not-falsified
       merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser
-      mutation-test-selection=mutation-selection mutants-apply=mutants-apply)
+      mutation-test-selection=mutation-selection mutants-apply=mutants-apply mutation-schemata=mutation-schemata)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)
@@ -218,6 +218,12 @@ if(OCTOGUARD_DEBIAN_PYTHON)
     set_tests_properties(evidence:${tname} PROPERTIES LABELS evidence PASS_REGULAR_EXPRESSION "^ok: |\nok: "
       FAIL_REGULAR_EXPRESSION "evidence_test FAILED: |Traceback")
   endforeach()
+  # The mutation runner's test numbers select the tests they name, in this
+  # build tree (ctest numbers a filtered listing differently).
+  add_test(NAME evidence:mutation-test-numbers
+    COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/evidence_test.py mutation-test-numbers ${PROJECT_BINARY_DIR})
+  set_tests_properties(evidence:mutation-test-numbers PROPERTIES LABELS evidence PASS_REGULAR_EXPRESSION "^ok: |\nok: "
+    FAIL_REGULAR_EXPRESSION "evidence_test FAILED: |Traceback")
   set_tests_properties(evidence:requirements-page-current PROPERTIES LABELS evidence)
 else()
   message(WARNING "/usr/bin/python3 not found: the evidence tests are not registered (scripts/setup.sh installs it)")

@@ -9,6 +9,7 @@ passes (the positive control), then breaks one thing and checks that the
 verdict, --verify or --merge sees it. The bundles go through the same code
 as scripts/evidence.py's (bundle.verdict, bundle.seal, bundle.verify,
 bundle.merge, html.render, the browser check)."""
+import concurrent.futures
 import copy
 import json
 import os
@@ -274,7 +275,9 @@ def case_browser():
 def case_mutation_selection():
     """The full profile's test selection (mutation.selection_for): a mutant
     runs the tests that execute its line, plus every test that wrote no
-    profile; the whole suite where the coverage argument does not hold."""
+    profile; the whole suite where the coverage argument does not hold, or
+    after them where it holds in part (a survivor of its tests is run
+    again on the whole suite)."""
     lcov = "\n".join(["SF:%s/src/core/a.cpp" % ROOT, "DA:10,3", "DA:11,0", "DA:12,0", "end_of_record",
                       "SF:%s/src/core/b.h" % ROOT, "DA:5,1", "end_of_record"])
     seen, ran = mutation.lcov_lines(lcov)
@@ -291,8 +294,10 @@ def case_mutation_selection():
         (m("src/core/a.cpp", 10), ("covering", [1, 3]), "a line two tests execute"),
         (m("src/core/a.cpp", 11), ("none", []), "an instrumented line no test executes"),
         (m("src/core/a.cpp", 13), ("all", None), "a line the coverage build did not instrument"),
-        (m("src/core/b.h", 5), ("all", None), "a header line (inline code)"),
-        (m("src/core/a.cpp", 10, "constexpr double k = 2.0;"), ("all", None), "a constexpr line"),
+        (m("src/core/b.h", 5), ("confirm", [2]), "a header line (inline code): its tests, then all if it survives"),
+        (m("src/core/b.h", 6), ("all", None), "a header line the coverage build did not instrument"),
+        (m("src/core/a.cpp", 10, "constexpr double k = 2.0;"), ("confirm", [1, 3]), "a constexpr line"),
+        (m("src/core/a.cpp", 11, "constexpr double k = 2.0;"), ("all", None), "a constexpr line no counted test executes"),
     ]
     for mut, want, what in cases:
         got = mutation.selection_for(mut, cov, numbers)
@@ -350,13 +355,152 @@ def case_mutants_apply():
           % (len(ms), len(texts)))
 
 
-CASES = {"mutants-apply": case_mutants_apply, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
+def case_mutation_schemata():
+    """The schema's switch and the source agree: every mutant of
+    tests/mutation/schemata_sample.cpp that the schema holds prints, when
+    chosen by OCTOGUARD_MUTANT in the one schematized build, exactly what
+    the same mutant written into the source prints (or fails as it does);
+    unset, the schema prints what the unmutated sample prints. The places
+    where no switch may stand (a constexpr, a template argument, a case
+    label) are left to the classic runner, by the pre-filter or by the
+    compiler's errors (schemata.build's loop). An array bound may hold a
+    switch: g++ makes it a variable-length array, which behaves as the
+    mutated constant does."""
+    from evidence_lib import schemata
+    rel = "tests/mutation/schemata_sample.cpp"
+    with open(os.path.join(ROOT, rel), encoding="utf-8") as f:
+        text = f.read()
+    ms = mutation.mutants_of(rel, text)
+    for k, m in enumerate(ms):
+        m["number"] = k + 1
+    gxx = shutil.which("g++") or fail("g++ not found")
+    work = tempfile.mkdtemp(prefix="og-schemata-")
+
+    def compile_(src, exe):
+        p = subprocess.run([gxx, "-std=c++20", "-O0", "-D_GLIBCXX_ASSERTIONS", "-o", exe, src], capture_output=True, text=True)
+        return p.returncode, p.stdout + p.stderr
+
+    def run(exe, number=None):
+        env = dict(os.environ)
+        env.pop(schemata.ENV, None)
+        if number is not None:
+            env[schemata.ENV] = str(number)
+        try:
+            p = subprocess.run([exe], capture_output=True, text=True, timeout=5, env=env)
+            return p.returncode, p.stdout
+        except subprocess.TimeoutExpired:
+            return "timeout", ""
+
+    try:
+        src = os.path.join(work, rel)
+        os.makedirs(os.path.dirname(src))
+        exe = os.path.join(work, "schema")
+        held, left_out = schemata.build(ms, {rel: text}, work, lambda: compile_(src, exe), os.path.join(work, "build.log"))
+        if compile_(src, exe)[0] != 0:
+            fail("the schematized sample does not compile")
+        with open(os.path.join(work, "orig.cpp"), "w") as f:
+            f.write(text)
+        if compile_(os.path.join(work, "orig.cpp"), os.path.join(work, "orig"))[0] != 0:
+            fail("the sample does not compile")
+        unmutated = run(os.path.join(work, "orig"))
+        if run(exe) != unmutated or run(exe, 0) != unmutated:
+            fail("the schema with no mutant chosen does not print what the sample prints")
+        by_number = {m["number"]: m for m in ms}
+
+        def classic_of(n):
+            base = os.path.join(work, "m%d" % n)
+            with open(base + ".cpp", "w") as f:
+                f.write(mutation.apply(by_number[n], text))
+            code, log = compile_(base + ".cpp", base)
+            return n, code, log, run(base) if code == 0 else None
+
+        with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+            classics = {n: (code, log, out) for n, code, log, out in pool.map(classic_of, sorted(held))}
+        outputs, differ = {}, 0
+        for n in sorted(held):
+            m = by_number[n]
+            code, log, classic = classics[n]
+            if code != 0:
+                fail("mutant %s is in the schema but does not compile in the source:\n%s" % (m["id"], log[-2000:]))
+            chosen = run(exe, n)
+            if classic != chosen:
+                fail("mutant %s: the source prints %r, the schema's switch %r" % (m["id"], classic, chosen))
+            outputs[n] = classic
+            differ += classic != unmutated
+        # Each construct the sample holds for the purpose is where it must be.
+        def held_on(pattern):
+            """The held mutants whose text lies inside `pattern` where the line holds it."""
+            out = []
+            for n in held:
+                m = by_number[n]
+                line = text.split("\n")[m["line"] - 1]
+                at = line.find(pattern)
+                if at >= 0 and at < m["column"] <= at + len(pattern):
+                    out.append(m["id"])
+            return out
+        for must_not in ("constexpr int kBound = 4", "case 1:", "std::array<int, 3>", "Sum<3>"):
+            if held_on(must_not):
+                fail("the schema holds %s, where no run-time switch may stand" % held_on(must_not))
+        for must in ("acc.sum += v[i] * kScale +", "1.0 /* a comment inside */", "if (n >= 2 && name != \"skip\")",
+                     "return n * 2 + budget", "flags[1] = 1;", "if (x > 0.0) return true;"):
+            if not held_on(must):
+                fail("the schema holds no mutant of %r" % must)
+        if len(held) < 0.7 * len(ms):
+            fail("the schema holds only %d of the sample's %d mutants" % (len(held), len(ms)))
+        # The comparison can fail: two mutants whose outputs differ, one
+        # judged by the other's switch, are told apart.
+        a, b = next((x, y) for x in sorted(held) for y in sorted(held) if outputs[x] != outputs[y])
+        if run(exe, b) == outputs[a]:
+            fail("the comparison cannot tell mutant %d from mutant %d" % (a, b))
+        print("ok: %d of the sample's %d mutants in one schematized build, each printing what the mutated source prints "
+              "(%d differ from the unmutated output); %d left to the classic runner; a switched mutant is told apart"
+              % (len(held), len(ms), differ, len(left_out)))
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def case_mutation_test_numbers():
+    """The numbers the mutation runner selects tests by name those tests:
+    in the build tree given (argv[2]), the kill suite's tests selected by
+    mutation.selection_args(kill_tests numbers), all together and a spread
+    of them one at a time, are exactly the tests named. ctest 3.25 numbers
+    a filtered listing differently from what -I selects under the same
+    filters; a runner that read the numbers there ran other tests."""
+    import re
+    bdir = sys.argv[2] if len(sys.argv) > 2 else fail("usage: evidence_test.py mutation-test-numbers BUILD_DIR")
+    tests = mutation.kill_tests(bdir)
+    if len(tests) < 50:
+        fail("the kill suite of %s has only %d tests" % (bdir, len(tests)))
+
+    def selected(numbers):
+        out = subprocess.run(["ctest", "--test-dir", bdir, "-N", *mutation.selection_args(numbers)], capture_output=True,
+                             text=True, check=True).stdout
+        return sorted(mt.group(1).strip() for mt in re.finditer(r"^\s*Test\s+#\d+: (.+)$", out, re.M))
+
+    if selected(list(tests.values())) != sorted(tests):
+        fail("selecting every kill-suite test by its number does not select the kill suite")
+    names = sorted(tests, key=tests.get)
+    spread = names[::max(1, len(names) // 12)] + names[-3:]
+    for name in spread:
+        if selected([tests[name]]) != [name]:
+            fail("test %r (number %d) selects %s" % (name, tests[name], selected([tests[name]])))
+    # The check can fail: numbers one off name other tests, and it sees it.
+    shifted = [tests[n] + 1 for n in spread]
+    if selected(shifted) == sorted(spread):
+        fail("numbers one off selected the same tests: the check cannot fail")
+    filtered = {name: num for num, name in mutation.listing(bdir, *mutation.KILL_FILTER)}
+    moved = sum(filtered[n] != tests[n] for n in tests)
+    print("ok: the %d kill-suite tests are selected by their numbers, together and %d one at a time; numbers one off are "
+          "seen; %d tests show another number in the filtered listing" % (len(tests), len(spread), moved))
+
+
+CASES = {"mutants-apply": case_mutants_apply, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser}
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2 or sys.argv[1] not in CASES:
+    if len(sys.argv) not in (2, 3) or sys.argv[1] not in CASES:
         print("usage: evidence_test.py %s" % "|".join(CASES))
         sys.exit(2)
     CASES[sys.argv[1]]()

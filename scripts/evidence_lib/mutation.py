@@ -35,7 +35,8 @@ EQUIVALENT = os.path.join(ROOT, "docs", "mutation-equivalent.toml")
 SUITE_TARGETS = ["octoguard_unit_tests", "octoguard_alloc_tests", "octoguard_properties", "octoguard_cli", "octoguard_urdf_tests",
                  *("octoguard_fuzz_%s_replay" % t for t in ("geometry", "scene_json", "trace_csv", "waypoints", "index_ops", "urdf"))]
 KILL_FILTER = ["-L", "unit|property|fuzz|cli|urdf|picture", "-E", "streaming-memory|reproduce"]
-KILL_CTEST = [*KILL_FILTER, "--stop-on-failure", "--timeout", "120"]
+RUN_OPTIONS = ["--stop-on-failure", "--timeout", "120"]
+KILL_CTEST = [*KILL_FILTER, *RUN_OPTIONS]
 
 SWAPS = [
     ("cmp", r"(?<=\s)<=(?=\s)", "<"), ("cmp", r"(?<=\s)<(?=\s)", "<="),
@@ -71,9 +72,10 @@ def core_files():
     return files
 
 
-def code_mask(text):
+def code_mask(text, strings=True):
     """The text with comments, string and character literals blanked (same
-    length), so operators are searched in code only."""
+    length), so operators are searched in code only; with strings=False,
+    only the comments."""
     out = list(text)
     i, n = 0, len(text)
     while i < n:
@@ -98,17 +100,21 @@ def code_mask(text):
             j = i + 1
             while j < n and text[j] != c:
                 j += 2 if text[j] == "\\" else 1
-            for k in range(i + 1, min(j, n)):
-                out[k] = " "
+            if strings:
+                for k in range(i + 1, min(j, n)):
+                    out[k] = " "
             i = j + 1
         else:
             i += 1
     return "".join(out)
 
 
-def mutants_of(rel):
-    with open(os.path.join(ROOT, rel), encoding="utf-8") as f:
-        text = f.read()
+def mutants_of(rel, text=None):
+    """The mutants of one file (relative to the repository), or of `text`
+    named rel."""
+    if text is None:
+        with open(os.path.join(ROOT, rel), encoding="utf-8") as f:
+            text = f.read()
     masked = code_mask(text)
     lines = text.split("\n")
     mlines = masked.split("\n")
@@ -248,15 +254,14 @@ def apply(m, text):
 FAILED_LINE = re.compile(r"\d+/\d+ Test\s+#\d+: (.+?) \.{3,}.*?(Failed|Exception|Timeout|aborted|SEGFAULT|Not Run)")
 
 
-def kill_suite(bdir, lf, cap, numbers=None):
+def kill_suite(bdir, lf, cap, numbers=None, env=None):
     """Runs the kill suite and stops it at the first failing test: ctest's
     --stop-on-failure waits for the tests still running (a mutant that hangs
     two tests would cost both their TIMEOUTs), so the output is read line by
     line and the whole process group is ended at the first failure. Returns
     (status, the failing test's name)."""
-    select_args = ["-I", "0,0,0," + ",".join(str(n) for n in numbers)] if numbers else []
-    p = subprocess.Popen(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST, *select_args], stdout=subprocess.PIPE,
-                         stderr=subprocess.STDOUT, start_new_session=True)
+    p = subprocess.Popen(["ctest", "--test-dir", bdir, "-j2", *selection_args(numbers)], stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, start_new_session=True, env=env)
     deadline = time.time() + cap
     killer, status = "", None
     fd = p.stdout.fileno()
@@ -328,8 +333,50 @@ def run_one(m, bdir, logdir, cap=90.0, build_timeout=900, numbers=None, targets=
     finally:
         with open(path, "w", encoding="utf-8") as f:
             f.write(orig)
-    return dict(m, status=status, seconds=round(time.time() - t0, 1), killed_by=killer,
+    return dict(m, status=status, seconds=round(time.time() - t0, 1), killed_by=killer, engine="classic",
                 log=os.path.relpath(log, os.path.dirname(logdir)))
+
+
+def run_switched(m, bdir, logdir, cap=90.0, numbers=None):
+    """Runs the kill suite on mutant m of a schematized tree (schemata.py):
+    nothing is built, the mutant is chosen by OCTOGUARD_MUTANT."""
+    from . import schemata  # noqa: PLC0415
+    t0 = time.time()
+    log = os.path.join(logdir, re.sub(r"[^\w.-]", "_", m["id"]) + ".log")
+    with open(log, "w") as lf:
+        lf.write("mutation: %s=%d in the schematized tree (nothing built)\n" % (schemata.ENV, m["number"]))
+        lf.flush()
+        status, killer = kill_suite(bdir, lf, cap, numbers, env=dict(os.environ, **{schemata.ENV: str(m["number"])}))
+    return dict(m, status=status, seconds=round(time.time() - t0, 1), killed_by=killer, engine="schemata",
+                log=os.path.relpath(log, os.path.dirname(logdir)))
+
+
+PASSED_LINE = re.compile(r"Test\s+#(\d+): .+? \.{3,}\s+Passed\s+([\d.]+) sec")
+
+
+def test_seconds(log_text):
+    """From a ctest log: ctest number -> seconds of each test that passed."""
+    return {int(a): float(b) for a, b in PASSED_LINE.findall(log_text)}
+
+
+def cap_for(numbers, seconds, cap):
+    """The cap for a mutant's selection: three times what its tests took
+    unmutated (two at a time: the longest, or half their sum), at least
+    20 s; the whole suite's cap when the selection is the whole suite or a
+    test's time is not known. A mutant that loops would otherwise cost the
+    whole suite's cap although its tests take a second."""
+    if not numbers or any(n not in seconds for n in numbers):
+        return cap
+    d = [seconds[n] for n in numbers]
+    return min(cap, max(20.0, 3.0 * max(max(d), sum(d) / 2.0)))
+
+
+def unswitched_env():
+    """The environment with no mutant chosen."""
+    from . import schemata  # noqa: PLC0415
+    env = dict(os.environ)
+    env.pop(schemata.ENV, None)
+    return env
 
 
 # --- test selection by per-test coverage --------------------------------------
@@ -346,10 +393,31 @@ def run_one(m, bdir, logdir, cap=90.0, build_timeout=900, numbers=None, targets=
 # being built or run: no test can observe it.
 
 
+def listing(bdir, *args):
+    """ctest -N in a build tree: [(number as shown, name)]."""
+    out = subprocess.run(["ctest", "--test-dir", bdir, "-N", *args], capture_output=True, text=True, check=True).stdout
+    return [(int(mt.group(1)), mt.group(2).strip()) for mt in re.finditer(r"^\s*Test\s+#(\d+): (.+)$", out, re.M)]
+
+
 def kill_tests(bdir):
-    """The kill suite's tests in a build tree: name -> ctest number."""
-    out = subprocess.run(["ctest", "--test-dir", bdir, "-N", *KILL_FILTER], capture_output=True, text=True, check=True).stdout
-    return {mt.group(2).strip(): int(mt.group(1)) for mt in re.finditer(r"^\s*Test\s+#(\d+): (.+)$", out, re.M)}
+    """The kill suite's tests in a build tree: name -> ctest number, the
+    number of the test in the whole, unfiltered list. ctest 3.25 numbers
+    differently under filters: with -E the numbers shown are counted after
+    the exclusion, and with -L and -E an -I index counts the filtered list,
+    so a number read from a filtered listing selects another test (found
+    with the schemata runner: the per-test coverage and the selections of
+    the full profile had run the wrong tests past the first excluded one).
+    Unfiltered, the number shown is the one -I selects."""
+    names = {name for _, name in listing(bdir, *KILL_FILTER)}
+    return {name: num for num, name in listing(bdir) if name in names}
+
+
+def selection_args(numbers):
+    """ctest's arguments for the kill suite, or for only the tests numbered
+    `numbers` (kill_tests' numbers: no filter may be given with them)."""
+    if not numbers:
+        return list(KILL_CTEST)
+    return [*RUN_OPTIONS, "-I", "0,0,0," + ",".join(str(n) for n in sorted(numbers))]
 
 
 def test_targets(bdir):
@@ -466,21 +534,26 @@ def test_coverage(cov_bdir, objargs, work, llvm_cov, llvm_profdata, jobs=2, log=
 
 def selection_for(m, cov, numbers):
     """The tests mutant m runs against: ("all", None) for the whole suite,
-    ("none", []) when no test executes its line, else ("covering", [ctest
-    numbers in the mutation tree])."""
-    if m["file"].endswith(".h") or "constexpr" in m["source"]:
-        return "all", None
+    ("none", []) when no test executes its line, ("covering", [ctest
+    numbers in the mutation tree]) for the tests that do, and ("confirm",
+    numbers) where the coverage argument is not complete (a header line,
+    compiled into units the coverage build may count elsewhere; a constexpr
+    line, also evaluated where no counter sees it): those tests first, and
+    the whole suite only if the mutant survives them. A selection can only
+    make a mutant survive that the whole suite would kill, never the other
+    way: a kill is a test that failed."""
     key = "%s:%d" % (m["file"], m["line"])
+    partial = m["file"].endswith(".h") or "constexpr" in m["source"]
     if key not in cov["instrumented_set"]:
         return "all", None
     # A test that wrote no profile (its process killed on purpose) may run
     # any line: it is in every selection.
     names = sorted(set(cov["by_line"].get(key, [])) | set(cov["no_profile"]))
     if not names:
-        return "none", []
+        return ("all", None) if partial else ("none", [])
     if any(n not in numbers for n in names):
         return "all", None  # a covering test the mutation tree lacks: be safe
-    return "covering", sorted(numbers[n] for n in names)
+    return ("confirm" if partial else "covering"), sorted(numbers[n] for n in names)
 
 
 def source_hash():
