@@ -143,7 +143,10 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
                                    stderr=subprocess.STDOUT)
             if p.returncode != 0:
                 raise st.StageError("the restored tree does not build (logs/mutation-schemata-restore.log)")
-        for m, how, nums in plan:
+        # The mutants whose tests are known first, the whole-suite ones last:
+        # under a time budget the budget buys the most verdicts.
+        order = {"none": 0, "covering": 1, "confirm": 2, "all": 3}
+        for m, how, nums in sorted(plan, key=lambda t: order[t[1]]):
             if m["id"] in results or (switched and m["number"] not in held):
                 continue
             if deadline and time.time() > deadline:
@@ -176,6 +179,8 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
             say("mutation: %d/%d %s %s (%.0f s, %s tests, %s)" % (done, len(chosen), res["id"], res["status"], res["seconds"],
                                                                  res["tests"].split(":")[0], res["engine"]))
             results[m["id"]] = res
+            with open(os.path.join(mdir, "progress.jsonl"), "a") as pf:  # what a stopped run still leaves
+                pf.write(json.dumps(res) + "\n")
         if deadline and time.time() > deadline:
             say("mutation: time budget spent after %d of %d mutants" % (done, len(chosen)))
             break

@@ -888,3 +888,129 @@ TEST_CASE("K3: an attachment naming no link of the robot adds nothing to its rea
   const std::pair<int, Primitive> held[1] = {{1, big}};
   CHECK(JointReach(r, held)[0] > plain[0] + 2.0);
 }
+
+// The kernel's public structs start from the values their headers document:
+// a user who writes IndexConfig{} or Timing{} gets exactly these, so a
+// change is a change of the API and must be made here too. (Found by the
+// full mutation run: each default could be changed and no test noticed.)
+TEST_CASE("API defaults: every public kernel struct starts from its documented values", "[monitor][api]") {
+  using namespace octoguard;
+  const Primitive p;
+  CHECK(p.kind == CoreKind::kPoint);
+  CHECK(p.a == Vec3::Zero());
+  CHECK(p.b == Vec3::Zero());
+  CHECK(p.half == Vec3::Zero());
+  CHECK(p.radius == 0.0);
+  const Aabb box;
+  CHECK(box.lo == Vec3::Zero());
+  CHECK(box.hi == Vec3::Zero());
+  const Cell cell;
+  CHECK(cell.lo == Vec3::Zero());
+  CHECK(cell.edge == 1.0);
+  CHECK(cell.hi() == Vec3::Ones());
+  const DistanceResult d;
+  CHECK(d.distance == 0.0);
+  CHECK(d.lower == 0.0);
+  CHECK(d.upper == 0.0);
+  const Proximity prox;
+  CHECK_FALSE(prox.may_be_within);
+  CHECK(prox.distance_m == 0.0);
+
+  const IndexConfig c;
+  CHECK(c.strategy == Strategy::kOctree);
+  CHECK(c.origin_m == Vec3::Constant(-4.0));
+  CHECK(c.root_edge_m == 8.0);
+  CHECK(c.min_edge_m == 1.0 / 32.0);
+  CHECK(c.split_threshold == 10);
+  CHECK(c.grid_cells == 16);
+  CHECK(c.buffer_m == 0.0);
+  CHECK(c.speed_guard);
+  CHECK(c.budget_fallback);
+  CHECK_FALSE(c.planted_skip_diagonal_neighbours);
+  CHECK(c.reserve_primitives == 256);
+  CHECK(c.reserve_nodes == 4096);
+  CHECK(c.reserve_entries == 16384);
+  CHECK(c.reserve_pairs == 4096);
+  CHECK(c.node_budget == 0);
+  CHECK(c.entry_budget == 0);
+  const Optimizations o;
+  CHECK(o.redundant_test_elimination);
+  CHECK(o.direction_filter);
+  CHECK(o.inside_node_check);
+  CHECK(o.bbox_prefilter);
+  CHECK(o.carry_unchanged);
+  CHECK(o.split_must_pay);
+  CHECK(o.moving_membership_weight == 20);
+  const Counters k;
+  for (const std::uint64_t v : {k.prim_node_tests, k.prim_prim_tests, k.bbox_rejections, k.neighbours, k.splits, k.merges,
+                                k.reinsertions, k.unchanged, k.capacity_growths, k.budget_refusals, k.fallback_prims})
+    CHECK(v == 0u);
+  const PairHit hit;
+  CHECK(hit.a == -1);
+  CHECK(hit.b == -1);
+  CHECK(hit.distance_m == 0.0);
+  const IndexEvent ie;
+  CHECK(ie.kind == EventKind::kBadInput);
+  CHECK(ie.id == -1);
+  CHECK(ie.value_m == 0.0);
+  CHECK(ie.bound_m == 0.0);
+  const Move mv;
+  CHECK(mv.id == -1);
+
+  const MonitorEvent e;
+  CHECK(e.kind == MonitorEventKind::kInputFault);
+  CHECK(e.a == -1);
+  CHECK(e.b == -1);
+  CHECK(e.joint == -1);
+  CHECK(e.distance_m == 0.0);
+  CHECK(e.clearance_m == 0.0);
+  CHECK(e.value == 0.0);
+  CHECK(e.bound == 0.0);
+  CHECK(std::string(e.detail).empty());
+  CHECK(std::string(e.unit).empty());
+  const CycleReport r;
+  CHECK(r.cycle == 0u);
+  CHECK(r.events.empty());
+  const ObjectPose op;
+  CHECK(op.object == -1);
+  CHECK(op.X_WO.matrix() == Pose::Identity().matrix());
+  const MonitorOptions mo;
+  CHECK(mo.strategy == Strategy::kOctree);
+  CHECK(mo.grid_cells == 16);
+  CHECK_FALSE(mo.planted_skip_diagonal_neighbours);
+
+  const Timing t;
+  CHECK(t.cycle_s == 0.03);
+  CHECK(t.latency_s == 0.0);
+  CHECK(t.stop_issue_s == 0.0);
+  CHECK(t.braking_s == 0.0);
+  CHECK(t.position_uncertainty_m == 0.0);
+  CHECK(t.time_tolerance == 0.5);
+  const SceneObject so;
+  CHECK_FALSE(so.movable);
+  CHECK(so.max_speed_mps == 0.0);
+  const Scene s;
+  CHECK(s.origin_m == Vec3::Constant(-4.0));
+  CHECK(s.edge_m == 8.0);
+  CHECK(s.split_threshold == 10);
+  CHECK_FALSE(s.min_edge_m.has_value());
+  CHECK_FALSE(s.buffer_m.has_value());
+  CHECK(s.node_budget == 0);
+  CHECK(s.entry_budget == 0);
+  const JointSpec j;
+  CHECK(j.type == JointType::kRevolute);
+  CHECK(j.axis_J == Vec3::UnitZ());
+  CHECK(j.lower == -M_PI);
+  CHECK(j.upper == M_PI);
+  CHECK(j.velocity == 1.0);
+  CHECK(j.parent_link == -1);
+  const RobotSpec rs;
+  CHECK(rs.max_speed_mps == 0.0);
+  const SafetyBudget sb;
+  CHECK(sb.robots.empty());
+  for (const double v : {sb.derived_buffer_m, sb.buffer_m, sb.max_step_m, sb.speed_min_edge_m, sb.min_edge_m, sb.max_speed_mps})
+    CHECK(v == 0.0);
+  const SafetyBudget::PerRobot pr;
+  for (const double v : {pr.speed_mps, pr.derived_speed_mps, pr.reaction_m, pr.stopping_m, pr.uncertainty_m, pr.buffer_m})
+    CHECK(v == 0.0);
+}
