@@ -654,3 +654,44 @@ TEST_CASE("JSON: a document cut anywhere is refused, never read as the part befo
     CHECK_FALSE(json::Parse(text).ok());
   }
 }
+
+// The file formats' public structs start from the values their headers
+// document (the full mutation run: each default could be changed unseen).
+TEST_CASE("API defaults: every public file-format struct starts from its documented values", "[io][api]") {
+  using namespace octoguard;
+  const json::Value v;
+  CHECK(v.type == json::Value::Type::kNull);
+  CHECK_FALSE(v.boolean);
+  CHECK(v.number == 0.0);
+  CHECK(v.string.empty());
+  CHECK(v.array.empty());
+  CHECK(v.keys.empty());
+  CHECK(v.values.empty());
+  CHECK(v.line == 0);
+  const PictureShape ps;
+  CHECK(ps.role == PictureShape::Role::kStatic);
+  CHECK(ps.extension_m == 0.0);
+  const PicturePair pp;
+  CHECK(pp.a == -1);
+  CHECK(pp.b == -1);
+  CHECK(pp.distance_m == 0.0);
+  CHECK(pp.clearance_m == 0.0);
+  CHECK(pp.note.empty());
+  const TraceRow row;
+  CHECK(row.joints.empty());
+  CHECK(row.poses.empty());
+  CHECK(row.time_s == 0.0);
+  CHECK(row.line == 0);
+  const Trace tr;
+  CHECK_FALSE(tr.has_time);
+  CHECK(tr.joints.empty());
+  const InterpolationStats st;
+  CHECK(st.waypoints == 0);
+  CHECK(st.rows == 0);
+  const WaypointJoint wj;
+  CHECK(wj.lower == 0.0);
+  CHECK(wj.upper == 0.0);
+  CHECK(wj.velocity == 0.0);
+  CHECK(wj.reach_m == 0.0);
+  CHECK(wj.robot == 0);
+}

@@ -727,3 +727,26 @@ TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive
   CHECK(gap > 0);
   CHECK(gap < 0.05);
 }
+
+// The URDF import's public structs start from the values its header
+// documents (the full mutation run: each default could be changed unseen).
+TEST_CASE("API defaults: the URDF import's options and results start from their documented values", "[urdf][api]") {
+  const UrdfOptions o;
+  CHECK(o.robot_name.empty());
+  CHECK(o.prefix.empty());
+  CHECK(o.packages.empty());
+  CHECK(o.srdf.empty());
+  CHECK(o.X_WB.matrix() == Pose::Identity().matrix());
+  CHECK(o.max_speed_mps == 0.0);
+  CHECK_FALSE(o.keep_mesh_vertices);
+  const MeshFit f;
+  CHECK(f.collision == 0);
+  CHECK(std::string(f.shape).empty());
+  CHECK(f.vertices == 0u);
+  CHECK(f.volume_m3 == 0.0);
+  CHECK(f.slack_m == 0.0);
+  CHECK(f.vertices_L.empty());
+  const UrdfLinkFrame lf;
+  CHECK(lf.link == 0);
+  CHECK(lf.X_LU.matrix() == Pose::Identity().matrix());
+}
