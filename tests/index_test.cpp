@@ -75,11 +75,16 @@ TEST_CASE("configuration: every field is checked at its boundary, on both sides"
   // Found by mutation analysis and MC/DC: each condition of Index::Create is
   // shown to decide alone (a bad value is refused with its field's message,
   // the boundary value next to it is accepted).
+  // Each case goes through Index::Check, the check Create makes first, and,
+  // where it allocates little, through Create too: both must agree.
   const auto err = [](const IndexConfig& c) {
     auto r = Index::Create(c);
-    return r.ok() ? std::string("(accepted)") : r.error().message;
+    const auto checked = Index::Check(c);
+    const std::string created = r.ok() ? std::string("(accepted)") : r.error().message;
+    CHECK(created == (checked ? checked->message : std::string("(accepted)")));
+    return created;
   };
-  const auto ok = [](const IndexConfig& c) { return Index::Create(c).ok(); };
+  const auto ok = [&err](const IndexConfig& c) { return err(c) == "(accepted)"; };
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   IndexConfig c = SmallConfig();
@@ -120,11 +125,13 @@ TEST_CASE("configuration: every field is checked at its boundary, on both sides"
     c.grid_cells = g;
     CHECK_THAT(err(c), Catch::Contains("grid_cells (G) must be in [1, 512]"));
   }
-  for (int g : {1, 512}) {
-    c = SmallConfig(Strategy::kGrid);
-    c.grid_cells = g;
-    CHECK(ok(c));
-  }
+  c = SmallConfig(Strategy::kGrid);
+  c.grid_cells = 1;
+  CHECK(ok(c));
+  // G = 512, the largest accepted: Check only, since Create would then
+  // reserve 512^3 cells (over a gigabyte, 28 s of the kill suite's 35).
+  c.grid_cells = 512;
+  CHECK_FALSE(Index::Check(c).has_value());
   for (double b : {-1e-12, inf, nan}) {
     c = SmallConfig();
     c.buffer_m = b;

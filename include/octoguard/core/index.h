@@ -37,6 +37,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -194,6 +195,11 @@ class Index {
  public:
   /// @return the index or an error naming the bad configuration field.
   static Result<Index> Create(const IndexConfig& config);
+  /// The check Create makes first: no value when the configuration is
+  /// valid, else the error naming its bad field. Allocates nothing (Create
+  /// then reserves the pools, and the grid's G^3 cells: a gigabyte or more
+  /// at G = 512).
+  static std::optional<Error> Check(const IndexConfig& config);
   Index(Index&&) noexcept;
   Index& operator=(Index&&) noexcept;
   ~Index();

@@ -238,7 +238,7 @@ double GuardBoundFor(double edge, const IndexConfig& c) noexcept {
 
 double GuardBound(const IndexConfig& c) noexcept { return GuardBoundFor(c.min_edge_m, c); }
 
-Result<Index> Index::Create(const IndexConfig& c) {
+std::optional<Error> Index::Check(const IndexConfig& c) {
   if (!c.origin_m.allFinite()) return Error{"index origin_m must be finite"};
   if (!IsPowerOfTwo(c.root_edge_m)) return Error{"index root_edge_m must be a power of two (m), got " + std::to_string(c.root_edge_m)};
   if (!(c.min_edge_m > 0) || !std::isfinite(c.min_edge_m) || c.min_edge_m > c.root_edge_m)
@@ -257,6 +257,12 @@ Result<Index> Index::Create(const IndexConfig& c) {
   if (c.reserve_primitives < 0 || c.reserve_nodes < 0 || c.reserve_entries < 0 || c.reserve_pairs < 0)
     return Error{"index reserve_* must be >= 0"};
   if (c.node_budget < 0 || c.entry_budget < 0) return Error{"index node_budget and entry_budget must be >= 0"};
+  return std::nullopt;
+}
+
+Result<Index> Index::Create(const IndexConfig& c) {
+  if (auto bad = Check(c)) return std::move(*bad);
+  const double ratio = c.root_edge_m / c.min_edge_m;
   const int node_budget = c.node_budget > 0 ? c.node_budget : std::max(c.reserve_nodes, 1);
   const int entry_budget = c.entry_budget > 0 ? c.entry_budget : std::max(c.reserve_entries, 1);
 
