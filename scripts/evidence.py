@@ -37,7 +37,7 @@ STAGES = ("tests", "properties", "fuzz", "proofs", "coverage", "mcdc", "mutation
 PROFILES = {
     "quick": {"campaign_minutes": 1.0, "campaign_batch": 100, "fuzz_seconds": 15, "fuzz_seed_inputs": 64, "mutants": 8, "mutation_minutes": 6,
               "bench_reps": 1, "bench_quick": True},
-    "full": {"gcovr": True, "mutation_tests": "covering", "mutation_engine": "schemata", "campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
+    "full": {"gcovr": True, "mutation_tests": "covering", "mutation_engine": "schemata", "mutation_oracle": True, "campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
              "bench_reps": 9, "bench_quick": False},
 }
 
@@ -75,7 +75,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     logdir = os.path.join(mdir, "logs")
     os.makedirs(logdir, exist_ok=True)
     t0 = time.time()
-    bdir, baseline = mutation.prepare(os.path.join(r.out, "logs", "mutation-prepare.log"))
+    bdir, baseline = mutation.prepare(os.path.join(r.out, "logs", "mutation-prepare.log"), oracle=prof.get("mutation_oracle", False))
     cap = mutation.test_cap(baseline)
     r.commands.append({"cmd": "mutation: copy the tree, build and run the kill suite unmutated", "exit": 0,
                        "seconds": round(time.time() - t0, 1), "log": "logs/mutation-prepare.log"})
@@ -86,15 +86,17 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
         cbdir = os.path.join(st.ROOT, "build", "mcdc")
         cov = mutation.test_coverage(cbdir, st.instrumented_objects(cbdir), os.path.join(cbdir, "per-test"),
                                      st.need("llvm-cov-19"), st.need("llvm-profdata-19"))
+        numbers = mutation.kill_tests(bdir)
+        # kill-suite tests the coverage tree lacks (the oracle's) join every selection
+        cov["absent"] = sorted(set(numbers) - set(cov["names"]))
         bundle.write_json(os.path.join(mdir, "test-coverage.json"), cov)
         cov["instrumented_set"] = set(cov["instrumented"])
-        numbers = mutation.kill_tests(bdir)
         targets = mutation.test_targets(bdir)
         names_by_number = {v: k for k, v in numbers.items()}
         r.commands.append({"cmd": "mutation: each kill-suite test alone in the mcdc tree, the lines it executes", "exit": 0,
                            "seconds": round(time.time() - t0, 1)})
-        say("mutation: per-test coverage of %d tests in %.0f s (%d without a profile)" % (cov["tests"], time.time() - t0,
-                                                                                         len(cov["no_profile"])))
+        say("mutation: per-test coverage of %d tests in %.0f s (%d without a profile, %d not in the coverage tree)"
+            % (cov["tests"], time.time() - t0, len(cov["no_profile"]), len(cov["absent"])))
     plan = []
     for m in chosen:
         if cov is None:
@@ -114,7 +116,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
             with open(os.path.join(st.ROOT, f), encoding="utf-8") as fh:
                 originals[f] = fh.read()
         slog = os.path.join(r.out, "logs", "mutation-schemata-build.log")
-        held, left_out = schemata.build(switch, originals, mutation.TREE, schemata.cmake_build(bdir, mutation.SUITE_TARGETS), slog)
+        held, left_out = schemata.build(switch, originals, mutation.TREE, schemata.cmake_build(bdir, mutation.TARGETS), slog)
         t1 = time.time()
         ulog = os.path.join(r.out, "logs", "mutation-schemata-unswitched.log")
         with open(ulog, "w") as lf:
@@ -139,7 +141,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
         if not switched and held:
             schemata.restore(mutation.TREE, sorted({m["file"] for m, _, _ in plan}))
             with open(os.path.join(r.out, "logs", "mutation-schemata-restore.log"), "w") as lf:
-                p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *mutation.SUITE_TARGETS], stdout=lf,
+                p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *mutation.TARGETS], stdout=lf,
                                    stderr=subprocess.STDOUT)
             if p.returncode != 0:
                 raise st.StageError("the restored tree does not build (logs/mutation-schemata-restore.log)")

@@ -310,6 +310,12 @@ def case_mutation_selection():
         fail("a test without a profile was left out of a selection")
     if mutation.selection_for(m("src/core/a.cpp", 11), cov2, numbers) != ("covering", [4]):
         fail("a line was skipped although a test without a profile might run it")
+    # A kill-suite test the coverage tree does not have (the oracle's)
+    # joins every selection, as a test without a profile does.
+    if mutation.selection_for(m("src/core/a.cpp", 10), dict(cov, absent=["t2"]), numbers) != ("covering", [1, 2, 3]):
+        fail("a test the coverage tree lacks was left out of a selection")
+    if mutation.selection_for(m("src/core/a.cpp", 11), dict(cov, absent=["t2"]), numbers) != ("covering", [2]):
+        fail("a line was skipped although a test the coverage tree lacks might run it")
     # A covering test the mutation tree does not have: the whole suite.
     if mutation.selection_for(m("src/core/a.cpp", 10), cov, {"t1": 1}) != ("all", None):
         fail("a covering test missing from the mutation tree was dropped silently")

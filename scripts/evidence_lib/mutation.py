@@ -34,6 +34,12 @@ TREE = os.path.join(ROOT, "build", "mutation", "tree")
 EQUIVALENT = os.path.join(ROOT, "docs", "mutation-equivalent.toml")
 SUITE_TARGETS = ["octoguard_unit_tests", "octoguard_alloc_tests", "octoguard_properties", "octoguard_cli", "octoguard_urdf_tests",
                  *("octoguard_fuzz_%s_replay" % t for t in ("geometry", "scene_json", "trace_csv", "waypoints", "index_ops", "urdf"))]
+# The exact oracle's tests (CGAL), in the kill suite of the full profile:
+# P1 compares every distance with the exact one, so a witness search made
+# worse is seen; CGAL's one translation unit costs a few minutes once, which
+# the schemata runner pays once per run (the quick profile leaves it out).
+ORACLE_TARGETS = ["octoguard_oracle_tests", "octoguard_urdf_oracle_tests"]
+TARGETS = list(SUITE_TARGETS)  # what prepare() built: SUITE_TARGETS, and ORACLE_TARGETS with the oracle
 KILL_FILTER = ["-L", "unit|property|fuzz|cli|urdf|picture", "-E", "streaming-memory|reproduce"]
 RUN_OPTIONS = ["--stop-on-failure", "--timeout", "120"]
 KILL_CTEST = [*KILL_FILTER, *RUN_OPTIONS]
@@ -203,8 +209,11 @@ def sample(mutants, n, seed):
     return sorted(out, key=lambda m: m["id"])
 
 
-def prepare(log):
-    """Copies the tree and builds the kill suite once, unmutated."""
+def prepare(log, oracle=False):
+    """Copies the tree and builds the kill suite once, unmutated (with the
+    exact oracle's tests when `oracle`)."""
+    global TARGETS
+    TARGETS = SUITE_TARGETS + (ORACLE_TARGETS if oracle else [])
     if os.path.isdir(TREE):
         for d in ("src", "include", "tests", "properties", "fuzz", "proofs", "scenarios", "docs", "bench", "scripts"):
             shutil.rmtree(os.path.join(TREE, d), ignore_errors=True)
@@ -218,10 +227,10 @@ def prepare(log):
         shutil.copyfile(os.path.join(ROOT, f), os.path.join(TREE, f))
     bdir = os.path.join(TREE, "build")
     cfg = ["cmake", "-S", TREE, "-B", bdir, "-G", "Ninja", "-DCMAKE_CXX_COMPILER_LAUNCHER=env;CCACHE_BASEDIR=" + TREE + ";ccache",
-           "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=" + MUTATION_FLAGS, "-DOCTOGUARD_BUILD_ORACLE=OFF"]
+           "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=" + MUTATION_FLAGS, "-DOCTOGUARD_BUILD_ORACLE=" + ("ON" if oracle else "OFF")]
     with open(log, "w") as f:
         subprocess.run(cfg, stdout=f, stderr=subprocess.STDOUT, check=True)
-        p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *SUITE_TARGETS], stdout=f, stderr=subprocess.STDOUT)
+        p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *TARGETS], stdout=f, stderr=subprocess.STDOUT)
         if p.returncode != 0:
             raise RuntimeError("the unmutated copy does not build (%s)" % log)
         t0 = time.time()
@@ -320,7 +329,7 @@ def run_one(m, bdir, logdir, cap=90.0, build_timeout=900, numbers=None, targets=
             f.write(apply(m, orig))
         with open(log, "w") as lf:
             try:
-                p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *(targets or SUITE_TARGETS)], stdout=lf,
+                p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *(targets or TARGETS)], stdout=lf,
                                    stderr=subprocess.STDOUT, timeout=build_timeout)
                 built = p.returncode == 0
             except subprocess.TimeoutExpired:
@@ -426,7 +435,7 @@ def test_targets(bdir):
     executable."""
     p = subprocess.run(["ctest", "--test-dir", bdir, "--show-only=json-v1", *KILL_FILTER], capture_output=True, text=True, check=True)
     exe_target = {"octoguard": "octoguard_cli"}
-    for t in SUITE_TARGETS:
+    for t in SUITE_TARGETS + ORACLE_TARGETS:
         exe_target.setdefault(t, t)
     out = {}
     for t in json.loads(p.stdout).get("tests", []):
@@ -528,7 +537,7 @@ def test_coverage(cov_bdir, objargs, work, llvm_cov, llvm_profdata, jobs=2, log=
             instrumented |= seen
             for k in ran:
                 by_line.setdefault(k, []).append(name)
-    return {"tests": len(tests), "instrumented": sorted(instrumented), "by_line": {k: sorted(v) for k, v in sorted(by_line.items())},
+    return {"tests": len(tests), "names": sorted(tests), "instrumented": sorted(instrumented), "by_line": {k: sorted(v) for k, v in sorted(by_line.items())},
             "no_profile": missing}
 
 
@@ -547,8 +556,10 @@ def selection_for(m, cov, numbers):
     if key not in cov["instrumented_set"]:
         return "all", None
     # A test that wrote no profile (its process killed on purpose) may run
-    # any line: it is in every selection.
-    names = sorted(set(cov["by_line"].get(key, [])) | set(cov["no_profile"]))
+    # any line, and so may a test the coverage tree does not have (the
+    # exact oracle's, which the mcdc tree does not build): each is in every
+    # selection.
+    names = sorted(set(cov["by_line"].get(key, [])) | set(cov["no_profile"]) | set(cov.get("absent", [])))
     if not names:
         return ("all", None) if partial else ("none", [])
     if any(n not in numbers for n in names):
