@@ -431,3 +431,21 @@ TEST_CASE("A-DISP Displacement is the largest core-vertex displacement plus the 
   }
   CHECK(checked == 120000);
 }
+
+// The factories' magnitude bound, on both sides: a coordinate or radius of
+// exactly 1e6 m is accepted and the next double above is refused (found by
+// the full mutation run: `<=` made `<` and `>` made `>=` survived).
+TEST_CASE("primitive bounds: exactly 1e6 m is accepted and the next double above refused", "[geometry][errors]") {
+  using namespace octoguard;
+  const double max = 1e6;
+  const double above = std::nextafter(max, 2 * max);
+  CHECK(Primitive::Sphere(Vec3(max, 0, 0), 0.1).ok());
+  CHECK(Primitive::Sphere(Vec3(0, -max, 0), 0.1).ok());
+  CHECK_FALSE(Primitive::Sphere(Vec3(above, 0, 0), 0.1).ok());
+  CHECK_FALSE(Primitive::Sphere(Vec3(0, 0, -above), 0.1).ok());
+  CHECK(Primitive::Sphere(Vec3::Zero(), max).ok());
+  REQUIRE_FALSE(Primitive::Sphere(Vec3::Zero(), above).ok());
+  CHECK_THAT(Primitive::Sphere(Vec3::Zero(), above).error().message, Catch::Contains("at most 1e6 m"));
+  CHECK(Primitive::Capsule(Vec3(-max, 0, 0), Vec3(max, 0, 0), max).ok());
+  CHECK_FALSE(Primitive::Capsule(Vec3(-max, 0, 0), Vec3(above, 0, 0), 0.1).ok());
+}

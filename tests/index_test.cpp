@@ -1339,3 +1339,45 @@ TEST_CASE("A-GRID every leaf of the octree lies on the dyadic grid of the minimu
   }
   CHECK(leaves_checked > 10000);
 }
+
+// Compatible pairs are each primitive's list of partners, and a lookup
+// scans the shorter list: clearing a pair must take it out of both lists
+// (found by the full mutation run: with b's list left stale, a lookup that
+// scanned it still answered "compatible").
+TEST_CASE("compatible pairs: clearing one takes it out of both partners' lists", "[index]") {
+  auto ix = Index::Create(SmallConfig()).value();
+  std::vector<PrimId> p;
+  for (int i = 0; i < 5; ++i) p.push_back(ix.Add(Sph(1 + 0.5 * i, 1, 1, 0.1), Mobility::kMoving).value());
+  const PrimId a = p[0], b = p[1];
+  for (int i = 1; i < 5; ++i) REQUIRE(ix.SetCompatible(a, p[i]).ok());  // a has four partners, b one
+  REQUIRE(ix.ClearCompatible(a, b).ok());
+  CHECK_FALSE(ix.IsCompatible(a, b));
+  CHECK_FALSE(ix.IsCompatible(b, a));
+  for (int i = 2; i < 5; ++i) {
+    CHECK(ix.IsCompatible(a, p[i]));
+    CHECK(ix.IsCompatible(p[i], a));
+  }
+  REQUIRE(ix.ClearCompatible(p[4], a).ok());  // cleared from the other side
+  CHECK_FALSE(ix.IsCompatible(a, p[4]));
+  CHECK_FALSE(ix.IsCompatible(p[4], a));
+  CHECK(ix.IsCompatible(a, p[2]));
+}
+
+// Counters::Add sums every field (found by the full mutation run: dropping
+// the sum of merges or of budget refusals went unseen).
+TEST_CASE("counters: Add sums every field", "[index]") {
+  Counters a, o;
+  std::uint64_t* const fields_o[] = {&o.prim_node_tests, &o.prim_prim_tests, &o.bbox_rejections, &o.neighbours, &o.splits,
+                                     &o.merges, &o.reinsertions, &o.unchanged, &o.capacity_growths, &o.budget_refusals,
+                                     &o.fallback_prims};
+  for (std::size_t i = 0; i < std::size(fields_o); ++i) *fields_o[i] = 10 + i;
+  a.Add(o);
+  a.Add(o);
+  const std::uint64_t fields_a[] = {a.prim_node_tests, a.prim_prim_tests, a.bbox_rejections, a.neighbours, a.splits,
+                                    a.merges, a.reinsertions, a.unchanged, a.capacity_growths, a.budget_refusals,
+                                    a.fallback_prims};
+  for (std::size_t i = 0; i < std::size(fields_a); ++i) {
+    INFO("field " << i);
+    CHECK(fields_a[i] == 2 * (10 + i));
+  }
+}
