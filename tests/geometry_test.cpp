@@ -449,3 +449,32 @@ TEST_CASE("primitive bounds: exactly 1e6 m is accepted and the next double above
   CHECK(Primitive::Capsule(Vec3(-max, 0, 0), Vec3(max, 0, 0), max).ok());
   CHECK_FALSE(Primitive::Capsule(Vec3(-max, 0, 0), Vec3(above, 0, 0), 0.1).ok());
 }
+
+// Where several pairs are closest (parallel segments, parallel faces), the
+// witness is the first closest candidate in the search's order, and the
+// canonical argument order makes it the same for (a, b) and (b, a): a report
+// replayed on the same build names the same points. (Found by the full
+// mutation run: a search keeping the last of equal candidates went unseen.)
+TEST_CASE("witness ties: the first closest candidate is kept, in both argument orders", "[geometry][distance]") {
+  SECTION("parallel segments: a's end 1 and its projection, not b's end 0 and its projection") {
+    const Primitive a = C(Vec3(0, 0, 0), Vec3(2, 0, 0)), b = C(Vec3(1, 1, 0), Vec3(3, 1, 0));
+    for (const bool swapped : {false, true}) {
+      const DistanceResult r = swapped ? CoreDistance(b, a) : CoreDistance(a, b);
+      const Vec3 on_a = swapped ? r.p_WB : r.p_WA, on_b = swapped ? r.p_WA : r.p_WB;
+      CHECK(r.distance == 1.0);
+      CHECK(on_a == Vec3(2, 0, 0));
+      CHECK(on_b == Vec3(2, 1, 0));
+    }
+  }
+  SECTION("parallel faces: the first edge of the first box that reaches the distance") {
+    // x gap 1; the faces overlap on y, z in [0, 1]: four edges of a reach it.
+    const Primitive a = B(Vec3(0, 0, 0), kUnit), b = B(Vec3(3, 1, 1), kUnit);
+    for (const bool swapped : {false, true}) {
+      const DistanceResult r = swapped ? CoreDistance(b, a) : CoreDistance(a, b);
+      const Vec3 on_a = swapped ? r.p_WB : r.p_WA, on_b = swapped ? r.p_WA : r.p_WB;
+      CHECK(r.distance == 1.0);
+      CHECK(on_a == Vec3(1, 1, 1));  // a's edge +y, +z along x (the first), at its +x end
+      CHECK(on_b == Vec3(2, 1, 1));
+    }
+  }
+}

@@ -316,6 +316,8 @@ TEST_CASE("each bad move is refused on its own, and the good moves of its step s
       REQUIRE(r.events.size() == 1);
       CHECK(r.events[0].kind == EventKind::kBadInput);
       CHECK(r.events[0].id == mv.id);
+      CHECK(r.events[0].value_m == 0.0);  // a bad input carries no value and no bound
+      CHECK(r.events[0].bound_m == 0.0);
       if (!names_m) CHECK(r.pairs.size() == (step % 2 ? 0u : 1u));
       std::string why;
       CHECK(ix.Validate(&why));
@@ -1380,4 +1382,65 @@ TEST_CASE("counters: Add sums every field", "[index]") {
     INFO("field " << i);
     CHECK(fields_a[i] == 2 * (10 + i));
   }
+}
+
+// A moving primitive that leaves the root cube is reported at each step it
+// is outside, moved or carried unchanged, with no value and the root's edge
+// as its bound (found by the full mutation run: the event's value made 1.0
+// went unseen on both paths).
+TEST_CASE("outside the workspace: reported when moved out and while carried, value 0 and bound the root edge", "[index]") {
+  for (const bool carry : {true, false}) {
+    INFO("carry_unchanged " << carry);
+    IndexConfig c = SmallConfig();
+    c.optimizations.carry_unchanged = carry;
+    auto ix = Index::Create(c).value();
+    const PrimId m = ix.Add(Sph(7.7, 1, 1, 0.1), Mobility::kMoving).value();
+    const Move out[] = {{m, Sph(8.05, 1, 1, 0.1)}};  // 0.35 m: within the 0.5 m bound
+    for (int step = 0; step < 3; ++step) {
+      INFO("step " << step);
+      const StepReport r = ix.Step(out);
+      REQUIRE(r.events.size() == 1);
+      CHECK(r.events[0].kind == EventKind::kOutsideWorkspace);
+      CHECK(r.events[0].id == m);
+      CHECK(r.events[0].value_m == 0.0);
+      CHECK(r.events[0].bound_m == 8.0);
+    }
+    CHECK(ix.Totals().unchanged == (carry ? 2u : 0u));
+  }
+}
+
+// The grid's statistics and leaves: every cell is a leaf, and the means
+// are the memberships over the non-empty cells and over the primitives
+// (found by the full mutation run: the grid's branch of Stats, its means
+// and the end of its leaf list were unchecked).
+TEST_CASE("grid strategy: Stats and Leaves count every cell and every membership", "[index]") {
+  IndexConfig c = SmallConfig(Strategy::kGrid);
+  c.grid_cells = 4;  // 64 cells of 2 m
+  auto ix = Index::Create(c).value();
+  const TreeStats empty = ix.Stats();
+  CHECK(empty.nodes == 64);
+  CHECK(empty.leaves == 64);
+  CHECK(empty.empty_leaves == 64);
+  CHECK(empty.mean_prims_per_nonempty_leaf == 0.0);
+  CHECK(empty.mean_leaves_per_prim == 0.0);
+  REQUIRE(ix.Add(Sph(1, 1, 1, 0.2), Mobility::kStatic).ok());       // inside one cell
+  REQUIRE(ix.Add(Sph(2, 2, 2, 0.2), Mobility::kMoving).ok());       // on a corner of eight cells
+  REQUIRE(ix.Add(Sph(1.1, 1, 1, 0.2), Mobility::kStatic).ok());     // the first one's cell
+  const auto leaves = ix.Leaves();
+  REQUIRE(leaves.size() == 64u);
+  long members = 0;
+  int nonempty = 0;
+  for (const auto& [cell, prims] : leaves) {
+    CHECK(cell.edge == 2.0);
+    members += static_cast<long>(prims.size());
+    nonempty += !prims.empty();
+  }
+  REQUIRE(nonempty > 1);
+  const TreeStats t = ix.Stats();
+  CHECK(t.nodes == 64);
+  CHECK(t.leaves == 64);
+  CHECK(t.empty_leaves == 64 - nonempty);
+  CHECK(t.mean_prims_per_nonempty_leaf == Approx(double(members) / nonempty));
+  CHECK(t.mean_leaves_per_prim == Approx(double(members) / 3));
+  CHECK(leaves.back().first.lo == Vec3(6, 6, 6));  // the last cell, not one past it
 }

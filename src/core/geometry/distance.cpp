@@ -4,10 +4,10 @@
 //  1. A closed-form search picks witness points p in A and q in B. Each search
 //     enumerates a finite candidate set that contains the exact minimiser, so
 //     it has no iteration that can stop early (point-point, point-segment,
-//     point-box: one candidate; segment-segment: Ericson's clamped solution
-//     plus the four end-point projections; segment-box: the minimum of a
-//     convex piecewise quadratic over at most seven pieces; box-box: every
-//     edge of each box against the other box).
+//     point-box: one candidate; segment-segment: the four end-point
+//     projections plus the interior stationary point (Ericson); segment-box:
+//     the minimum of a convex piecewise quadratic over at most seven pieces;
+//     box-box: every edge of each box against the other box).
 //  2. upper = |p - q| plus a rounding allowance: p and q are (up to rounding)
 //     points of A and B, so the exact distance cannot exceed it.
 //  3. lower = the support-function gap along n = (q - p)/|q - p|:
@@ -55,47 +55,36 @@ Witness PointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
   return {p, q, (p - q).squaredNorm()};
 }
 
-// Ericson, Real-Time Collision Detection, 5.1.9, then the four end-point
-// projections; the minimum over the candidates (which include the exact
-// minimiser in exact arithmetic) is kept, so near-parallel segments, where the
-// 2x2 system is ill-conditioned, are answered by an end-point candidate.
+// The minimum of the convex |P(s) - Q(t)|^2 over [0,1]^2 lies on an edge of
+// the square, where it is one of the four end-point projections, or at the
+// interior stationary point of the 2x2 normal equations (Ericson, Real-Time
+// Collision Detection, 5.1.9). Both kinds are candidates and the least is
+// kept. denom = a e - b^2 > 0 exactly when neither segment is a point and
+// they are not parallel; near-parallel segments, where the system is
+// ill-conditioned, are answered by an end-point candidate. The stationary
+// point is clamped, so every candidate is a pair of points of the segments
+// (a clamped one is merely not the least).
 Witness SegmentSegment(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) {
-  const Vec3 d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0.0, t = 0.0;
-  if (a == 0.0 && e == 0.0) {
-    s = t = 0.0;
-  } else if (a == 0.0) {
-    t = Clamp01(f / e);
-  } else {
-    const double c = d1.dot(r);
-    if (e == 0.0) {
-      s = Clamp01(-c / a);
-    } else {
-      const double bb = d1.dot(d2);
-      const double denom = a * e - bb * bb;
-      s = denom > 0.0 ? Clamp01((bb * f - c * e) / denom) : 0.0;
-      t = (bb * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = Clamp01(-c / a);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = Clamp01((bb - c) / a);
-      }
-    }
-  }
-  Witness best{a0 + s * d1, b0 + t * d2, 0.0};
-  best.d2 = (best.p - best.q).squaredNorm();
+  Witness best = PointSegment(a0, b0, b1);
   const auto consider = [&best](const Witness& w) {
     if (w.d2 < best.d2) best = w;
   };
-  consider(PointSegment(a0, b0, b1));
   consider(PointSegment(a1, b0, b1));
   Witness w = PointSegment(b0, a0, a1);
   consider({w.q, w.p, w.d2});
   w = PointSegment(b1, a0, a1);
   consider({w.q, w.p, w.d2});
+  const Vec3 d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), bb = d1.dot(d2);
+  const double denom = a * e - bb * bb;
+  if (denom > 0.0) {
+    const double s = Clamp01((bb * d2.dot(r) - d1.dot(r) * e) / denom);
+    const double t = Clamp01((bb * s + d2.dot(r)) / e);
+    w.p = a0 + s * d1;
+    w.q = b0 + t * d2;
+    w.d2 = (w.p - w.q).squaredNorm();
+    consider(w);
+  }
   return best;
 }
 
