@@ -144,12 +144,37 @@ TEST_CASE("configuration: every field is checked at its boundary, on both sides"
     c = SmallConfig();
     (k == 0 ? c.reserve_primitives : k == 1 ? c.reserve_nodes : k == 2 ? c.reserve_entries : c.reserve_pairs) = -1;
     CHECK_THAT(err(c), Catch::Contains("reserve_* must be >= 0"));
+    (k == 0 ? c.reserve_primitives : k == 1 ? c.reserve_nodes : k == 2 ? c.reserve_entries : c.reserve_pairs) = 0;
+    CHECK(ok(c));  // nothing reserved: the pools grow on the slow path
   }
   for (int k = 0; k < 2; ++k) {
     c = SmallConfig();
     (k == 0 ? c.node_budget : c.entry_budget) = -1;
     CHECK_THAT(err(c), Catch::Contains("node_budget and entry_budget must be >= 0"));
+    (k == 0 ? c.node_budget : c.entry_budget) = 0;
+    CHECK(ok(c));  // 0: the budget is the reservation
   }
+}
+
+// SetSplitThreshold refuses N < 1 as Create does, and leaves the index as it
+// was; N = 1 is accepted and rebuilds the tree under it (found by the full
+// mutation run: the refusal at 0 was unchecked).
+TEST_CASE("SetSplitThreshold: N = 0 refused with the index unchanged, N = 1 accepted", "[index][errors]") {
+  auto ix = Index::Create(SmallConfig()).value();
+  for (int i = 0; i < 6; ++i) REQUIRE(ix.Add(Sph(0.5 + i, 1, 1, 0.1), Mobility::kStatic).ok());
+  const TreeStats before = ix.Stats();
+  for (const int n : {0, -1}) {
+    const auto r = ix.SetSplitThreshold(n);
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("split_threshold (N) must be >= 1"));
+    CHECK(ix.Stats().nodes == before.nodes);
+  }
+  std::string why;
+  CHECK(ix.Validate(&why));
+  REQUIRE(ix.SetSplitThreshold(1).ok());
+  INFO(why);
+  CHECK(ix.Validate(&why));
+  CHECK(ix.Stats().nodes > before.nodes);  // six spheres in a row, at most one per leaf now
 }
 
 TEST_CASE("compatible pairs: each bad id is refused on its own", "[index][errors]") {
@@ -357,6 +382,14 @@ TEST_CASE("X7: the grid's membership budget puts a primitive on the fallback, an
   REQUIRE(ix.Remove(big).ok());
   CHECK_FALSE(ix.OnFallback(big));
   CHECK_FALSE(ix.BudgetReached());
+  // A primitive the budget cannot hold at set-up is refused, and leaves
+  // nothing on the fallback behind it (found by the full mutation run: the
+  // refusal's clean-up of the fallback list could be dropped unseen).
+  const auto refused = ix.Add(Sph(2, 2, 2, 0.4), Mobility::kStatic);  // eight cells
+  REQUIRE_FALSE(refused.ok());
+  CHECK_THAT(refused.error().message, Catch::Contains("membership budget"));
+  CHECK_FALSE(ix.BudgetReached());
+  CHECK_FALSE(ix.OnFallback(ix.NumPrimitives() - 1));
 }
 
 TEST_CASE("X6: a pool reserved below its budget grows on the slow path, counted, and the pairs stay naive's", "[index][alloc]") {
@@ -1443,4 +1476,101 @@ TEST_CASE("grid strategy: Stats and Leaves count every cell and every membership
   CHECK(t.mean_prims_per_nonempty_leaf == Approx(double(members) / nonempty));
   CHECK(t.mean_leaves_per_prim == Approx(double(members) / 3));
   CHECK(leaves.back().first.lo == Vec3(6, 6, 6));  // the last cell, not one past it
+}
+
+// The grid enters a primitive in every cell it meets, even one it reaches by
+// less than the rounding of the cell index arithmetic: here the sphere
+// reaches 1e-11 m below x = 0, a cell boundary, while (x - origin) rounds to
+// a multiple of 2^-33 m, so its bound's index computes as the cell above.
+// (Found by the full mutation run: the lower index's widening against that
+// rounding could be removed unseen.)
+TEST_CASE("grid: a primitive is in every cell it meets, even by less than the index arithmetic's rounding", "[index][grid]") {
+  IndexConfig c;
+  c.strategy = Strategy::kGrid;
+  c.root_edge_m = std::ldexp(1.0, 21);
+  c.origin_m = Vec3::Constant(-std::ldexp(1.0, 20));
+  c.min_edge_m = 1.0;
+  c.grid_cells = 64;  // cells of 32768 m; x = 0 is the boundary of cells 31 and 32
+  auto ix = Index::Create(c).value();
+  const double y = 16384;  // the middle of a cell on y and z
+  const PrimId s = ix.Add(Sph(0.5, y, y, 0.5 + 1e-11), Mobility::kStatic).value();
+  int below = 0, above = 0;
+  for (const auto& [cell, prims] : ix.Leaves()) {
+    if (std::find(prims.begin(), prims.end(), s) == prims.end()) continue;
+    CHECK(cell.lo.y() == 0.0);
+    CHECK(cell.lo.z() == 0.0);
+    below += cell.lo.x() == -32768.0;
+    above += cell.lo.x() == 0.0;
+  }
+  CHECK(below == 1);
+  CHECK(above == 1);
+  CHECK(ix.Validate());
+}
+
+// GuardBound is the documented formula, with L the largest coordinate
+// magnitude of the root cube over all three axes: the same root shifted far
+// along x, y or z gives the same bound, below the bound near the origin.
+// (Found by the full mutation run: L's loop could skip the x axis unseen.)
+TEST_CASE("GuardBound: edge (1 - 1e-12) - kDisplacementAbsError L, L over every axis", "[index][guard]") {
+  IndexConfig c = SmallConfig();
+  const double near = GuardBound(c);
+  CHECK(near == c.min_edge_m * (1.0 - 1e-12) - kDisplacementAbsError * 8.0);  // L = |0 + 8|
+  for (int axis = 0; axis < 3; ++axis) {
+    INFO("axis " << axis);
+    IndexConfig far = SmallConfig();
+    far.origin_m[axis] = -1024.0;  // L = 1024
+    const double b = GuardBound(far);
+    CHECK(b == c.min_edge_m * (1.0 - 1e-12) - kDisplacementAbsError * 1024.0);
+    CHECK(b < near);
+  }
+}
+
+// With the budget fallback on and nothing on it, a mover is tested only
+// against the members of its cells, not against every primitive (found by
+// the full mutation run: the fallback's `&&` made `||` sent every mover down
+// the naive path, unseen: the pairs are the same, only the work differs).
+TEST_CASE("fallback on, nothing overflowed: a mover is tested against its cells' members only", "[index][budget]") {
+  for (const Strategy st : {Strategy::kOctree, Strategy::kGrid}) {
+    INFO(ToString(st));
+    IndexConfig c = SmallConfig(st, 1);
+    REQUIRE(c.budget_fallback);
+    auto ix = Index::Create(c).value();
+    for (int i = 0; i < 7; ++i)
+      for (int j = 0; j < 7; ++j) REQUIRE(ix.Add(Sph(0.5 + i, 0.5 + j, 6.5, 0.1), Mobility::kStatic).ok());
+    const PrimId m = ix.Add(Sph(1.0, 1.0, 1.0, 0.1), Mobility::kMoving).value();
+    const Move mv{m, Sph(1.1, 1.0, 1.0, 0.1)};
+    const std::uint64_t before = ix.Totals().prim_prim_tests;
+    const StepReport r = ix.Step({&mv, 1});
+    CHECK(r.pairs.empty());
+    CHECK_FALSE(ix.BudgetReached());
+    const std::uint64_t tests = ix.Totals().prim_prim_tests - before;
+    CHECK(tests < 5u);  // naive would test all 49 statics
+  }
+}
+
+// A budget of 0 is the reservation, and at least one: with nothing reserved
+// the octree keeps its root (one node, no split) and one membership, so the
+// first primitive is held and the second goes over the budget. (Found by
+// the full mutation run: the "at least one" was unchecked.)
+TEST_CASE("budgets of 0 with nothing reserved: one node and one membership", "[index][budget]") {
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.reserve_nodes = 0;
+  c.reserve_entries = 0;
+  auto ix = Index::Create(c).value();
+  REQUIRE(ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).ok());
+  CHECK_FALSE(ix.BudgetReached());
+  const auto second = ix.Add(Sph(6, 6, 6, 0.1), Mobility::kStatic);
+  CHECK_FALSE(second.ok());
+  CHECK(ix.Stats().nodes == 1);
+  std::string why;
+  CHECK(ix.Validate(&why));
+  // Memberships to spare, no node reserved: the root cannot split (a split
+  // takes eight nodes), so both primitives stay in it.
+  c.reserve_entries = 64;
+  auto one_node = Index::Create(c).value();
+  REQUIRE(one_node.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).ok());
+  REQUIRE(one_node.Add(Sph(6, 6, 6, 0.1), Mobility::kStatic).ok());
+  CHECK(one_node.Stats().nodes == 1);
+  CHECK(one_node.Stats().leaves == 1);
+  CHECK(one_node.Validate(&why));
 }

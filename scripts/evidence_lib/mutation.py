@@ -38,7 +38,11 @@ SUITE_TARGETS = ["octoguard_unit_tests", "octoguard_alloc_tests", "octoguard_pro
 # P1 compares every distance with the exact one, so a witness search made
 # worse is seen; CGAL's one translation unit costs a few minutes once, which
 # the schemata runner pays once per run (the quick profile leaves it out).
-ORACLE_TARGETS = ["octoguard_oracle_tests", "octoguard_urdf_oracle_tests"]
+# The two fuzz targets that judge with the oracle exist only with it
+# (fuzz/CMakeLists.txt); left out, their replays were "Not Run" in a fresh
+# tree and the unmutated kill suite failed.
+ORACLE_TARGETS = ["octoguard_oracle_tests", "octoguard_urdf_oracle_tests",
+                  "octoguard_fuzz_case_file_replay", "octoguard_fuzz_monitor_motion_replay"]
 TARGETS = list(SUITE_TARGETS)  # what prepare() built: SUITE_TARGETS, and ORACLE_TARGETS with the oracle
 KILL_FILTER = ["-L", "unit|property|fuzz|cli|urdf|picture", "-E", "streaming-memory|reproduce"]
 RUN_OPTIONS = ["--stop-on-failure", "--timeout", "120"]
@@ -236,7 +240,11 @@ def prepare(log, oracle=False):
         t0 = time.time()
         p = subprocess.run(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=f, stderr=subprocess.STDOUT)
         if p.returncode != 0:
-            raise RuntimeError("the kill suite fails on the unmutated core (%s): no mutant could be judged" % log)
+            f.flush()
+            with open(log) as g:
+                bad = sorted({"%s (%s)" % mt.groups() for mt in FAILED_LINE.finditer(g.read())})
+            raise RuntimeError("the kill suite fails on the unmutated core (%s): %s; no mutant could be judged"
+                               % (log, ", ".join(bad) or "see the log"))
         baseline = time.time() - t0
     return bdir, baseline
 

@@ -120,7 +120,8 @@ struct IndexConfig {
   int reserve_entries = 16384;
   int reserve_pairs = 4096;
   /// Resource budget (X7): the most node slots and memberships the index may
-  /// hold; 0 means the reservation above (so the pools never grow).
+  /// hold; 0 means the reservation above, or 1 where that is 0 (so the pools
+  /// never grow).
   int node_budget = 0;
   int entry_budget = 0;
 };

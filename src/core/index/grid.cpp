@@ -36,13 +36,17 @@ void Grid::Add(std::int32_t c, std::int32_t id) {
 }
 
 void Grid::Insert(std::int32_t id) {
-  // Every cell the bounds overlap, widened by one cell against rounding of
-  // the index arithmetic; each is then decided by the cell test.
+  // Every cell the bounds overlap; each is then decided by the cell test.
+  // A boundary origin + k e is an exact double, and rounding is monotone, so
+  // a bound at or above it gives a computed quotient >= k: the upper index
+  // is never too low. A bound just below it can round up to k, so the lower
+  // index is widened by one cell (tests/index_test.cpp, "grid: a primitive
+  // is in every cell it meets ...").
   const Aabb& box = t_->prims[id].box;
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     const double l = std::floor((box.lo[a] - origin_[a]) / e_) - 1;
-    const double h = std::floor((box.hi[a] - origin_[a]) / e_) + 1;
+    const double h = std::floor((box.hi[a] - origin_[a]) / e_);
     lo[a] = static_cast<int>(std::clamp(l, 0.0, double(g_ - 1)));
     hi[a] = static_cast<int>(std::clamp(h, 0.0, double(g_ - 1)));
   }
