@@ -1574,3 +1574,70 @@ TEST_CASE("budgets of 0 with nothing reserved: one node and one membership", "[i
   CHECK(one_node.Stats().leaves == 1);
   CHECK(one_node.Validate(&why));
 }
+
+// Neighbour finding enters a split neighbour only through its children on
+// the common face, edge or corner, the same way whichever side it comes
+// from: a scene and its mirror image across x = 4 (exact: every coordinate
+// is dyadic) cost the same number of cell tests, and fewer than entering
+// every child would. (Found by the full mutation run: OnCommonBoundary
+// answering "on it" for a child on the far side, for +d or for -d, went
+// unseen: only the work differs, the pairs do not.)
+TEST_CASE("neighbour finding: a split neighbour is entered through the common face only, from either side", "[index][octree]") {
+  std::uint64_t tests[2] = {0, 0};
+  std::uint64_t members[2] = {0, 0};
+  for (int mirror = 0; mirror < 2; ++mirror) {
+    const auto X = [mirror](double x) { return mirror ? 8.0 - x : x; };
+    auto ix = Index::Create(SmallConfig(Strategy::kOctree, 1)).value();
+    for (const Vec3& p : {Vec3(5, 1, 1), Vec3(5, 3, 1), Vec3(5, 1, 3), Vec3(7, 1, 1), Vec3(7, 3, 3), Vec3(4.75, 1.25, 1.25)})
+      REQUIRE(ix.Add(Sph(X(p.x()), p.y(), p.z(), 0.125), Mobility::kStatic).ok());
+    const PrimId m = ix.Add(Sph(X(3.5), 1.5, 1.5, 0.25), Mobility::kMoving).value();
+    const Move mv{m, Sph(X(3.875), 1.5, 1.5, 0.25)};  // now reaches 0.125 m past x = 4
+    const std::uint64_t before = ix.Totals().prim_node_tests;
+    const StepReport r = ix.Step({&mv, 1});
+    CHECK(r.pairs.empty());
+    std::string why;
+    CHECK(ix.Validate(&why));
+    tests[mirror] = ix.Totals().prim_node_tests - before;
+    for (const auto& [cell, prims] : ix.Leaves()) members[mirror] += std::count(prims.begin(), prims.end(), m);
+  }
+  INFO("cell tests " << tests[0] << " and mirrored " << tests[1]);
+  CHECK(tests[0] == tests[1]);
+  CHECK(members[0] == members[1]);
+  CHECK(members[0] >= 2);  // its own leaf and at least one across x = 4
+}
+
+// The node pool and the per-node lists are reserved for reserve_nodes plus
+// one split (eight nodes): a tree of exactly that many nodes is built with
+// no growth. (Found by the full mutation run: the per-node lists reserved
+// eight short went unseen.)
+TEST_CASE("reserve_nodes: the pools hold the reservation and one more split without growing", "[index][alloc]") {
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.reserve_nodes = 9;  // the root and its eight children; with one more split, 17
+  c.node_budget = 64;   // above the reservation: the pool may grow (counted)
+  c.optimizations.split_must_pay = false;  // clauses (a) to (c): two apart in one cell split it
+  auto ix = Index::Create(c).value();
+  REQUIRE(ix.Add(Sph(0.5, 0.5, 0.5, 0.1), Mobility::kStatic).ok());
+  REQUIRE(ix.Add(Sph(2.5, 2.5, 2.5, 0.1), Mobility::kStatic).ok());  // the same octant of the root, another of its child
+  CHECK(ix.Stats().nodes == 17);
+  CHECK(ix.Totals().capacity_growths == 0);
+  REQUIRE(ix.Add(Sph(1.5, 0.5, 0.5, 0.1), Mobility::kStatic).ok());  // one split more: 25 nodes, past the reservation
+  CHECK(ix.Stats().nodes == 25);
+  CHECK(ix.Totals().capacity_growths > 0);
+}
+
+// OnFallback names primitive 0 like any other, and no id outside the table
+// (found by the full mutation run: `id >= 0` made `id > 0` went unseen, as
+// every fallback test put a later primitive on it).
+TEST_CASE("OnFallback: primitive 0 on the fallback is named, ids outside the table are not", "[index][budget]") {
+  IndexConfig c = SmallConfig(Strategy::kGrid);
+  c.entry_budget = 3;
+  auto ix = Index::Create(c).value();
+  const PrimId first = ix.Add(Sph(3.5, 3.5, 3.5, 0.4), Mobility::kMoving).value();  // one cell
+  REQUIRE(first == 0);
+  const Move mv{first, Sph(4, 4, 4, 0.4)};  // eight cells: over the budget
+  (void)ix.Step({&mv, 1});
+  CHECK(ix.OnFallback(0));
+  CHECK_FALSE(ix.OnFallback(-1));
+  CHECK_FALSE(ix.OnFallback(1));
+  CHECK(ix.BudgetReached());
+}
