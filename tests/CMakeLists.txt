@@ -14,6 +14,10 @@ add_executable(octoguard_unit_tests
 target_link_libraries(octoguard_unit_tests PRIVATE octoguard::io octoguard_catch_main Catch2::Catch2
   nlohmann_json::nlohmann_json octoguard_warnings)
 target_include_directories(octoguard_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The kernel's arithmetic, as the production libraries compile it: the
+# certificate test writes the proof's formulas out again and compares the
+# bounds bit for bit, so a fused multiply-add here and not there would differ.
+target_compile_options(octoguard_unit_tests PRIVATE -ffp-contract=off)
 target_compile_definitions(octoguard_unit_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   OCTOGUARD_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 # TIMEOUT: a guard against hangs and quadratic work (the 400 000-key test

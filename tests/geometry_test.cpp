@@ -84,6 +84,13 @@ TEST_CASE("segment-segment", "[geometry][distance]") {
     CheckDistance(C(Vec3(0, 0, 0), Vec3(1, 0, 0)),
                   C(Vec3(0, 0.25, 0), Vec3(std::cos(t), 0.25 + std::sin(t), 0)), 0.25, 1e-12);
   }
+  SECTION("skew, the lines' closest points beyond an end of A (s = 2, then s = -1)") {
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(1, 0, 0)), C(Vec3(2, -1, 1), Vec3(2, 1, 1)), std::sqrt(2.0));
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(1, 0, 0)), C(Vec3(-1, -1, 1), Vec3(-1, 1, 1)), std::sqrt(2.0));
+  }
+  SECTION("skew, the lines' closest points beyond an end of B") {
+    CheckDistance(C(Vec3(0, 0, 0), Vec3(1, 0, 0)), C(Vec3(0.5, 2, 1), Vec3(0.5, 3, 1)), std::sqrt(5.0));
+  }
   SECTION("end touching interior") {
     CheckDistance(C(Vec3(0, 0, 0), Vec3(2, 0, 0)), C(Vec3(1, 0, 0), Vec3(1, 5, 0)), 0.0);
   }
@@ -147,6 +154,36 @@ TEST_CASE("segment-box", "[geometry][distance]") {
     // Box rotated 45 deg about z: vertex at (sqrt2, 0, z). Vertical segment at x = 2.
     CheckDistance(C(Vec3(2, 0, -3), Vec3(2, 0, 3)), B(Vec3(0, 0, 0), kUnit, Rz(M_PI / 4)),
                   2.0 - std::sqrt(2.0));
+  }
+}
+
+// Segment against box, checked against a ternary search of the convex
+// squared distance g(s) along the segment, with direction components of
+// exactly 0 and +-1 among them: every break where a coordinate crosses a
+// face must be a knot. (Found by the full mutation run: an axis whose
+// direction component is exactly 1 could be skipped as if it were 0.)
+TEST_CASE("segment-box: every break is a knot, whatever the direction's components", "[geometry][distance]") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(-2.5, 2.5);
+  const Vec3 h(1.0, 0.75, 0.5);
+  const Primitive box = B(Vec3::Zero(), h);
+  const auto g = [&h](const Vec3& p) { return (p - p.cwiseMax(-h).cwiseMin(h)).squaredNorm(); };
+  const double picks[] = {0.0, 1.0, -1.0, 2.0};
+  for (int i = 0; i < 4000; ++i) {
+    const Vec3 a(U(rng), U(rng), U(rng));
+    Vec3 d;
+    for (int j = 0; j < 3; ++j) d[j] = (i >> (2 * j)) % 4 == 3 ? U(rng) : picks[(i >> (2 * j)) % 4];
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 200; ++it) {
+      const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+      if (g(a + m1 * d) <= g(a + m2 * d)) hi = m2;  // g is convex: its minimum is in [lo, m2]
+      else lo = m1;
+    }
+    const double ref = std::sqrt(std::min({g(a + lo * d), g(a), g(a + d)}));
+    const DistanceResult r = CoreDistance(C(a, a + d), box);
+    INFO("case " << i << " a " << a.transpose() << " d " << d.transpose());
+    CHECK(r.distance == Approx(ref).margin(1e-9));
+    CHECK(r.lower <= ref + 1e-12);
   }
 }
 
@@ -477,4 +514,114 @@ TEST_CASE("witness ties: the first closest candidate is kept, in both argument o
       CHECK(on_b == Vec3(2, 1, 1));
     }
   }
+}
+
+namespace {
+// The certificate's bounds as proofs/distance-bounds.md derives them (P-G2),
+// written out again from the proof: upper = d (1 + 8u) + 32u S + 1e-300,
+// lower = max(0, min(d, (gap - 16u M - 1e-300)(1 - 16u))) along
+// n = (q - p) / d, with S the sum of the magnitudes of both cores'
+// coordinates, gap the support gap and M the magnitudes of its products.
+struct SupportGap {
+  double max, min, mag;
+};
+SupportGap SupportAlong(const Primitive& p, const Vec3& n) {
+  const Vec3 an = n.cwiseAbs();
+  switch (p.kind) {
+    case CoreKind::kPoint: {
+      const double s = n.dot(p.a);
+      return {s, s, an.dot(p.a.cwiseAbs())};
+    }
+    case CoreKind::kSegment: {
+      const double s0 = n.dot(p.a), s1 = n.dot(p.b);
+      return {std::max(s0, s1), std::min(s0, s1), an.dot(p.a.cwiseAbs()) + an.dot(p.b.cwiseAbs())};
+    }
+    case CoreKind::kBox: {
+      const double centre = n.dot(p.a);
+      double ext = 0.0, mag = an.dot(p.a.cwiseAbs());
+      for (int j = 0; j < 3; ++j) {
+        ext += p.half[j] * std::abs(n.dot(p.R.col(j)));
+        mag += p.half[j] * an.dot(p.R.col(j).cwiseAbs());
+      }
+      return {centre + ext, centre - ext, mag};
+    }
+  }
+  return {0, 0, 0};
+}
+double CoordinateScale(const Primitive& p) {
+  double s = p.a.cwiseAbs().sum();
+  if (p.kind == CoreKind::kSegment) s += p.b.cwiseAbs().sum();
+  if (p.kind == CoreKind::kBox) s += (p.R.cwiseAbs() * p.half).sum();
+  return s;
+}
+}  // namespace
+
+// The interval is exactly the proof's (P-G2), bit for bit, for every pair
+// type at every scale down to subnormal distances: a margin made looser is
+// an interval wider than proven, one made tighter is no longer the proven
+// bound (the exact oracle sees the latter only where rounding reaches the
+// margin, which it seldom does). (Found by the full mutation run: each
+// constant and sign of the certificate could change unseen.)
+TEST_CASE("P-G2 certificate: the bounds are exactly the proof's formulas, at every scale", "[geometry][distance]") {
+  constexpr double u = kUnitRoundoff;
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int cases = 0, positive_lower = 0, zero_lower = 0;
+  for (const double scale : {1.0, 1e3, 1e-3, 1e-290, 1e-305}) {
+    const auto V = [&]() -> Vec3 { return Vec3(U(rng), U(rng), U(rng)) * scale; };  // a Vec3, not an expression of a temporary
+    const auto make = [&](int kind, const Vec3& at) {
+      if (kind == 0) return S(at.x(), at.y(), at.z());
+      if (kind == 1) return C(at, at + V());
+      const Mat3 R = (Rz(3 * U(rng)) * Rx(3 * U(rng)) * Ry(3 * U(rng)));
+      return B(at, V().cwiseAbs() * 0.5, R);
+    };
+    for (int i = 0; i < 600; ++i) {
+      const Primitive a = make(i % 3, V()), b = make((i / 3) % 3, V() + V() * (i % 5));
+      const DistanceResult r = CoreDistance(a, b);
+      INFO("scale " << scale << " case " << i << " distance " << r.distance);
+      const double upper = r.distance * (1.0 + 8.0 * u) + 32.0 * u * (CoordinateScale(a) + CoordinateScale(b)) + 1e-300;
+      CHECK(r.upper == upper);
+      double lower = 0.0;
+      if (r.distance > 0.0) {
+        const Vec3 n = (r.p_WB - r.p_WA) / r.distance;
+        const SupportGap sa = SupportAlong(a, n), sb = SupportAlong(b, n);
+        const double lo = (sb.min - sa.max - (16.0 * u * (sa.mag + sb.mag) + 1e-300)) * (1.0 - 16.0 * u);
+        lower = lo > 0.0 ? std::min(lo, r.distance) : 0.0;
+      }
+      CHECK(r.lower == lower);
+      ++cases;
+      positive_lower += lower > 0.0;
+      zero_lower += lower == 0.0;
+    }
+  }
+  CHECK(cases == 3000);
+  CHECK(positive_lower > 1000);  // most pairs are apart
+  CHECK(zero_lower > 100);       // and some meet
+}
+
+// Exactly parallel segments (denom = a e - b^2 = 0 in floating point) are
+// answered by an end-point projection, bit for bit: one witness is an end of
+// its segment as stored. (Found by the full mutation run: the stationary
+// point taken at denom = 0 too, where it divides by zero, clamps to an end
+// recomputed as a0 + d1, which rounding can make another point than a1.)
+TEST_CASE("segment-segment: exactly parallel segments are answered by an end-point projection", "[geometry][distance]") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  int parallel = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 a0(U(rng), U(rng), U(rng)), d1(U(rng), U(rng), U(rng)), b0(U(rng), U(rng), U(rng));
+    const double k = (i % 4 == 0) ? 1.0 : (i % 4 == 1) ? -1.0 : (i % 4 == 2) ? 2.0 : -0.5;  // exact: d2 = k d1
+    const Vec3 a1 = a0 + d1, b1 = b0 + k * d1;
+    const Vec3 e1 = a1 - a0, e2 = b1 - b0;  // the directions as the search computes them
+    const double bb = e1.dot(e2);
+    if (e1.squaredNorm() * e2.squaredNorm() - bb * bb != 0.0) continue;  // rounding made them not parallel
+    ++parallel;
+    const Primitive A = C(a0, a1), B2 = C(b0, b1);
+    const DistanceResult r = CoreDistance(A, B2);
+    INFO("case " << i);
+    const bool end_a = r.p_WA == A.a || r.p_WA == A.b;
+    const bool end_b = r.p_WB == B2.a || r.p_WB == B2.b;
+    CHECK((end_a || end_b));
+  }
+  CHECK(parallel > 1000);
 }

@@ -58,12 +58,13 @@ Witness PointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
 // The minimum of the convex |P(s) - Q(t)|^2 over [0,1]^2 lies on an edge of
 // the square, where it is one of the four end-point projections, or at the
 // interior stationary point of the 2x2 normal equations (Ericson, Real-Time
-// Collision Detection, 5.1.9). Both kinds are candidates and the least is
-// kept. denom = a e - b^2 > 0 exactly when neither segment is a point and
-// they are not parallel; near-parallel segments, where the system is
-// ill-conditioned, are answered by an end-point candidate. The stationary
-// point is clamped, so every candidate is a pair of points of the segments
-// (a clamped one is merely not the least).
+// Collision Detection, 5.1.9): s = num / denom with denom = a e - b^2, and t
+// the projection of P(s) on segment B. Both kinds are candidates and the
+// least is kept. The stationary point is taken only where 0 < num < denom,
+// so 0 < s < 1 and denom > 0 (neither segment a point, not parallel); near-
+// parallel segments, where the system is ill-conditioned, are answered by an
+// end-point candidate. At s = 0 or 1, P(s) = (1 - s) a0 + s a1 is a0 or a1
+// exactly, so the interior candidate could only repeat an end-point one.
 Witness SegmentSegment(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) {
   Witness best = PointSegment(a0, b0, b1);
   const auto consider = [&best](const Witness& w) {
@@ -76,14 +77,11 @@ Witness SegmentSegment(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec
   consider({w.q, w.p, w.d2});
   const Vec3 d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), bb = d1.dot(d2);
+  const double num = bb * d2.dot(r) - d1.dot(r) * e;
   const double denom = a * e - bb * bb;
-  if (denom > 0.0) {
-    const double s = Clamp01((bb * d2.dot(r) - d1.dot(r) * e) / denom);
-    const double t = Clamp01((bb * s + d2.dot(r)) / e);
-    w.p = a0 + s * d1;
-    w.q = b0 + t * d2;
-    w.d2 = (w.p - w.q).squaredNorm();
-    consider(w);
+  if (num > 0.0 && num < denom) {
+    const double s = num / denom;
+    consider(PointSegment((1.0 - s) * a0 + s * a1, b0, b1));
   }
   return best;
 }
