@@ -46,7 +46,17 @@ def say(msg):
     print("evidence: " + msg, flush=True)
 
 
+def unchanged_since(start_hash, when):
+    """The run's line numbers name the sources as they were when it began:
+    a core file edited meanwhile (the per-test coverage tree is built from
+    the checkout) makes them name other lines, so the run stops."""
+    if mutation.source_hash() != start_hash:
+        raise st.StageError("the core's sources changed while the mutation run was going (%s): its mutants and "
+                            "coverage no longer name the same lines; run it again on an unchanged checkout" % when)
+
+
 def stage_mutation(r, prof, seed, shard, ids=None, files=None):
+    start_hash = mutation.source_hash()
     ms = mutation.all_mutants()
     for k, m in enumerate(ms):
         m["number"] = k + 1  # the schema's switch value: the mutant's place in the whole population
@@ -97,6 +107,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
                            "seconds": round(time.time() - t0, 1)})
         say("mutation: per-test coverage of %d tests in %.0f s (%d without a profile, %d not in the coverage tree)"
             % (cov["tests"], time.time() - t0, len(cov["no_profile"]), len(cov["absent"])))
+        unchanged_since(start_hash, "before the per-test coverage was read")
     plan = []
     for m in chosen:
         if cov is None:
@@ -113,7 +124,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
         switch = [m for m, how, _ in plan if how != "none"]
         originals = {}
         for f in sorted({m["file"] for m in switch}):
-            with open(os.path.join(st.ROOT, f), encoding="utf-8") as fh:
+            with open(os.path.join(mutation.TREE, f), encoding="utf-8") as fh:  # the run's copy, not the checkout
                 originals[f] = fh.read()
         slog = os.path.join(r.out, "logs", "mutation-schemata-build.log")
         held, left_out = schemata.build(switch, originals, mutation.TREE, schemata.cmake_build(bdir, mutation.TARGETS), slog)
@@ -139,7 +150,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     done = 0
     for switched in passes:
         if not switched and held:
-            schemata.restore(mutation.TREE, sorted({m["file"] for m, _, _ in plan}))
+            schemata.restore(mutation.TREE, originals)
             with open(os.path.join(r.out, "logs", "mutation-schemata-restore.log"), "w") as lf:
                 p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *mutation.TARGETS], stdout=lf,
                                    stderr=subprocess.STDOUT)
@@ -195,7 +206,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     out.update({"selection": selection, "operators": sorted({m["operator"] for m in ms}), "population": len(ms),
                 "not_run": not_run, "kill_suite": "ctest " + " ".join(mutation.KILL_CTEST),
                 "suite_seconds_unmutated": round(baseline, 1), "suite_cap_seconds": round(cap, 1),
-                "source_sha256": mutation.source_hash(), "engine": engine,
+                "source_sha256": start_hash, "engine": engine,
                 "engines": {e: sum(m.get("engine") == e for m in results) for e in ("schemata", "classic", "none")},
                 "survivors": [m["id"] for m in results if m["status"] == "survived"]})
     bundle.write_json(os.path.join(mdir, "mutants.json"), results)

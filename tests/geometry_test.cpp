@@ -625,3 +625,21 @@ TEST_CASE("segment-segment: exactly parallel segments are answered by an end-poi
   }
   CHECK(parallel > 1000);
 }
+
+// A primitive of no kind the factories make (a cast, a corrupted record)
+// is answered "may be close": its certified lower bound is 0 against every
+// kind, so no check can wrongly clear it (found by the full mutation run:
+// the support function's unreachable end returned a support of 0, which
+// could certify a gap that is not there).
+TEST_CASE("fail-safe: a primitive of an unknown kind has lower bound 0 against every kind", "[geometry][distance]") {
+  Primitive bad = S(5, 5, 5);
+  bad.kind = static_cast<CoreKind>(3);
+  for (const Primitive& other : {S(0, 0, 0), S(10, 10, 10), C(Vec3(10, 10, 10), Vec3(11, 10, 10)),
+                                 C(Vec3(-3, 0, 0), Vec3(-4, 0, 0)), B(Vec3(10, 10, 10), kUnit), B(Vec3(-9, 2, 2), kUnit)}) {
+    for (int order = 0; order < 2; ++order) {
+      const DistanceResult r = order ? CoreDistance(other, bad) : CoreDistance(bad, other);
+      CHECK(r.lower == 0.0);
+      CHECK(MayBeWithin(bad, other, 0.0, false));
+    }
+  }
+}

@@ -389,9 +389,9 @@ def cmake_build(bdir, targets):
     return run
 
 
-def restore(tree, files):
-    """Writes the original sources back into the tree."""
-    import shutil  # noqa: PLC0415
-    from . import mutation  # noqa: PLC0415
-    for f in files:
-        shutil.copyfile(os.path.join(mutation.ROOT, f), os.path.join(tree, f))
+def restore(tree, originals):
+    """Writes the original sources (file -> text, as the run copied them)
+    back into the tree."""
+    for f, text in originals.items():
+        with open(os.path.join(tree, f), "w", encoding="utf-8") as fh:
+            fh.write(text)

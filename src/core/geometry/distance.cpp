@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "octoguard/core/geometry.h"
 
@@ -230,7 +231,11 @@ Support SupportOf(const Primitive& p, const Vec3& n) {
       return {centre + ext, centre - ext, mag};
     }
   }
-  return {0, 0, 0};
+  // No other kind is made by the factories; should one arrive (a cast, a
+  // corrupted record), the support is unbounded, so the lower bound is 0:
+  // "may be close", the fail-safe answer.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  return {kInf, -kInf, kInf};
 }
 
 // Sum of the magnitudes of every coordinate that defines the core, an upper
