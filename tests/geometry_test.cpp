@@ -643,3 +643,45 @@ TEST_CASE("fail-safe: a primitive of an unknown kind has lower bound 0 against e
     }
   }
 }
+
+// The cell test's cheap decisions near touching: spheres and capsules placed
+// a relative 1e-12 to 1e-6 of their radius inside or outside a cell (a face,
+// an edge or a corner), where the cheap tests' margins of 1e-9 lie. Every
+// cheap accept must be a meet the certified test allows, and no certain meet
+// may be rejected. (Found by the full mutation run: a margin made the wrong
+// way round, accepting within r (1 + 1e-9) or rejecting beyond
+// r (1 - 1e-9) + 1e-9, went unseen, as no case fell in the band.)
+TEST_CASE("cell test near touching: the cheap decisions' margins are on the safe side", "[geometry][cell]") {
+  const Cell cell{Vec3::Zero(), 1.0};
+  const auto lower = [&cell](const Primitive& p) { return CoreDistance(p, CellAsBox(cell)).lower; };
+  const auto upper = [&cell](const Primitive& p) { return CoreDistance(p, CellAsBox(cell)).upper; };
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int in_band = 0, accepts = 0, rejects = 0, contradictions = 0;
+  for (int i = 0; i < 60000; ++i) {
+    // A direction to a face (1 axis), an edge (2) or a corner (3) of the cell.
+    const int axes = 1 + i % 3;
+    Vec3 dir = Vec3::Zero();
+    for (int k = 0; k < axes; ++k) dir[(i / 3 + k) % 3] = (i / 9) % 2 ? 1.0 : -1.0;
+    dir.normalize();
+    Vec3 foot;  // on the cell's face, edge or corner: 0 or 1 along dir's axes, anywhere across the others
+    for (int k = 0; k < 3; ++k) foot[k] = dir[k] > 0 ? 1.0 : dir[k] < 0 ? 0.0 : U(rng);
+    const double r = std::ldexp(1.0, 2 - i % 8);  // 4 m to 1/32 m: above and below 1 m, where r (1 +- 1e-9) +- 1e-9 differ in kind
+    const double rel = std::pow(10.0, -6.0 - 6.0 * U(rng)) * ((i / 2) % 2 ? 1.0 : -1.0);
+    const Vec3 c = foot + dir * (r * (1.0 + rel));  // the core point at distance r (1 + rel) from the cell
+    const Primitive p = (i / 6) % 2 ? S(c.x(), c.y(), c.z(), r)
+                                    : C(c, c + dir.unitOrthogonal() * 0.25, r);  // a capsule parallel to the face
+    ++in_band;
+    for (const bool prefilter : {true, false}) {
+      const bool got = MayIntersectCell(p, cell, prefilter);
+      (got ? accepts : rejects) += 1;
+      if (got && lower(p) > r * (1.0 + 2.0 * kUnitRoundoff)) ++contradictions;   // an accept of a certain miss
+      if (!got && upper(p) <= r * (1.0 - 2.0 * kUnitRoundoff)) ++contradictions;  // a reject of a certain meet
+    }
+  }
+  INFO(accepts << " accepts, " << rejects << " rejects");
+  CHECK(in_band == 60000);
+  CHECK(contradictions == 0);
+  CHECK(accepts > 30000);
+  CHECK(rejects > 30000);
+}
