@@ -213,7 +213,8 @@ if(OCTOGUARD_DEBIAN_PYTHON)
       negative:failing-test=failing-test negative:stage-error=stage-error
       negative:negative-control-not-falsified=negative-not-falsified
       merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser
-      mutation-test-selection=mutation-selection mutants-apply=mutants-apply mutation-schemata=mutation-schemata)
+      mutation-test-selection=mutation-selection mutants-apply=mutants-apply mutation-schemata=mutation-schemata
+      equivalents-current=equivalents-current)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)

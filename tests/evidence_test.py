@@ -17,6 +17,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import tomllib
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
@@ -361,6 +362,45 @@ def case_mutants_apply():
           % (len(ms), len(texts)))
 
 
+def stale_equivalents(entries, mutants):
+    """The entries of docs/mutation-equivalent.toml that no longer name a
+    mutant of the current source whose line reads their `source`, each with
+    where that source line is now (if it is on one line of its file)."""
+    by_id = {m["id"]: m for m in mutants}
+    out = []
+    for e in entries:
+        m = by_id.get(e["id"])
+        if m is not None and m["source"] == e.get("source", "").strip():
+            continue
+        path = os.path.join(ROOT, e["id"].split(":")[0])
+        lines = open(path, encoding="utf-8").read().split("\n") if os.path.exists(path) else []
+        now = [i + 1 for i, line in enumerate(lines) if line.strip() == e.get("source", "").strip()]
+        out.append("%s (its source is now on line %s)" % (e["id"], ", ".join(map(str, now)) or "none"))
+    return out
+
+
+def case_equivalents_current():
+    """Every mutant argued equivalent still names a mutant of the current
+    source, on a line that still reads as the argument's `source`: an edit
+    that moves or changes the line makes the entry stale (the runner then
+    runs the mutant again, and the argument, kept by hand, would no longer be
+    listed), so it fails here with where the line went."""
+    with open(mutation.EQUIVALENT, "rb") as f:
+        entries = tomllib.load(f).get("mutant", [])
+    ms = mutation.all_mutants()
+    stale = stale_equivalents(entries, ms)
+    if stale:
+        fail("stale entries of docs/mutation-equivalent.toml: " + "; ".join(stale))
+    # The check can fail: an entry moved one line down is seen.
+    e = dict(entries[0])
+    f, line, rest = e["id"].split(":", 2)
+    e["id"] = "%s:%d:%s" % (f, int(line) + 1, rest)
+    if not stale_equivalents([e], ms):
+        fail("an entry moved one line was not seen as stale")
+    print("ok: all %d entries of docs/mutation-equivalent.toml name a mutant of the current source on its line; "
+          "an entry moved one line is seen" % len(entries))
+
+
 def case_mutation_schemata():
     """The schema's switch and the source agree: every mutant of
     tests/mutation/schemata_sample.cpp that the schema holds prints, when
@@ -500,7 +540,7 @@ def case_mutation_test_numbers():
           "seen; %d tests show another number in the filtered listing" % (len(tests), len(spread), moved))
 
 
-CASES = {"mutants-apply": case_mutants_apply, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
+CASES = {"mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser}
