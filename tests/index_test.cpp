@@ -1641,3 +1641,34 @@ TEST_CASE("OnFallback: primitive 0 on the fallback is named, ids outside the tab
   CHECK_FALSE(ix.OnFallback(1));
   CHECK(ix.BudgetReached());
 }
+
+// X7 recovery: a primitive left on the fallback by a move is re-inserted at
+// the next step in which the budget can hold it, even if it does not move
+// again (found by the full mutation run's first shard: the recovery could be
+// limited to the primitives that move, unseen).
+TEST_CASE("X7 recovery: a primitive on the fallback that stops moving is re-inserted once the budget holds it", "[index][budget]") {
+  IndexConfig c = SmallConfig(Strategy::kGrid);
+  c.entry_budget = 8;  // the grid's cells are 1 m
+  auto ix = Index::Create(c).value();
+  const PrimId small = ix.Add(Sph(6.5, 6.5, 6.5, 0.1), Mobility::kStatic).value();  // one cell
+  const PrimId big = ix.Add(Sph(3.5, 3.5, 3.5, 0.4), Mobility::kMoving).value();    // one cell
+  const Move mv{big, Sph(4, 4, 4, 0.4)};  // onto the corner of eight cells: nine memberships, over the budget
+  (void)ix.Step({&mv, 1});
+  REQUIRE(ix.OnFallback(big));
+  (void)ix.Step({});  // nothing moves, and the budget still cannot hold it
+  CHECK(ix.OnFallback(big));
+  // Moving while on the fallback, it is re-inserted once, in its own update
+  // (the recovery is for those that do not move): the cell tests of one
+  // insertion, the 3 x 3 x 3 cells its bounds' range covers.
+  const Move again{big, Sph(4, 4, 4.0625, 0.4)};
+  const StepReport moved = ix.Step({&again, 1});
+  CHECK(ix.OnFallback(big));
+  CHECK(moved.counters.prim_node_tests == 27);
+  REQUIRE(ix.Remove(small).ok());  // now it can
+  const StepReport r = ix.Step({});
+  CHECK_FALSE(ix.OnFallback(big));
+  CHECK_FALSE(ix.BudgetReached());
+  CHECK(r.counters.fallback_prims == 0);
+  std::string why;
+  CHECK(ix.Validate(&why));
+}
