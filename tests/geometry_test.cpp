@@ -212,6 +212,12 @@ TEST_CASE("box-box", "[geometry][distance]") {
   SECTION("a cross: no vertex of either inside the other") {
     CheckDistance(B(Vec3(0, 0, 0), Vec3(5, 0.5, 0.5)), B(Vec3(0, 0, 0), Vec3(0.5, 5, 0.5)), 0.0);
   }
+  SECTION("an early edge exactly 1 m away is not the answer when a later one is closer") {
+    // Small box [-1/4, 1/4]^3 and a box over y in [3/4, 7/4]: its first edge
+    // (y = z = -1/4) is 1 m away, its top face 1/2 m (found by the full
+    // mutation run: the search's early return at 0 made at 1 went unseen).
+    CheckDistance(B(Vec3(0, 0, 0), Vec3::Constant(0.25)), B(Vec3(0, 1.25, 0), Vec3::Constant(0.5)), 0.5);
+  }
   SECTION("flat boxes (zero half-extent) stacked") {
     CheckDistance(B(Vec3(0, 0, 0), Vec3(1, 1, 0)), B(Vec3(0, 0, 0.5), Vec3(1, 1, 0)), 0.5);
   }
