@@ -218,6 +218,17 @@ TEST_CASE("box-box", "[geometry][distance]") {
     // mutation run: the search's early return at 0 made at 1 went unseen).
     CheckDistance(B(Vec3(0, 0, 0), Vec3::Constant(0.25)), B(Vec3(0, 1.25, 0), Vec3::Constant(0.5)), 0.5);
   }
+  SECTION("the second box's edges go on past one exactly 1 m away when the first box's edges gave 1 m") {
+    // A slab [-2, 2] x [-4, 4] x [-1, 1] and a unit cube [0, 1] x [-1/2, 1/2]
+    // x [1, 2] standing on it, turned half a turn about x so that its first
+    // edge (local y = z = -1/2) is its top edge. Taken in the order (slab,
+    // cube): the slab's nearest edge (x = 2, z = 1) is exactly 1 m from the
+    // cube, and the cube's first edge exactly 1 m from the slab; its bottom
+    // edges touch (found by the full mutation run: the second loop's early
+    // return at 0 made at 1 went unseen).
+    const Mat3 half_turn = Vec3(1, -1, -1).asDiagonal();
+    CheckDistance(B(Vec3(0, 0, 0), Vec3(2, 4, 1)), B(Vec3(0.5, 0, 1.5), Vec3::Constant(0.5), half_turn), 0.0);
+  }
   SECTION("flat boxes (zero half-extent) stacked") {
     CheckDistance(B(Vec3(0, 0, 0), Vec3(1, 1, 0)), B(Vec3(0, 0, 0.5), Vec3(1, 1, 0)), 0.5);
   }

@@ -1672,3 +1672,35 @@ TEST_CASE("X7 recovery: a primitive on the fallback that stops moving is re-inse
   std::string why;
   CHECK(ix.Validate(&why));
 }
+
+// X7 recovery is for the incremental strategies. Under kRebuild every step
+// clears the tree and inserts every primitive, the fallback's included, so a
+// re-insertion before the rebuild would only repeat cell tests, which the
+// counters count (found by the full mutation run: the recovery's
+// `strategy != kRebuild` test, its `&&` made `||`, went unseen).
+TEST_CASE("X7 recovery under kRebuild: the rebuild alone re-inserts the fallback", "[index][budget]") {
+  IndexConfig c = SmallConfig(Strategy::kRebuild, 1);
+  c.optimizations.split_must_pay = false;  // two apart in one node split it
+  c.entry_budget = 8;
+  auto ix = Index::Create(c).value();
+  REQUIRE(ix.Add(Sph(0.5, 0.5, 0.5, 0.1), Mobility::kStatic).ok());
+  REQUIRE(ix.Add(Sph(7.5, 7.5, 7.5, 0.1), Mobility::kStatic).ok());  // the root splits: one octant each
+  const PrimId mover = ix.Add(Sph(6.5, 0.5, 0.5, 0.1), Mobility::kMoving).value();  // an octant of its own
+  REQUIRE(ix.Stats().nodes == 9);
+  REQUIRE_FALSE(ix.OnFallback(mover));
+  const Move mv{mover, Sph(4, 4, 4, 0.4)};  // onto the root's centre: eight octants besides the statics' two, over 8
+  const StepReport moved = ix.Step({&mv, 1});
+  REQUIRE(ix.OnFallback(mover));
+  // The same shapes, nothing moves: the same rebuild, so the same cell tests
+  // as the step that put the mover on the fallback (whose rebuild was the
+  // step's only cell-test work: a mover on the fallback tests pairs, not cells).
+  const StepReport again = ix.Step({});
+  CHECK(ix.OnFallback(mover));
+  CHECK(moved.counters.prim_node_tests > 0);
+  CHECK(again.counters.prim_node_tests == moved.counters.prim_node_tests);
+  CHECK(again.counters.fallback_prims == 1);
+  const StepReport third = ix.Step({});
+  CHECK(third.counters.prim_node_tests == moved.counters.prim_node_tests);
+  std::string why;
+  CHECK(ix.Validate(&why));
+}
