@@ -85,9 +85,12 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     logdir = os.path.join(mdir, "logs")
     os.makedirs(logdir, exist_ok=True)
     t0 = time.time()
-    bdir, baseline = mutation.prepare(os.path.join(r.out, "logs", "mutation-prepare.log"), oracle=prof.get("mutation_oracle", False))
+    engine = prof.get("mutation_engine", "classic")
+    flags = mutation.SCHEMATA_FLAGS if engine == "schemata" else mutation.MUTATION_FLAGS
+    bdir, baseline = mutation.prepare(os.path.join(r.out, "logs", "mutation-prepare.log"), oracle=prof.get("mutation_oracle", False),
+                                      flags=flags)
     cap = mutation.test_cap(baseline)
-    r.commands.append({"cmd": "mutation: copy the tree, build and run the kill suite unmutated", "exit": 0,
+    r.commands.append({"cmd": "mutation: copy the tree, build it with %s and run the kill suite unmutated" % flags, "exit": 0,
                        "seconds": round(time.time() - t0, 1), "log": "logs/mutation-prepare.log"})
     cov, numbers = None, None
     if prof.get("mutation_tests") == "covering":
@@ -115,7 +118,6 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
         else:
             how, nums = mutation.selection_for(m, cov, numbers)
             plan.append((m, how, nums))
-    engine = prof.get("mutation_engine", "classic")
     held, seconds = set(), {}
     if engine == "schemata":
         # Every mutant to run written into one build (schemata.py); the
@@ -205,7 +207,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     out = bundle.mutation_summary(results)
     out.update({"selection": selection, "operators": sorted({m["operator"] for m in ms}), "population": len(ms),
                 "not_run": not_run, "kill_suite": "ctest " + " ".join(mutation.KILL_CTEST),
-                "suite_seconds_unmutated": round(baseline, 1), "suite_cap_seconds": round(cap, 1),
+                "suite_seconds_unmutated": round(baseline, 1), "suite_cap_seconds": round(cap, 1), "build_flags": flags,
                 "source_sha256": start_hash, "engine": engine,
                 "engines": {e: sum(m.get("engine") == e for m in results) for e in ("schemata", "classic", "none")},
                 "survivors": [m["id"] for m in results if m["status"] == "survived"]})

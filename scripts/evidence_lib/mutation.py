@@ -70,6 +70,12 @@ DECL_START = re.compile(r"^\s*(return|const|auto|static|constexpr|using|typedef|
 # reading whatever lies beyond: found by the full run of json.cpp, where
 # two such mutants survived silently.
 MUTATION_FLAGS = "-O1 -D_GLIBCXX_ASSERTIONS"
+# The schemata engine builds once per run, so it pays for -O2 once and every
+# mutant's suite runs faster: the unmutated kill suite takes about 34 s at the
+# release build's -O3 and 86 s at -O1 on this machine, and a survivor runs
+# every test that executes its line. The assertions stay on (no NDEBUG): an
+# assert that a mutant trips kills it.
+SCHEMATA_FLAGS = "-O2 -D_GLIBCXX_ASSERTIONS"
 
 # The production code: the kernel, the file formats and the public headers.
 PRODUCTION_DIRS = ("src/core", "src/io", "include/octoguard")
@@ -213,9 +219,9 @@ def sample(mutants, n, seed):
     return sorted(out, key=lambda m: m["id"])
 
 
-def prepare(log, oracle=False):
+def prepare(log, oracle=False, flags=MUTATION_FLAGS):
     """Copies the tree and builds the kill suite once, unmutated (with the
-    exact oracle's tests when `oracle`)."""
+    exact oracle's tests when `oracle`), with the compiler flags `flags`."""
     global TARGETS
     TARGETS = SUITE_TARGETS + (ORACLE_TARGETS if oracle else [])
     if os.path.isdir(TREE):
@@ -231,7 +237,7 @@ def prepare(log, oracle=False):
         shutil.copyfile(os.path.join(ROOT, f), os.path.join(TREE, f))
     bdir = os.path.join(TREE, "build")
     cfg = ["cmake", "-S", TREE, "-B", bdir, "-G", "Ninja", "-DCMAKE_CXX_COMPILER_LAUNCHER=env;CCACHE_BASEDIR=" + TREE + ";ccache",
-           "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=" + MUTATION_FLAGS, "-DOCTOGUARD_BUILD_ORACLE=" + ("ON" if oracle else "OFF")]
+           "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS_RELEASE=" + flags, "-DOCTOGUARD_BUILD_ORACLE=" + ("ON" if oracle else "OFF")]
     with open(log, "w") as f:
         subprocess.run(cfg, stdout=f, stderr=subprocess.STDOUT, check=True)
         p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *TARGETS], stdout=f, stderr=subprocess.STDOUT)
