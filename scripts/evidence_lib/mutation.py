@@ -40,8 +40,12 @@ SUITE_TARGETS = ["octoguard_unit_tests", "octoguard_alloc_tests", "octoguard_pro
 # the schemata runner pays once per run (the quick profile leaves it out).
 # The two fuzz targets that judge with the oracle exist only with it
 # (fuzz/CMakeLists.txt); left out, their replays were "Not Run" in a fresh
-# tree and the unmutated kill suite failed.
-ORACLE_TARGETS = ["octoguard_oracle_tests", "octoguard_urdf_oracle_tests",
+# tree and the unmutated kill suite failed. The oracle's properties (P1 to
+# P7: the completeness properties judged by the exact oracle) were left out
+# silently until 366fad5: an executable that is not built has no tests
+# discovered, so nothing failed; prepare() now refuses a tree with such a
+# placeholder.
+ORACLE_TARGETS = ["octoguard_oracle_tests", "octoguard_urdf_oracle_tests", "octoguard_oracle_properties",
                   "octoguard_fuzz_case_file_replay", "octoguard_fuzz_monitor_motion_replay"]
 TARGETS = list(SUITE_TARGETS)  # what prepare() built: SUITE_TARGETS, and ORACLE_TARGETS with the oracle
 KILL_FILTER = ["-L", "unit|property|fuzz|cli|urdf|picture", "-E", "streaming-memory|reproduce"]
@@ -69,13 +73,15 @@ DECL_START = re.compile(r"^\s*(return|const|auto|static|constexpr|using|typedef|
 # (a `<` made `<=` in a loop) aborts the test that runs it instead of
 # reading whatever lies beyond: found by the full run of json.cpp, where
 # two such mutants survived silently.
-MUTATION_FLAGS = "-O1 -D_GLIBCXX_ASSERTIONS"
+# CGAL's own assertions are off (CGAL_NDEBUG): they check the oracle, not the
+# code under mutation, and made the exact mesh test three times slower.
+MUTATION_FLAGS = "-O1 -D_GLIBCXX_ASSERTIONS -DCGAL_NDEBUG"
 # The schemata engine builds once per run, so it pays for -O2 once and every
 # mutant's suite runs faster: the unmutated kill suite takes about 34 s at the
 # release build's -O3 and 86 s at -O1 on this machine, and a survivor runs
 # every test that executes its line. The assertions stay on (no NDEBUG): an
 # assert that a mutant trips kills it.
-SCHEMATA_FLAGS = "-O2 -D_GLIBCXX_ASSERTIONS"
+SCHEMATA_FLAGS = "-O2 -D_GLIBCXX_ASSERTIONS -DCGAL_NDEBUG"
 
 # The production code: the kernel, the file formats and the public headers.
 PRODUCTION_DIRS = ("src/core", "src/io", "include/octoguard")
@@ -243,6 +249,11 @@ def prepare(log, oracle=False, flags=MUTATION_FLAGS):
         p = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", *TARGETS], stdout=f, stderr=subprocess.STDOUT)
         if p.returncode != 0:
             raise RuntimeError("the unmutated copy does not build (%s)" % log)
+        missing = not_built(bdir)
+        if missing:
+            raise RuntimeError("test executables configured in the mutation tree but not built, so their tests would be left "
+                               "out of the kill suite silently: %s (add them to mutation.SUITE_TARGETS or ORACLE_TARGETS)"
+                               % ", ".join(missing))
         t0 = time.time()
         p = subprocess.run(["ctest", "--test-dir", bdir, "-j2", *KILL_CTEST], stdout=f, stderr=subprocess.STDOUT)
         if p.returncode != 0:
@@ -253,6 +264,17 @@ def prepare(log, oracle=False, flags=MUTATION_FLAGS):
                                % (log, ", ".join(bad) or "see the log"))
         baseline = time.time() - t0
     return bdir, baseline
+
+
+NOT_BUILT = re.compile(r"^\s*Test\s+#\d+: (\w+?)_NOT_BUILT", re.M)
+
+
+def not_built(bdir):
+    """The test executables configured in a build tree whose tests were not
+    discovered because they were not built: catch_discover_tests lists a
+    placeholder test <target>_NOT_BUILT-<hash> for each."""
+    out = subprocess.run(["ctest", "--test-dir", bdir, "-N"], capture_output=True, text=True).stdout
+    return sorted(set(NOT_BUILT.findall(out)))
 
 
 def test_cap(baseline):

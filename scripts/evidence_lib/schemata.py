@@ -63,30 +63,26 @@ def comment_free(text):
     return code_mask(text, strings=False)
 
 
+def _unmatched(m, indices, inward, outward, default):
+    """The first index of `indices` whose character in m is an `outward`
+    bracket not matched by an `inward` one met before it; `default` if none."""
+    depth = 0
+    for i in indices:
+        c = m[i]
+        if c in inward:
+            depth += 1
+        elif c in outward:
+            if depth == 0:
+                return i
+            depth -= 1
+    return default
+
+
 def _enclosing(m, pos):
     """The innermost bracket pair around pos in the masked text m:
     (opener index or -1, closer index or len(m))."""
-    depth, o = 0, -1
-    for i in range(pos - 1, -1, -1):
-        c = m[i]
-        if c in CLOSE:
-            depth += 1
-        elif c in OPEN:
-            if depth == 0:
-                o = i
-                break
-            depth -= 1
-    depth, e = 0, len(m)
-    for j in range(pos, len(m)):
-        c = m[j]
-        if c in OPEN:
-            depth += 1
-        elif c in CLOSE:
-            if depth == 0:
-                e = j
-                break
-            depth -= 1
-    return o, e
+    return (_unmatched(m, range(pos - 1, -1, -1), CLOSE, OPEN, -1),
+            _unmatched(m, range(pos, len(m)), OPEN, CLOSE, len(m)))
 
 
 def _depth0(m, lo, hi):
