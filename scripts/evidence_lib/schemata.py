@@ -35,10 +35,13 @@ import re
 
 ENV = "OCTOGUARD_MUTANT"
 SWITCH = "::octoguard_mutant::active()"
+PLAIN = "::octoguard_mutant::plain"
 PREAMBLE = (
     "#ifndef OCTOGUARD_MUTANT_SCHEMA\n"
     "#define OCTOGUARD_MUTANT_SCHEMA\n"
     "#include <cstdlib>\n"
+    "#include <type_traits>\n"
+    "#include <utility>\n"
     "namespace octoguard_mutant {\n"
     "inline int active() noexcept {\n"
     "  static const int chosen = [] {\n"
@@ -46,6 +49,14 @@ PREAMBLE = (
     "    return s == nullptr ? 0 : std::atoi(s);\n"
     "  }();\n"
     "  return chosen;\n"
+    "}\n"
+    "// A choice between two expressions of different types (Eigen's expression\n"
+    "// templates: a + b and a - b are two types) is made between their values.\n"
+    "template <class T>\n"
+    "auto plain(T&& x) {\n"
+    "  using U = std::remove_cvref_t<T>;\n"
+    "  if constexpr (requires { typename U::PlainObject; }) return typename U::PlainObject(std::forward<T>(x));\n"
+    "  else return U(std::forward<T>(x));\n"
     "}\n"
     "}  // namespace octoguard_mutant\n"
     "#endif\n")
@@ -219,13 +230,17 @@ def mutant_span(m):
     return m["line"], m["column"], m["from"], m["to"]
 
 
-def schema(text, mutants):
+def schema(text, mutants, plain=frozenset()):
     """The schematized text of one file and the mutants it holds.
 
     mutants: dicts as mutation.mutants_of gives them, each with a "number"
     (the switch's value, > 0). Returns (text, held, spans) where held is
     the list of numbers written into the schema and spans maps each number
-    to the (first, last) line its switch occupies."""
+    to the (first, last) line its switch occupies. A group holding a mutant
+    numbered in `plain` chooses between values (PLAIN around each branch):
+    the second try for a mutant whose branch had another type. Also returns
+    cols: number -> (line, first column, last column) of its own branch of
+    the choice, for telling which mutant a compiler error is about."""
     from .mutation import code_mask  # noqa: PLC0415
     masked = code_mask(text)
     clean = comment_free(text)
@@ -261,18 +276,23 @@ def schema(text, mutants):
         o = owner[seg]
         if o is not None:
             groups.setdefault(o, []).append((pos, old, new, mu))
-    edits, held, spans = [], [], {}
+    edits, held, spans, branches = [], [], {}, {}
     for (s, e), items in groups.items():
         orig = text[s:e]
         base = clean[s:e]
-        alts = []
+        wrap = any(t[3]["number"] in plain for t in items)
+        rep, mine = "(", []
         for pos, old, new, mu in sorted(items, key=lambda t: t[3]["number"]):
             k = pos - s
-            variant = base[:k] + new + base[k + len(old):]
-            alts.append("%s == %d ? (%s) : " % (SWITCH, mu["number"], _flat(variant)))
+            variant = _flat(base[:k] + new + base[k + len(old):])
+            alt = "%s == %d ? (%s) : " % (SWITCH, mu["number"], "%s((%s))" % (PLAIN, variant) if wrap else variant)
+            mine.append((mu["number"], len(rep), len(rep) + len(alt)))
+            rep += alt
             held.append(mu["number"])
             spans[mu["number"]] = (text.count("\n", 0, s) + 1, text.count("\n", 0, e) + 1)
-        edits.append((s, e, "(" + "".join(alts) + "(" + orig + "))"))
+        rep += "(%s((%s))))" % (PLAIN, orig) if wrap else "(" + orig + "))"
+        branches[s] = mine
+        edits.append((s, e, rep))
     # dropped statements: a switch around the statement, its expressions
     # already schematized inside
     inserts = []
@@ -287,24 +307,33 @@ def schema(text, mutants):
     # one sweep from the left: at one point, a statement's closing comes
     # before the next one's opening, and both before a replacement there
     events = sorted([(p, order, p, rep) for p, order, rep in inserts] + [(s, 2, e, rep) for s, e, rep in edits])
-    out, cursor = [], 0
+    out, cursor, length, at = [], 0, 0, []
     for p, order, e, rep in events:
         out.append(text[cursor:p])
+        length += p - cursor
+        if order == 2:
+            at.extend((n, length + lo, length + hi) for n, lo, hi in branches[p])
         out.append(rep)
+        length += len(rep)
         cursor = e
     out.append(text[cursor:])
-    return "".join(out), sorted(held), spans
+    body = "".join(out)
+    cols = {}
+    for n, lo, hi in at:  # a branch is on one line (flattened); columns count from 1
+        nl = body.rfind("\n", 0, lo)
+        cols[n] = (body.count("\n", 0, lo) + 1, lo - nl, hi - nl)
+    return body, sorted(held), spans, cols
 
 
-def write(path, text, mutants):
+def write(path, text, mutants, plain=frozenset()):
     """Writes the schema of one file (path: its copy in the mutation tree)."""
-    body, held, spans = schema(text, mutants)
+    body, held, spans, cols = schema(text, mutants, plain)
     with open(path, "w", encoding="utf-8") as f:
         f.write(PREAMBLE + '#line 1 "%s"\n' % path + body)
-    return held, spans
+    return held, spans, cols
 
 
-ERROR = re.compile(r"^(/[^:\n]+):(\d+):(?:\d+:)? (?:fatal )?error:", re.M)
+ERROR = re.compile(r"^(/[^:\n]+):(\d+):(?:(\d+):)? (?:fatal )?error:", re.M)
 FAILED = re.compile(r"^FAILED: (\S+)", re.M)
 
 
@@ -312,39 +341,41 @@ def errors(log_text, tree):
     """From a build log: the (file relative to the tree, line) of each
     compiler error, and the object files that failed."""
     out = set()
-    for mt in ERROR.finditer(log_text):
+    for mt in list(ERROR.finditer(log_text)) + list(REQUIRED.finditer(log_text)):
         p = os.path.normpath(mt.group(1))
         if p.startswith(tree + os.sep):
-            out.add((os.path.relpath(p, tree), int(mt.group(2))))
+            out.add((os.path.relpath(p, tree), int(mt.group(2)), int(mt.group(3)) if mt.group(3) else 0))
     return out, FAILED.findall(log_text)
 
 
-REQUIRED = re.compile(r"^(/[^:\n]+):(\d+):\d+:\s+required from", re.M)
+REQUIRED = re.compile(r"^(/[^:\n]+):(\d+):(\d+):\s+required from", re.M)
 
 
 def build(mutants, originals, tree, run_build, log, rounds=12):
     """Writes the schema of every file that has mutants into the tree
     (originals: file relative to the tree -> its unmutated text) and calls
-    run_build() -> (exit code, output). A compiler error takes the mutants
-    whose switches it names (or whose switches its "required from" lines
-    name) out of the schema, and the build is tried again; an error that
-    no switch accounts for takes out the mutants of the failing units'
-    sources. Returns the numbers the built tree holds and, for each mutant
-    left out, why."""
+    run_build() -> (exit code, output). A compiler error (or a "required
+    from" line) whose column lies in one mutant's branch is about that
+    mutant; one elsewhere in a switch, about every mutant of the switch.
+    Such a mutant is tried once more with the switch choosing between
+    values (`plain`: two branches of different types), then taken out of
+    the schema; the build is tried again. An error that no switch accounts
+    for takes out the mutants of the failing units' sources. Returns the
+    numbers the built tree holds and, for each mutant left out, why."""
     by_file = {}
     for mu in mutants:
         by_file.setdefault(mu["file"], []).append(mu)
-    left_out, held_by_file, spans_by_file = {}, {}, {}
+    left_out, held_by_file, spans_by_file, cols_by_file, plain = {}, {}, {}, {}, set()
     dirty = set(by_file)
     with open(log, "w") as lf:
         for rnd in range(1, rounds + 1):
             for f in sorted(dirty):
                 mine = [mu for mu in by_file[f] if mu["number"] not in left_out]
-                held, spans = write(os.path.join(tree, f), originals[f], mine)
+                held, spans, cols = write(os.path.join(tree, f), originals[f], mine, plain)
                 for mu in mine:
                     if mu["number"] not in held:
                         left_out[mu["number"]] = "no expression around it that a switch can choose"
-                held_by_file[f], spans_by_file[f] = set(held), spans
+                held_by_file[f], spans_by_file[f], cols_by_file[f] = set(held), spans, cols
             lf.write("\n=== schemata: build round %d (%d files rewritten)\n" % (rnd, len(dirty)))
             lf.flush()
             code, output = run_build()
@@ -353,14 +384,18 @@ def build(mutants, originals, tree, run_build, log, rounds=12):
             if code == 0:
                 return {n for f in held_by_file for n in held_by_file[f]}, left_out
             errs, failed = errors(output, tree)
-            required = {(os.path.relpath(os.path.normpath(a), tree), int(b)) for a, b in REQUIRED.findall(output)
-                        if os.path.normpath(a).startswith(tree + os.sep)}
-            dirty = set()
-            for f, ln in errs | required:
-                for n, (a, b) in spans_by_file.get(f, {}).items():
-                    if a <= ln <= b and n not in left_out:
-                        left_out[n] = "the schema did not compile at %s:%d" % (f, ln)
-                        dirty.add(f)
+            dirty, blamed = set(), {}
+            for f, ln, col in errs:
+                cols = cols_by_file.get(f, {})
+                own = [n for n, (l2, lo, hi) in cols.items() if l2 == ln and lo <= col < hi and n not in left_out]
+                for n in own or [n for n, (a, b) in spans_by_file.get(f, {}).items() if a <= ln <= b and n not in left_out]:
+                    blamed.setdefault(n, (f, ln))
+            for n, (f, ln) in sorted(blamed.items()):
+                if n in plain:
+                    left_out[n] = "the schema did not compile at %s:%d" % (f, ln)
+                else:
+                    plain.add(n)
+                dirty.add(f)
             if not dirty:
                 for obj in failed:
                     base = os.path.basename(obj)[:-2] if obj.endswith(".o") else os.path.basename(obj)

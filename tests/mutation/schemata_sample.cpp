@@ -7,7 +7,8 @@
 // expressions, lambdas, dropped statements, places where no run-time
 // switch may stand (a template argument, a case label, a constexpr
 // context) and one where it may (an array bound: g++ makes the array
-// variable-length, which behaves as the mutated constant does).
+// variable-length, which behaves as the mutated constant does), and a
+// choice between two expression-template types (chosen between their values).
 #include <array>
 #include <cstdio>
 #include <string>
@@ -69,6 +70,31 @@ int Sum(const std::array<int, N>& a) {
   return s;
 }
 
+// A small expression template, as Eigen's: p + q and p - q are values of two
+// types, so the switch between them chooses between their plain values.
+struct Vec2;
+template <int Op>
+struct Vec2Expr {
+  using PlainObject = Vec2;  // as Eigen's expressions name their value type
+  const Vec2& l;
+  const Vec2& r;
+  double X() const;
+  double Y() const;
+};
+struct Vec2 {
+  using PlainObject = Vec2;
+  double x = 0.0, y = 0.0;
+  Vec2(double x0, double y0) : x(x0), y(y0) {}
+  template <int Op>
+  Vec2(const Vec2Expr<Op>& e) : x(e.X()), y(e.Y()) {}  // NOLINT: implicit, as Eigen's
+};
+template <int Op>
+double Vec2Expr<Op>::X() const { return Op == 0 ? l.x + r.x : l.x - r.x; }
+template <int Op>
+double Vec2Expr<Op>::Y() const { return Op == 0 ? l.y + r.y : l.y - r.y; }
+Vec2Expr<0> operator+(const Vec2& a, const Vec2& b) { return {a, b}; }
+Vec2Expr<1> operator-(const Vec2& a, const Vec2& b) { return {a, b}; }
+
 }  // namespace
 
 int main() {
@@ -93,5 +119,8 @@ int main() {
   int flags[kBound + 1] = {};
   flags[1] = 1;
   std::printf("flags %d %d\n", flags[0], flags[1]);
+  const Vec2 p{1.0, 2.0}, q{0.25, 0.5};
+  const Vec2 sum = p + q;
+  std::printf("vec %.3f %.3f\n", sum.x, sum.y);
   return 0;
 }
