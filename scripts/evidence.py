@@ -95,9 +95,13 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     cov, numbers = None, None
     if prof.get("mutation_tests") == "covering":
         t0 = time.time()
-        st.build(r, "mcdc", st.SUITE_TARGETS)
-        cbdir = os.path.join(st.ROOT, "build", "mcdc")
-        cov = mutation.test_coverage(cbdir, st.instrumented_objects(cbdir), os.path.join(cbdir, "per-test"),
+        # With the oracle in the kill suite, its tests get per-test coverage
+        # too (the mcdc-oracle tree): without it each joined every
+        # selection, the exact mesh test's 12 s in every survivor's suite.
+        preset = "mcdc-oracle" if prof.get("mutation_oracle") else "mcdc"
+        st.build(r, preset, mutation.TARGETS)
+        cbdir = os.path.join(st.ROOT, "build", preset)
+        cov = mutation.test_coverage(cbdir, st.instrumented_objects(cbdir, st.PER_TEST_OBJECTS), os.path.join(cbdir, "per-test"),
                                      st.need("llvm-cov-19"), st.need("llvm-profdata-19"))
         numbers = mutation.kill_tests(bdir)
         # kill-suite tests the coverage tree lacks (the oracle's) join every selection

@@ -2,7 +2,10 @@
 // in this executable (and only here) by a counting one.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "octoguard/core/index.h"
@@ -103,20 +106,23 @@ TEST_CASE("M1: zero heap allocations in Monitor::Step over a whole task", "[moni
   }
 }
 
-TEST_CASE("M1: the cycle with the most events a scene allows allocates nothing", "[monitor][alloc]") {
-  // The report's reservation (Monitor::Create) is the worst case: every
-  // possible pair, two events per primitive, one per joint, and a few more.
-  // Here 48 movable spheres sit in one place, then all jump to the cube's
-  // edge in one cycle: every pair collides (1128 pairs, above the reservation's
-  // floor of 1024), and each sphere breaks its speed bound and leaves the
-  // workspace. Found by mutation analysis (the reservation without its two
-  // events per primitive survived: no test reached the bound).
+namespace {
+
+// The worst cycle of unit:M1: 48 movable spheres sit in one place, then all
+// jump to the cube's edge in one cycle. `robots` is the scene's robots
+// array (without brackets), `q` the joint positions of the two cycles.
+struct WorstCycle {
+  long allocations = 0;
+  int collisions = 0, speed = 0, outside = 0, faults = 0;
+  std::size_t events = 0;
+};
+WorstCycle RunWorstCycle(const std::string& robots, const std::vector<double>& q0, const std::vector<double>& q1) {
   std::string objects;
   for (int i = 0; i < 48; ++i)
     objects += std::string(i ? ", " : "") + "{\"name\": \"o" + std::to_string(i) +
                "\", \"movable\": true, \"pose\": {\"xyz_m\": [0, 0, 0]}, \"shape\": {\"type\": \"sphere\", \"center_m\": [0, 0, 0], \"radius_m\": 0.05}}";
   const std::string text = "{\"format\": \"octoguard-scene/1\", \"workspace\": {\"origin_m\": [-4, -4, -4], \"edge_m\": 8}, "
-                           "\"timing\": {\"cycle_s\": 0.01}, \"objects\": [" + objects + "]}";
+                           "\"timing\": {\"cycle_s\": 0.01}, \"robots\": [" + robots + "], \"objects\": [" + objects + "]}";
   auto scene = ParseScene(text, "crowd.json");
   INFO((scene.ok() ? std::string() : scene.error().message));
   REQUIRE(scene.ok());
@@ -126,21 +132,60 @@ TEST_CASE("M1: the cycle with the most events a scene allows allocates nothing",
   Monitor m = std::move(made.value());
   std::vector<ObjectPose> poses;
   for (int i = 0; i < 48; ++i) poses.push_back({i, PoseFromXyzRpy(Vec3(0, 0, 0), Vec3::Zero())});
-  const std::vector<double> q;
-  (void)m.Step(q, poses, 0.0);
+  (void)m.Step(q0, poses, 0.0);
   for (ObjectPose& p : poses) p.X_WO = PoseFromXyzRpy(Vec3(3.99, 0, 0), Vec3::Zero());
+  WorstCycle w;
   const long before = octoguard::testing::AllocationCount().load();
-  const CycleReport r = m.Step(q, poses, 0.01);
-  const long allocations = octoguard::testing::AllocationCount().load() - before;
-  int collisions = 0, speed = 0, outside = 0;
+  const CycleReport r = m.Step(q1, poses, 0.01);
+  w.allocations = octoguard::testing::AllocationCount().load() - before;
+  w.events = r.events.size();
   for (const MonitorEvent& e : r.events) {
-    collisions += e.kind == MonitorEventKind::kImminentCollision;
-    speed += e.kind == MonitorEventKind::kSpeedBound;
-    outside += e.kind == MonitorEventKind::kOutsideWorkspace;
+    w.collisions += e.kind == MonitorEventKind::kImminentCollision;
+    w.speed += e.kind == MonitorEventKind::kSpeedBound;
+    w.outside += e.kind == MonitorEventKind::kOutsideWorkspace;
+    w.faults += e.kind == MonitorEventKind::kInputFault;
   }
-  INFO(r.events.size() << " events: " << collisions << " collisions, " << speed << " speed, " << outside << " outside");
-  CHECK(collisions == 48 * 47 / 2);
-  CHECK(speed == 48);
-  CHECK(outside == 48);
-  CHECK(allocations == 0);
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("M1: the cycle with the most events a scene allows allocates nothing", "[monitor][alloc]") {
+  // The report's reservation (Monitor::Create) is the worst case: every
+  // possible pair, two events per primitive, one per joint, and a few more.
+  // Here every pair of the 48 spheres collides (1128 pairs, above the
+  // reservation's floor of 1024), and each sphere breaks its speed bound and
+  // leaves the workspace. Found by mutation analysis (the reservation without
+  // its two events per primitive survived: no test reached the bound).
+  const WorstCycle w = RunWorstCycle("", {}, {});
+  INFO(w.events << " events: " << w.collisions << " collisions, " << w.speed << " speed, " << w.outside << " outside");
+  CHECK(w.collisions == 48 * 47 / 2);
+  CHECK(w.speed == 48);
+  CHECK(w.outside == 48);
+  CHECK(w.allocations == 0);
+}
+
+// The same worst cycle with a fault for each of 120 joints as well: the
+// reservation's term per joint is needed once a robot has more joints than
+// the reservation's slack (found by the full mutation run: the joint count
+// dropped from the reservation survived, as no test had a fault per joint).
+TEST_CASE("M1 with a robot: a fault per joint in the cycle with the most events allocates nothing", "[monitor][alloc]") {
+  constexpr int kJoints = 120;
+  std::string links = "{\"name\": \"l0\"}", joints;
+  for (int j = 0; j < kJoints; ++j) {
+    links += ", {\"name\": \"l" + std::to_string(j + 1) + "\"}";
+    joints += std::string(j ? ", " : "") + "{\"name\": \"j" + std::to_string(j) + "\", \"type\": \"revolute\", \"parent\": \"l" +
+              std::to_string(j) + "\", \"child\": \"l" + std::to_string(j + 1) +
+              "\", \"origin\": {\"xyz_m\": [0, 0, 0.001]}, \"axis\": [0, 0, 1], \"lower\": -3, \"upper\": 3, \"velocity\": 1}";
+  }
+  const WorstCycle w = RunWorstCycle("{\"name\": \"snake\", \"links\": [" + links + "], \"joints\": [" + joints + "]}",
+                                     std::vector<double>(kJoints, 0.0),
+                                     std::vector<double>(kJoints, std::numeric_limits<double>::quiet_NaN()));
+  INFO(w.events << " events: " << w.collisions << " collisions, " << w.speed << " speed, " << w.outside << " outside, "
+                << w.faults << " faults");
+  CHECK(w.collisions == 48 * 47 / 2);
+  CHECK(w.speed == 48);
+  CHECK(w.outside == 48);
+  CHECK(w.faults == kJoints);
+  CHECK(w.allocations == 0);
 }

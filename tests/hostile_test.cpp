@@ -289,6 +289,21 @@ TEST_CASE("an error about a derived value names the fields the user set, with th
                                     Catch::Contains("is not a multiple of the minimum node edge"));
 }
 
+// A scene built in code has no file lines (LineOf gives 0): the message
+// names the fields bare (found by the full mutation run: `line > 0` made
+// `>= 0` went unseen, which wrote "(line 0)").
+TEST_CASE("an error about a derived value of a scene built in code names the fields without lines", "[hostile][errors]") {
+  std::string text = ArmScene(0.01, 10, "");
+  text.replace(text.find("[-4, -4, -4]"), 12, "[-4.01, -4, -4]");
+  Scene s = MustParse(text);
+  s.lines.clear();
+  auto m = Monitor::Create(s);
+  REQUIRE_FALSE(m.ok());
+  CHECK_THAT(m.error().message, Catch::Contains("workspace.origin_m: [-4.01, -4, -4] m") &&
+                                    Catch::Contains("derived from timing.cycle_s and the speed bound") &&
+                                    !Catch::Contains("(line"));
+}
+
 TEST_CASE("two robots with one name are refused", "[hostile][errors]") {
   std::string text = ArmScene(0.01, 10, "");
   const std::size_t at = text.find("\"robots\": [") + 11;

@@ -1014,3 +1014,321 @@ TEST_CASE("API defaults: every public kernel struct starts from its documented v
   for (const double v : {pr.speed_mps, pr.derived_speed_mps, pr.reaction_m, pr.stopping_m, pr.uncertainty_m, pr.buffer_m})
     CHECK(v == 0.0);
 }
+
+// The default resource budgets are the formula docs/formats.md states, at
+// each of its boundaries (found by the full mutation run: `64 * n` made
+// `64 / n`, and 64 made 65, went unseen, as every test scene is small enough
+// for the floor of 4096).
+TEST_CASE("default budgets: 64 and 256 per primitive, within [4096, 2^22] and [16384, 2^24]", "[monitor][limits]") {
+  CHECK(DefaultNodeBudget(0) == 4096);
+  CHECK(DefaultNodeBudget(64) == 4096);
+  CHECK(DefaultNodeBudget(65) == 64 * 65);
+  CHECK(DefaultNodeBudget(1000) == 64000);
+  CHECK(DefaultNodeBudget(std::size_t{1} << 16) == 1 << 22);
+  CHECK(DefaultNodeBudget((std::size_t{1} << 16) + 1) == 1 << 22);
+  CHECK(DefaultEntryBudget(0) == 16384);
+  CHECK(DefaultEntryBudget(64) == 16384);
+  CHECK(DefaultEntryBudget(65) == 256 * 65);
+  CHECK(DefaultEntryBudget(1000) == 256000);
+  CHECK(DefaultEntryBudget(std::size_t{1} << 16) == 1 << 24);
+  CHECK(DefaultEntryBudget(std::size_t{1} << 30) == 1 << 24);
+}
+
+// Attach finds a link by its name, the base link (index 0) too, and names a
+// link the robot does not have (found by the full mutation run: the search
+// could skip link 0, read past the last link, or take a missing link for
+// link 0, unseen).
+TEST_CASE("Attach: to the base link, and to a link the robot does not have", "[monitor]") {
+  Scene s = Parse(kTwoLink);
+  auto m = Monitor::Create(s).value();
+  const int crate = static_cast<int>(std::find(m.PrimitiveNames().begin(), m.PrimitiveNames().end(), "crate") -
+                                     m.PrimitiveNames().begin());
+  const auto missing = m.Attach("crate", "arm", "l3");
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().message == "robot \"arm\" has no link named \"l3\"");
+  // On the base link the crate keeps its place however the joints turn.
+  REQUIRE(m.Attach("crate", "arm", "base").ok());
+  const Vec3 c0 = m.ShapeOf(crate).a;
+  std::vector<double> q{0.0, 0.0};
+  for (int k = 1; k <= 20; ++k) {
+    q[0] = 0.005 * k;
+    (void)m.Step(q);
+  }
+  CHECK((m.ShapeOf(crate).a - c0).norm() < 1e-12);
+  // The same turn moves it on l1, the control that the turn is seen.
+  REQUIRE(m.Attach("crate", "arm", "l1").ok());
+  for (int k = 19; k >= 0; --k) {
+    q[0] = 0.005 * k;
+    (void)m.Step(q);
+  }
+  CHECK((m.ShapeOf(crate).a - c0).norm() > 0.05);
+}
+
+namespace {
+LinkPrimitive Ball(const std::string& name, const Vec3& c) { return LinkPrimitive{name, Primitive::Sphere(c, 0.01).value()}; }
+SceneObject Object(const std::string& name, bool movable, const Vec3& c) {
+  SceneObject o;
+  o.name = name;
+  o.shape_O = Primitive::Sphere(Vec3::Zero(), 0.01).value();
+  o.X_WO = Pose::Identity();
+  o.X_WO.translation() = c;
+  o.movable = movable;
+  return o;
+}
+}  // namespace
+
+// The reservations follow the scene's counts (docs/formats.md, "Limits"):
+// every possible pair, m (n - m) + m (m - 1) / 2 with m of the n primitives
+// moving (movable objects and the primitives of every link but the base),
+// within [1024, 2^20]; a slot per primitive and 8 more. Found by the full
+// mutation run: a static object, the base link's primitives or link 1's
+// could be miscounted unseen, as every test scene needed the floor of 1024.
+TEST_CASE("reservations: every possible pair and every primitive of the scene, within their bounds", "[monitor][limits]") {
+  Scene s = Parse(kTwoLink);  // l1, l2 one capsule each; the crate movable, the wall static
+  CHECK(Monitor::Create(s).value().index().Config().reserve_pairs == 1024);  // 3 (1) + 3 = 6 pairs, the floor
+  auto& links = s.robots[0].links;
+  for (int i = 0; i < 3; ++i) links[0].primitives.push_back(Ball("base/" + std::to_string(i), Vec3(0.1 * i, 0, 0)));
+  for (int i = 0; i < 9; ++i) links[1].primitives.push_back(Ball("l1/" + std::to_string(i), Vec3(0.1 * i, 0, 0)));
+  for (int i = 0; i < 19; ++i) links[2].primitives.push_back(Ball("l2/" + std::to_string(i), Vec3(0.1 * i, 0, 0)));
+  for (int i = 0; i < 20; ++i) s.objects.push_back(Object("static/" + std::to_string(i), false, Vec3(-2, 0.1 * i, 0)));
+  for (int i = 0; i < 2; ++i) s.objects.push_back(Object("movable/" + std::to_string(i), true, Vec3(2, 0.1 * i, 0)));
+  // n = 24 objects + 3 + 10 + 20 link primitives = 57; m = 3 movable + 30 = 33.
+  const auto m = Monitor::Create(s);
+  REQUIRE(m.ok());
+  const IndexConfig& c = m.value().index().Config();
+  CHECK(c.reserve_pairs == 33 * 24 + 33 * 32 / 2);  // 1320
+  CHECK(c.reserve_primitives == 57 + 8);
+  CHECK(c.node_budget == DefaultNodeBudget(57));
+  CHECK(c.entry_budget == DefaultEntryBudget(57));
+  // Over 2^20 possible pairs: the reservation stops there.
+  for (int i = 0; i < 1500; ++i) links[2].primitives.push_back(Ball("l2/more/" + std::to_string(i), Vec3(0.001 * i, 0, 0)));
+  const auto big = Monitor::Create(s);
+  REQUIRE(big.ok());
+  CHECK(big.value().index().Config().reserve_pairs == 1 << 20);  // 1533 (24) + 1533 (1532) / 2 = 1 211 070 possible
+}
+
+// The primitive limit counts every primitive, the base link's too: a scene
+// of exactly kMaxScenePrimitives passes it, one more is refused. The scene's
+// origin is off the edge's grid, so that the scene is refused after the
+// limit, before an index is built (found by the full mutation run: the
+// limit's `>` made `>=`, and the links' count dropped, went unseen).
+TEST_CASE("the primitive limit: exactly 65536 pass it, one more on the base link is refused", "[monitor][limits]") {
+  Scene s = Parse(kTwoLink);  // 2 link primitives and 2 objects
+  s.origin_m = Vec3(-4.01, -4, -4);
+  s.objects.resize(kMaxScenePrimitives - 2, s.objects[1]);
+  const auto at = Monitor::Create(s);
+  REQUIRE_FALSE(at.ok());
+  CHECK_THAT(at.error().message, Catch::Contains("is not a multiple of the minimum node edge") && !Catch::Contains("more than"));
+  s.robots[0].links[0].primitives.push_back(Ball("base/0", Vec3::Zero()));
+  const auto over = Monitor::Create(s);
+  REQUIRE_FALSE(over.ok());
+  CHECK_THAT(over.error().message, Catch::Contains("the scene holds 65537 primitives, more than the 65536 a scene may hold"));
+}
+
+// Monitor::Create hands the scene and the options to the index, field by
+// field, with the budgets of docs/formats.md ("Limits"): the scene's own
+// where it sets one (1 too), else the default; on the grid the default
+// entry budget grows by G^3 + n G^2, up to 2^24. Found by the full mutation
+// run: the strategy, the grid size, the root edge and the reservation could
+// each be left at the index's default, and the grid's terms changed, unseen.
+TEST_CASE("Create hands the scene and the options to the index: every field, and each budget", "[monitor][limits]") {
+  Scene s = Parse(kTwoLink);  // 4 primitives
+  s.edge_m = 16;  // not the index's defaults (8 m at -4 m)
+  s.origin_m = Vec3(-8, -8, -8);
+  MonitorOptions grid;
+  grid.strategy = Strategy::kGrid;
+  grid.grid_cells = 12;
+  const auto made = Monitor::Create(s, grid);
+  REQUIRE(made.ok());
+  const Monitor& m = made.value();
+  const IndexConfig& c = m.index().Config();
+  CHECK(c.strategy == Strategy::kGrid);
+  CHECK(c.grid_cells == 12);
+  CHECK(c.root_edge_m == 16.0);
+  CHECK(c.origin_m == Vec3(-8, -8, -8));
+  CHECK(c.min_edge_m == m.Budget().min_edge_m);
+  CHECK(c.buffer_m == m.Budget().buffer_m);
+  CHECK(c.split_threshold == s.split_threshold);
+  CHECK(c.reserve_primitives == 4 + 8);
+  CHECK(c.node_budget == DefaultNodeBudget(4));
+  CHECK(c.reserve_nodes == c.node_budget);
+  CHECK(c.entry_budget == DefaultEntryBudget(4) + 12 * 12 * 12 + 4 * 12 * 12);
+  CHECK(c.reserve_entries == c.entry_budget);
+  // The octree's entry budget is the default alone.
+  CHECK(Monitor::Create(s).value().index().Config().entry_budget == DefaultEntryBudget(4));
+  // The grid's terms stop at 2^24: 256^3 is 2^24 already.
+  grid.grid_cells = 256;
+  CHECK(Monitor::Create(s, grid).value().index().Config().entry_budget == 1 << 24);
+  grid.grid_cells = 12;
+  // Budgets the scene sets are used as they are, on the grid too.
+  s.node_budget = 5000;
+  s.entry_budget = 50000;
+  const auto set = Monitor::Create(s, grid);
+  REQUIRE(set.ok());
+  CHECK(set.value().index().Config().node_budget == 5000);
+  CHECK(set.value().index().Config().entry_budget == 50000);
+  // A budget of 1 is the scene's as well: one membership cannot hold four
+  // primitives, and the message names it.
+  s.node_budget = 0;
+  s.entry_budget = 1;
+  const auto tiny = Monitor::Create(s);
+  REQUIRE_FALSE(tiny.ok());
+  CHECK_THAT(tiny.error().message, Catch::Contains("octree.entry_budget 1"));
+  s.entry_budget = 0;
+  s.node_budget = 1;
+  // One node, the root, holds any scene: every split is refused (X7), and
+  // the index stays complete.
+  const auto one_node = Monitor::Create(s);
+  INFO((one_node.ok() ? std::string() : one_node.error().message));
+  REQUIRE(one_node.ok());
+  CHECK(one_node.value().index().Config().node_budget == 1);
+}
+
+namespace {
+int IdOf(const Monitor& m, const std::string& name) {
+  const auto& names = m.PrimitiveNames();
+  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+bool Collides(const CycleReport& r, int a, int b) {
+  for (const MonitorEvent& e : r.events)
+    if (e.kind == MonitorEventKind::kImminentCollision && std::min(e.a, e.b) == std::min(a, b) && std::max(e.a, e.b) == std::max(a, b))
+      return true;
+  return false;
+}
+}  // namespace
+
+// Found by the full mutation run, each unseen before: the home pose's
+// clamp into the joint limits dropped; the base link's primitives moving;
+// an object's own speed bound ignored where it is at most 1 m/s; an
+// attached object not made compatible with its link's primitives.
+TEST_CASE("set-up: the home pose within the limits, a base link that stays, an object's own speed bound", "[monitor]") {
+  SECTION("a joint whose limits exclude 0 starts at its lower limit") {
+    const Scene s = Parse(Mutated("\"lower\": -3", "\"lower\": 0.5"));  // j1 in [0.5, 3]
+    const auto m = Monitor::Create(s).value();
+    std::vector<Pose> X(3);
+    const double home[2] = {0.5, 0.0};
+    Forward(s.robots[0], home, X);
+    CheckPose(m.LinkPose(0, 1), X[1].translation(), X[1].linear());
+    CheckPose(m.LinkPose(0, 2), X[2].translation(), X[2].linear());
+  }
+  SECTION("a primitive of the base link is static: no buffer, so a static object closer than the buffer is no collision") {
+    Scene s = Parse(kTwoLink);
+    s.robots[0].links[0].primitives.push_back({"arm/base/ball", Primitive::Sphere(Vec3::Zero(), 0.05).value()});
+    const double buffer = Monitor::Create(s).value().Budget().buffer_m;
+    REQUIRE(buffer > 0.01);
+    // The base frame is at (1, 0, 0); a static ball half a buffer from it.
+    SceneObject near;
+    near.name = "near";
+    near.shape_O = Primitive::Sphere(Vec3::Zero(), 0.05).value();
+    near.X_WO = Pose::Identity();
+    near.X_WO.translation() = Vec3(1.0, -(0.1 + 0.5 * buffer), 0.0);
+    s.objects.push_back(near);
+    auto m = Monitor::Create(s).value();
+    const CycleReport r = m.Step(std::vector<double>{0.0, 0.0});
+    CHECK_FALSE(Collides(r, IdOf(m, "arm/base/ball"), IdOf(m, "near")));
+    // The control: the same ball on l1, which moves, is extended by the buffer.
+    Scene moved = s;
+    moved.robots[0].links[0].primitives.clear();
+    moved.robots[0].links[1].primitives.push_back({"arm/l1/ball", Primitive::Sphere(Vec3::Zero(), 0.05).value()});
+    moved.robots[0].joints[0].X_PJ = Pose::Identity();  // l1's frame on the base's
+    auto mm = Monitor::Create(moved).value();
+    REQUIRE((mm.ShapeOf(IdOf(mm, "arm/l1/ball")).a - Vec3(1, 0, 0)).norm() < 1e-12);
+    CHECK(Collides(mm.Step(std::vector<double>{0.0, 0.0}), IdOf(mm, "arm/l1/ball"), IdOf(mm, "near")));
+  }
+  SECTION("the base link and its child are compatible: a base ball touching l1 is no collision") {
+    Scene s = Parse(kTwoLink);
+    // l1's capsule starts at j1's origin, 0.5 m above the base frame.
+    s.robots[0].links[0].primitives.push_back({"arm/base/post", Primitive::Sphere(Vec3(0, 0, 0.5), 0.1).value()});
+    auto m = Monitor::Create(s).value();
+    const int post = IdOf(m, "arm/base/post"), l1 = 1;  // the base's primitives first
+    REQUIRE_THAT(m.PrimitiveName(l1), Catch::Contains("l1"));
+    REQUIRE((m.ShapeOf(post).a - m.ShapeOf(l1).a).norm() < 1e-12);  // they overlap
+    CHECK_FALSE(Collides(m.Step(std::vector<double>{0.0, 0.0}), post, l1));
+    // l2 is not the base's child: the same post at l2's start collides with it.
+    s.robots[0].links[0].primitives.back().shape_L = Primitive::Sphere(Vec3(1, 0, 0.5), 0.1).value();
+    auto far = Monitor::Create(s).value();
+    REQUIRE_THAT(far.PrimitiveName(2), Catch::Contains("l2"));
+    CHECK(Collides(far.Step(std::vector<double>{0.0, 0.0}), IdOf(far, "arm/base/post"), 2));
+  }
+  SECTION("an object's own speed bound of 0.5 m/s, below the robots' bound, is the one it is held to") {
+    Scene s = Parse(kTwoLink);
+    s.objects[0].max_speed_mps = 0.5;  // the crate
+    auto m = Monitor::Create(s).value();
+    REQUIRE(m.Budget().max_speed_mps > 0.8);
+    const int crate = IdOf(m, "crate");
+    std::vector<ObjectPose> poses{{0, s.objects[0].X_WO}};
+    const std::vector<double> q{0.0, 0.0};
+    (void)m.Step(q, poses, 0.0);
+    poses[0].X_WO.translation() += Vec3(0.008, 0, 0);  // 0.8 m/s
+    const CycleReport r = m.Step(q, poses, 0.01);
+    bool seen = false;
+    for (const MonitorEvent& e : r.events)
+      if (e.kind == MonitorEventKind::kSpeedBound && e.a == crate) {
+        seen = true;
+        CHECK(e.value == Approx(0.8));
+        CHECK(e.bound == 0.5);
+      }
+    CHECK(seen);
+  }
+}
+
+TEST_CASE("Attach: a held object is compatible with its link's primitives, not with the next link's", "[monitor]") {
+  Scene s = Parse(kTwoLink);
+  // The crate in the middle of l2's capsule at the home pose.
+  s.objects[0].X_WO.translation() = Monitor::Create(s).value().LinkPose(0, 2) * Vec3(0.5, 0, 0);
+  auto m = Monitor::Create(s).value();
+  const int crate = IdOf(m, "crate"), l2 = 1;  // the robots' primitives first: l1's, then l2's
+  REQUIRE_THAT(m.PrimitiveName(l2), Catch::Contains("l2"));
+  const std::vector<double> q{0.0, 0.0};
+  CHECK(Collides(m.Step(q), crate, l2));  // loose, it collides with l2
+  REQUIRE(m.Attach("crate", "arm", "l2").ok());
+  CHECK_FALSE(Collides(m.Step(q), crate, l2));  // held by l2: compatible
+  auto other = Monitor::Create(s).value();
+  REQUIRE(other.Attach("crate", "arm", "l1").ok());
+  CHECK(Collides(other.Step(q), crate, l2));  // held by l1: still l2's collision
+}
+
+// Coarsening the minimum edge to fit the node budget (proofs/octree-
+// completeness.md, "Choosing the minimum edge") is for the three octree
+// strategies, up to the root edge itself; the grid and naive strategies keep
+// the edge. Found by the full mutation run: the strategy test's `==` made
+// `!=` for kRebuild and kReinsert, and `coarser <= root` made `<`, unseen.
+TEST_CASE("the minimum edge is coarsened to fit the node budget, up to the root edge, for the octree strategies only", "[monitor][limits]") {
+  // 64 balls 2 m apart over the workspace [0, 8]^3, one of them movable:
+  // every split separates them.
+  Scene s;
+  s.source = "coarsen.json";
+  s.origin_m = Vec3::Zero();
+  s.edge_m = 8;
+  s.timing.cycle_s = 0.01;
+  for (int i = 0; i < 64; ++i) {
+    SceneObject o;
+    o.name = "ball" + std::to_string(i);
+    o.shape_O = Primitive::Sphere(Vec3::Zero(), 0.05).value();
+    o.X_WO.translation() = Vec3(1 + 2 * (i % 4), 1 + 2 * (i / 4 % 4), 1 + 2 * (i / 16));
+    o.movable = i == 0;
+    o.max_speed_mps = i == 0 ? 1.0 : 0.0;
+    s.objects.push_back(o);
+  }
+  s.split_threshold = 1;
+  s.node_budget = 1;  // the root only: no split can be paid, so no edge finer than the root fits
+  const double speed_edge = DeriveSafetyBudget(s).value().speed_min_edge_m;
+  REQUIRE(speed_edge < 1.0);
+  for (const double origin : {0.0, -4.0}) {
+    s.origin_m = Vec3::Constant(origin);
+    // At -4 m the origin is on the grid of 4 m, not of 8 m: the coarsest edge is 4 m.
+    const double coarsest = origin == 0.0 ? 8.0 : 4.0;
+    for (int k = 0; k < 64; ++k) s.objects[k].X_WO.translation() = Vec3(1 + 2 * (k % 4), 1 + 2 * (k / 4 % 4), 1 + 2 * (k / 16)) + s.origin_m;
+    for (const Strategy st : kAllStrategies) {
+      MonitorOptions o;
+      o.strategy = st;
+      const auto m = Monitor::Create(s, o);
+      INFO(ToString(st) << " at origin " << origin << ": " << (m.ok() ? std::string() : m.error().message));
+      REQUIRE(m.ok());
+      const bool tree = st == Strategy::kOctree || st == Strategy::kRebuild || st == Strategy::kReinsert;
+      CHECK(m.value().Budget().min_edge_m == (tree ? coarsest : speed_edge));
+      CHECK(m.value().index().Config().min_edge_m == m.value().Budget().min_edge_m);
+      CHECK(m.value().Budget().speed_min_edge_m == speed_edge);
+    }
+  }
+}

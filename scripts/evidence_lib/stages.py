@@ -450,11 +450,18 @@ def instrumented_run(r):
     return r._instrumented
 
 
-def instrumented_objects(bdir):
-    """llvm-cov's object arguments: every instrumented executable of the mcdc tree."""
+# The executables the mutation runner's per-test coverage reads besides
+# (the mcdc-oracle tree builds the oracle's).
+PER_TEST_OBJECTS = ("tests/octoguard_urdf_tests", "fuzz/octoguard_fuzz_case_file_replay", "tests/octoguard_oracle_tests",
+                    "tests/octoguard_urdf_oracle_tests", "properties/octoguard_oracle_properties")
+
+
+def instrumented_objects(bdir, extra=()):
+    """llvm-cov's object arguments: every instrumented executable of the mcdc
+    tree (and those of `extra` that exist)."""
     objs = []
     for exe in ("tests/octoguard_unit_tests", "tests/octoguard_alloc_tests", "properties/octoguard_properties",
-                "src/cli/octoguard", *("fuzz/octoguard_fuzz_%s_replay" % t for t in FUZZ_TARGETS if t != "case_file")):
+                "src/cli/octoguard", *("fuzz/octoguard_fuzz_%s_replay" % t for t in FUZZ_TARGETS if t != "case_file"), *extra):
         p = os.path.join(bdir, exe)
         if os.path.exists(p):
             objs.append(p)
