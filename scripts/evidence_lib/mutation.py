@@ -299,12 +299,36 @@ def apply(m, text):
 FAILED_LINE = re.compile(r"\d+/\d+ Test\s+#\d+: (.+?) \.{3,}.*?(Failed|Exception|Timeout|aborted|SEGFAULT|Not Run)")
 
 
+# The test that killed the last mutant: ctest runs it first in the next suite
+# (kill_order). Mutants of one line are judged one after another, and the
+# test that kills one often kills the next.
+LAST_KILLER = {"name": ""}
+
+
+def kill_order(bdir):
+    """Sets the order ctest runs the kill suite in. ctest -j runs the tests
+    that failed last time first, then the others by the cost it recorded,
+    the most costly first, and ctest 3.25 records no cost for a name with a
+    space (it cuts the name there), so the fuzz, CLI and picture tests ran
+    before every unit test: a mutant that a unit test kills in 0.1 s waited
+    8 s for them (found on the re-judged monitor.cpp survivors). With no
+    costs the tests run in their numbered order, the fast unit tests first;
+    the last killer, named as failed, runs before them. The order changes
+    only how soon a failure is seen, never whether: a survivor runs every
+    selected test either way."""
+    d = os.path.join(bdir, "Testing", "Temporary")
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "CTestCostData.txt"), "w", encoding="utf-8") as f:
+        f.write("---\n" + (LAST_KILLER["name"] + "\n" if LAST_KILLER["name"] else ""))
+
+
 def kill_suite(bdir, lf, cap, numbers=None, env=None):
     """Runs the kill suite and stops it at the first failing test: ctest's
     --stop-on-failure waits for the tests still running (a mutant that hangs
     two tests would cost both their TIMEOUTs), so the output is read line by
     line and the whole process group is ended at the first failure. Returns
     (status, the failing test's name)."""
+    kill_order(bdir)
     p = subprocess.Popen(["ctest", "--test-dir", bdir, "-j2", *selection_args(numbers)], stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT, start_new_session=True, env=env)
     deadline = time.time() + cap
@@ -343,6 +367,8 @@ def kill_suite(bdir, lf, cap, numbers=None, env=None):
         p.stdout.close()
     if status is None:
         status = "killed" if p.returncode != 0 else "survived"
+    if status == "killed" and killer:
+        LAST_KILLER["name"] = killer
     if status == "timeout":
         lf.write("\nmutation: the kill suite ran past its cap of %.0f s and was stopped\n" % cap)
     return status, killer
