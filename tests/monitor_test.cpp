@@ -1167,6 +1167,11 @@ TEST_CASE("Create hands the scene and the options to the index: every field, and
   REQUIRE(set.ok());
   CHECK(set.value().index().Config().node_budget == 5000);
   CHECK(set.value().index().Config().entry_budget == 50000);
+  // Reserved whole (the index's own defaults, 4096 nodes and 16384
+  // memberships, are the default budgets of a small scene: another value
+  // tells them apart).
+  CHECK(set.value().index().Config().reserve_nodes == 5000);
+  CHECK(set.value().index().Config().reserve_entries == 50000);
   // A budget of 1 is the scene's as well: one membership cannot hold four
   // primitives, and the message names it.
   s.node_budget = 0;
