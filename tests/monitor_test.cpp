@@ -1034,6 +1034,29 @@ TEST_CASE("default budgets: 64 and 256 per primitive, within [4096, 2^22] and [1
   CHECK(DefaultEntryBudget(std::size_t{1} << 30) == 1 << 24);
 }
 
+namespace {
+LinkPrimitive Ball(const std::string& name, const Vec3& c) { return LinkPrimitive{name, Primitive::Sphere(c, 0.01).value()}; }
+SceneObject Object(const std::string& name, bool movable, const Vec3& c, double radius = 0.01) {
+  SceneObject o;
+  o.name = name;
+  o.shape_O = Primitive::Sphere(Vec3::Zero(), radius).value();
+  o.X_WO = Pose::Identity();
+  o.X_WO.translation() = c;
+  o.movable = movable;
+  return o;
+}
+int IdOf(const Monitor& m, const std::string& name) {
+  const auto& names = m.PrimitiveNames();
+  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+bool Collides(const CycleReport& r, int a, int b) {
+  for (const MonitorEvent& e : r.events)
+    if (e.kind == MonitorEventKind::kImminentCollision && std::min(e.a, e.b) == std::min(a, b) && std::max(e.a, e.b) == std::max(a, b))
+      return true;
+  return false;
+}
+}  // namespace
+
 // Attach finds a link by its name, the base link (index 0) too, and names a
 // link the robot does not have (found by the full mutation run: the search
 // could skip link 0, read past the last link, or take a missing link for
@@ -1041,8 +1064,7 @@ TEST_CASE("default budgets: 64 and 256 per primitive, within [4096, 2^22] and [1
 TEST_CASE("Attach: to the base link, and to a link the robot does not have", "[monitor]") {
   Scene s = Parse(kTwoLink);
   auto m = Monitor::Create(s).value();
-  const int crate = static_cast<int>(std::find(m.PrimitiveNames().begin(), m.PrimitiveNames().end(), "crate") -
-                                     m.PrimitiveNames().begin());
+  const int crate = IdOf(m, "crate");
   const auto missing = m.Attach("crate", "arm", "l3");
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.error().message == "robot \"arm\" has no link named \"l3\"");
@@ -1064,18 +1086,6 @@ TEST_CASE("Attach: to the base link, and to a link the robot does not have", "[m
   CHECK((m.ShapeOf(crate).a - c0).norm() > 0.05);
 }
 
-namespace {
-LinkPrimitive Ball(const std::string& name, const Vec3& c) { return LinkPrimitive{name, Primitive::Sphere(c, 0.01).value()}; }
-SceneObject Object(const std::string& name, bool movable, const Vec3& c) {
-  SceneObject o;
-  o.name = name;
-  o.shape_O = Primitive::Sphere(Vec3::Zero(), 0.01).value();
-  o.X_WO = Pose::Identity();
-  o.X_WO.translation() = c;
-  o.movable = movable;
-  return o;
-}
-}  // namespace
 
 // The reservations follow the scene's counts (docs/formats.md, "Limits"):
 // every possible pair, m (n - m) + m (m - 1) / 2 with m of the n primitives
@@ -1189,18 +1199,6 @@ TEST_CASE("Create hands the scene and the options to the index: every field, and
   CHECK(one_node.value().index().Config().node_budget == 1);
 }
 
-namespace {
-int IdOf(const Monitor& m, const std::string& name) {
-  const auto& names = m.PrimitiveNames();
-  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
-}
-bool Collides(const CycleReport& r, int a, int b) {
-  for (const MonitorEvent& e : r.events)
-    if (e.kind == MonitorEventKind::kImminentCollision && std::min(e.a, e.b) == std::min(a, b) && std::max(e.a, e.b) == std::max(a, b))
-      return true;
-  return false;
-}
-}  // namespace
 
 // Found by the full mutation run, each unseen before: the home pose's
 // clamp into the joint limits dropped; the base link's primitives moving;
@@ -1222,12 +1220,7 @@ TEST_CASE("set-up: the home pose within the limits, a base link that stays, an o
     const double buffer = Monitor::Create(s).value().Budget().buffer_m;
     REQUIRE(buffer > 0.01);
     // The base frame is at (1, 0, 0); a static ball half a buffer from it.
-    SceneObject near;
-    near.name = "near";
-    near.shape_O = Primitive::Sphere(Vec3::Zero(), 0.05).value();
-    near.X_WO = Pose::Identity();
-    near.X_WO.translation() = Vec3(1.0, -(0.1 + 0.5 * buffer), 0.0);
-    s.objects.push_back(near);
+    s.objects.push_back(Object("near", false, Vec3(1.0, -(0.1 + 0.5 * buffer), 0.0), 0.05));
     auto m = Monitor::Create(s).value();
     const CycleReport r = m.Step(std::vector<double>{0.0, 0.0});
     CHECK_FALSE(Collides(r, IdOf(m, "arm/base/ball"), IdOf(m, "near")));
@@ -1307,13 +1300,8 @@ TEST_CASE("the minimum edge is coarsened to fit the node budget, up to the root 
   s.edge_m = 8;
   s.timing.cycle_s = 0.01;
   for (int i = 0; i < 64; ++i) {
-    SceneObject o;
-    o.name = "ball" + std::to_string(i);
-    o.shape_O = Primitive::Sphere(Vec3::Zero(), 0.05).value();
-    o.X_WO.translation() = Vec3(1 + 2 * (i % 4), 1 + 2 * (i / 4 % 4), 1 + 2 * (i / 16));
-    o.movable = i == 0;
-    o.max_speed_mps = i == 0 ? 1.0 : 0.0;
-    s.objects.push_back(o);
+    s.objects.push_back(Object("ball" + std::to_string(i), i == 0, Vec3::Zero(), 0.05));  // placed per origin below
+    s.objects.back().max_speed_mps = i == 0 ? 1.0 : 0.0;
   }
   s.split_threshold = 1;
   s.node_budget = 1;  // the root only: no split can be paid, so no edge finer than the root fits

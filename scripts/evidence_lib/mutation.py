@@ -42,7 +42,7 @@ SUITE_TARGETS = ["octoguard_unit_tests", "octoguard_alloc_tests", "octoguard_pro
 # (fuzz/CMakeLists.txt); left out, their replays were "Not Run" in a fresh
 # tree and the unmutated kill suite failed. The oracle's properties (P1 to
 # P7: the completeness properties judged by the exact oracle) were left out
-# silently until 366fad5: an executable that is not built has no tests
+# silently up to 366fad5: an executable that is not built has no tests
 # discovered, so nothing failed; prepare() now refuses a tree with such a
 # placeholder.
 ORACLE_TARGETS = ["octoguard_oracle_tests", "octoguard_urdf_oracle_tests", "octoguard_oracle_properties",

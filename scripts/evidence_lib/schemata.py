@@ -234,13 +234,13 @@ def schema(text, mutants, plain=frozenset()):
     """The schematized text of one file and the mutants it holds.
 
     mutants: dicts as mutation.mutants_of gives them, each with a "number"
-    (the switch's value, > 0). Returns (text, held, spans) where held is
-    the list of numbers written into the schema and spans maps each number
-    to the (first, last) line its switch occupies. A group holding a mutant
-    numbered in `plain` chooses between values (PLAIN around each branch):
-    the second try for a mutant whose branch had another type. Also returns
-    cols: number -> (line, first column, last column) of its own branch of
-    the choice, for telling which mutant a compiler error is about."""
+    (the switch's value, > 0). Returns (text, held, spans, cols): held is
+    the list of numbers written into the schema, spans maps each number to
+    the (first, last) line its switch occupies, and cols to the (line, first
+    column, end column) of its own branch of the choice, for telling which
+    mutant a compiler error is about. A group holding a mutant numbered in
+    `plain` chooses between values (PLAIN around each branch): the second
+    try for a mutant whose branch had another type."""
     from .mutation import code_mask  # noqa: PLC0415
     masked = code_mask(text)
     clean = comment_free(text)
@@ -338,8 +338,9 @@ FAILED = re.compile(r"^FAILED: (\S+)", re.M)
 
 
 def errors(log_text, tree):
-    """From a build log: the (file relative to the tree, line) of each
-    compiler error, and the object files that failed."""
+    """From a build log: the (file relative to the tree, line, column or 0)
+    of each compiler error and "required from" line, and the object files
+    that failed."""
     out = set()
     for mt in list(ERROR.finditer(log_text)) + list(REQUIRED.finditer(log_text)):
         p = os.path.normpath(mt.group(1))
