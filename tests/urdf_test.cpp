@@ -694,6 +694,24 @@ TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive
   CHECK((fc.shape.b - fc.shape.a).normalized().cross(axis).norm() < 1e-6);
   CHECK((fc.shape.b - fc.shape.a).norm() <= 0.6 + 1e-9);
   CHECK(fc.volume_m3 < M_PI * 0.01 * 0.6 + 4.0 / 3.0 * M_PI * 1e-3 + 1e-6);
+  // A prism on a regular polygon of 47 sides, with 8 more points on one arc
+  // of its circumcircle: no two of its vertices are opposite, so the
+  // smallest enclosing circle (the circumcircle, 0.1 m) is the circle
+  // through three of them, not one on a diameter as the 48-gon above gives;
+  // and the arc moves the centroid, where the fit's plane has its origin,
+  // off the axis, so that circle's centre is not at that origin. Found by
+  // mutation analysis (mesh.cpp: From3's 2 * (...) made 2 / (...) survived).
+  std::vector<Vec3> odd;
+  for (int i = 0; i <= 12; ++i)
+    for (int k = 0; k < 47 + 8; ++k) {
+      const double phi = 2 * M_PI * (k < 47 ? k : k - 47 + 0.37) / 47, t = -0.3 + 0.6 * i / 12;
+      odd.push_back(c + t * axis + 0.1 * (std::cos(phi) * e1 + std::sin(phi) * e2));
+    }
+  const urdf_detail::Fit fo = urdf_detail::FitPrimitive(odd);
+  INFO(fo.kind << " radius " << fo.shape.radius);
+  CHECK(std::string(fo.kind) == "capsule");
+  CHECK(fo.shape.radius == Approx(0.1).epsilon(1e-6));
+  CHECK((fo.shape.b - fo.shape.a).normalized().cross(axis).norm() < 1e-6);
   // The corners of a rotated box: the fit is that box (volume 0.2 * 0.4 * 0.6).
   const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(0, 1, 1).normalized()).toRotationMatrix();
   std::vector<Vec3> box;
