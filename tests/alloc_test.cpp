@@ -189,3 +189,26 @@ TEST_CASE("M1 with a robot: a fault per joint in the cycle with the most events 
   CHECK(w.faults == kJoints);
   CHECK(w.allocations == 0);
 }
+
+// X6 at set-up: adding primitives up to reserve_primitives allocates nothing
+// (the table, the structures' per-primitive arrays, their node and
+// membership pools are all reserved by Create), so a controller can add an
+// object at run time without touching the heap. Found by the full mutation
+// run of index.cpp: dropping the table's reservation survived, since only
+// Step had been watched.
+TEST_CASE("X6: Add allocates nothing up to reserve_primitives, every strategy", "[index][alloc]") {
+  for (Strategy strategy : kAllStrategies) {
+    INFO(ToString(strategy));
+    IndexConfig cfg;
+    cfg.strategy = strategy;
+    cfg.reserve_primitives = 64;
+    auto ix = Index::Create(cfg).value();
+    std::vector<Primitive> shapes;
+    for (int i = 0; i < 64; ++i)  // on a 4 x 4 x 4 lattice of 0.5 m, some across cell faces
+      shapes.push_back(Primitive::Sphere(Vec3(-1 + 0.5 * (i % 4), -1 + 0.5 * (i / 4 % 4), -1 + 0.5 * (i / 16)), 0.1).value());
+    const long before = octoguard::testing::AllocationCount();
+    for (const Primitive& s : shapes) REQUIRE(ix.Add(s, Mobility::kStatic).ok());
+    CHECK(octoguard::testing::AllocationCount() - before == 0);
+    CHECK(ix.NumPrimitives() == 64);
+  }
+}

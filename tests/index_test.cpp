@@ -304,6 +304,14 @@ TEST_CASE("a compatible pair naming nothing is refused on its own, set or cleare
   }
   REQUIRE(ix.SetCompatible(a, b).ok());
   CHECK(ix.IsCompatible(a, b));
+  // Asked about an unknown id (negative or past the end), IsCompatible says
+  // no and reads nothing out of range. Found by the full mutation run of
+  // index.cpp: its range check's first || made && survived, which reads
+  // partners_[-1] for (-1, b) once any pair is named.
+  for (const auto& [x, y] : bad) {
+    INFO("pair " << x << ", " << y);
+    CHECK_FALSE(ix.IsCompatible(x, y));
+  }
   REQUIRE(ix.ClearCompatible(b, a).ok());  // either order
   CHECK_FALSE(ix.IsCompatible(a, b));
 }
@@ -1035,6 +1043,35 @@ TEST_CASE("speed guard off: the grid's incremental update misses a jump too, and
   CHECK(collision);  // it now overlaps the static one
 }
 
+// The same jump back into cell 0 leaves the primitive in no cell at all (its
+// old cell left, the new one no neighbour of it): Validate checks cell 0 as
+// well, and the next move, finding no membership, inserts it afresh. Found by
+// the full mutation run of grid.cpp: Validate's loop could start at cell 1,
+// and that insert be dropped, unseen.
+TEST_CASE("grid, guard off: a jump into cell 0 leaves it in no cell, Validate says so, the next move inserts it", "[index][grid][guard]") {
+  IndexConfig c = SmallConfig(Strategy::kGrid, 1);
+  c.speed_guard = false;
+  auto ix = Index::Create(c).value();
+  const PrimId m = ix.Add(Sph(3.5, 0.5, 0.5, 0.1), Mobility::kMoving).value();
+  const auto members = [&] {
+    std::size_t n = 0;
+    for (const auto& [cell, prims] : ix.Leaves()) n += std::count(prims.begin(), prims.end(), m);
+    return n;
+  };
+  REQUIRE(members() == 1);
+  REQUIRE(ix.Validate());
+  const Move jump{m, Sph(0.5, 0.5, 0.5, 0.1)};  // three cells in one step
+  (void)ix.Step({&jump, 1});
+  CHECK(members() == 0);
+  std::string why;
+  CHECK_FALSE(ix.Validate(&why));
+  CHECK_THAT(why, Catch::Contains("meets grid cell 0 but is not in it"));
+  const Move nudge{m, Sph(0.625, 0.5, 0.5, 0.1)};
+  (void)ix.Step({&nudge, 1});
+  CHECK(members() == 1);
+  CHECK(ix.Validate());
+}
+
 // A table of 20 spheres of radius 0.1 m spread over [0.3, 7.7]^3 (seed 11),
 // for the tests that build a standalone octree or grid over it and corrupt
 // it behind its back.
@@ -1703,4 +1740,493 @@ TEST_CASE("X7 recovery under kRebuild: the rebuild alone re-inserts the fallback
   CHECK(third.counters.prim_node_tests == moved.counters.prim_node_tests);
   std::string why;
   CHECK(ix.Validate(&why));
+}
+
+// The grid's insert tests the cells of the primitive's bounds, widened by one
+// cell below (grid.cpp: a bound just below a boundary can round up) and
+// clamped to the grid, each once: a counted cost (prim_node_tests). The
+// origin is not the zero vector, so the bounds are taken relative to it, and
+// a primitive touching the far faces stays within the G^3 cells. Found by the
+// full mutation run of grid.cpp: the origin's sign, the clamps' ends and the
+// cell count per axis could change unseen where every test had origin 0.
+TEST_CASE("grid: an insert tests the bounds' cells widened by one below, clamped to the grid", "[index][grid]") {
+  IndexConfig c = SmallConfig(Strategy::kGrid);
+  c.origin_m = Vec3(1, 2, 3);  // cells of 1 m, 8 per axis
+  auto ix = Index::Create(c).value();
+  const Vec3 o = c.origin_m;
+  const auto tests_of = [&](const Primitive& p) {
+    const std::uint64_t before = ix.Totals().prim_node_tests;
+    REQUIRE(ix.Add(p, Mobility::kStatic).ok());
+    return ix.Totals().prim_node_tests - before;
+  };
+  // Inside cell (3, 3, 3): cells 2..3 on each axis.
+  CHECK(tests_of(Sph(o.x() + 3.5, o.y() + 3.5, o.z() + 3.5, 0.1)) == 8);
+  // Inside cell (0, 0, 0): the widening is clamped at 0, one cell.
+  CHECK(tests_of(Sph(o.x() + 0.5, o.y() + 0.5, o.z() + 0.5, 0.1)) == 1);
+  // Inside cell (7, 0, 7): 2 x 1 x 2.
+  CHECK(tests_of(Sph(o.x() + 7.5, o.y() + 0.5, o.z() + 7.5, 0.1)) == 4);
+  // Bounds on the far faces x = 9, y = 10 and z = 11 (8 m from the origin):
+  // the bound's cell 8 is clamped to 7, so cells 6..7 on each axis. A box's
+  // half-extents are lowered an ulp at a time, per axis, until its padded
+  // bounds are inside the workspace; a step moves a bound by less than an
+  // ulp of it, so it stops on the face exactly.
+  const Vec3 far_c = o + Vec3::Constant(7.625), face = o + Vec3::Constant(8);
+  Vec3 half = Vec3::Constant(0.375);
+  const auto far_box = [&] { return Primitive::Box(far_c, Mat3::Identity(), half).value(); };
+  for (int a = 0; a < 3; ++a)
+    while (BoundsOf(far_box()).hi[a] > face[a]) half[a] = std::nextafter(half[a], 0.0);
+  REQUIRE(BoundsOf(far_box()).hi == face);
+  CHECK(tests_of(far_box()) == 8);
+  // Across cells 3..5 on x (bounds 3.5 .. 5.5), 4 on y, 0 on z: 4 x 2 x 1.
+  CHECK(tests_of(Primitive::Capsule(o + Vec3(3.6, 4.5, 0.5), o + Vec3(5.4, 4.5, 0.5), 0.1).value()) == 4 * 2 * 1);
+  std::string why;
+  CHECK(ix.Validate(&why));
+  INFO(why);
+  // Every one of them is in exactly the cells it meets.
+  std::size_t memberships = 0;
+  for (const auto& [cell, prims] : ix.Leaves()) memberships += prims.size();
+  CHECK(memberships == 1 + 1 + 1 + 1 + 3);
+}
+
+// The grid's update keeps the cells a primitive left in a list reserved for
+// 1024 of them: a move that leaves more grows it once, counted as a capacity
+// growth (X6); the next such move fits. Found by the full mutation run of
+// grid.cpp: the reservation's size could change unseen.
+TEST_CASE("grid: an update that leaves more than 1024 cells grows its list once, counted", "[index][grid][alloc]") {
+  for (const int cells_z : {32, 41}) {  // 1 x 32 x 32 = 1024 cells, 1 x 25 x 41 = 1025
+    const int cells_y = cells_z == 32 ? 32 : 25;
+    INFO(cells_y << " x " << cells_z << " cells");
+    IndexConfig c;
+    c.strategy = Strategy::kGrid;
+    c.origin_m = Vec3::Zero();
+    c.root_edge_m = 64;
+    c.min_edge_m = 1;
+    c.grid_cells = 64;  // cells of 1 m
+    auto ix = Index::Create(c).value();
+    // Strictly inside cells x = 10, y = 1 .. cells_y, z = 1 .. cells_z.
+    const auto slab = [&](double x) {
+      const Vec3 lo(x - 0.3, 1.1, 1.1), hi(x + 0.3, cells_y + 0.9, cells_z + 0.9);
+      return Primitive::Box((lo + hi) / 2, Mat3::Identity(), (hi - lo) / 2).value();
+    };
+    const PrimId id = ix.Add(slab(10.5), Mobility::kMoving).value();
+    const auto members = [&] {
+      std::size_t n = 0;
+      for (const auto& [cell, prims] : ix.Leaves()) n += std::count(prims.begin(), prims.end(), id);
+      return n;
+    };
+    REQUIRE(members() == std::size_t(cells_y * cells_z));
+    // 0.9 m along x: every old cell is left, as many new ones met.
+    const Move there{id, slab(11.4)};
+    const StepReport r1 = ix.Step({&there, 1});
+    REQUIRE(r1.events.empty());
+    CHECK(members() == std::size_t(cells_y * cells_z));
+    CHECK(r1.counters.capacity_growths == (cells_y * cells_z > 1024 ? 1u : 0u));
+    const Move back{id, slab(10.5)};
+    const StepReport r2 = ix.Step({&back, 1});
+    REQUIRE(r2.events.empty());
+    CHECK(r2.counters.capacity_growths == 0);
+    CHECK(ix.Validate());
+  }
+}
+
+// GuardBound's L is the largest coordinate magnitude of the root's faces,
+// even when that is below 1 m (a root inside (-1, 1)^3). Found by the full
+// mutation run of index.cpp: L starting at 1 instead of 0 survived.
+TEST_CASE("GuardBound: L of a root smaller than a metre is its own", "[index][guard]") {
+  IndexConfig c = SmallConfig();
+  c.origin_m = Vec3::Constant(-0.25);
+  c.root_edge_m = 0.5;
+  c.min_edge_m = 1.0 / 64;
+  REQUIRE_FALSE(Index::Check(c).has_value());
+  CHECK(GuardBound(c) == c.min_edge_m * (1.0 - 1e-12) - kDisplacementAbsError * 0.25);
+}
+
+// Redundant-test elimination: a pair is tested once per step however many
+// cells the two share; with it off, once per shared cell, and the report
+// still names each pair once, in order. Here a mover and ten statics share
+// the eight cells around the point (4, 4, 4), so without elimination the
+// report is merged from 80 findings of 10 pairs. Found by the full mutation
+// run of index.cpp: the elimination's mark could be dropped, unseen (only
+// the counter sees it).
+TEST_CASE("a pair sharing eight cells is tested once per step, or eight times without elimination, and reported once", "[index][grid]") {
+  for (const bool elim : {true, false}) {
+    INFO("redundant_test_elimination " << elim);
+    IndexConfig c = SmallConfig(Strategy::kGrid);
+    c.optimizations.redundant_test_elimination = elim;
+    c.optimizations.carry_unchanged = false;
+    auto ix = Index::Create(c).value();
+    const PrimId m = ix.Add(Sph(4, 4, 4, 0.3), Mobility::kMoving).value();
+    for (int k = 1; k <= 10; ++k) (void)ix.Add(Sph(4 + 0.004 * k, 4, 4, 0.05), Mobility::kStatic).value();
+    const Move mv{m, Sph(4.01, 4, 4, 0.3)};
+    const StepReport r = ix.Step({&mv, 1});
+    CHECK(r.counters.prim_prim_tests == (elim ? 10u : 80u));
+    REQUIRE(r.pairs.size() == 10);
+    for (int k = 0; k < 10; ++k) {
+      CHECK(r.pairs[k].a == m);
+      CHECK(r.pairs[k].b == k + 1);
+    }
+  }
+}
+
+// Two primitives on the fallback whose re-insertion fails again are listed
+// once each: the list is compacted (sorted, duplicates dropped) after the
+// re-insertions appended them a second time. Found by the full mutation
+// run of index.cpp: the compaction's sort could be dropped, leaving
+// [a, b, a, b], unseen.
+TEST_CASE("X7: two primitives that stay on the fallback are counted once each", "[index][budget]") {
+  IndexConfig c = SmallConfig(Strategy::kGrid);
+  c.entry_budget = 4;  // the grid's cells are 1 m
+  auto ix = Index::Create(c).value();
+  const PrimId p = ix.Add(Sph(1.5, 1.5, 1.5, 0.2), Mobility::kMoving).value();  // one cell each
+  const PrimId q = ix.Add(Sph(5.5, 5.5, 5.5, 0.2), Mobility::kMoving).value();
+  // Both onto corners of eight cells: 16 memberships, the budget holds 4.
+  const Move both[] = {{p, Sph(2, 2, 2, 0.2)}, {q, Sph(6, 6, 6, 0.2)}};
+  const StepReport r1 = ix.Step(both);
+  REQUIRE(ix.OnFallback(p));
+  REQUIRE(ix.OnFallback(q));
+  CHECK(r1.counters.fallback_prims == 2);
+  // The fallback's list is reserved at set-up (one slot per reserved
+  // primitive): filling it is not a capacity growth. (Found by the same run:
+  // its reservation could be dropped unseen.)
+  CHECK(r1.counters.capacity_growths == 0);
+  // Neither moves: each is re-inserted, fails again, and is listed again.
+  const StepReport r2 = ix.Step({});
+  CHECK(ix.OnFallback(p));
+  CHECK(ix.OnFallback(q));
+  CHECK(r2.counters.fallback_prims == 2);
+  CHECK(r2.counters.capacity_growths == 0);
+  const StepReport r3 = ix.Step({});
+  CHECK(r3.counters.fallback_prims == 2);
+}
+
+// The origin's check: a multiple of the minimum edge up to 9e15 of them in
+// magnitude (below 2^53, where every such multiple is exact), not beyond.
+// Found by the full mutation run of index.cpp: the bound's > made >= and
+// the bound doubled survived.
+TEST_CASE("Index::Check: the origin is at most 9e15 minimum edges from 0", "[index][errors]") {
+  IndexConfig c = SmallConfig();
+  c.min_edge_m = 1.0;
+  for (const double sign : {1.0, -1.0}) {
+    c.origin_m = Vec3(0, 0, sign * 9.0e15);  // exactly 9e15 edges: allowed
+    CHECK_FALSE(Index::Check(c).has_value());
+    c.origin_m = Vec3(0, 0, sign * (9.0e15 + 2));  // 9e15 + 2, an exact double: refused
+    const auto bad = Index::Check(c);
+    REQUIRE(bad.has_value());
+    CHECK_THAT(bad->message, Catch::Contains("origin_m must be a multiple of min_edge_m"));
+  }
+}
+
+// A membership budget of 1, set (whatever is reserved) or by default (0
+// with nothing reserved: the pools never grow), holds one membership: the
+// first primitive fits, the second is refused. A node budget of 1 holds the
+// root alone: no split. Found by the full mutation run of index.cpp: a
+// budget was taken as set only when above 1 (> 0 made > 1), unseen.
+TEST_CASE("X7: a budget of one membership or one node is kept, set or by default", "[index][budget]") {
+  for (const Strategy st : {Strategy::kOctree, Strategy::kGrid})
+    for (const bool by_default : {false, true}) {
+      INFO(ToString(st) << (by_default ? ", budget 0 and nothing reserved" : ", budget 1"));
+      IndexConfig c = SmallConfig(st);
+      if (by_default) {
+        c.reserve_entries = 0;
+        c.entry_budget = 0;
+      } else {
+        c.entry_budget = 1;  // the reservation stays the default 16384
+      }
+      auto ix = Index::Create(c).value();
+      REQUIRE(ix.Add(Sph(1.5, 1.5, 1.5, 0.1), Mobility::kStatic).ok());  // one cell
+      const std::uint64_t tests_before = ix.Totals().prim_node_tests;
+      const auto second = ix.Add(Sph(5.5, 5.5, 5.5, 0.1), Mobility::kStatic);
+      REQUIRE_FALSE(second.ok());
+      // The message names the budget in force, 1 both ways (found by the
+      // same run: the set budget's > 0 made >= 0 or > 1 survived, and the
+      // default's message had named the reservation, 0, not the budget).
+      CHECK_THAT(second.error().message, Catch::Contains("membership budget (entry_budget 1)"));
+      // The refused attempt's work is in the totals all the same (found by
+      // the same run: dropping that sum on the refusal survived).
+      CHECK(ix.Totals().prim_node_tests > tests_before);
+    }
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);  // N = 1: a second primitive splits the root
+  c.node_budget = 1;  // the reservation stays the default 4096
+  auto ix = Index::Create(c).value();
+  for (int k = 0; k < 3; ++k) REQUIRE(ix.Add(Sph(1.5 + 2 * k, 1.5, 1.5, 0.1), Mobility::kStatic).ok());
+  CHECK(ix.Leaves().size() == 1);
+  CHECK(ix.Totals().budget_refusals > 0);
+  CHECK(ix.Validate());
+}
+
+// A mover that leaves the workspace is still monitored (an outside-workspace
+// event, X4) and re-inserted: the grid clamps its bounds' cells to the grid,
+// so it is tested against the last layer of cells, which it does not meet.
+// Found by the full mutation run of grid.cpp: the lower index's clamp at
+// G - 1 made G or G + 1 survived (then no cell is tested: the same cells,
+// but not the same count).
+TEST_CASE("grid: a primitive moved beyond a far face is tested against the last layer of cells only", "[index][grid]") {
+  IndexConfig c = SmallConfig(Strategy::kGrid);  // 8 cells of 1 m per axis, origin 0
+  auto ix = Index::Create(c).value();
+  const PrimId m = ix.Add(Sph(4.5, 4.5, 4.5, 0.1), Mobility::kMoving).value();
+  const Move away{m, Sph(10.5, 4.5, 4.5, 0.1)};  // 2.4 m past x = 8
+  const StepReport r = ix.Step({&away, 1});
+  const auto has = [&](EventKind k) {
+    return std::any_of(r.events.begin(), r.events.end(), [&](const IndexEvent& e) { return e.kind == k && e.id == m; });
+  };
+  CHECK(has(EventKind::kSpeedBound));
+  CHECK(has(EventKind::kOutsideWorkspace));
+  // x: cell 7 (the bounds' cells 9..10 clamped), y and z: cells 3..4.
+  CHECK(r.counters.prim_node_tests == 1 * 2 * 2);
+  std::size_t members = 0;
+  for (const auto& [cell, prims] : ix.Leaves()) members += std::count(prims.begin(), prims.end(), m);
+  CHECK(members == 0);
+}
+
+// The grid's update is incremental for a move up to its own guard bound, the
+// cell edge's (here 1 m), even past the minimum edge's bound that the
+// speed-bound event uses (here 0.5 m); beyond the cell edge's it removes and
+// re-inserts, counted. Found by the full mutation run of index.cpp: the
+// grid's bound left at 0 (every move re-inserted) survived.
+TEST_CASE("grid: a move within the cell edge is an incremental update, beyond it a counted re-insertion", "[index][grid][guard]") {
+  IndexConfig c = SmallConfig(Strategy::kGrid);  // cells of 1 m, min_edge_m 0.5
+  auto ix = Index::Create(c).value();
+  const PrimId m = ix.Add(Sph(2.5, 2.5, 2.5, 0.1), Mobility::kMoving).value();
+  const auto speed_events = [&](const StepReport& r) {
+    return std::count_if(r.events.begin(), r.events.end(), [&](const IndexEvent& e) { return e.kind == EventKind::kSpeedBound; });
+  };
+  const Move small{m, Sph(2.6, 2.5, 2.5, 0.1)};
+  const StepReport r1 = ix.Step({&small, 1});
+  CHECK(speed_events(r1) == 0);
+  CHECK(r1.counters.reinsertions == 0);
+  const Move past_min_edge{m, Sph(3.35, 2.5, 2.5, 0.1)};  // 0.75 m
+  const StepReport r2 = ix.Step({&past_min_edge, 1});
+  CHECK(speed_events(r2) == 1);
+  CHECK(r2.counters.reinsertions == 0);
+  const Move past_cell{m, Sph(4.85, 2.5, 2.5, 0.1)};  // 1.5 m
+  const StepReport r3 = ix.Step({&past_cell, 1});
+  CHECK(speed_events(r3) == 1);
+  CHECK(r3.counters.reinsertions == 1);
+  CHECK(ix.Validate());
+}
+
+// A step's events are reserved for 3 n + 16 (n = reserve_primitives: at most
+// three per primitive, and one for the node budget); bad moves can name no
+// primitive at all, so a step can fill it, and the 3 n + 17th event is then
+// a counted capacity growth (X6). Found by the full mutation run of
+// index.cpp: the reservation's 3 and 16 could each be raised unseen.
+TEST_CASE("X6: a step's events fill their reservation of 3 n + 16 before a counted growth", "[index][alloc]") {
+  for (const int bad : {46, 47}) {
+    INFO(bad << " bad moves");
+    IndexConfig c = SmallConfig();
+    c.reserve_primitives = 10;  // 3 * 10 + 16 = 46 events reserved
+    auto ix = Index::Create(c).value();
+    const std::vector<Move> moves(bad, Move{-1, Sph(1, 1, 1, 0.1)});
+    const StepReport r = ix.Step(moves);
+    CHECK(r.events.size() == std::size_t(bad));
+    CHECK(r.counters.capacity_growths == (bad > 46 ? 1u : 0u));
+  }
+}
+
+// The set-up operations return true when they succeed, and SetSplitThreshold
+// changes the configuration the index reports. A pair may name primitive 0
+// second. Found by the full mutation run of index.cpp: each `return true`
+// made `return false`, the configuration's update dropped, and b < 0 made
+// b < 1 survived, since the tests had looked at ok() only.
+TEST_CASE("set-up operations return true, SetSplitThreshold is in Config, a pair may end in primitive 0", "[index][errors]") {
+  for (const Strategy st : kAllStrategies) {
+    INFO(ToString(st));
+    auto ix = Index::Create(SmallConfig(st)).value();
+    const PrimId a = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+    const PrimId b = ix.Add(Sph(3, 1, 1, 0.1), Mobility::kStatic).value();
+    REQUIRE(a == 0);
+    const auto set = ix.SetCompatible(b, a);  // (1, 0)
+    REQUIRE(set.ok());
+    CHECK(set.value());
+    CHECK(ix.IsCompatible(a, b));
+    const auto cleared = ix.ClearCompatible(b, a);
+    REQUIRE(cleared.ok());
+    CHECK(cleared.value());
+    CHECK_FALSE(ix.IsCompatible(a, b));
+    const auto threshold = ix.SetSplitThreshold(5);
+    REQUIRE(threshold.ok());
+    CHECK(threshold.value());
+    CHECK(ix.Config().split_threshold == 5);
+    const auto removed = ix.Remove(b);
+    REQUIRE(removed.ok());
+    CHECK(removed.value());
+    CHECK(ix.Validate());
+  }
+}
+
+// Carried pairs (carry_unchanged) never outlive a change of the set-up: a
+// removed primitive's pair is not carried, and after SetSplitThreshold
+// (which rebuilds the structure) nothing is carried in the next step.
+// Found by the full mutation run of index.cpp: either invalidation could be
+// dropped unseen.
+TEST_CASE("carry_unchanged: nothing is carried across Remove or SetSplitThreshold", "[index][carry]") {
+  for (const Strategy st : kAllStrategies) {
+    INFO(ToString(st));
+    IndexConfig c = SmallConfig(st);
+    c.optimizations.carry_unchanged = true;
+    auto ix = Index::Create(c).value();
+    const PrimId m = ix.Add(Sph(1, 1, 1, 0.2), Mobility::kMoving).value();
+    const PrimId s = ix.Add(Sph(1.3, 1, 1, 0.2), Mobility::kStatic).value();
+    const PrimId t = ix.Add(Sph(1, 1.3, 1, 0.2), Mobility::kStatic).value();
+    const std::vector<Move> same{{m, ix.Shape(m)}};
+    const std::vector<std::pair<PrimId, PrimId>> both{{m, s}, {m, t}}, one{{m, t}};
+    CHECK(Pairs(ix.Step(same)) == both);
+    const StepReport carried = ix.Step(same);
+    CHECK(Pairs(carried) == both);
+    CHECK(carried.counters.unchanged == 1);
+    REQUIRE(ix.Remove(s).ok());
+    const StepReport after_remove = ix.Step(same);
+    CHECK(Pairs(after_remove) == one);
+    CHECK(after_remove.counters.unchanged == 0);
+    CHECK(ix.Step(same).counters.unchanged == 1);  // carried again
+    REQUIRE(ix.SetSplitThreshold(3).ok());
+    const StepReport after_threshold = ix.Step(same);
+    CHECK(Pairs(after_threshold) == one);
+    CHECK(after_threshold.counters.unchanged == 0);
+  }
+}
+
+// Remove's work (the octree merges it causes) is in the totals. Found by the
+// full mutation run of index.cpp: that sum could be dropped unseen.
+TEST_CASE("Remove: the merges it causes are in the totals", "[index][octree]") {
+  auto ix = Index::Create(SmallConfig(Strategy::kOctree, 1)).value();  // N = 1
+  const PrimId a = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+  (void)ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).value();  // the root splits
+  REQUIRE(ix.Leaves().size() > 1);
+  const std::uint64_t merges = ix.Totals().merges;
+  REQUIRE(ix.Remove(a).ok());
+  CHECK(ix.Leaves().size() == 1);  // one primitive left: the root merged back
+  CHECK(ix.Totals().merges > merges);
+}
+
+// The inflated radius is cached per primitive under the radius it came
+// from: a move that changes the radius and one that changes it back each
+// get their own inflation (buffer 0.05 m). Found by the full mutation run of
+// index.cpp: not updating the cache's key survived (then the way back kept
+// the larger inflation).
+TEST_CASE("a mover's radius changed and changed back is inflated each time", "[index][carry]") {
+  for (const Strategy st : kAllStrategies) {
+    INFO(ToString(st));
+    IndexConfig c = SmallConfig(st);
+    c.buffer_m = 0.05;
+    auto ix = Index::Create(c).value();
+    const PrimId m = ix.Add(Sph(2, 2, 2, 0.1), Mobility::kMoving).value();
+    const PrimId s = ix.Add(Sph(2.4, 2, 2, 0.1), Mobility::kStatic).value();
+    CHECK(ix.Shape(m).radius == Approx(0.15));
+    const Move grow{m, Sph(2, 2, 2, 0.3)};
+    CHECK(Pairs(ix.Step({&grow, 1})) == std::vector<std::pair<PrimId, PrimId>>{{m, s}});  // 0.35 + 0.1 > 0.4
+    CHECK(ix.Shape(m).radius == Approx(0.35));
+    const Move back{m, Sph(2, 2, 2, 0.1)};
+    CHECK(Pairs(ix.Step({&back, 1})).empty());  // 0.15 + 0.1 < 0.4
+    CHECK(ix.Shape(m).radius == Approx(0.15));
+  }
+}
+
+// The budget events say which primitive is on the fallback, or -1 for the
+// node budget, with no displacement and no bound (IndexEvent's fields are
+// for the speed bound and the workspace). Found by the full mutation run of
+// index.cpp: those zeros and the -1 could change unseen.
+TEST_CASE("X7: budget events carry the primitive (or -1 for nodes) and zero value and bound", "[index][budget]") {
+  {
+    IndexConfig c = SmallConfig(Strategy::kGrid);
+    c.entry_budget = 3;
+    auto ix = Index::Create(c).value();
+    (void)ix.Add(Sph(4.25, 4.25, 4.25, 0.1), Mobility::kStatic).value();
+    const PrimId big = ix.Add(Sph(3.5, 3.5, 3.5, 0.4), Mobility::kMoving).value();
+    const Move mv{big, Sph(4, 4, 4, 0.4)};  // eight cells: onto the fallback (and past the speed bound)
+    const StepReport r = ix.Step({&mv, 1});
+    REQUIRE(r.events.size() == 2);
+    CHECK(r.events[0].kind == EventKind::kSpeedBound);
+    CHECK(r.events[1].kind == EventKind::kBudget);
+    CHECK(r.events[1].id == big);
+    CHECK(r.events[1].value_m == 0.0);
+    CHECK(r.events[1].bound_m == 0.0);
+  }
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.node_budget = 9;  // the root and its eight children: no second split
+  auto ix = Index::Create(c).value();
+  (void)ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+  const PrimId m = ix.Add(Sph(4.2, 1, 1, 0.1), Mobility::kMoving).value();  // the root splits
+  REQUIRE(ix.Leaves().size() == 8);
+  const Move mv{m, Sph(3.9, 1, 1, 0.1)};  // into the static's octant: its split is refused
+  const StepReport r = ix.Step({&mv, 1});
+  REQUIRE(r.counters.budget_refusals > 0);
+  REQUIRE(r.events.size() == 1);
+  CHECK(r.events[0].kind == EventKind::kBudget);
+  CHECK(r.events[0].id == -1);
+  CHECK(r.events[0].value_m == 0.0);
+  CHECK(r.events[0].bound_m == 0.0);
+}
+
+// Hostile input: a move whose radius is finite but overflows when the buffer
+// inflates it (to +inf) is refused as bad input, the primitive keeps its
+// shape and the index stays valid; Add refuses such a primitive with a
+// message that says so. Found while arguing the full mutation run's
+// survivors of Validate's malformed-primitive check: such a move had been
+// committed, an active primitive of infinite radius.
+TEST_CASE("a radius the buffer inflates to infinity is refused, at Add and in a move", "[index][errors]") {
+  for (const Strategy st : kAllStrategies) {
+    INFO(ToString(st));
+    IndexConfig c = SmallConfig(st);
+    c.buffer_m = 0.05;
+    auto ix = Index::Create(c).value();
+    // Built by hand (the factories keep a radius within 1e6 m); well-formed.
+    Primitive huge = Sph(2, 2, 2, 0.1);
+    huge.radius = std::numeric_limits<double>::max();
+    REQUIRE(huge.IsWellFormed());
+    const auto added = ix.Add(huge, Mobility::kMoving);
+    REQUIRE_FALSE(added.ok());
+    CHECK_THAT(added.error().message, Catch::Contains("radius overflows"));
+    const PrimId m = ix.Add(Sph(2, 2, 2, 0.1), Mobility::kMoving).value();
+    const PrimId s = ix.Add(Sph(2.4, 2, 2, 0.1), Mobility::kStatic).value();
+    const Move bad{m, huge};
+    const StepReport r = ix.Step({&bad, 1});
+    REQUIRE(r.events.size() == 1);
+    CHECK(r.events[0].kind == EventKind::kBadInput);
+    CHECK(r.events[0].id == m);
+    CHECK(r.events[0].value_m == 0.0);
+    CHECK(r.events[0].bound_m == 0.0);
+    CHECK(ix.Shape(m).radius == Approx(0.15));
+    std::string why;
+    CHECK(ix.Validate(&why));
+    INFO(why);
+    // The next good move is monitored as before.
+    const Move good{m, Sph(2.1, 2, 2, 0.2)};
+    CHECK(Pairs(ix.Step({&good, 1})) == std::vector<std::pair<PrimId, PrimId>>{{m, s}});
+  }
+}
+
+// NodePoolSize is 0 for the strategies without a tree. Found by the full
+// mutation run of index.cpp: that 0 made 1 survived.
+TEST_CASE("NodePoolSize: 0 without a tree, the pool's slots with one", "[index]") {
+  for (const Strategy st : kAllStrategies) {
+    INFO(ToString(st));
+    auto ix = Index::Create(SmallConfig(st)).value();
+    (void)ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+    const bool tree = st == Strategy::kOctree || st == Strategy::kRebuild || st == Strategy::kReinsert;
+    CHECK(ix.NodePoolSize() == (tree ? 1 : 0));  // the root alone
+  }
+}
+
+// A step with nothing carried reports its fresh pairs as they are; the
+// merge with carried pairs (and its scratch list) is used only when some
+// primitive is carried. With 2 pairs reserved and 3 found, the report grows
+// once, counted (X6), and the merge's list is not touched. Found by the full
+// mutation run of index.cpp: merging when nothing is carried (> 0 made
+// >= 0) survived; the pairs are the same, the growth count is not.
+TEST_CASE("X6: a step that carries nothing does not merge: one counted growth for 3 pairs in 2 reserved", "[index][alloc][carry]") {
+  for (const bool carry : {false, true}) {
+    INFO("carry_unchanged " << carry);
+    IndexConfig c = SmallConfig(Strategy::kGrid);
+    c.reserve_pairs = 2;
+    c.optimizations.carry_unchanged = carry;
+    auto ix = Index::Create(c).value();
+    const PrimId m = ix.Add(Sph(2, 2, 2, 0.3), Mobility::kMoving).value();
+    for (int k = 0; k < 3; ++k) (void)ix.Add(Sph(2.2, 1.8 + 0.2 * k, 2, 0.1), Mobility::kStatic).value();
+    const Move mv{m, Sph(2.05, 2, 2, 0.3)};
+    const StepReport r = ix.Step({&mv, 1});
+    CHECK(r.pairs.size() == 3);
+    CHECK(r.counters.unchanged == 0);
+    CHECK(r.counters.capacity_growths == 1);
+  }
 }

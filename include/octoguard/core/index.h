@@ -169,8 +169,8 @@ const char* ToString(EventKind k) noexcept;
 struct IndexEvent {
   EventKind kind = EventKind::kBadInput;
   PrimId id = -1;
-  double value_m = 0.0;  ///< the displacement (speed bound)
-  double bound_m = 0.0;  ///< the bound it broke
+  double value_m = 0.0;  ///< the displacement (speed-bound); 0 for the other kinds
+  double bound_m = 0.0;  ///< the bound it broke: min_edge_m (speed-bound), root_edge_m (outside-workspace); else 0
 };
 
 /// The speed guard's bound on a computed displacement (X4): the minimum edge

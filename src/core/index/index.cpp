@@ -113,6 +113,7 @@ struct Index::Impl {
   int max_depth = 0;
   double guard_bound = 0.0;         // GuardBound(cfg): the octree's and rebuild's speed guard, fixed at set-up
   double grid_guard_bound = 0.0;    // the same for the grid's cell edge
+  int entry_budget = 0;             // the membership budget in force (cfg's, or the reservation, at least 1)
   std::vector<PairHit> pairs;       // this step's report
   std::vector<PairHit> prev_pairs;  // the previous step's report (carry_unchanged)
   std::vector<PairHit> merged;      // scratch for merging carried and fresh pairs
@@ -270,6 +271,7 @@ Result<Index> Index::Create(const IndexConfig& c) {
   impl->cfg = c;
   impl->root = Cell{c.origin_m, c.root_edge_m};
   impl->max_depth = static_cast<int>(std::lround(std::log2(ratio)));
+  impl->entry_budget = entry_budget;
   impl->table.counters = &impl->step;
   impl->table.opt = c.optimizations;
   impl->table.planted_skip_diagonal = c.planted_skip_diagonal_neighbours;
@@ -307,6 +309,8 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
   r.inflated_radius = r.shape.radius;
   r.box = BoundsOf(r.shape);
   r.active = true;
+  if (!std::isfinite(r.shape.radius))
+    return Error{"primitive's radius overflows when the safety buffer inflates it (to infinity)"};
   if (!AabbInsideCell(r.box, s.root))
     return Error{"primitive (extended) is not inside the workspace cube: enlarge root_edge_m or move origin_m"};
   const auto id = static_cast<PrimId>(s.table.prims.size());
@@ -322,8 +326,7 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
     s.table.prims[id].active = false;
     s.CompactOverflowed();
     s.totals.Add(s.step);
-    return Error{"the index's membership budget (entry_budget " +
-                 std::to_string(s.cfg.entry_budget > 0 ? s.cfg.entry_budget : s.cfg.reserve_entries) +
+    return Error{"the index's membership budget (entry_budget " + std::to_string(s.entry_budget) +
                  ") cannot hold primitive " + std::to_string(id) + ": raise the budget or the minimum edge",
                  true};
   }
@@ -407,6 +410,10 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       r.inflated_radius = mv.shape.Inflated(s.cfg.buffer_m).radius;
     }
     ext.radius = r.inflated_radius;
+    if (!std::isfinite(ext.radius)) {  // a finite radius the buffer inflated past the largest double
+      s.Push(s.events, IndexEvent{EventKind::kBadInput, id, 0.0, 0.0});
+      continue;
+    }
     const bool listed_before = r.listed_step + 1 == s.step_no;
     r.listed_step = s.step_no;
     if (may_carry && listed_before && SameShape(ext, r.shape)) {
