@@ -702,3 +702,73 @@ TEST_CASE("cell test near touching: the cheap decisions' margins are on the safe
   CHECK(accepts > 30000);
   CHECK(rejects > 30000);
 }
+
+// Primitive::Box's rotation check: orthonormal to 1e-9 inclusive, the
+// largest entry of |R^T R - I|. R = I with R(0, 1) = e has R^T R - I =
+// [[0, e, 0], [e, e^2, 0], [0, 0, 0]], and 1 + e^2 rounds to 1 for e near
+// 1e-9, so the test reads e itself: exactly the double 1e-9 is accepted,
+// the next double above it refused. Found by the full mutation run of
+// primitive.cpp: the bound's <= made < and 1e-9 made 2e-9 survived.
+TEST_CASE("Box's rotation check: off-orthonormal by exactly 1e-9 accepted, by the next double refused", "[geometry][errors]") {
+  Mat3 R = Mat3::Identity();
+  R(0, 1) = 1e-9;
+  REQUIRE((R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff() == 1e-9);
+  CHECK(Primitive::Box(Vec3(0, 0, 0), R, Vec3::Constant(0.5)).ok());
+  R(0, 1) = std::nextafter(1e-9, 1.0);
+  const auto r = Primitive::Box(Vec3(0, 0, 0), R, Vec3::Constant(0.5));
+  REQUIRE_FALSE(r.ok());
+  CHECK_THAT(r.error().message, Catch::Contains("rotation matrix"));
+}
+
+// IsWellFormed refuses a primitive of no known kind (a cast, a corrupted
+// record). Found by the full mutation run of primitive.cpp: its last
+// `return false` made `return true` survived.
+TEST_CASE("IsWellFormed: a primitive of an unknown kind is not well formed", "[geometry][errors]") {
+  Primitive bad = S(5, 5, 5);
+  REQUIRE(bad.IsWellFormed());
+  bad.kind = static_cast<CoreKind>(3);
+  CHECK_FALSE(bad.IsWellFormed());
+}
+
+// BoundsOf is the proof's formula bit for bit (proofs/distance-bounds.md,
+// "Bounds"): lo = min - ext - pad, hi = max + ext + pad, pad = 8 u (max(|min|,
+// |max|) + ext) per axis, ext the radius plus |R| half for a box. A looser
+// pad would still be safe, but it would refuse primitives near the
+// workspace's faces that the proof's bounds admit. Found by the full
+// mutation run of primitive.cpp: the pad's 8 made 16 survived.
+TEST_CASE("BoundsOf: the proof's formula, bit for bit", "[geometry][bounds]") {
+  const Mat3 R = Rz(0.3);
+  for (const Primitive& p : {S(1.25, -2.5, 3.75, 0.5), C(Vec3(-1, 2, 0.5), Vec3(3, -0.25, 1.5), 0.125),
+                             B(Vec3(1, 2, 3), Vec3(1, 0.5, 0.25), R, 0.1), S(0, 0, 0, 0)}) {
+    Vec3 lo = p.a.cwiseMin(p.b), hi = p.a.cwiseMax(p.b), ext = Vec3::Constant(p.radius);
+    if (p.kind == CoreKind::kBox) ext += p.R.cwiseAbs() * p.half;
+    const Vec3 pad = 8.0 * kUnitRoundoff * (lo.cwiseAbs().cwiseMax(hi.cwiseAbs()) + ext);
+    const Aabb b = BoundsOf(p);
+    CHECK(b.lo == lo - ext - pad);
+    CHECK(b.hi == hi + ext + pad);
+  }
+}
+
+// AabbInsideCell is the closed test: bounds on the cell's faces, low or
+// high, are inside; a hair beyond either is not. (The workspace check at
+// Add reads it.) Found by the full mutation run of primitive.cpp: the low
+// faces' >= made > survived, since no test put bounds exactly on a low face.
+TEST_CASE("AabbInsideCell: bounds on the low and high faces are inside", "[geometry][bounds]") {
+  const Cell cell{Vec3(-1, 2, 0.5), 0.25};
+  for (int k = 0; k < 3; ++k) {
+    INFO("axis " << k);
+    Aabb b;
+    b.lo = cell.lo + Vec3::Constant(0.0625);
+    b.hi = cell.hi() - Vec3::Constant(0.0625);
+    REQUIRE(AabbInsideCell(b, cell));
+    Aabb on_low = b, on_high = b, below = b, above = b;
+    on_low.lo[k] = cell.lo[k];
+    on_high.hi[k] = cell.hi()[k];
+    below.lo[k] = std::nextafter(cell.lo[k], -INFINITY);
+    above.hi[k] = std::nextafter(cell.hi()[k], INFINITY);
+    CHECK(AabbInsideCell(on_low, cell));
+    CHECK(AabbInsideCell(on_high, cell));
+    CHECK_FALSE(AabbInsideCell(below, cell));
+    CHECK_FALSE(AabbInsideCell(above, cell));
+  }
+}

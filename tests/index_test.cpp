@@ -1619,28 +1619,49 @@ TEST_CASE("budgets of 0 with nothing reserved: one node and one membership", "[i
 // every child would. (Found by the full mutation run: OnCommonBoundary
 // answering "on it" for a child on the far side, for +d or for -d, went
 // unseen: only the work differs, the pairs do not.)
+// The same scene with its axes permuted (the crossing along x, y or z) and
+// mirrored costs the same: a split neighbour's children are entered on the
+// common face only, along every axis. (Found by the full mutation run of
+// octree.cpp: OnCommonBoundary's loop starting at the y axis survived, as
+// the scene crossed x alone and its mirror paid the same extra tests.)
 TEST_CASE("neighbour finding: a split neighbour is entered through the common face only, from either side", "[index][octree]") {
-  std::uint64_t tests[2] = {0, 0};
-  std::uint64_t members[2] = {0, 0};
-  for (int mirror = 0; mirror < 2; ++mirror) {
-    const auto X = [mirror](double x) { return mirror ? 8.0 - x : x; };
-    auto ix = Index::Create(SmallConfig(Strategy::kOctree, 1)).value();
-    for (const Vec3& p : {Vec3(5, 1, 1), Vec3(5, 3, 1), Vec3(5, 1, 3), Vec3(7, 1, 1), Vec3(7, 3, 3), Vec3(4.75, 1.25, 1.25)})
-      REQUIRE(ix.Add(Sph(X(p.x()), p.y(), p.z(), 0.125), Mobility::kStatic).ok());
-    const PrimId m = ix.Add(Sph(X(3.5), 1.5, 1.5, 0.25), Mobility::kMoving).value();
-    const Move mv{m, Sph(X(3.875), 1.5, 1.5, 0.25)};  // now reaches 0.125 m past x = 4
-    const std::uint64_t before = ix.Totals().prim_node_tests;
-    const StepReport r = ix.Step({&mv, 1});
-    CHECK(r.pairs.empty());
-    std::string why;
-    CHECK(ix.Validate(&why));
-    tests[mirror] = ix.Totals().prim_node_tests - before;
-    for (const auto& [cell, prims] : ix.Leaves()) members[mirror] += std::count(prims.begin(), prims.end(), m);
+  std::vector<std::uint64_t> tests, members;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int mirror = 0; mirror < 2; ++mirror) {
+      // Scene coordinates (x: the crossing) to world: x goes to `axis`.
+      const auto W = [axis, mirror](double x, double y, double z) {
+        const double xs = mirror ? 8.0 - x : x;
+        Vec3 w;
+        w[axis] = xs;
+        w[(axis + 1) % 3] = y;
+        w[(axis + 2) % 3] = z;
+        return w;
+      };
+      const auto S = [&](double x, double y, double z, double r) {
+        const Vec3 w = W(x, y, z);
+        return Sph(w.x(), w.y(), w.z(), r);
+      };
+      auto ix = Index::Create(SmallConfig(Strategy::kOctree, 1)).value();
+      for (const Vec3& p : {Vec3(5, 1, 1), Vec3(5, 3, 1), Vec3(5, 1, 3), Vec3(7, 1, 1), Vec3(7, 3, 3), Vec3(4.75, 1.25, 1.25)})
+        REQUIRE(ix.Add(S(p.x(), p.y(), p.z(), 0.125), Mobility::kStatic).ok());
+      const PrimId m = ix.Add(S(3.5, 1.5, 1.5, 0.25), Mobility::kMoving).value();
+      const Move mv{m, S(3.875, 1.5, 1.5, 0.25)};  // now reaches 0.125 m past the face at 4
+      const std::uint64_t before = ix.Totals().prim_node_tests;
+      const StepReport r = ix.Step({&mv, 1});
+      CHECK(r.pairs.empty());
+      std::string why;
+      CHECK(ix.Validate(&why));
+      tests.push_back(ix.Totals().prim_node_tests - before);
+      std::uint64_t n = 0;
+      for (const auto& [cell, prims] : ix.Leaves()) n += std::count(prims.begin(), prims.end(), m);
+      members.push_back(n);
+    }
+  for (std::size_t i = 1; i < tests.size(); ++i) {
+    INFO("variant " << i << ": cell tests " << tests[i] << ", the first " << tests[0]);
+    CHECK(tests[i] == tests[0]);
+    CHECK(members[i] == members[0]);
   }
-  INFO("cell tests " << tests[0] << " and mirrored " << tests[1]);
-  CHECK(tests[0] == tests[1]);
-  CHECK(members[0] == members[1]);
-  CHECK(members[0] >= 2);  // its own leaf and at least one across x = 4
+  CHECK(members[0] >= 2);  // its own leaf and at least one across the face
 }
 
 // The node pool and the per-node lists are reserved for reserve_nodes plus
@@ -1740,6 +1761,43 @@ TEST_CASE("X7 recovery under kRebuild: the rebuild alone re-inserts the fallback
   CHECK(third.counters.prim_node_tests == moved.counters.prim_node_tests);
   std::string why;
   CHECK(ix.Validate(&why));
+  // Back into an octant of its own: the rebuild clears the fallback (the
+  // flags with the list) and the mover is held again. (Found by the full
+  // mutation run of octree.cpp: Clear leaving the flags set survived.)
+  const Move back{mover, Sph(6.5, 0.5, 0.5, 0.1)};
+  const StepReport fits = ix.Step({&back, 1});
+  CHECK_FALSE(ix.OnFallback(mover));
+  CHECK_FALSE(ix.BudgetReached());
+  CHECK(fits.counters.fallback_prims == 0);
+  CHECK(ix.Validate(&why));
+}
+
+// Clear empties the node pool's free list with the pool: a tree rebuilt
+// after a merge freed a block takes its blocks from the end of the pool,
+// never the freed one. kRebuild clears every step; SetSplitThreshold clears
+// once. Found by the full mutation run of octree.cpp: Clear keeping the free
+// list survived (the rebuild then reused a block past the pool's end).
+TEST_CASE("octree: Clear empties the free list, so a rebuild after a merge builds a valid tree", "[index][octree]") {
+  for (const Strategy st : {Strategy::kRebuild, Strategy::kOctree}) {
+    INFO(ToString(st));
+    IndexConfig c = SmallConfig(st, 1);
+    c.optimizations.split_must_pay = false;
+    auto ix = Index::Create(c).value();
+    REQUIRE(ix.Add(Sph(0.5, 0.5, 0.5, 0.1), Mobility::kStatic).ok());
+    const PrimId b = ix.Add(Sph(2.5, 2.5, 2.5, 0.1), Mobility::kStatic).value();  // 17 nodes: the root, its octant split
+    REQUIRE(ix.Add(Sph(7.5, 7.5, 7.5, 0.1), Mobility::kStatic).ok());
+    REQUIRE(ix.Stats().nodes == 17);
+    REQUIRE(ix.Remove(b).ok());  // the octant merges: its block of eight is freed
+    REQUIRE(ix.Stats().nodes == 9);
+    if (st == Strategy::kOctree) REQUIRE(ix.SetSplitThreshold(1).ok());  // clear and rebuild
+    else (void)ix.Step({});                                            // kRebuild: each step
+    REQUIRE(ix.Add(Sph(2.5, 2.5, 2.5, 0.1), Mobility::kStatic).ok());  // splits the octant again
+    std::string why;
+    CHECK(ix.Validate(&why));
+    INFO(why);
+    CHECK(ix.Stats().nodes == 17);
+    CHECK(ix.NodePoolSize() == 17);
+  }
 }
 
 // The grid's insert tests the cells of the primitive's bounds, widened by one
@@ -2229,4 +2287,83 @@ TEST_CASE("X6: a step that carries nothing does not merge: one counted growth fo
     CHECK(r.counters.unchanged == 0);
     CHECK(r.counters.capacity_growths == 1);
   }
+}
+
+// The octree's update keeps the leaves a primitive left, and the leaves it
+// touched, in lists reserved for 1 024 each: a move that leaves 1 025
+// leaves grows each once, counted (X6); 984 fit. A slab of 1 x H x 41
+// minimum cells, each also holding a small static (N = 1: split down to the
+// minimum edge there), moves 0.12 m into the next layer. Found by the full
+// mutation run of octree.cpp: either reservation's size could change unseen.
+TEST_CASE("octree: an update that leaves more than 1024 leaves grows its two lists once each, counted", "[index][octree][alloc]") {
+  for (const int h : {24, 25}) {  // 24 x 41 = 984 leaves, 25 x 41 = 1025
+    INFO(h << " x 41 leaves");
+    IndexConfig c;
+    c.origin_m = Vec3::Zero();
+    c.root_edge_m = 8;
+    c.min_edge_m = 0.125;
+    c.split_threshold = 1;
+    c.reserve_nodes = 16384;
+    c.reserve_entries = 16384;
+    c.reserve_primitives = 2048;
+    auto ix = Index::Create(c).value();
+    const double e = 0.125;
+    // One more row and column of statics than the slab covers, so that every
+    // cell of twice the minimum edge that the slab meets holds two or more
+    // and is split (one static and the slab, which overlap, would stay a
+    // dense leaf that the slab does not leave).
+    for (int j = 0; j <= h; ++j)
+      for (int k = 0; k <= 41; ++k) REQUIRE(ix.Add(Sph(10.5 * e, (j + 0.5) * e, (k + 0.5) * e, 0.03), Mobility::kStatic).ok());
+    const auto slab = [&](double x_lo) {
+      const Vec3 lo(x_lo, 0.01, 0.01), hi(x_lo + 0.105, h * e - 0.01, 41 * e - 0.01);
+      return Primitive::Box((lo + hi) / 2, Mat3::Identity(), (hi - lo) / 2).value();
+    };
+    const PrimId id = ix.Add(slab(10 * e + 0.01), Mobility::kMoving).value();
+    REQUIRE(ix.LocationsOf(id).size() == std::size_t(h * 41));
+    const Move there{id, slab(10 * e + 0.13)};  // 0.12 m: every old leaf left
+    const StepReport r = ix.Step({&there, 1});
+    REQUIRE(r.events.empty());
+    CHECK(r.counters.reinsertions == 0);  // the incremental update
+    CHECK(r.counters.capacity_growths == (h * 41 > 1024 ? 2u : 0u));
+  }
+}
+
+// The node pool and the per-node lists hold reserve_nodes + 8 exactly: with
+// 16 reserved they hold 24, so a tree of 25 nodes (the root and three
+// splits) grows each once, counted. With 17 reserved (25 held) it does not.
+// Found by the full mutation run of octree.cpp: either reservation's + 8
+// made + 9 survived (the test above, with 9 reserved, grows past both).
+TEST_CASE("reserve_nodes: the pools hold exactly the reservation and one split", "[index][alloc]") {
+  for (const int reserved : {16, 17}) {
+    INFO(reserved << " nodes reserved");
+    IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.reserve_nodes = reserved;
+    c.node_budget = 64;
+    c.optimizations.split_must_pay = false;
+    auto ix = Index::Create(c).value();
+    REQUIRE(ix.Add(Sph(0.5, 0.5, 0.5, 0.1), Mobility::kStatic).ok());
+    REQUIRE(ix.Add(Sph(2.5, 2.5, 2.5, 0.1), Mobility::kStatic).ok());  // 17 nodes
+    REQUIRE(ix.Stats().nodes == 17);
+    CHECK(ix.Totals().capacity_growths == 0);
+    REQUIRE(ix.Add(Sph(1.5, 0.5, 0.5, 0.1), Mobility::kStatic).ok());  // 25 nodes
+    REQUIRE(ix.Stats().nodes == 25);
+    CHECK(ix.Totals().capacity_growths == (reserved == 16 ? 2u : 0u));
+  }
+}
+
+// The split rule's scratch lists (a leaf's members and the children each
+// meets) are reserved for reserve_primitives + 8: a leaf of 13 splitting
+// with 4 reserved (12 held) grows both, each counted once (X6). Found by the
+// full mutation run of octree.cpp: either reservation's + 8 made + 9
+// survived, and the mask list's growth was not counted at all.
+TEST_CASE("octree: the split rule's two scratch lists hold reserve_primitives + 8, each growth counted", "[index][octree][alloc]") {
+  IndexConfig c = SmallConfig(Strategy::kOctree, 12);  // N = 12
+  c.reserve_primitives = 4;
+  auto ix = Index::Create(c).value();
+  for (int i = 0; i < 12; ++i) REQUIRE(ix.Add(Sph(0.5 + 0.5 * i, 0.5 + 0.25 * (i % 3), 0.5, 0.1), Mobility::kStatic).ok());
+  REQUIRE(ix.Leaves().size() == 1);  // 12 <= N: the root alone
+  const std::uint64_t before = ix.Totals().capacity_growths;
+  REQUIRE(ix.Add(Sph(7.5, 7.5, 7.5, 0.1), Mobility::kStatic).ok());  // the 13th: the root splits
+  CHECK(ix.Leaves().size() > 1);
+  CHECK(ix.Totals().capacity_growths - before == 2);
 }

@@ -83,7 +83,7 @@ void Grid::Update(std::int32_t id) {
     const Cell cell = CellOf(c);
     if (!(opt.inside_node_check && StrictlyInside(rec.box, cell))) {
       const int i = c % g_, j = (c / g_) % g_, k = c / (g_ * g_);
-      ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const int d[3]) {
+      ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const Dir& d) {
         const int ni = i + d[0], nj = j + d[1], nk = k + d[2];
         if (ni < 0 || nj < 0 || nk < 0 || ni >= g_ || nj >= g_ || nk >= g_) return;
         ++t_->counters->neighbours;

@@ -14,7 +14,7 @@ namespace {
 
 // Is child c (bit k set: high half along axis k) on the boundary of its
 // parent that faces direction -d (the side a neighbour at +d came from)?
-bool OnCommonBoundary(int c, const int d[3]) {
+bool OnCommonBoundary(int c, const Dir& d) {
   for (int k = 0; k < 3; ++k) {
     const bool high = (c >> k) & 1;
     if (d[k] > 0 && high) return false;
@@ -114,6 +114,15 @@ bool Octree::Split(std::int32_t node) {
   nodes_[node].dense = false;
   ++t_->counters->splits;
   return true;
+}
+
+// The split rule's two scratch lists grow together; each growth is on the
+// counted slow path (X6), so neither allocates unseen.
+void Octree::PushMember(std::int32_t prim, std::uint8_t mask) {
+  if (members_.size() == members_.capacity()) ++t_->counters->capacity_growths;
+  if (masks_.size() == masks_.capacity()) ++t_->counters->capacity_growths;
+  members_.push_back(prim);
+  masks_.push_back(mask);
 }
 
 void Octree::AddToLeaf(std::int32_t node, std::int32_t id) {
@@ -225,9 +234,7 @@ void Octree::Refine(std::int32_t node) {
       const Cell child{nd.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
       if (detail::Meets(*t_, p, child)) mask = static_cast<std::uint8_t>(mask | (1u << c));
     }
-    if (members_.size() == members_.capacity()) ++t_->counters->capacity_growths;
-    members_.push_back(p);
-    masks_.push_back(mask);
+    PushMember(p, mask);
     need += std::popcount(mask);
   }
   if (!WouldSplit(nodes_[node].cell())) {
@@ -305,9 +312,7 @@ void Octree::TryMergeUpFrom(std::int32_t node) {
         if (r.count_mark != mark) {
           r.count_mark = mark;
           r.slot = static_cast<std::int32_t>(members_.size());
-          if (members_.size() == members_.capacity()) ++t_->counters->capacity_growths;
-          members_.push_back(prim);
-          masks_.push_back(0);
+          PushMember(prim, 0);
         }
         masks_[r.slot] = static_cast<std::uint8_t>(masks_[r.slot] | (1u << c));
       }
@@ -334,7 +339,7 @@ void Octree::TryMergeUpFrom(std::int32_t node) {
 // ancestor of the node and its equal-size neighbour at +d, then descend along
 // the neighbour's path, stopping at a leaf. Returns the equal-size neighbour
 // (leaf or split) or the larger leaf containing it; kNull outside the root.
-std::int32_t Octree::Neighbour(std::int32_t node, const int d[3]) const {
+std::int32_t Octree::Neighbour(std::int32_t node, const Dir& d) const {
   const Node& n = nodes_[node];
   const std::int64_t size = std::int64_t{1} << n.depth;
   const std::int64_t jx = std::int64_t{n.ix} + d[0], jy = std::int64_t{n.iy} + d[1], jz = std::int64_t{n.iz} + d[2];
@@ -355,7 +360,7 @@ std::int32_t Octree::Neighbour(std::int32_t node, const int d[3]) const {
 
 // UpdateNbr (paper): enter a neighbour the primitive meets; where it is split,
 // only the children on the common face, edge or corner.
-void Octree::UpdateNbr(std::int32_t id, std::int32_t nbr, const int d[3]) {
+void Octree::UpdateNbr(std::int32_t id, std::int32_t nbr, const Dir& d) {
   if (nodes_[nbr].last_check == check_no_) return;
   if (nodes_[nbr].IsSplit()) {
     const std::int32_t first = nodes_[nbr].first_child;
@@ -427,7 +432,7 @@ void Octree::Update(std::int32_t id) {
     const std::int32_t loc = m_.At(e).container;
     const Cell cell = nodes_[loc].cell();
     if (!inside_locations) {
-      ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const int d[3]) {
+      ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const Dir& d) {
         if (t_->planted_skip_diagonal && (d[0] != 0) + (d[1] != 0) + (d[2] != 0) > 1) return;  // test-only bug
         const std::int32_t nb = Neighbour(loc, d);
         if (nb == kNull) return;

@@ -61,7 +61,7 @@ class Octree {
   [[nodiscard]] int PoolSize() const { return static_cast<int>(nodes_.size()); }
   /// Samet-style neighbour at direction d (components -1, 0, +1): the
   /// equal-size neighbour, or the larger leaf that contains it; kNull outside.
-  std::int32_t Neighbour(std::int32_t node, const int d[3]) const;
+  std::int32_t Neighbour(std::int32_t node, const Dir& d) const;
   [[nodiscard]] std::uint64_t CheckCounter() const { return check_no_; }
 
  private:
@@ -81,8 +81,9 @@ class Octree {
   void TryMergeUpFrom(std::int32_t node);
   std::int32_t AllocBlock();
   void FreeBlock(std::int32_t first);
-  void UpdateNbr(std::int32_t id, std::int32_t nbr, const int d[3]);
+  void UpdateNbr(std::int32_t id, std::int32_t nbr, const Dir& d);
   bool Meets(std::int32_t id, std::int32_t node) { return detail::Meets(*t_, id, nodes_[node].cell()); }
+  void PushMember(std::int32_t prim, std::uint8_t mask);
   /// The split rule's test over members_ / masks_ (see octree.cpp).
   [[nodiscard]] bool WouldSplit(const Cell& cell) const;
 

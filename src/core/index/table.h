@@ -2,6 +2,7 @@
 // per-step marks, addressed by PrimId.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -76,9 +77,14 @@ inline bool CertainlyMeets(const PrimRecord& r, const Cell& cell) {
   return CoreDistance(r.shape, CellAsBox(cell)).upper <= r.shape.radius;
 }
 
+/// A neighbour direction, each component -1, 0 or +1. A std::array, not a
+/// C array: an index past its end aborts under _GLIBCXX_ASSERTIONS (the
+/// mutation build's flags) instead of reading what lies beyond.
+using Dir = std::array<int, 3>;
+
 /// The 26 neighbour directions, in a fixed order.
 struct Directions {
-  int d[26][3];
+  Dir d[26];
   constexpr Directions() : d{} {
     int n = 0;
     for (int z = -1; z <= 1; ++z)
@@ -119,7 +125,7 @@ void ForEachReachedDirection(const Aabb& box, const Cell& cell, bool filter, F&&
     for (int y = from[1]; y <= to[1]; ++y)
       for (int x = from[0]; x <= to[0]; ++x) {
         if (x == 0 && y == 0 && z == 0) continue;
-        const int d[3] = {x, y, z};
+        const Dir d{x, y, z};
         f(d);
       }
 }
