@@ -541,20 +541,44 @@ TEST_CASE("split rule (d): a split that costs more than it saves is refused, one
 
 TEST_CASE("X7 split rule: a cluster inside one child is followed down until it spreads", "[index][octree][budget]") {
   // Overlapping spheres around (1, 1, 1): all in octant 0, then in its
-  // octant 0, until they straddle a boundary; then they stay together.
-  IndexConfig cfg = SmallConfig(Strategy::kOctree, 1);
-  cfg.min_edge_m = 1.0 / 1024;
-  auto ix = Index::Create(cfg).value();
-  for (int i = 0; i < 3; ++i) (void)ix.Add(Sph(1.0 + 0.01 * i, 1, 1, 0.05), Mobility::kStatic).value();
-  REQUIRE(ix.Validate());
-  bool found = false;
-  for (const auto& [cell, members] : ix.Leaves())
-    if (members.size() == 3) {
-      found = true;
-      CHECK(cell.edge == 2.0);  // root, octant [0, 4]^3, then [0, 2]^3, whose centre (1, 1, 1) the cluster straddles
-    }
-  CHECK(found);
-  CHECK(ix.Stats().depth <= 3);
+  // octant 0, until they straddle a boundary; then they stay together. The
+  // same at each corner of the root, around (1 or 7, 1 or 7, 1 or 7): rule
+  // (b) finds the one child by its number, every number. (Found by the full
+  // mutation run of octree.cpp: the child's corner made (c & 1) / half, and
+  // the child's number read from the wrong entry, survived at corner 0.)
+  for (int corner = 0; corner < 8; ++corner) {
+    INFO("corner " << corner);
+    const Vec3 p(corner & 1 ? 7 : 1, corner & 2 ? 7 : 1, corner & 4 ? 7 : 1);
+    IndexConfig cfg = SmallConfig(Strategy::kOctree, 1);
+    cfg.min_edge_m = 1.0 / 1024;
+    auto ix = Index::Create(cfg).value();
+    for (int i = 0; i < 3; ++i) (void)ix.Add(Sph(p.x() + 0.01 * i, p.y(), p.z(), 0.05), Mobility::kStatic).value();
+    REQUIRE(ix.Validate());
+    bool found = false;
+    for (const auto& [cell, members] : ix.Leaves())
+      if (members.size() == 3) {
+        found = true;
+        CHECK(cell.edge == 2.0);  // root, an octant of 4 m, then one of 2 m, whose centre p the cluster straddles
+      }
+    CHECK(found);
+    CHECK(ix.Stats().depth <= 3);
+  }
+}
+
+// Rule (a) asks whether two members share no child at all: two overlapping
+// members that share child 0 alone (one across children 0 and 1, the other
+// across 0 and 2) share one, so nothing separates them and the leaf stays
+// whole (rule (c): they overlap). Found by the full mutation run of
+// octree.cpp: the test `== 0` made `== 1` (sharing child 0 alone taken as
+// sharing none) survived.
+TEST_CASE("split rule (a): two overlapping members that share child 0 alone do not split the leaf", "[index][octree]") {
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.optimizations.split_must_pay = false;  // rules (a) to (c) alone
+  auto ix = Index::Create(c).value();
+  REQUIRE(ix.Add(Primitive::Capsule(Vec3(2, 2, 1), Vec3(5, 2, 1), 0.2).value(), Mobility::kStatic).ok());  // children 0, 1
+  REQUIRE(ix.Add(Primitive::Capsule(Vec3(2, 2, 1), Vec3(2, 5, 1), 0.2).value(), Mobility::kStatic).ok());  // children 0, 2
+  CHECK(ix.Leaves().size() == 1);  // a dense root
+  CHECK(ix.Validate());
 }
 
 TEST_CASE("a leaf at the minimum edge keeps any number", "[index][octree]") {
@@ -2366,4 +2390,134 @@ TEST_CASE("octree: the split rule's two scratch lists hold reserve_primitives + 
   REQUIRE(ix.Add(Sph(7.5, 7.5, 7.5, 0.1), Mobility::kStatic).ok());  // the 13th: the root splits
   CHECK(ix.Leaves().size() > 1);
   CHECK(ix.Totals().capacity_growths - before == 2);
+}
+
+// The split rule's moving-membership weight W is at least 1: a weight of 0
+// or below is taken as 1. A large mover over the whole root and two small
+// statics in opposite octants (N = 2): the split costs 8 W + 4 after against
+// W + 5 before, so it pays only for W < 1/7, and with W clamped to 1 the
+// root stays whole, as with W = 1. Found by the full mutation run of
+// octree.cpp: the clamp's 1 made 0 survived.
+TEST_CASE("split rule (d): a moving-membership weight of 0 or below counts as 1", "[index][octree]") {
+  for (const int w : {1, 0, -5}) {
+    INFO("moving_membership_weight " << w);
+    IndexConfig c = SmallConfig(Strategy::kOctree, 2);
+    c.optimizations.moving_membership_weight = w;
+    auto ix = Index::Create(c).value();
+    REQUIRE(ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).ok());
+    REQUIRE(ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).ok());
+    REQUIRE(ix.Add(Sph(4, 4, 4, 2.5), Mobility::kMoving).ok());  // three > N: the root is refined
+    CHECK(ix.Leaves().size() == 1);
+    CHECK(ix.Validate());
+  }
+}
+
+// Split rule (a) pairs every two distinct child masks, the smallest too: a
+// large static that reaches into a leaf's child 0 only (its box wider than
+// a child, so rule (c) passes it over) and a small one in child 7 share no
+// child, and the leaf splits. Found by the full mutation run of octree.cpp:
+// rule (a)'s outer loop starting at the second mask survived.
+TEST_CASE("split rule (a): a large member in child 0 alone and a small one elsewhere split the leaf", "[index][octree]") {
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.optimizations.split_must_pay = false;  // rules (a) to (c) alone
+  auto ix = Index::Create(c).value();
+  // Reaches 0.6 sqrt(3) < 1.1 m past (4, 4, 4) into [4, 6]^3, child 0 of the
+  // root's octant 7; its box is 2.2 m wide, wider than that octant's 2 m children.
+  const PrimId large = ix.Add(Sph(3.4, 3.4, 3.4, 1.1), Mobility::kStatic).value();
+  const PrimId small = ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).value();  // child 7 of octant 7
+  std::string why;
+  REQUIRE(ix.Validate(&why));
+  CHECK(ix.Stats().nodes == 17);  // the root and octant 7 split
+  bool apart = false;
+  for (const auto& [cell, prims] : ix.Leaves())
+    if (cell.edge == 2.0 && std::count(prims.begin(), prims.end(), small) == 1)
+      apart = std::count(prims.begin(), prims.end(), large) == 0;
+  CHECK(apart);
+}
+
+// Rule (b) follows a cluster into its one child only when every member's
+// bounds lie inside that child: a large static that reaches into the
+// root's octant 7 only through that octant's child 0 (the rest of it lies
+// outside the octant) and a small one inside that child meet child 0
+// alone, but the large one's bounds do not lie inside it, so the octant is
+// not split (rule (c) passes over the large one). Either order of adding
+// them. Found by the full mutation run of octree.cpp: rule (b)'s check
+// starting at the second member survived.
+TEST_CASE("split rule (b): one child meets all, but a member's bounds reach out of it: no split", "[index][octree]") {
+  for (const bool large_first : {true, false}) {
+    INFO("large first " << large_first);
+    IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.optimizations.split_must_pay = false;  // rules (a) to (c) alone
+    auto ix = Index::Create(c).value();
+    const Primitive large = Sph(3.4, 3.4, 3.4, 1.1), small = Sph(4.5, 4.5, 4.5, 0.1);
+    for (const Primitive& p : large_first ? std::vector{large, small} : std::vector{small, large})
+      REQUIRE(ix.Add(p, Mobility::kStatic).ok());
+    CHECK(ix.Stats().nodes == 9);  // the root split; its octant 7 holds both, dense
+    CHECK(ix.Validate());
+  }
+}
+
+// Rule (c) tries every pair of small members: of three in a row across x = 4
+// (each meets children 0 and 1), the outer two do not overlap, so the root
+// splits, whatever order they were added in (the order of the leaf's list).
+// Found by the full mutation run of octree.cpp: the pairs' inner loop
+// starting at i - 1 (so that pairs (0, j >= 2) were never tried) survived.
+TEST_CASE("split rule (c): the one separable pair of three is found in any order", "[index][octree]") {
+  const Primitive row[3] = {Sph(4, 1, 1, 0.35), Sph(4, 1.4, 1, 0.35), Sph(4, 1.8, 1, 0.35)};  // 0-2 apart by 0.8 > 0.7
+  int order[3] = {0, 1, 2};
+  do {
+    INFO("order " << order[0] << order[1] << order[2]);
+    IndexConfig c = SmallConfig(Strategy::kOctree, 2);  // N = 2: the third is refined
+    c.optimizations.split_must_pay = false;               // rules (a) to (c) alone
+    auto ix = Index::Create(c).value();
+    for (const int i : order) REQUIRE(ix.Add(row[i], Mobility::kStatic).ok());
+    CHECK(ix.Stats().nodes > 1);
+    CHECK(ix.Validate());
+  } while (std::next_permutation(order, order + 3));
+}
+
+// Rule (c) separates two small members whose bounds overlap but whose shapes
+// do not (two spheres apart on a diagonal), and counts a member exactly as
+// wide as a child (its bounds' largest extent equal to the child's edge)
+// as small: the rule passes over members larger than a child. Found by the
+// full mutation run of octree.cpp: the pair test's || made && (only
+// disjoint bounds separating), and each `> half` made `>= half`, survived.
+TEST_CASE("split rule (c): overlapping bounds of apart shapes separate, and a member as wide as a child is small", "[index][octree]") {
+  {
+    IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.optimizations.split_must_pay = false;
+    auto ix = Index::Create(c).value();
+    const Primitive a = Sph(4, 1, 1, 0.35), b = Sph(4, 1.5, 1.5, 0.35);  // 0.707 apart, > 0.7
+    REQUIRE(BoundsOf(a).Overlaps(BoundsOf(b)));
+    REQUIRE(ix.Add(a, Mobility::kStatic).ok());
+    REQUIRE(ix.Add(b, Mobility::kStatic).ok());
+    CHECK(ix.Stats().nodes > 1);
+    CHECK(ix.Validate());
+  }
+  // A segment on x = 4 along y whose padded bounds are exactly 4 m long
+  // (the root's children are 4 m): its ends are moved an ulp at a time until
+  // the computed extent is 4.
+  Primitive wide;
+  bool found = false;
+  double y0 = 0.5;
+  for (int i = 0; i < 64 && !found; ++i, y0 = std::nextafter(y0, 1.0)) {
+    double y1 = 4.5 - 1e-13;
+    for (int j = 0; j < 400 && !found; ++j, y1 = std::nextafter(y1, 5.0)) {
+      wide = Primitive::Capsule(Vec3(4, y0, 1), Vec3(4, y1, 1), 0.0).value();
+      const Aabb box = BoundsOf(wide);
+      found = (box.hi - box.lo).maxCoeff() == 4.0;
+    }
+  }
+  REQUIRE(found);
+  const Primitive small = Sph(4, 1, 3, 0.3);  // meets children 0 and 1, as the segment does; 2 m from it
+  for (const bool wide_first : {true, false}) {
+    INFO("wide first " << wide_first);
+    IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.optimizations.split_must_pay = false;
+    auto ix = Index::Create(c).value();
+    for (const Primitive& p : wide_first ? std::vector{wide, small} : std::vector{small, wide})
+      REQUIRE(ix.Add(p, Mobility::kStatic).ok());
+    CHECK(ix.Stats().nodes > 1);
+    CHECK(ix.Validate());
+  }
 }
