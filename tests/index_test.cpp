@@ -690,6 +690,13 @@ TEST_CASE("a primitive moving into each of the 26 neighbours is found there", "[
 }
 
 TEST_CASE("visit marks survive the counter's wrap", "[index][octree]") {
+  // From 4 below the largest count (it wraps in the second step), and from
+  // the largest count itself (the first update wraps). (Found by the full
+  // mutation run of octree.cpp: the wrap's == made != survived, resetting
+  // every mark in every update, so that only a start at the largest count
+  // itself wraps the counter to 0 unreset.)
+  for (const std::uint64_t start : {std::numeric_limits<std::uint64_t>::max() - 4, std::numeric_limits<std::uint64_t>::max()}) {
+  INFO("start " << start);
   IndexConfig c = SmallConfig(Strategy::kOctree, 2);
   c.origin_m = Vec3::Constant(-4);
   auto ix = Index::Create(c).value();
@@ -705,8 +712,8 @@ TEST_CASE("visit marks survive the counter's wrap", "[index][octree]") {
     (void)ix.Add(p, mob).value();
     (void)naive.Add(p, mob).value();
   }
-  ix.SetCheckCounterForTest(std::numeric_limits<std::uint64_t>::max() - 4);
-  for (int step = 0; step < 40; ++step) {  // 3 updates a step: wraps at the second step
+  ix.SetCheckCounterForTest(start);
+  for (int step = 0; step < 40; ++step) {  // 3 updates a step
     std::vector<Move> moves;
     for (int i = 0; i < 3; ++i) {
       shapes[i] = testing::Step(rng, shapes[i], 0.45, 2.5);
@@ -718,6 +725,21 @@ TEST_CASE("visit marks survive the counter's wrap", "[index][octree]") {
     REQUIRE(ix.Validate());
     REQUIRE(p1 == p2);
   }
+  }
+  // At the largest count itself, the next update wraps: a mover crossing
+  // into the next octant in that update is found there.
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  auto ix = Index::Create(c).value();
+  (void)ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+  (void)ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).value();  // the root splits
+  const PrimId m = ix.Add(Sph(3.7, 1, 1, 0.1), Mobility::kMoving).value();
+  ix.SetCheckCounterForTest(std::numeric_limits<std::uint64_t>::max());
+  const Move across{m, Sph(4.15, 1, 1, 0.1)};  // 0.45 m, into octant 1
+  (void)ix.Step({&across, 1});
+  bool in_octant_1 = false;
+  for (const Cell& cell : ix.LocationsOf(m)) in_octant_1 = in_octant_1 || cell.lo.x() == 4.0;
+  CHECK(in_octant_1);
+  CHECK(ix.Validate());
 }
 
 TEST_CASE("extension rule: moving primitives carry the full buffer, static ones none", "[index]") {
@@ -2519,5 +2541,64 @@ TEST_CASE("split rule (c): overlapping bounds of apart shapes separate, and a me
       REQUIRE(ix.Add(p, Mobility::kStatic).ok());
     CHECK(ix.Stats().nodes > 1);
     CHECK(ix.Validate());
+  }
+}
+
+// A split needs, beyond the entries its members free, exactly as many as
+// they take in the children: with the membership budget used up (two
+// memberships of two) a split that puts each member in one child needs two
+// and frees two, so it is made, with no refusal. Found by the full mutation
+// run of octree.cpp: the count of entries needed starting at 1 survived.
+TEST_CASE("X7: a split that needs exactly the entries its members free is made", "[index][octree][budget]") {
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.entry_budget = 2;
+  c.optimizations.split_must_pay = false;
+  auto ix = Index::Create(c).value();
+  REQUIRE(ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).ok());
+  REQUIRE(ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).ok());  // the budget's last entry; the root splits
+  CHECK(ix.Leaves().size() == 8);
+  CHECK(ix.Totals().budget_refusals == 0);
+  CHECK_FALSE(ix.BudgetReached());
+  CHECK(ix.Validate());
+}
+
+// Refine tests each member against the eight children once (a counted cost):
+// the Add that makes the root hold two over N = 1 costs one test of the
+// root and 2 x 8 of its children, and each child then holds one. Found by
+// the full mutation run of octree.cpp: the children's loop running to 8
+// (one more test of child 0 per member) survived.
+TEST_CASE("Refine: each member is tested against each of the eight children once", "[index][octree]") {
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.optimizations.split_must_pay = false;
+  auto ix = Index::Create(c).value();
+  REQUIRE(ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).ok());
+  const std::uint64_t before = ix.Totals().prim_node_tests;
+  REQUIRE(ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).ok());
+  CHECK(ix.Leaves().size() == 8);
+  CHECK(ix.Totals().prim_node_tests - before == 1 + 2 * 8);
+}
+
+// A mover that leaves the root entirely is held by no leaf (an
+// outside-workspace event); when it comes back its next update, finding no
+// location, inserts it afresh. Every strategy that keeps a tree or a grid.
+// Found by the full mutation run of octree.cpp: that insert could be
+// dropped unseen in the octree (as in the grid).
+TEST_CASE("a mover that leaves the workspace and comes back is held again", "[index][octree][grid]") {
+  for (const Strategy st : {Strategy::kOctree, Strategy::kGrid}) {
+    INFO(ToString(st));
+    auto ix = Index::Create(SmallConfig(st, 1)).value();
+    (void)ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+    (void)ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).value();
+    const PrimId m = ix.Add(Sph(7.8, 4, 4, 0.1), Mobility::kMoving).value();
+    const Move out{m, Sph(8.25, 4, 4, 0.1)};  // 0.45 m: wholly past x = 8
+    const StepReport r = ix.Step({&out, 1});
+    CHECK(std::any_of(r.events.begin(), r.events.end(), [](const IndexEvent& e) { return e.kind == EventKind::kOutsideWorkspace; }));
+    CHECK(ix.LocationsOf(m).empty());
+    const Move back{m, Sph(7.8, 4, 4, 0.1)};
+    (void)ix.Step({&back, 1});
+    CHECK_FALSE(ix.LocationsOf(m).empty());
+    std::string why;
+    CHECK(ix.Validate(&why));
+    INFO(why);
   }
 }
