@@ -2602,3 +2602,28 @@ TEST_CASE("a mover that leaves the workspace and comes back is held again", "[in
     INFO(why);
   }
 }
+
+// The inside-node check (the paper's): a move whose bounds stay strictly
+// inside the leaf (or the tiled span of leaves) that holds the mover needs
+// no neighbour search, so a step counts no neighbours; with the check off
+// it counts them. Also across two leaves that tile a box. Found by the full
+// mutation run of octree.cpp: the leaves' sizes taken as 0 (so that no span
+// was ever found tiled) survived, as no test counted the neighbours.
+TEST_CASE("inside-node check: a move strictly inside its leaves searches no neighbour", "[index][octree]") {
+  for (const bool check : {true, false}) {
+    INFO("inside_node_check " << check);
+    IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.optimizations.inside_node_check = check;
+    auto ix = Index::Create(c).value();
+    (void)ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+    (void)ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).value();  // the root splits into octants of 4 m
+    const PrimId m = ix.Add(Sph(6, 2, 2, 0.5), Mobility::kMoving).value();  // inside octant 1
+    const PrimId t = ix.Add(Sph(4, 6, 2, 0.5), Mobility::kMoving).value();  // across octants 2 and 3
+    REQUIRE(ix.LocationsOf(m).size() == 1);
+    REQUIRE(ix.LocationsOf(t).size() == 2);
+    const Move moves[] = {{m, Sph(6.2, 2.1, 1.9, 0.5)}, {t, Sph(4.1, 6.1, 2.1, 0.5)}};
+    const StepReport r = ix.Step(moves);
+    CHECK((r.counters.neighbours == 0) == check);
+    CHECK(ix.Validate());
+  }
+}

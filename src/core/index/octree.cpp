@@ -402,14 +402,14 @@ void Octree::Update(std::int32_t id) {
   // the paper's inside-node check. The volumes are counted exactly, in
   // minimum cells (128-bit: up to 2^72 per cell), from the integer positions.
   std::int32_t e = m_.FirstOf(id);
-  std::uint64_t u_lo[3] = {~0ull, ~0ull, ~0ull}, u_hi[3] = {0, 0, 0};
+  std::array<std::uint64_t, 3> u_lo{~0ull, ~0ull, ~0ull}, u_hi{0, 0, 0};  // std::array, as Dir
   Uint128 volume = 0;
   for (int i = 0; i < old; ++i, e = m_.At(e).next_p) {
     Node& n = nodes_[m_.At(e).container];
     n.last_check = check_no_;
     const int shift = max_depth_ - n.depth;
     const std::uint64_t size = std::uint64_t{1} << shift;
-    const std::uint64_t at[3] = {std::uint64_t{n.ix} << shift, std::uint64_t{n.iy} << shift, std::uint64_t{n.iz} << shift};
+    const std::array<std::uint64_t, 3> at{std::uint64_t{n.ix} << shift, std::uint64_t{n.iy} << shift, std::uint64_t{n.iz} << shift};
     for (int k = 0; k < 3; ++k) {
       u_lo[k] = std::min(u_lo[k], at[k]);
       u_hi[k] = std::max(u_hi[k], at[k] + size);
