@@ -2627,3 +2627,41 @@ TEST_CASE("inside-node check: a move strictly inside its leaves searches no neig
     CHECK(ix.Validate());
   }
 }
+
+// The planted bug of the bounded exhaustive check's negative control
+// (planted_skip_diagonal_neighbours) skips exactly the 20 edge and corner
+// directions: a mover that reaches, in one update, from strictly inside its
+// leaf into the neighbour at d (and the face and edge neighbours on the
+// way) is found there for every d without the bug, and with it for the 6
+// face directions only. Leaves of 2 m (a static in each, N = 1), the mover
+// in [2, 4]^3, whose 26 neighbours are all leaves. Found by the full
+// mutation run of octree.cpp: every mutant of the planted bug's condition
+// survived, as no unit test set it.
+TEST_CASE("planted bug: skipping the diagonal neighbours misses exactly the 20 edge and corner directions", "[index][octree]") {
+  for (const bool planted : {false, true}) {
+    int missed = 0, missed_faces = 0;
+    for (const auto& d : detail::kDirections.d) {
+      IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+      c.min_edge_m = 2;
+      c.planted_skip_diagonal_neighbours = planted;
+      auto ix = Index::Create(c).value();
+      for (int i = 0; i < 64; ++i) (void)ix.Add(Sph(1 + 2 * (i % 4), 1 + 2 * (i / 4 % 4), 1 + 2 * (i / 16), 0.05), Mobility::kStatic).value();
+      const Vec3 dir(d[0], d[1], d[2]);
+      const PrimId m = ix.Add(Sph(3 + 0.75 * d[0], 3 + 0.75 * d[1], 3 + 0.75 * d[2], 0.1), Mobility::kMoving).value();
+      REQUIRE(ix.LocationsOf(m).size() == 1);
+      const Vec3 to = Vec3::Constant(3) + 0.95 * dir;
+      const Move mv{m, Sph(to.x(), to.y(), to.z(), 0.1)};
+      (void)ix.Step({&mv, 1});
+      const Vec3 nb_lo = Vec3::Constant(2) + 2 * dir;
+      bool found = false;
+      for (const Cell& cell : ix.LocationsOf(m)) found = found || cell.lo == nb_lo;
+      INFO("direction " << d[0] << d[1] << d[2] << ", planted " << planted);
+      CHECK(found == ix.Validate());
+      const int nonzero = (d[0] != 0) + (d[1] != 0) + (d[2] != 0);
+      missed += !found;
+      missed_faces += !found && nonzero == 1;
+    }
+    CHECK(missed == (planted ? 20 : 0));
+    CHECK(missed_faces == 0);
+  }
+}
