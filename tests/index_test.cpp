@@ -2619,9 +2619,13 @@ TEST_CASE("inside-node check: a move strictly inside its leaves searches no neig
     (void)ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).value();  // the root splits into octants of 4 m
     const PrimId m = ix.Add(Sph(6, 2, 2, 0.5), Mobility::kMoving).value();  // inside octant 1
     const PrimId t = ix.Add(Sph(4, 6, 2, 0.5), Mobility::kMoving).value();  // across octants 2 and 3
+    // Across octants 5 and 7: a span that starts at x = 4 and z = 4, not at
+    // the origin (so its extent is a difference that an error would change).
+    const PrimId u = ix.Add(Sph(6, 4, 6, 0.5), Mobility::kMoving).value();
     REQUIRE(ix.LocationsOf(m).size() == 1);
     REQUIRE(ix.LocationsOf(t).size() == 2);
-    const Move moves[] = {{m, Sph(6.2, 2.1, 1.9, 0.5)}, {t, Sph(4.1, 6.1, 2.1, 0.5)}};
+    REQUIRE(ix.LocationsOf(u).size() == 2);
+    const Move moves[] = {{m, Sph(6.2, 2.1, 1.9, 0.5)}, {t, Sph(4.1, 6.1, 2.1, 0.5)}, {u, Sph(6.1, 4.1, 5.9, 0.5)}};
     const StepReport r = ix.Step(moves);
     CHECK((r.counters.neighbours == 0) == check);
     CHECK(ix.Validate());
@@ -2664,4 +2668,39 @@ TEST_CASE("planted bug: skipping the diagonal neighbours misses exactly the 20 e
     CHECK(missed == (planted ? 20 : 0));
     CHECK(missed_faces == 0);
   }
+}
+
+// Clear forgets the budget's state with the tree: after SetSplitThreshold
+// rebuilds an octree whose node budget had refused a split, or whose
+// membership budget had put a mover on the fallback, with a threshold at
+// which everything fits in the root, BudgetReached is false at once (no
+// step needed). Found by the full mutation run of octree.cpp: Clear keeping
+// the saturated flag, or the fallback's list, survived.
+TEST_CASE("X7: SetSplitThreshold's rebuild forgets a refused split and the fallback", "[index][octree][budget]") {
+  {
+    IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.node_budget = 1;  // the root alone: the split is refused
+    auto ix = Index::Create(c).value();
+    REQUIRE(ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).ok());
+    REQUIRE(ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).ok());
+    REQUIRE(ix.BudgetReached());
+    REQUIRE(ix.SetSplitThreshold(8).ok());  // two <= 8: no split is needed
+    CHECK_FALSE(ix.BudgetReached());
+    CHECK(ix.Validate());
+  }
+  IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.entry_budget = 6;
+  c.optimizations.split_must_pay = false;
+  auto ix = Index::Create(c).value();
+  REQUIRE(ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).ok());
+  REQUIRE(ix.Add(Sph(7, 7, 7, 0.1), Mobility::kStatic).ok());  // the root splits
+  const PrimId m = ix.Add(Sph(6.5, 1, 1, 0.1), Mobility::kMoving).value();
+  const Move mv{m, Sph(4, 4, 4, 0.4)};  // onto the root's centre: eight octants, over the budget
+  (void)ix.Step({&mv, 1});
+  REQUIRE(ix.OnFallback(m));
+  REQUIRE(ix.BudgetReached());
+  REQUIRE(ix.SetSplitThreshold(8).ok());  // the root holds all three: three memberships
+  CHECK_FALSE(ix.OnFallback(m));
+  CHECK_FALSE(ix.BudgetReached());
+  CHECK(ix.Validate());
 }
