@@ -768,3 +768,19 @@ TEST_CASE("API defaults: the URDF import's options and results start from their 
   CHECK(lf.link == 0);
   CHECK(lf.X_LU.matrix() == Pose::Identity().matrix());
 }
+
+// A mesh file that is missing, or that assimp cannot read, is a clear error
+// naming the file, never a crash. Found by the quick mutation sample of
+// 6a4b1ae: LoadMesh's `!scene || !scene->mRootNode` made `&&` (which reads
+// through a null scene) survived, as no test had given it an unreadable file.
+TEST_CASE("URDF meshes: a missing or unreadable mesh file is an error naming it", "[urdf]") {
+  const std::string missing = "/nonexistent/octoguard/mesh.stl";
+  const auto m = urdf_detail::LoadMesh(missing);
+  REQUIRE_FALSE(m);
+  CHECK_THAT(m.error().message, Catch::Contains(missing + ": cannot read the mesh"));
+  const std::string garbage = std::string(OCTOGUARD_BINARY_DIR) + "/not-a-mesh.obj";
+  std::ofstream(garbage) << "this is not a mesh\n\x01\x02\x03";
+  const auto g = urdf_detail::LoadMesh(garbage);
+  REQUIRE_FALSE(g);
+  CHECK_THAT(g.error().message, Catch::StartsWith(garbage + ": "));
+}
