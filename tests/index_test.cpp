@@ -47,6 +47,14 @@ std::vector<std::pair<PrimId, PrimId>> Pairs(const StepReport& r) {
   return v;
 }
 
+// How many leaves (octree) or cells (grid) list primitive id, read from the
+// leaves' own lists (not the primitive's location links).
+std::size_t LeafMemberships(const Index& ix, PrimId id) {
+  std::size_t n = 0;
+  for (const auto& [cell, prims] : ix.Leaves()) n += std::count(prims.begin(), prims.end(), id);
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("configuration errors are clear", "[index][errors]") {
@@ -1099,11 +1107,7 @@ TEST_CASE("grid, guard off: a jump into cell 0 leaves it in no cell, Validate sa
   c.speed_guard = false;
   auto ix = Index::Create(c).value();
   const PrimId m = ix.Add(Sph(3.5, 0.5, 0.5, 0.1), Mobility::kMoving).value();
-  const auto members = [&] {
-    std::size_t n = 0;
-    for (const auto& [cell, prims] : ix.Leaves()) n += std::count(prims.begin(), prims.end(), m);
-    return n;
-  };
+  const auto members = [&] { return LeafMemberships(ix, m); };
   REQUIRE(members() == 1);
   REQUIRE(ix.Validate());
   const Move jump{m, Sph(0.5, 0.5, 0.5, 0.1)};  // three cells in one step
@@ -1698,9 +1702,7 @@ TEST_CASE("neighbour finding: a split neighbour is entered through the common fa
       std::string why;
       CHECK(ix.Validate(&why));
       tests.push_back(ix.Totals().prim_node_tests - before);
-      std::uint64_t n = 0;
-      for (const auto& [cell, prims] : ix.Leaves()) n += std::count(prims.begin(), prims.end(), m);
-      members.push_back(n);
+      members.push_back(LeafMemberships(ix, m));
     }
   for (std::size_t i = 1; i < tests.size(); ++i) {
     INFO("variant " << i << ": cell tests " << tests[i] << ", the first " << tests[0]);
@@ -1913,11 +1915,7 @@ TEST_CASE("grid: an update that leaves more than 1024 cells grows its list once,
       return Primitive::Box((lo + hi) / 2, Mat3::Identity(), (hi - lo) / 2).value();
     };
     const PrimId id = ix.Add(slab(10.5), Mobility::kMoving).value();
-    const auto members = [&] {
-      std::size_t n = 0;
-      for (const auto& [cell, prims] : ix.Leaves()) n += std::count(prims.begin(), prims.end(), id);
-      return n;
-    };
+    const auto members = [&] { return LeafMemberships(ix, id); };
     REQUIRE(members() == std::size_t(cells_y * cells_z));
     // 0.9 m along x: every old cell is left, as many new ones met.
     const Move there{id, slab(11.4)};
@@ -2077,9 +2075,7 @@ TEST_CASE("grid: a primitive moved beyond a far face is tested against the last 
   CHECK(has(EventKind::kOutsideWorkspace));
   // x: cell 7 (the bounds' cells 9..10 clamped), y and z: cells 3..4.
   CHECK(r.counters.prim_node_tests == 1 * 2 * 2);
-  std::size_t members = 0;
-  for (const auto& [cell, prims] : ix.Leaves()) members += std::count(prims.begin(), prims.end(), m);
-  CHECK(members == 0);
+  CHECK(LeafMemberships(ix, m) == 0);
 }
 
 // The grid's update is incremental for a move up to its own guard bound, the
