@@ -484,7 +484,7 @@ def case_mutation_schemata():
                 if at >= 0 and at < m["column"] <= at + len(pattern):
                     out.append(m["id"])
             return out
-        for must_not in ("constexpr int kBound = 4", "case 1:", "std::array<int, 3>", "Sum<3>"):
+        for must_not in ("constexpr int kBound = 4", "v[i] = i * 2 + 1", "case 1:", "std::array<int, 3>", "Sum<3>"):
             if held_on(must_not):
                 fail("the schema holds %s, where no run-time switch may stand" % held_on(must_not))
         for must in ("acc.sum += v[i] * kScale +", "1.0 /* a comment inside */", "if (n >= 2 && name != \"skip\")",

@@ -208,6 +208,44 @@ def _in_enum(m, pos):
     return o >= 0 and m[o] == "{" and ENUM.search(m, max(0, o - 200), o) is not None
 
 
+CONSTEXPR_HEAD = re.compile(r"\b(?:constexpr|consteval)\b(?!\s*\()")
+
+
+def _in_constexpr_body(m, pos):
+    """Whether pos lies in the body of a constexpr (or consteval) function,
+    constructor or lambda: it may be evaluated at compile time, where no
+    run-time switch can stand, although its own line does not say so (the
+    body of table.h's Directions constructor; found by a run that took 12
+    build rounds to take its mutants out one at a time). The head of each
+    enclosing brace is read back to the previous `;`, `{` or `}`; an
+    `if constexpr (` is not a constexpr function."""
+    o = pos
+    while True:
+        o, _ = _enclosing(m, o)
+        if o < 0:
+            return False
+        if m[o] == "{":
+            k = o - 1
+            depth = 0
+            while k >= 0:
+                c = m[k]
+                if c == "}" and depth == 0 and re.match(r"\s*[,{]", m[k + 1:k + 200]):
+                    # a member initializer's braces (`: d{} {`): skip them
+                    k = _unmatched(m, range(k - 1, -1, -1), CLOSE, OPEN, -1) - 1
+                    continue
+                if c in ";{}" and depth == 0:
+                    break
+                if c in ")]":
+                    depth += 1
+                elif c in "([":
+                    if depth == 0:
+                        break
+                    depth -= 1
+                k -= 1
+            if CONSTEXPR_HEAD.search(m, k + 1, o):
+                return True
+
+
 def _flat(text):
     return re.sub(r"\s*\n\s*", " ", text)
 
@@ -251,7 +289,8 @@ def schema(text, mutants, plain=frozenset()):
         pos = starts[ln] + col - 1
         if text[pos:pos + len(old)] != old:
             continue
-        if "constexpr" in masked[starts[ln]:starts[ln + 1] if ln + 1 < len(starts) else len(text)] or _in_enum(masked, pos):
+        if "constexpr" in masked[starts[ln]:starts[ln + 1] if ln + 1 < len(starts) else len(text)] or _in_enum(masked, pos) or \
+                _in_constexpr_body(masked, pos):
             continue  # evaluated at compile time: no run-time switch can stand here
         if mu["operator"] == "drop":
             drops.append((pos, pos + len(old), mu))

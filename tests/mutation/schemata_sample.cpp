@@ -19,6 +19,17 @@ namespace {
 constexpr int kBound = 4;  // a constant expression: no switch may stand here
 const double kScale = 0.5;
 
+// A constexpr constructor whose body's lines do not say constexpr (as
+// table.h's Directions): evaluated at compile time, so no switch may stand
+// in it; the member initializer's braces stand before its body.
+struct Odd {
+  std::array<int, 3> v;
+  constexpr Odd() : v{} {
+    for (int i = 0; i < 3; ++i) v[i] = i * 2 + 1;
+  }
+};
+constexpr Odd kOdd{};
+
 struct Acc {
   double sum = 0.0;
   int count = 0;
@@ -105,6 +116,7 @@ int main() {
     if (Positive(x) || x == -1.5) positives += 1;
   }
   std::printf("positives %d\n", positives);
+  std::printf("odd %d %d %d\n", kOdd.v[0], kOdd.v[1], kOdd.v[2]);
   std::printf("clamp %.3f %.3f %.3f\n", Clamp(-2.0, -1.0, 1.0), Clamp(0.25, -1.0, 1.0), Clamp(3.0, -1.0, 1.0));
   for (int k = 0; k < 5; k++) std::printf("classify %d %d\n", k, Classify(k));
   std::printf("%s %s %s\n", Describe(1, "a").c_str(), Describe(2, "b").c_str(), Describe(3, "skip").c_str());
