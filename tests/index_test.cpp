@@ -1274,8 +1274,10 @@ TEST_CASE("Validate names every broken invariant of the octree: its nodes and th
     };
   };
   const std::vector<Case> cases = {
-      {"root not in use", [](Octree& t, detail::Table&) { OctreeTestAccess::Nodes(t)[0].in_use = false; }, "root not in use"},
-      {"root with a parent", [](Octree& t, detail::Table&) { OctreeTestAccess::Nodes(t)[0].parent = 1; }, "root not in use"},
+      {"root not in use", [](Octree& t, detail::Table&) { OctreeTestAccess::Nodes(t)[0].in_use = false; },
+       "the root is not in use or has a parent (in use 0, parent -1)"},
+      {"root with a parent", [](Octree& t, detail::Table&) { OctreeTestAccess::Nodes(t)[0].parent = 1; },
+       "the root is not in use or has a parent (in use 1, parent 1)"},
       {"an internal node holds a primitive",
        [](Octree& t, detail::Table&) { OctreeTestAccess::Links(t).Add(0, 4, nullptr); }, "internal node 0 holds 1 primitives"},
       tile("a child not in use", [](Octree::Node& c) { c.in_use = false; }),
@@ -1342,6 +1344,25 @@ TEST_CASE("Validate names every broken invariant of the octree: its nodes and th
       {"a location link to a split node", location_to([](Octree&) { return 0; }), "location link of 2 names a node 0"},
       {"a location count is wrong", [](Octree& t, detail::Table&) { MA::CountOf(OctreeTestAccess::Links(t), 2) += 1; },
        "location count of 2 is wrong"},
+      // Primitive 0, the first of each per-primitive loop (mutation analysis:
+      // a loop starting at 1 survived with every case on primitive 2).
+      {"primitive 0's location count is wrong",
+       [](Octree& t, detail::Table&) { MA::CountOf(OctreeTestAccess::Links(t), 0) += 1; }, "location count of 0 is wrong"},
+      {"primitive 0 left out of a leaf it meets",
+       [](Octree& t, detail::Table&) {
+         // One of its leaves whose parent also has a split child, so that no
+         // parent becomes mergeable when the leaf forgets it.
+         Membership& m = OctreeTestAccess::Links(t);
+         std::int32_t entry = -1;
+         for (std::int32_t e = m.FirstOf(0); e != -1 && entry < 0; e = m.At(e).next_p) {
+           const Octree::Node& parent = t.node(t.node(m.At(e).container).parent);
+           for (int c = 0; c < 8; ++c)
+             if (t.node(parent.first_child + c).IsSplit()) entry = e;
+         }
+         REQUIRE(entry >= 0);
+         m.Erase(entry);
+       },
+       "primitive 0 meets leaf"},
   };
   for (const Case& c : cases) {
     INFO(c.what);
@@ -1369,6 +1390,96 @@ TEST_CASE("Validate names every broken invariant of the octree: its nodes and th
     CHECK_FALSE(tree.Validate(&earlier));
     CHECK(earlier == "an earlier message");  // the first message is kept
   }
+}
+
+TEST_CASE("Validate's mergeable check: each primitive of the children counted once, and exactly N is mergeable",
+          "[index][validate][negative]") {
+  // Found by mutation analysis (octree.cpp, Validate): the distinct count
+  // starting at 1, counting a primitive once per child it meets, or
+  // comparing with < instead of <=, all survived. Three spheres under a
+  // root split once: one in child 0, one straddling x = 4 between children
+  // 2 and 3, one in child 7; four memberships, three distinct primitives.
+  using detail::Octree;
+  detail::Table table;
+  Counters counters;
+  table.counters = &counters;
+  for (const Primitive& p : {Sph(1, 1, 1, 0.1), Sph(4, 6, 1, 0.1), Sph(5, 5, 5, 0.1)}) {
+    detail::PrimRecord r;
+    r.shape = p;
+    r.box = BoundsOf(p);
+    r.active = true;
+    table.prims.push_back(r);
+  }
+  Octree tree;
+  tree.Init(&table, Vec3(0, 0, 0), 8, 5, 1, 512, 4096, 64);
+  tree.EnsurePrims(3);
+  for (int i = 0; i < 3; ++i) tree.Insert(i);
+  std::string why;
+  REQUIRE(tree.Validate(&why));
+  REQUIRE(tree.node(0).IsSplit());
+  int memberships = 0;
+  for (int c = 0; c < 8; ++c) {
+    REQUIRE_FALSE(tree.node(tree.node(0).first_child + c).IsSplit());
+    memberships += tree.links().CountIn(tree.node(0).first_child + c);
+  }
+  REQUIRE(memberships == 4);
+  tree.SetSplitThreshold(2);  // 3 > 2: the split is due
+  CHECK(tree.Validate(&why));
+  CHECK(why.empty());
+  tree.SetSplitThreshold(3);  // 3 <= 3: the children should have merged
+  CHECK_FALSE(tree.Validate(&why));
+  CHECK(why == "node 0 is mergeable: its children hold 3");
+}
+
+TEST_CASE("Stats counts the tree: nodes, leaves, depth, empty leaves and both means, by hand and against Leaves()",
+          "[index][octree]") {
+  // Found by mutation analysis: no test read TreeStats beyond `nodes`, so
+  // every other field's arithmetic survived.
+  auto ix = Index::Create(SmallConfig(Strategy::kOctree, 1)).value();
+  const auto check = [&](int nodes, int leaves, int depth, int empty, double per_leaf, double per_prim) {
+    const TreeStats s = ix.Stats();
+    CHECK(s.nodes == nodes);
+    CHECK(s.leaves == leaves);
+    CHECK(s.depth == depth);
+    CHECK(s.empty_leaves == empty);
+    CHECK(s.mean_prims_per_nonempty_leaf == per_leaf);
+    CHECK(s.mean_leaves_per_prim == per_prim);
+  };
+  check(1, 1, 0, 1, 0.0, 0.0);  // the empty root
+  const PrimId a = ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
+  check(1, 1, 0, 0, 1.0, 1.0);
+  REQUIRE(ix.Add(Sph(5, 5, 5, 0.1), Mobility::kStatic).ok());
+  check(9, 8, 1, 6, 1.0, 1.0);  // N = 1: the root splits; children 0 and 7 hold one each
+  REQUIRE(ix.Add(Sph(4, 6, 1, 0.1), Mobility::kStatic).ok());
+  check(9, 8, 1, 4, 1.0, 4.0 / 3);  // straddles x = 4: children 2 and 3
+  REQUIRE(ix.Remove(a).ok());
+  // The root merges back: for the two static primitives left the split
+  // does not pay (the split rule's (d): cost 2 + 1 = 3 as one leaf, 1 + 1 +
+  // 1 in three children). The removed primitive is not counted: 2
+  // memberships of the 2 active primitives, of 3 in the table.
+  check(1, 1, 0, 0, 2.0, 1.0);
+  REQUIRE(ix.Validate());
+
+  // A deeper tree, against its own leaves.
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 30; ++i)
+    REQUIRE(ix.Add(Sph(testing::D(rng, 0.7, 7.3), testing::D(rng, 0.7, 7.3), testing::D(rng, 0.7, 7.3),
+                       testing::D(rng, 0.05, 0.6)),
+                   Mobility::kMoving)
+                .ok());
+  const auto leaves = ix.Leaves();
+  int empty = 0, nonempty = 0, depth = 0;
+  long members = 0;
+  for (const auto& [cell, prims] : leaves) {
+    if (prims.empty()) ++empty;
+    else ++nonempty;
+    members += static_cast<long>(prims.size());
+    depth = std::max(depth, static_cast<int>(std::lround(std::log2(8.0 / cell.edge))));
+  }
+  const int n = static_cast<int>(leaves.size());
+  REQUIRE(depth >= 2);
+  REQUIRE((n - 1) % 7 == 0);  // each split turns one leaf into eight
+  check(n + (n - 1) / 7, n, depth, empty, double(members) / nonempty, double(members) / 32);
 }
 
 TEST_CASE("a move of exactly the guard bound is an incremental update: one beyond it is reported and re-inserted",
@@ -1407,6 +1518,19 @@ TEST_CASE("region octree leaf count", "[index][region]") {
   const Primitive s = Sph(0.5, 0.5, 0.5, 0.1);
   CHECK(RegionOctreeLeafCount({&s, 1}, Vec3::Zero(), 2, 1) == 8);  // one mixed child at the resolution
   CHECK(RegionOctreeLeafCount({&s, 1}, Vec3::Zero(), 2, 0.5) == 15);
+  // Found by mutation analysis: no case had a cell whose corners were all
+  // inside but one, so a fullness test that skipped a corner, or read one
+  // corner's y wrongly, survived. A ball of radius 1.5 about the root's
+  // centre (1, 1, 1): each child [0, 1]^3 + offset has its far corner at
+  // sqrt(3) > 1.5 from the centre and its other seven within sqrt(2) < 1.5;
+  // so no child is full, each splits into eight at the resolution: 64.
+  const Primitive ball = Sph(1, 1, 1, 1.5);
+  CHECK(RegionOctreeLeafCount({&ball, 1}, Vec3::Zero(), 2, 0.5) == 64);
+  // A ball about (1.5, 1.5, 1.5) of radius 1 holds the child [1, 2]^3
+  // (its corners at sqrt(0.75)) and no other (each has a corner at least
+  // sqrt(2.75) away), and meets them all: 1 + 7 * 8.
+  const Primitive off = Sph(1.5, 1.5, 1.5, 1.0);
+  CHECK(RegionOctreeLeafCount({&off, 1}, Vec3::Zero(), 2, 0.5) == 57);
 }
 
 // Assumption A-GRID of proofs/grid_gap_lemma.smt2, theorem_case_split.smt2,

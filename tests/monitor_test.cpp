@@ -105,6 +105,56 @@ TEST_CASE("K1: forward kinematics matches hand-computed poses", "[monitor][kinem
   }
 }
 
+TEST_CASE("K1: every axis sign and a corrupted pose buffer: Forward against a plain composition of 4x4 transforms",
+          "[monitor][kinematics]") {
+  // Found by mutation analysis (robot.cpp): a joint about -x was turned as
+  // if about +x when the +x test was inverted, the shortcut about a
+  // coordinate axis could be skipped unseen, and the pose's last row was
+  // never checked. A chain of seven revolute joints, each with its own
+  // origin rotation, about +x, +y, +z, -x, -y, -z and a skew axis.
+  RobotSpec arm;
+  arm.X_WB = PoseFromXyzRpy(Vec3(0.1, -0.2, 0.3), Vec3(0.3, -0.2, 0.7));
+  const std::vector<Vec3> axes = {Vec3::UnitX(),  Vec3::UnitY(),  Vec3::UnitZ(),
+                                  -Vec3::UnitX(), -Vec3::UnitY(), -Vec3::UnitZ(),
+                                  Vec3(1, 2, 2) / 3.0};
+  arm.links.resize(axes.size() + 1);
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    JointSpec j;
+    j.X_PJ = PoseFromXyzRpy(Vec3(0.2, 0.05 * double(i), 0.1), Vec3(0.1 * double(i), 0.4, -0.3));
+    j.axis_J = axes[i];
+    arm.joints.push_back(j);
+  }
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  int shortcut_exact = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<double> q(axes.size());
+    for (double& x : q) x = angle(rng);
+    // Poses whose every entry, the last row too, is garbage: Forward writes them whole.
+    std::vector<Pose> X(arm.links.size());
+    for (Pose& P : X) P.matrix().setConstant(std::numeric_limits<double>::quiet_NaN());
+    Forward(arm, q, X);
+    Eigen::Matrix4d ref = arm.X_WB.matrix();
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      INFO("trial " << trial << ", joint " << i << ", q " << q[i]);
+      Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+      M.topLeftCorner<3, 3>() = Eigen::AngleAxisd(q[i], axes[i]).toRotationMatrix();
+      ref = ref * arm.joints[i].X_PJ.matrix() * M;
+      CHECK((X[i + 1].matrix() - ref).cwiseAbs().maxCoeff() < 1e-12);
+      CHECK(X[i + 1].matrix().row(3) == Eigen::RowVector4d(0, 0, 0, 1));
+      // About a coordinate axis the column along it is the parent's, bit
+      // for bit (the shortcut only mixes the other two columns).
+      const Mat3 R_WJ = X[i].linear() * arm.joints[i].X_PJ.linear();
+      for (int k = 0; k < 3; ++k)
+        if (axes[i] == Vec3::Unit(k)) {
+          CHECK(X[i + 1].linear().col(k) == R_WJ.col(k));
+          ++shortcut_exact;
+        }
+    }
+  }
+  CHECK(shortcut_exact == 150);
+}
+
 TEST_CASE("K2: the derived speed bound holds under finite differences", "[monitor][kinematics]") {
   auto scene = LoadScene(kPaper + "scene.json");
   REQUIRE(scene.ok());

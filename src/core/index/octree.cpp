@@ -23,7 +23,7 @@ bool OnCommonBoundary(int c, const Dir& d) {
   return true;
 }
 
-void Note(std::string* why, const char* fmt, long a, long b = 0) {
+void Note(std::string* why, const char* fmt, long a, long b) {
   if (why && why->empty()) {
     char buf[200];
     std::snprintf(buf, sizeof buf, fmt, a, b);
@@ -459,12 +459,14 @@ void Octree::Update(std::int32_t id) {
 }
 
 bool Octree::Validate(std::string* why) const {
-  const auto fail = [&](const char* fmt, long a, long b = 0) {
+  const auto fail = [&](const char* fmt, long a, long b) {
     Note(why, fmt, a, b);
     return false;
   };
   const int np = static_cast<int>(t_->prims.size());
-  if (!nodes_[0].in_use || nodes_[0].parent != kNull) return fail("root not in use%ld%ld", 0);
+  if (!nodes_[0].in_use || nodes_[0].parent != kNull)
+    return fail("the root is not in use or has a parent (in use %ld, parent %ld)", nodes_[0].in_use ? 1 : 0,
+                nodes_[0].parent);
   std::vector<std::uint64_t> seen(np, 0);
   std::uint64_t stamp = 0;
   for (int i = 0; i < static_cast<int>(nodes_.size()); ++i) {
