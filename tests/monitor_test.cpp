@@ -155,6 +155,22 @@ TEST_CASE("K1: every axis sign and a corrupted pose buffer: Forward against a pl
   CHECK(shortcut_exact == 150);
 }
 
+TEST_CASE("Transformed: a box comes out with b at its centre, whatever b it went in with", "[monitor][kinematics]") {
+  // Found by mutation analysis (robot.cpp): dropping `p.b = p.a` for boxes
+  // survived, as every box built by Primitive::Box has b == a. A box is
+  // read by its centre a alone, but b takes part in CoreDistance's
+  // canonical order, so a box record handed in with another b (built by
+  // hand, read from a corrupted table) must come out well formed.
+  Primitive box_L = Primitive::Box(Vec3(0.1, 0.2, 0.3), Mat3::Identity(), Vec3(0.2, 0.1, 0.05)).value();
+  box_L.b = Vec3(9, -9, 9);
+  const Pose X_WL = PoseFromXyzRpy(Vec3(1, 2, 3), Vec3(0.3, 0.2, 0.1));
+  const Primitive box_W = Transformed(box_L, X_WL);
+  CHECK(box_W.b == box_W.a);
+  CHECK((box_W.a - X_WL * box_L.a).norm() < 1e-15);
+  CHECK((box_W.R - X_WL.linear()).norm() < 1e-15);
+  CHECK(box_W.half == box_L.half);
+}
+
 TEST_CASE("K2: the derived speed bound holds under finite differences", "[monitor][kinematics]") {
   auto scene = LoadScene(kPaper + "scene.json");
   REQUIRE(scene.ok());
