@@ -2147,6 +2147,32 @@ TEST_CASE("Index::Check: the origin is at most 9e15 minimum edges from 0", "[ind
 // first primitive fits, the second is refused. A node budget of 1 holds the
 // root alone: no split. Found by the full mutation run of index.cpp: a
 // budget was taken as set only when above 1 (> 0 made > 1), unseen.
+TEST_CASE("Membership::Available: unlimited at budget 0, and exactly what is left at budgets 1 and 2", "[index][budget]") {
+  // Found by mutation analysis (membership.h): a budget of 1 read as
+  // unlimited (`budget_ <= 1`) survived, as no test asked the pool itself.
+  detail::Membership m;
+  m.EnsureContainers(2);
+  m.EnsurePrims(3);
+  CHECK(m.Available() == std::numeric_limits<std::int32_t>::max());  // no budget set: 0
+  m.SetBudget(-5);
+  CHECK(m.Available() == std::numeric_limits<std::int32_t>::max());  // below 0: unlimited too
+  for (const int budget : {1, 2}) {
+    INFO("budget " << budget);
+    detail::Membership p;
+    p.EnsureContainers(2);
+    p.EnsurePrims(3);
+    p.SetBudget(budget);
+    CHECK(p.Available() == budget);
+    const std::int32_t e = p.Add(0, 0, nullptr);
+    REQUIRE(e != detail::kNull);
+    CHECK(p.Available() == budget - 1);
+    if (budget == 1) CHECK(p.Add(1, 1, nullptr) == detail::kNull);  // refused, nothing changed
+    CHECK(p.Available() == budget - 1);
+    p.Erase(e);  // a freed entry is available again
+    CHECK(p.Available() == budget);
+  }
+}
+
 TEST_CASE("X7: a budget of one membership or one node is kept, set or by default", "[index][budget]") {
   for (const Strategy st : {Strategy::kOctree, Strategy::kGrid})
     for (const bool by_default : {false, true}) {
