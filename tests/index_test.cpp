@@ -2147,7 +2147,7 @@ TEST_CASE("Index::Check: the origin is at most 9e15 minimum edges from 0", "[ind
 // first primitive fits, the second is refused. A node budget of 1 holds the
 // root alone: no split. Found by the full mutation run of index.cpp: a
 // budget was taken as set only when above 1 (> 0 made > 1), unseen.
-TEST_CASE("Membership::Available: unlimited at budget 0, and exactly what is left at budgets 1 and 2", "[index][budget]") {
+TEST_CASE("Membership::Available: unlimited at budget 0, exactly what is left at budgets 1 and 2, a freed entry reset", "[index][budget]") {
   // Found by mutation analysis (membership.h): a budget of 1 read as
   // unlimited (`budget_ <= 1`) survived, as no test asked the pool itself.
   detail::Membership m;
@@ -2170,6 +2170,16 @@ TEST_CASE("Membership::Available: unlimited at budget 0, and exactly what is lef
     CHECK(p.Available() == budget - 1);
     p.Erase(e);  // a freed entry is available again
     CHECK(p.Available() == budget);
+    // and names no primitive and no container any more (mutation analysis:
+    // dropping the reset survived), so a stale index cannot pass for a live
+    // membership; the lists it was on are empty.
+    CHECK(p.At(e).prim == detail::kNull);
+    CHECK(p.At(e).container == detail::kNull);
+    CHECK(p.FirstIn(0) == detail::kNull);
+    CHECK(p.FirstOf(0) == detail::kNull);
+    CHECK(p.Add(1, 2, nullptr) == e);  // and it is the one reused
+    CHECK(p.At(e).prim == 2);
+    CHECK(p.At(e).container == 1);
   }
 }
 

@@ -75,18 +75,6 @@ class Membership {
   std::int32_t CountOf(std::int32_t prim) const { return p_[prim].count; }
   const Entry& At(std::int32_t e) const { return e_[e]; }
 
-  /// Finds the entry of prim in container (walks the shorter list).
-  std::int32_t Find(std::int32_t container, std::int32_t prim) const {
-    if (c_[container].count <= p_[prim].count) {
-      for (std::int32_t e = c_[container].head; e != kNull; e = e_[e].next_c)
-        if (e_[e].prim == prim) return e;
-    } else {
-      for (std::int32_t e = p_[prim].head; e != kNull; e = e_[e].next_p)
-        if (e_[e].container == container) return e;
-    }
-    return kNull;
-  }
-
   void ClearAll() {
     for (auto& h : c_) h = Head{};
     for (auto& h : p_) h = Head{};
