@@ -531,6 +531,20 @@ TEST_CASE("witness ties: the first closest candidate is kept, in both argument o
       CHECK(on_b == Vec3(2, 1, 1));
     }
   }
+  SECTION("a whole face at the distance: the first edge in the list, vertex 0's, not the one opposite") {
+    // b's +x face covers a's -x face 1 m away: every edge of that face and
+    // every edge along x reach 1 m. The first is edge {0, 1} at its -x end,
+    // vertex 0 = c + R (-h). (Mutation analysis: the vertices as c - R s,
+    // the same eight in the opposite order, went unseen.)
+    const Primitive a = B(Vec3(0, 0, 0), kUnit), b = B(Vec3(-3, 0, 0), Vec3(1, 5, 5));
+    for (const bool swapped : {false, true}) {
+      const DistanceResult r = swapped ? CoreDistance(b, a) : CoreDistance(a, b);
+      const Vec3 on_a = swapped ? r.p_WB : r.p_WA, on_b = swapped ? r.p_WA : r.p_WB;
+      CHECK(r.distance == 1.0);
+      CHECK(on_a == Vec3(-1, -1, -1));
+      CHECK(on_b == Vec3(-2, -1, -1));
+    }
+  }
 }
 
 namespace {
@@ -770,5 +784,78 @@ TEST_CASE("AabbInsideCell: bounds on the low and high faces are inside", "[geome
     CHECK(AabbInsideCell(on_high, cell));
     CHECK_FALSE(AabbInsideCell(below, cell));
     CHECK_FALSE(AabbInsideCell(above, cell));
+  }
+}
+
+namespace {
+// G1 bit for bit: the answer for (b, a) is the answer for (a, b) with the
+// witnesses swapped.
+void CheckExactlySymmetric(const Primitive& a, const Primitive& b) {
+  const DistanceResult ab = CoreDistance(a, b), ba = CoreDistance(b, a);
+  CHECK(ab.distance == ba.distance);
+  CHECK(ab.lower == ba.lower);
+  CHECK(ab.upper == ba.upper);
+  CHECK(ab.p_WA == ba.p_WB);
+  CHECK(ab.p_WB == ba.p_WA);
+}
+}  // namespace
+
+// CoreDistance orders its arguments by a key (a, the half-extents, R, the
+// radius) so that one arithmetic runs for both orders. Two primitives that
+// differ in one entry of the key only are where a key missing that entry
+// would leave them unordered and the two orders would run different
+// arithmetic: each pair below is one of those, and each is shown (by the
+// mutation run of distance.cpp: every entry of the key could be dropped
+// unseen, as random pairs never tie) to answer differently in the two
+// orders without its entry.
+TEST_CASE("G1 when two primitives differ in one key entry only: exactly symmetric", "[geometry][distance]") {
+  const Mat3 R = Rz(0.3) * Rx(0.2) * Ry(-0.7);
+  const Vec3 o(0.25, -0.5, 0.125);
+  SECTION("a: collinear segments with one end b, starts 1 m apart along each axis") {
+    // (a, b) answers a's start, which lies on b; (b, a) answers the shared end.
+    for (int j = 0; j < 3; ++j) {
+      const Vec3 e = Vec3::Unit(j);
+      const Primitive a = C(o + 1.0 * e, o + 3.0 * e), b = C(o, o + 3.0 * e);
+      CheckExactlySymmetric(a, b);
+    }
+  }
+  SECTION("half: boxes with one centre and rotation, one half-extent longer") {
+    for (int j = 0; j < 3; ++j) {
+      Vec3 h(0.3, 0.2, 0.1), h2 = h;
+      h2[j] += 0.15;
+      CheckExactlySymmetric(B(o, h, R), B(o, h2, R));
+    }
+  }
+  SECTION("R: boxes with one centre and half-extents, one rotation entry 1e-12 off") {
+    for (int i = 0; i < 9; ++i) {
+      const Primitive a = B(o, Vec3(0.3, 0.2, 0.1), R);
+      Primitive b = a;
+      b.R.data()[i] += 1e-12;
+      REQUIRE(b.IsWellFormed());  // within the factory's 1e-9 of a rotation
+      CheckExactlySymmetric(a, b);
+    }
+  }
+  SECTION("radius: one core, two radii") {
+    // Both orders run one search; its witness must come back swapped. That
+    // shows only where the witness of a core against itself is two points
+    // (every candidate rounds outside the box by an ulp, d2 > 0): about 4 %
+    // of rotations; the loop finds them on any build.
+    int apart = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const Mat3 Rk = Rz(0.0031 * k) * Rx(0.0017 * k) * Ry(-0.0023 * k);
+      const Primitive a = B(o, Vec3(0.3, 0.2, 0.1), Rk, 0.1), b = B(o, Vec3(0.3, 0.2, 0.1), Rk, 0.2);
+      const DistanceResult self = CoreDistance(a, a);
+      if (self.p_WA == self.p_WB && k % 100 != 0) continue;
+      apart += self.p_WA == self.p_WB ? 0 : 1;
+      CheckExactlySymmetric(a, b);
+    }
+    CHECK(apart > 0);
+    CheckExactlySymmetric(C(o, o + Vec3(1, 2, 3), 0.1), C(o, o + Vec3(1, 2, 3), 0.2));
+  }
+  SECTION("b and the kind are not in the key: pairs that tie without them are symmetric anyway") {
+    const Vec3 e(0.6, -0.8, 0.0);
+    CheckExactlySymmetric(C(o, o + e), C(o, o + 2.0 * e));              // one start
+    CheckExactlySymmetric(C(o, o + e), C(o, o + Vec3(0.1, 0.2, 0.3)));  // one start, not collinear
+    CheckExactlySymmetric(S(o.x(), o.y(), o.z()), C(o, o));              // one core, two kinds
   }
 }

@@ -279,18 +279,25 @@ Witness Search(const Primitive& A, const Primitive& B) {
 }  // namespace
 
 DistanceResult CoreDistance(const Primitive& A, const Primitive& B) noexcept {
-  // Canonical order (kind, then lexicographic data) makes the answer exactly
-  // symmetric (G1): the same arithmetic runs for (A, B) and (B, A).
+  // Canonical order makes the answer exactly symmetric (G1): the same
+  // arithmetic runs for (A, B) and (B, A). The key is lexicographic in what
+  // can make the two orders differ: the start a, the box's half-extents and
+  // rotation, and the radius (two equal cores give one witness, which must
+  // be swapped, not returned as it is, when the radii differ). Two things
+  // are left out because the answer is symmetric without them: the kind
+  // (for two kinds Search calls one function with the same arguments in
+  // either order) and the end b (two segments with one start answer that
+  // start at distance 0 in either order; a point's and a box's b is its a).
+  // unit:"G1 when two primitives differ in one key entry only..." builds a
+  // pair for every entry.
   const auto key = [](const Primitive& p) {
-    std::array<double, 20> k{};
-    k[0] = static_cast<double>(p.kind);
+    std::array<double, 16> k{};
+    k[15] = p.radius;
     for (int i = 0; i < 3; ++i) {
-      k[1 + i] = p.a[i];
-      k[4 + i] = p.b[i];
-      k[7 + i] = p.half[i];
+      k[i] = p.a[i];
+      k[3 + i] = p.half[i];
     }
-    for (int i = 0; i < 9; ++i) k[10 + i] = p.R.data()[i];
-    k[19] = p.radius;
+    for (int i = 0; i < 9; ++i) k[6 + i] = p.R.data()[i];
     return k;
   };
   if (key(B) < key(A)) {
