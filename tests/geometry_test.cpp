@@ -859,3 +859,137 @@ TEST_CASE("G1 when two primitives differ in one key entry only: exactly symmetri
     CheckExactlySymmetric(S(o.x(), o.y(), o.z()), C(o, o));              // one core, two kinds
   }
 }
+
+// ProximityOf's two margins, exactly as written in distance.cpp and derived
+// there: the reach (ra + rb + t)(1 + 4u) that the certified lower bound is
+// compared with, and the prefilter's rejection gap (1 - 2u) > t on the
+// conservative bounds. The thresholds are put inside each margin's band,
+// where a margin made tighter, looser or turned would answer otherwise
+// (found by the full mutation run of distance.cpp: random thresholds never
+// fall within 4u of a bound, so each margin could change unseen).
+TEST_CASE("ProximityOf: the reach (ra + rb + t)(1 + 4u) and the prefilter's gap (1 - 2u) > t, exactly", "[geometry][predicate]") {
+  constexpr double u = kUnitRoundoff;
+  std::mt19937_64 rng(20261220);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const auto V = [&]() -> Vec3 { return Vec3(U(rng), U(rng), U(rng)); };
+  const auto make = [&](int kind, const Vec3& at, double r) {
+    if (kind == 0) return S(at.x(), at.y(), at.z(), r);
+    if (kind == 1) return C(at, at + 0.5 * V(), r);
+    return B(at, V().cwiseAbs() * 0.3, Rz(3 * U(rng)) * Rx(3 * U(rng)), r);
+  };
+  int near_in = 0, far_out = 0, cut = 0, passed = 0;
+  for (int i = 0; i < 900; ++i) {
+    const Primitive a = make(i % 3, V(), 0.0), core_b = make((i / 3) % 3, V() * 4.0, 0.0);
+    const DistanceResult d = CoreDistance(a, core_b);
+    if (d.lower <= 0.0) continue;
+    // Radii of a fraction of the gap, so that thresholds stay positive.
+    Primitive ar = a, b = core_b;
+    ar.radius = 0.125 * d.lower * (i % 2);
+    b.radius = 0.25 * d.lower;
+    const double sum = ar.radius + b.radius;
+    // The reach: t inside the band (2u below the lower bound's reach) and
+    // just past it (6u), without the prefilter.
+    for (const double k : {2.0, 6.0}) {
+      const double t = d.lower / (1.0 + k * u) - sum;
+      const Proximity p = ProximityOf(ar, b, t, false);
+      const bool expected = d.lower <= (ar.radius + b.radius + t) * (1.0 + 4.0 * u);
+      CHECK(p.may_be_within == expected);
+      CHECK(p.distance_m == d.distance - ar.radius - b.radius);
+      (k == 2.0 ? near_in : far_out) += (expected == (k == 2.0)) ? 1 : 0;
+    }
+    // The prefilter: t at the bounds' gap (just outside its band) and 3u
+    // below it (inside).
+    const Aabb ba = BoundsOf(ar), bb = BoundsOf(b);
+    const double gap = (ba.lo - bb.hi).cwiseMax(bb.lo - ba.hi).maxCoeff();
+    if (gap <= 0.0) continue;
+    for (const double t : {gap, gap * (1.0 - 3.0 * u)}) {
+      const Proximity p = ProximityOf(ar, b, t, true);
+      if (gap * (1.0 - 2.0 * u) > t) {
+        ++cut;
+        CHECK_FALSE(p.may_be_within);
+        CHECK(p.distance_m == gap);
+      } else {
+        ++passed;
+        CHECK(p.may_be_within == (d.lower <= (ar.radius + b.radius + t) * (1.0 + 4.0 * u)));
+        CHECK(p.distance_m == d.distance - ar.radius - b.radius);
+      }
+    }
+  }
+  // Each threshold fell where it was meant to (the bands are real), in many pairs.
+  INFO(near_in << " inside the reach, " << far_out << " past it, " << cut << " cut, " << passed << " passed");
+  CHECK(near_in > 300);
+  CHECK(far_out > 300);
+  CHECK(cut > 200);
+  CHECK(passed > 200);
+}
+
+// The cell test's prefilter rejects on the conservative bounds alone, as
+// soon as they miss the closed cell on one side of one axis: there the
+// certified test, whose margin is wider than the bounds' padding, may still
+// accept. A sphere 2e-12 m beyond each face of a cell 1 000 m from the
+// origin on every axis is such a case (bounds padded by about 9e-13 m; the certificate's
+// margin is about 3.5e-12 m). Found by the full mutation run: the
+// prefilter's `||` made `&&` (reject only when the bounds miss on both
+// sides) went unseen.
+TEST_CASE("cell test's prefilter: bounds that miss one face reject, where the certified test alone accepts", "[geometry][cell]") {
+  const Cell cell{Vec3(1000, 1000, 1000), 1.0};
+  const Vec3 mid = cell.lo + Vec3::Constant(0.5);
+  const double r = 1.0, delta = 2e-12;
+  for (int j = 0; j < 3; ++j)
+    for (const double side : {-1.0, 1.0}) {
+      Vec3 c = mid;
+      c[j] = side < 0 ? cell.lo[j] - r - delta : cell.lo[j] + cell.edge + r + delta;
+      const Primitive p = S(c.x(), c.y(), c.z(), r);
+      INFO("axis " << j << " side " << side);
+      const Aabb bp = BoundsOf(p);
+      CHECK((side < 0 ? bp.hi[j] < cell.lo[j] : bp.lo[j] > cell.lo[j] + cell.edge));  // the bounds miss that face
+      CHECK_FALSE(MayIntersectCell(p, cell, true));
+      CHECK(MayIntersectCell(p, cell, false));  // the certified test is looser here: the prefilter decided
+    }
+}
+
+// Near 1e6 m the certified test's margin (16u times coordinates of 1e6,
+// about 3.5e-9 m) is wider than the cheap rejects' (1e-9 relative plus
+// 1e-9 m), so there the cheap rejects decide: a primitive beyond them is
+// refused although the certified test alone would accept it. Each case
+// checks that the certified test accepts (so that it is the cheap reject
+// that answers) and that the cell test refuses, or accepts exactly at the
+// reject's bound. Found by the full mutation run: each margin of the point's
+// reject, its `>` and the capsule branch's kind test could change unseen, as
+// near the origin the certified test answers the same.
+TEST_CASE("cell test near 1e6 m: the cheap rejects decide where the certified margin is wider", "[geometry][cell]") {
+  const Cell cell{Vec3(999000, 999000, 999000), 1.0};
+  const double face = cell.lo.x() + cell.edge;  // the +x face, 999001
+  const auto certified = [&cell](const Primitive& p) {
+    return CoreDistance(p, CellAsBox(cell)).lower <= p.radius * (1.0 + 2.0 * kUnitRoundoff);
+  };
+  const double y = cell.lo.y() + 0.5, z = cell.lo.z() + 0.5;
+  SECTION("a sphere 2.5e-9 m beyond its reach: refused by the point's reject") {
+    for (const double r : {1.0, 0.5, 0.25}) {
+      const Primitive p = S(face + r + 2.5e-9, y, z, r);
+      INFO("r " << r);
+      CHECK(certified(p));
+      CHECK_FALSE(MayIntersectCell(p, cell, false));
+    }
+  }
+  SECTION("a sphere exactly at the reject's bound r (1 + 1e-9) + 1e-9: not refused by it") {
+    // A radius whose bound is a multiple of 2^-33, the spacing of doubles
+    // near 1e6, so that the centre can sit exactly that far from the face.
+    double r = 0.0, r_out = 0.0;
+    for (int k = 0; k < (1 << 23) && r == 0.0; ++k) {
+      const double rk = 1.0 + std::ldexp(static_cast<double>(k), -52);  // one ulp apart
+      const double ok = rk * (1.0 + 1e-9) + 1e-9;
+      if (std::ldexp(ok, 33) == std::floor(std::ldexp(ok, 33))) r = rk, r_out = ok;
+    }
+    REQUIRE(r > 0.0);
+    const Primitive p = S(face + r_out, y, z, r);
+    REQUIRE(p.a.x() - face == r_out);  // d2 is r_out^2 exactly
+    CHECK(certified(p));
+    CHECK(MayIntersectCell(p, cell, false));
+  }
+  SECTION("a capsule parallel to the face 2.5e-9 m beyond its reach: refused by the capsule's separating axis") {
+    const Primitive p = C(Vec3(face + 1.0 + 2.5e-9, y - 0.25, z), Vec3(face + 1.0 + 2.5e-9, y + 0.25, z), 1.0);
+    CHECK(certified(p));
+    CHECK_FALSE(MayIntersectCell(p, cell, false));
+  }
+}
