@@ -253,6 +253,22 @@ add_test(NAME layout:target-graph-check-catches-planted-links
 set_tests_properties(layout:target-graph-check-catches-planted-links PROPERTIES LABELS "unit;layout"
   PASS_REGULAR_EXPRESSION "the check found all 3 planted links")
 
+# Catch's console reporter hangs on a name whose first ": " indents its
+# continued lines past the width (docs/conventions.md, "Build traps"): every
+# TEST_CASE and SECTION name is checked, and the check finds the planted ones.
+# Labelled "layout" only: not in the mutation kill suite, as no mutant of the
+# core can change a name.
+if(Python3_EXECUTABLE)
+  add_test(NAME layout:catch-names-do-not-hang-the-reporter
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/catch_names.py
+            ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/properties ${PROJECT_SOURCE_DIR}/fuzz)
+  add_test(NAME layout:catch-names-check-catches-planted-names
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/catch_names.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/layout/planted_names --expect 2)
+  set_tests_properties(layout:catch-names-do-not-hang-the-reporter layout:catch-names-check-catches-planted-names
+    PROPERTIES LABELS "layout")
+endif()
+
 # The bounded exhaustive check of the real octree (proofs/README.md): the quick
 # bound in the default run; the large bound is a campaign
 # (scripts/exhaustive.sh). The negative control plants a bug in the update

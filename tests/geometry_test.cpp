@@ -964,7 +964,7 @@ TEST_CASE("cell test near 1e6 m: the cheap rejects decide where the certified ma
     return CoreDistance(p, CellAsBox(cell)).lower <= p.radius * (1.0 + 2.0 * kUnitRoundoff);
   };
   const double y = cell.lo.y() + 0.5, z = cell.lo.z() + 0.5;
-  SECTION("a sphere 2.5e-9 m beyond its reach: refused by the point's reject") {
+  SECTION("a sphere 2.5e-9 m beyond its reach is refused by the point's reject") {
     for (const double r : {1.0, 0.5, 0.25}) {
       const Primitive p = S(face + r + 2.5e-9, y, z, r);
       INFO("r " << r);
@@ -972,7 +972,7 @@ TEST_CASE("cell test near 1e6 m: the cheap rejects decide where the certified ma
       CHECK_FALSE(MayIntersectCell(p, cell, false));
     }
   }
-  SECTION("a sphere exactly at the reject's bound r (1 + 1e-9) + 1e-9: not refused by it") {
+  SECTION("a sphere exactly at the reject's bound r (1 + 1e-9) + 1e-9 is not refused by it") {
     // A radius whose bound is a multiple of 2^-33, the spacing of doubles
     // near 1e6, so that the centre can sit exactly that far from the face.
     double r = 0.0, r_out = 0.0;
@@ -987,8 +987,37 @@ TEST_CASE("cell test near 1e6 m: the cheap rejects decide where the certified ma
     CHECK(certified(p));
     CHECK(MayIntersectCell(p, cell, false));
   }
-  SECTION("a capsule parallel to the face 2.5e-9 m beyond its reach: refused by the capsule's separating axis") {
-    const Primitive p = C(Vec3(face + 1.0 + 2.5e-9, y - 0.25, z), Vec3(face + 1.0 + 2.5e-9, y + 0.25, z), 1.0);
+  SECTION("a capsule parallel to a face 2.5e-9 m beyond its reach is refused by a separating axis") {
+    // Each face j, each direction m along it, lengths below, at and above
+    // 1 m: the axis that separates is d x e_k with k the third axis, so
+    // each of the three cross axes is the one that decides in some case.
+    const Vec3 mid3 = cell.lo + Vec3::Constant(0.5);
+    int cases = 0;
+    for (int j = 0; j < 3; ++j)
+      for (int m = 0; m < 3; ++m) {
+        if (m == j) continue;
+        for (const double len : {0.5, 1.0, 2.0}) {
+          Vec3 a = mid3, b = mid3;
+          a[j] = b[j] = cell.lo[j] + cell.edge + 1.0 + 2.5e-9;
+          a[m] -= 0.5 * len;
+          b[m] += 0.5 * len;
+          const Primitive p = C(a, b, 1.0);
+          INFO("face " << j << " direction " << m << " length " << len);
+          CHECK(certified(p));
+          CHECK_FALSE(MayIntersectCell(p, cell, false));
+          ++cases;
+        }
+      }
+    CHECK(cases == 18);
+  }
+  SECTION("a capsule beyond the circumscribed ball is refused by it") {
+    // Across the +x+y+z corner 2e-9 m beyond its reach along the diagonal,
+    // short and across the diagonal, so that no separating axis core x axis
+    // and no face reject applies: the ball r + h sqrt(3) + 1e-9 decides.
+    const Vec3 diag = Vec3::Constant(1.0).normalized();
+    const Vec3 corner = cell.lo + Vec3::Constant(cell.edge);
+    const Vec3 q = corner + diag * (1.0 + 2e-9), across = Vec3(1, -1, 0).normalized() * 0.05;
+    const Primitive p = C(q - across, q + across, 1.0);
     CHECK(certified(p));
     CHECK_FALSE(MayIntersectCell(p, cell, false));
   }

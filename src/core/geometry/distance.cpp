@@ -426,8 +426,8 @@ bool MayIntersectCell(const Primitive& p, const Cell& cell, bool bbox_prefilter)
       if (to_cell2(q) <= r2_in) return true;
       //  - a separating axis among core x face normal (the face normals
       //    themselves are the bounding-box test) -> not.
-      const Vec3 n[3] = {{0, dir.z(), -dir.y()}, {-dir.z(), 0, dir.x()}, {dir.y(), -dir.x(), 0}};
-      for (const Vec3& nk : n) {
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 nk = dir.cross(Vec3::Unit(k));  // exactly (0, d_z, -d_y), (-d_z, 0, d_x), (d_y, -d_x, 0)
         const double len = nk.norm();
         if (len == 0) continue;
         const double reach = h * nk.cwiseAbs().sum() + p.radius * len;  // cell and capsule half-widths along nk
