@@ -1391,3 +1391,230 @@ TEST_CASE("the minimum edge is coarsened to fit the node budget, up to the root 
     }
   }
 }
+
+namespace {
+// Every field of one event, exactly (a NaN value compares as NaN).
+void CheckEvent(const MonitorEvent& e, MonitorEventKind kind, int a, int b, int joint, double value, double bound,
+                const std::string& detail, const std::string& unit) {
+  INFO(ToString(e.kind) << " " << e.detail);
+  CHECK(e.kind == kind);
+  CHECK(e.a == a);
+  CHECK(e.b == b);
+  CHECK(e.joint == joint);
+  CHECK(e.distance_m == 0.0);
+  CHECK(e.clearance_m == 0.0);
+  CHECK((std::isnan(value) ? std::isnan(e.value) : e.value == value));
+  CHECK(e.bound == bound);
+  CHECK(std::string(e.detail) == detail);
+  CHECK(std::string(e.unit) == unit);
+}
+// The one event of a report with this detail.
+const MonitorEvent& Only(const CycleReport& r, const std::string& detail) {
+  const MonitorEvent* found = nullptr;
+  int n = 0;
+  for (const MonitorEvent& e : r.events)
+    if (std::string(e.detail) == detail) found = &e, ++n;
+  INFO(detail);
+  REQUIRE(n == 1);
+  return *found;
+}
+bool HasDetail(const CycleReport& r, const std::string& detail) {
+  for (const MonitorEvent& e : r.events)
+    if (std::string(e.detail) == detail) return true;
+  return false;
+}
+}  // namespace
+
+// Each fault and bound event of a step names its fields exactly, and the
+// bounds that raise it are exactly where the code and docs/formats.md put
+// them. Found by the full-profile mutation run of monitor.cpp: each field of
+// these events (a, b, the joint, distance and clearance 0, the value, the
+// bound) and each tolerance (a joint's 1e-9 beyond its limits, the speed
+// check's 1e-6 and 1e-12, the time step's tolerance) could change unseen.
+TEST_CASE("Step's events name exactly their fields, and each bound is where it is documented", "[monitor]") {
+  const Scene s = Parse(kTwoLink);
+  const std::vector<double> q{0.0, 0.0};
+  const double inf = std::numeric_limits<double>::infinity();
+  SECTION("time stamps") {
+    auto m = Monitor::Create(s).value();
+    CheckEvent(Only(m.Step(q, {}, inf), "time stamp is not finite"), MonitorEventKind::kInputFault, -1, -1, -1, inf, 0,
+               "time stamp is not finite", "s");
+    (void)m.Step(q, {}, 0.0);
+    CheckEvent(Only(m.Step(q, {}, 0.05), "time step far from the configured cycle"), MonitorEventKind::kInputFault, -1, -1,
+               -1, 0.05, 0.01, "time step far from the configured cycle", "s");
+  }
+  SECTION("a time step exactly at the tolerance is no fault, and a step of 0 keeps the cycle for the speed check") {
+    // cycle 2^-7 s, tolerance 0.5: |step - cycle| <= 2^-8 s, all exact.
+    Scene d = Parse(Mutated("\"cycle_s\": 0.01", "\"cycle_s\": 0.0078125"));
+    REQUIRE(d.timing.time_tolerance == 0.5);
+    auto m = Monitor::Create(d).value();
+    (void)m.Step(q, {}, 0.0);
+    CHECK_FALSE(HasDetail(m.Step(q, {}, 0.01171875), "time step far from the configured cycle"));  // 1.5 cycles
+    CHECK(HasDetail(m.Step(q, {}, std::nextafter(0.01171875 + 0.01171875, inf)), "time step far from the configured cycle"));
+    // A repeated stamp (step 0) is a fault, but the speed check keeps the
+    // configured cycle: a slow joint motion is no speed event.
+    auto z = Monitor::Create(d).value();
+    (void)z.Step(q, {}, 1.0);
+    const CycleReport r = z.Step(std::vector<double>{1e-4, 0.0}, {}, 1.0);
+    CHECK(HasDetail(r, "time step far from the configured cycle"));
+    CHECK_FALSE(r.Any(MonitorEventKind::kSpeedBound));
+  }
+  SECTION("a time step of two cycles allows twice the motion") {
+    // l1's capsule tip is 1 m from j1: 1.5 rad/s x 0.02 s moves it 0.03 m,
+    // beyond one cycle's bound of j1's 1 rad/s but within two cycles'.
+    auto m = Monitor::Create(s).value();
+    (void)m.Step(q, {}, 0.0);
+    const CycleReport r = m.Step(std::vector<double>{0.03, 0.0}, {}, 0.02);
+    CHECK_FALSE(r.Any(MonitorEventKind::kSpeedBound));
+    auto one = Monitor::Create(s).value();  // the control: the same motion in one cycle
+    (void)one.Step(q, {}, 0.0);
+    CHECK(one.Step(std::vector<double>{0.03, 0.0}, {}, 0.01).Any(MonitorEventKind::kSpeedBound));
+  }
+  SECTION("joint positions") {
+    auto m = Monitor::Create(s).value();
+    CheckEvent(Only(m.Step(std::vector<double>{0.0}), "wrong number of joint positions"), MonitorEventKind::kInputFault, -1,
+               -1, -1, 1, 2, "wrong number of joint positions", "");
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    CheckEvent(Only(m.Step(std::vector<double>{nan, 0.0}), "joint position is not finite"), MonitorEventKind::kInputFault,
+               -1, -1, 0, nan, 0, "joint position is not finite", "rad");
+    CheckEvent(Only(m.Step(std::vector<double>{0.0, 3.5}), "joint beyond its limit"), MonitorEventKind::kInputFault, -1, -1,
+               1, 3.5, 3, "joint beyond its limit", "rad");
+    CheckEvent(Only(m.Step(std::vector<double>{-3.5, 0.0}), "joint beyond its limit"), MonitorEventKind::kInputFault, -1,
+               -1, 0, -3.5, -3, "joint beyond its limit", "rad");
+    // The limits hold to 1e-9 inclusive, on both sides.
+    for (const double side : {-1.0, 1.0}) {
+      const double edge = side * 3.0 + side * 1e-9;  // the code's `upper + 1e-9`, `lower - 1e-9`
+      INFO("side " << side);
+      CHECK_FALSE(HasDetail(m.Step(std::vector<double>{edge, 0.0}), "joint beyond its limit"));
+      CHECK_FALSE(HasDetail(m.Step(std::vector<double>{side * 3.0 + side * 0.5e-9, 0.0}), "joint beyond its limit"));
+      CHECK(HasDetail(m.Step(std::vector<double>{std::nextafter(edge, side * inf), 0.0}), "joint beyond its limit"));
+      CHECK(HasDetail(m.Step(std::vector<double>{side * 3.0 + side * 1.5e-9, 0.0}), "joint beyond its limit"));
+    }
+  }
+  SECTION("object poses") {
+    auto m = Monitor::Create(s).value();
+    (void)m.Step(q);
+    CheckEvent(Only(m.Step(q, std::vector<ObjectPose>{{5, Pose::Identity()}}),
+                    "object pose for an unknown or fixed object, or not finite"),
+               MonitorEventKind::kInputFault, -1, -1, -1, 5, 0, "object pose for an unknown or fixed object, or not finite", "");
+    // A pose that is not a rigid motion makes the crate's box malformed:
+    // the index refuses the move, and the monitor names the primitive.
+    Pose scaled = s.objects[0].X_WO;
+    scaled.linear() *= 2.0;
+    const int crate = IdOf(m, "crate");
+    CheckEvent(Only(m.Step(q, std::vector<ObjectPose>{{0, scaled}}), "malformed primitive"), MonitorEventKind::kInputFault,
+               crate, -1, -1, 0, 0, "malformed primitive", "");
+  }
+  SECTION("the object's own speed bound, at its margins") {
+    // The crate's own bound 0.5 m/s over the cycle 0.01 s: a step of
+    // 0.005 (1 + 1e-6) m + 1e-12 m is allowed, a step beyond it is not.
+    Scene d = s;
+    d.objects[0].max_speed_mps = 0.5;
+    d.objects[0].shape_O = Primitive::Sphere(Vec3::Zero(), 0.1).value();  // a sphere: its displacement is the step, exactly
+    const double allowed = 0.5 * 0.01 * (1 + 1e-6) + 1e-12;  // the code's expression
+    const auto moved_by = [&](double dx) {
+      auto m = Monitor::Create(d).value();
+      std::vector<ObjectPose> poses{{0, d.objects[0].X_WO}};
+      poses[0].X_WO.translation() = Vec3(0, 1.0, 0.5);  // the crate's centre at x = 0: its step is exact
+      (void)m.Step(q, poses, 0.0);
+      poses[0].X_WO.translation().x() += dx;
+      REQUIRE(poses[0].X_WO.translation().x() == dx);
+      const CycleReport r = m.Step(q, poses, 0.01);
+      return HasDetail(r, "moved faster than the speed bound");
+    };
+    CHECK_FALSE(moved_by(allowed));
+    CHECK_FALSE(moved_by(0.005 * (1 + 0.5e-6)));
+    CHECK_FALSE(moved_by(0.005 * (1 + 1e-6) + 0.5e-12));
+    CHECK(moved_by(std::nextafter(allowed, inf)));
+    CHECK(moved_by(0.005 * (1 + 1.5e-6)));
+    CHECK(moved_by(0.005 * (1 + 1e-6) + 1.5e-12));
+    // The event itself.
+    auto m = Monitor::Create(d).value();
+    std::vector<ObjectPose> poses{{0, d.objects[0].X_WO}};
+    (void)m.Step(q, poses, 0.0);
+    poses[0].X_WO.translation() += Vec3(0.008, 0, 0);
+    const MonitorEvent& e = Only(m.Step(q, poses, 0.01), "moved faster than the speed bound");
+    CHECK(e.value == Approx(0.8).epsilon(1e-9));
+    CheckEvent(e, MonitorEventKind::kSpeedBound, IdOf(m, "crate"), -1, -1, e.value, 0.5, "moved faster than the speed bound",
+               "m/s");
+  }
+  SECTION("the index's speed bound: farther than the minimum edge in one step that its own bound allows") {
+    auto m = Monitor::Create(s).value();
+    const double edge = m.Budget().min_edge_m;
+    std::vector<ObjectPose> poses{{0, s.objects[0].X_WO}};
+    (void)m.Step(q, poses, 0.0);
+    poses[0].X_WO.translation() += Vec3(1.5 * edge, 0, 0);
+    const CycleReport r = m.Step(q, poses, 1.0);  // a long step: the speed check allows it
+    CHECK_FALSE(HasDetail(r, "moved faster than the speed bound"));
+    const MonitorEvent& e = Only(r, "moved farther than the minimum node edge in one cycle");
+    CHECK(e.value > e.bound);
+    CHECK(e.bound > 0.0);
+    CheckEvent(e, MonitorEventKind::kSpeedBound, IdOf(m, "crate"), -1, -1, e.value, e.bound,
+               "moved farther than the minimum node edge in one cycle", "m");
+  }
+  SECTION("an imminent collision: the estimated distance plus the buffers, and the buffers") {
+    Scene d = s;
+    d.objects.push_back(Object("near", false, Vec3(1.0, 0.5, 0.5), 0.05));  // on l1's capsule, which lies along +y
+    auto m = Monitor::Create(d).value();
+    const CycleReport r = m.Step(q);
+    const int l1 = 0, near = IdOf(m, "near");
+    REQUIRE(Collides(r, l1, near));
+    for (const MonitorEvent& e : r.events)
+      if (e.kind == MonitorEventKind::kImminentCollision && e.a == std::min(l1, near) && e.b == std::max(l1, near)) {
+        const double ext = m.Budget().buffer_m;  // l1 moves (its whole buffer), the ball is static (none)
+        CHECK(e.joint == -1);
+        CHECK(e.clearance_m == ext);
+        CHECK(e.distance_m == Approx(-0.1).margin(1e-12));  // the cores meet: 0 less both radii, unextended
+        CHECK(e.value == 0.0);
+        CHECK(e.bound == 0.0);
+        CHECK(std::string(e.detail).empty());
+        CHECK(std::string(e.unit) == "m");
+      }
+  }
+}
+
+// Attach and Detach answer true when they act, and refuse unknown names;
+// an attached object is compatible with every primitive of its link, the
+// first one too; MovableObjects lists the first object. (Mutation analysis:
+// the not-found markers initialized to 0, the compatibility loop from 1,
+// their `return true` and MovableObjects' loop from 1 survived.)
+TEST_CASE("Attach, Detach and MovableObjects: names checked, the values returned, the first of each included", "[monitor]") {
+  Scene s = Parse(kTwoLink);
+  auto m = Monitor::Create(s).value();
+  CHECK(m.MovableObjects() == std::vector<std::pair<std::string, int>>{{"crate", 0}});
+  auto no_object = m.Attach("nothing", "arm", "l1");
+  REQUIRE_FALSE(no_object.ok());
+  CHECK(no_object.error().message == "no object named \"nothing\"");
+  auto no_robot = m.Attach("crate", "nobody", "l1");
+  REQUIRE_FALSE(no_robot.ok());
+  CHECK(no_robot.error().message == "no robot named \"nobody\"");
+  auto attached = m.Attach("crate", "arm", "l1");
+  REQUIRE(attached.ok());
+  CHECK(attached.value());
+  auto detached = m.Detach("crate");
+  REQUIRE(detached.ok());
+  CHECK(detached.value());
+  // The crate held on l1's capsule (primitive 0): no collision with it.
+  s.objects[0].X_WO.translation() = Vec3(1.0, 0.5, 0.5);
+  auto held = Monitor::Create(s).value();
+  REQUIRE_THAT(held.PrimitiveName(0), Catch::Contains("l1"));
+  const std::vector<double> q{0.0, 0.0};
+  REQUIRE(Collides(held.Step(q), 0, IdOf(held, "crate")));
+  REQUIRE(held.Attach("crate", "arm", "l1").ok());
+  CHECK_FALSE(Collides(held.Step(q), 0, IdOf(held, "crate")));
+}
+
+// Two primitives of one link are compatible: they may overlap. (Mutation
+// analysis: the compatibility test's first `||` made `&&` survived, as no
+// test gave a link two primitives that meet.)
+TEST_CASE("two overlapping primitives of one link are no collision, one of its child's neither", "[monitor]") {
+  Scene s = Parse(kTwoLink);
+  s.robots[0].links[1].primitives.push_back({"arm/l1/ball", Primitive::Sphere(Vec3(0.5, 0, 0), 0.1).value()});
+  auto m = Monitor::Create(s).value();
+  const int capsule = 0, ball = IdOf(m, "arm/l1/ball");  // l1's capsule is the first primitive
+  REQUIRE_THAT(m.PrimitiveName(capsule), Catch::Contains("l1"));
+  REQUIRE(ball < static_cast<int>(m.PrimitiveNames().size()));
+  const CycleReport r = m.Step(std::vector<double>{0.0, 0.0});
+  REQUIRE(Distance(m.ShapeOf(capsule), m.ShapeOf(ball)) < 0.0);  // they overlap
+  CHECK_FALSE(Collides(r, capsule, ball));
+}
