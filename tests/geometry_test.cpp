@@ -1022,3 +1022,31 @@ TEST_CASE("cell test near 1e6 m: the cheap rejects decide where the certified ma
     CHECK_FALSE(MayIntersectCell(p, cell, false));
   }
 }
+
+// The cell test's last word, the certified test, accepts exactly where the
+// certified lower bound is at most r (1 + 2u). Radii put just inside and just
+// outside that band (the lower bound does not depend on the radius) show
+// its margin; the cheap decisions are out of play, as the sphere's distance
+// is within 1e-9 of r. Found by the full mutation run: the margin made
+// tighter, looser or turned survived.
+TEST_CASE("cell test's certified accept: the lower bound at most r (1 + 2u), exactly", "[geometry][cell]") {
+  constexpr double u = kUnitRoundoff;
+  const Cell cell{Vec3(0.5, -0.25, 0.0), 0.5};
+  std::mt19937_64 rng(20261221);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 c = cell.lo + Vec3::Constant(0.25) + Vec3(U(rng), U(rng), U(rng)) * 2.0;
+    const double lower = CoreDistance(S(c.x(), c.y(), c.z()), CellAsBox(cell)).lower;
+    if (lower <= 0.0) continue;
+    for (const double k : {1.0, 3.0}) {  // r (1 + 2u) just above the bound, and just below it
+      const double r = lower / (1.0 + k * u);
+      const bool expected = lower <= r * (1.0 + 2.0 * u);
+      CHECK(MayIntersectCell(S(c.x(), c.y(), c.z(), r), cell, false) == expected);
+      (expected ? inside : outside) += 1;
+    }
+  }
+  INFO(inside << " accepted at the margin, " << outside << " refused");
+  CHECK(inside > 200);
+  CHECK(outside > 200);
+}
