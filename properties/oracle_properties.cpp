@@ -657,6 +657,12 @@ bool CheckNoShrink(const std::string& description, Testable&& testable) {
   using namespace rc::detail;
   TestParams params = configuration().testParams;
   params.disableShrinking = true;
+  // Up to 2 000 cases: the check stops at the first failure, so a control
+  // that can fail costs little more, while one that rarely fails still
+  // fails. With ctest's 100, "negative P2" found no failure under the
+  // random seed of one mutation run's set-up (its unmutated kill suite
+  // failed), and passed under the next ones.
+  params.maxSuccess = std::max(params.maxSuccess, 2000);
   std::cerr << std::endl << "- " << description << std::endl;
   TestMetadata metadata;
   metadata.id = description;
