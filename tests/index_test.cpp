@@ -2860,3 +2860,28 @@ TEST_CASE("X7: SetSplitThreshold's rebuild forgets a refused split and the fallb
   CHECK_FALSE(ix.BudgetReached());
   CHECK(ix.Validate());
 }
+
+// The index's own prefilter (detail::MeetsQuiet) rejects as soon as the
+// conservative bounds miss the cell on one side of one axis, and says the
+// bounds decided. Near 1e6 m, where the certified test alone would accept a
+// sphere 2e-12 m beyond a face, the answer shows it too. (Mutation analysis:
+// its `||` made `&&`, reject only when the bounds miss on both sides,
+// survived: the cell test after it answers the same near the origin.)
+TEST_CASE("the index's prefilter rejects on one face and says so, where the certified test alone accepts", "[index][cell]") {
+  const Cell cell{Vec3(1000, 1000, 1000), 1.0};
+  for (int j = 0; j < 3; ++j)
+    for (const double side : {-1.0, 1.0}) {
+      Vec3 c = cell.lo + Vec3::Constant(0.5);
+      c[j] = side < 0 ? cell.lo[j] - 1.0 - 2e-12 : cell.lo[j] + cell.edge + 1.0 + 2e-12;
+      detail::PrimRecord r;
+      r.shape = Primitive::Sphere(c, 1.0).value();
+      r.box = BoundsOf(r.shape);
+      INFO("axis " << j << " side " << side);
+      bool rejected = false;
+      CHECK_FALSE(detail::MeetsQuiet(r, cell, true, &rejected));
+      CHECK(rejected);
+      bool unused = false;
+      CHECK(detail::MeetsQuiet(r, cell, false, &unused));  // the certified test alone accepts
+      CHECK_FALSE(unused);
+    }
+}
