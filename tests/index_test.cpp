@@ -2885,3 +2885,21 @@ TEST_CASE("the index's prefilter rejects on one face and says so, where the cert
       CHECK_FALSE(unused);
     }
 }
+
+// The naive strategy has no structure: its Stats are all zero, the means
+// too, with primitives in it. (Mutation analysis: TreeStats' default means
+// made 1.0 survived; only the naive strategy returns them unassigned.)
+TEST_CASE("Stats of the naive strategy: every field zero, with primitives added", "[index]") {
+  IndexConfig cfg;
+  cfg.strategy = Strategy::kNaive;
+  auto ix = Index::Create(cfg).value();
+  REQUIRE(ix.Add(Primitive::Sphere(Vec3(0.5, 0.5, 0.5), 0.1).value(), Mobility::kStatic).ok());
+  REQUIRE(ix.Add(Primitive::Sphere(Vec3(-0.5, 0.5, 0.5), 0.1).value(), Mobility::kMoving).ok());
+  const TreeStats t = ix.Stats();
+  CHECK(t.nodes == 0);
+  CHECK(t.leaves == 0);
+  CHECK(t.depth == 0);
+  CHECK(t.empty_leaves == 0);
+  CHECK(t.mean_prims_per_nonempty_leaf == 0.0);
+  CHECK(t.mean_leaves_per_prim == 0.0);
+}
