@@ -9,6 +9,7 @@ TEST_CASE or SECTION name whose first ": " puts that indent past column 60
 by itself).
 
 usage: catch_names.py DIR... [--expect N]  (N: the number of bad names it must find)"""
+import os
 import re
 import sys
 
@@ -17,7 +18,6 @@ SECTION_INDENT, LIMIT = 2, 60
 
 
 def bad_names(paths):
-    import os
     out = []
     for root in paths:
         for dirpath, _, files in os.walk(root):
