@@ -488,7 +488,8 @@ def case_mutation_schemata():
             if held_on(must_not):
                 fail("the schema holds %s, where no run-time switch may stand" % held_on(must_not))
         for must in ("acc.sum += v[i] * kScale +", "1.0 /* a comment inside */", "if (n >= 2 && name != \"skip\")",
-                     "return n * 2 + budget", "flags[1] = 1;", "if (x > 0.0) return true;", "const Vec2 sum = p + q;"):
+                     "return n * 2 + budget", "flags[1] = 1;", "if (x > 0.0) return true;", "const Vec2 sum = p + q;",
+                     "(k >> 1) & 1"):
             if not held_on(must):
                 fail("the schema holds no mutant of %r" % must)
         if len(held) < 0.7 * len(ms):

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -21,6 +22,19 @@
 using namespace octoguard;
 
 namespace {
+
+// The 26 neighbour directions, z then y then x from -1 to +1 (the order of
+// detail::ForEachReachedDirection without its filter). Test support only:
+// the kernel enumerates them itself.
+const std::array<detail::Dir, 26> kDirs = [] {
+  std::array<detail::Dir, 26> d{};
+  std::size_t n = 0;
+  for (int z = -1; z <= 1; ++z)
+    for (int y = -1; y <= 1; ++y)
+      for (int x = -1; x <= 1; ++x)
+        if (x != 0 || y != 0 || z != 0) d[n++] = detail::Dir{x, y, z};
+  return d;
+}();
 
 Primitive Sph(double x, double y, double z, double r) { return Primitive::Sphere(Vec3(x, y, z), r).value(); }
 
@@ -648,7 +662,7 @@ TEST_CASE("neighbour finding: all 26 directions, neighbours of different sizes",
     const auto& n = tree.node(i);
     if (!n.in_use) continue;
     depths.insert(n.depth);
-    for (const auto& d : detail::kDirections.d) {
+    for (const auto& d : kDirs) {
       const Vec3 centre = n.lo + n.edge * (Vec3(d[0], d[1], d[2]) + Vec3::Constant(0.5));
       int expected = -1;
       const bool inside = (centre.array() > 0).all() && (centre.array() < 8).all();
@@ -679,7 +693,7 @@ TEST_CASE("neighbour finding: all 26 directions, neighbours of different sizes",
 }
 
 TEST_CASE("a primitive moving into each of the 26 neighbours is found there", "[index][octree]") {
-  for (const auto& d : detail::kDirections.d) {
+  for (const auto& d : kDirs) {
     auto ix = Index::Create(SmallConfig(Strategy::kOctree, 1)).value();
     // Split the region around cell [2,4]^3 by crowding it.
     (void)ix.Add(Sph(3, 3, 3, 0.05), Mobility::kStatic).value();
@@ -2800,7 +2814,7 @@ TEST_CASE("inside-node check: a move strictly inside its leaves searches no neig
 TEST_CASE("planted bug: skipping the diagonal neighbours misses exactly the 20 edge and corner directions", "[index][octree]") {
   for (const bool planted : {false, true}) {
     int missed = 0, missed_faces = 0;
-    for (const auto& d : detail::kDirections.d) {
+    for (const auto& d : kDirs) {
       IndexConfig c = SmallConfig(Strategy::kOctree, 1);
       c.min_edge_m = 2;
       c.planted_skip_diagonal_neighbours = planted;

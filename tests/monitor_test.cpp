@@ -747,7 +747,7 @@ TEST_CASE("a value without a unit is printed bare, attaching an unknown object i
   CHECK_THAT(m.Detach("nothing").error().message, Catch::Contains("no object named \"nothing\""));
 }
 
-TEST_CASE("an object pose is refused for each reason on its own: unknown index, fixed object, not finite",
+TEST_CASE("an object pose is refused for each reason on its own: unknown index, fixed object, not rigid",
           "[monitor][faults]") {
   // Found by MC/DC: the four conditions of the pose check were only ever
   // false together.
@@ -763,7 +763,7 @@ TEST_CASE("an object pose is refused for each reason on its own: unknown index, 
     int n = 0;
     for (const MonitorEvent& e : r.events)
       n += e.kind == MonitorEventKind::kInputFault &&
-           std::string(e.detail) == "object pose for an unknown or fixed object, or not finite";
+           std::string(e.detail) == "object pose for an unknown or fixed object, or not a rigid motion (finite, rotation orthonormal to 1e-9)";
     return n;
   };
   CHECK(faults(ObjectPose{0, moved}) == 0);  // the crate, a finite pose: accepted
@@ -773,6 +773,64 @@ TEST_CASE("an object pose is refused for each reason on its own: unknown index, 
   Pose bad = moved;
   bad.translation().x() = std::numeric_limits<double>::quiet_NaN();
   CHECK(faults(ObjectPose{0, bad}) == 1);
+  // Not a rigid motion: a scale, a shear, a reflection, a NaN in the
+  // rotation, each refused; a rotation 1e-10 off orthonormal is accepted.
+  // Before, a sphere's or capsule's scaled pose was taken with its scale.
+  const auto linear = [&](const Mat3& L) {
+    Pose X = moved;
+    X.linear() = L;
+    return X;
+  };
+  CHECK(faults(ObjectPose{0, linear(2.0 * Mat3::Identity())}) == 1);
+  CHECK(faults(ObjectPose{0, linear(Vec3(1.0, 1.0, 1.0 + 2e-9).asDiagonal())}) == 1);
+  CHECK(faults(ObjectPose{0, linear(Vec3(1.0, 1.0, 1.0 + 1e-10).asDiagonal())}) == 0);
+  Mat3 shear = Mat3::Identity();
+  shear(0, 1) = 0.5;
+  CHECK(faults(ObjectPose{0, linear(shear)}) == 1);
+  CHECK(faults(ObjectPose{0, linear(Vec3(1.0, 1.0, -1.0).asDiagonal())}) == 1);
+  Mat3 nan_r = Mat3::Identity();
+  nan_r(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(faults(ObjectPose{0, linear(nan_r)}) == 1);
+  CHECK(faults(ObjectPose{0, linear(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix())}) == 0);
+}
+
+TEST_CASE("a pose that is not a rigid motion is refused at Create: base, joint origin, object", "[monitor][scene]") {
+  // A scaled pose used to be accepted for a sphere or a capsule (its scale
+  // taken into the capsule's length, its radius kept); only a box was
+  // refused, and then only by the index as "malformed primitive".
+  const Scene good = Parse(kTwoLink);
+  REQUIRE(Monitor::Create(good).ok());
+  REQUIRE(!good.robots.empty());
+  REQUIRE(!good.robots[0].joints.empty());
+  REQUIRE(!good.objects.empty());
+  const auto refused = [](const Scene& s) {
+    const auto m = Monitor::Create(s);
+    return m.ok() ? std::string("accepted") : m.error().message;
+  };
+  Mat3 scale = Mat3::Identity();
+  scale(1, 1) = 1.5;
+  {
+    Scene s = good;
+    s.robots[0].X_WB.linear() = scale;
+    CHECK_THAT(refused(s), Catch::Contains("robot \"" + s.robots[0].name + "\": base pose is not a rigid motion"));
+    s.robots[0].X_WB = good.robots[0].X_WB;
+    s.robots[0].X_WB.translation().y() = std::numeric_limits<double>::infinity();
+    CHECK_THAT(refused(s), Catch::Contains("base pose is not a rigid motion"));
+  }
+  for (std::size_t j = 0; j < good.robots[0].joints.size(); ++j) {
+    Scene s = good;
+    s.robots[0].joints[j].X_PJ.linear() = Vec3(1.0, -1.0, 1.0).asDiagonal();  // a reflection
+    CHECK_THAT(refused(s), Catch::Contains("joint \"" + s.robots[0].joints[j].name + "\": origin is not a rigid motion") &&
+                               Catch::Contains("orthonormal to 1e-9"));
+  }
+  for (std::size_t o = 0; o < good.objects.size(); ++o) {
+    Scene s = good;
+    s.objects[o].X_WO.linear() = scale;
+    CHECK_THAT(refused(s), Catch::Contains("object \"" + s.objects[o].name + "\": pose is not a rigid motion"));
+    s.objects[o].X_WO = good.objects[o].X_WO;
+    s.objects[o].X_WO.linear() = s.objects[o].X_WO.linear() * Eigen::AngleAxisd(0.3, Vec3::UnitX()).toRotationMatrix();
+    CHECK(refused(s) == "accepted");  // a rotation is a rigid motion
+  }
 }
 
 TEST_CASE("a scene's links and compatible pairs: each malformed form is refused", "[monitor][scene]") {
@@ -1495,14 +1553,34 @@ TEST_CASE("Step's events name exactly their fields, and each bound is where it i
     auto m = Monitor::Create(s).value();
     (void)m.Step(q);
     CheckEvent(Only(m.Step(q, std::vector<ObjectPose>{{5, Pose::Identity()}}),
-                    "object pose for an unknown or fixed object, or not finite"),
-               MonitorEventKind::kInputFault, -1, -1, -1, 5, 0, "object pose for an unknown or fixed object, or not finite", "");
-    // A pose that is not a rigid motion makes the crate's box malformed:
-    // the index refuses the move, and the monitor names the primitive.
+                    "object pose for an unknown or fixed object, or not a rigid motion (finite, rotation orthonormal to 1e-9)"),
+               MonitorEventKind::kInputFault, -1, -1, -1, 5, 0, "object pose for an unknown or fixed object, or not a rigid motion (finite, rotation orthonormal to 1e-9)", "");
+    // A pose that is not a rigid motion is refused by the monitor itself,
+    // the object named by its index (before M5 the index refused the
+    // crate's box as malformed, and a sphere's scale was taken).
     Pose scaled = s.objects[0].X_WO;
     scaled.linear() *= 2.0;
+    CheckEvent(Only(m.Step(q, std::vector<ObjectPose>{{0, scaled}}),
+                    "object pose for an unknown or fixed object, or not a rigid motion (finite, rotation orthonormal to 1e-9)"),
+               MonitorEventKind::kInputFault, -1, -1, -1, 0, 0,
+               "object pose for an unknown or fixed object, or not a rigid motion (finite, rotation orthonormal to 1e-9)", "");
+  }
+  SECTION("a box whose rotation and pose are each within tolerance, their product not") {
+    // R = diag(1, 1, 1 + 4e-10): R^T R - I is 8e-10 off, a rotation to 1e-9;
+    // R R is 1.6e-9 off, not. The pose passes M5, the moved box is
+    // malformed, and the index's refusal names the primitive.
+    const Mat3 R = Vec3(1.0, 1.0, 1.0 + 4e-10).asDiagonal();
+    REQUIRE(IsRotation(R));
+    REQUIRE_FALSE(IsRotation(R * R));
+    Scene d = s;
+    d.objects[0].shape_O = Primitive::Box(Vec3::Zero(), R, Vec3(0.1, 0.1, 0.1), 0.0).value();
+    auto m = Monitor::Create(d).value();
+    (void)m.Step(q);
+    Pose nearly = d.objects[0].X_WO;
+    nearly.linear() = R;
+    REQUIRE(IsRigid(nearly));
     const int crate = IdOf(m, "crate");
-    CheckEvent(Only(m.Step(q, std::vector<ObjectPose>{{0, scaled}}), "malformed primitive"), MonitorEventKind::kInputFault,
+    CheckEvent(Only(m.Step(q, std::vector<ObjectPose>{{0, nearly}}), "malformed primitive"), MonitorEventKind::kInputFault,
                crate, -1, -1, 0, 0, "malformed primitive", "");
   }
   SECTION("the object's own speed bound, at its margins") {

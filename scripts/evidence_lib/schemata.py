@@ -191,8 +191,9 @@ def _in_template(m, start, pos, stop):
             depth += 1
         elif m.startswith(">>", i) and i > 0 and not m[i - 1].isspace():
             depth -= 2
-        elif TEMPLATE_CLOSE.match(m, i) and not m.startswith("->", i - 1):
-            depth -= 1
+        elif TEMPLATE_CLOSE.match(m, i) and not m.startswith("->", i - 1) and \
+                not (m.startswith(">>", i - 1) and i >= 2 and m[i - 2].isspace()):
+            depth -= 1  # (the second > of a shift written with spaces, `c >> 1`, is no bracket)
         if depth < 0:
             return True
     return depth != 0

@@ -126,6 +126,8 @@ int main() {
   int budget = 7;
   while (budget > 2 && budget != 5) budget -= 1;
   std::printf("budget %d\n", budget);
+  // A shift written with spaces: its second > is no template bracket.
+  for (int k = 0; k < 4; ++k) std::printf("bit %d %d\n", k, (k >> 1) & 1);
   auto twice = [&](int n) { return n * 2 + budget; };
   std::printf("twice %d\n", twice(4));
   int flags[kBound + 1] = {};

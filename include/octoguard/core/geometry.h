@@ -46,6 +46,10 @@ inline constexpr double kUnitRoundoff = 1.1102230246251565e-16;
 
 enum class CoreKind : std::uint8_t { kPoint = 0, kSegment = 1, kBox = 2 };
 
+/// A rotation matrix: finite, orthonormal to 1e-9 (every entry of
+/// R^T R - I at most 1e-9 in magnitude) and of determinant > 0.
+[[nodiscard]] bool IsRotation(const Mat3& R) noexcept;
+
 const char* ToString(CoreKind kind) noexcept;
 
 /// A swept-sphere primitive in the world frame W.

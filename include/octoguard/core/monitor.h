@@ -13,6 +13,9 @@
 //       index: a robot with a non-finite joint keeps its last pose.
 //   M4  Cycle 0 (the first Step) places everything; it performs no speed
 //       check (there is no previous sample).
+//   M5  Every pose is a rigid motion (IsRigid): Create refuses a robot base,
+//       joint origin or object pose that is not, and Step reports an object
+//       pose that is not as an input fault and keeps the object's last pose.
 #pragma once
 
 #include <cstdint>

@@ -25,6 +25,12 @@ namespace octoguard {
 
 using Pose = Eigen::Isometry3d;
 
+/// A rigid motion: a finite translation and a rotation (IsRotation). The
+/// monitor refuses any other pose of a robot base, a joint origin or an
+/// object: a scaled or sheared pose would silently change a primitive's
+/// shape (a capsule's length) while its radius stayed the same.
+[[nodiscard]] bool IsRigid(const Pose& X) noexcept;
+
 /// X from xyz (m) and roll-pitch-yaw (rad), URDF convention:
 /// R = Rz(yaw) * Ry(pitch) * Rx(roll).
 Pose PoseFromXyzRpy(const Vec3& xyz_m, const Vec3& rpy_rad);

@@ -171,8 +171,10 @@ std::array<Vec3, 8> BoxVertices(const Vec3& c, const Mat3& R, const Vec3& h) {
   return v;
 }
 
-// The 12 edges as vertex index pairs (differing in one bit).
-constexpr std::array<std::array<int, 2>, 12> kBoxEdges = {{
+// The 12 edges as vertex index pairs (differing in one bit). `const`, not
+// `constexpr`: its entries are then run-time values the mutation schema can
+// switch (docs/evidence.md, "schemata"); it is constant-initialized either way.
+const std::array<std::array<int, 2>, 12> kBoxEdges = {{
     {0, 1}, {2, 3}, {4, 5}, {6, 7},  // along x
     {0, 2}, {1, 3}, {4, 6}, {5, 7},  // along y
     {0, 4}, {1, 5}, {2, 6}, {3, 7},  // along z

@@ -36,14 +36,13 @@ Result<double> CheckRadius(double r) {
   return r;
 }
 
-// A rotation: finite, orthonormal to 1e-9, determinant +1.
-bool IsRotation(const Mat3& R) {
+}  // namespace
+
+bool IsRotation(const Mat3& R) noexcept {
   if (!R.allFinite()) return false;
   const double off = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
   return off <= 1e-9 && R.determinant() > 0.0;
 }
-
-}  // namespace
 
 const char* ToString(CoreKind kind) noexcept {
   switch (kind) {

@@ -82,31 +82,13 @@ inline bool CertainlyMeets(const PrimRecord& r, const Cell& cell) {
 /// mutation build's flags) instead of reading what lies beyond.
 using Dir = std::array<int, 3>;
 
-/// The 26 neighbour directions, in a fixed order.
-struct Directions {
-  Dir d[26];
-  constexpr Directions() : d{} {
-    int n = 0;
-    for (int z = -1; z <= 1; ++z)
-      for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x)
-          if (x != 0 || y != 0 || z != 0) {
-            d[n][0] = x;
-            d[n][1] = y;
-            d[n][2] = z;
-            ++n;
-          }
-  }
-};
-inline constexpr Directions kDirections{};
-
 /// Strictly inside the open cell: then the primitive meets no other closed cell.
 inline bool StrictlyInside(const Aabb& box, const Cell& cell) {
   return (box.lo.array() > cell.lo.array()).all() && (box.hi.array() < cell.hi().array()).all();
 }
 
 /// Calls f(d) for the neighbour directions d (components -1, 0, +1) in
-/// kDirections' order: all 26, or with the direction filter only those the
+/// a fixed order (z, then y, then x, each from -1 to +1): all 26, or with the direction filter only those the
 /// box reaches across the cell's boundary towards (per axis: -1 if it
 /// reaches the low face, +1 the high face). A neighbour beyond a boundary can
 /// only be met if the box reaches it; enumerating the reached directions

@@ -21,6 +21,8 @@ const char* ToString(MonitorEventKind k) noexcept {
 
 namespace {
 
+constexpr const char* kRigid = " (a finite translation and a rotation, orthonormal to 1e-9 with determinant > 0)";
+
 bool IsMultiple(const Vec3& origin_m, double edge_m) {
   for (int a = 0; a < 3; ++a) {
     const double q = origin_m[a] / edge_m;
@@ -117,6 +119,16 @@ Monitor& Monitor::operator=(Monitor&&) noexcept = default;
 Monitor::~Monitor() = default;
 
 Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& options) {
+  // Every pose must be a rigid motion: a scaled or sheared one would change a
+  // primitive's shape (a capsule's length, a box's faces) behind its radius.
+  for (const auto& r : scene.robots) {
+    if (!IsRigid(r.X_WB)) return Error{scene.source + ": robot \"" + r.name + "\": base pose is not a rigid motion" + kRigid};
+    for (const auto& j : r.joints)
+      if (!IsRigid(j.X_PJ))
+        return Error{scene.source + ": robot \"" + r.name + "\", joint \"" + j.name + "\": origin is not a rigid motion" + kRigid};
+  }
+  for (const auto& o : scene.objects)
+    if (!IsRigid(o.X_WO)) return Error{scene.source + ": object \"" + o.name + "\": pose is not a rigid motion" + kRigid};
   auto budget = DeriveSafetyBudget(scene);
   if (!budget) return budget.error();
   int e = 0;
@@ -376,9 +388,9 @@ CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose>
   // Objects: attached ones follow their link; movable ones take the input pose.
   for (const ObjectPose& op : poses) {
     if (op.object < 0 || op.object >= static_cast<int>(s.objects.size()) || !s.objects[op.object].movable ||
-        !op.X_WO.matrix().allFinite()) {
+        !IsRigid(op.X_WO)) {
       s.Push({MonitorEventKind::kInputFault, -1, -1, -1, 0, 0, static_cast<double>(op.object), 0,
-              "object pose for an unknown or fixed object, or not finite", ""});
+              "object pose for an unknown or fixed object, or not a rigid motion (finite, rotation orthonormal to 1e-9)", ""});
       continue;
     }
     if (s.objects[op.object].robot < 0) s.objects[op.object].X_WO = op.X_WO;

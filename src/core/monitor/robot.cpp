@@ -6,6 +6,8 @@
 
 namespace octoguard {
 
+bool IsRigid(const Pose& X) noexcept { return X.translation().allFinite() && IsRotation(X.linear()); }
+
 Pose PoseFromXyzRpy(const Vec3& xyz_m, const Vec3& rpy_rad) {
   Pose X = Pose::Identity();
   X.linear() = (Eigen::AngleAxisd(rpy_rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy_rad.y(), Vec3::UnitY()) *
