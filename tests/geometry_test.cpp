@@ -1050,3 +1050,76 @@ TEST_CASE("cell test's certified accept: the lower bound at most r (1 + 2u), exa
   CHECK(inside > 200);
   CHECK(outside > 200);
 }
+
+// The capsule's cheap decisions at their exact boundaries and where they do
+// not apply. Found open by the full mutation runs (distance.cpp): each
+// mutant below changes an answer only where the certified test's margin is
+// wider than the cheap test's 1e-9 m, a cell of 2^20 m, and only at an exact
+// tie or for a core shorter than 1e-162 m. At each case the exact geometry
+// misses the cell by about 1e-9 m, the certified bound cannot tell, and the
+// conservative answer is "may meet": the cheap test must not decide.
+TEST_CASE("cell test's cheap capsule rejects: strict at their bounds, skipped for a zero squared length", "[geometry][cell]") {
+  const double big = std::ldexp(1.0, 20);
+  // Steps r by nextafter until `tie(r)` holds; returns -1 if none is near.
+  const auto tied = [](double r, const auto& tie) {
+    for (int k = 0; k <= 120; ++k) {
+      double up = r, down = r;
+      for (int j = 0; j < k; ++j) {
+        up = std::nextafter(up, 1.0);
+        down = std::nextafter(down, -1.0);
+      }
+      if (up >= 0 && tie(up)) return up;
+      if (down >= 0 && tie(down)) return down;
+    }
+    return -1.0;
+  };
+  SECTION("a core whose squared length underflows to 0: the certified test alone decides") {
+    // (1e-163)^2 is 0 in double: the cheap tests, which divide by it, are
+    // skipped. The cell's corner is s sqrt 3 from the core.
+    const Primitive p = Primitive::Capsule(Vec3::Zero(), Vec3(1e-163, 0, 0), 0.0).value();
+    REQUIRE((p.b - p.a).squaredNorm() == 0.0);
+    for (const int e : {29, 30}) {
+      const double s = std::ldexp(1.0, -e);
+      const Cell cell{Vec3(s, s, s), big};
+      const DistanceResult d = CoreDistance(p, CellAsBox(cell));
+      INFO("s = 2^-" << e << ", lower " << d.lower);
+      REQUIRE(d.lower == 0.0);  // the certified bound cannot tell
+      CHECK(MayIntersectCell(p, cell, false));
+    }
+  }
+  SECTION("the ball: a core point exactly r + h sqrt 3 + 1e-9 from the centre is not rejected") {
+    for (const int e : {29, 30}) {
+      const double s = std::ldexp(1.0, -e);
+      const Cell cell{Vec3(s, s, s), big};
+      const double h = 0.5 * cell.edge;
+      const Vec3 c = cell.lo + Vec3::Constant(h);
+      const Vec3 a = Vec3::Zero(), b(-1.0, 1.0, 0.0);  // across the diagonal: the nearest point to c is a
+      const double dc = (c - a).norm();
+      const double r = tied(dc - h * 1.7320508075688772 - 1e-9,
+                            [&](double x) { return x + h * 1.7320508075688772 + 1e-9 == dc; });
+      INFO("s = 2^-" << e << ", r " << r);
+      REQUIRE(r > 0.0);
+      const Primitive p = Primitive::Capsule(a, b, r).value();
+      REQUIRE(CoreDistance(p, CellAsBox(cell)).lower <= r * (1 + 2 * kUnitRoundoff));
+      CHECK(MayIntersectCell(p, cell, false));
+    }
+  }
+  SECTION("a separating axis exactly at its reach plus the margin does not reject") {
+    // The cell [s, s + 2^20] x [-2^19, 2^19]^2, the core along y at x = 0:
+    // the axis dir x e_z = (2, 0, 0) separates when 2 (s + h) > 2 h + 2 r + 2e-9.
+    const double s = std::ldexp(1.0, -29), H = std::ldexp(1.0, 19);
+    const Cell cell{Vec3(s, -H, -H), 2 * H};
+    const double h = 0.5 * cell.edge;
+    const Vec3 a(0, -1, 0), b(0, 1, 0);
+    const Vec3 dir = b - a, w = cell.lo + Vec3::Constant(h) - a;
+    const Vec3 nk = dir.cross(Vec3::UnitZ());
+    const double len = nk.norm(), lhs = std::abs(nk.dot(w));
+    const double r = tied((lhs - 1e-9 * len - h * nk.cwiseAbs().sum()) / len,
+                          [&](double x) { return lhs == h * nk.cwiseAbs().sum() + x * len + 1e-9 * len; });
+    INFO("r " << r);
+    REQUIRE(r > 0.0);
+    const Primitive p = Primitive::Capsule(a, b, r).value();
+    REQUIRE(CoreDistance(p, CellAsBox(cell)).lower <= r * (1 + 2 * kUnitRoundoff));
+    CHECK(MayIntersectCell(p, cell, false));
+  }
+}

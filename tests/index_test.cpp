@@ -2917,3 +2917,80 @@ TEST_CASE("Stats of the naive strategy: every field zero, with primitives added"
   CHECK(t.mean_prims_per_nonempty_leaf == 0.0);
   CHECK(t.mean_leaves_per_prim == 0.0);
 }
+
+// Found open by the full mutation runs (table.h): no test called these three
+// helpers at their boundaries, where a mutant changes only which cells are
+// visited (more work, the same pairs) or which direction a tie goes.
+TEST_CASE("ForEachReachedDirection: exactly the reached directions, a face touched counting as reached", "[index][cell]") {
+  const Cell cell{Vec3(2, 2, 2), 2};  // [2, 4]^3
+  // Per axis: the box's low end below, on or above the cell's low face, and
+  // its high end below, on or above the high face.
+  const double los[3] = {1.5, 2.0, 2.5}, his[3] = {3.5, 4.0, 4.5};
+  const auto all = [&](const Aabb& box, bool filter) {
+    std::vector<detail::Dir> got;
+    detail::ForEachReachedDirection(box, cell, filter, [&](const detail::Dir& d) { got.push_back(d); });
+    return got;
+  };
+  int cases = 0;
+  for (int mask = 0; mask < 9 * 9 * 9; ++mask) {
+    int m = mask;
+    Aabb box;
+    for (int k = 0; k < 3; ++k, m /= 9) {
+      box.lo[k] = los[m % 3];
+      box.hi[k] = his[m / 3 % 3];
+    }
+    std::vector<detail::Dir> want;
+    for (const detail::Dir& d : kDirs) {
+      bool reached = true;
+      for (int k = 0; k < 3; ++k) {
+        if (d[k] == -1) reached = reached && box.lo[k] <= cell.lo[k];
+        if (d[k] == +1) reached = reached && box.hi[k] >= cell.lo[k] + cell.edge;
+      }
+      if (reached) want.push_back(d);
+    }
+    INFO("box [" << box.lo.transpose() << "] to [" << box.hi.transpose() << "]");
+    REQUIRE(all(box, true) == want);  // in kDirs' order, each once
+    REQUIRE(all(box, false) == std::vector<detail::Dir>(kDirs.begin(), kDirs.end()));  // no filter: all 26
+    ++cases;
+  }
+  CHECK(cases == 729);
+}
+
+TEST_CASE("StrictlyInside: a box on a face of the cell is not strictly inside", "[index][cell]") {
+  const Cell cell{Vec3(2, 2, 2), 2};
+  const Aabb inside{Vec3(2.5, 2.5, 2.5), Vec3(3.5, 3.5, 3.5)};
+  CHECK(detail::StrictlyInside(inside, cell));
+  for (int k = 0; k < 3; ++k) {
+    INFO("axis " << k);
+    Aabb low = inside, high = inside;
+    low.lo[k] = 2.0;   // on the low face
+    high.hi[k] = 4.0;  // on the high face
+    CHECK_FALSE(detail::StrictlyInside(low, cell));
+    CHECK_FALSE(detail::StrictlyInside(high, cell));
+    low.lo[k] = std::nextafter(2.0, 3.0);  // just inside
+    high.hi[k] = std::nextafter(4.0, 3.0);
+    CHECK(detail::StrictlyInside(low, cell));
+    CHECK(detail::StrictlyInside(high, cell));
+  }
+}
+
+TEST_CASE("CertainlyMeets: a certified upper bound equal to the radius meets", "[index][cell]") {
+  const Cell cell{Vec3(2, 2, 2), 2};
+  int checked = 0;
+  for (const Primitive& core : {Primitive::Sphere(Vec3(4.5, 3.0, 3.0), 0.0).value(),
+                                Primitive::Capsule(Vec3(4.75, 2.5, 3.0), Vec3(5.0, 3.5, 3.25), 0.0).value(),
+                                Primitive::Box(Vec3(5.0, 5.0, 3.0), Mat3::Identity(), Vec3(0.25, 0.5, 0.25), 0.0).value()}) {
+    const double upper = CoreDistance(core, CellAsBox(cell)).upper;
+    REQUIRE(upper > 0.0);
+    for (const double r : {std::nextafter(upper, 0.0), upper, std::nextafter(upper, 1.0)}) {
+      detail::PrimRecord rec;
+      rec.shape = core;
+      rec.shape.radius = r;
+      rec.box = BoundsOf(rec.shape);
+      INFO("kind " << ToString(core.kind) << ", radius - upper " << r - upper);
+      CHECK(detail::CertainlyMeets(rec, cell) == (r >= upper));
+      ++checked;
+    }
+  }
+  CHECK(checked == 9);
+}

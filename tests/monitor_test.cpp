@@ -2,6 +2,7 @@
 // errors, input faults, the paper's three tasks and the golden report hash.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -1482,6 +1483,77 @@ bool HasDetail(const CycleReport& r, const std::string& detail) {
   return false;
 }
 }  // namespace
+
+// The index budget's two events as Step reports them, every field. Found
+// open by the full mutation runs of monitor.cpp: no test reached a budget in
+// a Step (a scene's budget is checked at Create, where a fixed minimum edge
+// keeps a saturated structure), so any field of the event could change
+// unseen. kTwoLink with split threshold 1, a fixed edge of 0.25 m and 64 balls
+// on a 2 m grid; the crate crosses the root's octants: with 9 nodes (the
+// root and its children) each octant it enters would split and cannot (id
+// -1); with 73 nodes and 85 memberships the octants are split and the crate
+// runs out of memberships (the primitive's own id, among them 0).
+TEST_CASE("index budget events in Step: the refused split and the primitive on the fallback, every field", "[monitor][budget]") {
+  Scene s = Parse(kTwoLink);
+  s.split_threshold = 1;
+  s.min_edge_m = 0.25;
+  for (int i = 0; i < 64; ++i) {
+    SceneObject o;
+    o.name = "ball" + std::to_string(i);
+    o.shape_O = Primitive::Sphere(Vec3::Zero(), 0.05).value();
+    o.X_WO.translation() = Vec3(-3 + 2 * (i % 4), -3 + 2 * (i / 4 % 4), -3 + 2 * (i / 16));
+    s.objects.push_back(o);
+  }
+  const std::string refused = "node budget used up: a split was refused (the check stays complete, slower)";
+  const std::string fallback = "membership budget used up: tested against every primitive (complete, slower)";
+  // The budget events of the first cycle that has any (first), or of all
+  // 300 cycles; j1 turns at w1 rad per cycle.
+  const auto budget_events = [](Monitor& m, bool first, double w1) {
+    std::vector<MonitorEvent> got;
+    for (int i = 0; i < 300 && !(first && !got.empty()); ++i) {
+      Pose X = Pose::Identity();
+      X.translation() = Vec3(1.5 - 0.01 * i, 1.0 - 0.005 * i, 0.5);
+      const ObjectPose op{0, X};
+      const std::vector<double> q{w1 * i, 0.006 * i};
+      const CycleReport r = m.Step(q, {&op, 1}, 0.01 * i);
+      for (const MonitorEvent& e : r.events)
+        if (e.kind == MonitorEventKind::kIndexBudget) got.push_back(e);
+    }
+    return got;
+  };
+  SECTION("a refused split: id -1") {
+    s.node_budget = 9;
+    auto m = Monitor::Create(s).value();
+    REQUIRE(m.index().Stats().nodes == 9);
+    const auto got = budget_events(m, true, 0.003);
+    REQUIRE(got.size() == 1);
+    CheckEvent(got[0], MonitorEventKind::kIndexBudget, -1, -1, -1, 0, 0, refused, "");
+  }
+  SECTION("a primitive on the fallback: its id") {
+    s.node_budget = 73;
+    s.entry_budget = 85;
+    auto m = Monitor::Create(s).value();
+    REQUIRE(m.index().Stats().nodes == 73);
+    // j1 at 0.9 rad/s (its bound 1): the arm's first link, primitive 0,
+    // goes on the fallback too (an id of 0 is a primitive's, not -1's).
+    const auto got = budget_events(m, false, 0.009);
+    REQUIRE(!got.empty());
+    for (const MonitorEvent& e : got) {
+      REQUIRE(e.a >= 0);
+      REQUIRE(e.a < static_cast<int>(m.PrimitiveNames().size()));
+      CheckEvent(e, MonitorEventKind::kIndexBudget, e.a, -1, -1, 0, 0, fallback, "");
+    }
+    // Only a moving primitive enters new cells: each one named is an arm
+    // link's or the crate, never one of the static balls.
+    for (const MonitorEvent& e : got) {
+      const std::string name = m.PrimitiveNames()[static_cast<std::size_t>(e.a)];
+      INFO(name);
+      CHECK((name.rfind("arm/", 0) == 0 || name == "crate"));
+    }
+    REQUIRE(IdOf(m, m.PrimitiveNames()[0]) == 0);
+    CHECK(std::any_of(got.begin(), got.end(), [](const MonitorEvent& e) { return e.a == 0; }));
+  }
+}
 
 // Each fault and bound event of a step names its fields exactly, and the
 // bounds that raise it are exactly where the code and docs/formats.md put
