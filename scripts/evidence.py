@@ -212,7 +212,8 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     out.update({"selection": selection, "operators": sorted({m["operator"] for m in ms}), "population": len(ms),
                 "not_run": not_run, "kill_suite": "ctest " + " ".join(mutation.KILL_CTEST),
                 "suite_seconds_unmutated": round(baseline, 1), "suite_cap_seconds": round(cap, 1), "build_flags": flags,
-                "source_sha256": start_hash, "engine": engine,
+                "source_sha256": start_hash, "engine": engine, "files": files or "",
+                "shard": [shard[0] + 1, shard[1]] if not (prof["mutants"] or ids) else None, "chosen": len(chosen),
                 "engines": {e: sum(m.get("engine") == e for m in results) for e in ("schemata", "classic", "none")},
                 "survivors": [m["id"] for m in results if m["status"] == "survived"]})
     bundle.write_json(os.path.join(mdir, "mutants.json"), results)

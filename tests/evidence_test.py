@@ -249,7 +249,50 @@ def case_merge():
                            text=True)
         if r.returncode == 0 or "different commits" not in r.stderr:
             fail("bundles of two commits merged")
-        print("ok: merged cases %s, seeds %s; two commits refused"
+        # Mutation shards: the two halves of one run add up, and only all the
+        # shards of one N over one file selection make a whole run.
+        def shard(i, n, ids, source="s" * 64, not_run=0):
+            ms = [{"id": "src/core/a.cpp:%d:5:cmp" % k, "file": "src/core/a.cpp", "line": k, "operator": "cmp",
+                   "status": "killed" if k % 3 else "survived", "engine": "schemata"} for k in ids]
+            rec = dict(bundle.mutation_summary(ms), selection="all 6 mutants, shard %d of %d (%d)" % (i, n, len(ids)),
+                       source_sha256=source, not_run=not_run, population=6, files="")
+            if i == 1:
+                del rec["files"]  # a bundle made before the field: its shard read from the selection text
+            else:
+                rec["shard"] = [i, n]
+            return rec
+        def merged_mutation(*recs, expect_fail=None):
+            dirs = []
+            for k, rec in enumerate(recs):
+                ev, _ = judged(synthetic(1, 10))
+                ev["mutation"] = rec
+                dirs.append(os.path.join(d, "mut%d-%d" % (len(recs), k)))
+                shutil.rmtree(dirs[-1], ignore_errors=True)
+                write_bundle(ev, dirs[-1])
+            out = os.path.join(d, "mut-merged")
+            shutil.rmtree(out, ignore_errors=True)
+            r = subprocess.run(EVIDENCE + ["--merge", *dirs, "--out", out], capture_output=True, text=True)
+            if expect_fail:
+                if r.returncode == 0 or expect_fail not in r.stderr:
+                    fail("mutation merge should fail with %r: exit %d %s" % (expect_fail, r.returncode, r.stderr[-500:]))
+                return None
+            if r.returncode != 0:
+                fail("mutation merge exited %d: %s %s" % (r.returncode, r.stdout[-1000:], r.stderr[-1000:]))
+            with open(os.path.join(out, "evidence.json")) as f:
+                return json.load(f)["mutation"]
+        whole = merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3, 5]))
+        if (whole["killed"], whole["survived"], whole["shards_complete"], whole["survivors"]) != \
+                (4, 2, True, ["src/core/a.cpp:0:5:cmp", "src/core/a.cpp:3:5:cmp"]) or len(whole["parts"]) != 2:
+            fail("two shards of one run merged into %s" % {k: whole[k] for k in ("killed", "survived", "shards_complete", "survivors")})
+        half = merged_mutation(shard(1, 2, [0, 2, 4]), shard(1, 2, [0, 2, 4]))
+        if half["shards_complete"] or half["killed"] != 2:
+            fail("one shard twice was taken for a whole run: %s" % half)
+        stopped = merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3], not_run=1))
+        if stopped["shards_complete"] or stopped["not_run"] != 1:
+            fail("a shard that did not finish was taken for a whole run: %s" % stopped)
+        merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3, 5], source="t" * 64), expect_fail="different core sources")
+        print("ok: merged cases %s, seeds %s; two commits refused; mutation shards 1/2 + 2/2 make a whole run (4 killed, "
+              "2 survived), one shard twice or a stopped shard do not, two sources are refused"
               % ({k: p["cases"] for k, p in sorted(me["properties"]["properties"].items())[:3]}, me["properties"]["seeds"]))
 
 

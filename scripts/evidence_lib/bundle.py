@@ -8,6 +8,7 @@ import copy
 import hashlib
 import json
 import os
+import re
 import shutil
 
 import jsonschema
@@ -300,7 +301,48 @@ def merge(evs):
             if have is None or m["status"] == "killed":
                 muts[m["id"]] = m
     if muts:
-        out["mutation"] = dict(evs[0].get("mutation", {}), **mutation_summary(sorted(muts.values(), key=lambda m: m["id"])))
+        out["mutation"] = merge_mutation([e["mutation"] for e in evs if e.get("mutation")])
+        out["mutation"].update(mutation_summary(sorted(muts.values(), key=lambda m: m["id"])))
+        out["mutation"]["survivors"] = sorted(m["id"] for m in muts.values() if m["status"] == "survived")
+        out["mutation"]["engines"] = {k: sum(m.get("engine") == k for m in muts.values()) for k in ("schemata", "classic", "none")}
+    return out
+
+
+SHARD_TEXT = re.compile(r"shard (\d+) of (\d+)")
+
+
+def shard_of(mut):
+    """(I, N) of a mutation record's shard: its `shard` field, or for a
+    bundle made before the field, its selection text; None for a sample or a
+    list of named mutants."""
+    if mut.get("shard"):
+        return tuple(mut["shard"])
+    mt = SHARD_TEXT.search(mut.get("selection", ""))
+    if mt:
+        return int(mt.group(1)), int(mt.group(2))
+    return (1, 1) if mut.get("selection", "").startswith("all ") else None
+
+
+def merge_mutation(muts):
+    """The mutation record of merged bundles: one source (their mutants are
+    the same only if the core's sources are), the parts' selections kept,
+    their not-run counts added, and whether the shards together are a whole
+    run (every shard I of one N, of one file selection)."""
+    sources = {m.get("source_sha256") for m in muts}
+    if len(sources) != 1:
+        raise BundleError("mutation runs of different core sources cannot be merged (source_sha256 %s)"
+                          % ", ".join(sorted(str(s) for s in sources)))
+    out = copy.deepcopy(muts[0])
+    shards = [shard_of(m) for m in muts]
+    out["parts"] = [{"selection": m.get("selection", ""), "shard": list(s) if s else None, "not_run": m.get("not_run", 0),
+                     "chosen": m.get("chosen")} for m, s in zip(muts, shards)]
+    out["not_run"] = sum(m.get("not_run", 0) for m in muts)
+    ns = {s[1] for s in shards if s}
+    files = {m.get("files", "") or "" for m in muts}
+    whole = None not in shards and len(ns) == 1 and sorted(s[0] for s in shards) == list(range(1, ns.pop() + 1)) \
+        and len(files) == 1
+    out["shards_complete"] = bool(whole) and out["not_run"] == 0
+    out["selection"] = "merged from %d runs: %s" % (len(muts), "; ".join(m.get("selection", "") for m in muts))
     return out
 
 
