@@ -212,3 +212,116 @@ TEST_CASE("X6: Add allocates nothing up to reserve_primitives, every strategy", 
     CHECK(ix.NumPrimitives() == 64);
   }
 }
+
+namespace {
+
+// A robot of three prismatic joints (x, y, z) that carries one sphere of 1 cm.
+RobotSpec Slider(int i, const Vec3& base_m, double limit_m) {
+  RobotSpec r;
+  r.name = "r" + std::to_string(i);
+  r.X_WB.translation() = base_m;
+  for (int l = 0; l < 4; ++l) r.links.push_back(LinkSpec{"l" + std::to_string(l), {}});
+  r.links[3].primitives.push_back({r.name + "/ball", Primitive::Sphere(Vec3::Zero(), 0.01).value()});
+  for (int j = 0; j < 3; ++j) {
+    JointSpec J;
+    J.name = "j" + std::to_string(j);
+    J.type = JointType::kPrismatic;
+    J.axis_J = Vec3::Unit(j);
+    J.lower = -limit_m;
+    J.upper = limit_m;
+    J.velocity = 1.0;
+    r.joints.push_back(J);
+  }
+  return r;
+}
+
+struct TightCycle {
+  std::size_t reservation = 0, events = 0;
+  int collisions = 0, speed = 0, outside = 0, budget = 0, faults = 0;
+  long allocations = 0;
+};
+
+// 46 sliders (and `objects` movable spheres) sit 10 cm apart near the face
+// x = 4 of the cube around the corner (y, z) = (3, 3) of its leaves, then all
+// jump to (3.995, 3, 3) in one cycle: every pair collides, each breaks its
+// speed bound and leaves the cube, each of the 138 joints passes its limit,
+// and with the smallest membership budget that holds the home pose most of
+// them go on the fallback (a sphere there meets four leaves).
+TightCycle RunTightCycle(int objects) {
+  constexpr int kSliders = 46;
+  Scene s;
+  s.source = "tight";
+  s.timing.cycle_s = 0.01;
+  s.split_threshold = 1;
+  s.min_edge_m = 0.03125;
+  std::vector<Vec3> home;
+  for (int i = 0; i < kSliders; ++i) home.push_back(Vec3(3.95 - 0.1 * (i / 16), 2.85 + 0.1 * (i % 4), 2.85 + 0.1 * (i / 4 % 4)));
+  for (int i = 0; i < kSliders; ++i) s.robots.push_back(Slider(i, home[i], 0.01));
+  for (int i = 0; i < objects; ++i) {
+    SceneObject o;
+    o.name = "o" + std::to_string(i);
+    o.movable = true;
+    o.shape_O = Primitive::Sphere(Vec3::Zero(), 0.01).value();
+    o.X_WO.translation() = Vec3(3.65 - 0.1 * (i / 16), 2.85 + 0.1 * (i % 4), 2.85 + 0.1 * (i / 4 % 4));
+    s.objects.push_back(o);
+  }
+  for (s.entry_budget = kSliders; !Monitor::Create(s).ok(); ++s.entry_budget) REQUIRE(s.entry_budget < 4096);
+  Monitor m = Monitor::Create(s).value();
+  const std::vector<double> q0(3 * kSliders, 0.0);
+  (void)m.Step(q0, {}, 0.0);
+  const Vec3 target(3.995, 3.0, 3.0);
+  std::vector<double> q1(3 * kSliders);
+  for (int i = 0; i < kSliders; ++i)
+    for (int k = 0; k < 3; ++k) q1[static_cast<std::size_t>(3 * i + k)] = target[k] - home[static_cast<std::size_t>(i)][k];
+  std::vector<ObjectPose> poses;
+  for (int i = 0; i < objects; ++i) {
+    Pose X = Pose::Identity();
+    X.translation() = target;
+    poses.push_back({i, X});
+  }
+  // The reservation as Monitor::Create makes it (docs/formats.md, "Limits").
+  const std::size_t prims = kSliders + static_cast<std::size_t>(objects);
+  TightCycle w;
+  w.reservation = std::max<std::size_t>(1024, prims * (prims - 1) / 2) + 3 * prims + 3 * kSliders +
+                  static_cast<std::size_t>(objects) + 16;
+  const long before = octoguard::testing::AllocationCount().load();
+  const CycleReport r = m.Step(q1, poses, 0.01);
+  w.allocations = octoguard::testing::AllocationCount().load() - before;
+  w.events = r.events.size();
+  for (const MonitorEvent& e : r.events) {
+    w.collisions += e.kind == MonitorEventKind::kImminentCollision;
+    w.speed += e.kind == MonitorEventKind::kSpeedBound;
+    w.outside += e.kind == MonitorEventKind::kOutsideWorkspace;
+    w.budget += e.kind == MonitorEventKind::kIndexBudget;
+    w.faults += e.kind == MonitorEventKind::kInputFault;
+  }
+  return w;
+}
+
+}  // namespace
+
+// The report's reservation is tight: here a cycle comes within its slack of
+// 16 (and, with movable objects, within twice the object count) of it, and
+// still allocates nothing. Found by the full mutation runs of monitor.cpp:
+// the reservation's "+ 16" made "- 16", and its term per object subtracted,
+// survived, as the worst cycles of the tests above left a slack of 112.
+TEST_CASE("M1: a cycle within 32 events of the report's reservation allocates nothing", "[monitor][alloc]") {
+  for (const int objects : {0, 32}) {
+    const TightCycle w = RunTightCycle(objects);
+    const int prims = 46 + objects;
+    INFO(objects << " objects: " << w.events << " events of " << w.reservation << " reserved: " << w.collisions
+                 << " collisions, " << w.speed << " speed, " << w.outside << " outside, " << w.budget << " budget, "
+                 << w.faults << " faults");
+    CHECK(w.collisions == prims * (prims - 1) / 2);
+    CHECK(w.speed == prims);
+    CHECK(w.outside == prims);
+    CHECK(w.faults == 3 * 46);
+    REQUIRE(w.events <= w.reservation);
+    // The precondition that makes the check sharp: the cycle's events come
+    // within 32 of the reservation (without objects), and within twice the
+    // object count (with them).
+    if (objects == 0) CHECK(w.reservation - w.events < 32);
+    if (objects > 0) CHECK(w.reservation - w.events < 2 * static_cast<std::size_t>(objects));
+    CHECK(w.allocations == 0);
+  }
+}
