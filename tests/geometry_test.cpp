@@ -1123,3 +1123,45 @@ TEST_CASE("cell test's cheap capsule rejects: strict at their bounds, skipped fo
     CHECK(MayIntersectCell(p, cell, false));
   }
 }
+
+// Box-box distance through each of the 12 edges: two boxes whose closest
+// features are the same edge of each (the edge list is shared), crossing at
+// right angles 0.25 m apart, every other feature farther. Found by the
+// whole-kernel mutation run (7d64147), once the edge table could be
+// switched: an edge made a face diagonal or a point survived, as no test's
+// closest pair was an edge-edge pair of one edge index in both boxes.
+TEST_CASE("box-box distance: each of the 12 edges as the closest pair of both boxes", "[geometry][distance]") {
+  const Vec3 h(0.5, 0.7, 0.9);
+  const double gap = 0.25;
+  int checked = 0;
+  for (int a = 0; a < 8; ++a)
+    for (int k = 0; k < 3; ++k) {
+      const int b = a | (1 << k);
+      if (b == a) continue;  // each edge once: from its vertex with bit k clear
+      const auto vertex = [&](int i) {
+        return Vec3((i & 1) ? h[0] : -h[0], (i & 2) ? h[1] : -h[1], (i & 4) ? h[2] : -h[2]);
+      };
+      const Vec3 mid = 0.5 * (vertex(a) + vertex(b));
+      const Vec3 u = Vec3::Unit(k);
+      Vec3 n = mid;
+      n[k] = 0.0;
+      n.normalize();  // the edge's outward bisector: the box's farthest feature along n is this edge
+      Mat3 local;
+      local << u, n.cross(u), n;
+      Mat3 world_a, world_b;
+      world_a << Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ();    // the edge along x, n up
+      world_b << Vec3::UnitY(), Vec3::UnitX(), -Vec3::UnitZ();   // the edge along y, n down
+      const Mat3 Ra = world_a * local.transpose(), Rb = world_b * local.transpose();
+      const Primitive A = Primitive::Box(-Ra * mid, Ra, h, 0.0).value();
+      const Primitive B = Primitive::Box(Vec3(0, 0, gap) - Rb * mid, Rb, h, 0.0).value();
+      INFO("edge " << a << "-" << b);
+      const DistanceResult d = CoreDistance(A, B);
+      CHECK(d.distance == Approx(gap).margin(1e-12));
+      CHECK(d.lower <= gap);
+      CHECK(d.upper >= gap);
+      CHECK((d.p_WA - Vec3::Zero()).norm() < 1e-12);  // the witnesses are the edges' midpoints
+      CHECK((d.p_WB - Vec3(0, 0, gap)).norm() < 1e-12);
+      ++checked;
+    }
+  CHECK(checked == 12);
+}

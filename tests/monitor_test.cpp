@@ -1768,3 +1768,25 @@ TEST_CASE("two overlapping primitives of one link are no collision, one of its c
   REQUIRE(Distance(m.ShapeOf(capsule), m.ShapeOf(ball)) < 0.0);  // they overlap
   CHECK_FALSE(Collides(r, capsule, ball));
 }
+
+// A robot of one joint: its speed bound is that joint's own term, revolute
+// or prismatic (no other test had a robot of one joint, whose only link's sum
+// is the largest; written while judging the survivor robot.cpp:122:24, which
+// is argued equivalent in docs/mutation-equivalent.toml).
+TEST_CASE("K2: a robot of one joint has that joint's speed bound", "[monitor][kinematics]") {
+  RobotSpec r;
+  r.name = "one";
+  r.links = {LinkSpec{"base", {}}, LinkSpec{"arm", {{"one/arm", Primitive::Capsule(Vec3::Zero(), Vec3(0.5, 0, 0), 0.05).value()}}}};
+  JointSpec j;
+  j.name = "j";
+  j.axis_J = Vec3::UnitZ();
+  j.velocity = 2.0;
+  r.joints = {j};
+  const std::vector<double> R = JointReach(r);
+  REQUIRE(R.size() == 1);
+  CHECK(R[0] > 0.5);  // at least the capsule's far end and radius
+  CHECK(DerivedSpeedBound(r) == 2.0 * R[0]);
+  j.type = JointType::kPrismatic;
+  r.joints = {j};
+  CHECK(DerivedSpeedBound(r) == 2.0);  // a slide moves every point of its link at its speed
+}
