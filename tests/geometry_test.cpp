@@ -1102,6 +1102,12 @@ TEST_CASE("cell test's cheap capsule rejects: strict at their bounds, skipped fo
       const Primitive p = Primitive::Capsule(a, b, r).value();
       REQUIRE(CoreDistance(p, CellAsBox(cell)).lower <= r * (1 + 2 * kUnitRoundoff));
       CHECK(MayIntersectCell(p, cell, false));
+      // 5e-10 m less radius: the point is beyond the ball by more than the
+      // margin of 1e-9 m (but not by 2e-9 m), the ball rejects, and the
+      // exact geometry misses; the certified test alone would still accept.
+      const Primitive q = Primitive::Capsule(a, b, r - 5e-10).value();
+      REQUIRE(CoreDistance(q, CellAsBox(cell)).lower <= q.radius * (1 + 2 * kUnitRoundoff));
+      CHECK_FALSE(MayIntersectCell(q, cell, false));
     }
   }
   SECTION("a separating axis exactly at its reach plus the margin does not reject") {
@@ -1121,6 +1127,11 @@ TEST_CASE("cell test's cheap capsule rejects: strict at their bounds, skipped fo
     const Primitive p = Primitive::Capsule(a, b, r).value();
     REQUIRE(CoreDistance(p, CellAsBox(cell)).lower <= r * (1 + 2 * kUnitRoundoff));
     CHECK(MayIntersectCell(p, cell, false));
+    // 5e-10 m less radius: separated by more than the margin (not by twice
+    // it), the axis rejects where the certified test alone would accept.
+    const Primitive q = Primitive::Capsule(a, b, r - 5e-10).value();
+    REQUIRE(CoreDistance(q, CellAsBox(cell)).lower <= q.radius * (1 + 2 * kUnitRoundoff));
+    CHECK_FALSE(MayIntersectCell(q, cell, false));
   }
 }
 
@@ -1164,4 +1175,18 @@ TEST_CASE("box-box distance: each of the 12 edges as the closest pair of both bo
       ++checked;
     }
   CHECK(checked == 12);
+}
+
+// The constants every certified bound is built on, by their definitions: the
+// unit roundoff of IEEE double is half its machine epsilon, 2^-53. Found by
+// the whole-kernel mutation run (7d64147): the constant doubled survived, as
+// the tests that check a bound exactly read the same constant.
+TEST_CASE("kUnitRoundoff is 2^-53, half of double's epsilon, and the displacement error 64 of them", "[geometry][distance]") {
+  CHECK(kUnitRoundoff == 0x1p-53);
+  CHECK(kUnitRoundoff == std::numeric_limits<double>::epsilon() / 2);
+  CHECK(1.0 + kUnitRoundoff == 1.0);          // a tie rounds to even: 1
+  CHECK(1.0 + 2 * kUnitRoundoff > 1.0);       // one ulp of 1
+  // Displacement's absolute rounding, as documented (64 units of 2^-53):
+  // unit:A-DISP measures the rounding against it, GuardBound subtracts it.
+  CHECK(kDisplacementAbsError == 64.0 * 0x1p-53);
 }

@@ -2994,3 +2994,72 @@ TEST_CASE("CertainlyMeets: a certified upper bound equal to the radius meets", "
   }
   CHECK(checked == 9);
 }
+
+// The split rule and a member of a leaf that meets none of its children
+// (its mask 0). Exactly, a primitive that meets a cell meets one of its
+// children; the conservative cell test can accept a cell near whose edge a
+// core passes within its rounding (about 1e-9 m at 1e5 m) while the
+// children's cheap tests, with their smaller centres, reject each. Found by
+// the full mutation runs (octree.cpp's `if (m == 0) return true` made
+// `return false` survived): the split that member made left its children
+// holding N or fewer, a node Validate calls mergeable. Refine now leaves such
+// a member out of the decision (it would be in no child), as the merge rule
+// does. The capsule is one that a random search of near-edge cores found.
+TEST_CASE("split rule: a member that meets no child of its leaf is left out of the decision", "[index][octree]") {
+  const Primitive cap = Primitive::Capsule(Vec3(-7.5095277181948427e-10, 49091.051422738281, -7.5095277181948427e-10),
+                                           Vec3(-57.547202897125196, 49276.161468748163, 57.547202895623293),
+                                           9.0197334302830649e-10)
+                            .value();
+  const Cell leaf{Vec3(0, 0, 0), 65536};  // [0, 2^16]^3: the capsule passes 1e-9 m outside its edge x = z = 0
+  REQUIRE(MayIntersectCell(cap, leaf, true));
+  for (int c = 0; c < 8; ++c) {
+    const double h = 0.5 * leaf.edge;
+    const Cell child{leaf.lo + Vec3((c & 1) * h, ((c >> 1) & 1) * h, ((c >> 2) & 1) * h), h};
+    INFO("child " << c);
+    REQUIRE_FALSE(MayIntersectCell(cap, child, true));
+  }
+  Primitive moved_cap = cap;
+  moved_cap.a -= Vec3(1, 0, 1);
+  moved_cap.b -= Vec3(1, 0, 1);
+  int leaves_formed = 0;
+  for (const int n : {1, 2}) {
+    for (const bool must_pay : {false, true}) {
+      INFO("N " << n << ", split_must_pay " << must_pay);
+      // N spheres in the leaf, far apart (a split would separate them), and
+      // N in the octant across the capsule's edge, so that the root splits.
+      const auto build = [&](bool with_capsule) {
+        IndexConfig c;
+        c.strategy = Strategy::kOctree;
+        c.origin_m = Vec3(-65536, 0, -65536);  // the leaf is the root's octant (+x, -y, +z)
+        c.root_edge_m = 131072;
+        c.min_edge_m = 1024;
+        c.split_threshold = n;
+        c.optimizations.split_must_pay = must_pay;
+        auto ix = Index::Create(c).value();
+        // Without: the capsule 1 m farther from the leaf (deeper in its own
+        // octant), where no rounding can make the leaf accept it.
+        (void)ix.Add(with_capsule ? cap : moved_cap, Mobility::kStatic).value();
+        for (int i = 0; i < n; ++i) {
+          (void)ix.Add(Primitive::Sphere(Vec3(20000 + 20000 * i, 30000, 30000), 1.0).value(), Mobility::kStatic).value();
+          (void)ix.Add(Primitive::Sphere(Vec3(-20000 - 20000 * i, 30000, -30000), 1.0).value(), Mobility::kStatic).value();
+        }
+        return ix;
+      };
+      const Index with = build(true), without = build(false);
+      std::string why;
+      const bool valid = with.Validate(&why);
+      INFO(why);
+      CHECK(valid);
+      REQUIRE_FALSE(MayIntersectCell(moved_cap, leaf, true));
+      // The capsule separates nothing: without the cost rule (whose cost
+      // counts the capsule in the root's two octants it may meet), the tree
+      // is the one without it.
+      if (!must_pay) {
+        CHECK(with.Stats().nodes == without.Stats().nodes);
+        CHECK(with.Stats().depth == without.Stats().depth);
+        leaves_formed += with.Stats().nodes >= 9;  // the root split: the leaf exists
+      }
+    }
+  }
+  CHECK(leaves_formed == 2);
+}

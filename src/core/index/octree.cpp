@@ -138,8 +138,8 @@ void Octree::AddAndRefine(std::int32_t node, std::int32_t id) {
 
 // The split rule's test: would splitting a leaf (cell `cell`) holding
 // members_ (masks_[i]: the children member i meets) separate anything? Yes
-//  (a) when two members share no child (a member meeting no child is
-//      separated from every other one);
+//  (a) when two members share no child (a member meeting no child is left
+//      out by Refine: it would be in none of them);
 //  (b) when the bounds of every member lie inside one and the same child
 //      (the decision then belongs to that smaller cell);
 //  (c) when two members whose shapes do not overlap (the narrow phase) are
@@ -153,10 +153,7 @@ bool Octree::WouldSplit(const Cell& cell) const {
   const std::size_t k = members_.size();
   if (k < 2) return false;
   bool present[256] = {};
-  for (const std::uint8_t m : masks_) {
-    if (m == 0) return true;
-    present[m] = true;
-  }
+  for (const std::uint8_t m : masks_) present[m] = true;  // never 0: Refine leaves such a member out
   std::uint8_t distinct[256];
   int d = 0;
   for (int m = 1; m < 256; ++m)
@@ -234,10 +231,17 @@ void Octree::Refine(std::int32_t node) {
       const Cell child{nd.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
       if (detail::Meets(*t_, p, child)) mask = static_cast<std::uint8_t>(mask | (1u << c));
     }
+    // A member that meets no child: the conservative cell test accepted the
+    // leaf within its rounding (a core passing about 1e-9 m outside an edge
+    // of a 1e5 m cell), not the geometry. It would be in no child, so it
+    // separates nothing and is left out of the decision, as the merge rule,
+    // which counts the children's members, leaves it out (the split it used
+    // to make left the children holding N or fewer: a mergeable node).
+    if (mask == 0) continue;
     PushMember(p, mask);
     need += std::popcount(mask);
   }
-  if (!WouldSplit(nodes_[node].cell())) {
+  if (static_cast<int>(members_.size()) <= n_ || !WouldSplit(nodes_[node].cell())) {
     nodes_[node].dense = true;
     return;
   }
