@@ -113,9 +113,23 @@ namespace {
 // array (without brackets), `q` the joint positions of the two cycles.
 struct WorstCycle {
   long allocations = 0;
-  int collisions = 0, speed = 0, outside = 0, faults = 0;
-  std::size_t events = 0;
+  int collisions = 0, speed = 0, outside = 0, budget = 0, faults = 0;
+  std::size_t events = 0, reservation = 0;
 };
+// The cycle's events by kind, and the allocations Step made for them.
+WorstCycle Tally(const CycleReport& r, long allocations) {
+  WorstCycle w;
+  w.allocations = allocations;
+  w.events = r.events.size();
+  for (const MonitorEvent& e : r.events) {
+    w.collisions += e.kind == MonitorEventKind::kImminentCollision;
+    w.speed += e.kind == MonitorEventKind::kSpeedBound;
+    w.outside += e.kind == MonitorEventKind::kOutsideWorkspace;
+    w.budget += e.kind == MonitorEventKind::kIndexBudget;
+    w.faults += e.kind == MonitorEventKind::kInputFault;
+  }
+  return w;
+}
 WorstCycle RunWorstCycle(const std::string& robots, const std::vector<double>& q0, const std::vector<double>& q1) {
   std::string objects;
   for (int i = 0; i < 48; ++i)
@@ -134,18 +148,9 @@ WorstCycle RunWorstCycle(const std::string& robots, const std::vector<double>& q
   for (int i = 0; i < 48; ++i) poses.push_back({i, PoseFromXyzRpy(Vec3(0, 0, 0), Vec3::Zero())});
   (void)m.Step(q0, poses, 0.0);
   for (ObjectPose& p : poses) p.X_WO = PoseFromXyzRpy(Vec3(3.99, 0, 0), Vec3::Zero());
-  WorstCycle w;
   const long before = octoguard::testing::AllocationCount().load();
   const CycleReport r = m.Step(q1, poses, 0.01);
-  w.allocations = octoguard::testing::AllocationCount().load() - before;
-  w.events = r.events.size();
-  for (const MonitorEvent& e : r.events) {
-    w.collisions += e.kind == MonitorEventKind::kImminentCollision;
-    w.speed += e.kind == MonitorEventKind::kSpeedBound;
-    w.outside += e.kind == MonitorEventKind::kOutsideWorkspace;
-    w.faults += e.kind == MonitorEventKind::kInputFault;
-  }
-  return w;
+  return Tally(r, octoguard::testing::AllocationCount().load() - before);
 }
 
 }  // namespace
@@ -235,19 +240,13 @@ RobotSpec Slider(int i, const Vec3& base_m, double limit_m) {
   return r;
 }
 
-struct TightCycle {
-  std::size_t reservation = 0, events = 0;
-  int collisions = 0, speed = 0, outside = 0, budget = 0, faults = 0;
-  long allocations = 0;
-};
-
 // 46 sliders (and `objects` movable spheres) sit 10 cm apart near the face
 // x = 4 of the cube around the corner (y, z) = (3, 3) of its leaves, then all
 // jump to (3.995, 3, 3) in one cycle: every pair collides, each breaks its
 // speed bound and leaves the cube, each of the 138 joints passes its limit,
 // and with the smallest membership budget that holds the home pose most of
 // them go on the fallback (a sphere there meets four leaves).
-TightCycle RunTightCycle(int objects) {
+WorstCycle RunTightCycle(int objects) {
   constexpr int kSliders = 46;
   Scene s;
   s.source = "tight";
@@ -281,20 +280,11 @@ TightCycle RunTightCycle(int objects) {
   }
   // The reservation as Monitor::Create makes it (docs/formats.md, "Limits").
   const std::size_t prims = kSliders + static_cast<std::size_t>(objects);
-  TightCycle w;
-  w.reservation = std::max<std::size_t>(1024, prims * (prims - 1) / 2) + 3 * prims + 3 * kSliders +
-                  static_cast<std::size_t>(objects) + 16;
   const long before = octoguard::testing::AllocationCount().load();
   const CycleReport r = m.Step(q1, poses, 0.01);
-  w.allocations = octoguard::testing::AllocationCount().load() - before;
-  w.events = r.events.size();
-  for (const MonitorEvent& e : r.events) {
-    w.collisions += e.kind == MonitorEventKind::kImminentCollision;
-    w.speed += e.kind == MonitorEventKind::kSpeedBound;
-    w.outside += e.kind == MonitorEventKind::kOutsideWorkspace;
-    w.budget += e.kind == MonitorEventKind::kIndexBudget;
-    w.faults += e.kind == MonitorEventKind::kInputFault;
-  }
+  WorstCycle w = Tally(r, octoguard::testing::AllocationCount().load() - before);
+  w.reservation = std::max<std::size_t>(1024, prims * (prims - 1) / 2) + 3 * prims + 3 * kSliders +
+                  static_cast<std::size_t>(objects) + 16;
   return w;
 }
 
@@ -307,7 +297,7 @@ TightCycle RunTightCycle(int objects) {
 // survived, as the worst cycles of the tests above left a slack of 112.
 TEST_CASE("M1: a cycle within 32 events of the report's reservation allocates nothing", "[monitor][alloc]") {
   for (const int objects : {0, 32}) {
-    const TightCycle w = RunTightCycle(objects);
+    const WorstCycle w = RunTightCycle(objects);
     const int prims = 46 + objects;
     INFO(objects << " objects: " << w.events << " events of " << w.reservation << " reserved: " << w.collisions
                  << " collisions, " << w.speed << " speed, " << w.outside << " outside, " << w.budget << " budget, "

@@ -1073,6 +1073,17 @@ TEST_CASE("cell test's cheap capsule rejects: strict at their bounds, skipped fo
     }
     return -1.0;
   };
+  // At the tie, radius r: the cheap test must not reject, and the certified
+  // test accepts. 5e-10 m less radius: beyond the tie by more than the margin
+  // of 1e-9 m (not by 2e-9 m), the cheap test rejects, and the exact geometry
+  // misses, where the certified test alone would still accept.
+  const auto at_tie_and_inside = [](const Vec3& a, const Vec3& b, const Cell& cell, double r) {
+    for (const double radius : {r, r - 5e-10}) {
+      const Primitive p = Primitive::Capsule(a, b, radius).value();
+      REQUIRE(CoreDistance(p, CellAsBox(cell)).lower <= radius * (1 + 2 * kUnitRoundoff));
+      CHECK(MayIntersectCell(p, cell, false) == (radius == r));
+    }
+  };
   SECTION("a core whose squared length underflows to 0: the certified test alone decides") {
     // (1e-163)^2 is 0 in double: the cheap tests, which divide by it, are
     // skipped. The cell's corner is s sqrt 3 from the core.
@@ -1099,15 +1110,7 @@ TEST_CASE("cell test's cheap capsule rejects: strict at their bounds, skipped fo
                             [&](double x) { return x + h * 1.7320508075688772 + 1e-9 == dc; });
       INFO("s = 2^-" << e << ", r " << r);
       REQUIRE(r > 0.0);
-      const Primitive p = Primitive::Capsule(a, b, r).value();
-      REQUIRE(CoreDistance(p, CellAsBox(cell)).lower <= r * (1 + 2 * kUnitRoundoff));
-      CHECK(MayIntersectCell(p, cell, false));
-      // 5e-10 m less radius: the point is beyond the ball by more than the
-      // margin of 1e-9 m (but not by 2e-9 m), the ball rejects, and the
-      // exact geometry misses; the certified test alone would still accept.
-      const Primitive q = Primitive::Capsule(a, b, r - 5e-10).value();
-      REQUIRE(CoreDistance(q, CellAsBox(cell)).lower <= q.radius * (1 + 2 * kUnitRoundoff));
-      CHECK_FALSE(MayIntersectCell(q, cell, false));
+      at_tie_and_inside(a, b, cell, r);
     }
   }
   SECTION("a separating axis exactly at its reach plus the margin does not reject") {
@@ -1124,14 +1127,7 @@ TEST_CASE("cell test's cheap capsule rejects: strict at their bounds, skipped fo
                           [&](double x) { return lhs == h * nk.cwiseAbs().sum() + x * len + 1e-9 * len; });
     INFO("r " << r);
     REQUIRE(r > 0.0);
-    const Primitive p = Primitive::Capsule(a, b, r).value();
-    REQUIRE(CoreDistance(p, CellAsBox(cell)).lower <= r * (1 + 2 * kUnitRoundoff));
-    CHECK(MayIntersectCell(p, cell, false));
-    // 5e-10 m less radius: separated by more than the margin (not by twice
-    // it), the axis rejects where the certified test alone would accept.
-    const Primitive q = Primitive::Capsule(a, b, r - 5e-10).value();
-    REQUIRE(CoreDistance(q, CellAsBox(cell)).lower <= q.radius * (1 + 2 * kUnitRoundoff));
-    CHECK_FALSE(MayIntersectCell(q, cell, false));
+    at_tie_and_inside(a, b, cell, r);
   }
 }
 
