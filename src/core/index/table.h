@@ -87,12 +87,12 @@ inline bool StrictlyInside(const Aabb& box, const Cell& cell) {
   return (box.lo.array() > cell.lo.array()).all() && (box.hi.array() < cell.hi().array()).all();
 }
 
-/// Calls f(d) for the neighbour directions d (components -1, 0, +1) in
-/// a fixed order (z, then y, then x, each from -1 to +1): all 26, or with the direction filter only those the
-/// box reaches across the cell's boundary towards (per axis: -1 if it
-/// reaches the low face, +1 the high face). A neighbour beyond a boundary can
-/// only be met if the box reaches it; enumerating the reached directions
-/// spares testing the other ones.
+/// Calls f(d) for the neighbour directions d (components -1, 0, +1) in a
+/// fixed order (z, then y, then x, each from -1 to +1): all 26, or with the
+/// direction filter only those the box reaches across the cell's boundary
+/// towards (per axis: -1 if it reaches the low face, +1 the high face). A
+/// neighbour beyond a boundary can only be met if the box reaches it;
+/// enumerating the reached directions spares testing the other ones.
 template <typename F>
 void ForEachReachedDirection(const Aabb& box, const Cell& cell, bool filter, F&& f) {
   int from[3] = {-1, -1, -1}, to[3] = {1, 1, 1};
