@@ -262,24 +262,26 @@ def case_merge():
                 rec["shard"] = [i, n]
             return rec
         def merged_mutation(*recs, expect_fail=None):
-            dirs = []
-            for k, rec in enumerate(recs):
+            # In-process through bundle.merge, the code --merge runs (its
+            # command line is run above): each part a judged, schema-valid
+            # bundle's evidence, round-tripped through JSON as --merge reads it.
+            evs = []
+            for rec in recs:
                 ev, _ = judged(synthetic(1, 10))
                 ev["mutation"] = rec
-                dirs.append(os.path.join(d, "mut%d-%d" % (len(recs), k)))
-                shutil.rmtree(dirs[-1], ignore_errors=True)
-                write_bundle(ev, dirs[-1])
-            out = os.path.join(d, "mut-merged")
-            shutil.rmtree(out, ignore_errors=True)
-            r = subprocess.run(EVIDENCE + ["--merge", *dirs, "--out", out], capture_output=True, text=True)
+                bundle.validate(ev)
+                evs.append(json.loads(json.dumps(ev)))
+            try:
+                merged = bundle.merge(evs)
+            except bundle.BundleError as e:
+                if expect_fail and expect_fail in str(e):
+                    return None
+                fail("mutation merge refused: %s" % e)
             if expect_fail:
-                if r.returncode == 0 or expect_fail not in r.stderr:
-                    fail("mutation merge should fail with %r: exit %d %s" % (expect_fail, r.returncode, r.stderr[-500:]))
-                return None
-            if r.returncode != 0:
-                fail("mutation merge exited %d: %s %s" % (r.returncode, r.stdout[-1000:], r.stderr[-1000:]))
-            with open(os.path.join(out, "evidence.json")) as f:
-                return json.load(f)["mutation"]
+                fail("mutation merge should fail with %r, but merged" % expect_fail)
+            bundle.verdict(merged, REQ)
+            bundle.validate(merged)
+            return merged["mutation"]
         whole = merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3, 5]))
         if (whole["killed"], whole["survived"], whole["shards_complete"], whole["survivors"]) != \
                 (4, 2, True, ["src/core/a.cpp:0:5:cmp", "src/core/a.cpp:3:5:cmp"]) or len(whole["parts"]) != 2:
@@ -469,16 +471,19 @@ def case_mutation_schemata():
         p = subprocess.run([gxx, "-std=c++20", "-O0", "-D_GLIBCXX_ASSERTIONS", "-o", exe, src], capture_output=True, text=True)
         return p.returncode, p.stdout + p.stderr
 
-    def run(exe, number=None):
+    def run_args(argv, number=None):
         env = dict(os.environ)
         env.pop(schemata.ENV, None)
         if number is not None:
             env[schemata.ENV] = str(number)
         try:
-            p = subprocess.run([exe], capture_output=True, text=True, timeout=5, env=env)
+            p = subprocess.run(argv, capture_output=True, text=True, timeout=5, env=env)
             return p.returncode, p.stdout
         except subprocess.TimeoutExpired:
             return "timeout", ""
+
+    def run(exe, number=None):
+        return run_args([exe], number)
 
     try:
         src = os.path.join(work, rel)
@@ -496,15 +501,46 @@ def case_mutation_schemata():
             fail("the schema with no mutant chosen does not print what the sample prints")
         by_number = {m["number"]: m for m in ms}
 
-        def classic_of(n):
-            base = os.path.join(work, "m%d" % n)
-            with open(base + ".cpp", "w") as f:
-                f.write(mutation.apply(by_number[n], text))
-            code, log = compile_(base + ".cpp", base)
-            return n, code, log, run(base) if code == 0 else None
+        # The classic mutants, each the sample with its mutant written in,
+        # compiled as copies in a few translation units (one namespace and
+        # one entry per mutant, chosen by the driver's argument, each run in
+        # its own process): the headers are parsed once per unit, not once
+        # per mutant. A unit that does not compile is split until the mutant
+        # that does not compile is found and reported.
+        includes = [ln for ln in text.split("\n") if ln.startswith("#include")]
 
+        def copy_of(n):
+            body = "\n".join(ln for ln in mutation.apply(by_number[n], text).split("\n")
+                             if not ln.startswith("#include"))
+            if body.count("int main() {") != 1:
+                fail("mutant %s: the sample's entry is not one 'int main() {'" % by_number[n]["id"])
+            # main is the sample's last function: its closing brace is the
+            # last one, before which Main gets main's implicit return 0 (a
+            # mutant may drop the sample's own).
+            end = body.rindex("}")
+            body = body[:end] + "  return 0;\n" + body[end:]
+            return "namespace m%d {\n%s\n}  // namespace m%d\n" % (n, body.replace("int main() {", "int Main() {"), n)
+
+        def unit(ns):
+            base = os.path.join(work, "u%d-%d" % (ns[0], len(ns)))
+            with open(base + ".cpp", "w") as f:
+                f.write("\n".join(includes) + "\n#include <cstdlib>\n#include <cstring>\n")
+                f.write("".join(copy_of(n) for n in ns))
+                f.write("int main(int argc, char** argv) {\n  const int n = argc > 1 ? std::atoi(argv[1]) : 0;\n")
+                f.write("".join("  if (n == %d) return m%d::Main();\n" % (n, n) for n in ns))
+                f.write("  return 99;\n}\n")
+            code, log = compile_(base + ".cpp", base)
+            if code == 0:
+                return {n: (0, "", run_args([base, str(n)])) for n in ns}
+            if len(ns) == 1:
+                return {ns[0]: (code, log, None)}
+            return {**unit(ns[:len(ns) // 2]), **unit(ns[len(ns) // 2:])}
+
+        order = sorted(held)
         with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-            classics = {n: (code, log, out) for n, code, log, out in pool.map(classic_of, sorted(held))}
+            classics = {}
+            for part in pool.map(unit, [order[k::4] for k in range(4) if order[k::4]]):
+                classics.update(part)
         outputs, differ = {}, 0
         for n in sorted(held):
             m = by_number[n]
