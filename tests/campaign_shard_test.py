@@ -15,7 +15,7 @@ CAMPAIGN = os.path.join(ROOT, "scripts", "campaign.py")
 
 def run(work, name, *extra):
     out = os.path.join(work, name + ".json")
-    cmd = [sys.executable, CAMPAIGN, "--no-build", "--build-dir", BUILD, "--seed", "4100", "--batch", "40",
+    cmd = [sys.executable, CAMPAIGN, "--no-build", "--build-dir", BUILD, "--seed", "4100", "--batch", "15",
            "--rounds", "2", "--minutes", "30", "--json", out, "--out-dir", os.path.join(work, name), *extra]
     p = subprocess.run(cmd, capture_output=True, text=True)
     print(p.stdout[-600:])

@@ -356,6 +356,48 @@ TEST_CASE("the trace reader keeps one row in memory: a long line is refused, row
   CHECK(r2.value().rows() == 1000);
 }
 
+TEST_CASE("CSV fields: spaces and tabs around a field and CRs after it are trimmed, in any mix", "[hostile][trace]") {
+  std::vector<std::string_view> f;
+  SplitCsv(" a\t,\tb \t\r, c\r\t ,d\t,e\r,\t f\r", &f);
+  REQUIRE(f.size() == 6);
+  CHECK(f[0] == "a");
+  CHECK(f[1] == "b");
+  CHECK(f[2] == "c");
+  CHECK(f[3] == "d");
+  CHECK(f[4] == "e");
+  CHECK(f[5] == "f");
+  SplitCsv("\t\r ,,x", &f);
+  REQUIRE(f.size() == 3);
+  CHECK(f[0].empty());
+  CHECK(f[1].empty());
+  CHECK(f[2] == "x");
+  // A CR is a line end's: one before a field is kept, and the field's
+  // number is then refused.
+  SplitCsv("\r1", &f);
+  REQUIRE(f.size() == 1);
+  CHECK(f[0] == "\r1");
+  // Through the trace reader: each value with a trailing tab or CR, and CRLF
+  // line ends, reads as the number it is.
+  const Scene s = MustParse(ArmScene(0.01, 10, ""));
+  auto m = Monitor::Create(s).value();
+  const std::string csv = "time_s,arm/j1,arm/j2,arm/j3\r\n0\t,0.1\r,0.2\t\r,0.3\r\n0.01\r\t,0.4\t,0.5\r,0.6\t\r\n";
+  auto r = TraceReader::FromText(csv, "tabs.csv", m.JointNames(), m.MovableObjects());
+  REQUIRE(r.ok());
+  TraceRow row;
+  const double want[2][3] = {{0.1, 0.2, 0.3}, {0.4, 0.5, 0.6}};
+  for (const auto& w : want) {
+    const auto next = r.value().Next(&row);
+    INFO((next.ok() ? std::string("a row") : next.error().message));
+    REQUIRE(next.ok());
+    REQUIRE(next.value());
+    REQUIRE(row.joints.size() == 3);
+    CHECK(row.joints[0] == w[0]);
+    CHECK(row.joints[1] == w[1]);
+    CHECK(row.joints[2] == w[2]);
+  }
+  CHECK_FALSE(r.value().Next(&row).value());
+}
+
 TEST_CASE("limits: document size, JSON values and primitives per scene are refused past the limit", "[hostile][limits]") {
   // More values than a document may hold: refused while parsing, not after.
   std::string many = "[";
