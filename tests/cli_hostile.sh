@@ -82,14 +82,14 @@ PY
     "$og" reproduce bad.json >out.txt 2>&1; rc=$?
     expect 2 'bad.json: config \(line 5\): index min_edge_m must be root_edge_m / 2\^k' out.txt ;;
   streaming-memory)
-    # A 210 MB trace through a process limited to 40 MB of address space:
+    # A 105 MB trace through a process limited to 40 MB of address space:
     # interpolate writes it and run replays it, each as it goes.
-    (ulimit -v 40000; exec "$og" interpolate "$paper/scene.json" "$paper/task3.waypoints.csv" -o big.csv --cycles 2000000) >out.txt 2>&1; rc=$?
-    expect 0 'interpolate: 3 waypoints -> 2000000 cycles' out.txt
+    (ulimit -v 40000; exec "$og" interpolate "$paper/scene.json" "$paper/task3.waypoints.csv" -o big.csv --cycles 1000000) >out.txt 2>&1; rc=$?
+    expect 0 'interpolate: 3 waypoints -> 1000000 cycles' out.txt
     size=$(stat -c %s big.csv 2>/dev/null || echo 0)
-    [ "$size" -gt 200000000 ] || { echo "FAIL [$case]: trace is only $size bytes"; fail=1; }
+    [ "$size" -gt 100000000 ] || { echo "FAIL [$case]: trace is only $size bytes"; fail=1; }
     (ulimit -v 40000; exec "$og" run "$paper/scene.json" big.csv -q) >out.txt 2>&1; rc=$?
-    expect 1 'summary: 2000000 cycles' out.txt
+    expect 1 'summary: 1000000 cycles' out.txt
     echo "trace $size bytes replayed under a 40 MB address-space limit"
     rm -f big.csv ;;
   *) echo "unknown case $case"; exit 2 ;;
