@@ -7,7 +7,9 @@
 
 Runs every property (not the negative controls) of the property executables
 again and again, each round with a new rapidcheck seed (seed, seed+1, ...)
-and --batch cases per property, until the budget is spent. Prints progress,
+and --batch cases per property, until the budget is spent. Each property
+runs in a process of its own, one per core at a time (rapidcheck seeds a
+property from the seed and its name, so it draws the same cases alone). Prints progress,
 then per property: cases run, the classes covered (rapidcheck's RC_CLASSIFY
 and RC_TAG, weighted by cases), and failures. A failure keeps its rapidcheck
 output in build/campaign/failures/ and, for P3, P4 and P6, its case file in
@@ -24,7 +26,7 @@ the seeds of one run with --rounds R. --merge adds the JSON results of shards
 (cases and classes add, seeds are unioned and must be disjoint, failures are
 kept) into one result of the same form.
 """
-import argparse, collections, json, os, re, subprocess, sys, time
+import argparse, collections, concurrent.futures, json, os, re, subprocess, sys, time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 
@@ -62,6 +64,15 @@ def main():
     out_dir = os.path.abspath(a.out_dir) if a.out_dir else os.path.join(ROOT, "build", "campaign")
     os.makedirs(os.path.join(out_dir, "failures"), exist_ok=True)
     env = dict(os.environ, OCTOGUARD_CASE_DIR=os.path.join(out_dir, "cases"))
+    # The campaign's units: every property test case of every executable.
+    UNITS = []
+    for exe in EXES:
+        p = subprocess.run([exe, "--list-test-names-only", "~[negative]"], capture_output=True, text=True)
+        names = [n.strip() for n in p.stdout.splitlines() if n.strip()]
+        if p.returncode < 0 or not names:
+            sys.exit("campaign: %s lists no property (exit %d): %s" % (exe, p.returncode, p.stderr[-400:]))
+        UNITS += [(exe, n) for n in names]
+    last_seconds = {}
     cases = collections.Counter()
     titles = collections.defaultdict(set)
     classes = collections.defaultdict(collections.Counter)
@@ -75,9 +86,26 @@ def main():
     while time.time() < deadline and (a.rounds is None or r < a.rounds):
         seed = a.seed + r
         seeds.append(seed)
-        for exe in EXES:
-            env["RC_PARAMS"] = "seed=%d max_success=%d" % (seed, a.batch)
-            p = subprocess.run([exe, "~[negative]"], env=env, capture_output=True, text=True)
+        # Each property (a Catch test case) runs in a process of its own,
+        # as many side by side as there are cores, the longest of the last
+        # round first. rapidcheck seeds each property from the seed and the
+        # property's name, so a property draws the same cases alone as among
+        # the others; the outputs are read in the listing's order, so the
+        # result does not depend on which process finishes first.
+        env["RC_PARAMS"] = "seed=%d max_success=%d" % (seed, a.batch)
+        order = sorted(range(len(UNITS)), key=lambda k: -last_seconds.get(k, 0.0))
+
+        def run_unit(k):
+            exe, name = UNITS[k]
+            t = time.time()
+            p = subprocess.run([exe, catch_spec(name)], env=env, capture_output=True, text=True)
+            last_seconds[k] = time.time() - t
+            return k, p
+
+        with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, os.cpu_count() or 1)) as pool:
+            done = dict(pool.map(run_unit, order))
+        for k, (exe, name) in enumerate(UNITS):
+            p = done[k]
             prop = None
             for line in p.stdout.splitlines():
                 m = re.match(r"^- (.+)$", line)
@@ -98,10 +126,11 @@ def main():
                 if line.startswith("Falsifiable") and prop:
                     failures.append((prop, seed))
                     cases[prop] += 0
-            if p.returncode != 0:
-                path = os.path.join(out_dir, "failures", "seed-%d-%s.log" % (seed, os.path.basename(exe)))
+            ran_one = re.search(r"\bin 1 test case\b|test cases: +1 \|", p.stdout)
+            if p.returncode != 0 or not ran_one:
+                path = os.path.join(out_dir, "failures", "seed-%d-%s-%d.log" % (seed, os.path.basename(exe), k))
                 with open(path, "w") as f:
-                    f.write(p.stdout + p.stderr)
+                    f.write("%s %s\n%s%s" % (exe, name, p.stdout, p.stderr))
                 if not any(s == seed for _, s in failures):
                     failures.append(("(see %s)" % path, seed))
         rnd += 1
@@ -138,6 +167,12 @@ def main():
             json.dump(res, f, indent=1)
         os.replace(a.json + ".tmp", a.json)
     return 1 if failures else 0
+
+def catch_spec(name):
+    """A Catch test spec that matches the test case `name` alone: the
+    characters Catch reads as syntax are escaped."""
+    return "".join("\\" + c if c in ',[]~*\\"' else c for c in name)
+
 
 def seed_text(seeds):
     if not seeds:

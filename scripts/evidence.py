@@ -35,7 +35,7 @@ from evidence_lib import stages as st  # noqa: E402
 
 STAGES = ("tests", "properties", "fuzz", "proofs", "coverage", "mcdc", "mutation", "timing")
 PROFILES = {
-    "quick": {"campaign_minutes": 1.0, "campaign_batch": 100, "fuzz_seconds": 15, "fuzz_seed_inputs": 64, "mutants": 8, "mutation_minutes": 6,
+    "quick": {"campaign_minutes": 0.5, "campaign_batch": 100, "fuzz_seconds": 15, "fuzz_seed_inputs": 64, "mutants": 8, "mutation_minutes": 6,
               "bench_reps": 1, "bench_quick": True},
     "full": {"gcovr": True, "mutation_tests": "covering", "mutation_engine": "schemata", "mutation_oracle": True, "campaign_minutes": 20.0, "campaign_batch": 300, "fuzz_seconds": 600, "mutants": 0, "mutation_minutes": 0,
              "bench_reps": 9, "bench_quick": False},
