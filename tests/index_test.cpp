@@ -2194,6 +2194,10 @@ TEST_CASE("Membership::Available: unlimited at budget 0, exactly what is left at
     CHECK(p.Add(1, 2, nullptr) == e);  // and it is the one reused
     CHECK(p.At(e).prim == 2);
     CHECK(p.At(e).container == 1);
+    // The reused entry is counted again: Available() is not one too high
+    // after a reuse (dropping the free list's `--free_count_`).
+    CHECK(p.Available() == budget - 1);
+    if (budget == 1) CHECK(p.Add(0, 1, nullptr) == detail::kNull);
   }
 }
 

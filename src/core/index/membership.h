@@ -41,9 +41,8 @@ class Membership {
   /// entry pool had to grow. Returns kNull, changing nothing, when the entry
   /// budget is used up.
   std::int32_t Add(std::int32_t container, std::int32_t prim, bool* grew) {
-    std::int32_t e;
-    if (free_ != kNull) {
-      e = free_;
+    std::int32_t e = free_;  // the free list's head, else (kNull) a new entry
+    if (e != kNull) {
       free_ = e_[e].next_c;
       --free_count_;
     } else {
