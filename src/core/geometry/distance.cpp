@@ -171,14 +171,14 @@ std::array<Vec3, 8> BoxVertices(const Vec3& c, const Mat3& R, const Vec3& h) {
   return v;
 }
 
-// The 12 edges as vertex index pairs (differing in one bit). `const`, not
-// `constexpr`: its entries are then run-time values the mutation schema can
-// switch (docs/evidence.md, "schemata"); it is constant-initialized either way.
-const std::array<std::array<int, 2>, 12> kBoxEdges = {{
-    {0, 1}, {2, 3}, {4, 5}, {6, 7},  // along x
-    {0, 2}, {1, 3}, {4, 6}, {5, 7},  // along y
-    {0, 4}, {1, 5}, {2, 6}, {3, 7},  // along z
-}};
+// The 12 edges as vertex index pairs (differing in one bit); their number and
+// length are deduced. `const`, not `constexpr`: its entries are then run-time
+// values the mutation schema can switch; it is constant-initialized either way.
+const std::array kBoxEdges = {
+    std::array{0, 1}, std::array{2, 3}, std::array{4, 5}, std::array{6, 7},  // along x
+    std::array{0, 2}, std::array{1, 3}, std::array{4, 6}, std::array{5, 7},  // along y
+    std::array{0, 4}, std::array{1, 5}, std::array{2, 6}, std::array{3, 7},  // along z
+};
 
 // Two boxes: if they meet, an edge of one meets the other (a vertex of their
 // intersection lies on an edge of one of them); if not, the closest pair is a
