@@ -255,7 +255,7 @@ def case_merge():
             ms = [{"id": "src/core/a.cpp:%d:5:cmp" % k, "file": "src/core/a.cpp", "line": k, "operator": "cmp",
                    "status": "killed" if k % 3 else "survived", "engine": "schemata"} for k in ids]
             rec = dict(bundle.mutation_summary(ms), selection="all 6 mutants, shard %d of %d (%d)" % (i, n, len(ids)),
-                       source_sha256=source, not_run=not_run, population=6, files="")
+                       source_sha256=source, not_run=not_run, population=6, files="", chosen=len(ids) + not_run)
             if i == 1:
                 del rec["files"]  # a bundle made before the field: its shard read from the selection text
             else:
@@ -284,7 +284,8 @@ def case_merge():
             return merged["mutation"]
         whole = merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3, 5]))
         if (whole["killed"], whole["survived"], whole["shards_complete"], whole["survivors"]) != \
-                (4, 2, True, ["src/core/a.cpp:0:5:cmp", "src/core/a.cpp:3:5:cmp"]) or len(whole["parts"]) != 2:
+                (4, 2, True, ["src/core/a.cpp:0:5:cmp", "src/core/a.cpp:3:5:cmp"]) or len(whole["parts"]) != 2 \
+                or whole["chosen"] != 6:
             fail("two shards of one run merged into %s" % {k: whole[k] for k in ("killed", "survived", "shards_complete", "survivors")})
         half = merged_mutation(shard(1, 2, [0, 2, 4]), shard(1, 2, [0, 2, 4]))
         if half["shards_complete"] or half["killed"] != 2:

@@ -337,6 +337,8 @@ def merge_mutation(muts):
     out["parts"] = [{"selection": m.get("selection", ""), "shard": list(s) if s else None, "not_run": m.get("not_run", 0),
                      "chosen": m.get("chosen")} for m, s in zip(muts, shards)]
     out["not_run"] = sum(m.get("not_run", 0) for m in muts)
+    if all(isinstance(m.get("chosen"), int) for m in muts):
+        out["chosen"] = sum(m["chosen"] for m in muts)  # the mutants the parts set out to run, together
     ns = {s[1] for s in shards if s}
     files = {m.get("files", "") or "" for m in muts}
     whole = None not in shards and len(ns) == 1 and sorted(s[0] for s in shards) == list(range(1, ns.pop() + 1)) \
