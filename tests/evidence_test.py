@@ -261,7 +261,7 @@ def case_merge():
             else:
                 rec["shard"] = [i, n]
             return rec
-        def merged_mutation(*recs, expect_fail=None):
+        def merged_mutation(*recs, expect_fail=None, stage_only=False):
             # In-process through bundle.merge, the code --merge runs (its
             # command line is run above): each part a judged, schema-valid
             # bundle's evidence, round-tripped through JSON as --merge reads it.
@@ -269,6 +269,10 @@ def case_merge():
             for rec in recs:
                 ev, _ = judged(synthetic(1, 10))
                 ev["mutation"] = rec
+                if stage_only:  # a bundle of the mutation stage alone, as a shard's
+                    for k in ("tests", "properties", "fuzz", "proofs", "coverage", "timing"):
+                        ev.pop(k, None)
+                    ev["stages"] = {"mutation": {"status": "pass", "seconds": 1.0, "message": ""}}
                 bundle.validate(ev)
                 evs.append(json.loads(json.dumps(ev)))
             try:
@@ -280,9 +284,12 @@ def case_merge():
             if expect_fail:
                 fail("mutation merge should fail with %r, but merged" % expect_fail)
             bundle.verdict(merged, REQ)
-            bundle.validate(merged)
+            try:
+                bundle.validate(merged)
+            except Exception as e:  # noqa: BLE001 (jsonschema's ValidationError)
+                fail("the merged bundle does not follow the schema: %s" % getattr(e, "message", e))
             return merged["mutation"]
-        whole = merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3, 5]))
+        whole = merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3, 5]), stage_only=True)
         if (whole["killed"], whole["survived"], whole["shards_complete"], whole["survivors"]) != \
                 (4, 2, True, ["src/core/a.cpp:0:5:cmp", "src/core/a.cpp:3:5:cmp"]) or len(whole["parts"]) != 2 \
                 or whole["chosen"] != 6:
