@@ -6,10 +6,10 @@
     scripts/campaign.py --merge A.json B.json ... --json OUT.json
 
 Runs every property (not the negative controls) of the property executables
-again and again, each round with a new rapidcheck seed (seed, seed+1, ...)
-and --batch cases per property, until the budget is spent. Each property
-runs in a process of its own, one per core at a time (rapidcheck seeds a
-property from the seed and its name, so it draws the same cases alone). Prints progress,
+again and again, each round with a new rapidcheck seed (seed, seed+1, ...) and
+--batch cases per property, until the budget is spent. Each property runs in a
+process of its own, one per core at a time (rapidcheck seeds a property from
+the seed and its name, so it draws the same cases alone). Prints progress,
 then per property: cases run, the classes covered (rapidcheck's RC_CLASSIFY
 and RC_TAG, weighted by cases), and failures. A failure keeps its rapidcheck
 output in build/campaign/failures/ and, for P3, P4 and P6, its case file in
@@ -167,6 +167,7 @@ def main():
             json.dump(res, f, indent=1)
         os.replace(a.json + ".tmp", a.json)
     return 1 if failures else 0
+
 
 def catch_spec(name):
     """A Catch test spec that matches the test case `name` alone: the

@@ -479,19 +479,16 @@ def case_mutation_schemata():
         p = subprocess.run([gxx, "-std=c++20", "-O0", "-D_GLIBCXX_ASSERTIONS", "-o", exe, src], capture_output=True, text=True)
         return p.returncode, p.stdout + p.stderr
 
-    def run_args(argv, number=None):
+    def run(exe, number=None, args=()):
         env = dict(os.environ)
         env.pop(schemata.ENV, None)
         if number is not None:
             env[schemata.ENV] = str(number)
         try:
-            p = subprocess.run(argv, capture_output=True, text=True, timeout=5, env=env)
+            p = subprocess.run([exe, *args], capture_output=True, text=True, timeout=5, env=env)
             return p.returncode, p.stdout
         except subprocess.TimeoutExpired:
             return "timeout", ""
-
-    def run(exe, number=None):
-        return run_args([exe], number)
 
     try:
         src = os.path.join(work, rel)
@@ -532,14 +529,14 @@ def case_mutation_schemata():
         def unit(ns):
             base = os.path.join(work, "u%d-%d" % (ns[0], len(ns)))
             with open(base + ".cpp", "w") as f:
-                f.write("\n".join(includes) + "\n#include <cstdlib>\n#include <cstring>\n")
+                f.write("\n".join(includes) + "\n#include <cstdlib>\n")
                 f.write("".join(copy_of(n) for n in ns))
                 f.write("int main(int argc, char** argv) {\n  const int n = argc > 1 ? std::atoi(argv[1]) : 0;\n")
                 f.write("".join("  if (n == %d) return m%d::Main();\n" % (n, n) for n in ns))
                 f.write("  return 99;\n}\n")
             code, log = compile_(base + ".cpp", base)
             if code == 0:
-                return {n: (0, "", run_args([base, str(n)])) for n in ns}
+                return {n: (0, "", run(base, args=[str(n)])) for n in ns}
             if len(ns) == 1:
                 return {ns[0]: (code, log, None)}
             return {**unit(ns[:len(ns) // 2]), **unit(ns[len(ns) // 2:])}

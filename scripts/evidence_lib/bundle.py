@@ -246,7 +246,10 @@ def merge(evs):
             have = cases.get(c["name"])
             if have is None or rank[c["status"]] > rank[have["status"]]:
                 cases[c["name"]] = dict(c)
-    if any("tests" in e for e in evs):
+    # A section only where a part has it: bundles of one stage each (the
+    # mutation shards of one run) merge into a bundle of that stage alone.
+    present = {k for e in evs for k in e}
+    if "tests" in present:
         out["tests"] = summarize_tests(sorted(cases.values(), key=lambda c: c["name"]))
     props = {}
     seeds = set()
@@ -264,7 +267,7 @@ def merge(evs):
             have = negs.get(n["name"])
             if have is None or not n.get("falsified"):
                 negs[n["name"]] = dict(n)
-    if any("properties" in e for e in evs):
+    if "properties" in present:
         out["properties"] = {"seeds": sorted(seeds), "properties": props,
                              "negative_controls": sorted(negs.values(), key=lambda n: n["name"])}
     targets = {}
@@ -281,7 +284,7 @@ def merge(evs):
                 q["status"] = t.get("status", "fail")
                 q["message"] = (q["message"] + " " + t.get("message", "")).strip()
             q["exec_per_s"] = q["executions"] / q["seconds"] if q["seconds"] else 0.0
-    if any("fuzz" in e for e in evs):
+    if "fuzz" in present:
         out["fuzz"] = {"targets": targets}
     obls = {}
     for e in evs:
@@ -289,11 +292,8 @@ def merge(evs):
             have = obls.get(o["name"])
             if have is None or o.get("result") != o.get("expected"):
                 obls[o["name"]] = dict(o)
-    # A section only where a part has it: bundles of one stage each (the
-    # mutation shards of one run) merge into a bundle of that stage alone.
-    with_proofs = [e for e in evs if "proofs" in e]
-    if with_proofs:
-        out["proofs"] = dict(with_proofs[0]["proofs"], obligations=sorted(obls.values(), key=lambda o: o["name"]))
+    if "proofs" in present:
+        out["proofs"] = dict(next(e["proofs"] for e in evs if "proofs" in e), obligations=sorted(obls.values(), key=lambda o: o["name"]))
     out["timing"] = {"per_machine": [t for e in evs for t in (e["timing"].get("per_machine") or [e["timing"]])
                                      if e.get("timing")]} if any(e.get("timing") for e in evs) else {}
     stages = {}
