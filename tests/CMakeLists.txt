@@ -8,6 +8,7 @@ add_executable(octoguard_unit_tests
   geometry_test.cpp
   index_test.cpp
   monitor_test.cpp
+  deadline_test.cpp
   hostile_test.cpp
   compat_headers_test.cpp
 )
@@ -121,7 +122,7 @@ if(TARGET octoguard_cli)
               -DCYCLES=${cycles} -DEXPECTED=${paper}/task${n}.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/interpolate_check.cmake)
   endforeach()
   # Hostile input, end to end (issue 15): tests/cli_hostile.sh names each case.
-  foreach(c IN ITEMS unknown-subcommand scene-and-trace-swapped jsonl-hostile-names trace-time
+  foreach(c IN ITEMS deadline unknown-subcommand scene-and-trace-swapped jsonl-hostile-names trace-time
                      first-pose-overlap-and-check interpolate-bad-holds interpolate-duplicate-column
                      interpolate-missing-folder interpolate-write-fails run-output-closed reproduce-bad-config
                      streaming-memory)

@@ -113,7 +113,7 @@ namespace {
 // array (without brackets), `q` the joint positions of the two cycles.
 struct WorstCycle {
   long allocations = 0;
-  int collisions = 0, speed = 0, outside = 0, budget = 0, faults = 0;
+  int collisions = 0, speed = 0, outside = 0, budget = 0, faults = 0, deadline = 0;
   std::size_t events = 0, reservation = 0;
 };
 // The cycle's events by kind, and the allocations Step made for them.
@@ -127,10 +127,16 @@ WorstCycle Tally(const CycleReport& r, long allocations) {
     w.outside += e.kind == MonitorEventKind::kOutsideWorkspace;
     w.budget += e.kind == MonitorEventKind::kIndexBudget;
     w.faults += e.kind == MonitorEventKind::kInputFault;
+    w.deadline += e.kind == MonitorEventKind::kDeadline;
   }
   return w;
 }
-WorstCycle RunWorstCycle(const std::string& robots, const std::vector<double>& q0, const std::vector<double>& q1) {
+// A clock whose every cycle overruns any deadline (M6): the worst cycle then
+// carries a deadline event too.
+std::int64_t LateClock(void* self) noexcept { return *static_cast<std::int64_t*>(self) += 1'000'000'000; }
+
+WorstCycle RunWorstCycle(const std::string& robots, const std::vector<double>& q0, const std::vector<double>& q1,
+                         bool late = false) {
   std::string objects;
   for (int i = 0; i < 48; ++i)
     objects += std::string(i ? ", " : "") + "{\"name\": \"o" + std::to_string(i) +
@@ -140,7 +146,10 @@ WorstCycle RunWorstCycle(const std::string& robots, const std::vector<double>& q
   auto scene = ParseScene(text, "crowd.json");
   INFO((scene.ok() ? std::string() : scene.error().message));
   REQUIRE(scene.ok());
-  auto made = Monitor::Create(scene.value());
+  static std::int64_t late_now = 0;
+  MonitorOptions options;
+  if (late) options.clock = MonitorClock{&LateClock, &late_now};
+  auto made = Monitor::Create(scene.value(), options);
   INFO((made.ok() ? std::string() : made.error().message));
   REQUIRE(made.ok());
   Monitor m = std::move(made.value());
@@ -192,6 +201,17 @@ TEST_CASE("M1 with a robot: a fault per joint in the cycle with the most events 
   CHECK(w.speed == 48);
   CHECK(w.outside == 48);
   CHECK(w.faults == kJoints);
+  CHECK(w.allocations == 0);
+}
+
+// M1 with M6: the same worst cycle, late as well (its deadline event is in
+// the reservation).
+TEST_CASE("M1 with M6: the cycle with the most events, over its deadline too, allocates nothing", "[monitor][alloc][deadline]") {
+  const WorstCycle w = RunWorstCycle("", {}, {}, true);
+  CHECK(w.collisions == 48 * 47 / 2);
+  CHECK(w.speed == 48);
+  CHECK(w.outside == 48);
+  CHECK(w.deadline == 1);
   CHECK(w.allocations == 0);
 }
 

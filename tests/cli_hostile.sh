@@ -21,6 +21,16 @@ waypoints() {  # a waypoint file for the paper scene with the given extra column
   printf '%s%s\n0,0,0,0,0,0,0,0,0,0,0,0,0,0%s\n0.1,0,0,0,0,0,0,0,0,0,0,0,0,0%s\n' "$header" "$1" "$2" "$2"
 }
 case $case in
+  deadline)  # M6 end to end: a 1 ns compute budget makes every real cycle late; --clock none checks none
+    sed 's/"cycle_s": 0.03,/"cycle_s": 0.03, "compute_budget_s": 1e-9,/' "$paper/scene.json" >tight.json
+    grep -q compute_budget_s tight.json || { echo "FAIL [$case]: the scene edit did not apply"; fail=1; }
+    "$og" run tight.json "$paper/task1.csv" >out.txt 2>&1; rc=$?
+    expect 1 'cycle [0-9]+  deadline  -  the cycle.s computation took longer than its deadline: .* s > deadline 1e-09 s' out.txt
+    expect 1 'events: imminent-collision 0, .*, deadline [1-9][0-9]*$' out.txt
+    "$og" run tight.json "$paper/task1.csv" --clock none >none.txt 2>&1; rc=$?
+    expect 0 'events: imminent-collision 0, .*, deadline 0$' none.txt
+    "$og" run "$paper/scene.json" "$paper/task1.csv" --format jsonl -q >paper.jsonl 2>&1; rc=$?
+    expect 0 '"deadline":0,' paper.jsonl ;;
   unknown-subcommand)
     "$og" frobnicate >out.txt 2>&1; rc=$?
     expect 2 'unknown subcommand "frobnicate" \(expected one of: .*run' out.txt ;;

@@ -700,6 +700,7 @@ TEST_CASE("every event kind and strategy has its documented name, unknown strate
   CHECK(std::string(ToString(MonitorEventKind::kInputFault)) == "input-fault");
   CHECK(std::string(ToString(MonitorEventKind::kOutsideWorkspace)) == "outside-workspace");
   CHECK(std::string(ToString(MonitorEventKind::kIndexBudget)) == "index-budget");
+  CHECK(std::string(ToString(MonitorEventKind::kDeadline)) == "deadline");
   CHECK(std::string(ToString(EventKind::kSpeedBound)) == "speed-bound");
   CHECK(std::string(ToString(EventKind::kOutsideWorkspace)) == "outside-workspace");
   CHECK(std::string(ToString(EventKind::kBadInput)) == "bad-input");

@@ -27,6 +27,7 @@ struct RunOptions {
   bool stop_at_first = false;
   bool quiet = false;  ///< summary only
   std::string pictures;  ///< a folder: an SVG of the first cycle of each new imminent pair
+  std::string clock = "steady";  ///< the deadline check's clock (M6): steady, or none
 };
 int RunTrace(const RunOptions& o);
 

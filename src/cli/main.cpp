@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--stop-at-first", run.stop_at_first, "Stop at the first imminent collision, as the paper's program did");
   run_cmd->add_flag("-q,--quiet", run.quiet, "Print the summary only");
   run_cmd->add_option("--pictures", run.pictures, "Folder for an SVG picture of the first cycle of each new imminent pair");
+  run_cmd->add_option("--clock", run.clock,
+                      "The clock of the deadline check: steady (each cycle's computation against timing.compute_budget_s, "
+                      "or the cycle when none is declared) or none (no deadline check)")
+      ->check(CLI::IsMember({"steady", "none"}));
   run_cmd->footer("Exit code: 0 no event, 1 an imminent collision or a fault was seen, 2 bad usage or input.");
 
   octoguard::cli::InterpolateOptions ip;

@@ -18,6 +18,7 @@
 
 #include "commands.h"
 #include "octoguard/core/monitor.h"
+#include "octoguard/io/clock.h"
 #include "octoguard/io/picture.h"
 #include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
@@ -84,6 +85,7 @@ int RunTrace(const RunOptions& o) {
   if (!scene) return Fail(scene.error().message + OrderHint(o.scene, scene.error().message));
   MonitorOptions mo;
   mo.strategy = ParseStrategy(o.index).value();
+  if (o.clock == "steady") mo.clock = SteadyMonitorClock();
   auto monitor = Monitor::Create(scene.value(), mo);
   if (!monitor) return Fail(monitor.error().message);
   Monitor& m = monitor.value();
@@ -174,7 +176,8 @@ int RunTrace(const RunOptions& o) {
   const SafetyBudget& b = m.Budget();
   const long collisions = counts[MonitorEventKind::kImminentCollision];
   const long faults = counts[MonitorEventKind::kSpeedBound] + counts[MonitorEventKind::kInputFault] +
-                      counts[MonitorEventKind::kOutsideWorkspace] + counts[MonitorEventKind::kIndexBudget];
+                      counts[MonitorEventKind::kOutsideWorkspace] + counts[MonitorEventKind::kIndexBudget] +
+                      counts[MonitorEventKind::kDeadline];
   char hash_text[17];
   std::snprintf(hash_text, sizeof hash_text, "%016llx", static_cast<unsigned long long>(hash.value()));
   if (json) {
@@ -187,6 +190,7 @@ int RunTrace(const RunOptions& o) {
     j["input_fault"] = counts[MonitorEventKind::kInputFault];
     j["outside_workspace"] = counts[MonitorEventKind::kOutsideWorkspace];
     j["index_budget"] = counts[MonitorEventKind::kIndexBudget];
+    j["deadline"] = counts[MonitorEventKind::kDeadline];
     j["first_collision_cycle"] = first_cycle;
     j["first_collision_time_s"] = first_cycle >= 0 ? nlohmann::ordered_json(first_time) : nlohmann::ordered_json();
     j["first_collision"] = first;
@@ -205,9 +209,11 @@ int RunTrace(const RunOptions& o) {
     std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
   } else {
     std::printf("summary: %zu cycles of %s through the %s index\n", cycles, EscapeLine(o.trace).c_str(), o.index.c_str());
-    std::printf("  events: imminent-collision %ld, speed-bound %ld, input-fault %ld, outside-workspace %ld, index-budget %ld\n",
+    std::printf("  events: imminent-collision %ld, speed-bound %ld, input-fault %ld, outside-workspace %ld, index-budget %ld, "
+                "deadline %ld\n",
                 collisions, counts[MonitorEventKind::kSpeedBound], counts[MonitorEventKind::kInputFault],
-                counts[MonitorEventKind::kOutsideWorkspace], counts[MonitorEventKind::kIndexBudget]);
+                counts[MonitorEventKind::kOutsideWorkspace], counts[MonitorEventKind::kIndexBudget],
+                counts[MonitorEventKind::kDeadline]);
     if (first_cycle >= 0)
       std::printf("  first imminent collision: cycle %ld (t = %.3f s%s): %s\n", first_cycle, first_time,
                   t.has_time() ? ", the trace's time" : " from the first row", EscapeLine(first).c_str());

@@ -91,6 +91,10 @@ std::string FormatEventText(const Monitor& m, std::uint64_t cycle, const Monitor
     case MonitorEventKind::kIndexBudget:
       s += EscapeLine(Subject(m, e)) + "  " + e.detail;
       break;
+    case MonitorEventKind::kDeadline:
+      s += "-  " + std::string(e.detail) + ": " + WithUnit("%.9g", e.value, e.unit) + " > deadline " +
+           WithUnit("%.9g", e.bound, e.unit);
+      break;
   }
   return s;
 }
@@ -123,6 +127,9 @@ std::string FormatEventRecord(const Monitor& m, std::uint64_t cycle, const Monit
     case MonitorEventKind::kOutsideWorkspace:
     case MonitorEventKind::kIndexBudget:
       s += Subject(m, e) + "  " + e.detail;
+      break;
+    case MonitorEventKind::kDeadline:
+      s += "-  " + std::string(e.detail) + ": " + Fmt("%.9g", e.value) + " > " + Fmt("%.9g", e.bound);
       break;
   }
   return s;

@@ -180,7 +180,7 @@ class SceneReader {
   std::optional<Error> TimingSection(const Value& root) {
     OG_TRY(tv, r_.Field("scene", root, "timing"));
     if (auto e = r_.Object("timing", *tv, {"cycle_s", "latency_s", "stop_issue_s", "braking_s", "position_uncertainty_m",
-                                           "time_tolerance"}))
+                                           "time_tolerance", "compute_budget_s"}))
       return *e;
     OG_TRY(cv, r_.Field("timing", *tv, "cycle_s"));
     OG_TRY(cycle, r_.Number("timing.cycle_s", *cv, 1e-5, 10, kSeconds));
@@ -199,6 +199,12 @@ class SceneReader {
     if (auto e = opt("braking_s", 10, kSeconds, &s_.timing.braking_s)) return *e;
     if (auto e = opt("position_uncertainty_m", 1, "metres, at most 1", &s_.timing.position_uncertainty_m)) return *e;
     if (auto e = opt("time_tolerance", 10, "a share of the cycle", &s_.timing.time_tolerance)) return *e;
+    if (const Value* x = tv->Find("compute_budget_s")) {  // M6: at most the cycle, or samples would queue
+      OG_TRY(cb, r_.Number("timing.compute_budget_s", *x, 0, cycle,
+                           "the compute budget of one cycle is in seconds and at most timing.cycle_s"));
+      s_.timing.compute_budget_s = cb;
+      s_.lines.emplace_back("timing.compute_budget_s", x->line);
+    }
     return std::nullopt;
   }
 

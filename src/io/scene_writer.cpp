@@ -62,7 +62,9 @@ std::string WriteScene(const Scene& s) {
   const Timing& t = s.timing;
   o += "  \"timing\": {\"cycle_s\": " + N(t.cycle_s) + ", \"latency_s\": " + N(t.latency_s) + ", \"stop_issue_s\": " +
        N(t.stop_issue_s) + ", \"braking_s\": " + N(t.braking_s) + ", \"position_uncertainty_m\": " +
-       N(t.position_uncertainty_m) + ", \"time_tolerance\": " + N(t.time_tolerance) + "},\n";
+       N(t.position_uncertainty_m) + ", \"time_tolerance\": " + N(t.time_tolerance);
+  if (t.compute_budget_s > 0) o += ", \"compute_budget_s\": " + N(t.compute_budget_s);
+  o += "},\n";
   if (s.buffer_m) o += "  \"buffer_m\": " + N(*s.buffer_m) + ",\n";
   o += "  \"robots\": [";
   for (std::size_t r = 0; r < s.robots.size(); ++r) {

@@ -16,6 +16,11 @@
 //   M5  Every pose is a rigid motion (IsRigid): Create refuses a robot base,
 //       joint origin or object pose that is not, and Step reports an object
 //       pose that is not as an input fault and keeps the object's last pose.
+//   M6  Given a clock (MonitorOptions::clock), a Step whose own computation
+//       takes longer than SafetyBudget::deadline_s ends with a deadline
+//       event, reported as loudly as a collision: T_r no longer holds and
+//       the caller stops the robot. The event changes nothing else: the
+//       index and the cycle's other events are those of an unclocked Step.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +43,7 @@ enum class MonitorEventKind : std::uint8_t {
   kInputFault,         ///< NaN, a joint beyond its limits, a bad time step
   kOutsideWorkspace,   ///< a moving primitive left the workspace cube
   kIndexBudget,        ///< the index reached its resource budget; the check fell back to a complete, slower path
+  kDeadline,           ///< the cycle's computation took longer than its deadline (M6): stop the robot
 };
 const char* ToString(MonitorEventKind k) noexcept;
 
@@ -57,6 +63,8 @@ struct CycleReport {
   std::uint64_t cycle = 0;
   std::span<const MonitorEvent> events;  ///< valid until the next Step
   Counters counters;
+  /// The cycle's computation as the clock measured it (M6); -1 without a clock.
+  std::int64_t elapsed_ns = -1;
   [[nodiscard]] bool Any(MonitorEventKind k) const noexcept {
     for (const auto& e : events)
       if (e.kind == k) return true;
@@ -69,8 +77,19 @@ struct ObjectPose {
   Pose X_WO = Pose::Identity();
 };
 
+/// A monotonic clock passed in by the caller (M6), so that the kernel reads
+/// no clock of its own and tests can inject any time they need. now_ns is
+/// called twice a cycle, at the start and at the end of Monitor::Step; it
+/// must not throw. Without now_ns no deadline is checked.
+struct MonitorClock {
+  std::int64_t (*now_ns)(void* context) noexcept = nullptr;
+  void* context = nullptr;
+  [[nodiscard]] bool Set() const noexcept { return now_ns != nullptr; }
+};
+
 struct MonitorOptions {
   Strategy strategy = Strategy::kOctree;
+  MonitorClock clock;  ///< M6: the deadline check's clock (none: unchecked)
   Optimizations optimizations;
   int grid_cells = 16;  ///< G, for Strategy::kGrid
   /// Test-only, the planted bug of IndexConfig (the octree's update skips
@@ -116,6 +135,7 @@ class Monitor {
   [[nodiscard]] const Pose& LinkPose(int robot, int link) const;
 
  private:
+  CycleReport StepUnclocked(std::span<const double> q, std::span<const ObjectPose> poses, double time_s) noexcept;
   struct Impl;
   explicit Monitor(std::unique_ptr<Impl>);
   std::unique_ptr<Impl> impl_;

@@ -20,6 +20,12 @@ struct Timing {
   double cycle_s = 0.03;                  ///< monitor cycle (sampling period)
   double latency_s = 0.0;                 ///< controller -> monitor delay of a sample
   double stop_issue_s = 0.0;              ///< monitor decision -> stop command at the robot
+  /// The declared compute budget of one cycle: the most time Monitor::Step
+  /// may take from a sample's arrival to its report. Counted in T_r; a cycle
+  /// that takes longer raises a deadline event (docs/safety-buffer.md,
+  /// "The compute budget"). 0: not declared, T_r then assumes an instant
+  /// check and the deadline is the cycle itself. At most cycle_s.
+  double compute_budget_s = 0.0;
   double braking_s = 0.0;                 ///< stop command -> standstill (stopping time T_s)
   double position_uncertainty_m = 0.0;    ///< Z_r: error of the modelled position
   double time_tolerance = 0.5;            ///< a time step off the cycle by more than this share is a fault
@@ -70,7 +76,7 @@ struct SafetyBudget {
     std::string name;
     double speed_mps = 0;         ///< v_r (given or derived)
     double derived_speed_mps = 0; ///< from joint velocity limits (K2)
-    double reaction_m = 0;        ///< S_r = v_r * (latency + cycle + stop issue)
+    double reaction_m = 0;        ///< S_r = v_r * T_r, T_r = latency + cycle + compute budget + stop issue
     double stopping_m = 0;        ///< S_s = v_r * braking time
     double uncertainty_m = 0;     ///< Z_r
     double buffer_m = 0;          ///< S_r + S_s + Z_r
@@ -82,6 +88,12 @@ struct SafetyBudget {
   double speed_min_edge_m = 0;    ///< smallest root/2^k >= max_step_m (or fixed): what completeness needs
   double min_edge_m = 0;          ///< the edge in use: speed_min_edge_m, or coarser to fit the node budget (Monitor)
   double max_speed_mps = 0;       ///< the largest speed bound of anything that moves
+  double reaction_s = 0;          ///< T_r = latency + cycle + compute budget + stop issue
+  /// The deadline Monitor::Step is held to when it is given a clock: the
+  /// declared compute budget, or the cycle when none is declared (the
+  /// monitor must at least keep up with its input).
+  double deadline_s = 0;
+  bool compute_budget_declared = false;  ///< timing.compute_budget_s > 0
 };
 
 /// Derives the safety buffer and minimum node edge; an error when a fixed

@@ -15,6 +15,7 @@ const char* ToString(MonitorEventKind k) noexcept {
     case MonitorEventKind::kInputFault: return "input-fault";
     case MonitorEventKind::kOutsideWorkspace: return "outside-workspace";
     case MonitorEventKind::kIndexBudget: return "index-budget";
+    case MonitorEventKind::kDeadline: return "deadline";
   }
   return "?";
 }
@@ -98,6 +99,8 @@ struct Monitor::Impl {
   std::vector<MonitorEvent> events;
   std::vector<std::uint64_t> speed_flag;  // cycle in which a primitive got a speed event
   std::uint64_t cycle = 0;
+  MonitorClock clock;
+  std::int64_t deadline_ns = 0;
   bool started = false;
   double prev_time = std::numeric_limits<double>::quiet_NaN();
 
@@ -290,7 +293,11 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   // every possible pair; per primitive a speed-bound, an outside-workspace
   // and a budget event; a fault per joint and per object pose (one pose per
   // object: more poses than objects may allocate); a few for the time stamp.
-  s->events.reserve(static_cast<std::size_t>(ic.reserve_pairs) + 3 * s->prims.size() + njoints + s->objects.size() + 16);
+  s->events.reserve(static_cast<std::size_t>(ic.reserve_pairs) + 3 * s->prims.size() + njoints + s->objects.size() + 17);
+  s->clock = options.clock;
+  // The deadline in whole nanoseconds, rounded down: a cycle is late when it
+  // takes longer than this (never later than the budget itself).
+  s->deadline_ns = static_cast<std::int64_t>(std::floor(s->budget.deadline_s * 1e9));
   s->speed_flag.assign(s->prims.size(), ~std::uint64_t{0});
   Monitor m(std::move(s));
   for (const Attachment& a : scene.attachments) {
@@ -333,6 +340,22 @@ Result<bool> Monitor::Detach(const std::string& object) {
 }
 
 CycleReport Monitor::Step(std::span<const double> q, std::span<const ObjectPose> poses, double time_s) noexcept {
+  Impl& s = *impl_;
+  const bool clocked = s.clock.Set();
+  const std::int64_t start_ns = clocked ? s.clock.now_ns(s.clock.context) : 0;
+  CycleReport report = StepUnclocked(q, poses, time_s);
+  if (!clocked) return report;
+  report.elapsed_ns = s.clock.now_ns(s.clock.context) - start_ns;
+  if (report.elapsed_ns > s.deadline_ns) {  // M6: the last event of the cycle
+    s.Push({MonitorEventKind::kDeadline, -1, -1, -1, 0, 0, static_cast<double>(report.elapsed_ns) * 1e-9,
+            s.budget.deadline_s, "the cycle's computation took longer than its deadline: T_r no longer holds, stop the robot",
+            "s"});
+    report.events = s.events;
+  }
+  return report;
+}
+
+CycleReport Monitor::StepUnclocked(std::span<const double> q, std::span<const ObjectPose> poses, double time_s) noexcept {
   Impl& s = *impl_;
   s.events.clear();
   s.moves.clear();

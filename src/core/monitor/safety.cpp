@@ -1,6 +1,7 @@
 // The safety buffer and minimum node edge from speed and latency
 // (docs/safety-buffer.md): see include/octoguard/core/scene.h.
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "octoguard/core/robot.h"
@@ -11,6 +12,14 @@ namespace octoguard {
 Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene) {
   SafetyBudget b;
   const Timing& t = scene.timing;
+  if (!(t.compute_budget_s >= 0) || !std::isfinite(t.compute_budget_s))
+    return Error{scene.source + ": timing.compute_budget_s must be finite and >= 0, got " + Num(t.compute_budget_s)};
+  if (t.compute_budget_s > t.cycle_s)
+    return Error{scene.source + ": timing.compute_budget_s " + Num(t.compute_budget_s) + " s exceeds timing.cycle_s " +
+                 Num(t.cycle_s) + " s: the monitor would fall behind its input and T_r would grow without bound"};
+  b.reaction_s = t.latency_s + t.cycle_s + t.compute_budget_s + t.stop_issue_s;
+  b.compute_budget_declared = t.compute_budget_s > 0;
+  b.deadline_s = b.compute_budget_declared ? t.compute_budget_s : t.cycle_s;
   for (const RobotSpec& robot : scene.robots) {
     SafetyBudget::PerRobot p;
     p.name = robot.name;
@@ -38,7 +47,7 @@ Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene) {
     }
     p.derived_speed_mps = DerivedSpeedBound(robot, attached);
     p.speed_mps = robot.max_speed_mps > 0 ? robot.max_speed_mps : p.derived_speed_mps;
-    p.reaction_m = p.speed_mps * (t.latency_s + t.cycle_s + t.stop_issue_s);
+    p.reaction_m = p.speed_mps * b.reaction_s;
     p.stopping_m = p.speed_mps * t.braking_s;
     p.uncertainty_m = t.position_uncertainty_m;
     p.buffer_m = p.reaction_m + p.stopping_m + p.uncertainty_m;
