@@ -259,6 +259,7 @@ struct Model {
   double step_scale = 1.0;  // the negative control jumps further than the edge
   bool guard = true;
   bool split_must_pay = true;  // drawn per run: both split rules
+  bool planted_fat_ignores_radius = false;  // the negative control of the containment test
 };
 
 constexpr double kP2Edge = 0.25;
@@ -271,19 +272,35 @@ IndexConfig P2Config(const Model& m) {
   c.buffer_m = 0.0;
   c.speed_guard = m.guard;
   c.optimizations.split_must_pay = m.split_must_pay;
+  c.planted_fat_ignores_radius = m.planted_fat_ignores_radius;
   return c;
 }
 
-// Exact membership, up to the band: a leaf holds every primitive that meets it
-// exactly, and only primitives within 1e-9 m of it.
+// Exact membership, up to the band, of the membership shape (X2): a leaf
+// holds every primitive whose shape meets it exactly (completeness), and
+// only primitives whose membership shape comes within 1e-9 m of it; each
+// shape lies exactly inside its membership shape, which is the shape itself
+// or, for a moving primitive of the octree, the shape enlarged by no more
+// than the margin (its radius by at most the margin, its core moved by at
+// most the margin since the refit).
 void CheckMembership(const Index& ix) {
   std::string why;
   RC_ASSERT(ix.Validate(&why));
   for (const auto& [cell, members] : ix.Leaves()) {
     for (const PrimId id : members) {
-      if (CertainlyMeetsCell(ix.Shape(id), cell)) continue;
-      RC_ASSERT(oracle::MeetsCell(ix.Shape(id).Inflated(1e-9), cell));
+      const Primitive& f = ix.MembershipShape(id);
+      if (CertainlyMeetsCell(f, cell)) continue;
+      RC_ASSERT(oracle::MeetsCell(f.Inflated(1e-9), cell));
     }
+  }
+  const double margin = ix.Config().optimizations.fat_margin_edges * ix.Config().min_edge_m;
+  for (PrimId id = 0; id < ix.NumPrimitives(); ++id) {
+    if (!ix.IsActive(id) || ix.OnFallback(id)) continue;
+    const Primitive& s = ix.Shape(id);
+    const Primitive& f = ix.MembershipShape(id);
+    RC_ASSERT(oracle::Inside(s, f));
+    RC_ASSERT(f.radius <= s.radius + margin * (1 + 1e-9) + 1e-12);
+    RC_ASSERT(CoreDisplacement(f, s) <= margin * (1 + 1e-9) + 1e-12);
   }
   CheckCompleteness(ix);
 }
@@ -387,10 +404,11 @@ struct CycleAll : Cmd {
   void show(std::ostream& os) const override { os << "Cycle(" << moves.size() << " moves)"; }
 };
 
-void P2StateMachine(double step_scale, bool guard) {
+void P2StateMachine(double step_scale, bool guard, bool planted_fat_ignores_radius = false) {
   Model m;
   m.step_scale = step_scale;
   m.guard = guard;
+  m.planted_fat_ignores_radius = planted_fat_ignores_radius;
   m.split_must_pay = *rc::gen::arbitrary<bool>();
   RC_CLASSIFY(m.split_must_pay, "split rule (d)");
   auto ix = Index::Create(P2Config(m)).value();
@@ -675,6 +693,8 @@ bool CheckNoShrink(const std::string& description, Testable&& testable) {
 
 TEST_CASE("negative controls: every oracle property can fail", "[property][oracle][negative]") {
   CHECK_FALSE(CheckNoShrink("negative P2 (guard off, moves of 4 minimum edges)", [] { P2StateMachine(4.0, false); }));
+  CHECK_FALSE(CheckNoShrink("negative P2 (the containment test forgets the shape's radius)",
+                            [] { P2StateMachine(1.0, true, true); }));
   CHECK_FALSE(CheckNoShrink("negative P5 (a buffer of 40 % of the derived one)", [] { P5BufferEnough(0.4); }));
   CHECK_FALSE(CheckNoShrink("negative P4m (a monitor that reports one collision per link)", [] { P4mMonitorVsOracle(true); }));
   CHECK_FALSE(CheckNoShrink("negative P1 (a lower bound forged by 1e-12 m)", [] { P1Geometry(Forged); }));

@@ -649,6 +649,8 @@ TEST_CASE("neighbour finding: all 26 directions, neighbours of different sizes",
                           : Vec3(testing::D(rng, 4.2, 7.8), testing::D(rng, 0.2, 7.8), testing::D(rng, 0.2, 7.8));
     r.shape = Sph(c.x(), c.y(), c.z(), 0.05);
     r.box = BoundsOf(r.shape);
+    r.fat = r.shape;  // the membership shape: the shape itself (no margin)
+    r.fat_box = r.box;
     r.active = true;
     table.prims.push_back(r);
     tree.EnsurePrims(i + 1);
@@ -1149,6 +1151,8 @@ struct TwentySpheres {
       detail::PrimRecord r;
       r.shape = Sph(testing::D(rng, 0.3, 7.7), testing::D(rng, 0.3, 7.7), testing::D(rng, 0.3, 7.7), 0.1);
       r.box = BoundsOf(r.shape);
+      r.fat = r.shape;  // the membership shape: the shape itself (no margin)
+      r.fat_box = r.box;
       r.active = true;
       table.prims.push_back(r);
     }
@@ -1166,11 +1170,15 @@ TEST_CASE("Validate sees each corruption a bug could leave: the octree's and the
   const auto move_away = [](detail::PrimRecord& r) {
     r.shape = Sph(r.shape.a.x() < 4 ? 7.5 : 0.5, r.shape.a.y() < 4 ? 7.5 : 0.5, r.shape.a.z() < 4 ? 7.5 : 0.5, 0.1);
     r.box = BoundsOf(r.shape);
+    r.fat = r.shape;  // the membership shape: the shape itself (no margin)
+    r.fat_box = r.box;
   };
   const auto unlisted = [](detail::Table& t) {
     detail::PrimRecord r = t.prims[0];
     r.shape = Sph(4.1, 4.1, 4.1, 0.1);
     r.box = BoundsOf(r.shape);
+    r.fat = r.shape;  // the membership shape: the shape itself (no margin)
+    r.fat_box = r.box;
     t.prims.push_back(r);  // active, in no leaf
   };
   for (int which = 0; which < 2; ++which) {
@@ -1421,6 +1429,8 @@ TEST_CASE("Validate's mergeable check: each primitive of the children counted on
     detail::PrimRecord r;
     r.shape = p;
     r.box = BoundsOf(p);
+    r.fat = r.shape;  // the membership shape: the shape itself (no margin)
+    r.fat_box = r.box;
     r.active = true;
     table.prims.push_back(r);
   }
@@ -2421,6 +2431,7 @@ TEST_CASE("X7: budget events carry the primitive (or -1 for nodes) and zero valu
     CHECK(r.events[1].bound_m == 0.0);
   }
   IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.optimizations.fat_margin_edges = 0;  // memberships of the shape itself: the layout below is exact
   c.node_budget = 9;  // the root and its eight children: no second split
   auto ix = Index::Create(c).value();
   (void)ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
@@ -2526,6 +2537,7 @@ TEST_CASE("octree: an update that leaves more than 1024 leaves grows its two lis
     c.reserve_nodes = 16384;
     c.reserve_entries = 16384;
     c.reserve_primitives = 2048;
+    c.optimizations.fat_margin_edges = 0;  // the slab's update itself, not skipped by a margin
     auto ix = Index::Create(c).value();
     const double e = 0.125;
     // One more row and column of statics than the slab covers, so that every
@@ -2821,6 +2833,7 @@ TEST_CASE("planted bug: skipping the diagonal neighbours misses exactly the 20 e
     for (const auto& d : kDirs) {
       IndexConfig c = SmallConfig(Strategy::kOctree, 1);
       c.min_edge_m = 2;
+      c.optimizations.fat_margin_edges = 0;  // the neighbour search itself: one leaf before, the neighbour after
       c.planted_skip_diagonal_neighbours = planted;
       auto ix = Index::Create(c).value();
       for (int i = 0; i < 64; ++i) (void)ix.Add(Sph(1 + 2 * (i % 4), 1 + 2 * (i / 4 % 4), 1 + 2 * (i / 16), 0.05), Mobility::kStatic).value();
@@ -2894,6 +2907,8 @@ TEST_CASE("the index's prefilter rejects on one face and says so, where the cert
       detail::PrimRecord r;
       r.shape = Primitive::Sphere(c, 1.0).value();
       r.box = BoundsOf(r.shape);
+      r.fat = r.shape;  // the membership shape: the shape itself (no margin)
+      r.fat_box = r.box;
       INFO("axis " << j << " side " << side);
       bool rejected = false;
       CHECK_FALSE(detail::MeetsQuiet(r, cell, true, &rejected));
@@ -2991,6 +3006,8 @@ TEST_CASE("CertainlyMeets: a certified upper bound equal to the radius meets", "
       rec.shape = core;
       rec.shape.radius = r;
       rec.box = BoundsOf(rec.shape);
+      rec.fat = rec.shape;  // the membership shape: the shape itself (no margin)
+      rec.fat_box = rec.box;
       INFO("kind " << ToString(core.kind) << ", radius - upper " << r - upper);
       CHECK(detail::CertainlyMeets(rec, cell) == (r >= upper));
       ++checked;

@@ -62,7 +62,12 @@ SWAPS = [
     ("return", r"\breturn true;", "return false;"), ("return", r"\breturn false;", "return true;"),
 ]
 NUMBER = re.compile(r"(?<![\w.])(\d+\.\d*(?:[eE][-+]?\d+)?|\d+[eE][-+]?\d+|\d+)(?![\w.])")
-STATEMENT = re.compile(r"^(\s*)((?:[A-Za-z_][\w.]*(?:->|\.|::)?)+(?:\[[^\]]*\])?\s*(?:\(.*\)|[-+*/|&]?=\s*[^=].*|\+\+|--));\s*$")
+# The name chain: names joined by a separator, each name `\w*` (not a
+# repetition of `[\w.]*` with an optional separator, which can split one
+# long dotted name in exponentially many ways: a line that is no statement
+# then backtracks through all of them).
+STATEMENT = re.compile(r"^(\s*)([A-Za-z_]\w*(?:(?:->|\.|::)[A-Za-z_]\w*)*(?:->|\.|::)?(?:\[[^\]]*\])?\s*"
+                       r"(?:\(.*\)|[-+*/|&]?=\s*[^=].*|\+\+|--));\s*$")
 DECL_START = re.compile(r"^\s*(return|const|auto|static|constexpr|using|typedef|template|case|default|goto|break|continue|"
                         r"throw|delete|new|int|double|float|bool|char|unsigned|long|short|void|std::|struct|class|enum|"
                         r"namespace|if|for|while|switch|do|else)\b")

@@ -114,6 +114,21 @@ bool Within(const Primitive& a, const Primitive& b, double threshold_m) {
   return CompareSquared(Squared(a, b), reach) <= 0;
 }
 
+bool Inside(const Primitive& inner, const Primitive& outer) {
+  // Swept spheres: inner = K + r, outer = L + R, K and L convex. inner lies
+  // in outer exactly when every point of K is within R - r of L; the
+  // distance to a convex set is convex, so K's vertices decide it.
+  const Q room = Q(outer.radius) - Q(inner.radius);
+  if (room < 0) return false;
+  const Q room2 = room * room;
+  const auto vo = Vertices(outer);
+  for (const KH::Point_3& v : Vertices(inner)) {
+    PD pd(&v, &v + 1, vo.begin(), vo.end());
+    if (ToQ(pd.squared_distance_numerator()) > room2 * ToQ(pd.squared_distance_denominator())) return false;
+  }
+  return true;
+}
+
 bool MeetsCell(const Primitive& p, const Cell& cell) {
   Primitive box;
   box.kind = CoreKind::kBox;

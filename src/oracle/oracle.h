@@ -33,6 +33,10 @@ int CompareCoreDistance(const Primitive& a, const Primitive& b, double x);
 /// radii) at most threshold_m? (D <= ra + rb + t, compared squared.)
 bool Within(const Primitive& a, const Primitive& b, double threshold_m);
 
+/// Exactly: does `inner` lie inside `outer` (both cores swept by their radii)?
+/// True when every vertex of inner's core is within R - r of outer's core.
+bool Inside(const Primitive& inner, const Primitive& outer);
+
 /// Exactly: does the primitive (core swept by its radius) meet the closed cell?
 bool MeetsCell(const Primitive& p, const Cell& cell);
 

@@ -148,6 +148,10 @@ struct Proximity {
 /// norm over an affine map, the vertices bound every point (see
 /// proofs/octree-completeness.md).
 [[nodiscard]] double Displacement(const Primitive& from, const Primitive& to) noexcept;
+/// The core part of Displacement: the largest displacement of a core vertex
+/// (every point of `to`'s core is within it of `from`'s core). Infinite
+/// when the kinds differ. Its rounding is that of Displacement.
+[[nodiscard]] double CoreDisplacement(const Primitive& from, const Primitive& to) noexcept;
 /// The rounding of `Displacement` for shapes whose coordinates are at most L
 /// in magnitude: at most 1e-15 of the value plus kDisplacementAbsError * L
 /// (64 units of 2^-53: the box vertices are rounded absolutely, and the

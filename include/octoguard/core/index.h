@@ -9,8 +9,11 @@
 //
 // Contracts (numbered; tests and properties carry the number):
 //   X1  Every strategy reports the same pairs as kNaive on the same input.
-//   X2  After every Step, Validate() holds: each leaf holds every primitive
-//       that certainly meets it (except primitives on the budget fallback,
+//   X2  After every Step, Validate() holds: each primitive's shape lies
+//       inside its membership shape (the shape itself, or for the octree
+//       the shape enlarged when last refitted: Optimizations::
+//       fat_margin_edges); each leaf holds every primitive whose membership
+//       shape certainly meets it (except primitives on the budget fallback,
 //       X7) and only primitives the conservative cell test accepts; no leaf
 //       above N unless at the minimum edge or dense (its children separated
 //       no pair of its members when it was last decided, or the node budget
@@ -91,6 +94,23 @@ struct Optimizations {
   /// rule's weight"). A positive whole number; 1 weighs every membership
   /// alike. Never changes a report, only the tree's shape.
   int moving_membership_weight = 20;
+  /// Enlarged memberships (octree only): a moving primitive is held in the
+  /// leaves of its extended shape enlarged by this many minimum edges, and
+  /// while its shape stays inside that enlarged one (one displacement test)
+  /// it costs no update at all. Its leaves then hold a superset of the exact
+  /// memberships, so the pair search, which tests the tight shapes, reports
+  /// the same pairs. A shape that leaves it is refitted: the enlarged shape
+  /// moves to the new one, by the incremental update when that move is
+  /// within the minimum edge, else by re-insertion. In [0, 1); 0 turns it
+  /// off (the membership shape is then the shape itself, as for every other
+  /// strategy). Never changes a report, only the work.
+  double fat_margin_edges = 0.25;
+  /// Each moving primitive keeps the list of its candidates (the distinct,
+  /// incompatible primitives of its leaves), made again only when one of its
+  /// leaves, or its own set of leaves, has changed (the membership lists'
+  /// versions). The pair search then tests each candidate once, with no
+  /// compatibility look-up. Octree only. Never changes a report.
+  bool candidate_cache = true;
 };
 
 struct IndexConfig {
@@ -114,6 +134,12 @@ struct IndexConfig {
   /// negative control of the bounded exhaustive check (proofs/README.md)
   /// shows that the check catches it. Never set outside that control.
   bool planted_skip_diagonal_neighbours = false;
+  /// Test-only, a planted bug: the octree's containment test forgets the
+  /// shape's own radius (it asks only that the core stay within the
+  /// enlarged radius), so a shape may leave its membership shape unseen.
+  /// The negative control of the state-machine property (P2) shows that
+  /// it is caught. Never set outside that control.
+  bool planted_fat_ignores_radius = false;
   /// Capacities reserved at set-up, so that a steady-state step allocates nothing.
   int reserve_primitives = 256;
   int reserve_nodes = 4096;
@@ -139,6 +165,7 @@ struct Counters {
   std::uint64_t capacity_growths = 0;  ///< slow path: a reserved pool had to grow
   std::uint64_t budget_refusals = 0;   ///< splits refused by the node or membership budget (X7)
   std::uint64_t fallback_prims = 0;    ///< primitives on the naive fallback at the end of the step (X7)
+  std::uint64_t refits = 0;            ///< membership shapes refitted (the shape left its enlarged one)
   void Add(const Counters& o) noexcept;
 };
 
@@ -239,6 +266,11 @@ class Index {
   [[nodiscard]] int NumPrimitives() const noexcept;
   /// The indexed (extended) shape.
   [[nodiscard]] const Primitive& Shape(PrimId id) const;
+  /// The shape the structure holds the primitive by (X2): Shape(id) itself,
+  /// or for the octree with Optimizations::fat_margin_edges > 0 a moving
+  /// primitive's shape enlarged when it was last refitted. Shape(id) lies
+  /// inside it; its leaves are those this shape meets.
+  [[nodiscard]] const Primitive& MembershipShape(PrimId id) const;
   [[nodiscard]] bool IsCompatible(PrimId a, PrimId b) const;
   /// False once removed (ids are not reused).
   [[nodiscard]] bool IsActive(PrimId id) const;

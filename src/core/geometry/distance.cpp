@@ -358,6 +358,12 @@ bool MayBeWithin(const Primitive& a, const Primitive& b, double threshold_m, boo
 }
 
 double Displacement(const Primitive& from, const Primitive& to) noexcept {
+  // Rounding of the norms and vertices is below 1e-12 relative; the guard
+  // that uses this value keeps a relative margin for it.
+  return CoreDisplacement(from, to) + std::abs(to.radius - from.radius);
+}
+
+double CoreDisplacement(const Primitive& from, const Primitive& to) noexcept {
   if (from.kind != to.kind) return std::numeric_limits<double>::infinity();
   double core = 0.0;
   switch (from.kind) {
@@ -370,9 +376,7 @@ double Displacement(const Primitive& from, const Primitive& to) noexcept {
       break;
     }
   }
-  // Rounding of the norms and vertices is below 1e-12 relative; the guard
-  // that uses this value keeps a relative margin for it.
-  return core + std::abs(to.radius - from.radius);
+  return core;
 }
 
 bool MayIntersectCell(const Primitive& p, const Cell& cell, bool bbox_prefilter) noexcept {

@@ -42,7 +42,7 @@ void Grid::Insert(std::int32_t id) {
   // is never too low. A bound just below it can round up to k, so the lower
   // index is widened by one cell (tests/index_test.cpp, "grid: a primitive
   // is in every cell it meets ...").
-  const Aabb& box = t_->prims[id].box;
+  const Aabb& box = t_->prims[id].fat_box;
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     const double l = std::floor((box.lo[a] - origin_[a]) / e_) - 1;
@@ -81,9 +81,9 @@ void Grid::Update(std::int32_t id) {
     const std::int32_t next = m_.At(e).next_p;
     const std::int32_t c = m_.At(e).container;
     const Cell cell = CellOf(c);
-    if (!(opt.inside_node_check && StrictlyInside(rec.box, cell))) {
+    if (!(opt.inside_node_check && StrictlyInside(rec.fat_box, cell))) {
       const int i = c % g_, j = (c / g_) % g_, k = c / (g_ * g_);
-      ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const Dir& d) {
+      ForEachReachedDirection(rec.fat_box, cell, opt.direction_filter, [&](const Dir& d) {
         const int ni = i + d[0], nj = j + d[1], nk = k + d[2];
         if (ni < 0 || nj < 0 || nk < 0 || ni >= g_ || nj >= g_ || nk >= g_) return;
         ++t_->counters->neighbours;

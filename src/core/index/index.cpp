@@ -52,6 +52,7 @@ void Counters::Add(const Counters& o) noexcept {
   capacity_growths += o.capacity_growths;
   budget_refusals += o.budget_refusals;
   fallback_prims += o.fallback_prims;
+  refits += o.refits;
 }
 
 namespace {
@@ -113,6 +114,8 @@ struct Index::Impl {
   int max_depth = 0;
   double guard_bound = 0.0;         // GuardBound(cfg): the octree's and rebuild's speed guard, fixed at set-up
   double grid_guard_bound = 0.0;    // the same for the grid's cell edge
+  double fat_margin_m = 0.0;        // the octree's membership margin (0: memberships of the shape itself)
+  double fat_eta = 0.0;             // kDisplacementAbsError * L: the absolute rounding of a displacement
   int entry_budget = 0;             // the membership budget in force (cfg's, or the reservation, at least 1)
   std::vector<PairHit> pairs;       // this step's report
   std::vector<PairHit> prev_pairs;  // the previous step's report (carry_unchanged)
@@ -132,6 +135,19 @@ struct Index::Impl {
   Counters step, totals;
   std::uint64_t step_no = 0;
   std::uint64_t test_mark = 0;
+  // The candidate lists (Optimizations::candidate_cache): per primitive a
+  // slot of `pool`, valid while the set-up epoch, the primitive's location
+  // list's version and the sum of its leaves' versions are those it was made
+  // at. A list that the pool cannot hold is not kept (the walk serves).
+  struct Candidates {
+    std::uint64_t epoch = 0, own = 0, leaves = 0;
+    std::int32_t offset = 0, count = 0, capacity = 0;
+    bool valid = false;
+  };
+  std::vector<Candidates> candidates;
+  std::vector<PrimId> pool;      // capacity reserved at Create; never grows
+  std::vector<PrimId> scratch;   // one list while it is made
+  std::uint64_t setup_epoch = 1; // raised by every set-up change (compatibility, Add, Remove, N)
 
   bool UsesTree() const {
     return cfg.strategy == Strategy::kOctree || cfg.strategy == Strategy::kRebuild ||
@@ -142,6 +158,24 @@ struct Index::Impl {
   void Push(std::vector<T>& v, const T& x) {
     if (v.size() == v.capacity()) ++step.capacity_growths;
     v.push_back(x);
+  }
+
+  // The membership shape (X2): the shape enlarged by the margin for a
+  // moving primitive of the octree, else the shape itself.
+  void Refit(detail::PrimRecord& r) {
+    r.fat = r.moving && fat_margin_m > 0 ? r.shape.Inflated(fat_margin_m) : r.shape;
+    r.fat_box = fat_margin_m > 0 ? BoundsOf(r.fat) : r.box;
+  }
+  // The shape lies inside the membership shape: every core point within the
+  // certified core displacement c of the membership core, and c + r <= R
+  // (proofs/fat_containment.smt2: the computed test below implies it,
+  // rounding included). A static primitive's membership shape is its shape.
+  [[nodiscard]] bool FatHolds(const detail::PrimRecord& r) const {
+    if (SameShape(r.fat, r.shape)) return true;  // no margin, or a static primitive
+    if (r.fat.kind != r.shape.kind || !(r.fat.radius >= r.shape.radius)) return false;
+    const double inner = cfg.planted_fat_ignores_radius ? 0.0 : r.shape.radius;  // test-only bug
+    const double room = (r.fat.radius - inner) * (1.0 - 1e-12) - fat_eta;
+    return CoreDisplacement(r.fat, r.shape) <= room;
   }
 
   void InsertIntoStructure(PrimId id) {
@@ -181,6 +215,7 @@ struct Index::Impl {
   // re-inserted from scratch (which may put it on the fallback again).
   void Reinsert(PrimId id) {
     table.prims[id].overflow = false;
+    if (!FatHolds(table.prims[id])) Refit(table.prims[id]);
     RemoveFromStructure(id);
     InsertIntoStructure(id);
   }
@@ -193,9 +228,79 @@ struct Index::Impl {
     v.erase(std::unique(v.begin(), v.end()), v.end());
   }
 
+  // The candidate list of m, current (made again if a leaf changed), or
+  // null when the pool cannot hold it.
+  const Candidates* CurrentCandidates(PrimId m) {
+    const detail::Membership& links = tree.links();
+    Candidates& c = candidates[static_cast<std::size_t>(m)];
+    std::uint64_t sum = 0;
+    for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
+      sum += links.VersionIn(links.At(e).container);
+    const std::uint64_t own = links.VersionOf(m);
+    if (c.valid && c.epoch == setup_epoch && c.own == own && c.leaves == sum) return &c;
+    // Made again: the distinct primitives of m's leaves, less m and its compatible partners.
+    const std::uint64_t mark = ++test_mark;
+    scratch.clear();
+    for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
+      for (std::int32_t f = links.FirstIn(links.At(e).container); f != detail::kNull; f = links.At(f).next_c) {
+        const PrimId o = links.At(f).prim;
+        detail::PrimRecord& ro = table.prims[o];
+        if (o == m || ro.tested_mark == mark) continue;
+        ro.tested_mark = mark;
+        if (!compatible.Contains(m, o)) Push(scratch, o);
+      }
+    const auto n = static_cast<std::int32_t>(scratch.size());
+    if (n > c.capacity) {  // a new slot at the pool's end; when full, the pool starts again
+      if (pool.size() + scratch.size() > pool.capacity()) {
+        for (Candidates& x : candidates) {
+          x.valid = false;
+          x.capacity = 0;
+        }
+        pool.clear();
+        if (scratch.size() > pool.capacity()) return nullptr;
+      }
+      c.offset = static_cast<std::int32_t>(pool.size());
+      c.capacity = n;
+      pool.resize(pool.size() + scratch.size());  // within the reserved capacity: no allocation
+    }
+    std::copy(scratch.begin(), scratch.end(), pool.begin() + c.offset);
+    c.count = n;
+    c.epoch = setup_epoch;
+    c.own = own;
+    c.leaves = sum;
+    c.valid = true;
+    return &c;
+  }
+
+  // A candidate of m's list: incompatible, distinct, not m. The same narrow
+  // phase as TestCandidate.
+  void TestListed(PrimId m, PrimId o) {
+    const detail::PrimRecord& ro = table.prims[o];
+    if (ro.moved_step == step_no && o < m) return;  // tested in o's turn
+    const detail::PrimRecord& rm = table.prims[m];
+    ++step.prim_prim_tests;
+    const bool prefilter = cfg.optimizations.bbox_prefilter;
+    if (prefilter && !rm.box.Overlaps(ro.box)) {
+      ++step.bbox_rejections;
+      return;
+    }
+    const Proximity p = ProximityOf(rm.shape, ro.shape, 0.0, prefilter);
+    if (p.may_be_within) Push(pairs, PairHit{std::min(m, o), std::max(m, o), p.distance_m});
+  }
+
   void CollectPairs() {
+    // The lists serve while no primitive is on the fallback (whose links are incomplete).
+    const bool cached = cfg.strategy == Strategy::kOctree && cfg.optimizations.candidate_cache &&
+                        cfg.optimizations.redundant_test_elimination && table.overflowed.empty();
     for (const Mover& mv : movers) {
       const PrimId m = mv.id;
+      if (cached) {
+        if (const Candidates* c = CurrentCandidates(m)) {
+          const PrimId* list = pool.data() + c->offset;
+          for (std::int32_t i = 0; i < c->count; ++i) TestListed(m, list[i]);
+          continue;
+        }
+      }
       const std::uint64_t mark = ++test_mark;
       const bool fallback = cfg.budget_fallback;
       if (cfg.strategy == Strategy::kNaive || (fallback && table.prims[m].overflow)) {
@@ -224,6 +329,12 @@ Index& Index::operator=(Index&&) noexcept = default;
 Index::~Index() = default;
 
 namespace {
+// L: the largest coordinate magnitude in the root cube.
+double LargestCoordinate(const IndexConfig& c) noexcept {
+  double L = 0.0;
+  for (int k = 0; k < 3; ++k) L = std::max({L, std::abs(c.origin_m[k]), std::abs(c.origin_m[k] + c.root_edge_m)});
+  return L;
+}
 // The guard's bound for cells of `edge` (the octree's minimum edge, the grid's cell).
 double GuardBoundFor(double edge, const IndexConfig& c) noexcept {
   // The computed displacement is within 1e-15 of the exact one relative to
@@ -231,9 +342,7 @@ double GuardBoundFor(double edge, const IndexConfig& c) noexcept {
   // magnitude in the root (the rounding of the box vertices does not cancel
   // between the two poses). Passing this bound implies an exact displacement
   // of at most the minimum edge (proofs/guard_margin.smt2).
-  double L = 0.0;
-  for (int k = 0; k < 3; ++k) L = std::max({L, std::abs(c.origin_m[k]), std::abs(c.origin_m[k] + c.root_edge_m)});
-  return edge * (1.0 - 1e-12) - kDisplacementAbsError * L;
+  return edge * (1.0 - 1e-12) - kDisplacementAbsError * LargestCoordinate(c);
 }
 }  // namespace
 
@@ -258,6 +367,8 @@ std::optional<Error> Index::Check(const IndexConfig& c) {
   if (c.reserve_primitives < 0 || c.reserve_nodes < 0 || c.reserve_entries < 0 || c.reserve_pairs < 0)
     return Error{"index reserve_* must be >= 0"};
   if (c.node_budget < 0 || c.entry_budget < 0) return Error{"index node_budget and entry_budget must be >= 0"};
+  if (!(c.optimizations.fat_margin_edges >= 0 && c.optimizations.fat_margin_edges < 1))
+    return Error{"index optimizations.fat_margin_edges must be in [0, 1)"};
   return std::nullopt;
 }
 
@@ -285,6 +396,9 @@ Result<Index> Index::Create(const IndexConfig& c) {
   // allocate (unit:M1 "the cycle with the most events...").
   impl->events.reserve(3 * static_cast<std::size_t>(c.reserve_primitives) + 16);
   impl->movers.reserve(c.reserve_primitives);
+  impl->candidates.reserve(c.reserve_primitives);
+  impl->scratch.reserve(c.reserve_primitives);
+  impl->pool.reserve(2 * static_cast<std::size_t>(std::min(c.reserve_entries, entry_budget)) + 64);
   impl->table.overflowed.reserve(static_cast<std::size_t>(c.reserve_primitives));
   impl->tree.Init(&impl->table, c.origin_m, c.root_edge_m, impl->max_depth, c.split_threshold,
                   std::min(c.reserve_nodes, node_budget), std::min(c.reserve_entries, entry_budget), c.reserve_primitives,
@@ -296,6 +410,9 @@ Result<Index> Index::Create(const IndexConfig& c) {
                   c.reserve_primitives, entry_budget);
   impl->guard_bound = GuardBound(c);
   impl->grid_guard_bound = GuardBoundFor(ge, c);
+  if (c.strategy == Strategy::kOctree && c.optimizations.fat_margin_edges > 0)
+    impl->fat_margin_m = c.optimizations.fat_margin_edges * c.min_edge_m;
+  impl->fat_eta = kDisplacementAbsError * LargestCoordinate(c);
   return Index(std::move(impl));
 }
 
@@ -309,6 +426,7 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
   r.inflated_radius = r.shape.radius;
   r.box = BoundsOf(r.shape);
   r.active = true;
+  s.Refit(r);
   if (!std::isfinite(r.shape.radius))
     return Error{"primitive's radius overflows when the safety buffer inflates it (to infinity)"};
   if (!AabbInsideCell(r.box, s.root))
@@ -317,6 +435,9 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
   s.invalidated_at = s.step_no;
   s.step = Counters{};
   s.table.prims.push_back(r);
+  if (s.candidates.size() == s.candidates.capacity()) ++s.step.capacity_growths;
+  s.candidates.emplace_back();
+  ++s.setup_epoch;
   s.tree.EnsurePrims(id + 1);
   s.grid.EnsurePrims(id + 1);
   s.InsertIntoStructure(id);
@@ -339,6 +460,7 @@ Result<bool> Index::SetCompatible(PrimId a, PrimId b) {
   if (a < 0 || b < 0 || a >= n || b >= n || a == b) return Error{"compatible pair names an unknown primitive"};
   impl_->compatible.Add(a, b);
   impl_->invalidated_at = impl_->step_no;
+  ++impl_->setup_epoch;
   return true;
 }
 
@@ -347,6 +469,7 @@ Result<bool> Index::ClearCompatible(PrimId a, PrimId b) {
   if (a < 0 || b < 0 || a >= n || b >= n || a == b) return Error{"compatible pair names an unknown primitive"};
   impl_->compatible.Remove(a, b);
   impl_->invalidated_at = impl_->step_no;  // the carried pairs did not list it
+  ++impl_->setup_epoch;
   return true;
 }
 
@@ -354,6 +477,7 @@ Result<bool> Index::Remove(PrimId id) {
   Impl& s = *impl_;
   if (id < 0 || id >= NumPrimitives() || !s.table.prims[id].active) return Error{"no such primitive to remove"};
   s.invalidated_at = s.step_no;
+  ++s.setup_epoch;
   s.step = Counters{};
   s.RemoveFromStructure(id);
   s.table.prims[id].active = false;
@@ -373,6 +497,7 @@ Result<bool> Index::SetSplitThreshold(int n) {
   if (n < 1) return Error{"split_threshold (N) must be >= 1"};
   s.cfg.split_threshold = n;
   s.invalidated_at = s.step_no;
+  ++s.setup_epoch;
   s.tree.SetSplitThreshold(n);
   if (s.UsesTree()) {
     s.tree.Clear();
@@ -431,10 +556,16 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});
     s.Push(s.movers, Impl::Mover{id, disp, ext, box});
   }
-  const auto commit = [&s](const Impl::Mover& mv) {
+  // The shape and its bounds; without a margin the membership shape with them.
+  const bool fat = s.fat_margin_m > 0;
+  const auto commit = [&s, fat](const Impl::Mover& mv) {
     detail::PrimRecord& r = s.table.prims[mv.id];
     r.shape = mv.shape;
     r.box = mv.box;
+    if (!fat) {
+      r.fat = mv.shape;
+      r.fat_box = mv.box;
+    }
   };
 
   // 2. The structure. The incremental update where a move stays within the
@@ -448,18 +579,35 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
         s.Reinsert(id);
     }
   }
-  const auto incremental = [&s, &commit](auto& structure, double limit) {
+  // With a margin (the octree), a shape still inside its membership shape
+  // needs no update; one that left it is refitted, and the membership shape
+  // moves by the incremental update when that move is within the bound,
+  // else by re-insertion (X3, X4 for the membership shape).
+  const auto incremental = [&s, &commit, fat](auto& structure, double limit) {
     for (const auto& mv : s.movers) {
       commit(mv);
-      if (s.table.prims[mv.id].overflow) {
+      detail::PrimRecord& r = s.table.prims[mv.id];
+      if (r.overflow) {
         s.Reinsert(mv.id);
         ++s.step.reinsertions;
       } else if (mv.displacement > limit && s.cfg.speed_guard) {
         structure.Remove(mv.id);
+        if (fat) s.Refit(r);
         structure.Insert(mv.id);
         ++s.step.reinsertions;
-      } else {
+      } else if (!fat) {
         structure.Update(mv.id);
+      } else if (!s.FatHolds(r)) {
+        const Primitive before = r.fat;
+        s.Refit(r);
+        ++s.step.refits;
+        if (Displacement(before, r.fat) > limit && s.cfg.speed_guard) {
+          structure.Remove(mv.id);
+          structure.Insert(mv.id);
+          ++s.step.reinsertions;
+        } else {
+          structure.Update(mv.id);
+        }
       }
     }
   };
@@ -519,6 +667,11 @@ bool Index::Validate(std::string* why) const {
       if (why) *why = "primitive " + std::to_string(id) + " is malformed";
       return false;
     }
+    // X2: the shape lies inside the membership shape.
+    if (r.active && !r.overflow && s.UsesTree() && !s.FatHolds(r)) {
+      if (why) *why = "primitive " + std::to_string(id) + " is not inside its membership shape";
+      return false;
+    }
   }
   if (s.UsesTree()) return s.tree.Validate(why);
   if (s.cfg.strategy == Strategy::kGrid) return s.grid.Validate(why);
@@ -558,6 +711,7 @@ const Counters& Index::Totals() const noexcept { return impl_->totals; }
 const IndexConfig& Index::Config() const noexcept { return impl_->cfg; }
 int Index::NumPrimitives() const noexcept { return static_cast<int>(impl_->table.prims.size()); }
 const Primitive& Index::Shape(PrimId id) const { return impl_->table.prims.at(id).shape; }
+const Primitive& Index::MembershipShape(PrimId id) const { return impl_->table.prims.at(id).fat; }
 bool Index::IsCompatible(PrimId a, PrimId b) const { return impl_->compatible.Contains(a, b); }
 bool Index::IsActive(PrimId id) const {
   return id >= 0 && id < NumPrimitives() && impl_->table.prims[id].active;

@@ -72,11 +72,17 @@ class Membership {
   std::int32_t FirstOf(std::int32_t prim) const { return p_[prim].head; }
   std::int32_t CountIn(std::int32_t container) const { return c_[container].count; }
   std::int32_t CountOf(std::int32_t prim) const { return p_[prim].count; }
+  /// Rises by one at every membership a container's list gains or loses (and
+  /// at ClearAll), and never falls: two equal readings, or equal sums over
+  /// one set of containers, mean no list in between changed.
+  std::uint64_t VersionIn(std::int32_t container) const { return c_[container].version; }
+  /// The same for a primitive's location list.
+  std::uint64_t VersionOf(std::int32_t prim) const { return p_[prim].version; }
   const Entry& At(std::int32_t e) const { return e_[e]; }
 
   void ClearAll() {
-    for (auto& h : c_) h = Head{};
-    for (auto& h : p_) h = Head{};
+    for (auto& h : c_) h = Head{kNull, kNull, 0, h.version + 1};
+    for (auto& h : p_) h = Head{kNull, kNull, 0, h.version + 1};
     e_.clear();
     free_ = kNull;
     free_count_ = 0;
@@ -86,6 +92,7 @@ class Membership {
   friend struct MembershipTestAccess;  ///< tests/index_test.cpp only (see OctreeTestAccess)
   struct Head {
     std::int32_t head = kNull, tail = kNull, count = 0;
+    std::uint64_t version = 0;
   };
   template <typename V>
   static bool Ensure(V& v, int n) {
@@ -103,6 +110,7 @@ class Membership {
     }
     h.tail = e;
     ++h.count;
+    ++h.version;
   }
   void Unlink(Head& h, std::int32_t prev, std::int32_t next, bool container_list) {
     if (prev != kNull) {
@@ -118,6 +126,7 @@ class Membership {
       h.tail = prev;
     }
     --h.count;
+    ++h.version;
   }
 
   std::vector<Head> c_, p_;

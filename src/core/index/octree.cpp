@@ -193,16 +193,16 @@ bool Octree::WouldSplit(const Cell& cell) const {
     const int c = std::countr_zero(distinct[0]);
     const Cell child{cell.lo + Vec3((c & 1) * half, ((c >> 1) & 1) * half, ((c >> 2) & 1) * half), half};
     bool inside = true;
-    for (std::size_t i = 0; i < k && inside; ++i) inside = AabbInsideCell(t_->prims[members_[i]].box, child);
+    for (std::size_t i = 0; i < k && inside; ++i) inside = AabbInsideCell(t_->prims[members_[i]].fat_box, child);
     if (inside) return true;
   }
   for (std::size_t i = 0; i < k; ++i) {  // (c)
     const PrimRecord& a = t_->prims[members_[i]];
-    if ((a.box.hi - a.box.lo).maxCoeff() > half) continue;
+    if ((a.fat_box.hi - a.fat_box.lo).maxCoeff() > half) continue;
     for (std::size_t j = i + 1; j < k; ++j) {
       const PrimRecord& b = t_->prims[members_[j]];
-      if ((b.box.hi - b.box.lo).maxCoeff() > half) continue;
-      if (!a.box.Overlaps(b.box) || !ProximityOf(a.shape, b.shape, 0.0, true).may_be_within) return pays;
+      if ((b.fat_box.hi - b.fat_box.lo).maxCoeff() > half) continue;
+      if (!a.fat_box.Overlaps(b.fat_box) || !ProximityOf(a.fat, b.fat, 0.0, true).may_be_within) return pays;
     }
   }
   return false;
@@ -425,8 +425,8 @@ void Octree::Update(std::int32_t id) {
       volume == static_cast<Uint128>(u_hi[0] - u_lo[0]) * (u_hi[1] - u_lo[1]) * (u_hi[2] - u_lo[2])) {
     inside_locations = true;  // U tiled; are the bounds strictly inside it? (exact: dyadic corners)
     for (int k = 0; k < 3; ++k)
-      inside_locations = inside_locations && rec.box.lo[k] > origin_[k] + static_cast<double>(u_lo[k]) * min_edge_ &&
-                         rec.box.hi[k] < origin_[k] + static_cast<double>(u_hi[k]) * min_edge_;
+      inside_locations = inside_locations && rec.fat_box.lo[k] > origin_[k] + static_cast<double>(u_lo[k]) * min_edge_ &&
+                         rec.fat_box.hi[k] < origin_[k] + static_cast<double>(u_hi[k]) * min_edge_;
   }
 
   left_.clear();
@@ -436,7 +436,7 @@ void Octree::Update(std::int32_t id) {
     const std::int32_t loc = m_.At(e).container;
     const Cell cell = nodes_[loc].cell();
     if (!inside_locations) {
-      ForEachReachedDirection(rec.box, cell, opt.direction_filter, [&](const Dir& d) {
+      ForEachReachedDirection(rec.fat_box, cell, opt.direction_filter, [&](const Dir& d) {
         if (t_->planted_skip_diagonal && (d[0] != 0) + (d[1] != 0) + (d[2] != 0) > 1) return;  // test-only bug
         const std::int32_t nb = Neighbour(loc, d);
         if (nb == kNull) return;

@@ -29,6 +29,15 @@ struct PrimRecord {
   bool overflow = false;
   std::int32_t slot = 0;           ///< scratch: position in a member list (merges)
   Primitive shape;        ///< extended shape (moving: + buffer)
+  /// The membership shape: what the structure's cell tests, split rule and
+  /// update read. `shape` enlarged by the index's margin when it was last
+  /// refitted (Optimizations::fat_margin_edges; the same as `shape` for a
+  /// static primitive and for every strategy but the octree). It contains
+  /// `shape` after every step (X2), so the leaves that hold it hold every
+  /// leaf `shape` meets: the pair search stays complete, the narrow phase
+  /// reads `shape` and `box`, and a move that stays inside costs no update.
+  Primitive fat;
+  Aabb fat_box;           ///< conservative bounds of `fat`
 };
 
 struct Table {
@@ -48,16 +57,17 @@ struct Table {
 
 /// The cell test with the bounding-box prefilter as configured (uncounted).
 /// Sets *rejected when the bounding boxes decided "outside".
+/// The structure's cell tests read the membership shape (`fat`).
 inline bool MeetsQuiet(const PrimRecord& r, const Cell& cell, bool prefilter, bool* rejected = nullptr) {
   if (prefilter) {
     const Vec3 hi = cell.hi();
-    if ((r.box.hi.array() < cell.lo.array()).any() || (r.box.lo.array() > hi.array()).any()) {
+    if ((r.fat_box.hi.array() < cell.lo.array()).any() || (r.fat_box.lo.array() > hi.array()).any()) {
       if (rejected) *rejected = true;
       return false;
     }
-    if (AabbInsideCell(r.box, cell)) return true;
+    if (AabbInsideCell(r.fat_box, cell)) return true;
   }
-  return MayIntersectCell(r.shape, cell, false);
+  return MayIntersectCell(r.fat, cell, false);
 }
 
 /// The cell test, counted.
@@ -73,8 +83,8 @@ inline bool Meets(const Table& t, std::int32_t id, const Cell& cell) {
 /// core-to-cell distance is within the radius.
 inline bool CertainlyMeets(const PrimRecord& r, const Cell& cell) {
   const Vec3 hi = cell.hi();
-  if ((r.box.hi.array() < cell.lo.array()).any() || (r.box.lo.array() > hi.array()).any()) return false;
-  return CoreDistance(r.shape, CellAsBox(cell)).upper <= r.shape.radius;
+  if ((r.fat_box.hi.array() < cell.lo.array()).any() || (r.fat_box.lo.array() > hi.array()).any()) return false;
+  return CoreDistance(r.fat, CellAsBox(cell)).upper <= r.fat.radius;
 }
 
 /// A neighbour direction, each component -1, 0 or +1. A std::array, not a
