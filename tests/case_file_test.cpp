@@ -203,6 +203,14 @@ TEST_CASE("case files: a bad operation is a located error", "[case][ops][hostile
   CHECK_THAT(OpsErr(R"({"ops": [{"remove": 1}, {"incompatible": [0, 2]}],)", R"({"ops": [{"remove": 1}, {"incompatible": [0, 2]}], "colour": 1,)"),
              Catch::Contains("steps[2].colour (line 17): unknown key"));
   CHECK_THAT(OpsErr(R"("grid_cells": 4)", R"("grid_cells": 0)"), Catch::Contains("config.grid_cells (line 6): 0 is outside [1, 512]"));
+  // A move keeps the primitive's kind, for an initial primitive and for one
+  // an operation added (it was replayed and reported as a divergence).
+  CHECK_THAT(OpsErr(R"([{"id": 0, "shape": {"kind": "sphere", "a": ["0x1.2p-1", "0x0p+0", "0x0p+0"], "radius": "0x1p-3"}}])",
+                    R"([{"id": 0, "shape": {"kind": "capsule", "a": ["0x1.2p-1", "0x0p+0", "0x0p+0"], "b": ["0x1.2p-1", "0x1p-3", "0x0p+0"], "radius": "0x1p-3"}}])"),
+             Catch::Contains("steps[0][0].shape (line 13): primitive 0 is a sphere: a move keeps a primitive's kind (it cannot become a capsule)"));
+  CHECK_THAT(OpsErr(R"("moves": [{"id": 2, "shape": {"kind": "capsule", "a": ["0x1p+0", "0x1p-3", "0x0p+0"], "b": ["0x1p+0", "0x1p-1", "0x0p+0"], "radius": "0x1p-4"}}]})",
+                    R"("moves": [{"id": 2, "shape": {"kind": "sphere", "a": ["0x1p+0", "0x1p-3", "0x0p+0"], "radius": "0x1p-4"}}]})"),
+             Catch::Contains("primitive 2 is a capsule: a move keeps a primitive's kind (it cannot become a sphere)"));
   // A move may name the primitive added in its own cycle, not one added later.
   CHECK_THAT(OpsErr(R"([{"id": 0, "shape": {"kind": "sphere", "a": ["0x1.2p-1")", R"([{"id": 2, "shape": {"kind": "sphere", "a": ["0x1.2p-1")"),
              Catch::Contains("steps[0][0].id (line 13): 2 is outside [0, 1]"));

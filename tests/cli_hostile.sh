@@ -31,6 +31,16 @@ case $case in
     expect 0 'events: imminent-collision 0, .*, deadline 0$' none.txt
     "$og" run "$paper/scene.json" "$paper/task1.csv" --format jsonl -q >paper.jsonl 2>&1; rc=$?
     expect 0 '"deadline":0,' paper.jsonl ;;
+  attached-twice)  # one object on two links: refused with both, exit 2 (it used to be accepted, the second winning)
+    python3 - "$paper/scene.json" twice.json <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+box = s["objects"][-1]["name"]
+s["attachments"] = [{"object": box, "robot": "left", "link": "link7"}, {"object": box, "robot": "right", "link": "link7"}]
+json.dump(s, open(sys.argv[2], "w"), indent=1)
+PY
+    "$og" run twice.json "$paper/task1.csv" >out.txt 2>&1; rc=$?
+    expect 2 'twice.json: attachments\[1\]\.object.*is attached twice: attachments\[0\] attaches it to "left/link7" and this entry to "right/link7"' out.txt ;;
   unknown-subcommand)
     "$og" frobnicate >out.txt 2>&1; rc=$?
     expect 2 'unknown subcommand "frobnicate" \(expected one of: .*run' out.txt ;;
@@ -91,6 +101,20 @@ PY
     sed 's/"min_edge_m": "0x1p+0"/"min_edge_m": "0x1.8p+0"/' "$src/tests/regression/guard-off-P3-with-guard.json" >bad.json
     "$og" reproduce bad.json >out.txt 2>&1; rc=$?
     expect 2 'bad.json: config \(line 5\): index min_edge_m must be root_edge_m / 2\^k' out.txt ;;
+  reproduce-kind-change)  # a move that turns a sphere into a box: bad input (exit 2, located), not a core divergence (exit 1)
+    python3 - "$src/tests/regression/guard-off-P3-with-guard.json" kind.json <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+mv = c["steps"][0][0]
+assert c["primitives"][mv["id"]]["shape"]["kind"] == "sphere"
+a = mv["shape"]["a"]
+mv["shape"] = {"kind": "box", "a": a, "half": ["0x1p-4", "0x1p-4", "0x1p-4"],
+               "R": ["0x1p+0", "0x0p+0", "0x0p+0", "0x0p+0", "0x1p+0", "0x0p+0", "0x0p+0", "0x0p+0", "0x1p+0"],
+               "radius": "0x0p+0"}
+json.dump(c, open(sys.argv[2], "w"), indent=1)
+PY
+    "$og" reproduce kind.json >out.txt 2>&1; rc=$?
+    expect 2 'kind.json: steps\[0\]\[0\]\.shape \(line [0-9]+\): primitive 0 is a sphere: a move keeps a primitive.s kind \(it cannot become a box\)' out.txt ;;
   streaming-memory)
     # A 105 MB trace through a process limited to 40 MB of address space:
     # interpolate writes it and run replays it, each as it goes.

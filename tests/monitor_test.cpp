@@ -611,6 +611,25 @@ TEST_CASE("a scene file's attachments: checked when read, and the object follows
              Catch::Contains("attachments[0]") && Catch::Contains("unknown key \"extra\""));
 }
 
+TEST_CASE("an object attached twice is refused, naming both attachments, by the reader and by the kernel", "[monitor][scene]") {
+  // Before, the second attachment silently won.
+  const std::string twice = Mutated(R"("objects": [)", R"("attachments": [{"object": "crate", "robot": "arm", "link": "l1"},
+                  {"object": "crate", "robot": "arm", "link": "l2"}],
+  "objects": [)");
+  const std::string e = SceneError(twice);
+  CHECK_THAT(e, Catch::Contains("attachments[1].object") && Catch::Contains("object \"crate\" is attached twice") &&
+                    Catch::Contains("attachments[0] attaches it to \"arm/l1\"") &&
+                    Catch::Contains("this entry to \"arm/l2\""));
+  // A scene made in C++ is refused by Monitor::Create the same way.
+  Scene s = Parse(Mutated(R"("objects": [)", R"("attachments": [{"object": "crate", "robot": "arm", "link": "l1"}],
+  "objects": [)"));
+  REQUIRE(Monitor::Create(s).ok());
+  s.attachments.push_back({"crate", "arm", "l2"});
+  auto m = Monitor::Create(s);
+  REQUIRE_FALSE(m.ok());
+  CHECK_THAT(m.error().message, Catch::Contains("object \"crate\" is attached twice, to \"arm/l1\" and to \"arm/l2\""));
+}
+
 TEST_CASE("the speed bound counts an attached object, and only an attachment that names its robot, object and link",
           "[monitor][safety]") {
   // Found by MC/DC: no test gave DeriveSafetyBudget an attachment it skips.

@@ -501,6 +501,13 @@ class SceneReader {
     if (rit == s_.robots.end()) return r_.Err(ap + ".robot", *rv, "no robot named \"" + rob + "\"");
     if (std::none_of(rit->links.begin(), rit->links.end(), [&](const LinkSpec& l) { return l.name == link; }))
       return r_.Err(ap + ".link", *lv, "robot \"" + rob + "\" has no link named \"" + link + "\"");
+    // One link holds an object at a time: a second attachment would silently win.
+    for (std::size_t i = 0; i < s_.attachments.size(); ++i)
+      if (s_.attachments[i].object == obj)
+        return r_.Err(ap + ".object", *objv,
+                      "object \"" + obj + "\" is attached twice: attachments[" + std::to_string(i) + "] attaches it to \"" +
+                          s_.attachments[i].robot + "/" + s_.attachments[i].link + "\" and this entry to \"" + rob + "/" +
+                          link + "\"; an object is held by one link at a time");
     s_.attachments.push_back({obj, rob, link});
     return std::nullopt;
   }

@@ -69,6 +69,16 @@ Result<Vec3> Vec(const json::Reader& r, const std::string& path, const Value* v,
   return out;
 }
 
+// The case format's word for a kind.
+const char* KindWord(CoreKind k) {
+  switch (k) {
+    case CoreKind::kPoint: return "sphere";
+    case CoreKind::kSegment: return "capsule";
+    case CoreKind::kBox: return "box";
+  }
+  return "?";
+}
+
 Result<Primitive> ShapeFrom(const json::Reader& r, const Value& v, const std::string& path) {
   if (auto e = r.Object(path, v, {"kind", "a", "b", "half", "R", "radius"})) return *e;
   auto kv = r.Field(path, v, "kind");
@@ -332,6 +342,8 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
     c.prims.emplace_back(shape, moving);
   }
   auto nprims = static_cast<std::int64_t>(c.prims.size());  // grows with each add
+  std::vector<CoreKind> kinds;  // each id's kind: a move must keep it
+  for (const auto& [shape, moving] : c.prims) kinds.push_back(shape.kind);
   const auto id_at = [&](const std::string& path, const Value& v) -> Result<std::int64_t> {
     if (nprims == 0) return r.Err(path, v, "there are no primitives to name");
     return r.Integer(path, v, 0, nprims - 1, "an id names a primitive (its index in primitives)");
@@ -380,6 +392,7 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
           op.shape = shape;
           op.moving = mov;
           ++nprims;
+          kinds.push_back(shape.kind);
         } else if (const Value* rv = opv.Find("remove")) {
           OG_CASE_TRY(id, id_at(op_path + ".remove", *rv));
           op.kind = CaseOp::Kind::kRemove;
@@ -423,6 +436,12 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
       OG_CASE_TRY(id, id_at(where + ".id", *iv));
       OG_CASE_TRY(sv, r.Field(where, mv, "shape"));
       OG_CASE_TRY(shape, ShapeFrom(r, *sv, where + ".shape"));
+      // A primitive keeps its kind: a sphere that "moves" into a box is no
+      // motion, and replayed it would read as the core's divergence.
+      if (const CoreKind was = kinds[static_cast<std::size_t>(id)]; shape.kind != was)
+        return r.Err(where + ".shape", *sv,
+                     "primitive " + std::to_string(id) + " is a " + KindWord(was) + ": a move keeps a primitive's kind (it cannot become a " +
+                         KindWord(shape.kind) + ")");
       moves.push_back({static_cast<PrimId>(id), shape});
     }
     c.steps.push_back(std::move(moves));

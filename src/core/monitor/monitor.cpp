@@ -300,7 +300,13 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   s->deadline_ns = static_cast<std::int64_t>(std::floor(s->budget.deadline_s * 1e9));
   s->speed_flag.assign(s->prims.size(), ~std::uint64_t{0});
   Monitor m(std::move(s));
-  for (const Attachment& a : scene.attachments) {
+  for (std::size_t i = 0; i < scene.attachments.size(); ++i) {
+    const Attachment& a = scene.attachments[i];
+    for (std::size_t j = 0; j < i; ++j)
+      if (scene.attachments[j].object == a.object)
+        return Error{scene.source + ": object \"" + a.object + "\" is attached twice, to \"" + scene.attachments[j].robot + "/" +
+                     scene.attachments[j].link + "\" and to \"" + a.robot + "/" + a.link +
+                     "\"; an object is held by one link at a time"};
     auto r = m.Attach(a.object, a.robot, a.link);
     if (!r) return Error{scene.source + ": attachment of \"" + a.object + "\": " + r.error().message};
   }
