@@ -9,6 +9,7 @@ add_executable(octoguard_unit_tests
   index_test.cpp
   monitor_test.cpp
   deadline_test.cpp
+  membership_shape_test.cpp
   hostile_test.cpp
   compat_headers_test.cpp
 )
