@@ -171,3 +171,48 @@ TEST_CASE("candidate lists: a compatibility change and a change of N are seen at
   REQUIRE(t.tree.SetSplitThreshold(1).ok());
   CHECK(PairsOf(t.Step({{m, Ball(2.04, 2.0, 2.0, 0.2)}})).size() == 1);
 }
+
+TEST_CASE("membership shape: the octree without candidate lists, and a refit past the bound with the guard off",
+          "[index][fat]") {
+  IndexConfig c = Config(Strategy::kOctree);
+  c.optimizations.candidate_cache = false;  // the walk of the leaves serves every mover
+  Twin t(c);
+  const PrimId m = t.Add(Ball(2.0, 2.0, 2.0, 0.2), Mobility::kMoving);
+  for (int i = 0; i < 5; ++i) (void)t.Add(Ball(1.6 + 0.2 * i, 2.25, 2.0, 0.1), Mobility::kStatic);
+  for (int k = 1; k <= 8; ++k) CHECK_FALSE(PairsOf(t.Step({{m, Ball(2.0 + 0.05 * k, 2.0, 2.0, 0.2)}})).empty());
+  // The guard off (a test-only switch): a move of 0.6 m, past the bound, is
+  // refitted and moved by the incremental update, not re-inserted. Alone in
+  // the root, that update is still complete.
+  IndexConfig g = Config(Strategy::kOctree);
+  g.speed_guard = false;
+  auto ix = Index::Create(g).value();
+  const PrimId a = ix.Add(Ball(2.0, 2.0, 2.0, 0.1), Mobility::kMoving).value();
+  const Move far{a, Ball(2.6, 2.0, 2.0, 0.1)};
+  const StepReport r = ix.Step({&far, 1});
+  CHECK(r.events.empty());
+  CHECK(r.counters.refits == 1);
+  CHECK(r.counters.reinsertions == 0);
+  CHECK(ix.MembershipShape(a).a == Vec3(2.6, 2.0, 2.0));
+  std::string why;
+  CHECK(ix.Validate(&why));
+}
+
+TEST_CASE("membership shape: Validate sees a shape outside its membership shape (the planted containment bug)",
+          "[index][fat][validate][negative]") {
+  for (const bool planted : {false, true}) {
+    INFO("planted " << planted);
+    IndexConfig c = Config(Strategy::kOctree);
+    c.planted_fat_ignores_radius = planted;
+    auto ix = Index::Create(c).value();
+    const PrimId m = ix.Add(Ball(2.0, 2.0, 2.0, 0.1), Mobility::kMoving).value();
+    // The core moves 0.2 m: past the 0.125 m margin, within the enlarged
+    // radius 0.235 m, so only the shape's own radius (0.11 m) tells that it
+    // left its membership shape, and the planted test forgets it.
+    const Move move{m, Ball(2.2, 2.0, 2.0, 0.1)};
+    const StepReport r = ix.Step({&move, 1});
+    CHECK(r.counters.refits == (planted ? 0u : 1u));
+    std::string why;
+    CHECK(ix.Validate(&why) == !planted);
+    if (planted) CHECK_THAT(why, Catch::Contains("primitive 0 is not inside its membership shape"));
+  }
+}

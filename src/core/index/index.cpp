@@ -162,20 +162,49 @@ struct Index::Impl {
 
   // The membership shape (X2): the shape enlarged by the margin for a
   // moving primitive of the octree, else the shape itself.
+  // (An if, not a conditional operator: clang 19 records no MC/DC test
+  // vector for a decision that is the condition of a ?:.)
   void Refit(detail::PrimRecord& r) {
-    r.fat = r.moving && fat_margin_m > 0 ? r.shape.Inflated(fat_margin_m) : r.shape;
-    r.fat_box = fat_margin_m > 0 ? BoundsOf(r.fat) : r.box;
+    if (r.moving && fat_margin_m > 0) {
+      r.fat = r.shape.Inflated(fat_margin_m);
+      r.fat_box = BoundsOf(r.fat);
+    } else {
+      r.fat = r.shape;
+      r.fat_box = r.box;
+    }
   }
   // The shape lies inside the membership shape: every core point within the
   // certified core displacement c of the membership core, and c + r <= R
   // (proofs/fat_containment.smt2: the computed test below implies it,
   // rounding included). A static primitive's membership shape is its shape.
-  [[nodiscard]] bool FatHolds(const detail::PrimRecord& r) const {
+  // `planted`: IndexConfig::planted_fat_ignores_radius, the test-only bug
+  // (Validate always asks the correct question). Kinds always agree (a move
+  // of another kind is refused as bad input); where they did not,
+  // CoreDisplacement would be infinite and the test would fail.
+  [[nodiscard]] bool FatHolds(const detail::PrimRecord& r, bool planted = false) const {
     if (SameShape(r.fat, r.shape)) return true;  // no margin, or a static primitive
-    if (r.fat.kind != r.shape.kind || !(r.fat.radius >= r.shape.radius)) return false;
-    const double inner = cfg.planted_fat_ignores_radius ? 0.0 : r.shape.radius;  // test-only bug
+    if (!(r.fat.radius >= r.shape.radius)) return false;
+    const double inner = planted ? 0.0 : r.shape.radius;
     const double room = (r.fat.radius - inner) * (1.0 - 1e-12) - fat_eta;
     return CoreDisplacement(r.fat, r.shape) <= room;
+  }
+  // A mover of the octree after its shape was committed: nothing while the
+  // shape is inside its membership shape; else a refit, and the membership
+  // shape moved by the incremental update when that move is within the
+  // guard's bound, by re-insertion otherwise.
+  void MoveMembership(PrimId id) {
+    detail::PrimRecord& r = table.prims[id];
+    if (FatHolds(r, cfg.planted_fat_ignores_radius)) return;
+    const Primitive before = r.fat;
+    Refit(r);
+    ++step.refits;
+    if (Displacement(before, r.fat) > guard_bound && cfg.speed_guard) {
+      tree.Remove(id);
+      tree.Insert(id);
+      ++step.reinsertions;
+    } else {
+      tree.Update(id);
+    }
   }
 
   void InsertIntoStructure(PrimId id) {
@@ -215,7 +244,7 @@ struct Index::Impl {
   // re-inserted from scratch (which may put it on the fallback again).
   void Reinsert(PrimId id) {
     table.prims[id].overflow = false;
-    if (!FatHolds(table.prims[id])) Refit(table.prims[id]);
+    if (!FatHolds(table.prims[id], cfg.planted_fat_ignores_radius)) Refit(table.prims[id]);
     RemoveFromStructure(id);
     InsertIntoStructure(id);
   }
@@ -595,19 +624,10 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
         if (fat) s.Refit(r);
         structure.Insert(mv.id);
         ++s.step.reinsertions;
-      } else if (!fat) {
+      } else if (fat) {
+        s.MoveMembership(mv.id);  // the octree only: fat needs a margin, which only the octree has
+      } else {
         structure.Update(mv.id);
-      } else if (!s.FatHolds(r)) {
-        const Primitive before = r.fat;
-        s.Refit(r);
-        ++s.step.refits;
-        if (Displacement(before, r.fat) > limit && s.cfg.speed_guard) {
-          structure.Remove(mv.id);
-          structure.Insert(mv.id);
-          ++s.step.reinsertions;
-        } else {
-          structure.Update(mv.id);
-        }
       }
     }
   };
