@@ -585,13 +585,15 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});
     s.Push(s.movers, Impl::Mover{id, disp, ext, box});
   }
-  // The shape and its bounds; without a margin the membership shape with them.
+  // The shape and its bounds; without a margin the membership shape with
+  // them, for a strategy that holds a structure (naive holds none).
   const bool fat = s.fat_margin_m > 0;
-  const auto commit = [&s, fat](const Impl::Mover& mv) {
+  const bool membership = !fat && s.cfg.strategy != Strategy::kNaive;
+  const auto commit = [&s, membership](const Impl::Mover& mv) {
     detail::PrimRecord& r = s.table.prims[mv.id];
     r.shape = mv.shape;
     r.box = mv.box;
-    if (!fat) {
+    if (membership) {
       r.fat = mv.shape;
       r.fat_box = mv.box;
     }
@@ -731,7 +733,10 @@ const Counters& Index::Totals() const noexcept { return impl_->totals; }
 const IndexConfig& Index::Config() const noexcept { return impl_->cfg; }
 int Index::NumPrimitives() const noexcept { return static_cast<int>(impl_->table.prims.size()); }
 const Primitive& Index::Shape(PrimId id) const { return impl_->table.prims.at(id).shape; }
-const Primitive& Index::MembershipShape(PrimId id) const { return impl_->table.prims.at(id).fat; }
+const Primitive& Index::MembershipShape(PrimId id) const {
+  const detail::PrimRecord& r = impl_->table.prims.at(id);
+  return impl_->cfg.strategy == Strategy::kNaive ? r.shape : r.fat;  // naive holds no structure
+}
 bool Index::IsCompatible(PrimId a, PrimId b) const { return impl_->compatible.Contains(a, b); }
 bool Index::IsActive(PrimId id) const {
   return id >= 0 && id < NumPrimitives() && impl_->table.prims[id].active;
