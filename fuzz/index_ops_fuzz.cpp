@@ -218,7 +218,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       log.Step(moves);
       const auto want = Pairs(ix[ref].Step(moves));
       for (std::size_t s = 0; s < ref; ++s) {
-        const auto got = Pairs(ix[s].Step(moves));
+        const StepReport rep = ix[s].Step(moves);
+        const auto got = Pairs(rep);
+        // X8: the octree's step within its work bound (proofs/work-bound.md).
+        if (kAllStrategies[s] == Strategy::kOctree)
+          if (const char* over = ExceedsBound(rep.counters, BoundWork(ix[s].LastStepWork())))
+            Found(std::string("op ") + std::to_string(op) + ", octree: " + over + " above the work bound", log,
+                  ix[s].Config());
         std::string why;
         if (!ix[s].Validate(&why))
           Found(std::string("op ") + std::to_string(op) + ", " + ToString(kAllStrategies[s]) + ": Validate fails: " + why,

@@ -197,6 +197,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         ++k;
       }
     const CycleReport rep = m.Step(q, {}, s.timing.cycle_s * t);
+    // X8: the step within its work bound (proofs/work-bound.md).
+    if (const char* over = ExceedsBound(rep.counters, BoundWork(m.index().LastStepWork())))
+      fuzzing::Finding("cycle " + std::to_string(t) + ": " + over + " above the work bound");
     bool outside = false, fault = false;
     std::vector<std::pair<int, int>> reported;
     std::vector<int> fast;

@@ -10,6 +10,8 @@ add_executable(octoguard_unit_tests
   monitor_test.cpp
   deadline_test.cpp
   membership_shape_test.cpp
+  work_bound_test.cpp
+  ${PROJECT_SOURCE_DIR}/bench/scenes.cpp
   hostile_test.cpp
   compat_headers_test.cpp
 )

@@ -1810,19 +1810,15 @@ TEST_CASE("budgets of 0 with nothing reserved: one node and one membership", "[i
   CHECK(one_node.Validate(&why));
 }
 
-// Neighbour finding enters a split neighbour only through its children on
-// the common face, edge or corner, the same way whichever side it comes
-// from: a scene and its mirror image across x = 4 (exact: every coordinate
-// is dyadic) cost the same number of cell tests, and fewer than entering
-// every child would. (Found by the full mutation run: OnCommonBoundary
-// answering "on it" for a child on the far side, for +d or for -d, went
-// unseen: only the work differs, the pairs do not.)
-// The same scene with its axes permuted (the crossing along x, y or z) and
-// mirrored costs the same: a split neighbour's children are entered on the
-// common face only, along every axis. (Found by the full mutation run of
-// octree.cpp: OnCommonBoundary's loop starting at the y axis survived, as
-// the scene crossed x alone and its mirror paid the same extra tests.)
-TEST_CASE("neighbour finding: a split neighbour is entered through the common face only, from either side", "[index][octree]") {
+// Neighbour finding enters a split neighbour once per update and tests its
+// children alike whichever side it comes from: a scene and its mirror image
+// across x = 4 (exact: every coordinate is dyadic), and the same scene with
+// its axes permuted, cost the same number of cell tests and give the same
+// memberships. (First written for the paper's common-face rule, whose
+// mutants -- a far child taken as on the face, a loop over the axes starting
+// at y -- showed only in the work; the rule now tests all eight children of
+// a split node it enters, and marks the node, for the work bound.)
+TEST_CASE("neighbour finding: a split neighbour costs the same cell tests from either side", "[index][octree]") {
   std::vector<std::uint64_t> tests, members;
   for (int axis = 0; axis < 3; ++axis)
     for (int mirror = 0; mirror < 2; ++mirror) {

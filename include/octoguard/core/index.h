@@ -36,6 +36,11 @@
 //       cannot hold is put on the fallback: every mover tests it, and it
 //       tests every primitive (naive), until a re-insertion succeeds. Both
 //       are reported as kBudget events; the report stays complete (X1).
+//   X8  Bounded work (octree, Optimizations::restructure_allowance >= 1):
+//       each Step's counted operations stay within BoundWork of its own
+//       inputs (LastStepWork), and those within the scene's (SceneWork):
+//       no step makes more than the allowance of split and merge decisions
+//       (proofs/work-bound.md).
 #pragma once
 
 #include <cstdint>
@@ -111,6 +116,15 @@ struct Optimizations {
   /// versions). The pair search then tests each candidate once, with no
   /// compatibility look-up. Octree only. Never changes a report.
   bool candidate_cache = true;
+  /// Deferred restructuring (octree only): the split and merge decisions a
+  /// step's updates call for are queued, and each step makes at most this
+  /// many of them (one level each, oldest first), after its updates and
+  /// before its pair search. A leaf waiting for its split is still exact,
+  /// only slower to search; so the work of one step no longer holds a
+  /// cascade of splits (proofs/work-bound.md). 0 makes every decision at
+  /// once, cascading, as the paper does. Set-up (Add, Remove, a new N)
+  /// always decides at once. Never changes a report, only the work.
+  int restructure_allowance = 1;
 };
 
 struct IndexConfig {
@@ -140,6 +154,12 @@ struct IndexConfig {
   /// The negative control of the state-machine property (P2) shows that
   /// it is caught. Never set outside that control.
   bool planted_fat_ignores_radius = false;
+  /// Test-only, a planted bug: each step makes every queued restructuring
+  /// decision (and those they queue), ignoring the allowance. Reports stay
+  /// the same; the work bound's counting test (tests/work_bound_test.cpp)
+  /// shows that it catches the extra splits and merges. Never set outside
+  /// that control.
+  bool planted_ignore_allowance = false;
   /// Capacities reserved at set-up, so that a steady-state step allocates nothing.
   int reserve_primitives = 256;
   int reserve_nodes = 4096;
@@ -166,8 +186,62 @@ struct Counters {
   std::uint64_t budget_refusals = 0;   ///< splits refused by the node or membership budget (X7)
   std::uint64_t fallback_prims = 0;    ///< primitives on the naive fallback at the end of the step (X7)
   std::uint64_t refits = 0;            ///< membership shapes refitted (the shape left its enlarged one)
+  std::uint64_t queue_pops = 0;        ///< restructuring queue entries taken (deferred decisions and stale entries)
+  std::uint64_t node_visits = 0;       ///< nodes reached by insertion, the neighbour walk and UpdateNbr
+  std::uint64_t membership_changes = 0;  ///< memberships added or erased
+  std::uint64_t decision_tests = 0;    ///< narrow-phase tests inside split and merge decisions (rule (c))
   void Add(const Counters& o) noexcept;
 };
+
+/// The quantities of one step that the work bound is a formula of
+/// (proofs/work-bound.md). Index::LastStepWork() gives those of the last
+/// step; Index::SceneWork() their largest values for the scene.
+struct WorkInputs {
+  std::int64_t primitives = 0;          ///< P: active primitives
+  std::int64_t movers = 0;              ///< M: primitives whose shape changed (tested in the pair search)
+  std::int64_t updated = 0;             ///< |U|: movers, and primitives re-inserted from the fallback (X7)
+  std::int64_t memberships_before = 0;  ///< the sum over U of memberships when the step began
+  std::int64_t memberships_after = 0;   ///< the sum over U of memberships after their updates
+  std::int64_t nodes = 0;               ///< T: nodes in use when the step began
+  std::int64_t depth = 0;               ///< D: levels below the root at the minimum edge
+  std::int64_t allowance = 0;           ///< A: restructuring decisions per step
+  std::int64_t queue_capacity = 0;      ///< Q: the restructuring queue's slots
+  /// Optimizations::redundant_test_elimination: each pair tested once per
+  /// step; without it a mover tests each member of each of its leaves.
+  bool each_pair_once = true;
+};
+
+/// The most work of one step (octree with a restructuring allowance A >= 1),
+/// per counted operation; each field bounds the Counters field of the same
+/// name (restructurings bounds splits + merges).
+struct WorkBound {
+  std::uint64_t prim_node_tests = 0;
+  std::uint64_t prim_prim_tests = 0;
+  std::uint64_t decision_tests = 0;
+  std::uint64_t neighbours = 0;
+  std::uint64_t node_visits = 0;
+  std::uint64_t restructurings = 0;
+  std::uint64_t membership_changes = 0;
+  std::uint64_t queue_pops = 0;
+  /// Every field summed: the work units the cost model multiplies.
+  [[nodiscard]] std::uint64_t Total() const noexcept;
+};
+
+/// The bound's formula (proofs/work-bound.md, checked by
+/// proofs/work_bound.smt2), with
+///   cell tests      <= sum_U l + |U| T + 8 A P
+///   pair tests      <= M (P - 1), or without redundant-test
+///                      elimination (sum_U l' + M) P
+///   decision tests  <= A P (P - 1) / 2
+///   neighbours      <= 26 sum_U l
+///   node visits     <= 52 D sum_U l + |U| T
+///   restructurings  <= A
+///   memberships     <= sum_U l + sum_U l' + 9 A P
+///   queue pops      <= Q
+[[nodiscard]] WorkBound BoundWork(const WorkInputs& in) noexcept;
+
+/// The first operation whose count exceeds its bound, or null when none does.
+[[nodiscard]] const char* ExceedsBound(const Counters& c, const WorkBound& b) noexcept;
 
 struct TreeStats {
   int nodes = 0;
@@ -261,6 +335,19 @@ class Index {
   [[nodiscard]] bool OnFallback(PrimId id) const;
   /// Node slots the octree's pool holds now (<= the node budget).
   [[nodiscard]] int NodePoolSize() const noexcept;
+  /// The work bound's inputs measured in the last step (octree; zero for
+  /// the other strategies and before the first step).
+  [[nodiscard]] const WorkInputs& LastStepWork() const noexcept;
+  /// The bound's inputs at their largest for this index as it is set up:
+  /// every moving primitive moves, T at the node budget, and each mover's
+  /// memberships at most the minimum-edge cells its membership shape's
+  /// diameter can meet, (floor(d / e) + 3)^3, the sum at most the membership
+  /// budget. `fallback`: the budget was reached, and every primitive may be
+  /// re-inserted from the fallback. Holds while each primitive keeps its
+  /// size (rigid motion: the monitor's links and objects).
+  [[nodiscard]] WorkInputs SceneWork(bool fallback = false) const;
+  /// Decisions waiting in the restructuring queue.
+  [[nodiscard]] int PendingDecisions() const noexcept;
   [[nodiscard]] const Counters& Totals() const noexcept;
   [[nodiscard]] const IndexConfig& Config() const noexcept;
   [[nodiscard]] int NumPrimitives() const noexcept;

@@ -96,6 +96,10 @@ struct MonitorOptions {
   /// edge and corner neighbours): the negative control of the monitor_motion
   /// fuzz target. Never set in production.
   bool planted_skip_diagonal_neighbours = false;
+  /// Test-only, the planted bug of IndexConfig (the restructuring ignores
+  /// its allowance): the negative control of the work bound's counting
+  /// test. Never set in production.
+  bool planted_ignore_allowance = false;
 };
 
 /// The default resource budget for a scene of this many primitives

@@ -53,6 +53,47 @@ void Counters::Add(const Counters& o) noexcept {
   budget_refusals += o.budget_refusals;
   fallback_prims += o.fallback_prims;
   refits += o.refits;
+  queue_pops += o.queue_pops;
+  node_visits += o.node_visits;
+  membership_changes += o.membership_changes;
+  decision_tests += o.decision_tests;
+}
+
+std::uint64_t WorkBound::Total() const noexcept {
+  return prim_node_tests + prim_prim_tests + decision_tests + neighbours + node_visits + restructurings +
+         membership_changes + queue_pops;
+}
+
+// The formula of proofs/work-bound.md; every term is non-negative, so the
+// unsigned arithmetic does not wrap for the scene sizes the index accepts
+// (P, T, l below 2^31).
+WorkBound BoundWork(const WorkInputs& in) noexcept {
+  const auto u = [](std::int64_t x) { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, x)); };
+  const std::uint64_t P = u(in.primitives), M = u(in.movers), U = u(in.updated), l = u(in.memberships_before),
+                      l2 = u(in.memberships_after), T = u(in.nodes), D = u(in.depth), A = u(in.allowance);
+  const std::uint64_t others = P > 0 ? P - 1 : 0;
+  WorkBound b;
+  b.prim_node_tests = l + U * T + 8 * A * P;
+  b.prim_prim_tests = in.each_pair_once ? M * others : (l2 + M) * P;
+  b.decision_tests = A * P * others / 2;
+  b.neighbours = 26 * l;
+  b.node_visits = 52 * D * l + U * T;
+  b.restructurings = A;
+  b.membership_changes = l + l2 + 9 * A * P;
+  b.queue_pops = u(in.queue_capacity);
+  return b;
+}
+
+const char* ExceedsBound(const Counters& c, const WorkBound& b) noexcept {
+  if (c.prim_node_tests > b.prim_node_tests) return "cell tests";
+  if (c.prim_prim_tests > b.prim_prim_tests) return "pair tests";
+  if (c.decision_tests > b.decision_tests) return "decision tests";
+  if (c.neighbours > b.neighbours) return "neighbours";
+  if (c.node_visits > b.node_visits) return "node visits";
+  if (c.splits + c.merges > b.restructurings) return "splits and merges";
+  if (c.membership_changes > b.membership_changes) return "membership changes";
+  if (c.queue_pops > b.queue_pops) return "queue pops";
+  return nullptr;
 }
 
 namespace {
@@ -133,6 +174,8 @@ struct Index::Impl {
   };
   std::vector<Mover> movers;
   Counters step, totals;
+  WorkInputs work;         // the work bound's inputs measured in this step (octree)
+  std::int64_t active = 0; // active primitives
   std::uint64_t step_no = 0;
   std::uint64_t test_mark = 0;
   // The candidate lists (Optimizations::candidate_cache): per primitive a
@@ -398,6 +441,8 @@ std::optional<Error> Index::Check(const IndexConfig& c) {
   if (c.node_budget < 0 || c.entry_budget < 0) return Error{"index node_budget and entry_budget must be >= 0"};
   if (!(c.optimizations.fat_margin_edges >= 0 && c.optimizations.fat_margin_edges < 1))
     return Error{"index optimizations.fat_margin_edges must be in [0, 1)"};
+  if (c.optimizations.restructure_allowance < 0)
+    return Error{"index optimizations.restructure_allowance must be >= 0"};
   return std::nullopt;
 }
 
@@ -415,19 +460,19 @@ Result<Index> Index::Create(const IndexConfig& c) {
   impl->table.counters = &impl->step;
   impl->table.opt = c.optimizations;
   impl->table.planted_skip_diagonal = c.planted_skip_diagonal_neighbours;
-  impl->table.prims.reserve(c.reserve_primitives);
-  impl->pairs.reserve(c.reserve_pairs);
-  impl->prev_pairs.reserve(c.reserve_pairs);
-  impl->merged.reserve(c.reserve_pairs);
+  detail::ReserveTouched(impl->table.prims, static_cast<std::size_t>(c.reserve_primitives));
+  detail::ReserveTouched(impl->pairs, static_cast<std::size_t>(c.reserve_pairs));
+  detail::ReserveTouched(impl->prev_pairs, static_cast<std::size_t>(c.reserve_pairs));
+  detail::ReserveTouched(impl->merged, static_cast<std::size_t>(c.reserve_pairs));
   // A step's events: per primitive at most three (a bad move alone; or a
   // speed-bound and an outside-workspace event; and a budget event), and one
   // for the node budget. Reserved so that even the worst step does not
   // allocate (unit:M1 "the cycle with the most events...").
   impl->events.reserve(3 * static_cast<std::size_t>(c.reserve_primitives) + 16);
-  impl->movers.reserve(c.reserve_primitives);
-  impl->candidates.reserve(c.reserve_primitives);
+  detail::ReserveTouched(impl->movers, static_cast<std::size_t>(c.reserve_primitives));
+  detail::ReserveTouched(impl->candidates, static_cast<std::size_t>(c.reserve_primitives));
   impl->scratch.reserve(c.reserve_primitives);
-  impl->pool.reserve(2 * static_cast<std::size_t>(std::min(c.reserve_entries, entry_budget)) + 64);
+  detail::ReserveTouched(impl->pool, 2 * static_cast<std::size_t>(std::min(c.reserve_entries, entry_budget)) + 64);
   impl->table.overflowed.reserve(static_cast<std::size_t>(c.reserve_primitives));
   impl->tree.Init(&impl->table, c.origin_m, c.root_edge_m, impl->max_depth, c.split_threshold,
                   std::min(c.reserve_nodes, node_budget), std::min(c.reserve_entries, entry_budget), c.reserve_primitives,
@@ -470,10 +515,12 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
   s.tree.EnsurePrims(id + 1);
   s.grid.EnsurePrims(id + 1);
   s.InsertIntoStructure(id);
+  ++s.active;
   if (s.table.prims[id].overflow) {  // X7 at set-up: refuse rather than monitor on the fallback
     s.RemoveFromStructure(id);
     s.table.prims[id].overflow = false;
     s.table.prims[id].active = false;
+    --s.active;
     s.CompactOverflowed();
     s.totals.Add(s.step);
     return Error{"the index's membership budget (entry_budget " + std::to_string(s.entry_budget) +
@@ -510,6 +557,7 @@ Result<bool> Index::Remove(PrimId id) {
   s.step = Counters{};
   s.RemoveFromStructure(id);
   s.table.prims[id].active = false;
+  --s.active;
   // Off the fallback too (X7): a removed primitive is no longer tested
   // against the movers nor reported as on the fallback (index_ops finding,
   // docs/fuzzing.md).
@@ -603,11 +651,27 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
   // structure's bound; beyond it (guard on), removal and re-insertion.
   // X7 recovery: primitives on the fallback that do not move this step are
   // re-inserted first (a mover is re-inserted in its own update).
+  // The octree defers its split and merge decisions from here to the
+  // Restructure after the updates (Optimizations::restructure_allowance).
+  const bool deferred = s.cfg.strategy == Strategy::kOctree && s.cfg.optimizations.restructure_allowance > 0;
+  s.tree.SetDeferred(deferred);
+  s.work = WorkInputs{};
+  s.work.primitives = s.active;
+  s.work.movers = static_cast<std::int64_t>(s.movers.size());
+  s.work.nodes = s.UsesTree() ? s.tree.NodesInUse() : 0;
+  s.work.depth = s.max_depth;
+  s.work.allowance = s.cfg.optimizations.restructure_allowance;
+  s.work.queue_capacity = s.tree.QueueCapacity();
+  s.work.each_pair_once = s.cfg.optimizations.redundant_test_elimination;
   if (!s.table.overflowed.empty() && s.cfg.strategy != Strategy::kRebuild) {
     for (std::size_t i = 0, n = s.table.overflowed.size(); i < n; ++i) {
       const PrimId id = s.table.overflowed[i];
-      if (s.table.prims[id].overflow && s.table.prims[id].moved_step != s.step_no && s.table.prims[id].active)
+      if (s.table.prims[id].overflow && s.table.prims[id].moved_step != s.step_no && s.table.prims[id].active) {
+        s.work.memberships_before += s.tree.links().CountOf(id);
         s.Reinsert(id);
+        s.work.memberships_after += s.tree.links().CountOf(id);
+        ++s.work.updated;
+      }
     }
   }
   // With a margin (the octree), a shape still inside its membership shape
@@ -618,6 +682,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     for (const auto& mv : s.movers) {
       commit(mv);
       detail::PrimRecord& r = s.table.prims[mv.id];
+      s.work.memberships_before += structure.links().CountOf(mv.id);
       if (r.overflow) {
         s.Reinsert(mv.id);
         ++s.step.reinsertions;
@@ -631,10 +696,16 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       } else {
         structure.Update(mv.id);
       }
+      s.work.memberships_after += structure.links().CountOf(mv.id);
     }
+    s.work.updated += static_cast<std::int64_t>(s.movers.size());
   };
   switch (s.cfg.strategy) {
-    case Strategy::kOctree: incremental(s.tree, bound); break;
+    case Strategy::kOctree:
+      incremental(s.tree, bound);
+      if (s.cfg.planted_ignore_allowance) s.tree.RestructureAll();  // test-only bug
+      else s.tree.Restructure(s.cfg.optimizations.restructure_allowance);
+      break;
     case Strategy::kRebuild:
       for (const auto& mv : s.movers) commit(mv);
       s.tree.Clear();
@@ -654,6 +725,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       break;
     case Strategy::kGrid: incremental(s.grid, s.grid_guard_bound); break;
   }
+  s.tree.SetDeferred(false);
   if (!s.table.overflowed.empty()) s.CompactOverflowed();
   s.step.fallback_prims = s.table.overflowed.size();
   for (const PrimId id : s.table.overflowed) s.Push(s.events, IndexEvent{EventKind::kBudget, id, 0.0, 0.0});
@@ -728,6 +800,40 @@ bool Index::BudgetReached() const noexcept {
 bool Index::OnFallback(PrimId id) const {
   return id >= 0 && id < NumPrimitives() && impl_->table.prims[id].overflow;
 }
+const WorkInputs& Index::LastStepWork() const noexcept { return impl_->work; }
+int Index::PendingDecisions() const noexcept { return impl_->tree.PendingDecisions(); }
+
+WorkInputs Index::SceneWork(bool fallback) const {
+  const Impl& s = *impl_;
+  WorkInputs w;
+  const double e = s.cfg.min_edge_m;
+  std::int64_t moving = 0, cells = 0;
+  for (const auto& r : s.table.prims) {
+    if (!r.active) continue;
+    ++w.primitives;
+    if (!r.moving) continue;
+    ++moving;
+    // The membership shape's diameter: the core's length plus twice the radius.
+    const Primitive& f = r.fat;
+    const double core = f.kind == CoreKind::kBox ? 2.0 * f.half.norm() : (f.b - f.a).norm();
+    const double d = core + 2.0 * f.radius;
+    const double per_axis = std::floor(d / e) + 3.0;
+    const double g = per_axis * per_axis * per_axis;
+    cells = g >= double(s.entry_budget) ? s.entry_budget : std::min<std::int64_t>(s.entry_budget, cells + static_cast<std::int64_t>(g));
+  }
+  const std::int64_t budget = s.entry_budget;
+  w.movers = moving;
+  w.updated = fallback ? w.primitives : moving;
+  w.memberships_before = fallback ? budget : std::min(budget, cells);
+  w.memberships_after = w.memberships_before;
+  w.nodes = 1 + 8 * ((std::max(s.cfg.node_budget > 0 ? s.cfg.node_budget : std::max(s.cfg.reserve_nodes, 1), 1) - 1) / 8);
+  w.depth = s.max_depth;
+  w.allowance = s.cfg.optimizations.restructure_allowance;
+  w.queue_capacity = s.tree.QueueCapacity();
+  w.each_pair_once = s.cfg.optimizations.redundant_test_elimination;
+  return w;
+}
+
 int Index::NodePoolSize() const noexcept { return impl_->UsesTree() ? impl_->tree.PoolSize() : 0; }
 const Counters& Index::Totals() const noexcept { return impl_->totals; }
 const IndexConfig& Index::Config() const noexcept { return impl_->cfg; }

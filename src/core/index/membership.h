@@ -4,6 +4,7 @@
 // list through the entries; O(1) insert and erase; no allocation once reserved.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -11,6 +12,18 @@
 namespace octoguard::detail {
 
 inline constexpr std::int32_t kNull = -1;
+
+/// Reserves capacity and touches it once, so that a steady-state cycle
+/// neither allocates (X6) nor takes the page faults of a first touch (a
+/// fresh reservation is mapped lazily: its first use in a cycle would cost
+/// microseconds per page, and the worst cycle with it).
+template <typename V>
+void ReserveTouched(V& v, std::size_t n) {
+  v.reserve(n);
+  const std::size_t size = v.size();
+  v.resize(v.capacity());
+  v.resize(size);
+}
 
 class Membership {
  public:
@@ -21,9 +34,9 @@ class Membership {
   };
 
   void Reserve(int containers, int prims, int entries) {
-    c_.reserve(containers);
-    p_.reserve(prims);
-    e_.reserve(entries);
+    ReserveTouched(c_, static_cast<std::size_t>(containers));
+    ReserveTouched(p_, static_cast<std::size_t>(prims));
+    ReserveTouched(e_, static_cast<std::size_t>(entries));
   }
   /// The entry budget: Add fails (returns kNull) rather than hold more
   /// memberships than this. 0: unlimited.

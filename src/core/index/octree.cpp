@@ -12,17 +12,6 @@ namespace octoguard::detail {
 __extension__ typedef unsigned __int128 Uint128;
 namespace {
 
-// Is child c (bit k set: high half along axis k) on the boundary of its
-// parent that faces direction -d (the side a neighbour at +d came from)?
-bool OnCommonBoundary(int c, const Dir& d) {
-  for (int k = 0; k < 3; ++k) {
-    const bool high = (c >> k) & 1;
-    if (d[k] > 0 && high) return false;
-    if (d[k] < 0 && !high) return false;
-  }
-  return true;
-}
-
 void Note(std::string* why, const char* fmt, long a, long b) {
   if (why && why->empty()) {
     char buf[200];
@@ -42,12 +31,16 @@ void Octree::Init(Table* table, const Vec3& origin, double root_edge, int max_de
   origin_ = origin;
   min_edge_ = std::ldexp(root_edge, -max_depth);
   n_ = n;
-  nodes_.reserve(static_cast<std::size_t>(reserve_nodes) + 8);
+  ReserveTouched(nodes_, static_cast<std::size_t>(reserve_nodes) + 8);
   m_.Reserve(reserve_nodes + 8, reserve_prims, reserve_entries);
   left_.reserve(1024);
   touched_.reserve(1024);
   members_.reserve(static_cast<std::size_t>(reserve_prims) + 8);
   masks_.reserve(static_cast<std::size_t>(reserve_prims) + 8);
+  // Each slot is queued at most once (Node::pending), and the pool never
+  // holds more slots than the budget (or, unbudgeted, the reservation, past
+  // which a growth of the ring is counted).
+  queue_.assign(static_cast<std::size_t>(std::max(node_budget, reserve_nodes + 8)) + 1, kNull);
   Node root;
   root.lo = origin;
   root.edge = root_edge;
@@ -63,7 +56,10 @@ void Octree::EnsurePrims(int n) {
 void Octree::Clear() {
   nodes_.clear();
   free_block_ = kNull;
+  blocks_in_use_ = 0;
   saturated_ = false;
+  queue_head_ = 0;
+  queue_count_ = 0;
   m_.ClearAll();
   for (PrimRecord& r : t_->prims) r.overflow = false;
   t_->overflowed.clear();
@@ -75,18 +71,21 @@ std::int32_t Octree::AllocBlock() {
   if (free_block_ != kNull) {
     const std::int32_t first = free_block_;
     free_block_ = nodes_[first].parent;  // the free list runs through `parent`
+    ++blocks_in_use_;
     return first;
   }
   if (node_budget_ > 0 && static_cast<std::int64_t>(nodes_.size()) + 8 > node_budget_) return kNull;
   if (nodes_.size() + 8 > nodes_.capacity()) ++t_->counters->capacity_growths;
   const auto first = static_cast<std::int32_t>(nodes_.size());
   nodes_.resize(nodes_.size() + 8);
+  ++blocks_in_use_;
   if (m_.EnsureContainers(static_cast<int>(nodes_.size()))) ++t_->counters->capacity_growths;
   return first;
 }
 
 void Octree::FreeBlock(std::int32_t first) {
   for (int c = 0; c < 8; ++c) nodes_[first + c].in_use = false;
+  --blocks_in_use_;
   nodes_[first].parent = free_block_;
   free_block_ = first;
 }
@@ -99,7 +98,9 @@ bool Octree::Split(std::int32_t node) {
   for (int c = 0; c < 8; ++c) {
     Node& ch = nodes_[first + c];
     const int bx = c & 1, by = (c >> 1) & 1, bz = (c >> 2) & 1;
+    const bool pending = ch.pending;
     ch = Node{};
+    ch.pending = pending;  // a reused slot still in the queue stays there once
     ch.lo = p.lo + Vec3(bx * half, by * half, bz * half);  // exact for dyadic cells
     ch.edge = half;
     ch.parent = node;
@@ -125,7 +126,13 @@ void Octree::PushMember(std::int32_t prim, std::uint8_t mask) {
   masks_.push_back(mask);
 }
 
+void Octree::EraseEntry(std::int32_t e) {
+  ++t_->counters->membership_changes;
+  m_.Erase(e);
+}
+
 void Octree::AddToLeaf(std::int32_t node, std::int32_t id) {
+  ++t_->counters->membership_changes;
   bool grew = false;
   if (m_.Add(node, id, &grew) == kNull) t_->MarkOverflow(id);  // budget used up: the naive fallback
   if (grew) ++t_->counters->capacity_growths;
@@ -133,7 +140,64 @@ void Octree::AddToLeaf(std::int32_t node, std::int32_t id) {
 
 void Octree::AddAndRefine(std::int32_t node, std::int32_t id) {
   AddToLeaf(node, id);
-  if (m_.CountIn(node) > n_ && !AtMinSize(nodes_[node])) Refine(node);
+  const Node& n = nodes_[node];
+  const int count = m_.CountIn(node);
+  if (count > n_ && !AtMinSize(n)) {
+    if (!defer_) Refine(node);
+    else if (!n.dense || count > n.dense_count) Enqueue(node, true, false);
+  }
+}
+
+void Octree::Enqueue(std::int32_t node, bool split, bool merge) {
+  Node& n = nodes_[node];
+  n.want_split = n.want_split || split;
+  n.want_merge = n.want_merge || merge;
+  if (n.pending) return;
+  const int cap = static_cast<int>(queue_.size());
+  if (queue_count_ == cap) {  // unbudgeted pool grown past its reservation: make the decision now
+    ++t_->counters->capacity_growths;
+    n.want_split = n.want_merge = false;
+    if (m_.CountIn(node) > n_) Refine(node);
+    else MembersLeft(node);
+    return;
+  }
+  n.pending = true;
+  queue_[static_cast<std::size_t>((queue_head_ + queue_count_) % cap)] = node;
+  ++queue_count_;
+}
+
+void Octree::MembersLeft(std::int32_t leaf) {
+  if (defer_) Enqueue(leaf, false, true);
+  else TryMergeUpFrom(leaf);
+}
+
+int Octree::Restructure(int allowance) {
+  int made = 0;
+  const int cap = static_cast<int>(queue_.size());
+  while (made < allowance && queue_count_ > 0) {
+    const std::int32_t node = queue_[static_cast<std::size_t>(queue_head_)];
+    queue_head_ = (queue_head_ + 1) % cap;
+    --queue_count_;
+    ++t_->counters->queue_pops;
+    Node& n = nodes_[node];
+    const bool split = n.want_split, merge = n.want_merge;
+    n.pending = n.want_split = n.want_merge = false;
+    if (!n.in_use || n.IsSplit()) continue;  // stale: freed, or split since
+    if (split && m_.CountIn(node) > n_ && !AtMinSize(n)) {
+      ++made;
+      Refine(node);
+    } else if (merge || m_.CountIn(node) <= n_) {
+      ++made;
+      if (m_.CountIn(node) <= n_) n.dense = false;  // at or below N: nothing to keep dense
+      const std::int32_t p = MergeOnce(node);
+      if (p != kNull) Enqueue(p, false, true);
+    }
+  }
+  return made;
+}
+
+void Octree::RestructureAll() {
+  while (queue_count_ > 0) Restructure(queue_count_);
 }
 
 // The split rule's test: would splitting a leaf (cell `cell`) holding
@@ -202,6 +266,7 @@ bool Octree::WouldSplit(const Cell& cell) const {
     for (std::size_t j = i + 1; j < k; ++j) {
       const PrimRecord& b = t_->prims[members_[j]];
       if ((b.fat_box.hi - b.fat_box.lo).maxCoeff() > half) continue;
+      ++t_->counters->decision_tests;
       if (!a.fat_box.Overlaps(b.fat_box) || !ProximityOf(a.fat, b.fat, 0.0, true).may_be_within) return pays;
     }
   }
@@ -243,6 +308,7 @@ void Octree::Refine(std::int32_t node) {
   }
   if (static_cast<int>(members_.size()) <= n_ || !WouldSplit(nodes_[node].cell())) {
     nodes_[node].dense = true;
+    nodes_[node].dense_count = m_.CountIn(node);
     return;
   }
   // The members leave the leaf (freeing their entries) before they enter the
@@ -251,13 +317,14 @@ void Octree::Refine(std::int32_t node) {
   if (m_.Available() + k < need || !Split(node)) {
     saturated_ = true;
     nodes_[node].dense = true;
+    nodes_[node].dense_count = m_.CountIn(node);
     ++t_->counters->budget_refusals;
     return;
   }
   const std::int32_t first = nodes_[node].first_child;
   for (std::int32_t e = m_.FirstIn(node); e != kNull;) {
     const std::int32_t next = m_.At(e).next_c;
-    m_.Erase(e);
+    EraseEntry(e);
     e = next;
   }
   for (std::size_t i = 0; i < members_.size(); ++i)
@@ -266,7 +333,10 @@ void Octree::Refine(std::int32_t node) {
   // The children are marked visited for the current update: the moving
   // primitive is already in each child it meets (harmless otherwise).
   for (int c = 0; c < 8; ++c) nodes_[first + c].last_check = check_no_;
-  for (int c = 0; c < 8; ++c) Refine(first + c);
+  for (int c = 0; c < 8; ++c) {
+    if (!defer_) Refine(first + c);
+    else if (m_.CountIn(first + c) > n_ && !AtMinSize(nodes_[first + c])) Enqueue(first + c, true, false);
+  }
 }
 
 void Octree::Insert(std::int32_t id) { InsertAt(id, 0); }
@@ -274,6 +344,7 @@ void Octree::Insert(std::int32_t id) { InsertAt(id, 0); }
 // InsertObj (paper): the leaves the primitive meets take it; a leaf that
 // then holds more than N is refined (SplitRule).
 void Octree::InsertAt(std::int32_t id, std::int32_t node) {
+  ++t_->counters->node_visits;
   if (!Meets(id, node)) return;
   if (nodes_[node].IsSplit()) {
     const std::int32_t first = nodes_[node].first_child;
@@ -289,10 +360,10 @@ void Octree::Remove(std::int32_t id) {
     const std::int32_t next = m_.At(e).next_p;
     if (touched_.size() == touched_.capacity()) ++t_->counters->capacity_growths;
     touched_.push_back(m_.At(e).container);
-    m_.Erase(e);
+    EraseEntry(e);
     e = next;
   }
-  for (const std::int32_t leaf : touched_) TryMergeUpFrom(leaf);
+  for (const std::int32_t leaf : touched_) MembersLeft(leaf);
 }
 
 // Merge siblings whose union holds no more than N, or whose union the split
@@ -300,43 +371,46 @@ void Octree::Remove(std::int32_t id) {
 // goes. The children's entries are freed before the parent's are made, so a
 // merge never needs more memberships than there are.
 void Octree::TryMergeUpFrom(std::int32_t node) {
-  std::int32_t cur = node;
-  while (nodes_[cur].in_use && nodes_[cur].parent != kNull) {
-    const std::int32_t p = nodes_[cur].parent;
-    const std::int32_t first = nodes_[p].first_child;
-    if (first == kNull) return;  // already merged by another walk
-    const std::uint64_t mark = ++count_no_;
-    members_.clear();
-    masks_.clear();
-    for (int c = 0; c < 8; ++c) {
-      if (nodes_[first + c].IsSplit()) return;  // a sibling subtree first
-      for (std::int32_t e = m_.FirstIn(first + c); e != kNull; e = m_.At(e).next_c) {
-        const std::int32_t prim = m_.At(e).prim;
-        PrimRecord& r = t_->prims[prim];
-        if (r.count_mark != mark) {
-          r.count_mark = mark;
-          r.slot = static_cast<std::int32_t>(members_.size());
-          PushMember(prim, 0);
-        }
-        masks_[r.slot] = static_cast<std::uint8_t>(masks_[r.slot] | (1u << c));
+  for (std::int32_t cur = node; cur != kNull;) cur = MergeOnce(cur);
+}
+
+std::int32_t Octree::MergeOnce(std::int32_t cur) {
+  if (!nodes_[cur].in_use || nodes_[cur].parent == kNull) return kNull;
+  const std::int32_t p = nodes_[cur].parent;
+  const std::int32_t first = nodes_[p].first_child;
+  if (first == kNull) return kNull;  // already merged by another walk
+  const std::uint64_t mark = ++count_no_;
+  members_.clear();
+  masks_.clear();
+  for (int c = 0; c < 8; ++c) {
+    if (nodes_[first + c].IsSplit()) return kNull;  // a sibling subtree first
+    for (std::int32_t e = m_.FirstIn(first + c); e != kNull; e = m_.At(e).next_c) {
+      const std::int32_t prim = m_.At(e).prim;
+      PrimRecord& r = t_->prims[prim];
+      if (r.count_mark != mark) {
+        r.count_mark = mark;
+        r.slot = static_cast<std::int32_t>(members_.size());
+        PushMember(prim, 0);
       }
+      masks_[r.slot] = static_cast<std::uint8_t>(masks_[r.slot] | (1u << c));
     }
-    const bool dense = static_cast<int>(members_.size()) > n_;
-    if (dense && WouldSplit(nodes_[p].cell())) return;
-    for (int c = 0; c < 8; ++c)
-      for (std::int32_t e = m_.FirstIn(first + c); e != kNull;) {
-        const std::int32_t next = m_.At(e).next_c;
-        m_.Erase(e);
-        e = next;
-      }
-    for (const std::int32_t prim : members_)
-      if (Meets(prim, p)) AddToLeaf(p, prim);
-    FreeBlock(first);
-    nodes_[p].first_child = kNull;
-    nodes_[p].dense = dense;
-    ++t_->counters->merges;
-    cur = p;
   }
+  const bool dense = static_cast<int>(members_.size()) > n_;
+  if (dense && WouldSplit(nodes_[p].cell())) return kNull;
+  for (int c = 0; c < 8; ++c)
+    for (std::int32_t e = m_.FirstIn(first + c); e != kNull;) {
+      const std::int32_t next = m_.At(e).next_c;
+      EraseEntry(e);
+      e = next;
+    }
+  for (const std::int32_t prim : members_)
+    if (Meets(prim, p)) AddToLeaf(p, prim);
+  FreeBlock(first);
+  nodes_[p].first_child = kNull;
+  nodes_[p].dense = dense;
+  nodes_[p].dense_count = m_.CountIn(p);
+  ++t_->counters->merges;
+  return p;
 }
 
 // Samet's neighbour finding in integer form: climb to the nearest common
@@ -354,30 +428,37 @@ std::int32_t Octree::Neighbour(std::int32_t node, const Dir& d) const {
   const int up = std::bit_width(diff);
   std::int32_t cur = node;
   for (int i = 0; i < up; ++i) cur = nodes_[cur].parent;
+  t_->counters->node_visits += static_cast<std::uint64_t>(up);
   for (int level = up - 1; level >= 0; --level) {
     if (!nodes_[cur].IsSplit()) break;
+    ++t_->counters->node_visits;
     const int c = static_cast<int>(((ux >> level) & 1u) | (((uy >> level) & 1u) << 1) | (((uz >> level) & 1u) << 2));
     cur = nodes_[cur].first_child + c;
   }
   return cur;
 }
 
-// UpdateNbr (paper): enter a neighbour the primitive meets; where it is split,
-// only the children on the common face, edge or corner.
-void Octree::UpdateNbr(std::int32_t id, std::int32_t nbr, const Dir& d) {
-  if (nodes_[nbr].last_check == check_no_) return;
+// UpdateNbr (paper): enter a neighbour the primitive meets; where it is
+// split, test its children. Every node tested in one update is marked, split
+// or not, so that no node is tested twice (the work bound,
+// proofs/work-bound.md); a split node is therefore entered once, and all
+// eight of its children are tested (not only those on the face, edge or
+// corner shared with the node it was reached from, which a later entry from
+// another direction would have needed). Testing more children finds no leaf
+// the shape does not meet, and misses none the paper's rule finds.
+void Octree::UpdateNbr(std::int32_t id, std::int32_t nbr) {
+  ++t_->counters->node_visits;
+  nodes_[nbr].last_check = check_no_;
   if (nodes_[nbr].IsSplit()) {
     const std::int32_t first = nodes_[nbr].first_child;
     for (int c = 0; c < 8; ++c) {
-      if (!OnCommonBoundary(c, d)) continue;
       const std::int32_t child = first + c;
       if (nodes_[child].last_check == check_no_) continue;
-      if (Meets(id, child)) UpdateNbr(id, child, d);
-      else if (!nodes_[child].IsSplit()) nodes_[child].last_check = check_no_;
+      if (Meets(id, child)) UpdateNbr(id, child);
+      else nodes_[child].last_check = check_no_;
     }
     return;
   }
-  nodes_[nbr].last_check = check_no_;
   AddAndRefine(nbr, id);
 }
 
@@ -442,8 +523,8 @@ void Octree::Update(std::int32_t id) {
         if (nb == kNull) return;
         ++t_->counters->neighbours;
         if (nodes_[nb].last_check == check_no_) return;
-        if (Meets(id, nb)) UpdateNbr(id, nb, d);
-        else if (!nodes_[nb].IsSplit()) nodes_[nb].last_check = check_no_;
+        if (Meets(id, nb)) UpdateNbr(id, nb);
+        else nodes_[nb].last_check = check_no_;
       });
     }
     if (!Meets(id, loc)) {
@@ -457,9 +538,9 @@ void Octree::Update(std::int32_t id) {
   for (const std::int32_t x : left_) {
     if (touched_.size() == touched_.capacity()) ++t_->counters->capacity_growths;
     touched_.push_back(m_.At(x).container);
-    m_.Erase(x);
+    EraseEntry(x);
   }
-  for (const std::int32_t leaf : touched_) TryMergeUpFrom(leaf);
+  for (const std::int32_t leaf : touched_) MembersLeft(leaf);
 }
 
 bool Octree::Validate(std::string* why) const {
@@ -499,9 +580,12 @@ bool Octree::Validate(std::string* why) const {
           }
         }
       }
-      if (all_leaves && distinct <= n_) return fail("node %ld is mergeable: its children hold %ld", i, distinct);
+      bool child_pending = false;  // deferred: its merge decision is queued
+      for (int c = 0; c < 8; ++c) child_pending = child_pending || nodes_[n.first_child + c].pending;
+      if (all_leaves && distinct <= n_ && !child_pending)
+        return fail("node %ld is mergeable: its children hold %ld", i, distinct);
     } else {
-      if (m_.CountIn(i) > n_ && !AtMinSize(n) && !n.dense && !saturated_)
+      if (m_.CountIn(i) > n_ && !AtMinSize(n) && !n.dense && !saturated_ && !n.pending)
         return fail("leaf %ld holds %ld > N primitives above the minimum edge and is not dense", i, m_.CountIn(i));
       ++stamp;
       int count = 0;

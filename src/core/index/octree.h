@@ -28,6 +28,16 @@ class Octree {
     /// A leaf above N that was left whole because its children would
     /// separate no pair of its members (or the node budget was used up).
     bool dense = false;
+    /// Deferred mode: the member count at which it was last found dense; it
+    /// is decided again only once it holds more (a member leaving and
+    /// coming back asks nothing new).
+    std::int32_t dense_count = 0;
+    /// In the restructuring queue (deferred mode): its split or merge
+    /// decision waits for a step's allowance. Kept across a slot's reuse, so
+    /// that a slot is in the queue at most once.
+    bool pending = false;
+    bool want_split = false;  ///< pending: it gained a member while above N
+    bool want_merge = false;  ///< pending: it lost a member, or was made by a merge
     [[nodiscard]] bool IsSplit() const { return first_child != kNull; }
     [[nodiscard]] Cell cell() const { return Cell{lo, edge}; }
   };
@@ -38,6 +48,23 @@ class Octree {
             int reserve_entries, int reserve_prims, int node_budget = 0, int entry_budget = 0);
   void EnsurePrims(int n);
   void SetSplitThreshold(int n) { n_ = n; }
+  /// Deferred mode: a split or merge decision the updates call for is put
+  /// in the restructuring queue instead of being made at once, and
+  /// Restructure makes them, a bounded number per call. Off: made at once,
+  /// and a split cascades (set-up, and every strategy but the octree's).
+  void SetDeferred(bool on) { defer_ = on; }
+  /// Makes up to `allowance` queued decisions (one level each: a split
+  /// queues its children that are above N, a merge queues the merged
+  /// node), oldest first. Stale entries (a slot freed, or split since) are
+  /// dropped without counting. @return the decisions made.
+  int Restructure(int allowance);
+  /// Makes every queued decision (and those they queue) until none is left.
+  void RestructureAll();
+  [[nodiscard]] int PendingDecisions() const { return queue_count_; }
+  [[nodiscard]] int QueueCapacity() const { return static_cast<int>(queue_.size()); }
+  /// Nodes in use: the root and eight per block handed out.
+  [[nodiscard]] std::int64_t NodesInUse() const { return 1 + 8 * blocks_in_use_; }
+  [[nodiscard]] int MaxDepth() const { return max_depth_; }
 
   /// Removes every primitive and every node below the root.
   void Clear();
@@ -71,6 +98,8 @@ class Octree {
   friend struct OctreeTestAccess;
   bool AtMinSize(const Node& n) const { return n.depth >= max_depth_; }
   void AddToLeaf(std::int32_t node, std::int32_t id);
+  /// Erases one membership (counted).
+  void EraseEntry(std::int32_t e);
   /// Adds id to the leaf, then refines the leaf if it is above N.
   void AddAndRefine(std::int32_t node, std::int32_t id);
   /// SplitRule: splits a leaf above N (and its children, recursively) when
@@ -79,9 +108,16 @@ class Octree {
   void InsertAt(std::int32_t id, std::int32_t node);
   bool Split(std::int32_t node);
   void TryMergeUpFrom(std::int32_t node);
+  /// One merge decision: the node's parent and its siblings, if every
+  /// sibling is a leaf. @return the merged parent, or kNull.
+  std::int32_t MergeOnce(std::int32_t node);
+  /// Queues the node's decision (deferred mode); no-op if already queued.
+  void Enqueue(std::int32_t node, bool split, bool merge);
+  /// A leaf lost members: merges now (immediate) or queues it (deferred).
+  void MembersLeft(std::int32_t leaf);
   std::int32_t AllocBlock();
   void FreeBlock(std::int32_t first);
-  void UpdateNbr(std::int32_t id, std::int32_t nbr, const Dir& d);
+  void UpdateNbr(std::int32_t id, std::int32_t nbr);
   bool Meets(std::int32_t id, std::int32_t node) { return detail::Meets(*t_, id, nodes_[node].cell()); }
   void PushMember(std::int32_t prim, std::uint8_t mask);
   /// The split rule's test over members_ / masks_ (see octree.cpp).
@@ -92,6 +128,7 @@ class Octree {
   Membership m_;
   std::vector<Node> nodes_;
   std::int32_t free_block_ = kNull;
+  std::int64_t blocks_in_use_ = 0;
   int node_budget_ = 0;
   bool saturated_ = false;
   int n_ = 10;
@@ -104,6 +141,9 @@ class Octree {
   std::vector<std::int32_t> touched_;  ///< scratch: leaves to try merging from
   std::vector<std::int32_t> members_;  ///< scratch: a leaf's members (Refine, merges)
   std::vector<std::uint8_t> masks_;    ///< scratch: the children each member meets
+  bool defer_ = false;
+  std::vector<std::int32_t> queue_;    ///< ring of pending nodes: capacity the node budget, never grows
+  int queue_head_ = 0, queue_count_ = 0;
 };
 
 }  // namespace octoguard::detail

@@ -157,6 +157,7 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
   ic.optimizations = options.optimizations;
   ic.grid_cells = options.grid_cells;
   ic.planted_skip_diagonal_neighbours = options.planted_skip_diagonal_neighbours;
+  ic.planted_ignore_allowance = options.planted_ignore_allowance;
   ic.origin_m = scene.origin_m;
   ic.root_edge_m = scene.edge_m;
   ic.min_edge_m = budget.value().min_edge_m;
