@@ -31,6 +31,35 @@ case $case in
     expect 0 'events: imminent-collision 0, .*, deadline 0$' none.txt
     "$og" run "$paper/scene.json" "$paper/task1.csv" --format jsonl -q >paper.jsonl 2>&1; rc=$?
     expect 0 '"deadline":0,' paper.jsonl ;;
+  budget)  # the compute budget: the bound per operation, the cost model, prediction >= measured (X8, M6)
+    python3 - "$paper/scene.json" tight.json <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["octree"]["node_budget"] = 128
+s["octree"]["entry_budget"] = 256
+json.dump(s, open(sys.argv[2], "w"), indent=1)
+PY
+    "$og" budget tight.json --cycles 300 --rounds 2 >out.txt 2>&1; rc=$?
+    expect 0 'compute budget: timing.compute_budget_s >= [0-9.e-]+ s covers the scene.s bound on this machine' out.txt
+    for row in 'cell tests' 'pair tests' 'decision tests' 'neighbour look-ups' 'node visits' 'splits and merges' \
+               'membership changes' 'queue pops' 'work units'; do
+      grep -Eq "^  $row +[0-9]+$" out.txt || { echo "FAIL [$case]: no row '$row'"; fail=1; }
+    done
+    python3 - out.txt <<'PY' || { echo "FAIL [$case]: a prediction below the measured worst cycle"; fail=1; }
+import re, sys
+t = open(sys.argv[1]).read()
+worst = float(re.search(r"worst ([0-9.]+) us \(after the first\)", t).group(1))
+step, scene = map(float, re.search(r"predicted worst cycle +([0-9.]+) us .*?, ([0-9.]+) us", t).groups())
+assert worst > 0 and step >= worst and scene >= step, (worst, step, scene)
+PY
+    # A declared compute budget below the prediction: exit 1, said so.
+    sed 's/"cycle_s": 0.03,/"cycle_s": 0.03, "compute_budget_s": 1e-9,/' tight.json >low.json
+    "$og" budget low.json --cycles 50 --rounds 1 >low.txt 2>&1; rc=$?
+    expect 1 'declared compute_budget_s 1e-09 s: BELOW the prediction' low.txt
+    # A calibration trace that does not fit the scene: exit 2, located.
+    printf 'time_s,nosuch\n0,0\n' >bad.csv
+    "$og" budget tight.json --trace bad.csv >bad.txt 2>&1; rc=$?
+    expect 2 'bad.csv' bad.txt ;;
   attached-twice)  # one object on two links: refused with both, exit 2 (it used to be accepted, the second winning)
     python3 - "$paper/scene.json" twice.json <<'PY'
 import json, sys

@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(octoguard_cli main.cpp files.cpp selfcheck.cpp run.cpp interpolate.cpp check.cpp render.cpp)
+add_executable(octoguard_cli main.cpp files.cpp selfcheck.cpp run.cpp interpolate.cpp check.cpp render.cpp budget.cpp)
 set_target_properties(octoguard_cli PROPERTIES OUTPUT_NAME octoguard)
 target_link_libraries(octoguard_cli PRIVATE octoguard::io CLI11::CLI11 nlohmann_json::nlohmann_json octoguard_warnings)
 if(TARGET octoguard_oracle)

@@ -57,6 +57,15 @@ int RunImport(const ImportOptions& o);
 
 int RunReproduce(const std::string& case_path, const std::string& shrink_out, const std::string& picture = "");
 
+struct BudgetOptions {
+  std::string scene, trace;
+  int cycles = 2000;  ///< the calibration sweep's length (without a trace)
+  int rounds = 5;     ///< each cycle's fastest round is kept
+};
+/// The work bound of one cycle, this machine's cost per work unit, and the
+/// compute budget they imply (docs/safety-buffer.md).
+int RunBudget(const BudgetOptions& o);
+
 struct RenderOptions {
   std::string scene, trace, out;
   long cycle = -1;          ///< -1: the first imminent collision (or the last row)

@@ -58,6 +58,17 @@ int main(int argc, char** argv) {
   ck_cmd->add_option("--seed", ck.seed, "Seed of the sampler");
   ck_cmd->footer("Exit code: 0 nothing to look at, 1 pairs overlap at home or in every sample, 2 bad usage or input.");
 
+  octoguard::cli::BudgetOptions bg;
+  auto* bg_cmd = app.add_subcommand("budget", "Print the work bound of one cycle, this machine's cost per work unit, and "
+                                              "the compute budget they imply (timing.compute_budget_s)");
+  bg_cmd->add_option("scene", bg.scene, "Scene file")->required()->check(CLI::ExistingFile);
+  bg_cmd->add_option("--trace", bg.trace, "Calibration trace (default: every joint sweeping at 90 % of its limit)")
+      ->check(CLI::ExistingFile);
+  bg_cmd->add_option("--cycles", bg.cycles, "Cycles of the calibration sweep")->check(CLI::Range(2, 10000000));
+  bg_cmd->add_option("--rounds", bg.rounds, "Rounds (each cycle's fastest is kept)")->check(CLI::Range(1, 1000));
+  bg_cmd->footer("Exit code: 0 the predicted worst cycle fits (within cycle_s, and within a declared "
+                 "compute_budget_s), 1 it does not, 2 bad usage or input.");
+
 #ifdef OCTOGUARD_HAVE_URDF
   octoguard::cli::ImportOptions im;
   auto* im_cmd = app.add_subcommand("import", "Write the scene of a robot described by a URDF (and an SRDF): links, joints, "
@@ -108,6 +119,7 @@ int main(int argc, char** argv) {
   if (*ip_cmd) return octoguard::cli::RunInterpolate(ip);
   if (*ck_cmd) return octoguard::cli::RunCheck(ck);
   if (*rd_cmd) return octoguard::cli::RunRender(rd);
+  if (*bg_cmd) return octoguard::cli::RunBudget(bg);
 #ifdef OCTOGUARD_HAVE_URDF
   if (*im_cmd) return octoguard::cli::RunImport(im);
 #endif

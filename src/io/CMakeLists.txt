@@ -9,6 +9,7 @@ add_library(octoguard_io STATIC
   waypoints.cpp     # waypoint files -> traces (octoguard interpolate)
   report.cpp        # event text, JSON Lines, the report hash
   picture.cpp       # SVG pictures of a workspace (octoguard render)
+  timing.cpp        # the cost model of the compute budget (octoguard budget, the benchmark)
 )
 add_library(octoguard::io ALIAS octoguard_io)
 set_target_properties(octoguard_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)

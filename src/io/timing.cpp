@@ -1,0 +1,83 @@
+// The cost model of include/octoguard/io/timing.h.
+#include "octoguard/io/timing.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace octoguard {
+
+std::uint64_t WorkUnits(const Counters& c, std::uint64_t fixed) noexcept {
+  return c.prim_node_tests + c.prim_prim_tests + c.decision_tests + c.neighbours + c.node_visits + c.splits +
+         c.merges + c.membership_changes + c.queue_pops + fixed;
+}
+
+std::vector<std::vector<double>> SweepMotion(const Scene& s, int cycles) {
+  std::vector<std::vector<double>> rows(static_cast<std::size_t>(std::max(cycles, 0)));
+  std::size_t k = 0;
+  for (const RobotSpec& r : s.robots)
+    for (const JointSpec& j : r.joints) {
+      const double lo = std::isfinite(j.lower) ? j.lower : -M_PI, hi = std::isfinite(j.upper) ? j.upper : M_PI;
+      const double mid = 0.5 * (lo + hi), amp = std::min(0.5 * (hi - lo), M_PI) * 0.95;
+      const double w = amp > 0 ? 0.9 * j.velocity / amp : 0.0;
+      for (std::size_t t = 0; t < rows.size(); ++t) {
+        const double x = mid + amp * std::sin(w * s.timing.cycle_s * static_cast<double>(t) + 0.7 * static_cast<double>(k)) +
+                         (t % 2 ? 1e-9 : -1e-9);
+        rows[t].push_back(std::clamp(x, lo, hi));
+      }
+      ++k;
+    }
+  return rows;
+}
+
+TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
+                            const std::vector<std::vector<double>>& rows, int rounds) {
+  TimingModel tm;
+  tm.cycles = rows.size();
+  tm.rounds = rounds;
+  auto probe = Monitor::Create(scene, options);
+  if (!probe || rows.size() < 2 || rounds < 1) return tm;
+  tm.scene_work = probe.value().index().SceneWork(false);
+  tm.scene_bound = BoundWork(tm.scene_work);
+  const WorkBound fallback = BoundWork(probe.value().index().SceneWork(true));
+  tm.fixed_units = static_cast<std::uint64_t>(probe.value().JointNames().size()) +
+                   static_cast<std::uint64_t>(tm.scene_work.movers);
+  std::vector<double> fastest(rows.size(), 1e300);
+  std::vector<std::uint64_t> units(rows.size(), 0), step_bound(rows.size(), 0);
+  for (int round = 0; round < rounds; ++round) {
+    Monitor m = Monitor::Create(scene, options).value();
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const CycleReport rep = m.Step(rows[r]);
+      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      fastest[r] = std::min(fastest[r], sec);
+      units[r] = WorkUnits(rep.counters, tm.fixed_units);
+      step_bound[r] = BoundWork(m.index().LastStepWork()).Total() + tm.fixed_units;
+      if (round == 0) {
+        const TreeStats st = m.index().Stats();
+        tm.peak_nodes = std::max<std::int64_t>(tm.peak_nodes, st.nodes);
+        tm.peak_memberships = std::max<std::int64_t>(
+            tm.peak_memberships, std::llround(st.mean_leaves_per_prim * static_cast<double>(tm.scene_work.primitives)));
+      }
+    }
+  }
+  // After the first cycle, which places everything (set-up, not a cycle's
+  // work). t0 is the cheapest cycle (the fixed cost), c the largest cost of a
+  // work unit above it: every calibration cycle satisfies t <= t0 + c W.
+  tm.fixed_s = 1e300;
+  for (std::size_t r = 1; r < rows.size(); ++r) tm.fixed_s = std::min(tm.fixed_s, fastest[r]);
+  for (std::size_t r = 1; r < rows.size(); ++r)
+    tm.cost_per_unit_s = std::max(tm.cost_per_unit_s, (fastest[r] - tm.fixed_s) / static_cast<double>(units[r]));
+  const auto model = [&tm](std::uint64_t w) { return tm.fixed_s + tm.cost_per_unit_s * static_cast<double>(w); };
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    tm.worst_s = std::max(tm.worst_s, fastest[r]);
+    tm.mean_s += fastest[r];
+    tm.predicted_step_s = std::max(tm.predicted_step_s, model(step_bound[r]));
+  }
+  tm.mean_s /= static_cast<double>(rows.size() - 1);
+  tm.predicted_scene_s = model(tm.scene_bound.Total() + tm.fixed_units);
+  tm.predicted_fallback_s = model(fallback.Total() + tm.fixed_units);
+  return tm;
+}
+
+}  // namespace octoguard
