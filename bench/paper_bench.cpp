@@ -27,6 +27,7 @@
 #include "octoguard/io/scene_file.h"
 #include "octoguard/io/trace.h"
 #include "peer.h"
+#include "octoguard/io/timing.h"
 #include "scenes.h"
 #include "support/counting_new.h"
 
@@ -52,6 +53,7 @@ namespace {
 
 std::string g_out;  // the page body; the summary is printed before it
 std::string g_worst_table;  // the worst cycle per workload, printed after the summaries
+std::string g_timing_table;  // the bound's predicted worst cycle against the measured one, per workload
 void Out(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 void Out(const char* fmt, ...) {
   // Sized to the text: a fixed buffer cut the agreement table at 4 KiB.
@@ -1122,6 +1124,47 @@ int main(int argc, char** argv) {
         if (n > 0 || std::string(pl) == "spread") row(std::string("crowded, ") + pl + ", " + std::to_string(n) + " statics", r);
     g_worst_table = t;
   }
+  {
+    // Timing evidence (proofs/work-bound.md, docs/safety-buffer.md): per
+    // workload, the cost model t <= t0 + c W fitted over its cycles, and the
+    // bound's prediction beside the measured worst cycle.
+    std::string t =
+        "\n### The work bound's predicted worst cycle against the measured one\n\nPer workload, the octree with the "
+        "default options: the fixed cost *t0* (the cheapest cycle), the largest cost *c* of a work unit above it (a "
+        "counted operation, or a joint or moving primitive), each fitted over the workload's cycles after the first "
+        "(each cycle's fastest of 3 rounds), as `octoguard budget` fits them. *predicted, per cycle* is the largest "
+        "`t0 + c W` with `W` the bound of the cycle's own inputs; *predicted, scene* uses the scene's bound "
+        "(`Index::SceneWork`), the compute budget it implies; *scene bound* is its work units. Every prediction is at "
+        "least the measured worst cycle.\n\n"
+        "| workload | t0 us | c ns | measured mean us | measured worst us | predicted, per cycle us | predicted, scene us | "
+        "scene bound (work units) | prediction >= worst |\n|---|---|---|---|---|---|---|---|---|\n";
+    const auto rows_of = [](const std::vector<Motion>& ms) {
+      std::vector<std::vector<std::vector<double>>> out;
+      for (const Motion& m : ms) out.push_back(m.q);
+      return out;
+    };
+    const auto row = [&](const std::string& name, const Scene& sc, const std::vector<Motion>& ms) {
+      const TimingModel tm = CalibrateTiming(sc, MonitorOptions{}, rows_of(ms), 3);
+      char buf[512];
+      std::snprintf(buf, sizeof buf, "| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %llu | %s |\n", name.c_str(),
+                    tm.fixed_s * 1e6, tm.cost_per_unit_s * 1e9, tm.mean_s * 1e6, tm.worst_s * 1e6,
+                    tm.predicted_step_s * 1e6, tm.predicted_scene_s * 1e6,
+                    static_cast<unsigned long long>(tm.scene_bound.Total() + tm.fixed_units),
+                    tm.predicted_step_s >= tm.worst_s && tm.predicted_scene_s >= tm.worst_s ? "yes" : "NO");
+      t += buf;
+    };
+    row("paper, as recorded", scene, tasks);
+    row("paper, every link moving", scene, dithered);
+    row("paper, continuous motion", scene, {synthetic});
+    const Motion cm = Dithered(CrowdedMotion(long_tasks, 4, crowded_cycles));
+    for (Placement pl : {Placement::kSpread, Placement::kPacked})
+      row(std::string("crowded, ") + ToString(pl) + ", 1000 statics", CrowdedScene(scene, 4, 1000, pl, 7000u + 1000u), {cm});
+    for (std::uint32_t seed : {0u, 71u}) {
+      const Scene sc = OverlapFamilyScene(seed);
+      if (Monitor::Create(sc).ok()) row("users' cell, seed " + std::to_string(seed), sc, {AllJointsMoving(sc, 200, 1.0, 0.9, 0.61)});
+    }
+    g_timing_table = t;
+  }
   std::printf("| allocations per steady-state cycle | %.3f (paper), %.3f (crowded 10 000 spread) | 0 | %s |\n",
               paper.allocs["octree"], crowded["spread"][static_counts.back()].allocs["octree"],
               paper.allocs["octree"] == 0 && crowded["spread"][static_counts.back()].allocs["octree"] == 0 ? "met" : "missed");
@@ -1144,6 +1187,7 @@ int main(int argc, char** argv) {
               "for ratios). Where the time goes, per phase of the cycle: the section *Where the octree's cycle goes (callgrind)* below "
               "(callgrind, instruction shares) and the forward-kinematics measurement beside it.\n\n");
   std::fputs(g_worst_table.c_str(), stdout);
+  std::fputs(g_timing_table.c_str(), stdout);
   std::fputs("\n", stdout);
   std::fputs(g_out.c_str(), stdout);
   return 0;

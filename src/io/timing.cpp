@@ -32,49 +32,67 @@ std::vector<std::vector<double>> SweepMotion(const Scene& s, int cycles) {
 
 TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
                             const std::vector<std::vector<double>>& rows, int rounds) {
+  return CalibrateTiming(scene, options, std::vector<std::vector<std::vector<double>>>{rows}, rounds);
+}
+
+TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
+                            const std::vector<std::vector<std::vector<double>>>& motions, int rounds) {
   TimingModel tm;
-  tm.cycles = rows.size();
   tm.rounds = rounds;
   auto probe = Monitor::Create(scene, options);
-  if (!probe || rows.size() < 2 || rounds < 1) return tm;
+  if (!probe || rounds < 1) return tm;
   tm.scene_work = probe.value().index().SceneWork(false);
   tm.scene_bound = BoundWork(tm.scene_work);
   const WorkBound fallback = BoundWork(probe.value().index().SceneWork(true));
   tm.fixed_units = static_cast<std::uint64_t>(probe.value().JointNames().size()) +
                    static_cast<std::uint64_t>(tm.scene_work.movers);
-  std::vector<double> fastest(rows.size(), 1e300);
-  std::vector<std::uint64_t> units(rows.size(), 0), step_bound(rows.size(), 0);
-  for (int round = 0; round < rounds; ++round) {
-    Monitor m = Monitor::Create(scene, options).value();
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const CycleReport rep = m.Step(rows[r]);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      fastest[r] = std::min(fastest[r], sec);
-      units[r] = WorkUnits(rep.counters, tm.fixed_units);
-      step_bound[r] = BoundWork(m.index().LastStepWork()).Total() + tm.fixed_units;
-      if (round == 0) {
-        const TreeStats st = m.index().Stats();
-        tm.peak_nodes = std::max<std::int64_t>(tm.peak_nodes, st.nodes);
-        tm.peak_memberships = std::max<std::int64_t>(
-            tm.peak_memberships, std::llround(st.mean_leaves_per_prim * static_cast<double>(tm.scene_work.primitives)));
+  // Per cycle after each motion's first: the fastest round, its work units,
+  // and the bound of its own inputs.
+  std::vector<double> fastest;
+  std::vector<std::uint64_t> units, step_bound;
+  std::size_t base = 0;
+  for (const auto& rows : motions) {
+    if (rows.size() < 2) continue;
+    const std::size_t n = rows.size() - 1;
+    fastest.resize(base + n, 1e300);
+    units.resize(base + n, 0);
+    step_bound.resize(base + n, 0);
+    for (int round = 0; round < rounds; ++round) {
+      Monitor m = Monitor::Create(scene, options).value();
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const CycleReport rep = m.Step(rows[r]);
+        const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (round == 0) {
+          const TreeStats st = m.index().Stats();
+          tm.peak_nodes = std::max<std::int64_t>(tm.peak_nodes, st.nodes);
+          tm.peak_memberships = std::max<std::int64_t>(
+              tm.peak_memberships,
+              std::llround(st.mean_leaves_per_prim * static_cast<double>(tm.scene_work.primitives)));
+        }
+        if (r == 0) continue;  // the first cycle places everything: set-up, not a cycle's work
+        const std::size_t i = base + r - 1;
+        fastest[i] = std::min(fastest[i], sec);
+        units[i] = WorkUnits(rep.counters, tm.fixed_units);
+        step_bound[i] = BoundWork(m.index().LastStepWork()).Total() + tm.fixed_units;
       }
     }
+    base += n;
   }
-  // After the first cycle, which places everything (set-up, not a cycle's
-  // work). t0 is the cheapest cycle (the fixed cost), c the largest cost of a
-  // work unit above it: every calibration cycle satisfies t <= t0 + c W.
-  tm.fixed_s = 1e300;
-  for (std::size_t r = 1; r < rows.size(); ++r) tm.fixed_s = std::min(tm.fixed_s, fastest[r]);
-  for (std::size_t r = 1; r < rows.size(); ++r)
-    tm.cost_per_unit_s = std::max(tm.cost_per_unit_s, (fastest[r] - tm.fixed_s) / static_cast<double>(units[r]));
+  tm.cycles = fastest.size();
+  if (fastest.empty()) return tm;
+  // t0 is the cheapest cycle (the fixed cost), c the largest cost of a work
+  // unit above it: every calibration cycle satisfies t <= t0 + c W.
+  tm.fixed_s = *std::min_element(fastest.begin(), fastest.end());
+  for (std::size_t i = 0; i < fastest.size(); ++i)
+    tm.cost_per_unit_s = std::max(tm.cost_per_unit_s, (fastest[i] - tm.fixed_s) / static_cast<double>(units[i]));
   const auto model = [&tm](std::uint64_t w) { return tm.fixed_s + tm.cost_per_unit_s * static_cast<double>(w); };
-  for (std::size_t r = 1; r < rows.size(); ++r) {
-    tm.worst_s = std::max(tm.worst_s, fastest[r]);
-    tm.mean_s += fastest[r];
-    tm.predicted_step_s = std::max(tm.predicted_step_s, model(step_bound[r]));
+  for (std::size_t i = 0; i < fastest.size(); ++i) {
+    tm.worst_s = std::max(tm.worst_s, fastest[i]);
+    tm.mean_s += fastest[i];
+    tm.predicted_step_s = std::max(tm.predicted_step_s, model(step_bound[i]));
   }
-  tm.mean_s /= static_cast<double>(rows.size() - 1);
+  tm.mean_s /= static_cast<double>(fastest.size());
   tm.predicted_scene_s = model(tm.scene_bound.Total() + tm.fixed_units);
   tm.predicted_fallback_s = model(fallback.Total() + tm.fixed_units);
   return tm;

@@ -18,7 +18,7 @@ std::uint64_t WorkUnits(const Counters& c, std::uint64_t fixed) noexcept;
 
 /// A calibration of the cost model t <= t0 + c W over a motion.
 struct TimingModel {
-  std::size_t cycles = 0;
+  std::size_t cycles = 0;            ///< cycles measured (each motion's first left out)
   int rounds = 0;
   std::uint64_t fixed_units = 0;      ///< joints + moving primitives
   double fixed_s = 0;                 ///< t0: the cheapest cycle after the first
@@ -34,9 +34,13 @@ struct TimingModel {
 
 /// Runs the motion `rounds` times through fresh monitors of the scene, keeps
 /// each cycle's fastest round (an interrupt on a shared machine does not set
-/// the cost), and fits the model. @pre rows.size() >= 2, rounds >= 1.
+/// the cost), and fits the model over the cycles after the first.
 TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
                             const std::vector<std::vector<double>>& rows, int rounds);
+/// The same over several motions, each from a fresh monitor (its first
+/// cycle, which places everything, left out), fitted as one model.
+TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
+                            const std::vector<std::vector<std::vector<double>>>& motions, int rounds);
 
 /// Every joint sweeping its range (at most one turn) at 90 % of its
 /// velocity limit, with a 1 nrad dither so that every link changes every
