@@ -279,10 +279,10 @@ IndexConfig P2Config(const Model& m) {
 // Exact membership, up to the band, of the membership shape (X2): a leaf
 // holds every primitive whose shape meets it exactly (completeness), and
 // only primitives whose membership shape comes within 1e-9 m of it; each
-// shape lies exactly inside its membership shape, which is the shape itself
-// or, for a moving primitive of the octree, the shape enlarged by no more
-// than the margin (its radius by at most the margin, its core moved by at
-// most the margin since the refit).
+// shape lies exactly inside its membership shape, which is the shape itself,
+// or, in the octree with a margin, an axis-aligned box no wider along any
+// axis than the shape's diameter plus twice the margin (a moving
+// primitive's; a static one's without the margin).
 void CheckMembership(const Index& ix) {
   std::string why;
   RC_ASSERT(ix.Validate(&why));
@@ -299,8 +299,17 @@ void CheckMembership(const Index& ix) {
     const Primitive& s = ix.Shape(id);
     const Primitive& f = ix.MembershipShape(id);
     RC_ASSERT(oracle::Inside(s, f));
-    RC_ASSERT(f.radius <= s.radius + margin * (1 + 1e-9) + 1e-12);
-    RC_ASSERT(CoreDisplacement(f, s) <= margin * (1 + 1e-9) + 1e-12);
+    if (margin > 0 && ix.Config().strategy == Strategy::kOctree) {
+      RC_ASSERT(f.kind == CoreKind::kBox);
+      RC_ASSERT(f.R == Mat3::Identity());
+      RC_ASSERT(f.radius == 0.0);
+      const double core = s.kind == CoreKind::kBox ? 2.0 * s.half.norm() : (s.b - s.a).norm();
+      const double widest = core + 2.0 * s.radius + 2.0 * margin;
+      for (int k = 0; k < 3; ++k) RC_ASSERT(2.0 * f.half[k] <= widest * (1 + 1e-9) + 1e-12);
+    } else {
+      RC_ASSERT(f.radius <= s.radius + margin * (1 + 1e-9) + 1e-12);
+      RC_ASSERT(CoreDisplacement(f, s) <= margin * (1 + 1e-9) + 1e-12);
+    }
   }
   CheckCompleteness(ix);
 }

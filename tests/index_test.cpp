@@ -1513,6 +1513,7 @@ TEST_CASE("a move of exactly the guard bound is an incremental update: one beyon
   // contract (a change of at most the minimum edge) and the speed event are.
   // At x = 0 the displacement of a sphere moved by b along x is b exactly.
   IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+  c.optimizations.fat_margin_edges = 0;  // the rule for exact-shape memberships (box memberships: membership_shape_test.cpp)
   c.origin_m = Vec3(-4, -4, -4);
   const double b = GuardBound(c);
   REQUIRE(b > 0);
@@ -2651,6 +2652,7 @@ TEST_CASE("split rule (b): one child meets all, but a member's bounds reach out 
   for (const bool large_first : {true, false}) {
     INFO("large first " << large_first);
     IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.optimizations.fat_margin_edges = 0;  // the rule for exact-shape memberships (box memberships: membership_shape_test.cpp)
     c.optimizations.split_must_pay = false;  // rules (a) to (c) alone
     auto ix = Index::Create(c).value();
     const Primitive large = Sph(3.4, 3.4, 3.4, 1.1), small = Sph(4.5, 4.5, 4.5, 0.1);
@@ -2689,6 +2691,7 @@ TEST_CASE("split rule (c): the one separable pair of three is found in any order
 TEST_CASE("split rule (c): overlapping bounds of apart shapes separate, and a member as wide as a child is small", "[index][octree]") {
   {
     IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.optimizations.fat_margin_edges = 0;  // the rule for exact-shape memberships (box memberships: membership_shape_test.cpp)
     c.optimizations.split_must_pay = false;
     auto ix = Index::Create(c).value();
     const Primitive a = Sph(4, 1, 1, 0.35), b = Sph(4, 1.5, 1.5, 0.35);  // 0.707 apart, > 0.7
@@ -2795,6 +2798,7 @@ TEST_CASE("inside-node check: a move strictly inside its leaves searches no neig
   for (const bool check : {true, false}) {
     INFO("inside_node_check " << check);
     IndexConfig c = SmallConfig(Strategy::kOctree, 1);
+    c.optimizations.fat_margin_edges = 0;  // the rule for exact-shape memberships (box memberships: membership_shape_test.cpp)
     c.optimizations.inside_node_check = check;
     auto ix = Index::Create(c).value();
     (void)ix.Add(Sph(1, 1, 1, 0.1), Mobility::kStatic).value();
@@ -3052,6 +3056,7 @@ TEST_CASE("split rule: a member that meets no child of its leaf is left out of t
         c.min_edge_m = 1024;
         c.split_threshold = n;
         c.optimizations.split_must_pay = must_pay;
+        c.optimizations.fat_margin_edges = 0;  // the rule for exact-shape memberships (box memberships: membership_shape_test.cpp)
         auto ix = Index::Create(c).value();
         // Without: the capsule 1 m farther from the leaf (deeper in its own
         // octant), where no rounding can make the leaf accept it.

@@ -78,12 +78,25 @@ TEST_CASE("membership shape: the margin is checked, and only the octree enlarges
     const PrimId m = ix.Add(Ball(2, 2, 2, 0.1), Mobility::kMoving).value();
     const PrimId f = ix.Add(Ball(5, 5, 5, 0.1), Mobility::kStatic).value();
     INFO(ToString(s));
-    // A static primitive, and every strategy but the octree, hold the shape itself.
-    CHECK(ix.MembershipShape(f).radius == ix.Shape(f).radius);
-    if (s == Strategy::kOctree)
-      CHECK(ix.MembershipShape(m).radius == Approx(ix.Shape(m).radius + 0.25 * 0.5).epsilon(1e-12));
-    else
+    // The octree holds each primitive by an axis-aligned box: its bounds,
+    // widened by the margin for a moving one. Every other strategy holds
+    // the shape itself.
+    if (s == Strategy::kOctree) {
+      const Primitive& fm = ix.MembershipShape(f);
+      const Primitive& mm = ix.MembershipShape(m);
+      CHECK(fm.kind == CoreKind::kBox);
+      CHECK(mm.kind == CoreKind::kBox);
+      CHECK(fm.radius == 0.0);
+      CHECK(fm.R == Mat3::Identity());
+      for (int k = 0; k < 3; ++k) {
+        CHECK(fm.half[k] == Approx(ix.Shape(f).radius).epsilon(1e-12));
+        CHECK(mm.half[k] == Approx(ix.Shape(m).radius + 0.25 * 0.5).epsilon(1e-12));
+        CHECK(mm.a[k] == Approx(2.0).epsilon(1e-12));
+      }
+    } else {
+      CHECK(ix.MembershipShape(f).radius == ix.Shape(f).radius);
       CHECK(ix.MembershipShape(m).radius == ix.Shape(m).radius);
+    }
   }
 }
 
@@ -102,7 +115,7 @@ TEST_CASE("membership shape: a move inside costs no update, one outside is refit
   r = t.Step({{m, Ball(2.4, 2.2, 2.2, 0.1)}});
   CHECK(r.counters.refits == 1);
   CHECK(r.counters.reinsertions == 0);
-  CHECK(t.tree.MembershipShape(m).a == Vec3(2.4, 2.2, 2.2));
+  CHECK(t.tree.MembershipShape(m).a.isApprox(Vec3(2.4, 2.2, 2.2), 1e-12));
   // 0.1 m inside again, then 0.45 m in one step (within the guard): the
   // enlarged shape would move 0.55 m, past the guard, so it is re-inserted.
   r = t.Step({{m, Ball(2.5, 2.2, 2.2, 0.1)}});
@@ -122,7 +135,7 @@ TEST_CASE("membership shape: a move inside costs no update, one outside is refit
   REQUIRE(r.events.size() == 1);
   CHECK(r.events[0].kind == EventKind::kSpeedBound);
   CHECK(r.counters.reinsertions == 1);
-  CHECK(t.tree.MembershipShape(m).a == Vec3(4.5, 2.2, 2.2));
+  CHECK(t.tree.MembershipShape(m).a.isApprox(Vec3(4.5, 2.2, 2.2), 1e-12));
 }
 
 TEST_CASE("candidate lists: made again when a leaf changes, and a pool that runs out starts again or lets the walk serve",
@@ -192,7 +205,7 @@ TEST_CASE("membership shape: the octree without candidate lists, and a refit pas
   CHECK(r.events.empty());
   CHECK(r.counters.refits == 1);
   CHECK(r.counters.reinsertions == 0);
-  CHECK(ix.MembershipShape(a).a == Vec3(2.6, 2.0, 2.0));
+  CHECK(ix.MembershipShape(a).a.isApprox(Vec3(2.6, 2.0, 2.0), 1e-12));
   std::string why;
   CHECK(ix.Validate(&why));
 }

@@ -139,3 +139,21 @@ TEST_CASE("X7 negative control: with the fallback switched off, exact pairs are 
   CHECK(wrong > 0);
   CHECK(on > 0);
 }
+
+// oracle::Inside against an axis-aligned box of radius 0 (the octree's
+// membership boxes): a sphere, a capsule and a rotated box that fit
+// exactly are inside, and one a double's step too wide is not.
+TEST_CASE("oracle: Inside an axis-aligned box decides thicker shapes exactly", "[oracle]") {
+  const Primitive box = Primitive::Box(Vec3(1, 2, 3), Mat3::Identity(), Vec3(0.5, 0.25, 0.125)).value();
+  const double r = 0.125;
+  CHECK(oracle::Inside(Primitive::Sphere(Vec3(1, 2, 3.0), r).value(), box));
+  CHECK(oracle::Inside(Primitive::Sphere(Vec3(1.375, 2.125, 3.0), r).value(), box));  // touches three faces
+  CHECK_FALSE(oracle::Inside(Primitive::Sphere(Vec3(1, 2, 3.0), std::nextafter(r, 1.0)).value(), box));
+  CHECK_FALSE(oracle::Inside(Primitive::Sphere(Vec3(std::nextafter(1.375, 2.0), 2, 3), r).value(), box));
+  const Primitive cap = Primitive::Capsule(Vec3(0.75, 2, 3), Vec3(1.25, 2, 3), 0.125).value();
+  CHECK(oracle::Inside(cap, box));
+  CHECK_FALSE(oracle::Inside(Primitive::Capsule(Vec3(0.75, 2, 3), Vec3(1.4, 2, 3), 0.125).value(), box));
+  const Mat3 Rz = Eigen::AngleAxisd(0.5, Vec3::UnitZ()).toRotationMatrix();
+  CHECK(oracle::Inside(Primitive::Box(Vec3(1, 2, 3), Rz, Vec3(0.1, 0.1, 0.1), 0.01).value(), box));
+  CHECK_FALSE(oracle::Inside(Primitive::Box(Vec3(1, 2, 3), Rz, Vec3(0.1, 0.3, 0.1), 0.01).value(), box));
+}

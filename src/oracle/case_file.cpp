@@ -17,11 +17,16 @@ namespace {
 
 // The switches a case file without "optimizations" (or without one of its
 // keys) stands for: every switch on and the paying split rule off, the
-// defaults when the format was fixed. Rule (d) became the index's default
-// later; case files keep their meaning.
+// defaults when the format was fixed; no enlarged memberships, no candidate
+// lists, restructuring at once. Rule (d), the enlarged (box) memberships,
+// the candidate lists and the deferred restructuring became the index's
+// defaults later; case files keep their meaning.
 Optimizations CaseFileOptimizations() {
   Optimizations o;
   o.split_must_pay = false;
+  o.fat_margin_edges = 0.0;
+  o.candidate_cache = false;
+  o.restructure_allowance = 0;
   return o;
 }
 
@@ -189,7 +194,8 @@ std::string WriteCase(const Case& c) {
   if (op.redundant_test_elimination != def.redundant_test_elimination || op.direction_filter != def.direction_filter ||
       op.inside_node_check != def.inside_node_check || op.bbox_prefilter != def.bbox_prefilter ||
       op.carry_unchanged != def.carry_unchanged || op.split_must_pay != def.split_must_pay ||
-      op.moving_membership_weight != def.moving_membership_weight) {
+      op.moving_membership_weight != def.moving_membership_weight || op.fat_margin_edges != def.fat_margin_edges ||
+      op.candidate_cache != def.candidate_cache || op.restructure_allowance != def.restructure_allowance) {
     const auto b = [](bool x) { return x ? "true" : "false"; };
     o << ", \"optimizations\": {\"redundant_test_elimination\": " << b(op.redundant_test_elimination)
       << ", \"direction_filter\": " << b(op.direction_filter) << ", \"inside_node_check\": " << b(op.inside_node_check)
@@ -197,6 +203,10 @@ std::string WriteCase(const Case& c) {
       << ", \"split_must_pay\": " << b(op.split_must_pay);
     if (op.moving_membership_weight != def.moving_membership_weight)
       o << ", \"moving_membership_weight\": " << op.moving_membership_weight;
+    if (op.fat_margin_edges != def.fat_margin_edges) o << ", \"fat_margin_edges\": " << Hex(op.fat_margin_edges);
+    if (op.candidate_cache != def.candidate_cache) o << ", \"candidate_cache\": " << b(op.candidate_cache);
+    if (op.restructure_allowance != def.restructure_allowance)
+      o << ", \"restructure_allowance\": " << op.restructure_allowance;
     o << "}";
   }
   if (c.config.planted_skip_diagonal_neighbours) o << ", \"planted_skip_diagonal_neighbours\": true";
@@ -289,10 +299,12 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
                                                    {"inside_node_check", &op.inside_node_check},
                                                    {"bbox_prefilter", &op.bbox_prefilter},
                                                    {"carry_unchanged", &op.carry_unchanged},
-                                                   {"split_must_pay", &op.split_must_pay}};
+                                                   {"split_must_pay", &op.split_must_pay},
+                                                   {"candidate_cache", &op.candidate_cache}};
     if (auto e = r.Object("config.optimizations", *ov, {"redundant_test_elimination", "direction_filter", "inside_node_check",
                                                         "bbox_prefilter", "carry_unchanged", "split_must_pay",
-                                                        "moving_membership_weight"}))
+                                                        "moving_membership_weight", "fat_margin_edges",
+                                                        "candidate_cache", "restructure_allowance"}))
       return *e;
     for (const auto& [key, out] : flags)
       if (const Value* f = ov->Find(key)) {
@@ -303,6 +315,15 @@ Result<Case> ParseCase(std::string_view text, const std::string& source) {
       OG_CASE_TRY(wt, r.Integer("config.optimizations.moving_membership_weight", *wv, 1, 1000000,
                                 "a moving membership's weight against a pair"));
       op.moving_membership_weight = static_cast<int>(wt);
+    }
+    if (const Value* mv = ov->Find("fat_margin_edges")) {
+      OG_CASE_TRY(fm, Num(r, "config.optimizations.fat_margin_edges", *mv));
+      op.fat_margin_edges = fm;  // its range is the index's to check (a located error, not a divergence)
+    }
+    if (const Value* av = ov->Find("restructure_allowance")) {
+      OG_CASE_TRY(al, r.Integer("config.optimizations.restructure_allowance", *av, 0, 1000000,
+                                "restructuring decisions per step"));
+      op.restructure_allowance = static_cast<int>(al);
     }
   }
   if (const Value* pb = cf->Find("planted_skip_diagonal_neighbours")) {

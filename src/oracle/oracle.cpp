@@ -119,6 +119,24 @@ bool Inside(const Primitive& inner, const Primitive& outer) {
   // in outer exactly when every point of K is within R - r of L; the
   // distance to a convex set is convex, so K's vertices decide it.
   const Q room = Q(outer.radius) - Q(inner.radius);
+  if (room < 0 && outer.kind == CoreKind::kBox && outer.R == Mat3::Identity()) {
+    // An axis-aligned box L + R holding a thicker inner (r > R, such as the
+    // octree's membership boxes, R = 0): for convex L, the points whose
+    // r-ball lies in L + R are those whose (r - R)-ball lies in L, the box
+    // L shrunk by r - R on every side; K is inside it when its vertices are
+    // (exact rationals).
+    const Q shrink = -room;
+    for (const KH::Point_3& v : Vertices(inner)) {
+      const Q w = ToQ(v.hw());
+      const Q xs[3] = {ToQ(v.hx()) / w, ToQ(v.hy()) / w, ToQ(v.hz()) / w};
+      for (int k = 0; k < 3; ++k) {
+        Q off = xs[k] - Q(outer.a[k]);
+        if (off < 0) off = -off;
+        if (off > Q(outer.half[k]) - shrink) return false;
+      }
+    }
+    return true;
+  }
   if (room < 0) return false;
   const Q room2 = room * room;
   const auto vo = Vertices(outer);

@@ -208,28 +208,44 @@ struct Index::Impl {
   // (An if, not a conditional operator: clang 19 records no MC/DC test
   // vector for a decision that is the condition of a ?:.)
   void Refit(detail::PrimRecord& r) {
-    if (r.moving && fat_margin_m > 0) {
-      r.fat = r.shape.Inflated(fat_margin_m);
-      r.fat_box = BoundsOf(r.fat);
+    if (fat_margin_m > 0) {
+      // The shape's bounds, widened by the margin for a moving primitive
+      // (rounded outward: each computed side lies at or beyond the bounds'
+      // side, since the margin is not negative), and that box as a
+      // primitive, its half-extents rounded up so that it encloses the box
+      // (for MembershipShape and the displacement of a refit). A static
+      // primitive is held by its bounds too: every cell test of the octree
+      // is then a box overlap.
+      const double margin = r.moving ? fat_margin_m : 0.0;
+      r.box_member = true;
+      r.fat_box.lo = r.box.lo.array() - margin;
+      r.fat_box.hi = r.box.hi.array() + margin;
+      r.fat.kind = CoreKind::kBox;
+      r.fat.a = 0.5 * (r.fat_box.lo + r.fat_box.hi);
+      r.fat.b = r.fat.a;
+      r.fat.R = Mat3::Identity();
+      // The centre's rounding is relative to the coordinates, not to the
+      // half-extent: the cushion is 2^-50 of the largest coordinate.
+      const Vec3 scale = r.fat_box.lo.cwiseAbs().cwiseMax(r.fat_box.hi.cwiseAbs());
+      r.fat.half = ((r.fat_box.hi - r.fat_box.lo) * 0.5).array() * (1.0 + 1e-15) + scale.array() * 0x1p-50 + 1e-300;
+      r.fat.radius = 0.0;
     } else {
+      r.box_member = false;
       r.fat = r.shape;
       r.fat_box = r.box;
     }
   }
-  // The shape lies inside the membership shape: every core point within the
-  // certified core displacement c of the membership core, and c + r <= R
-  // (proofs/fat_containment.smt2: the computed test below implies it,
-  // rounding included). A static primitive's membership shape is its shape.
-  // `planted`: IndexConfig::planted_fat_ignores_radius, the test-only bug
-  // (Validate always asks the correct question). Kinds always agree (a move
-  // of another kind is refused as bad input); where they did not,
-  // CoreDisplacement would be infinite and the test would fail.
+  // The shape lies inside the membership shape: for a box member, the
+  // shape's conservative bounds inside the membership box (exact
+  // comparisons, proofs/fat_containment.smt2); for any other the membership
+  // shape is the shape. `planted`: IndexConfig::planted_fat_ignores_radius,
+  // the test-only bug (the bounds of the core alone, without the radius;
+  // Validate always asks the correct question).
   [[nodiscard]] bool FatHolds(const detail::PrimRecord& r, bool planted = false) const {
-    if (SameShape(r.fat, r.shape)) return true;  // no margin, or a static primitive
-    if (!(r.fat.radius >= r.shape.radius)) return false;
-    const double inner = planted ? 0.0 : r.shape.radius;
-    const double room = (r.fat.radius - inner) * (1.0 - 1e-12) - fat_eta;
-    return CoreDisplacement(r.fat, r.shape) <= room;
+    if (!r.box_member) return SameShape(r.fat, r.shape);
+    const double inner = planted ? r.shape.radius : 0.0;
+    return (r.box.lo.array() + inner >= r.fat_box.lo.array()).all() &&
+           (r.box.hi.array() - inner <= r.fat_box.hi.array()).all();
   }
   // A mover of the octree after its shape was committed: nothing while the
   // shape is inside its membership shape; else a refit, and the membership
@@ -813,10 +829,12 @@ WorkInputs Index::SceneWork(bool fallback) const {
     ++w.primitives;
     if (!r.moving) continue;
     ++moving;
-    // The membership shape's diameter: the core's length plus twice the radius.
-    const Primitive& f = r.fat;
+    // The membership shape's extent along an axis: at most the shape's
+    // diameter (the core's length plus twice the radius, in any
+    // orientation), plus the margin on both sides for a membership box.
+    const Primitive& f = r.shape;
     const double core = f.kind == CoreKind::kBox ? 2.0 * f.half.norm() : (f.b - f.a).norm();
-    const double d = core + 2.0 * f.radius;
+    const double d = core + 2.0 * f.radius + 2.0 * s.fat_margin_m;
     const double per_axis = std::floor(d / e) + 3.0;
     const double g = per_axis * per_axis * per_axis;
     cells = g >= double(s.entry_budget) ? s.entry_budget : std::min<std::int64_t>(s.entry_budget, cells + static_cast<std::int64_t>(g));

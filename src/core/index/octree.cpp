@@ -267,7 +267,9 @@ bool Octree::WouldSplit(const Cell& cell) const {
       const PrimRecord& b = t_->prims[members_[j]];
       if ((b.fat_box.hi - b.fat_box.lo).maxCoeff() > half) continue;
       ++t_->counters->decision_tests;
-      if (!a.fat_box.Overlaps(b.fat_box) || !ProximityOf(a.fat, b.fat, 0.0, true).may_be_within) return pays;
+      if (!a.fat_box.Overlaps(b.fat_box)) return pays;
+      if (a.box_member && b.box_member) continue;  // two membership boxes that overlap: their regions overlap
+      if (!ProximityOf(a.fat, b.fat, 0.0, true).may_be_within) return pays;
     }
   }
   return false;

@@ -30,14 +30,18 @@ struct PrimRecord {
   std::int32_t slot = 0;           ///< scratch: position in a member list (merges)
   Primitive shape;        ///< extended shape (moving: + buffer)
   /// The membership shape: what the structure's cell tests, split rule and
-  /// update read. `shape` enlarged by the index's margin when it was last
-  /// refitted (Optimizations::fat_margin_edges; the same as `shape` for a
-  /// static primitive and for every strategy but the octree). It contains
-  /// `shape` after every step (X2), so the leaves that hold it hold every
-  /// leaf `shape` meets: the pair search stays complete, the narrow phase
-  /// reads `shape` and `box`, and a move that stays inside costs no update.
+  /// update read. For a moving primitive of the octree with a margin
+  /// (Optimizations::fat_margin_edges) the axis-aligned box `fat_box`: the
+  /// bounds of `shape` when it was last refitted, widened by the margin on
+  /// every side (`box_member`; `fat` is that box as a primitive, enclosing
+  /// it). Else `shape` itself, with `fat_box` its bounds (a static
+  /// primitive, and every strategy but the octree). It contains `shape`
+  /// after every step (X2), so the leaves that hold it hold every leaf
+  /// `shape` meets: the pair search stays complete, the narrow phase reads
+  /// `shape` and `box`, and a move that stays inside costs no update.
   Primitive fat;
-  Aabb fat_box;           ///< conservative bounds of `fat`
+  Aabb fat_box;           ///< the membership box (box_member), else conservative bounds of `fat`
+  bool box_member = false;  ///< the membership shape is the box `fat_box`: cell tests are box overlaps
 };
 
 struct Table {
@@ -58,7 +62,11 @@ struct Table {
 /// The cell test with the bounding-box prefilter as configured (uncounted).
 /// Sets *rejected when the bounding boxes decided "outside".
 /// The structure's cell tests read the membership shape (`fat`).
-inline bool MeetsQuiet(const PrimRecord& r, const Cell& cell, bool prefilter, bool* rejected = nullptr) {
+inline bool MeetsQuiet(const PrimRecord& r, const Cell& cell, bool prefilter, bool* rejected = nullptr) {  // NOLINT
+  if (r.box_member) {  // the closed box against the closed cell: exact (no rounding in the comparisons), no prefilter
+    const Vec3 hi = cell.hi();
+    return (r.fat_box.hi.array() >= cell.lo.array()).all() && (r.fat_box.lo.array() <= hi.array()).all();
+  }
   if (prefilter) {
     const Vec3 hi = cell.hi();
     if ((r.fat_box.hi.array() < cell.lo.array()).any() || (r.fat_box.lo.array() > hi.array()).any()) {
@@ -84,6 +92,7 @@ inline bool Meets(const Table& t, std::int32_t id, const Cell& cell) {
 inline bool CertainlyMeets(const PrimRecord& r, const Cell& cell) {
   const Vec3 hi = cell.hi();
   if ((r.fat_box.hi.array() < cell.lo.array()).any() || (r.fat_box.lo.array() > hi.array()).any()) return false;
+  if (r.box_member) return true;  // the membership box meets the closed cell
   return CoreDistance(r.fat, CellAsBox(cell)).upper <= r.fat.radius;
 }
 
