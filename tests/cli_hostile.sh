@@ -42,7 +42,7 @@ PY
     "$og" budget tight.json --cycles 300 --rounds 2 >out.txt 2>&1; rc=$?
     expect 0 'compute budget: timing.compute_budget_s >= [0-9.e-]+ s covers the scene.s bound on this machine' out.txt
     for row in 'cell tests' 'pair tests' 'decision tests' 'neighbour look-ups' 'node visits' 'splits and merges' \
-               'membership changes' 'queue pops' 'work units'; do
+               'membership changes' 'queue pops' 'entry reads' 'work units'; do
       grep -Eq "^  $row +[0-9]+$" out.txt || { echo "FAIL [$case]: no row '$row'"; fail=1; }
     done
     python3 - out.txt <<'PY' || { echo "FAIL [$case]: a prediction below the measured worst cycle"; fail=1; }

@@ -68,6 +68,7 @@ int RunBudget(const BudgetOptions& o) {
   row("splits and merges", b.restructurings);
   row("membership changes", b.membership_changes);
   row("queue pops", b.queue_pops);
+  row("entry reads", b.entry_reads);
   row("joints + movers", tm.fixed_units);
   row("work units", b.Total() + tm.fixed_units);
   std::printf("calibration: %zu cycles (%s), %d rounds, each cycle's fastest round\n", rows.size(),

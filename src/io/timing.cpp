@@ -9,7 +9,7 @@ namespace octoguard {
 
 std::uint64_t WorkUnits(const Counters& c, std::uint64_t fixed) noexcept {
   return c.prim_node_tests + c.prim_prim_tests + c.decision_tests + c.neighbours + c.node_visits + c.splits +
-         c.merges + c.membership_changes + c.queue_pops + fixed;
+         c.merges + c.membership_changes + c.queue_pops + c.entry_reads + fixed;
 }
 
 std::vector<std::vector<double>> SweepMotion(const Scene& s, int cycles) {

@@ -190,6 +190,7 @@ struct Counters {
   std::uint64_t node_visits = 0;       ///< nodes reached by insertion, the neighbour walk and UpdateNbr
   std::uint64_t membership_changes = 0;  ///< memberships added or erased
   std::uint64_t decision_tests = 0;    ///< narrow-phase tests inside split and merge decisions (rule (c))
+  std::uint64_t entry_reads = 0;       ///< memberships read by the pair search (candidate lists made, leaves walked)
   void Add(const Counters& o) noexcept;
 };
 
@@ -223,6 +224,7 @@ struct WorkBound {
   std::uint64_t restructurings = 0;
   std::uint64_t membership_changes = 0;
   std::uint64_t queue_pops = 0;
+  std::uint64_t entry_reads = 0;
   /// Every field summed: the work units the cost model multiplies.
   [[nodiscard]] std::uint64_t Total() const noexcept;
 };
@@ -231,13 +233,15 @@ struct WorkBound {
 /// proofs/work_bound.smt2), with
 ///   cell tests      <= sum_U l + |U| T + 8 A P
 ///   pair tests      <= M (P - 1), or without redundant-test
-///                      elimination (sum_U l' + M) P
+///                      elimination (l'' + M) P, l'' = sum_U l' + 7 A P
+///                      (the memberships after the restructuring)
 ///   decision tests  <= A P (P - 1) / 2
 ///   neighbours      <= 26 sum_U l
 ///   node visits     <= 52 D sum_U l + |U| T
 ///   restructurings  <= A
 ///   memberships     <= sum_U l + sum_U l' + 9 A P
 ///   queue pops      <= Q
+///   entry reads     <= l'' (2 P + 1)
 [[nodiscard]] WorkBound BoundWork(const WorkInputs& in) noexcept;
 
 /// The first operation whose count exceeds its bound, or null when none does.

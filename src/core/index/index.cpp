@@ -57,11 +57,12 @@ void Counters::Add(const Counters& o) noexcept {
   node_visits += o.node_visits;
   membership_changes += o.membership_changes;
   decision_tests += o.decision_tests;
+  entry_reads += o.entry_reads;
 }
 
 std::uint64_t WorkBound::Total() const noexcept {
   return prim_node_tests + prim_prim_tests + decision_tests + neighbours + node_visits + restructurings +
-         membership_changes + queue_pops;
+         membership_changes + queue_pops + entry_reads;
 }
 
 // The formula of proofs/work-bound.md; every term is non-negative, so the
@@ -74,13 +75,17 @@ WorkBound BoundWork(const WorkInputs& in) noexcept {
   const std::uint64_t others = P > 0 ? P - 1 : 0;
   WorkBound b;
   b.prim_node_tests = l + U * T + 8 * A * P;
-  b.prim_prim_tests = in.each_pair_once ? M * others : (l2 + M) * P;
+  // The memberships the pair search reads: those after the updates, plus at
+  // most 7 per member of each leaf split by the restructuring.
+  const std::uint64_t l3 = l2 + 7 * A * P;
+  b.prim_prim_tests = in.each_pair_once ? M * others : (l3 + M) * P;
   b.decision_tests = A * P * others / 2;
   b.neighbours = 26 * l;
   b.node_visits = 52 * D * l + U * T;
   b.restructurings = A;
   b.membership_changes = l + l2 + 9 * A * P;
   b.queue_pops = u(in.queue_capacity);
+  b.entry_reads = l3 * (2 * P + 1);
   return b;
 }
 
@@ -93,6 +98,7 @@ const char* ExceedsBound(const Counters& c, const WorkBound& b) noexcept {
   if (c.splits + c.merges > b.restructurings) return "splits and merges";
   if (c.membership_changes > b.membership_changes) return "membership changes";
   if (c.queue_pops > b.queue_pops) return "queue pops";
+  if (c.entry_reads > b.entry_reads) return "entry reads";
   return nullptr;
 }
 
@@ -322,8 +328,12 @@ struct Index::Impl {
     const detail::Membership& links = tree.links();
     Candidates& c = candidates[static_cast<std::size_t>(m)];
     std::uint64_t sum = 0;
-    for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
+    std::uint64_t reads = 0;
+    for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p) {
       sum += links.VersionIn(links.At(e).container);
+      ++reads;
+    }
+    step.entry_reads += reads;
     const std::uint64_t own = links.VersionOf(m);
     if (c.valid && c.epoch == setup_epoch && c.own == own && c.leaves == sum) return &c;
     // Made again: the distinct primitives of m's leaves, less m and its compatible partners.
@@ -331,6 +341,7 @@ struct Index::Impl {
     scratch.clear();
     for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
       for (std::int32_t f = links.FirstIn(links.At(e).container); f != detail::kNull; f = links.At(f).next_c) {
+        ++step.entry_reads;
         const PrimId o = links.At(f).prim;
         detail::PrimRecord& ro = table.prims[o];
         if (o == m || ro.tested_mark == mark) continue;
@@ -398,8 +409,10 @@ struct Index::Impl {
       }
       const detail::Membership& links = UsesTree() ? tree.links() : grid.links();
       for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
-        for (std::int32_t f = links.FirstIn(links.At(e).container); f != detail::kNull; f = links.At(f).next_c)
+        for (std::int32_t f = links.FirstIn(links.At(e).container); f != detail::kNull; f = links.At(f).next_c) {
+          ++step.entry_reads;
           TestCandidate(m, links.At(f).prim, mark);
+        }
       if (fallback)
         for (const PrimId o : table.overflowed) TestCandidate(m, o, mark);
     }
