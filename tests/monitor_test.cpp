@@ -1810,3 +1810,40 @@ TEST_CASE("K2: a robot of one joint has that joint's speed bound", "[monitor][ki
   r.joints = {j};
   CHECK(DerivedSpeedBound(r) == 2.0);  // a slide moves every point of its link at its speed
 }
+
+// K1 with a plan: PlanForward decides each joint's axis and origin rotation
+// once; Forward with the plan gives the same poses, bit for bit, as Forward
+// without it, for random configurations of every robot of the paper's
+// scene (a revolute arm) and the dual-arm scenario when present. The
+// negative control: a plan that names another axis gives other poses, so
+// the comparison can see a difference.
+TEST_CASE("K1: forward kinematics with a plan is bit-identical to the unplanned one", "[monitor][K1]") {
+  auto scene = LoadScene(std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/paper/scene.json");
+  REQUIRE(scene.ok());
+  std::mt19937_64 rng(7);
+  int compared = 0;
+  for (const RobotSpec& r : scene.value().robots) {
+    const ForwardPlan plan = PlanForward(r);
+    REQUIRE(plan.axis.size() == r.joints.size());
+    std::vector<Pose> a(r.links.size()), b(r.links.size());
+    std::vector<double> q(r.joints.size());
+    for (int k = 0; k < 200; ++k) {
+      for (std::size_t j = 0; j < q.size(); ++j)
+        q[j] = std::uniform_real_distribution<double>(r.joints[j].lower, r.joints[j].upper)(rng);
+      Forward(r, q, a);
+      Forward(r, plan, q, b);
+      for (std::size_t l = 0; l < a.size(); ++l) {
+        REQUIRE(a[l].matrix() == b[l].matrix());
+        ++compared;
+      }
+    }
+    ForwardPlan wrong = plan;
+    for (auto& ax : wrong.axis) ax = static_cast<std::int8_t>(ax >= 0 ? (ax + 1) % 3 : -1);
+    Forward(r, q, a);
+    Forward(r, wrong, q, b);
+    bool differs = false;
+    for (std::size_t l = 0; l < a.size(); ++l) differs = differs || a[l].matrix() != b[l].matrix();
+    CHECK(differs);
+  }
+  CHECK(compared > 1000);
+}

@@ -14,6 +14,8 @@
 //       (proof in docs/safety-buffer.md; tested by finite differences).
 #pragma once
 
+#include <cstdint>
+
 #include <Eigen/Geometry>
 #include <span>
 #include <string>
@@ -79,6 +81,18 @@ struct RobotSpec {
 
 /// K1. @pre q.size() == joints.size(), X_WL.size() == links.size(). No allocation.
 void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> X_WL) noexcept;
+
+/// What Forward decides per joint from the description alone (the joint's
+/// coordinate axis, whether its origin has a rotation), decided once, so
+/// that a monitor's cycle does not decide it again. The same poses, bit for
+/// bit, as Forward without a plan.
+struct ForwardPlan {
+  std::vector<std::int8_t> axis;    ///< 0, 1, 2: revolute about that coordinate axis; -1: any other joint
+  std::vector<std::uint8_t> plain;  ///< 1: the joint origin's rotation is the identity
+};
+ForwardPlan PlanForward(const RobotSpec& robot);
+/// K1 with a plan made by PlanForward for this robot. No allocation.
+void Forward(const RobotSpec& robot, const ForwardPlan& plan, std::span<const double> q, std::span<Pose> X_WL) noexcept;
 
 /// The primitive given in frame L, expressed in W.
 Primitive Transformed(const Primitive& p_L, const Pose& X_WL) noexcept;

@@ -109,6 +109,11 @@ bool SameShape(const Primitive& x, const Primitive& y) {
   return x.kind == y.kind && x.a == y.a && x.b == y.b && x.R == y.R && x.half == y.half && x.radius == y.radius;
 }
 
+// The same core, bit for bit (the radius aside).
+bool SameCore(const Primitive& x, const Primitive& y) {
+  return x.kind == y.kind && x.a == y.a && x.b == y.b && x.R == y.R && x.half == y.half;
+}
+
 bool IsPowerOfTwo(double x) {
   int e = 0;
   return x > 0 && std::isfinite(x) && std::frexp(x, &e) == 0.5;
@@ -171,14 +176,20 @@ struct Index::Impl {
   std::vector<IndexEvent> events;
   // A validated move, committed to the table only when its own structure
   // update runs, so that each update sees every other primitive where the
-  // structure has it (the paper's sequential UpdateObj).
+  // structure has it (the paper's sequential UpdateObj). With box
+  // memberships (the octree with a margin) the structure reads only the
+  // membership boxes, so the shape is committed at once and `pending`
+  // stays empty; else pending[k] holds movers[k]'s new shape.
   struct Mover {
     PrimId id;
     double displacement;
+  };
+  struct Pending {
     Primitive shape;  // extended
     Aabb box;         // BoundsOf(shape)
   };
   std::vector<Mover> movers;
+  std::vector<Pending> pending;
   Counters step, totals;
   WorkInputs work;         // the work bound's inputs measured in this step (octree)
   std::int64_t active = 0; // active primitives
@@ -499,6 +510,7 @@ Result<Index> Index::Create(const IndexConfig& c) {
   // allocate (unit:M1 "the cycle with the most events...").
   impl->events.reserve(3 * static_cast<std::size_t>(c.reserve_primitives) + 16);
   detail::ReserveTouched(impl->movers, static_cast<std::size_t>(c.reserve_primitives));
+  detail::ReserveTouched(impl->pending, static_cast<std::size_t>(c.reserve_primitives));
   detail::ReserveTouched(impl->candidates, static_cast<std::size_t>(c.reserve_primitives));
   impl->scratch.reserve(c.reserve_primitives);
   detail::ReserveTouched(impl->pool, 2 * static_cast<std::size_t>(std::min(c.reserve_entries, entry_budget)) + 64);
@@ -623,7 +635,9 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
   const bool may_carry = s.cfg.optimizations.carry_unchanged && s.step_no - 1 > s.invalidated_at;
   s.events.clear();
   s.movers.clear();
+  s.pending.clear();
   const double bound = s.guard_bound;
+  const bool fat = s.fat_margin_m > 0;  // box memberships: shapes are committed at once
 
   // 1. New shapes, with the input checks and the speed-bound guard.
   for (const Move& mv : moves) {
@@ -635,44 +649,60 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       continue;
     }
     detail::PrimRecord& r = s.table.prims[id];
-    Primitive ext = mv.shape;  // extended: the radius inflated as Primitive::Inflated does, cached per primitive
+    // Extended: the radius inflated as Primitive::Inflated does, cached per primitive.
     if (mv.shape.radius != r.input_radius) {
       r.input_radius = mv.shape.radius;
       r.inflated_radius = mv.shape.Inflated(s.cfg.buffer_m).radius;
     }
-    ext.radius = r.inflated_radius;
-    if (!std::isfinite(ext.radius)) {  // a finite radius the buffer inflated past the largest double
+    const double ext_radius = r.inflated_radius;
+    if (!std::isfinite(ext_radius)) {  // a finite radius the buffer inflated past the largest double
       s.Push(s.events, IndexEvent{EventKind::kBadInput, id, 0.0, 0.0});
       continue;
     }
     const bool listed_before = r.listed_step + 1 == s.step_no;
     r.listed_step = s.step_no;
-    if (may_carry && listed_before && SameShape(ext, r.shape)) {
+    if (may_carry && listed_before && SameCore(mv.shape, r.shape) && ext_radius == r.shape.radius) {
       ++s.step.unchanged;
       if (!AabbInsideCell(r.box, s.root))
         s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});
       continue;
     }
-    const double disp = Displacement(r.shape, ext);
+    // Displacement(r.shape, extended), term by term: the core's (which reads
+    // no radius) and the radius change.
+    const double disp = CoreDisplacement(r.shape, mv.shape) + std::abs(ext_radius - r.shape.radius);
     r.moved_step = s.step_no;
     if (disp > bound && s.cfg.speed_guard)
       s.Push(s.events, IndexEvent{EventKind::kSpeedBound, id, disp, s.cfg.min_edge_m});
-    const Aabb box = BoundsOf(ext);
-    if (!AabbInsideCell(box, s.root))
+    const Aabb* box = nullptr;
+    if (fat) {
+      r.shape = mv.shape;
+      r.shape.radius = ext_radius;
+      r.box = BoundsOf(r.shape);
+      box = &r.box;
+    } else {
+      Impl::Pending p{mv.shape, Aabb{}};
+      p.shape.radius = ext_radius;
+      p.box = BoundsOf(p.shape);
+      s.Push(s.pending, p);
+      box = &s.pending.back().box;
+    }
+    if (!AabbInsideCell(*box, s.root))
       s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});
-    s.Push(s.movers, Impl::Mover{id, disp, ext, box});
+    s.Push(s.movers, Impl::Mover{id, disp});
   }
-  // The shape and its bounds; without a margin the membership shape with
-  // them, for a strategy that holds a structure (naive holds none).
-  const bool fat = s.fat_margin_m > 0;
+  // The shape and its bounds (already committed with box memberships);
+  // without a margin the membership shape with them, for a strategy that
+  // holds a structure (naive holds none).
   const bool membership = !fat && s.cfg.strategy != Strategy::kNaive;
-  const auto commit = [&s, membership](const Impl::Mover& mv) {
-    detail::PrimRecord& r = s.table.prims[mv.id];
-    r.shape = mv.shape;
-    r.box = mv.box;
+  const auto commit = [&s, membership, fat](std::size_t k) {
+    if (fat) return;
+    detail::PrimRecord& r = s.table.prims[s.movers[k].id];
+    const Impl::Pending& p = s.pending[k];
+    r.shape = p.shape;
+    r.box = p.box;
     if (membership) {
-      r.fat = mv.shape;
-      r.fat_box = mv.box;
+      r.fat = p.shape;
+      r.fat_box = p.box;
     }
   };
 
@@ -708,8 +738,9 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
   // moves by the incremental update when that move is within the bound,
   // else by re-insertion (X3, X4 for the membership shape).
   const auto incremental = [&s, &commit, fat](auto& structure, double limit) {
-    for (const auto& mv : s.movers) {
-      commit(mv);
+    for (std::size_t k = 0; k < s.movers.size(); ++k) {
+      const Impl::Mover& mv = s.movers[k];
+      commit(k);
       detail::PrimRecord& r = s.table.prims[mv.id];
       s.work.memberships_before += structure.links().CountOf(mv.id);
       if (r.overflow) {
@@ -736,21 +767,21 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       else s.tree.Restructure(s.cfg.optimizations.restructure_allowance);
       break;
     case Strategy::kRebuild:
-      for (const auto& mv : s.movers) commit(mv);
+      for (std::size_t k = 0; k < s.movers.size(); ++k) commit(k);
       s.tree.Clear();
       for (PrimId id = 0; id < NumPrimitives(); ++id)
         if (s.table.prims[id].active) s.tree.Insert(id);
       break;
     case Strategy::kReinsert:
-      for (const auto& mv : s.movers) {
-        s.tree.Remove(mv.id);  // removal walks the old shape's leaves
-        commit(mv);
-        s.tree.Insert(mv.id);
+      for (std::size_t k = 0; k < s.movers.size(); ++k) {
+        s.tree.Remove(s.movers[k].id);  // removal walks the old shape's leaves
+        commit(k);
+        s.tree.Insert(s.movers[k].id);
         ++s.step.reinsertions;
       }
       break;
     case Strategy::kNaive:
-      for (const auto& mv : s.movers) commit(mv);
+      for (std::size_t k = 0; k < s.movers.size(); ++k) commit(k);
       break;
     case Strategy::kGrid: incremental(s.grid, s.grid_guard_bound); break;
   }

@@ -67,6 +67,7 @@ struct Monitor::Impl {
   Index index;
   struct Robot {
     int q_offset = 0;
+    ForwardPlan plan;  // K1's per-joint decisions, made at Create
     std::vector<double> q;
     std::vector<Pose> X_WL;
     double speed_mps = 0;
@@ -199,7 +200,8 @@ Result<Monitor> Monitor::Create(const Scene& scene, const MonitorOptions& option
     }
     offset += static_cast<int>(spec.joints.size());
     rb.X_WL.resize(spec.links.size());
-    Forward(spec, rb.q, rb.X_WL);
+    rb.plan = PlanForward(spec);
+    Forward(spec, rb.plan, rb.q, rb.X_WL);
     rb.speed_mps = s->budget.robots[r].speed_mps;
     for (std::size_t l = 0; l < spec.links.size(); ++l) {
       for (const LinkPrimitive& lp : spec.links[l].primitives) {
@@ -413,7 +415,7 @@ CycleReport Monitor::StepUnclocked(std::span<const double> q, std::span<const Ob
     }
     if (!finite) continue;
     for (std::size_t j = 0; j < spec.joints.size(); ++j) rb.q[j] = q[rb.q_offset + j];
-    Forward(spec, rb.q, rb.X_WL);
+    Forward(spec, rb.plan, rb.q, rb.X_WL);
   }
   // Objects: attached ones follow their link; movable ones take the input pose.
   for (const ObjectPose& op : poses) {

@@ -17,42 +17,70 @@ Pose PoseFromXyzRpy(const Vec3& xyz_m, const Vec3& rpy_rad) {
   return X;
 }
 
-void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> X_WL) noexcept {
-  // X_WL[i+1] = X_WL[p(i)] * X_PJ * M(q), composed as rotations and
-  // translations (a rigid transform's last row is known; a 4x4 product would
-  // spend half its work on it).
-  X_WL[0] = robot.X_WB;
-  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
-    const JointSpec& j = robot.joints[i];
-    const Pose& X_WP = X_WL[static_cast<std::size_t>(ParentLink(robot, i))];
-    // Joint origins without a rotation (the usual URDF case) skip a 3x3 product.
-    const Mat3 R_WJ = j.X_PJ.linear() == Mat3::Identity() ? Mat3(X_WP.linear()) : Mat3(X_WP.linear() * j.X_PJ.linear());
-    Vec3 p_WJ = X_WP.linear() * j.X_PJ.translation() + X_WP.translation();
-    Pose& X_WC = X_WL[i + 1];
-    X_WC.makeAffine();
-    if (j.type == JointType::kRevolute) {
-      // About a coordinate axis (the usual case) the rotation only mixes two
-      // columns: R_WJ * Rx/Ry/Rz(q) without forming the 3x3 product.
-      const double c = std::cos(q[i]), sn = std::sin(q[i]);
-      const Vec3& ax = j.axis_J;
-      int k = -1;
-      if (ax.x() == 1 && ax.y() == 0 && ax.z() == 0) k = 0;
-      else if (ax.x() == 0 && ax.y() == 1 && ax.z() == 0) k = 1;
-      else if (ax.x() == 0 && ax.y() == 0 && ax.z() == 1) k = 2;
-      if (k >= 0) {
-        const int u = (k + 1) % 3, v = (k + 2) % 3;  // the rotated plane: e_u -> c e_u + s e_v
-        X_WC.linear().col(k) = R_WJ.col(k);
-        X_WC.linear().col(u) = c * R_WJ.col(u) + sn * R_WJ.col(v);
-        X_WC.linear().col(v) = c * R_WJ.col(v) - sn * R_WJ.col(u);
-      } else {
-        X_WC.linear() = R_WJ * Eigen::AngleAxisd(q[i], ax).toRotationMatrix();
-      }
+namespace {
+
+// The coordinate axis of a revolute joint (0, 1, 2), or -1.
+int AxisOf(const JointSpec& j) noexcept {
+  if (j.type != JointType::kRevolute) return -1;
+  const Vec3& ax = j.axis_J;
+  if (ax.x() == 1 && ax.y() == 0 && ax.z() == 0) return 0;
+  if (ax.x() == 0 && ax.y() == 1 && ax.z() == 0) return 1;
+  if (ax.x() == 0 && ax.y() == 0 && ax.z() == 1) return 2;
+  return -1;
+}
+
+// One joint of Forward: X_WL[i+1] = X_WL[p(i)] * X_PJ * M(q), composed as
+// rotations and translations (a rigid transform's last row is known; a 4x4
+// product would spend half its work on it). `plain`: the joint origin has no
+// rotation (the usual URDF case), which skips a 3x3 product; `k`: the
+// coordinate axis of a revolute joint, about which the rotation only mixes
+// two columns (R_WJ * Rx/Ry/Rz(q) without forming the 3x3 product).
+inline void ForwardJoint(const RobotSpec& robot, std::size_t i, bool plain, int k, double qi,
+                         std::span<Pose> X_WL) noexcept {
+  const JointSpec& j = robot.joints[i];
+  const Pose& X_WP = X_WL[static_cast<std::size_t>(ParentLink(robot, i))];
+  const Mat3 R_WJ = plain ? Mat3(X_WP.linear()) : Mat3(X_WP.linear() * j.X_PJ.linear());
+  Vec3 p_WJ = X_WP.linear() * j.X_PJ.translation() + X_WP.translation();
+  Pose& X_WC = X_WL[i + 1];
+  X_WC.makeAffine();
+  if (j.type == JointType::kRevolute) {
+    const double c = std::cos(qi), sn = std::sin(qi);
+    if (k >= 0) {
+      const int u = (k + 1) % 3, v = (k + 2) % 3;  // the rotated plane: e_u -> c e_u + s e_v
+      X_WC.linear().col(k) = R_WJ.col(k);
+      X_WC.linear().col(u) = c * R_WJ.col(u) + sn * R_WJ.col(v);
+      X_WC.linear().col(v) = c * R_WJ.col(v) - sn * R_WJ.col(u);
     } else {
-      X_WC.linear() = R_WJ;
-      p_WJ += R_WJ * (q[i] * j.axis_J);
+      X_WC.linear() = R_WJ * Eigen::AngleAxisd(qi, j.axis_J).toRotationMatrix();
     }
-    X_WC.translation() = p_WJ;
+  } else {
+    X_WC.linear() = R_WJ;
+    p_WJ += R_WJ * (qi * j.axis_J);
   }
+  X_WC.translation() = p_WJ;
+}
+
+}  // namespace
+
+void Forward(const RobotSpec& robot, std::span<const double> q, std::span<Pose> X_WL) noexcept {
+  X_WL[0] = robot.X_WB;
+  for (std::size_t i = 0; i < robot.joints.size(); ++i)
+    ForwardJoint(robot, i, robot.joints[i].X_PJ.linear() == Mat3::Identity(), AxisOf(robot.joints[i]), q[i], X_WL);
+}
+
+ForwardPlan PlanForward(const RobotSpec& robot) {
+  ForwardPlan plan;
+  for (const JointSpec& j : robot.joints) {
+    plan.axis.push_back(static_cast<std::int8_t>(AxisOf(j)));
+    plan.plain.push_back(j.X_PJ.linear() == Mat3::Identity() ? 1 : 0);
+  }
+  return plan;
+}
+
+void Forward(const RobotSpec& robot, const ForwardPlan& plan, std::span<const double> q, std::span<Pose> X_WL) noexcept {
+  X_WL[0] = robot.X_WB;
+  for (std::size_t i = 0; i < robot.joints.size(); ++i)
+    ForwardJoint(robot, i, plan.plain[i] != 0, plan.axis[i], q[i], X_WL);
 }
 
 Primitive Transformed(const Primitive& p_L, const Pose& X_WL) noexcept {
