@@ -742,6 +742,15 @@ def stage_timing(r, prof):
         raise StageError("the benchmark printed no table")
     keep = [t for t in tables if any(k in t["heading"] for k in ("Cycle time per strategy", "Per task", "Every link moving",
                                                                  "crowded cell", "Heap allocations", "same pairs",
-                                                                 "Summary against"))]
+                                                                 "Summary against", "work bound's predicted"))]
+    # The work bound's prediction must cover every measured worst cycle
+    # (proofs/work-bound.md, docs/safety-buffer.md): a row that does not
+    # fails the stage.
+    for t in tables:
+        if "work bound's predicted" in t["heading"]:
+            col = t["columns"].index("prediction >= worst")
+            bad = [row[0] for row in t["rows"] if row[col] != "yes"]
+            if bad:
+                raise StageError("the work bound's predicted worst cycle is below the measured one: " + ", ".join(bad))
     return {"machine": machine(), "command": " ".join(cmd[0:1] + ["scenarios/paper"] + cmd[2:]), "tables": keep,
             "report": "timing/benchmarks.md"}

@@ -880,8 +880,8 @@ WorkInputs Index::SceneWork(bool fallback) const {
     const double core = f.kind == CoreKind::kBox ? 2.0 * f.half.norm() : (f.b - f.a).norm();
     const double d = core + 2.0 * f.radius + 2.0 * s.fat_margin_m;
     const double per_axis = std::floor(d / e) + 3.0;
-    const double g = per_axis * per_axis * per_axis;
-    cells = g >= double(s.entry_budget) ? s.entry_budget : std::min<std::int64_t>(s.entry_budget, cells + static_cast<std::int64_t>(g));
+    const double g = std::min(per_axis * per_axis * per_axis, static_cast<double>(s.entry_budget));
+    cells = std::min<std::int64_t>(s.entry_budget, cells + static_cast<std::int64_t>(g));
   }
   const std::int64_t budget = s.entry_budget;
   w.movers = moving;
