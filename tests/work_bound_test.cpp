@@ -164,3 +164,34 @@ TEST_CASE("X8 work bound, negative control: a restructuring that ignores its all
   for (const Trace& t : tasks) over += Run(scene, bench::Dithered(bench::FromTrace(t)), o).over;
   CHECK(over > 0);
 }
+
+TEST_CASE("X8 work bound: the scene's inputs follow the index's budgets and primitives", "[work-bound]") {
+  for (const int budget : {0, 64, 1000}) {
+    IndexConfig c;
+    c.origin_m = Vec3::Zero();
+    c.root_edge_m = 8;
+    c.min_edge_m = 0.5;
+    c.node_budget = budget;
+    c.entry_budget = budget == 0 ? 0 : 4 * budget;
+    auto ix = Index::Create(c).value();
+    (void)ix.Add(Primitive::Sphere(Vec3(1, 1, 1), 0.1).value(), Mobility::kMoving).value();
+    (void)ix.Add(Primitive::Capsule(Vec3(2, 2, 2), Vec3(3, 2, 2), 0.1).value(), Mobility::kMoving).value();
+    (void)ix.Add(Primitive::Sphere(Vec3(6, 6, 6), 0.2).value(), Mobility::kStatic).value();
+    const WorkInputs w = ix.SceneWork(false);
+    INFO("node budget " << budget);
+    const int nodes = budget == 0 ? c.reserve_nodes : budget;  // 0: the reservation
+    CHECK(w.nodes == 1 + 8 * ((nodes - 1) / 8));
+    CHECK(w.primitives == 3);
+    CHECK(w.movers == 2);
+    CHECK(w.updated == 2);
+    CHECK(ix.SceneWork(true).updated == 3);
+    CHECK(w.depth == 4);
+    CHECK(w.allowance == 1);
+    // Per mover (floor(d / e) + 3)^3 minimum cells, d the diameter plus twice
+    // the margin (0.125 m): the sphere 0.45 m (27 cells), the capsule 1.45 m
+    // (125 cells); at most the membership budget.
+    const std::int64_t entries = budget == 0 ? c.reserve_entries : 4 * budget;
+    CHECK(w.memberships_before == std::min<std::int64_t>(entries, 27 + 125));
+    CHECK(ix.SceneWork(true).memberships_before == entries);
+  }
+}

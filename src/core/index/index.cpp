@@ -169,6 +169,7 @@ struct Index::Impl {
   double fat_margin_m = 0.0;        // the octree's membership margin (0: memberships of the shape itself)
   double fat_eta = 0.0;             // kDisplacementAbsError * L: the absolute rounding of a displacement
   int entry_budget = 0;             // the membership budget in force (cfg's, or the reservation, at least 1)
+  int node_budget = 0;              // the node budget in force (likewise)
   std::vector<PairHit> pairs;       // this step's report
   std::vector<PairHit> prev_pairs;  // the previous step's report (carry_unchanged)
   std::vector<PairHit> merged;      // scratch for merging carried and fresh pairs
@@ -497,6 +498,7 @@ Result<Index> Index::Create(const IndexConfig& c) {
   impl->root = Cell{c.origin_m, c.root_edge_m};
   impl->max_depth = static_cast<int>(std::lround(std::log2(ratio)));
   impl->entry_budget = entry_budget;
+  impl->node_budget = node_budget;
   impl->table.counters = &impl->step;
   impl->table.opt = c.optimizations;
   impl->table.planted_skip_diagonal = c.planted_skip_diagonal_neighbours;
@@ -888,7 +890,7 @@ WorkInputs Index::SceneWork(bool fallback) const {
   w.updated = fallback ? w.primitives : moving;
   w.memberships_before = fallback ? budget : std::min(budget, cells);
   w.memberships_after = w.memberships_before;
-  w.nodes = 1 + 8 * ((std::max(s.cfg.node_budget > 0 ? s.cfg.node_budget : std::max(s.cfg.reserve_nodes, 1), 1) - 1) / 8);
+  w.nodes = 1 + 8 * ((s.node_budget - 1) / 8);  // the root and whole blocks of eight within the budget
   w.depth = s.max_depth;
   w.allowance = s.cfg.optimizations.restructure_allowance;
   w.queue_capacity = s.tree.QueueCapacity();
