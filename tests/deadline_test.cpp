@@ -15,18 +15,14 @@
 #include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
 #include "octoguard/io/trace.h"
+#include "support/paper.h"
 
 using namespace octoguard;
+using octoguard::test::kPaper;
+using octoguard::test::Paper;
 
 namespace {
 
-const std::string kPaper = std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/paper/";
-
-Scene Paper() {
-  auto s = LoadScene(kPaper + "scene.json");
-  REQUIRE(s.ok());
-  return s.value();
-}
 
 // A scripted clock: each cycle's computation takes `cycle_ns`, except cycle
 // `late_cycle`, which takes `late_ns` (two reads a cycle: start and end).

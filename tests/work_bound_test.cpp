@@ -13,31 +13,16 @@
 #include <vector>
 
 #include "../bench/scenes.h"
+#include "support/paper.h"
 #include "octoguard/core/monitor.h"
 #include "octoguard/io/scene_file.h"
 #include "octoguard/io/trace.h"
 
 using namespace octoguard;
+using octoguard::test::Paper;
+using octoguard::test::PaperTasks;
 
 namespace {
-
-const std::string kPaper = std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/paper/";
-
-Scene Paper() {
-  auto s = LoadScene(kPaper + "scene.json");
-  REQUIRE(s.ok());
-  return s.value();
-}
-
-std::vector<Trace> PaperTasks(const Monitor& m) {
-  std::vector<Trace> out;
-  for (const char* t : {"task1", "task2", "task3"}) {
-    auto tr = LoadTrace(kPaper + t + ".csv", m.JointNames(), m.MovableObjects());
-    REQUIRE(tr.ok());
-    out.push_back(tr.value());
-  }
-  return out;
-}
 
 struct Outcome {
   std::uint64_t steps = 0, over = 0, over_scene = 0, restructurings = 0, max_pending = 0;

@@ -167,7 +167,6 @@ struct Index::Impl {
   double guard_bound = 0.0;         // GuardBound(cfg): the octree's and rebuild's speed guard, fixed at set-up
   double grid_guard_bound = 0.0;    // the same for the grid's cell edge
   double fat_margin_m = 0.0;        // the octree's membership margin (0: memberships of the shape itself)
-  double fat_eta = 0.0;             // kDisplacementAbsError * L: the absolute rounding of a displacement
   int entry_budget = 0;             // the membership budget in force (cfg's, or the reservation, at least 1)
   int node_budget = 0;              // the node budget in force (likewise)
   std::vector<PairHit> pairs;       // this step's report
@@ -340,12 +339,9 @@ struct Index::Impl {
     const detail::Membership& links = tree.links();
     Candidates& c = candidates[static_cast<std::size_t>(m)];
     std::uint64_t sum = 0;
-    std::uint64_t reads = 0;
-    for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p) {
+    for (std::int32_t e = links.FirstOf(m); e != detail::kNull; e = links.At(e).next_p)
       sum += links.VersionIn(links.At(e).container);
-      ++reads;
-    }
-    step.entry_reads += reads;
+    step.entry_reads += static_cast<std::uint64_t>(links.CountOf(m));  // the location list just read
     const std::uint64_t own = links.VersionOf(m);
     if (c.valid && c.epoch == setup_epoch && c.own == own && c.leaves == sum) return &c;
     // Made again: the distinct primitives of m's leaves, less m and its compatible partners.
@@ -529,7 +525,6 @@ Result<Index> Index::Create(const IndexConfig& c) {
   impl->grid_guard_bound = GuardBoundFor(ge, c);
   if (c.strategy == Strategy::kOctree && c.optimizations.fat_margin_edges > 0)
     impl->fat_margin_m = c.optimizations.fat_margin_edges * c.min_edge_m;
-  impl->fat_eta = kDisplacementAbsError * LargestCoordinate(c);
   return Index(std::move(impl));
 }
 
@@ -682,11 +677,11 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
       r.box = BoundsOf(r.shape);
       box = &r.box;
     } else {
-      Impl::Pending p{mv.shape, Aabb{}};
+      s.Push(s.pending, Impl::Pending{mv.shape, Aabb{}});
+      Impl::Pending& p = s.pending.back();
       p.shape.radius = ext_radius;
       p.box = BoundsOf(p.shape);
-      s.Push(s.pending, p);
-      box = &s.pending.back().box;
+      box = &p.box;
     }
     if (!AabbInsideCell(*box, s.root))
       s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});

@@ -158,7 +158,7 @@ void Octree::Enqueue(std::int32_t node, bool split, bool merge) {
     ++t_->counters->capacity_growths;
     n.want_split = n.want_merge = false;
     if (m_.CountIn(node) > n_) Refine(node);
-    else MembersLeft(node);
+    else TryMergeUpFrom(node);  // not MembersLeft: in deferred mode it would queue again
     return;
   }
   n.pending = true;

@@ -64,7 +64,6 @@ class Octree {
   [[nodiscard]] int QueueCapacity() const { return static_cast<int>(queue_.size()); }
   /// Nodes in use: the root and eight per block handed out.
   [[nodiscard]] std::int64_t NodesInUse() const { return 1 + 8 * blocks_in_use_; }
-  [[nodiscard]] int MaxDepth() const { return max_depth_; }
 
   /// Removes every primitive and every node below the root.
   void Clear();

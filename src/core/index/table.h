@@ -62,7 +62,7 @@ struct Table {
 /// The cell test with the bounding-box prefilter as configured (uncounted).
 /// Sets *rejected when the bounding boxes decided "outside".
 /// The structure's cell tests read the membership shape (`fat`).
-inline bool MeetsQuiet(const PrimRecord& r, const Cell& cell, bool prefilter, bool* rejected = nullptr) {  // NOLINT
+inline bool MeetsQuiet(const PrimRecord& r, const Cell& cell, bool prefilter, bool* rejected = nullptr) {
   if (r.box_member) {  // the closed box against the closed cell: exact (no rounding in the comparisons), no prefilter
     const Vec3 hi = cell.hi();
     return (r.fat_box.hi.array() >= cell.lo.array()).all() && (r.fat_box.lo.array() <= hi.array()).all();
