@@ -34,7 +34,11 @@ rows = [
     ("primitive-primitive tests (narrow phase)", pp, "27 %"),
     ("primitive-node tests (cell test)", pn, "13 %"),
     ("neighbour finding", nb, "7 %"),
-    ("speed check (displacement per cycle)", get("octoguard::Displacement"), "(none)"),
+    # Every displacement goes through CoreDisplacement: the index's guard (which
+    # the monitor's speed check reads back), a refit's, and the monitor's own
+    # for a move the index refused.
+    ("speed check (displacement per cycle)",
+     get("octoguard::CoreDisplacement") + get("octoguard::Index::StepDisplacement"), "(none)"),
     ("tree maintenance (UpdateObj/UpdateNbr loops, splits, merges, location links)",
      max(0, get("octoguard::detail::Octree::Update") - nb - pn), "(in the rest)"),
     ("pair collection (candidate walk, compatibility, bounding-box prefilter)",

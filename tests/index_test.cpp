@@ -3085,3 +3085,35 @@ TEST_CASE("split rule: a member that meets no child of its leaf is left out of t
   }
   CHECK(leaves_formed == 2);
 }
+
+TEST_CASE("M2: StepDisplacement is the guard's displacement of each listed move, 0 when unchanged, NaN when not listed or refused",
+          "[index][guard]") {
+  // The monitor's speed check reads this value back instead of measuring
+  // the move again: it must be the extended shape's Displacement.
+  for (const Strategy st : {Strategy::kOctree, Strategy::kGrid, Strategy::kNaive}) {
+    INFO("strategy " << static_cast<int>(st));
+    IndexConfig c = SmallConfig(st, 1);
+    c.origin_m = Vec3(-4, -4, -4);
+    auto ix = Index::Create(c).value();
+    const PrimId s = ix.Add(Sph(0, 0.1, 0.1, 0.05), Mobility::kMoving).value();
+    const PrimId t = ix.Add(Sph(0.5, 0.1, 0.1, 0.05), Mobility::kMoving).value();
+    const PrimId f = ix.Add(Sph(1, 1, 1, 0.05), Mobility::kStatic).value();
+    CHECK(std::isnan(ix.StepDisplacement(s)));  // before the first step
+    std::array<Move, 2> m{Move{s, Sph(0.01, 0.1, 0.1, 0.05)}, Move{t, Sph(0.5, 0.1, 0.1, 0.05)}};
+    (void)ix.Step(m);
+    const Primitive before = ix.Shape(s);
+    m[0].shape = Sph(0.01, 0.13, 0.1, 0.07);  // moved 3 cm, radius grown 2 cm
+    (void)ix.Step(m);
+    CHECK(ix.StepDisplacement(s) == Displacement(before, ix.Shape(s)));
+    CHECK(ix.StepDisplacement(s) == Approx(0.05));
+    CHECK(ix.StepDisplacement(t) == 0.0);                  // listed, unchanged
+    CHECK(std::isnan(ix.StepDisplacement(f)));             // never listed
+    CHECK(std::isnan(ix.StepDisplacement(-1)));
+    CHECK(std::isnan(ix.StepDisplacement(ix.NumPrimitives())));
+    Move bad{s, Sph(0.01, 0.13, 0.1, 0.07)};
+    bad.shape.a.x() = std::numeric_limits<double>::quiet_NaN();
+    (void)ix.Step({&bad, 1});
+    CHECK(std::isnan(ix.StepDisplacement(s)));             // refused
+    CHECK(std::isnan(ix.StepDisplacement(t)));             // not listed this step
+  }
+}

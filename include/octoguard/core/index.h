@@ -355,6 +355,11 @@ class Index {
   [[nodiscard]] const Counters& Totals() const noexcept;
   [[nodiscard]] const IndexConfig& Config() const noexcept;
   [[nodiscard]] int NumPrimitives() const noexcept;
+  /// The displacement of the primitive's extended shape in the last step,
+  /// as the speed-bound guard measured it (Displacement: the core's and the
+  /// radius change; 0 for a move that left the shape as it was). NaN when
+  /// the last step did not list the primitive, or refused its move.
+  [[nodiscard]] double StepDisplacement(PrimId id) const noexcept;
   /// The indexed (extended) shape.
   [[nodiscard]] const Primitive& Shape(PrimId id) const;
   /// The shape the structure holds the primitive by (X2): Shape(id) itself,

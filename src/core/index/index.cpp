@@ -207,6 +207,7 @@ struct Index::Impl {
   std::vector<Candidates> candidates;
   std::vector<PrimId> pool;      // capacity reserved at Create; never grows
   std::vector<PrimId> scratch;   // one list while it is made
+  std::vector<double> step_disp;  // per primitive: its displacement in step listed_step (kept apart: the record's size is the pair search's stride)
   std::uint64_t setup_epoch = 1; // raised by every set-up change (compatibility, Add, Remove, N)
 
   bool UsesTree() const {
@@ -511,6 +512,7 @@ Result<Index> Index::Create(const IndexConfig& c) {
   detail::ReserveTouched(impl->pending, static_cast<std::size_t>(c.reserve_primitives));
   detail::ReserveTouched(impl->candidates, static_cast<std::size_t>(c.reserve_primitives));
   impl->scratch.reserve(c.reserve_primitives);
+  detail::ReserveTouched(impl->step_disp, static_cast<std::size_t>(c.reserve_primitives));
   detail::ReserveTouched(impl->pool, 2 * static_cast<std::size_t>(std::min(c.reserve_entries, entry_budget)) + 64);
   impl->table.overflowed.reserve(static_cast<std::size_t>(c.reserve_primitives));
   impl->tree.Init(&impl->table, c.origin_m, c.root_edge_m, impl->max_depth, c.split_threshold,
@@ -547,6 +549,8 @@ Result<PrimId> Index::Add(const Primitive& shape, Mobility mobility) {
   s.invalidated_at = s.step_no;
   s.step = Counters{};
   s.table.prims.push_back(r);
+  if (s.step_disp.size() == s.step_disp.capacity()) ++s.step.capacity_growths;
+  s.step_disp.push_back(0.0);
   if (s.candidates.size() == s.candidates.capacity()) ++s.step.capacity_growths;
   s.candidates.emplace_back();
   ++s.setup_epoch;
@@ -589,7 +593,7 @@ Result<bool> Index::ClearCompatible(PrimId a, PrimId b) {
 
 Result<bool> Index::Remove(PrimId id) {
   Impl& s = *impl_;
-  if (id < 0 || id >= NumPrimitives() || !s.table.prims[id].active) return Error{"no such primitive to remove"};
+  if (id < 0 || id >= static_cast<PrimId>(s.table.prims.size()) || !s.table.prims[id].active) return Error{"no such primitive to remove"};
   s.invalidated_at = s.step_no;
   ++s.setup_epoch;
   s.step = Counters{};
@@ -639,7 +643,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
   // 1. New shapes, with the input checks and the speed-bound guard.
   for (const Move& mv : moves) {
     const PrimId id = mv.id;
-    if (id < 0 || id >= NumPrimitives() || !s.table.prims[id].active || !s.table.prims[id].moving ||
+    if (id < 0 || id >= static_cast<PrimId>(s.table.prims.size()) || !s.table.prims[id].active || !s.table.prims[id].moving ||
         s.table.prims[id].listed_step == s.step_no || !mv.shape.IsWellFormed() ||
         mv.shape.kind != s.table.prims[id].shape.kind) {
       s.Push(s.events, IndexEvent{EventKind::kBadInput, id, 0.0, 0.0});
@@ -660,6 +664,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     r.listed_step = s.step_no;
     if (may_carry && listed_before && SameCore(mv.shape, r.shape) && ext_radius == r.shape.radius) {
       ++s.step.unchanged;
+      s.step_disp[static_cast<std::size_t>(id)] = 0.0;
       if (!AabbInsideCell(r.box, s.root))
         s.Push(s.events, IndexEvent{EventKind::kOutsideWorkspace, id, 0.0, s.cfg.root_edge_m});
       continue;
@@ -668,6 +673,7 @@ StepReport Index::Step(std::span<const Move> moves) noexcept {
     // no radius) and the radius change.
     const double disp = CoreDisplacement(r.shape, mv.shape) + std::abs(ext_radius - r.shape.radius);
     r.moved_step = s.step_no;
+    s.step_disp[static_cast<std::size_t>(id)] = disp;
     if (disp > bound && s.cfg.speed_guard)
       s.Push(s.events, IndexEvent{EventKind::kSpeedBound, id, disp, s.cfg.min_edge_m});
     const Aabb* box = nullptr;
@@ -897,6 +903,13 @@ int Index::NodePoolSize() const noexcept { return impl_->UsesTree() ? impl_->tre
 const Counters& Index::Totals() const noexcept { return impl_->totals; }
 const IndexConfig& Index::Config() const noexcept { return impl_->cfg; }
 int Index::NumPrimitives() const noexcept { return static_cast<int>(impl_->table.prims.size()); }
+double Index::StepDisplacement(PrimId id) const noexcept {
+  const Impl& s = *impl_;
+  const auto i = static_cast<std::size_t>(id);
+  if (id < 0 || i >= s.table.prims.size() || s.step_no == 0 || s.table.prims[i].listed_step != s.step_no)
+    return std::numeric_limits<double>::quiet_NaN();
+  return s.step_disp[i];
+}
 const Primitive& Index::Shape(PrimId id) const { return impl_->table.prims.at(id).shape; }
 const Primitive& Index::MembershipShape(PrimId id) const {
   const detail::PrimRecord& r = impl_->table.prims.at(id);

@@ -432,25 +432,32 @@ CycleReport Monitor::StepUnclocked(std::span<const double> q, std::span<const Ob
     if (ob.robot >= 0) ob.X_WO = s.robots[ob.robot].X_WL[ob.link] * ob.X_LO;
   }
 
-  // New shapes, the speed check, and the moves.
+  // New shapes and the moves.
   for (const int pi : s.moving_prims) {
-    const auto i = static_cast<std::size_t>(pi);
-    Impl::Prim& p = s.prims[i];
+    const Impl::Prim& p = s.prims[static_cast<std::size_t>(pi)];
     const Pose& X = p.robot >= 0 ? s.robots[p.robot].X_WL[p.link] : s.objects[p.object].X_WO;
-    const Primitive next = Transformed(p.shape_L, X);
-    if (!first) {
-      const double disp = Displacement(p.shape_W, next);
-      if (disp > p.speed_mps * dt * (1 + 1e-6) + 1e-12) {
-        s.Push({MonitorEventKind::kSpeedBound, static_cast<int>(i), -1, -1, 0, 0, disp / dt, p.speed_mps,
-                "moved faster than the speed bound", "m/s"});
-        s.speed_flag[i] = cycle;
-      }
-    }
-    p.shape_W = next;
-    s.moves.push_back(Move{static_cast<PrimId>(i), next});
+    s.moves.push_back(Move{static_cast<PrimId>(pi), Transformed(p.shape_L, X)});
   }
 
   const StepReport r = s.index.Step(s.moves);
+  // The speed check (M2), before the index's events. The displacement is the
+  // index's own (Index::StepDisplacement): the extended shape's, the same as
+  // the shape's, since a primitive keeps its radius and the buffer is
+  // constant. A move the index refused (a malformed shape: its bad-input
+  // event follows) has none, NaN, and no speed event, as a NaN displacement
+  // measured here would have.
+  for (const Move& mv : s.moves) {
+    Impl::Prim& p = s.prims[static_cast<std::size_t>(mv.id)];
+    if (!first) {
+      const double disp = s.index.StepDisplacement(mv.id);
+      if (disp > p.speed_mps * dt * (1 + 1e-6) + 1e-12) {
+        s.Push({MonitorEventKind::kSpeedBound, mv.id, -1, -1, 0, 0, disp / dt, p.speed_mps,
+                "moved faster than the speed bound", "m/s"});
+        s.speed_flag[static_cast<std::size_t>(mv.id)] = cycle;
+      }
+    }
+    p.shape_W = mv.shape;
+  }
   for (const IndexEvent& e : r.events) {
     switch (e.kind) {
       case EventKind::kOutsideWorkspace:
