@@ -29,7 +29,7 @@ import time
 import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from evidence_lib import browser, bundle, html, mutation, schemata  # noqa: E402
+from evidence_lib import browser, bundle, gsn, html, mutation, safety, schemata  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 from evidence_lib import stages as st  # noqa: E402
 
@@ -293,6 +293,7 @@ def finish(ev, out, commands, reqdata, extra_manifest=None, req_path=rq.TOML):
     """Verdict, evidence.json (schema-checked), index.html, the browser check,
     manifest.json. Returns the exit code."""
     shutil.copy(req_path, os.path.join(out, "requirements.toml"))
+    shutil.copy(safety.TOML, os.path.join(out, "safety.toml"))
     bundle.verdict(ev, reqdata)
     try:
         bundle.validate(ev)
@@ -315,10 +316,27 @@ def finish(ev, out, commands, reqdata, extra_manifest=None, req_path=rq.TOML):
                                    % (b["rows"], b["chromium"])}
     except (browser.BrowserError, OSError, subprocess.SubprocessError) as e:
         ev["stages"]["browser"] = {"status": "error", "seconds": round(time.time() - t0, 1), "message": str(e)}
-    # The browser result is part of the verdict: judge again, write again.
+    # The assurance case's page, in the browser too.
+    t0 = time.time()
+    try:
+        gsn.write(ev, reqdata, out)
+        c = browser.check_case(os.path.join(out, "case.html"), os.path.join(out, "case.png"))
+        problems = []
+        if c["console_messages"]:
+            problems.append("case.html wrote to the console: %s" % " | ".join(c["console_messages"][:3]))
+        if c["rows"] != ev["case"]["nodes"] or c["script_rows"] != ev["case"]["nodes"]:
+            problems.append("case.html shows %s node rows (its script counted %s), not one per node (%d)"
+                            % (c["rows"], c["script_rows"], ev["case"]["nodes"]))
+        ev["stages"]["case"] = {"status": "fail" if problems else "pass", "seconds": round(time.time() - t0, 1),
+                                "message": "; ".join(problems) or "case.gsn.yaml, case.svg, case.html (%d nodes, top goal %s), "
+                                "screenshot case.png" % (c["rows"], "open" if ev["case"]["top_open"] else "supported")}
+    except (browser.BrowserError, OSError, subprocess.SubprocessError) as e:
+        ev["stages"]["case"] = {"status": "error", "seconds": round(time.time() - t0, 1), "message": str(e)}
+    # The browser results are part of the verdict: judge again, write again.
     bundle.verdict(ev, reqdata)
     bundle.write_json(os.path.join(out, "evidence.json"), ev)
     html.render(ev, out)
+    gsn.write(ev, reqdata, out)
     manifest = {"commit": ev["commit"], "dirty": ev["dirty"], "profile": ev["profile"], "made": ev["made"],
                 "machines": ev["machines"], "tools": st.tool_versions(), "build_flags": st.build_flags(),
                 "commands": commands, "python": sys.version.split()[0]}

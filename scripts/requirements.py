@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""docs/requirements.md from docs/requirements.toml.
+"""docs/requirements.md from docs/requirements.toml and docs/safety.toml.
 
     scripts/requirements.py --write    regenerate the page
     scripts/requirements.py --check    exit 1 when the page is stale (a ctest test)
@@ -18,6 +18,12 @@ def main():
     a = ap.parse_args()
     data = rq.load_or_report("requirements")
     if data is None:
+        return 2
+    from evidence_lib import safety
+    try:
+        safety.load_checked(data)
+    except (safety.SafetyError, OSError, ValueError) as e:
+        print("requirements: %s" % e, file=sys.stderr)
         return 2
     if a.write:
         with open(rq.PAGE, "w", encoding="utf-8") as f:

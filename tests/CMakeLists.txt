@@ -218,7 +218,8 @@ if(OCTOGUARD_DEBIAN_PYTHON)
       negative:negative-control-not-falsified=negative-not-falsified
       merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser
       mutation-test-selection=mutation-selection mutants-apply=mutants-apply mutation-schemata=mutation-schemata
-      equivalents-current=equivalents-current)
+      equivalents-current=equivalents-current safety-trace=safety-trace case-structure=case-structure
+      case-inherited=case-inherited case-html-in-chromium=case-browser)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)

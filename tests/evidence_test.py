@@ -21,7 +21,7 @@ import tomllib
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from evidence_lib import browser, bundle, html, mutation  # noqa: E402
+from evidence_lib import browser, bundle, gsn, html, mutation, safety  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 
 REQ = rq.load()
@@ -56,7 +56,12 @@ def synthetic(seed=1, cases=10):
                          "negative_controls": [{"name": "negative P0 (a planted bug)", "falsified": True, "after_cases": 3,
                                                 "shrinks": 1}]},
           "fuzz": {"targets": fuzz}, "proofs": {"z3": "Z3 version test", "cvc5": "cvc5 version test",
-                                                     "obligations": list(proofs.values())}}
+                                                     "obligations": list(proofs.values())},
+          "timing": {"command": "scripts/bench.sh", "machine": {"cpu": "test cpu"}, "report": "bench.md",
+                     "tables": [{"heading": gsn.TIMING_HEADING, "columns": ["workload", "measured worst us",
+                                                                           "predicted, per cycle us", gsn.TIMING_COLUMN],
+                                 "rows": [["paper, every link moving", "3.4", "11.3", "yes"],
+                                          ["crowded, spread", "40.0", "90.0", "yes"]]}]}}
     return ev
 
 
@@ -625,10 +630,186 @@ def case_mutation_test_numbers():
           "seen; %d tests show another number in the filtered listing" % (len(tests), len(spread), moved))
 
 
+def case_safety_trace():
+    """The hazards, goals and assumptions (docs/safety.toml) trace to the
+    requirements both ways; each kind of gap is caught."""
+    sdata = safety.load()
+    problems = safety.check(sdata, REQ)
+    if problems:
+        fail("the shipped trace has gaps: %s" % problems)
+    plants = []
+
+    def planted(what, edit, want):
+        sd, rd = copy.deepcopy(sdata), copy.deepcopy(REQ)
+        edit(sd, rd)
+        got = safety.check(sd, rd)
+        if not any(want in p for p in got):
+            fail("%s was not caught (want %r): %s" % (what, want, got))
+        plants.append("%s: %s" % (what, next(p for p in got if want in p)))
+
+    planted("a requirement without goals", lambda sd, rd: rd["requirement"][0].pop("goals"),
+            "%s traces to no safety goal" % REQ["requirement"][0]["id"])
+    planted("a requirement naming an undeclared goal", lambda sd, rd: rd["requirement"][0].update(goals=["SG-99"]),
+            "names goal SG-99")
+    planted("a goal answering no hazard", lambda sd, rd: sd["goal"][0].update(hazards=[]), "answers no hazard")
+    planted("a hazard no goal answers", lambda sd, rd: sd["hazard"].append(
+        {"id": "HZ-99", "title": "planted", "text": "a planted hazard"}), "HZ-99 is answered by no safety goal")
+    planted("an assumption without an owner", lambda sd, rd: sd["assumption"][0].pop("owner"), "has no owner")
+    planted("an assumption no goal rests on", lambda sd, rd: sd["assumption"].append(
+        {"id": "AS-99", "text": "planted", "owner": "nobody", "carried_by": "nothing"}), "AS-99 is an assumption no")
+    planted("a goal resting on an undeclared assumption", lambda sd, rd: sd["goal"][0]["assumptions"].append("AS-98"),
+            "rests on AS-98")
+    print("ok: the trace is whole (%d hazards, %d goals, %d assumptions, %d requirements); %d planted gaps caught: %s"
+          % (len(sdata["hazard"]), len(sdata["goal"]), len(sdata["assumption"]), len(REQ["requirement"]), len(plants),
+             "; ".join(plants)))
+
+
+def _case(ev):
+    ev, v = judged(ev)
+    return ev, v, gsn.build(ev, REQ, safety.load())
+
+
+def case_case_structure():
+    """The assurance case's structural checks pass on the shipped argument,
+    and each planted fault is caught, by gsn.check and in the verdict."""
+    ev, v, nodes = _case(synthetic())
+    if gsn.check(nodes) or not v["pass"] or ev["case"]["top_open"]:
+        fail("the all-passing case is not well-formed and supported: %s / %s" % (gsn.check(nodes), v["reasons"][:3]))
+    caught = []
+
+    def planted(what, edit, want):
+        n = copy.deepcopy(nodes)
+        edit(n)
+        got = gsn.check(n)
+        if not any(want in p for p in got):
+            fail("%s was not caught (want %r): %s" % (what, want, got))
+        caught.append("%s: %s" % (what, next(p for p in got if want in p)))
+        return n
+
+    planted("a dangling reference", lambda n: n["G_SG-1"]["supportedBy"].append("G_nowhere"), "dangling")
+    planted("a dangling context", lambda n: n["G_SG-1"]["inContextOf"].append("A_nowhere"), "dangling")
+    planted("a cycle", lambda n: n["G_REQ-GEO-1"]["supportedBy"].append("G_SG-1"), "cycle: ")
+    planted("an unsupported goal", lambda n: n.update({"G_orphan_sub": {"kind": "goal", "text": "x", "supportedBy": [],
+                                                                        "inContextOf": []}}) or
+            n["G_SG-1"]["supportedBy"].append("G_orphan_sub"), "neither supported nor marked undeveloped")
+    planted("a supported solution", lambda n: n["Sn_REQ-GEO-1_1"]["supportedBy"].append("G_REQ-GEO-2"),
+            "is supported by something")
+    planted("a second top goal", lambda n: n.update({"G_second": {"kind": "goal", "text": "x", "supportedBy": ["Sn_timing"],
+                                                                  "inContextOf": []}}), "2 top goals")
+    # The verdict sees a structural fault: the case built with a dangling link.
+    real = gsn.build
+    try:
+        def broken(*a, **k):
+            n = real(*a, **k)
+            n["G_SG-2"]["supportedBy"].append("G_nowhere")
+            return n
+        gsn.build = broken
+        _, vb = judged(synthetic())
+    finally:
+        gsn.build = real
+    if vb["pass"] or not any("assurance case: G_SG-2 is supported by G_nowhere" in r for r in vb["reasons"]):
+        fail("a dangling link left the verdict passing: %s" % vb["reasons"][:3])
+    print("ok: the case is well-formed (%d nodes, %d goals, %d undeveloped, %d solutions); %d planted faults caught: %s; "
+          "and in the verdict: %s" % (ev["case"]["nodes"], ev["case"]["goals"], ev["case"]["undeveloped_goals"],
+                                      ev["case"]["solutions"], len(caught), "; ".join(caught),
+                                      [r for r in vb["reasons"] if "G_nowhere" in r][0]))
+
+
+def ancestors(nodes, nid):
+    up, todo = set(), [nid]
+    while todo:
+        x = todo.pop()
+        for pid, p in nodes.items():
+            if x in p.get("supportedBy", []) and pid not in up:
+                up.add(pid)
+                todo.append(pid)
+    return up
+
+
+def case_case_inherited():
+    """One failing test opens its solution and every goal above it, in the
+    page and in the verdict; so do a timing row below its prediction and a
+    bundle without timing. The undeveloped goals are shown and counted and
+    open nothing."""
+    ev, v, nodes = _case(synthetic())
+    target = "REQ-MON-13"
+    test = next(t for t in next(r for r in REQ["requirement"] if r["id"] == target)["tests"] if "*" not in t)
+    bad = synthetic()
+    for c in bad["tests"]["cases"]:
+        if c["name"] == test:
+            c["status"] = "fail"
+    bad["tests"] = bundle.summarize_tests(bad["tests"]["cases"])
+    ev2, v2, n2 = _case(bad)
+    sol = [i for i, n in n2.items() if n["kind"] == "solution" and n["text"] == "tests: " + test]
+    if len(sol) != 1:
+        fail("no single solution for the test %r: %s" % (test, sol))
+    sol = sol[0]
+    up = ancestors(n2, sol)
+    must = {"G_" + target, "S_SG-3", "G_SG-3", "G_HZ-2", "G_HZ-5", "S_hazards", "G_top"}
+    if not must <= up:
+        fail("the solution's ancestors lack %s" % (must - up))
+    still_closed = sorted(i for i in up | {sol} if not n2[i]["open"])
+    if still_closed:
+        fail("a failing test left these open-by-inheritance nodes supported: %s" % still_closed)
+    others = sorted(i for i, n in n2.items() if n["open"] and i not in up | {sol})
+    if others:
+        fail("nodes not above the failing test were opened: %s" % others[:5])
+    if v2["pass"] or not any("the top goal is open" in r and sol in r for r in v2["reasons"]):
+        fail("the verdict does not name the open case: %s" % v2["reasons"])
+    with tempfile.TemporaryDirectory() as d:
+        s = gsn.write(ev2, REQ, d)
+        page = open(os.path.join(d, "case.html"), encoding="utf-8").read()
+        for i in up | {sol}:
+            if n2[i]["kind"] in ("goal", "strategy", "solution") and ('<tr class="node open" id="n-%s">' % i) not in page:
+                fail("case.html does not show %s open" % i)
+        if "Top goal: OPEN" not in page or s["open_solutions"] != 1:
+            fail("case.html does not say the top goal is open (summary %s)" % s)
+        yml = open(os.path.join(d, "case.gsn.yaml"), encoding="utf-8").read()
+        if "%s:\n" % sol not in yml or "status: fail" not in yml or not os.path.getsize(os.path.join(d, "case.svg")):
+            fail("case.gsn.yaml or case.svg lacks the open solution")
+    # The late-warning branch: a workload whose measured worst exceeds its prediction.
+    late = synthetic()
+    late["timing"]["tables"][0]["rows"][1][-1] = "no"
+    ev3, v3, n3 = _case(late)
+    if not (n3["Sn_timing"]["open"] and n3["G_timing"]["open"] and n3["G_HZ-2"]["open"] and not v3["pass"]):
+        fail("a prediction below the measured worst cycle left the timing branch supported")
+    none = synthetic()
+    none.pop("timing")
+    ev4, v4, n4 = _case(none)
+    if n4["Sn_timing"]["status"] != "missing" or not n4["G_top"]["open"] or v4["pass"]:
+        fail("a bundle without timing left the timing branch supported")
+    und = [i for i, n in nodes.items() if n.get("undeveloped")]
+    if not und or any(nodes[i]["open"] for i in und) or nodes["G_top"]["open"] or nodes["G_top"]["undeveloped_below"] != len(und):
+        fail("the undeveloped goals are not counted, or open their parents: %s" % und)
+    print("ok: the failing test %r opens %s and its %d ancestors up to G_top (page and verdict); a late workload opens "
+          "G_timing and G_HZ-2; a bundle without timing has Sn_timing missing; %d undeveloped goals (%s) are counted "
+          "at the top and open nothing" % (test, sol, len(up), len(und), ", ".join(und)))
+
+
+def case_case_browser():
+    ev = positive_control()
+    with tempfile.TemporaryDirectory() as d:
+        s = gsn.write(ev, REQ, d)
+        c = browser.check_case(os.path.join(d, "case.html"), os.path.join(d, "case.png"))
+        if c["console_messages"] or c["rows"] != s["nodes"] or c["script_rows"] != s["nodes"] or \
+                not os.path.getsize(os.path.join(d, "case.png")):
+            fail("case.html in chromium: %s (want %d node rows, no console message)" % (c, s["nodes"]))
+        page = open(os.path.join(d, "case.html"), encoding="utf-8").read()
+        with open(os.path.join(d, "broken.html"), "w", encoding="utf-8") as f:
+            f.write(page.replace("document.body.dataset.nodes", "document.body.dataset.nothing.nodes"))
+        bb = browser.check_case(os.path.join(d, "broken.html"))
+        if not bb["console_messages"]:
+            fail("a case page whose script throws showed no console message")
+        print("ok: case.html: %d node rows, no console message, case.svg %d bytes, screenshot %d bytes; a throwing "
+              "script is caught: %s" % (c["rows"], os.path.getsize(os.path.join(d, "case.svg")),
+                                        os.path.getsize(os.path.join(d, "case.png")), bb["console_messages"][0][-80:]))
+
+
 CASES = {"mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
-         "browser": case_browser}
+         "browser": case_browser, "safety-trace": case_safety_trace, "case-structure": case_case_structure,
+         "case-inherited": case_case_inherited, "case-browser": case_case_browser}
 
 if __name__ == "__main__":
     if len(sys.argv) not in (2, 3) or sys.argv[1] not in CASES:

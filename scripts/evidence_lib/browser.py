@@ -14,7 +14,14 @@ class BrowserError(Exception):
     pass
 
 
-def check(html, screenshot=None, timeout=120):
+def check_case(html, screenshot=None, timeout=120):
+    """The assurance case's page (case.html): its node rows in the rendered
+    DOM, the count its script wrote (data-nodes), console messages, a
+    screenshot."""
+    return check(html, screenshot, timeout, row=r'<tr class="node', attr="data-nodes")
+
+
+def check(html, screenshot=None, timeout=120, row=r'<tr class="req"', attr="data-requirements"):
     exe = shutil.which("chromium")
     if not exe:
         raise BrowserError("chromium not found (scripts/setup.sh installs it)")
@@ -25,8 +32,8 @@ def check(html, screenshot=None, timeout=120):
         raise BrowserError("chromium --dump-dom exited %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
     console = [l for l in p.stderr.splitlines() if ":CONSOLE" in l]
     dom = p.stdout
-    rows = len(re.findall(r'<tr class="req"', dom))
-    m = re.search(r'<body[^>]*data-requirements="(\d+)"', dom)
+    rows = len(re.findall(row, dom))
+    m = re.search(r'<body[^>]*' + attr + r'="(\d+)"', dom)
     script_rows = int(m.group(1)) if m else None
     shot = None
     if screenshot:

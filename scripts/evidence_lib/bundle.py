@@ -13,6 +13,7 @@ import shutil
 
 import jsonschema
 
+from . import gsn, safety
 from . import requirements as rq
 
 SCHEMA = os.path.join(rq.ROOT, "docs", "evidence.schema.json")
@@ -95,8 +96,28 @@ def unknown_ids(ev, known):
     return out
 
 
-def verdict(ev, reqdata):
-    """Recomputes ev['requirements'], ev['unknown_ids'] and ev['verdict']."""
+def judge_case(ev, reqdata, sdata=None):
+    """The assurance case of a judged record (gsn.py), in memory: its summary
+    (ev['case']) and the verdict's reasons from it. sdata: the hazards, goals
+    and assumptions (docs/safety.toml when None)."""
+    try:
+        sdata = sdata or safety.load_checked(reqdata)
+    except (safety.SafetyError, OSError, ValueError) as e:
+        return {"nodes": 0, "goals": 0, "open_goals": 0, "undeveloped_goals": 0, "solutions": 0, "open_solutions": 0,
+                "top_open": True, "problems": [str(e)]}, ["assurance case: %s" % e]
+    nodes = gsn.build(ev, reqdata, sdata)
+    s = gsn.summary(nodes, gsn.check(nodes))
+    reasons = ["assurance case: %s" % p for p in s["problems"]]
+    if s["top_open"]:
+        opened = sorted(i for i, n in nodes.items() if n["kind"] == "solution" and n["open"])
+        reasons.append("assurance case: the top goal is open: %d of %d solutions are open (%s%s)" % (
+            s["open_solutions"], s["solutions"], ", ".join(opened[:5]), ", ..." if len(opened) > 5 else ""))
+    return s, reasons
+
+
+def verdict(ev, reqdata, sdata=None):
+    """Recomputes ev['requirements'], ev['unknown_ids'], ev['case'] and
+    ev['verdict']."""
     reqs = [judge_requirement(r, ev) for r in reqdata["requirement"]]
     known = {r["id"] for r in reqdata["requirement"]}
     unk = unknown_ids(ev, known)
@@ -120,6 +141,8 @@ def verdict(ev, reqdata):
             reasons.append("negative control %r was not falsified: the check it guards cannot be shown to fail" % n["name"])
     ev["requirements"] = reqs
     ev["unknown_ids"] = unk
+    ev["case"], case_reasons = judge_case(ev, reqdata, sdata)
+    reasons += case_reasons
     ev["verdict"] = {"pass": not reasons, "reasons": reasons,
                      "requirements": len(reqs), "passing": sum(r["verdict"] == "pass" for r in reqs)}
     return ev["verdict"]
@@ -215,9 +238,17 @@ def verify(out, reqdata=None):
             return problems
     else:
         problems.append("requirements.toml: missing (the requirement set the bundle was judged by)")
+    sdata = None
+    own_safety = os.path.join(out, "safety.toml")
+    if os.path.exists(own_safety):
+        try:
+            sdata = safety.load(own_safety)
+        except (safety.SafetyError, ValueError) as e:
+            problems.append("safety.toml: %s" % e)
+            return problems
     if reqdata is not None:
         again = copy.deepcopy(ev)
-        v = verdict(again, reqdata)
+        v = verdict(again, reqdata, sdata)
         if v["pass"] != ev["verdict"]["pass"]:
             problems.append("the verdict in evidence.json (%s) is not what its results give (%s)"
                             % (ev["verdict"]["pass"], v["pass"]))

@@ -74,7 +74,10 @@ def render(data):
         rs = [r for r in data["requirement"] if r["area"] == a["name"]]
         if rs:
             areas.append(dict(a, requirements=rs))
-    return tmpl.render(areas=areas, notes=data.get("note", []), count=len(data["requirement"]))
+    from . import safety  # the trace both ways (docs/safety.toml)
+    sdata = safety.load_checked(data)
+    return tmpl.render(areas=areas, notes=data.get("note", []), count=len(data["requirement"]),
+                       trace=safety.trace(sdata, data))
 
 
 def check_page(data=None):

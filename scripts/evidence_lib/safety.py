@@ -1,0 +1,112 @@
+"""Hazards, safety goals and assumptions (docs/safety.toml), and their trace
+to the requirements (docs/requirements.toml, each requirement's `goals`).
+
+check() refuses a trace with a gap: a requirement without a goal, a goal
+without a hazard, a hazard no goal answers, a reference to an id that is not
+declared, an assumption without an owner or a carrier, an assumption no goal
+rests on. The generated requirements page shows the trace both ways, and
+every bundle builds its assurance case from it (gsn.py)."""
+import os
+import re
+import tomllib
+
+from . import requirements as rq
+
+TOML = os.path.join(rq.ROOT, "docs", "safety.toml")
+KINDS = {"hazard": r"HZ-\d+", "goal": r"SG-\d+", "assumption": r"AS-\d+"}
+
+
+class SafetyError(Exception):
+    pass
+
+
+def load(path=TOML):
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    for kind, rx in KINDS.items():
+        seen = set()
+        for x in data.get(kind, []):
+            xid = x.get("id", "")
+            if not re.fullmatch(rx, xid):
+                raise SafetyError("%s: %s id %r is not %s" % (path, kind, xid, rx.replace(r"\d+", "<n>")))
+            if xid in seen:
+                raise SafetyError("%s: %s %s is listed twice" % (path, kind, xid))
+            seen.add(xid)
+            if not x.get("text"):
+                raise SafetyError("%s: %s has no text" % (path, xid))
+    return data
+
+
+def check(sdata, reqdata, path=TOML):
+    """The trace's gaps, as messages (empty: the trace is whole)."""
+    problems = []
+    hazards = {h["id"] for h in sdata.get("hazard", [])}
+    goals = {g["id"]: g for g in sdata.get("goal", [])}
+    assumptions = {a["id"]: a for a in sdata.get("assumption", [])}
+    if not hazards:
+        problems.append("%s declares no hazard" % path)
+    answered, rested = set(), set()
+    for g in goals.values():
+        hs = g.get("hazards", [])
+        if not hs:
+            problems.append("%s answers no hazard" % g["id"])
+        for h in hs:
+            if h not in hazards:
+                problems.append("%s answers %s, which no [[hazard]] declares" % (g["id"], h))
+            answered.add(h)
+        for a in g.get("assumptions", []):
+            if a not in assumptions:
+                problems.append("%s rests on %s, which no [[assumption]] declares" % (g["id"], a))
+            rested.add(a)
+        if not isinstance(g.get("undeveloped", []), list):
+            problems.append("%s: undeveloped must be a list of sub-claims" % g["id"])
+    for h in sorted(hazards - answered):
+        problems.append("%s is answered by no safety goal" % h)
+    for a in assumptions.values():
+        for k in ("owner", "carried_by"):
+            if not a.get(k):
+                problems.append("%s has no %s" % (a["id"], k))
+        if a["id"] not in rested:
+            problems.append("%s is an assumption no safety goal rests on" % a["id"])
+    refined = set()
+    for r in reqdata.get("requirement", []):
+        gs = r.get("goals", [])
+        if not gs:
+            problems.append("%s traces to no safety goal (give it goals = [...])" % r["id"])
+        for g in gs:
+            if g not in goals:
+                problems.append("%s names goal %s, which docs/safety.toml does not declare" % (r["id"], g))
+            refined.add(g)
+    for g in goals.values():
+        if g["id"] not in refined and not g.get("undeveloped"):
+            problems.append("%s is refined by no requirement and not marked undeveloped" % g["id"])
+    return problems
+
+
+def load_checked(reqdata, path=TOML):
+    data = load(path)
+    problems = check(data, reqdata, path)
+    if problems:
+        raise SafetyError("the safety trace has gaps: " + "; ".join(problems))
+    return data
+
+
+def trace(sdata, reqdata):
+    """The trace both ways, for the page: per hazard its goals; per goal its
+    hazards, assumptions and requirements; per requirement its goals and
+    hazards (through them)."""
+    goals = {g["id"]: g for g in sdata.get("goal", [])}
+    by_goal = {g: [] for g in goals}
+    for r in reqdata["requirement"]:
+        for g in r.get("goals", []):
+            by_goal.setdefault(g, []).append(r["id"])
+    hazards = []
+    for h in sdata.get("hazard", []):
+        hazards.append(dict(h, goals=[g for g in goals if h["id"] in goals[g].get("hazards", [])]))
+    goal_rows = [dict(g, requirements=by_goal.get(g["id"], [])) for g in sdata.get("goal", [])]
+    upward = {r["id"]: sorted({h for g in r.get("goals", []) for h in goals.get(g, {}).get("hazards", [])},
+                              key=lambda x: int(x.split("-")[1]))
+              for r in reqdata["requirement"]}
+    assumptions = [dict(a, goals=[g for g in goals if a["id"] in goals[g].get("assumptions", [])])
+                   for a in sdata.get("assumption", [])]
+    return {"hazards": hazards, "goals": goal_rows, "assumptions": assumptions, "upward": upward}
