@@ -29,7 +29,7 @@ import time
 import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from evidence_lib import browser, bundle, gsn, html, mutation, safety, schemata  # noqa: E402
+from evidence_lib import browser, bundle, gsn, html, mutation, safety, schemata, techniques  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 from evidence_lib import stages as st  # noqa: E402
 
@@ -235,6 +235,9 @@ def run_stages(a, out):
     ev = {"schema_version": bundle.SCHEMA_VERSION, "commit": commit, "dirty": dirty, "profile": a.profile,
           "made": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"), "seed": a.seed,
           "machines": [st.machine()], "stages": {}}
+    target = dict(techniques.load()["target"])
+    target.update({k: v for k, v in (("sil", a.sil), ("pl", a.pl)) if v is not None})
+    ev["techniques"] = {"target": target}  # the declared target; the verdict fills in the matrix
     wanted = a.stages.split(",") if a.stages else list(STAGES)
     for w in wanted:
         if w not in STAGES:
@@ -294,6 +297,7 @@ def finish(ev, out, commands, reqdata, extra_manifest=None, req_path=rq.TOML):
     manifest.json. Returns the exit code."""
     shutil.copy(req_path, os.path.join(out, "requirements.toml"))
     shutil.copy(safety.TOML, os.path.join(out, "safety.toml"))
+    shutil.copy(techniques.TOML, os.path.join(out, "techniques.toml"))
     bundle.verdict(ev, reqdata)
     try:
         bundle.validate(ev)
@@ -337,6 +341,8 @@ def finish(ev, out, commands, reqdata, extra_manifest=None, req_path=rq.TOML):
     bundle.write_json(os.path.join(out, "evidence.json"), ev)
     html.render(ev, out)
     gsn.write(ev, reqdata, out)
+    with open(os.path.join(out, "techniques.html"), "w", encoding="utf-8") as f:
+        f.write(techniques.page(techniques.judge(ev, techniques.load(), ev["techniques"]["target"]), ev))
     manifest = {"commit": ev["commit"], "dirty": ev["dirty"], "profile": ev["profile"], "made": ev["made"],
                 "machines": ev["machines"], "tools": st.tool_versions(), "build_flags": st.build_flags(),
                 "commands": commands, "python": sys.version.split()[0]}
@@ -374,6 +380,8 @@ def main():
     ap.add_argument("--verify", metavar="DIR", help="re-check every hash, the schema and the verdict of a bundle")
     ap.add_argument("--write-docs", metavar="DIR", help="rewrite the results section of docs/evidence.md from a bundle")
     ap.add_argument("--note", default="", help="with --write-docs: a remark printed with the results (e.g. how it was run)")
+    ap.add_argument("--sil", type=int, choices=(1, 2, 3, 4), help="the technique matrix's IEC 61508-3 SIL (default: docs/techniques.toml's, 2)")
+    ap.add_argument("--pl", choices=tuple("abcde"), help="the technique matrix's ISO 13849-1 PL (default: docs/techniques.toml's, d)")
     a = ap.parse_args()
     if a.out:
         a.out = os.path.abspath(a.out)
@@ -444,7 +452,7 @@ def main():
             merged.write(os.path.join(a.out, "tests", "junit.xml"))
             ev["tests"]["junit"] = "tests/junit.xml"
         ev["made"] = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
-        ev["stages"] = {k: v for k, v in ev["stages"].items() if not k.startswith("browser")}
+        ev["stages"] = {k: v for k, v in ev["stages"].items() if not k.startswith("browser") and k != "case"}
         # Judged by the requirement set the parts were judged by (one commit, one set).
         req_path = os.path.join(a.merge[0], "requirements.toml")
         reqdata = rq.load(req_path)

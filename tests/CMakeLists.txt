@@ -219,7 +219,7 @@ if(OCTOGUARD_DEBIAN_PYTHON)
       merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser
       mutation-test-selection=mutation-selection mutants-apply=mutants-apply mutation-schemata=mutation-schemata
       equivalents-current=equivalents-current safety-trace=safety-trace case-structure=case-structure
-      case-inherited=case-inherited case-html-in-chromium=case-browser)
+      case-inherited=case-inherited case-html-in-chromium=case-browser technique-matrix=techniques)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)

@@ -36,6 +36,8 @@ def fail(msg):
 def synthetic(seed=1, cases=10):
     """An evidence record in which every item of every requirement passes."""
     tests, props, fuzz, proofs = {}, {}, {}, {}
+    for name in ("unit:a move of exactly the guard bound is an incremental update", "cli:hostile:deadline"):
+        tests[name] = "pass"  # named by the technique matrix (docs/techniques.toml)
     for r in REQ["requirement"]:
         for k in ("tests", "negative"):
             for name in r.get(k, []):
@@ -50,7 +52,8 @@ def synthetic(seed=1, cases=10):
                          "result": "unsat"}
     ev = {"schema_version": 1, "commit": "0" * 40, "dirty": False, "profile": "quick", "made": "2026-12-16T00:00:00+00:00",
           "seed": seed, "machines": [{"cpu": "test cpu", "cores": 2, "memory_bytes": 1 << 30, "os": "test"}],
-          "stages": {"tests": {"status": "pass", "seconds": 1.0, "message": ""}},
+          "stages": {k: {"status": "pass", "seconds": 1.0, "message": ""}
+                     for k in ("tests", "properties", "fuzz", "proofs", "coverage", "mcdc", "mutation", "timing")},
           "tests": bundle.summarize_tests([{"name": n, "status": s, "seconds": 0.1} for n, s in sorted(tests.items())]),
           "properties": {"seeds": [seed], "properties": props,
                          "negative_controls": [{"name": "negative P0 (a planted bug)", "falsified": True, "after_cases": 3,
@@ -805,11 +808,53 @@ def case_case_browser():
                                         os.path.getsize(os.path.join(d, "case.png")), bb["console_messages"][0][-80:]))
 
 
+def case_techniques():
+    """The technique matrix: complete at the default target (SIL 2, PL d);
+    removing one justification of a highly recommended row fails the
+    verdict; an alternative's provision covers its group; another declared
+    SIL changes which rows are highly recommended."""
+    from evidence_lib import techniques
+    tdata = techniques.load()
+    ev, v = judged(synthetic())
+    m = ev["techniques"]
+    if m["open"] or not v["pass"] or m["target"] != {"sil": 2, "pl": "d"}:
+        fail("the matrix is not complete at the default target: %s" % m)
+    row = next(r for r in tdata["technique"] if r["table"] == "B.9" and r["ref"] == "1")
+    if row["levels"][1] != "HR" or row.get("provided_by"):
+        fail("the control's row (B.9 1) is no longer highly recommended with a justification alone")
+    cut = copy.deepcopy(tdata)
+    next(r for r in cut["technique"] if r["table"] == "B.9" and r["ref"] == "1").pop("justification")
+    e2 = copy.deepcopy(synthetic())
+    v2 = bundle.verdict(e2, REQ, tdata=cut)
+    want = "technique matrix: B.9 1 Software module size limit"
+    if v2["pass"] or not any(r.startswith(want) for r in v2["reasons"]):
+        fail("removing B.9 1's justification left the verdict passing: %s" % v2["reasons"][:3])
+    alt = copy.deepcopy(tdata)
+    next(r for r in alt["technique"] if r["table"] == "A.2" and r["ref"] == "13b").pop("justification")
+    m3 = techniques.judge(judged(synthetic())[0], alt)
+    r13b = next(r for r in m3["rows"] if r["table"] == "A.2" and r["ref"] == "13b")
+    if r13b["status"] != "by an alternative" or m3["open"]:
+        fail("13b without its justification is not covered by 13a: %s" % r13b["status"])
+    e4 = synthetic()
+    e4["techniques"] = {"target": {"sil": 3, "pl": "e"}}
+    e4, v4 = judged(e4)
+    if e4["techniques"]["target"] != {"sil": 3, "pl": "e"} or \
+            e4["techniques"]["highly_recommended"] == m["highly_recommended"]:
+        fail("a declared SIL 3 did not change the matrix: %s" % e4["techniques"])
+    print("ok: SIL 2 / PL d: %d techniques, %d highly recommended or required (%d provided, %d justified), none open; "
+          "without B.9 1's justification: %s; 13b without its justification is covered by 13a; at SIL 3 / PL e %d rows "
+          "are highly recommended or required, %d open" % (
+              m["techniques"], m["highly_recommended"], m["provided"], m["justified"],
+              next(r for r in v2["reasons"] if r.startswith(want))[:120], e4["techniques"]["highly_recommended"],
+              len(e4["techniques"]["open"])))
+
+
 CASES = {"mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser, "safety-trace": case_safety_trace, "case-structure": case_case_structure,
-         "case-inherited": case_case_inherited, "case-browser": case_case_browser}
+         "case-inherited": case_case_inherited, "case-browser": case_case_browser,
+         "techniques": case_techniques}
 
 if __name__ == "__main__":
     if len(sys.argv) not in (2, 3) or sys.argv[1] not in CASES:

@@ -13,7 +13,7 @@ import shutil
 
 import jsonschema
 
-from . import gsn, safety
+from . import gsn, safety, techniques
 from . import requirements as rq
 
 SCHEMA = os.path.join(rq.ROOT, "docs", "evidence.schema.json")
@@ -115,9 +115,27 @@ def judge_case(ev, reqdata, sdata=None):
     return s, reasons
 
 
-def verdict(ev, reqdata, sdata=None):
-    """Recomputes ev['requirements'], ev['unknown_ids'], ev['case'] and
-    ev['verdict']."""
+def judge_techniques(ev, tdata=None):
+    """The technique matrix of a judged record at its declared target
+    (ev['techniques']['target'], else docs/techniques.toml's): its summary and
+    the verdict's reasons, one per highly recommended row that is neither
+    provided nor justified."""
+    target = (ev.get("techniques") or {}).get("target")
+    try:
+        tdata = tdata or techniques.load()
+    except (techniques.TechniqueError, OSError, ValueError) as e:
+        return {"target": target or {"sil": 2, "pl": "d"}, "techniques": 0, "highly_recommended": 0, "provided": 0,
+                "justified": 0, "by_alternative": 0, "open": [str(e)]}, ["technique matrix: %s" % e]
+    m = techniques.judge(ev, tdata, target)
+    t = m["target"]
+    return techniques.summary(m), ["technique matrix: %s is highly recommended (SIL %d) or required (PL %s) and is "
+                                   "neither provided by a passing item nor justified" % (r, t["sil"], t["pl"])
+                                   for r in m["open"]]
+
+
+def verdict(ev, reqdata, sdata=None, tdata=None):
+    """Recomputes ev['requirements'], ev['unknown_ids'], ev['case'],
+    ev['techniques'] and ev['verdict']."""
     reqs = [judge_requirement(r, ev) for r in reqdata["requirement"]]
     known = {r["id"] for r in reqdata["requirement"]}
     unk = unknown_ids(ev, known)
@@ -143,6 +161,8 @@ def verdict(ev, reqdata, sdata=None):
     ev["unknown_ids"] = unk
     ev["case"], case_reasons = judge_case(ev, reqdata, sdata)
     reasons += case_reasons
+    ev["techniques"], technique_reasons = judge_techniques(ev, tdata)
+    reasons += technique_reasons
     ev["verdict"] = {"pass": not reasons, "reasons": reasons,
                      "requirements": len(reqs), "passing": sum(r["verdict"] == "pass" for r in reqs)}
     return ev["verdict"]
@@ -246,9 +266,17 @@ def verify(out, reqdata=None):
         except (safety.SafetyError, ValueError) as e:
             problems.append("safety.toml: %s" % e)
             return problems
+    tdata = None
+    own_techniques = os.path.join(out, "techniques.toml")
+    if os.path.exists(own_techniques):
+        try:
+            tdata = techniques.load(own_techniques)
+        except (techniques.TechniqueError, ValueError) as e:
+            problems.append("techniques.toml: %s" % e)
+            return problems
     if reqdata is not None:
         again = copy.deepcopy(ev)
-        v = verdict(again, reqdata, sdata)
+        v = verdict(again, reqdata, sdata, tdata)
         if v["pass"] != ev["verdict"]["pass"]:
             problems.append("the verdict in evidence.json (%s) is not what its results give (%s)"
                             % (ev["verdict"]["pass"], v["pass"]))
