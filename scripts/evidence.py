@@ -29,7 +29,7 @@ import time
 import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from evidence_lib import browser, bundle, gsn, html, mutation, safety, schemata, techniques  # noqa: E402
+from evidence_lib import browser, bundle, diff, gsn, html, mutation, safety, schemata, techniques  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 from evidence_lib import stages as st  # noqa: E402
 
@@ -298,6 +298,8 @@ def finish(ev, out, commands, reqdata, extra_manifest=None, req_path=rq.TOML):
     shutil.copy(req_path, os.path.join(out, "requirements.toml"))
     shutil.copy(safety.TOML, os.path.join(out, "safety.toml"))
     shutil.copy(techniques.TOML, os.path.join(out, "techniques.toml"))
+    if os.path.exists(safety.REVIEWED):
+        shutil.copy(safety.REVIEWED, os.path.join(out, "reviewed.toml"))
     bundle.verdict(ev, reqdata)
     try:
         bundle.validate(ev)
@@ -378,6 +380,9 @@ def main():
                          "replaces the sample (to re-judge survivors after a fix)")
     ap.add_argument("--merge", nargs="+", metavar="DIR", help="merge bundles of one commit into --out")
     ap.add_argument("--verify", metavar="DIR", help="re-check every hash, the schema and the verdict of a bundle")
+    ap.add_argument("--diff", nargs=2, metavar=("A", "B"),
+                    help="compare bundle B with bundle A: a Markdown summary (requirements, coverage, MC/DC, mutation "
+                         "score, timing, tests added, lost or failing) on standard output")
     ap.add_argument("--write-docs", metavar="DIR", help="rewrite the results section of docs/evidence.md from a bundle")
     ap.add_argument("--note", default="", help="with --write-docs: a remark printed with the results (e.g. how it was run)")
     ap.add_argument("--sil", type=int, choices=(1, 2, 3, 4), help="the technique matrix's IEC 61508-3 SIL (default: docs/techniques.toml's, 2)")
@@ -395,6 +400,14 @@ def main():
     reqdata = rq.load_or_report("evidence")
     if reqdata is None:
         return 2
+    if a.diff:
+        try:
+            before, after = (diff.load(d) for d in a.diff)
+        except (OSError, ValueError) as e:
+            print("evidence: diff: %s" % e, file=sys.stderr)
+            return 2
+        sys.stdout.write(diff.markdown(diff.compare(before, after)))
+        return 0
     if a.verify:
         problems = bundle.verify(a.verify, reqdata)
         if problems:

@@ -219,7 +219,8 @@ if(OCTOGUARD_DEBIAN_PYTHON)
       merge-adds-counts=merge verify-detects-tampering=verify index-html-in-chromium=browser
       mutation-test-selection=mutation-selection mutants-apply=mutants-apply mutation-schemata=mutation-schemata
       equivalents-current=equivalents-current safety-trace=safety-trace case-structure=case-structure
-      case-inherited=case-inherited case-html-in-chromium=case-browser technique-matrix=techniques)
+      case-inherited=case-inherited case-html-in-chromium=case-browser technique-matrix=techniques
+      outdated-until-reviewed=outdated diff-counts=diff)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)
@@ -235,6 +236,10 @@ if(OCTOGUARD_DEBIAN_PYTHON)
   set_tests_properties(evidence:mutation-test-numbers PROPERTIES LABELS evidence PASS_REGULAR_EXPRESSION "^ok: |\nok: "
     FAIL_REGULAR_EXPRESSION "evidence_test FAILED: |Traceback")
   set_tests_properties(evidence:requirements-page-current PROPERTIES LABELS evidence)
+  # Every requirement's text, goals and hazards are as reviewed (docs/reviewed.toml).
+  add_test(NAME evidence:requirements-reviewed
+    COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/requirements.py --outdated)
+  set_tests_properties(evidence:requirements-reviewed PROPERTIES LABELS evidence)
 else()
   message(WARNING "/usr/bin/python3 not found: the evidence tests are not registered (scripts/setup.sh installs it)")
 endif()

@@ -849,12 +849,89 @@ def case_techniques():
               len(e4["techniques"]["open"])))
 
 
+def case_outdated():
+    """Change impact: a requirement whose text changed is OUTDATED, its
+    solutions stale and the verdict fails, until its fingerprint is reviewed;
+    a goal's changed text outdates every requirement refining it."""
+    sdata = safety.load()
+    reviewed = safety.load_reviewed()
+    if safety.outdated(REQ, sdata, reviewed):
+        fail("the shipped requirements are not all reviewed: %s" % sorted(safety.outdated(REQ, sdata, reviewed)))
+    changed = copy.deepcopy(REQ)
+    target = changed["requirement"][3]
+    target["text"] += " (planted change)"
+    ev = synthetic()
+    v = bundle.verdict(ev, changed, sdata, reviewed=reviewed)
+    r = next(x for x in ev["requirements"] if x["id"] == target["id"])
+    if v["pass"] or r["verdict"] != "outdated" or not any("%s is OUTDATED" % target["id"] in x for x in v["reasons"]):
+        fail("a changed requirement text was not OUTDATED: %s" % r["verdict"])
+    others = [x["id"] for x in ev["requirements"] if x["verdict"] == "outdated" and x["id"] != target["id"]]
+    if others:
+        fail("a change to %s outdated others too: %s" % (target["id"], others))
+    nodes = gsn.build(ev, changed, sdata)
+    stale = [i for i, n in nodes.items() if n["kind"] == "solution" and n.get("status") == "stale"]
+    if not stale or not all(i.startswith("Sn_%s_" % target["id"]) for i in stale) or not nodes["G_top"]["open"]:
+        fail("the OUTDATED requirement's solutions are not stale in the case: %s" % stale)
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "reviewed.toml")
+        shutil.copy(safety.REVIEWED, path)
+        safety.write_reviewed(changed, sdata, [target["id"]], path)
+        ev2 = synthetic()
+        v2 = bundle.verdict(ev2, changed, sdata, reviewed=safety.load_reviewed(path))
+        if not v2["pass"]:
+            fail("after its review the changed requirement still fails: %s" % v2["reasons"][:2])
+    goal = copy.deepcopy(sdata)
+    g = next(x for x in goal["goal"] if x["id"] == "SG-3")
+    g["text"] += " (planted change)"
+    ev3 = synthetic()
+    bundle.verdict(ev3, REQ, goal, reviewed=reviewed)
+    by_goal = sorted(x["id"] for x in REQ["requirement"] if "SG-3" in x["goals"])
+    got = sorted(x["id"] for x in ev3["requirements"] if x["verdict"] == "outdated")
+    if got != by_goal:
+        fail("a changed goal text outdated %s, not the requirements refining it %s" % (got, by_goal))
+    print("ok: %s with a changed text is OUTDATED (%d stale solutions, the top goal open, verdict FAIL) and passes "
+          "once reviewed; SG-3's changed text outdates %s" % (target["id"], len(stale), ", ".join(got)))
+
+
+def case_diff():
+    """--diff of two bundles prints the summary with the right counts."""
+    a, _ = judged(synthetic(1))
+    b = synthetic(2)
+    names = [c["name"] for c in b["tests"]["cases"]]
+    lost, failing = names[0], names[1]
+    b["tests"]["cases"] = [c for c in b["tests"]["cases"] if c["name"] != lost]
+    for c in b["tests"]["cases"]:
+        if c["name"] == failing:
+            c["status"] = "fail"
+    b["tests"]["cases"] += [{"name": "unit:a new test %d" % k, "status": "pass", "seconds": 0.1} for k in range(2)]
+    b["tests"] = bundle.summarize_tests(b["tests"]["cases"])
+    b["timing"]["tables"][0]["rows"][0][1] = "3.9"
+    b["commit"] = "1" * 40
+    b, _ = judged(b)
+    with tempfile.TemporaryDirectory() as d:
+        for name, ev in (("a", a), ("b", b)):
+            write_bundle(ev, os.path.join(d, name))
+        r = subprocess.run(EVIDENCE + ["--diff", os.path.join(d, "a"), os.path.join(d, "b")], capture_output=True, text=True)
+    if r.returncode != 0:
+        fail("--diff exited %d: %s" % (r.returncode, r.stderr[-500:]))
+    out = r.stdout
+    changed = sorted(x["id"] for x in b["requirements"] if x["verdict"] != "pass")
+    want = "%d requirement%s changed status; tests: 2 added, 1 lost, 1 newly failing, 0 newly passing" % (
+        len(changed), "" if len(changed) == 1 else "s")
+    if want not in out or "1 timing row changed" not in out or "`%s`" % lost not in out or "`%s`" % failing not in out:
+        fail("--diff's summary lacks %r or the tests and the timing row: %s" % (want, out[:1500]))
+    if not changed or any("| %s | pass |" % c not in out for c in changed):
+        fail("--diff does not list the requirements that stopped passing (%s): %s" % (changed, out[:1500]))
+    print("ok: --diff printed %r; the lost test, the failing test, %d requirement(s) that stopped passing and the "
+          "timing row are listed" % (out.splitlines()[2], len(changed)))
+
+
 CASES = {"mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser, "safety-trace": case_safety_trace, "case-structure": case_case_structure,
          "case-inherited": case_case_inherited, "case-browser": case_case_browser,
-         "techniques": case_techniques}
+         "techniques": case_techniques, "outdated": case_outdated, "diff": case_diff}
 
 if __name__ == "__main__":
     if len(sys.argv) not in (2, 3) or sys.argv[1] not in CASES:

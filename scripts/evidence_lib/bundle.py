@@ -133,15 +133,30 @@ def judge_techniques(ev, tdata=None):
                                    for r in m["open"]]
 
 
-def verdict(ev, reqdata, sdata=None, tdata=None):
+def verdict(ev, reqdata, sdata=None, tdata=None, reviewed=None):
     """Recomputes ev['requirements'], ev['unknown_ids'], ev['case'],
-    ev['techniques'] and ev['verdict']."""
+    ev['techniques'] and ev['verdict']. reviewed: the reviewed fingerprints
+    (docs/reviewed.toml when None); a requirement whose fingerprint is not
+    the reviewed one is OUTDATED."""
     reqs = [judge_requirement(r, ev) for r in reqdata["requirement"]]
+    try:
+        sd = sdata or safety.load()
+        old = safety.outdated(reqdata, sd, safety.load_reviewed() if reviewed is None else reviewed)
+    except (safety.SafetyError, OSError, ValueError):
+        old = {}  # judge_case reports the unreadable trace
+    for r in reqs:
+        if r["id"] in old:
+            r["outdated"] = {"fingerprint": old[r["id"]][0], "reviewed": old[r["id"]][1] or ""}
+            r["verdict"] = "outdated"
     known = {r["id"] for r in reqdata["requirement"]}
     unk = unknown_ids(ev, known)
     reasons = []
     for r in reqs:
-        if r["verdict"] == "orphaned":
+        if r["verdict"] == "outdated":
+            reasons.append("%s is OUTDATED: its text, a goal or a hazard changed since its links were reviewed "
+                           "(fingerprint %s, reviewed %s): check them, then scripts/requirements.py --review %s"
+                           % (r["id"], r["outdated"]["fingerprint"], r["outdated"]["reviewed"] or "never", r["id"]))
+        elif r["verdict"] == "orphaned":
             reasons.append("%s is orphaned: none of its items is in this bundle" % r["id"])
         elif r["verdict"] == "fail":
             bad = [i for i in r["items"] if i["status"] != "pass"]
@@ -266,6 +281,14 @@ def verify(out, reqdata=None):
         except (safety.SafetyError, ValueError) as e:
             problems.append("safety.toml: %s" % e)
             return problems
+    reviewed = None
+    own_reviewed = os.path.join(out, "reviewed.toml")
+    if os.path.exists(own_reviewed):
+        try:
+            reviewed = safety.load_reviewed(own_reviewed)
+        except ValueError as e:
+            problems.append("reviewed.toml: %s" % e)
+            return problems
     tdata = None
     own_techniques = os.path.join(out, "techniques.toml")
     if os.path.exists(own_techniques):
@@ -276,7 +299,7 @@ def verify(out, reqdata=None):
             return problems
     if reqdata is not None:
         again = copy.deepcopy(ev)
-        v = verdict(again, reqdata, sdata, tdata)
+        v = verdict(again, reqdata, sdata, tdata, reviewed)
         if v["pass"] != ev["verdict"]["pass"]:
             problems.append("the verdict in evidence.json (%s) is not what its results give (%s)"
                             % (ev["verdict"]["pass"], v["pass"]))

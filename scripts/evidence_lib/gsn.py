@@ -128,9 +128,13 @@ def build(ev, reqdata, sdata):
         j = judged.get(r["id"])
         sup = []
         items = j["items"] if j else []
+        stale = bool(j and j.get("outdated"))
         for k, it in enumerate(items, 1):
             sid = "Sn_%s_%d" % (r["id"], k)
-            add(sid, "%s: %s" % (it["kind"], it["name"]), status=it["status"], detail=it["detail"], hash=_hash(it))
+            detail = it["detail"] + ("; stale: %s is OUTDATED (changed since its links were reviewed)" % r["id"]
+                                     if stale else "")
+            add(sid, "%s: %s" % (it["kind"], it["name"]), status="stale" if stale else it["status"], detail=detail,
+                hash=_hash(it))
             sup.append(sid)
         if not items:
             sid = "Sn_%s_0" % r["id"]

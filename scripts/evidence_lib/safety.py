@@ -6,6 +6,8 @@ without a hazard, a hazard no goal answers, a reference to an id that is not
 declared, an assumption without an owner or a carrier, an assumption no goal
 rests on. The generated requirements page shows the trace both ways, and
 every bundle builds its assurance case from it (gsn.py)."""
+import hashlib
+import json
 import os
 import re
 import tomllib
@@ -13,6 +15,7 @@ import tomllib
 from . import requirements as rq
 
 TOML = os.path.join(rq.ROOT, "docs", "safety.toml")
+REVIEWED = os.path.join(rq.ROOT, "docs", "reviewed.toml")
 KINDS = {"hazard": r"HZ-\d+", "goal": r"SG-\d+", "assumption": r"AS-\d+"}
 
 
@@ -110,3 +113,64 @@ def trace(sdata, reqdata):
     assumptions = [dict(a, goals=[g for g in goals if a["id"] in goals[g].get("assumptions", [])])
                    for a in sdata.get("assumption", [])]
     return {"hazards": hazards, "goals": goal_rows, "assumptions": assumptions, "upward": upward}
+
+
+# --- change impact -------------------------------------------------------------
+
+def fingerprint(req, sdata):
+    """A requirement's fingerprint: its id and text, and the id, text and
+    hazards of each goal it refines with those hazards' texts. A change to
+    any of them changes it (16 hex digits of SHA-256)."""
+    goals = {g["id"]: g for g in sdata.get("goal", [])}
+    hazards = {h["id"]: h for h in sdata.get("hazard", [])}
+    gs = sorted(req.get("goals", []))
+    hs = sorted({h for g in gs for h in goals.get(g, {}).get("hazards", [])})
+    parts = {"requirement": [req["id"], req["text"]],
+             "goals": [[g, goals.get(g, {}).get("text", ""), sorted(goals.get(g, {}).get("hazards", []))] for g in gs],
+             "hazards": [[h, hazards.get(h, {}).get("text", "")] for h in hs]}
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def load_reviewed(path=REVIEWED):
+    """The reviewed fingerprints: {requirement id: fingerprint}."""
+    if not os.path.exists(path):
+        return {}
+    with open(path, "rb") as f:
+        return dict(tomllib.load(f).get("reviewed", {}))
+
+
+def outdated(reqdata, sdata, reviewed):
+    """{id: (current, reviewed or None)} for every requirement whose
+    fingerprint is not the reviewed one: its verification links are OUTDATED."""
+    out = {}
+    for r in reqdata.get("requirement", []):
+        fp = fingerprint(r, sdata)
+        if reviewed.get(r["id"]) != fp:
+            out[r["id"]] = (fp, reviewed.get(r["id"]))
+    return out
+
+
+def write_reviewed(reqdata, sdata, ids, path=REVIEWED):
+    """Records the current fingerprints of `ids` (all when None) as reviewed,
+    keeping the others; returns the ids recorded."""
+    have = load_reviewed(path)
+    known = {r["id"]: r for r in reqdata["requirement"]}
+    chosen = list(known) if ids is None else ids
+    for rid in chosen:
+        if rid not in known:
+            raise SafetyError("%s is not a requirement" % rid)
+        have[rid] = fingerprint(known[rid], sdata)
+    have = {k: v for k, v in have.items() if k in known}
+    lines = ["# The reviewed fingerprints of the requirements (scripts/evidence_lib/safety.py).",
+             "#",
+             "# A requirement's fingerprint covers its text and the text of its goals and",
+             "# their hazards (docs/safety.toml). When one changes, the requirement's",
+             "# verification links are OUTDATED and every bundle's verdict fails, until a",
+             "# person has checked that its tests, properties, fuzz targets and proofs still",
+             "# verify what it now says, and recorded that with",
+             "#   /usr/bin/python3 scripts/requirements.py --review REQ-ID [REQ-ID ...]",
+             "", "[reviewed]"]
+    lines += ['"%s" = "%s"' % (k, have[k]) for k in sorted(have, key=lambda x: (x.split("-")[1], int(x.split("-")[2])))]
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines) + "\n")
+    return chosen

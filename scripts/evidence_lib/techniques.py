@@ -46,10 +46,12 @@ def load(path=TOML):
 
 def _provision(p, ev, tests):
     kind, _, name = p.partition(":")
-    if kind == "stage":
-        st = ev.get("stages", {}).get(name)
-        return ("missing", "no %s stage in this bundle" % name) if st is None else (
-            "pass" if st.get("status") == "pass" else "fail", "stage %s: %s" % (name, st.get("status")))
+    if kind == "stage":  # a merged bundle keeps each part's stage as NAME#k
+        sts = [v for k, v in ev.get("stages", {}).items() if k == name or k.startswith(name + "#")]
+        if not sts:
+            return "missing", "no %s stage in this bundle" % name
+        bad = [v.get("status") for v in sts if v.get("status") != "pass"]
+        return ("fail", "stage %s: %s" % (name, ", ".join(bad))) if bad else ("pass", "stage %s: pass" % name)
     if kind == "req":
         r = next((r for r in ev.get("requirements", []) if r["id"] == name), None)
         return ("missing", "%s is not a requirement" % name) if r is None else (
