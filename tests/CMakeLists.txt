@@ -236,6 +236,17 @@ if(OCTOGUARD_DEBIAN_PYTHON)
   set_tests_properties(evidence:mutation-test-numbers PROPERTIES LABELS evidence PASS_REGULAR_EXPRESSION "^ok: |\nok: "
     FAIL_REGULAR_EXPRESSION "evidence_test FAILED: |Traceback")
   set_tests_properties(evidence:requirements-page-current PROPERTIES LABELS evidence)
+  # The evidence tools' qualification suite (tests/qualification.py, docs/tools.toml):
+  # each operational requirement's case against the tool and against a copy
+  # broken on purpose, the tool records, and the known problems' exposure.
+  foreach(qcase IN ITEMS failing-test-fails-the-verdict orphaned-requirement-fails changed-byte-fails-verify
+                         dangling-case-link-fails changed-requirement-is-outdated unjustified-technique-fails
+                         tool-records known-problems)
+    add_test(NAME qualification:${qcase}
+      COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/qualification.py ${qcase} ${PROJECT_BINARY_DIR})
+    set_tests_properties(qualification:${qcase} PROPERTIES LABELS "evidence;qualification"
+      PASS_REGULAR_EXPRESSION "^ok: |\nok: " FAIL_REGULAR_EXPRESSION "qualification FAILED: |Traceback")
+  endforeach()
   # Every requirement's text, goals and hazards are as reviewed (docs/reviewed.toml).
   add_test(NAME evidence:requirements-reviewed
     COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/requirements.py --outdated)

@@ -130,11 +130,12 @@ def tool_versions():
         "cmake": version(["cmake", "--version"]), "ninja": version(["ninja", "--version"]),
         "ctest": version(["ctest", "--version"]), "z3": version(["z3", "--version"]), "cvc5": version(["cvc5", "--version"]),
         "gcovr": version(["gcovr", "--version"]), "python3": version([PY, "--version"]),
-        "chromium": version(["chromium", "--version"]),
+        "chromium": version(["chromium", "--version"]), "dot": version(["dot", "-V"]),
     }
     for pkg in ("libeigen3-dev", "libcgal-dev", "libgmp-dev", "libmpfr-dev", "librapidcheck-dev", "catch2",
                 "nlohmann-json3-dev", "libcli11-dev", "libfcl-dev", "libbullet-dev", "libbenchmark-dev", "libz3-dev", "cvc5",
-                "libclang-rt-14-dev", "clang-19", "llvm-19", "python3-jsonschema", "python3-junitparser", "python3-jinja2"):
+                "libclang-rt-14-dev", "clang-19", "llvm-19", "python3-jsonschema", "python3-junitparser", "python3-jinja2",
+                "python3-yaml", "graphviz"):
         v["deb:" + pkg] = dpkg_version(pkg)
     return v
 
