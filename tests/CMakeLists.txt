@@ -125,7 +125,7 @@ if(TARGET octoguard_cli)
               -DCYCLES=${cycles} -DEXPECTED=${paper}/task${n}.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/interpolate_check.cmake)
   endforeach()
   # Hostile input, end to end (issue 15): tests/cli_hostile.sh names each case.
-  foreach(c IN ITEMS deadline budget attached-twice unknown-subcommand scene-and-trace-swapped jsonl-hostile-names trace-time
+  foreach(c IN ITEMS deadline budget attached-twice import-velocity unknown-subcommand scene-and-trace-swapped jsonl-hostile-names trace-time
                      first-pose-overlap-and-check interpolate-bad-holds interpolate-duplicate-column
                      interpolate-missing-folder interpolate-write-fails run-output-closed reproduce-bad-config reproduce-kind-change
                      streaming-memory)

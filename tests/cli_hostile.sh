@@ -70,6 +70,27 @@ json.dump(s, open(sys.argv[2], "w"), indent=1)
 PY
     "$og" run twice.json "$paper/task1.csv" >out.txt 2>&1; rc=$?
     expect 2 'twice.json: attachments\[1\]\.object.*is attached twice: attachments\[0\] attaches it to "left/link7" and this entry to "right/link7"' out.txt ;;
+  import-velocity)  # a URDF's placeholder velocity: imported with a note, the scene refused until a bound is given
+    cat >r.urdf <<'XML'
+<?xml version="1.0"?>
+<robot name="r">
+<link name="a"/>
+<link name="b"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+<joint name="head_pan" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+<limit lower="-1" upper="1" velocity="10000" effort="1"/></joint>
+</robot>
+XML
+    "$og" import r.urdf -o r.json >out.txt 2>&1; rc=$?
+    expect 0 'note: joint "head_pan": velocity limit 10000 rad/s is not used for the speed bound \(a placeholder' out.txt
+    grep -q '"velocity": null' r.json || { echo "FAIL [$case]: r.json has no \"velocity\": null"; fail=1; }
+    "$og" check r.json >out2.txt 2>&1; rc=$?
+    expect 2 'joints "head_pan" have no usable velocity limit .*give the robot max_speed_mps in the scene, or import with --joint-velocity NAME=V' out2.txt
+    "$og" import r.urdf --joint-velocity head_pan=2 -o r2.json >out3.txt 2>&1; rc=$?
+    expect 0 'written to r2.json' out3.txt
+    "$og" check r2.json >out4.txt 2>&1; rc=$?
+    expect 0 'r2.json' out4.txt
+    "$og" import r.urdf --joint-velocity head_pan=fast -o r3.json >out5.txt 2>&1; rc=$?
+    expect 2 'joint-velocity "head_pan=fast": expected NAME=V' out5.txt ;;
   unknown-subcommand)
     "$og" frobnicate >out.txt 2>&1; rc=$?
     expect 2 'unknown subcommand "frobnicate" \(expected one of: .*run' out.txt ;;

@@ -1847,3 +1847,26 @@ TEST_CASE("K1: forward kinematics with a plan is bit-identical to the unplanned 
   }
   CHECK(compared > 1000);
 }
+
+TEST_CASE("K2: a joint without a usable velocity limit (NaN, infinite, 0) needs the robot's own speed bound", "[monitor][buffer]") {
+  auto scene = LoadScene(kPaper + "scene.json");
+  REQUIRE(scene.ok());
+  REQUIRE(scene.value().robots[0].max_speed_mps > 0);  // the paper gives the speed bound itself
+  for (const double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 0.0}) {
+    INFO("velocity " << v);
+    Scene s = scene.value();
+    RobotSpec& r = s.robots[0];
+    r.joints[2].velocity = v;
+    REQUIRE(DeriveSafetyBudget(s).ok());  // the robot's bound holds without it
+    CHECK(DeriveSafetyBudget(s).value().robots[0].speed_mps == r.max_speed_mps);
+    CHECK(DeriveSafetyBudget(s).value().robots[0].derived_speed_mps == 0.0);
+    r.max_speed_mps = 0;
+    auto refused = DeriveSafetyBudget(s);
+    REQUIRE_FALSE(refused.ok());
+    CHECK_THAT(refused.error().message, Catch::Contains("robot \"" + r.name + "\": joints \"" + r.joints[2].name +
+                                                        "\" have no usable velocity limit"));
+    r.joints[2].velocity = 1.0;  // every joint with a limit: the derived bound
+    REQUIRE(DeriveSafetyBudget(s).ok());
+    CHECK(DeriveSafetyBudget(s).value().robots[0].derived_speed_mps > 0);
+  }
+}

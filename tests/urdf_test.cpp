@@ -309,11 +309,12 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
        head + "<link name=\"a\"/>\n<link name=\"b\">\n<collision><origin xyz=\"0 8502 0\"/><geometry><sphere radius=\"0.1\"/>"
               "</geometry></collision></link>\n" + joint + "</robot>\n",
        "far_sphere.urdf:5: link \"b\", <collision> 0: the shape reaches more than 100 m from its link's frame"},
-      {"slash_link.urdf",  // the error names the link's own line
-       head + "<link name=\"a\"/>\n<link name=\"b/c\"><collision><geometry><sphere radius=\"0.1\"/></geometry></collision></link>\n" +
-           "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b/c\"/><axis xyz=\"0 0 1\"/>"
-           "<limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>\n</robot>\n",
-       "slash_link.urdf:4: link \"b/c\": a name here may not contain '/'"},
+      {"long_link.urdf",  // the error names the link's own line ('/' is escaped now, a name too long is not)
+       head + "<link name=\"a\"/>\n<link name=\"" + std::string(300, 'c') +
+           "\"><collision><geometry><sphere radius=\"0.1\"/></geometry></collision></link>\n" +
+           "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"" + std::string(300, 'c') +
+           "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>\n</robot>\n",
+       "long_link.urdf:4: link \"" + std::string(300, 'c') + "\": a name is at most 256 bytes"},
       // Each half of <parent link=...> and <child link=...> missing alone (found by
       // mutation analysis: an `||` of the test made `&&` survived).
       {"no_parent.urdf", head + links + "<joint name=\"j\" type=\"fixed\"><child link=\"b\"/></joint>\n</robot>\n",
@@ -326,11 +327,6 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
       {"child_without_link.urdf",
        head + links + "<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child/></joint>\n</robot>\n",
        "child_without_link.urdf:5: joint \"j\" needs <parent link=...> and <child link=...>"},
-      {"no_velocity.urdf",
-       head + links +
-           "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"1\" "
-           "velocity=\"0\" effort=\"1\"/></joint>\n</robot>\n",
-       "no_velocity.urdf:5: joint \"j\": <limit> velocity must be positive"},
   };
   for (const Bad& b : bad) {
     INFO(b.name);
@@ -427,8 +423,6 @@ TEST_CASE("URDF REQ-URDF-4: each condition of each size, limit, origin and SRDF 
       {"upper_beyond", robot(sphere, joint("revolute", axis + limit("-1", "20", "1"))), lim},
       {"unordered", robot(sphere, joint("revolute", axis + limit("1", "-1", "1"))), lim},
       {"prismatic_beyond", robot(sphere, joint("prismatic", axis + limit("0", "200", "1"))), lim},
-      {"velocity_fast", robot(sphere, joint("revolute", axis + limit("-1", "1", "60"))), "at most 50 rad/s"},
-      {"prismatic_fast", robot(sphere, joint("prismatic", axis + limit("0", "1", "30"))), "at most 20 m/s"},
       {"far_end", robot("<origin xyz=\"0 0 60\"/><geometry><cylinder radius=\"0.1\" length=\"100\"/></geometry>", good_joint),
        "the shape reaches more than 100 m from its link's frame"},
       {"not_robot", "<?xml version=\"1.0\"?>\n<robotx name=\"r\"/>\n", "expected a <robot> element at the top (is this a URDF?)"},
@@ -783,4 +777,144 @@ TEST_CASE("URDF meshes: a missing or unreadable mesh file is an error naming it"
   const auto g = urdf_detail::LoadMesh(garbage);
   REQUIRE_FALSE(g);
   CHECK_THAT(g.error().message, Catch::StartsWith(garbage + ": "));
+}
+
+// What published files hold (docs/formats.md, "Velocity limits" and
+// "Names"): each class that was refused now imports, as its rule says.
+TEST_CASE("URDF REQ-URDF-6: published velocity limits, missing limits, '/' in names and empty package names", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_real_files";
+  const auto write = FileWriter(dir);
+  write("tri.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.1 0 0\nvertex 0 0.1 0\nendloop\nendfacet\nendsolid t\n");
+  const auto urdf = [](const std::string& link_b, const std::string& joint_inner, const std::string& type = "revolute",
+                       const std::string& geometry = "<sphere radius=\"0.1\"/>") {
+    return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\"/>\n<link name=\"" + link_b +
+           "\"><collision><geometry>" + geometry + "</geometry></collision></link>\n<joint name=\"j\" type=\"" + type +
+           "\"><parent link=\"a\"/><child link=\"" + link_b + "\"/><axis xyz=\"0 0 1\"/>" + joint_inner + "</joint>\n</robot>\n";
+  };
+  const auto limit = [](const std::string& velocity) {
+    return "<limit lower=\"-1\" upper=\"1\" velocity=\"" + velocity + "\" effort=\"1\"/>";
+  };
+  const auto has_note = [](const UrdfRobot& r, const std::string& text) {
+    return std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) { return n.find(text) != std::string::npos; });
+  };
+  const auto budget = [](const RobotSpec& robot) {
+    Scene s;
+    s.source = "test.json";
+    s.robots.push_back(robot);
+    return DeriveSafetyBudget(s);
+  };
+  SECTION("velocity 0, absent, or a placeholder: no limit, a note naming the joint, and the scene refused until a bound is given") {
+    struct Case {
+      std::string file, inner, type, note;
+    };
+    const std::vector<Case> cases = {
+        {"zero.urdf", limit("0"), "revolute", "velocity limit 0 rad/s is not used for the speed bound (not a limit)"},
+        {"placeholder.urdf", limit("10000"), "revolute", "velocity limit 10000 rad/s is not used for the speed bound (a placeholder"},
+        {"placeholder100.urdf", limit("100"), "revolute", "velocity limit 100 rad/s is not used"},
+        {"prismatic_placeholder.urdf", "<limit lower=\"0\" upper=\"0.1\" velocity=\"30\" effort=\"1\"/>", "prismatic",
+         "velocity limit 30 m/s is not used"},
+        {"continuous_no_limit.urdf", "", "continuous", "velocity limit absent is not used for the speed bound (not a limit)"},
+        {"revolute_no_limit.urdf", "", "revolute", "has no <limit>: imported without position limits"},
+    };
+    for (const Case& c : cases) {
+      INFO(c.file);
+      auto r = ImportUrdf(write(c.file, urdf("b", c.inner, c.type)), {});
+      INFO((r ? "" : r.error().message));
+      REQUIRE(r);
+      CHECK(std::isnan(r.value().robot.joints[0].velocity));
+      if (c.inner.empty()) CHECK((std::isinf(r.value().robot.joints[0].lower) && std::isinf(r.value().robot.joints[0].upper)));
+      CHECK(has_note(r.value(), "joint \"j\""));
+      CHECK(has_note(r.value(), c.note));
+      auto refused = budget(r.value().robot);
+      REQUIRE_FALSE(refused);
+      CHECK(refused.error().message.find("joints \"j\" have no usable velocity limit") != std::string::npos);
+      CHECK(refused.error().message.find("max_speed_mps") != std::string::npos);
+      // A bound from the user: the robot's own, or the joint's on import.
+      RobotSpec bounded = r.value().robot;
+      bounded.max_speed_mps = 1.5;
+      REQUIRE(budget(bounded));
+      CHECK(budget(bounded).value().robots[0].speed_mps == 1.5);
+      UrdfOptions o;
+      o.joint_velocity = {{"j", 2.0}};
+      auto given = ImportUrdf(write(c.file, urdf("b", c.inner, c.type)), o);
+      REQUIRE(given);
+      CHECK(given.value().robot.joints[0].velocity == 2.0);
+      CHECK_FALSE(has_note(given.value(), "is not used for the speed bound"));
+      CHECK(budget(given.value().robot));
+    }
+  }
+  SECTION("a genuine limit above the old 50 rad/s ceiling is used as it is") {
+    auto r = ImportUrdf(write("laikago.urdf", urdf("b", limit("52.4"))), {});
+    REQUIRE(r);
+    CHECK(r.value().robot.joints[0].velocity == 52.4);
+    CHECK(r.value().notes.empty());
+    CHECK(budget(r.value().robot));
+  }
+  SECTION("a velocity given for a joint the URDF lacks is refused, naming it") {
+    UrdfOptions o;
+    o.joint_velocity = {{"head_pan", 1.0}};
+    auto r = ImportUrdf(write("good.urdf", urdf("b", limit("1"))), o);
+    REQUIRE_FALSE(r);
+    CHECK(r.error().message.find("a velocity was given for \"head_pan\", which is not a moving joint") != std::string::npos);
+  }
+  SECTION("a prismatic joint without <limit> has no bounded travel: refused (by urdfdom, or after it)") {
+    auto r = ImportUrdf(write("prismatic_no_limit.urdf", urdf("b", "", "prismatic")), {});
+    REQUIRE_FALSE(r);
+    const std::string& m = r.error().message;
+    CHECK((m.find("has no bounded travel") != std::string::npos || m.find("urdfdom refused") != std::string::npos));
+  }
+  SECTION("'/' in a link name is percent-escaped, reversibly, and noted") {
+    auto r = ImportUrdf(write("slash.urdf", urdf("iris__/imu_link", limit("1"))), {});
+    INFO((r ? "" : r.error().message));
+    REQUIRE(r);
+    const RobotSpec& robot = r.value().robot;
+    REQUIRE(robot.links.size() == 2);
+    CHECK(robot.links[1].name == "iris__%2Fimu_link");
+    REQUIRE_FALSE(robot.links[1].primitives.empty());
+    CHECK(robot.links[1].primitives[0].name.find("iris__%2Fimu_link") != std::string::npos);
+    CHECK(UnescapeName(robot.links[1].name) == "iris__/imu_link");
+    CHECK(has_note(r.value(), "link \"iris__/imu_link\" holds '/'"));
+    CHECK(EscapeName("50%/x") == "50%25%2Fx");
+    CHECK(UnescapeName(EscapeName("50%/x%2F")) == "50%/x%2F");
+    CHECK(EscapeName("plain_name") == "plain_name");
+    CHECK(UnescapeName("%2") == "%2");
+  }
+  SECTION("package:///NAME/... (an empty package name) is read as package://NAME/...") {
+    const std::string mesh = "<mesh filename=\"package:///erd/tri.stl\"/>";
+    UrdfOptions o;
+    o.packages = {{"erd", dir.string()}};
+    auto r = ImportUrdf(write("empty_package.urdf", urdf("b", limit("1"), "revolute", mesh)), o);
+    INFO((r ? "" : r.error().message));
+    REQUIRE(r);
+    REQUIRE(r.value().fits.size() == 1);
+    CHECK(r.value().fits[0].file == (dir / "tri.stl").string());
+    auto missing = ImportUrdf(write("empty_package_unknown.urdf", urdf("b", limit("1"), "revolute", mesh)), {});
+    REQUIRE_FALSE(missing);
+    CHECK(missing.error().message.find("empty package name is read as package://erd/...") != std::string::npos);
+    CHECK(missing.error().message.find("--package erd=DIR") != std::string::npos);
+    auto bare = ResolveUrdfUri("package:///", "x.urdf", {});
+    REQUIRE_FALSE(bare);
+    CHECK(bare.error().message.find("package://NAME/") != std::string::npos);
+  }
+  SECTION("a scene file's velocity: null round-trips, and any finite positive value is read") {
+    auto r = ImportUrdf(write("zero2.urdf", urdf("b", limit("0"))), {});
+    REQUIRE(r);
+    Scene s;
+    s.source = "round.json";
+    RobotSpec robot = r.value().robot;
+    robot.max_speed_mps = 1.0;
+    s.robots.push_back(robot);
+    const std::string text = WriteScene(s);
+    CHECK(text.find("\"velocity\": null") != std::string::npos);
+    auto back = ParseScene(text, "round.json");
+    INFO((back ? "" : back.error().message));
+    REQUIRE(back);
+    CHECK(std::isnan(back.value().robots[0].joints[0].velocity));
+    std::string fast = text;
+    fast.replace(fast.find("\"velocity\": null"), 16, "\"velocity\": 60");
+    auto read = ParseScene(fast, "fast.json");
+    INFO((read ? "" : read.error().message));
+    REQUIRE(read);
+    CHECK(read.value().robots[0].joints[0].velocity == 60.0);
+  }
 }

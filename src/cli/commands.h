@@ -50,6 +50,8 @@ int RunCheck(const CheckOptions& o);
 struct ImportOptions {
   std::string urdf, srdf, out, name, prefix;
   std::vector<std::string> packages;  ///< NAME=DIR
+  std::vector<std::string> joint_velocity;  ///< NAME=V (rad/s or m/s)
+  double max_speed_mps = 0.0;  ///< the robot's speed bound (0: derived)
   double cycle_s = 0.01;
 };
 /// Writes the scene equivalent to a robot entry {"urdf": ...} (ImportUrdf).

@@ -4,6 +4,7 @@
 // what was approximated: each mesh's primitive and its slack.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <vector>
 
@@ -52,6 +53,19 @@ int RunImport(const ImportOptions& o) {
       return Fail("--package \"" + p + "\": expected NAME=DIR, e.g. --package drake=../drake");
     u.packages.emplace_back(p.substr(0, eq), p.substr(eq + 1));
   }
+  for (const std::string& p : o.joint_velocity) {
+    const std::size_t eq = p.find('=');
+    double v = 0;
+    const std::string value = eq == std::string::npos ? "" : p.substr(eq + 1);
+    char* end = nullptr;
+    if (!value.empty()) v = std::strtod(value.c_str(), &end);
+    if (eq == std::string::npos || eq == 0 || value.empty() || end != value.c_str() + value.size() || !(v > 0) ||
+        !std::isfinite(v))
+      return Fail("--joint-velocity \"" + p + "\": expected NAME=V with V a positive number in rad/s or m/s, e.g. "
+                  "--joint-velocity head_pan=2.0");
+    u.joint_velocity.emplace_back(p.substr(0, eq), v);
+  }
+  u.max_speed_mps = o.max_speed_mps;
   auto imported = ImportUrdf(o.urdf, u);
   if (!imported) return Fail(imported.error().message);
   const UrdfRobot& r = imported.value();

@@ -79,6 +79,11 @@ int main(int argc, char** argv) {
   im_cmd->add_option("--package", im.packages, "Folder of a package:// URI, NAME=DIR (repeatable)");
   im_cmd->add_option("--name", im.name, "Robot name in the scene (default: the URDF's)");
   im_cmd->add_option("--prefix", im.prefix, "Prepended to every link and joint name");
+  im_cmd->add_option("--joint-velocity", im.joint_velocity,
+                     "A joint's velocity limit, NAME=V in rad/s or m/s (repeatable): replaces the file's, and gives one to a "
+                     "joint whose file value is absent, 0 or a placeholder");
+  im_cmd->add_option("--max-speed", im.max_speed_mps, "The robot's speed bound in m/s, written as its max_speed_mps")
+      ->check(CLI::Range(1e-9, 1e9));
   im_cmd->add_option("--cycle", im.cycle_s, "timing.cycle_s of the scene written (s)")->check(CLI::Range(1e-5, 10.0));
   im_cmd->add_option("-o,--out", im.out, "Scene file to write")->required();
   im_cmd->footer("Exit code: 0 written, 2 bad usage or input.");

@@ -315,7 +315,8 @@ class SceneReader {
   // A robot read from a URDF (docs/formats.md, "Robots from URDF"): the
   // files are relative to the scene file's folder.
   std::optional<Error> UrdfRobotEntry(const std::string& rp, const Value& rv) {
-    if (auto e = r_.Object(rp, rv, {"name", "base", "max_speed_mps", "urdf", "srdf", "packages", "prefix"})) return *e;
+    if (auto e = r_.Object(rp, rv, {"name", "base", "max_speed_mps", "urdf", "srdf", "packages", "prefix", "joint_velocity"}))
+      return *e;
 #ifdef OCTOGUARD_HAVE_URDF
     namespace fs = std::filesystem;
     const fs::path dir = fs::path(s_.source).parent_path();
@@ -341,6 +342,14 @@ class SceneReader {
       for (std::size_t k = 0; k < pk->keys.size(); ++k) {
         OG_TRY(f, r_.String(rp + ".packages." + pk->keys[k], pk->values[k]));
         o.packages.emplace_back(pk->keys[k], in_dir(f));
+      }
+    }
+    if (const Value* jv = rv.Find("joint_velocity")) {
+      if (jv->type != T::kObject)
+        return r_.Err(rp + ".joint_velocity", *jv, "expected an object {\"joint\": velocity (rad/s or m/s)}");
+      for (std::size_t k = 0; k < jv->keys.size(); ++k) {
+        OG_TRY(v, r_.Number(rp + ".joint_velocity." + jv->keys[k], jv->values[k], 1e-9, 1e9, "rad/s or m/s, positive"));
+        o.joint_velocity.emplace_back(jv->keys[k], v);
       }
     }
     auto imported = ImportUrdf(in_dir(urdf), o);
@@ -450,9 +459,15 @@ class SceneReader {
       lo = lo_v;
       up = up_v;
     }
+    // null: no usable limit is known (an import wrote it so); the robot then
+    // needs max_speed_mps (docs/formats.md, "Velocity limits").
     OG_TRY(vv, r_.Field(jp, j, "velocity"));
-    OG_TRY(vel, r_.Number(jp + ".velocity", *vv, 1e-9, rev ? 50.0 : 20.0,
-                          rev ? "rad/s, at most 50 (is it in degrees per second?)" : "m/s, at most 20"));
+    double vel = std::numeric_limits<double>::quiet_NaN();
+    if (vv->type != T::kNull) {
+      OG_TRY(v, r_.Number(jp + ".velocity", *vv, 1e-9, 1e9, rev ? "rad/s, or null when no limit is known"
+                                                                : "m/s, or null when no limit is known"));
+      vel = v;
+    }
     js.lower = lo;
     js.upper = up;
     js.velocity = vel;

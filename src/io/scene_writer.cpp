@@ -92,7 +92,7 @@ std::string WriteScene(const Scene& s) {
            JsonQuote(rb.links[static_cast<std::size_t>(ParentLink(rb, j))].name) + ", \"child\": " +
            JsonQuote(rb.links[j + 1].name) + ",\n        \"origin\": " + PoseJson(js.X_PJ) + ", \"axis\": " + V(js.axis_J);
       if (!continuous) o += ", \"lower\": " + N(js.lower) + ", \"upper\": " + N(js.upper);
-      o += ", \"velocity\": " + N(js.velocity) + "}";
+      o += ", \"velocity\": " + (std::isnan(js.velocity) ? std::string("null") : N(js.velocity)) + "}";
     }
     o += "]}";
   }

@@ -19,7 +19,9 @@ std::vector<std::vector<double>> SweepMotion(const Scene& s, int cycles) {
     for (const JointSpec& j : r.joints) {
       const double lo = std::isfinite(j.lower) ? j.lower : -M_PI, hi = std::isfinite(j.upper) ? j.upper : M_PI;
       const double mid = 0.5 * (lo + hi), amp = std::min(0.5 * (hi - lo), M_PI) * 0.95;
-      const double w = amp > 0 ? 0.9 * j.velocity / amp : 0.0;
+      // A joint without a known velocity limit (NaN) sweeps at 0.5 rad/s or m/s.
+      const double v = j.velocity > 0 && std::isfinite(j.velocity) ? j.velocity : 0.5;
+      const double w = amp > 0 ? 0.9 * v / amp : 0.0;
       for (std::size_t t = 0; t < rows.size(); ++t) {
         const double x = mid + amp * std::sin(w * s.timing.cycle_s * static_cast<double>(t) + 0.7 * static_cast<double>(k)) +
                          (t % 2 ? 1e-9 : -1e-9);

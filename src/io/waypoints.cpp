@@ -134,7 +134,8 @@ Result<InterpolationStats> InterpolateWaypoints(const Scene& s, LineSource& in, 
       std::fill(path.begin(), path.end(), 0.0);
       for (std::size_t j = 0; j < names.size(); ++j) {
         const double d = std::abs(q[j] - prev[j]);
-        T = std::max(T, d / joints[j].velocity);
+        // A joint without a known velocity limit (NaN) is held by its robot's speed bound alone.
+        if (std::isfinite(joints[j].velocity)) T = std::max(T, d / joints[j].velocity);
         path[joints[j].robot] += d * joints[j].reach_m;
       }
       for (std::size_t r = 0; r < s.robots.size(); ++r) T = std::max(T, path[r] / budget.value().robots[r].speed_mps);

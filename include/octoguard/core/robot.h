@@ -46,7 +46,10 @@ struct JointSpec {
   Pose X_PJ = Pose::Identity();  ///< joint origin in the parent link's frame
   Vec3 axis_J = Vec3::UnitZ();   ///< unit axis in the joint frame
   double lower = -M_PI, upper = M_PI;  ///< rad or m
-  double velocity = 1.0;         ///< rad/s or m/s
+  /// rad/s or m/s. NaN: no usable limit is known (a URDF's absent, zero or
+  /// placeholder value); the robot then needs its own speed bound
+  /// (RobotSpec::max_speed_mps), else DeriveSafetyBudget refuses the scene.
+  double velocity = 1.0;
   /// The link this joint moves its child relative to: -1 means links[i]
   /// (a serial chain); else an earlier link, parent_link <= i (a tree).
   int parent_link = -1;

@@ -75,7 +75,7 @@ struct SafetyBudget {
   struct PerRobot {
     std::string name;
     double speed_mps = 0;         ///< v_r (given or derived)
-    double derived_speed_mps = 0; ///< from joint velocity limits (K2)
+    double derived_speed_mps = 0; ///< from joint velocity limits (K2); 0 when a joint has none (the robot's bound is used)
     double reaction_m = 0;        ///< S_r = v_r * T_r, T_r = latency + cycle + compute budget + stop issue
     double stopping_m = 0;        ///< S_s = v_r * braking time
     double uncertainty_m = 0;     ///< Z_r

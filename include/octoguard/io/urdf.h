@@ -20,6 +20,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -36,6 +37,11 @@ struct UrdfOptions {
   std::string srdf;        ///< optional SRDF (MoveIt): its <disable_collisions> add compatible pairs
   Pose X_WB = Pose::Identity();
   double max_speed_mps = 0.0;     ///< 0: derived from the joint velocity limits
+  /// Velocity limits given on import (joint name, with or without the
+  /// prefix -> rad/s or m/s, finite and positive): they replace the file's,
+  /// and give a joint whose file value is absent, 0 or a placeholder (at least
+  /// 100 rad/s or 10 m/s) its limit. Each must name a moving joint.
+  std::vector<std::pair<std::string, double>> joint_velocity;
   bool keep_mesh_vertices = false;  ///< MeshFit::vertices_L, for tests
 };
 
@@ -85,7 +91,13 @@ Result<UrdfRobot> ImportUrdf(const std::string& urdf_path, const UrdfOptions& op
 /// text already).
 Result<UrdfRobot> ImportUrdfText(const std::string& text, const std::string& urdf_path, const UrdfOptions& options);
 
-/// Resolves a URDF file name: package://NAME/rest through `packages`,
+/// A URDF link name as a scene name: '%' -> "%25", '/' (octoguard's
+/// separator) -> "%2F"; the identity on names holding neither. UnescapeName
+/// reverses it.
+std::string EscapeName(std::string_view name);
+std::string UnescapeName(std::string_view name);
+/// Resolves a URDF file name: package://NAME/rest through `packages`
+/// (package:///NAME/rest, an empty package name, as package://NAME/rest),
 /// file:///abs, or a path relative to the URDF's folder.
 Result<std::string> ResolveUrdfUri(const std::string& uri, const std::string& urdf_path,
                                    const std::vector<std::pair<std::string, std::string>>& packages);

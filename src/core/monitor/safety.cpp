@@ -45,7 +45,16 @@ Result<SafetyBudget> DeriveSafetyBudget(const Scene& scene) {
       const auto li = static_cast<int>(link - robot.links.begin());
       attached.emplace_back(li, Transformed(obj->shape_O, X[li].inverse() * obj->X_WO));
     }
-    p.derived_speed_mps = DerivedSpeedBound(robot, attached);
+    // K2 needs every joint's velocity limit; without one the robot's own bound
+    // is the only one (docs/formats.md, "Robots from URDF").
+    std::string unknown;
+    for (const JointSpec& j : robot.joints)
+      if (!(j.velocity > 0) || !std::isfinite(j.velocity)) unknown += (unknown.empty() ? "\"" : ", \"") + j.name + "\"";
+    if (!unknown.empty() && !(robot.max_speed_mps > 0))
+      return Error{scene.source + ": robot \"" + robot.name + "\": joints " + unknown +
+                   " have no usable velocity limit (absent, 0 or a placeholder in the URDF), so the speed bound cannot be "
+                   "derived: give the robot max_speed_mps in the scene, or import with --joint-velocity NAME=V"};
+    p.derived_speed_mps = unknown.empty() ? DerivedSpeedBound(robot, attached) : 0.0;
     p.speed_mps = robot.max_speed_mps > 0 ? robot.max_speed_mps : p.derived_speed_mps;
     p.reaction_m = p.speed_mps * b.reaction_s;
     p.stopping_m = p.speed_mps * t.braking_s;

@@ -33,6 +33,11 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kMaxLength = 100.0;  // m, as the scene file's
+// A URDF velocity limit at or above these is a placeholder for "unlimited"
+// (published files use 100, 1 000 or 10 000), not a limit to build the speed
+// bound on (docs/formats.md, "Velocity limits").
+constexpr double kPlaceholderRadS = 100.0;
+constexpr double kPlaceholderMS = 10.0;
 
 std::string Line(int line) { return line > 0 ? ":" + std::to_string(line) : ""; }
 
@@ -116,6 +121,7 @@ struct LinkXml {
 struct JointXml {
   int line = 0;
   std::string parent, child;
+  bool no_limit = false;  // a revolute joint without <limit>: given one for urdfdom, imported without limits
 };
 
 struct FilterGroup {
@@ -173,8 +179,18 @@ class Importer {
     robot.max_speed_mps = o_.max_speed_mps;
     const urdf::LinkConstSharedPtr base = model->getRoot();
     if (!base) return Error{path_ + ": the URDF has no root link"};
-    robot.links.push_back(LinkSpec{o_.prefix + base->name, {}});
+    robot.links.push_back(LinkSpec{LinkName(base->name), {}});
     if (auto e = Visit(*model, base, 0, Pose::Identity(), &out)) return *e;
+    if (used_velocities_ != o_.joint_velocity.size()) {
+      std::string unknown;
+      for (const auto& [name, v] : o_.joint_velocity) {
+        const bool found = std::any_of(robot.joints.begin(), robot.joints.end(), [&](const JointSpec& j) {
+          return j.name == name || j.name == o_.prefix + name;
+        });
+        if (!found) unknown += (unknown.empty() ? "\"" : ", \"") + name + "\"";
+      }
+      return Error{path_ + ": a velocity was given for " + unknown + ", which is not a moving joint of the URDF"};
+    }
     if (auto e = NamePrimitives(&out)) return *e;
     if (auto e = FilterGroups(&out)) return *e;
     if (!o_.srdf.empty())
@@ -191,6 +207,10 @@ class Importer {
 
  private:
   std::string At(int line) const { return path_ + Line(line); }
+  // A URDF link's name in the scene: the prefix and the name, with '%' and
+  // '/' (octoguard's separator) percent-escaped: reversible, and the
+  // identity on every name that holds neither.
+  std::string LinkName(const std::string& urdf_name) const { return EscapeName(o_.prefix + urdf_name); }
 
   // Lines, the checks urdfdom lacks, and Drake's capsules.
   std::optional<Error> Scan(tinyxml2::XMLElement* root) {
@@ -260,6 +280,19 @@ class Importer {
           return Error{At(jx.line) + ": joint \"" + std::string(name) + "\" needs <parent link=...> and <child link=...>"};
         jx.parent = p->Attribute("link");
         jx.child = c->Attribute("link");
+        // urdfdom refuses a revolute joint without <limit>, which published
+        // files hold: it gets a neutral one here and is imported as having no
+        // limits (Visit).
+        const char* type = e->Attribute("type");
+        if (type && std::strcmp(type, "revolute") == 0 && !e->FirstChildElement("limit")) {
+          jx.no_limit = true;
+          tinyxml2::XMLElement* lim = e->GetDocument()->NewElement("limit");
+          lim->SetAttribute("lower", "0");
+          lim->SetAttribute("upper", "0");
+          lim->SetAttribute("velocity", "0");
+          lim->SetAttribute("effort", "0");
+          e->InsertEndChild(lim);
+        }
         if (const tinyxml2::XMLElement* og = e->FirstChildElement("origin")) {
           Vec3 xyz = Vec3::Zero(), rpy = Vec3::Zero();
           if (!ParseTriple(og->Attribute("xyz"), &xyz) || !ParseTriple(og->Attribute("rpy"), &rpy) || !xyz.allFinite() ||
@@ -334,7 +367,10 @@ class Importer {
   // Link u of the URDF goes into kernel link `kept`, at X_KU.
   std::optional<Error> Visit(const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& u, int kept, const Pose& X_KU,
                              UrdfRobot* out) {
-    const std::string uname = o_.prefix + u->name;
+    const std::string uname = LinkName(u->name);
+    if (uname != o_.prefix + u->name)
+      out->notes.push_back("link \"" + o_.prefix + u->name + "\" holds '/' (octoguard's separator) or '%': named \"" + uname +
+                           "\" (percent-escaped, docs/formats.md)");
     if (const std::string why = NameIssue(uname, "/"); !why.empty())
       return Error{At(xml_.links[u->name].line) + ": link \"" + uname + "\": " + why};
     out->frames.push_back({uname, kept, X_KU});
@@ -378,9 +414,16 @@ class Importer {
       const double big = axis.cwiseAbs().maxCoeff();
       if (!axis.allFinite() || !(big > 0)) return Error{where + ": its <axis> must be a non-zero vector"};
       js.axis_J = (axis / big).normalized();
-      if (!j->limits) return Error{where + ": it has no <limit>: its velocity limit is needed for the speed bound"};
       const bool rev = js.type == JointType::kRevolute;
-      if (j->type == urdf::Joint::CONTINUOUS) {
+      const bool no_limit = !j->limits || xml_.joints[j->name].no_limit;
+      if (no_limit && !rev)
+        return Error{where + ": a prismatic joint without <limit> has no bounded travel: give it lower and upper limits"};
+      if (no_limit) {
+        out->notes.push_back("joint \"" + jname + "\" has no <limit>: imported without position limits (as a "
+                             "continuous joint) and without a velocity limit");
+        js.lower = -inf;
+        js.upper = inf;
+      } else if (j->type == urdf::Joint::CONTINUOUS) {
         js.lower = -inf;
         js.upper = inf;
       } else {
@@ -392,10 +435,23 @@ class Importer {
           return Error{where + ": <limit> lower " + Num(js.lower) + " and upper " + Num(js.upper) + " must be finite, ordered and within " +
                        (rev ? "4 pi rad" : "100 m")};
       }
-      js.velocity = j->limits->velocity;
-      if (!(js.velocity > 0) || js.velocity > (rev ? 50.0 : 20.0))
-        return Error{where + ": <limit> velocity must be positive and at most " + (rev ? "50 rad/s" : "20 m/s") + ", got " +
-                     Num(js.velocity) + ": the speed bound is built from it"};
+      // The velocity limit (docs/formats.md, "Velocity limits"): one given on
+      // import wins; a file's absent, zero or placeholder value is no limit.
+      const double file_velocity = no_limit ? std::numeric_limits<double>::quiet_NaN() : j->limits->velocity;
+      js.velocity = file_velocity;
+      const auto given = std::find_if(o_.joint_velocity.begin(), o_.joint_velocity.end(),
+                                      [&](const auto& g) { return g.first == jname || g.first == j->name; });
+      if (given != o_.joint_velocity.end()) {
+        js.velocity = given->second;
+        ++used_velocities_;
+      } else if (!(file_velocity > 0) || !std::isfinite(file_velocity) || file_velocity >= (rev ? kPlaceholderRadS : kPlaceholderMS)) {
+        js.velocity = std::numeric_limits<double>::quiet_NaN();
+        out->notes.push_back("joint \"" + jname + "\": velocity limit " +
+                             (!no_limit ? Num(file_velocity) + (rev ? " rad/s" : " m/s") : std::string("absent")) +
+                             " is not used for the speed bound (" +
+                             (!no_limit && file_velocity > 0 ? "a placeholder for \"unlimited\"" : "not a limit") +
+                             "): give the robot max_speed_mps, or import with --joint-velocity " + jname + "=V");
+      }
       if (j->mimic)
         out->notes.push_back("joint \"" + jname + "\" mimics \"" + o_.prefix + j->mimic->joint_name + "\" (multiplier " +
                              Num(j->mimic->multiplier) + ", offset " + Num(j->mimic->offset) +
@@ -403,7 +459,7 @@ class Importer {
       const int child_index = static_cast<int>(out->robot.links.size());
       js.parent_link = kept == child_index - 1 ? -1 : kept;
       out->robot.joints.push_back(js);
-      const std::string cname = o_.prefix + child->name;
+      const std::string cname = LinkName(child->name);
       out->robot.links.push_back(LinkSpec{cname, {}});
       if (auto e = Visit(model, child, child_index, Pose::Identity(), out)) return *e;
     }
@@ -412,7 +468,7 @@ class Importer {
 
   std::optional<Error> Collisions(const urdf::LinkConstSharedPtr& u, int kept, const Pose& X_KU, UrdfRobot* out) {
     const LinkXml& lx = xml_.links[u->name];
-    const std::string uname = o_.prefix + u->name;
+    const std::string uname = LinkName(u->name);
     std::size_t next_urdfdom = 0;
     for (std::size_t k = 0; k < lx.collisions.size(); ++k) {
       const CollisionXml& cx = lx.collisions[k];
@@ -559,13 +615,13 @@ class Importer {
     if (xml_.groups.empty()) return std::nullopt;
     for (const FilterGroup& g : xml_.groups) {
       for (const auto& [m, line] : g.members)
-        if (!KnownLink(o_.prefix + m)) return Error{At(line) + ": <drake:member link=\"" + m + "\">: no such link"};
+        if (!KnownLink(LinkName(m))) return Error{At(line) + ": <drake:member link=\"" + m + "\">: no such link"};
       for (const std::string& h : g.ignored) {
         const auto it = xml_.group_index.find(h);
         if (it == xml_.group_index.end())
           return Error{At(g.line) + ": <drake:ignored_collision_filter_group name=\"" + h + "\">: no such group"};
         for (const auto& [a, la] : g.members)
-          for (const auto& [b, lb] : xml_.groups[it->second].members) Compatible(o_.prefix + a, o_.prefix + b, out);
+          for (const auto& [b, lb] : xml_.groups[it->second].members) Compatible(LinkName(a), LinkName(b), out);
       }
     }
     out->notes.push_back(std::to_string(xml_.groups.size()) +
@@ -595,12 +651,12 @@ class Importer {
         if (!a || !b) return Error{o_.srdf + Line(e->GetLineNum()) + ": <disable_collisions> needs link1 and link2"};
         bool ok = true;
         for (const char* n : {a, b})
-          if (!KnownLink(o_.prefix + n)) {
+          if (!KnownLink(LinkName(n))) {
             unknown.push_back("\"" + std::string(n) + "\" (line " + std::to_string(e->GetLineNum()) + ")");
             ok = false;
           }
         if (ok) {
-          Compatible(o_.prefix + a, o_.prefix + b, out);
+          Compatible(LinkName(a), LinkName(b), out);
           ++disabled;
         }
       } else {
@@ -634,14 +690,54 @@ class Importer {
   std::vector<std::string> all_links_;
   std::map<std::string, urdf_detail::Mesh> meshes_;
   int notes_capsule_ = 0, notes_cylinder_ = 0;
+  std::size_t used_velocities_ = 0;  // joint_velocity entries that named a joint
 };
 
 }  // namespace
 
+std::string EscapeName(std::string_view name) {
+  std::string out;
+  out.reserve(name.size());
+  for (const char c : name) {
+    if (c == '%') out += "%25";
+    else if (c == '/') out += "%2F";
+    else out += c;
+  }
+  return out;
+}
+
+std::string UnescapeName(std::string_view name) {
+  std::string out;
+  out.reserve(name.size());
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const std::string_view three = name.substr(i, 3);  // shorter at the end
+    if (three == "%2F" || three == "%25") {
+      out += three == "%2F" ? '/' : '%';
+      i += 2;
+    } else {
+      out += name[i];
+    }
+  }
+  return out;
+}
+
 Result<std::string> ResolveUrdfUri(const std::string& uri, const std::string& urdf_path,
                                    const std::vector<std::pair<std::string, std::string>>& packages) {
   std::string file;
-  if (uri.rfind("package://", 0) == 0) {
+  if (uri.rfind("package:///", 0) == 0) {
+    // An empty package name (example-robot-data writes package:///NAME/...):
+    // read as package://NAME/..., the first segment naming the package, as
+    // Pinocchio's and ROS 2's retrievers find it; else refused.
+    const std::string rest = uri.substr(11);
+    const std::size_t slash = rest.find('/');
+    const std::string pkg = rest.substr(0, slash);
+    const auto it = std::find_if(packages.begin(), packages.end(), [&](const auto& p) { return p.first == pkg; });
+    if (pkg.empty() || it == packages.end())
+      return Error{"\"" + uri + "\": a package:// URI with an empty package name is read as package://" +
+                   (pkg.empty() ? std::string("NAME") : pkg) + "/...; package \"" + pkg +
+                   "\" has no folder (give it: --package " + (pkg.empty() ? std::string("NAME") : pkg) + "=DIR)"};
+    file = (fs::path(it->second) / (slash == std::string::npos ? "" : rest.substr(slash + 1))).string();
+  } else if (uri.rfind("package://", 0) == 0) {
     const std::string rest = uri.substr(10);
     const std::size_t slash = rest.find('/');
     const std::string pkg = rest.substr(0, slash);
