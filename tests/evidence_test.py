@@ -926,12 +926,63 @@ def case_diff():
           "timing row are listed" % (out.splitlines()[2], len(changed)))
 
 
+def import_graph(folder):
+    """{module: {modules of the package it imports}} of a package folder."""
+    import ast
+    mods = {f[:-3] for f in os.listdir(folder) if f.endswith(".py")}
+    graph = {}
+    for m in sorted(mods):
+        with open(os.path.join(folder, m + ".py"), encoding="utf-8") as f:
+            tree = ast.parse(f.read())
+        deps = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                if node.module:
+                    deps.add(node.module.split(".")[0])
+                else:
+                    deps |= {a.name for a in node.names}
+        graph[m] = deps & mods
+    return graph
+
+
+def cycles(graph):
+    found, colour = [], {}
+
+    def dfs(n, path):
+        colour[n] = 1
+        for d in sorted(graph.get(n, ())):
+            if colour.get(d) == 1:
+                found.append(path[path.index(d):] + [d])
+            elif d not in colour:
+                dfs(d, path + [d])
+        colour[n] = 2
+    for n in sorted(graph):
+        if n not in colour:
+            dfs(n, [n])
+    return found
+
+
+def case_import_circle():
+    """scripts/evidence_lib's modules import each other without a circle
+    (any import, at the top or inside a function); a planted one is caught."""
+    g = import_graph(os.path.join(ROOT, "scripts", "evidence_lib"))
+    c = cycles(g)
+    if c:
+        fail("evidence_lib has import circles: %s" % ["->".join(x) for x in c])
+    planted = dict(g, source=g.get("source", set()) | {"mutation"})
+    pc = cycles(planted)
+    if not pc:
+        fail("a planted circle (source -> mutation -> source) was not caught")
+    print("ok: %d modules, no import circle (mutation -> %s); a planted one is caught: %s"
+          % (len(g), ", ".join(sorted(g["mutation"])), " -> ".join(pc[0])))
+
+
 CASES = {"mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser, "safety-trace": case_safety_trace, "case-structure": case_case_structure,
          "case-inherited": case_case_inherited, "case-browser": case_case_browser,
-         "techniques": case_techniques, "outdated": case_outdated, "diff": case_diff}
+         "techniques": case_techniques, "outdated": case_outdated, "diff": case_diff, "import-circle": case_import_circle}
 
 if __name__ == "__main__":
     if len(sys.argv) not in (2, 3) or sys.argv[1] not in CASES:

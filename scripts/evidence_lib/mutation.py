@@ -28,6 +28,8 @@ import time
 import tomllib
 
 from . import requirements as rq
+from . import schemata
+from .source import code_mask  # noqa: F401  (the mutation operators search code only)
 
 ROOT = rq.ROOT
 TREE = os.path.join(ROOT, "build", "mutation", "tree")
@@ -97,43 +99,6 @@ def core_files():
                    for d in PRODUCTION_DIRS for top, _, names in os.walk(os.path.join(ROOT, d))
                    for n in names if n.endswith((".cpp", ".h")))
     return files
-
-
-def code_mask(text, strings=True):
-    """The text with comments, string and character literals blanked (same
-    length), so operators are searched in code only; with strings=False,
-    only the comments."""
-    out = list(text)
-    i, n = 0, len(text)
-    while i < n:
-        c = text[i]
-        if text.startswith("//", i):
-            j = text.find("\n", i)
-            j = n if j < 0 else j
-            for k in range(i, j):
-                out[k] = " "
-            i = j
-        elif text.startswith("/*", i):
-            j = text.find("*/", i + 2)
-            j = n if j < 0 else j + 2
-            for k in range(i, j):
-                if out[k] != "\n":
-                    out[k] = " "
-            i = j
-        elif c in "\"'":
-            if c == "'" and i > 0 and text[i - 1].isalnum():  # digit separator 1'000
-                i += 1
-                continue
-            j = i + 1
-            while j < n and text[j] != c:
-                j += 2 if text[j] == "\\" else 1
-            if strings:
-                for k in range(i + 1, min(j, n)):
-                    out[k] = " "
-            i = j + 1
-        else:
-            i += 1
-    return "".join(out)
 
 
 def mutants_of(rel, text=None):
@@ -416,7 +381,6 @@ def run_one(m, bdir, logdir, cap=90.0, build_timeout=900, numbers=None, targets=
 def run_switched(m, bdir, logdir, cap=90.0, numbers=None):
     """Runs the kill suite on mutant m of a schematized tree (schemata.py):
     nothing is built, the mutant is chosen by OCTOGUARD_MUTANT."""
-    from . import schemata  # noqa: PLC0415
     t0 = time.time()
     log = os.path.join(logdir, re.sub(r"[^\w.-]", "_", m["id"]) + ".log")
     with open(log, "w") as lf:
@@ -449,7 +413,6 @@ def cap_for(numbers, seconds, cap):
 
 def unswitched_env():
     """The environment with no mutant chosen."""
-    from . import schemata  # noqa: PLC0415
     env = dict(os.environ)
     env.pop(schemata.ENV, None)
     return env

@@ -12,10 +12,10 @@ import os
 import re
 import tomllib
 
-from . import requirements as rq
-
-TOML = os.path.join(rq.ROOT, "docs", "safety.toml")
-REVIEWED = os.path.join(rq.ROOT, "docs", "reviewed.toml")
+# The repository (not requirements.ROOT: requirements imports this module).
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+TOML = os.path.join(ROOT, "docs", "safety.toml")
+REVIEWED = os.path.join(ROOT, "docs", "reviewed.toml")
 KINDS = {"hazard": r"HZ-\d+", "goal": r"SG-\d+", "assumption": r"AS-\d+"}
 
 

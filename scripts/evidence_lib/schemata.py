@@ -33,6 +33,8 @@ and comments removed, the original keeps them, and the preamble ends in a
 import os
 import re
 
+from .source import code_mask
+
 ENV = "OCTOGUARD_MUTANT"
 SWITCH = "::octoguard_mutant::active()"
 PLAIN = "::octoguard_mutant::plain"
@@ -70,7 +72,6 @@ ASSIGN = re.compile(r"(?<![=<>!])(?:[-+*/%&|^]|<<|>>)?=(?!=)")
 def comment_free(text):
     """The text with its comments blanked (same length, newlines kept);
     string and character literals kept."""
-    from .mutation import code_mask  # noqa: PLC0415  (mutation imports this module)
     return code_mask(text, strings=False)
 
 
@@ -280,7 +281,6 @@ def schema(text, mutants, plain=frozenset()):
     mutant a compiler error is about. A group holding a mutant numbered in
     `plain` chooses between values (PLAIN around each branch): the second
     try for a mutant whose branch had another type."""
-    from .mutation import code_mask  # noqa: PLC0415
     masked = code_mask(text)
     clean = comment_free(text)
     starts = offsets(text)
