@@ -247,6 +247,30 @@ if(OCTOGUARD_DEBIAN_PYTHON)
     set_tests_properties(qualification:${qcase} PROPERTIES LABELS "evidence;qualification"
       PASS_REGULAR_EXPRESSION "^ok: |\nok: " FAIL_REGULAR_EXPRESSION "qualification FAILED: |Traceback")
   endforeach()
+  # Documentation that is tested (scripts/doccheck.py): every relative link,
+  # anchor and repository path of the Markdown resolves, and every octoguard
+  # command line parses against the command's options; planted pages show
+  # both checks can fail (and pass).
+  add_test(NAME docs:links COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/doccheck.py links)
+  add_test(NAME docs:links-planted-good COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/doccheck.py links
+    --pages ${CMAKE_CURRENT_SOURCE_DIR}/inputs/docs/planted-good.md)
+  add_test(NAME docs:negative:broken-link-anchor-and-path-caught COMMAND ${OCTOGUARD_DEBIAN_PYTHON}
+    ${PROJECT_SOURCE_DIR}/scripts/doccheck.py links --pages ${CMAKE_CURRENT_SOURCE_DIR}/inputs/docs/planted-broken.md)
+  set_tests_properties(docs:negative:broken-link-anchor-and-path-caught PROPERTIES
+    PASS_REGULAR_EXPRESSION "no such file tests/inputs/docs/no-such-page.md.*has no heading with the anchor #no-such-heading.*`docs/no-such-file.md`: no such file.*3 problem")
+  if(TARGET octoguard_cli)
+    add_test(NAME docs:commands COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/doccheck.py commands
+      $<TARGET_FILE:octoguard_cli>)
+    add_test(NAME docs:commands-planted-good COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/doccheck.py
+      commands $<TARGET_FILE:octoguard_cli> --pages ${CMAKE_CURRENT_SOURCE_DIR}/inputs/docs/planted-good.md)
+    add_test(NAME docs:negative:unknown-option-and-subcommand-caught COMMAND ${OCTOGUARD_DEBIAN_PYTHON}
+      ${PROJECT_SOURCE_DIR}/scripts/doccheck.py commands $<TARGET_FILE:octoguard_cli>
+      --pages ${CMAKE_CURRENT_SOURCE_DIR}/inputs/docs/planted-broken.md)
+    set_tests_properties(docs:negative:unknown-option-and-subcommand-caught PROPERTIES
+      PASS_REGULAR_EXPRESSION "octoguard run --no-such-option: no such option of run.*octoguard frobnicate: no such subcommand.*2 problem")
+    set_tests_properties(docs:commands docs:commands-planted-good PROPERTIES LABELS docs)
+  endif()
+  set_tests_properties(docs:links docs:links-planted-good docs:negative:broken-link-anchor-and-path-caught PROPERTIES LABELS docs)
   # Every requirement's text, goals and hazards are as reviewed (docs/reviewed.toml).
   add_test(NAME evidence:requirements-reviewed
     COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/requirements.py --outdated)
