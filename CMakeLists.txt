@@ -10,6 +10,7 @@ option(OCTOGUARD_BUILD_TESTS "Build unit tests, properties and fuzz replays" ${O
 option(OCTOGUARD_BUILD_CLI "Build the octoguard command" ${OCTOGUARD_TOP_LEVEL})
 option(OCTOGUARD_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(OCTOGUARD_BUILD_ORACLE "Build the exact oracle (CGAL) and `octoguard reproduce`" ${OCTOGUARD_TOP_LEVEL})
+option(OCTOGUARD_BUILD_PYTHON "Build the Python module (pybind11; docs/python.md)" ${OCTOGUARD_TOP_LEVEL})
 option(OCTOGUARD_WERROR "Treat warnings as errors (CI)" OFF)
 option(OCTOGUARD_SANITIZE "Build everything with ASan + UBSan, no recovery" OFF)
 
@@ -95,6 +96,9 @@ if(OCTOGUARD_BUILD_ORACLE)
 endif()
 if(OCTOGUARD_BUILD_CLI)
   add_subdirectory(src/cli)
+endif()
+if(OCTOGUARD_BUILD_PYTHON)
+  add_subdirectory(src/python)
 endif()
 
 if(OCTOGUARD_TOP_LEVEL)

@@ -363,3 +363,13 @@ add_test(NAME fuzz:clusterfuzzlite-build
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clusterfuzzlite_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/clusterfuzzlite)
 set_tests_properties(fuzz:clusterfuzzlite-build PROPERTIES LABELS cflite TIMEOUT 2400
   PASS_REGULAR_EXPRESSION "build.sh built and packaged every fuzzer")
+
+# The Python module (docs/python.md): its reports against the command line's
+# on the shipped scenarios, shapes, dtypes, owned memory and errors.
+if(TARGET octoguard_python AND TARGET octoguard_cli AND OCTOGUARD_DEBIAN_PYTHON)
+  add_test(NAME python:module COMMAND ${OCTOGUARD_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python:module PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCTOGUARD=$<TARGET_FILE:octoguard_cli>"
+    PASS_REGULAR_EXPRESSION "[0-9]+ passed" FAIL_REGULAR_EXPRESSION "[0-9]+ failed|error")
+endif()
