@@ -17,6 +17,10 @@ done
 bash scripts/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target octoguard_bench octoguard_cli
+# The Python module, when this tree builds it (bench/python_overhead.py).
+if cmake --build --preset release --target help | grep -q octoguard_python; then
+  cmake --build --preset release --target octoguard_python
+fi
 bin=./build/release/bench/octoguard_bench
 mkdir -p docs/bench
 shares=build/release/bench/shares.md
@@ -40,6 +44,10 @@ out=docs/benchmarks.md
 "$bin" scenarios/paper --reps "$reps" --data docs/bench --shares "$shares" "${extra[@]}" > "$out.tmp"
 echo "bench: memory against trace length"
 python3 scripts/bench_memory.py ./build/release/src/cli/octoguard build/release/bench/memory "${extra[@]}" >> "$out.tmp"
+if [ -d build/release/python/octoguard ]; then
+  echo "bench: the Python module against the C++ loop"
+  PYTHONPATH=build/release/python /usr/bin/python3 bench/python_overhead.py "${extra[@]}" >> "$out.tmp"
+fi
 if [ -f docs/bench/notes.md ]; then cat docs/bench/notes.md >> "$out.tmp"; fi
 # The commit measured, under the page's first line.
 commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"

@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -150,6 +151,23 @@ class PyMonitor {
     return d;
   }
 
+  // The plain C++ loop over the same rows (Monitor::Step, nothing kept): the
+  // reference run()'s overhead is measured against (bench/python_overhead.py).
+  double CppLoopSeconds(py::array_t<double, py::array::c_style | py::array::forcecast> Q) {
+    if (Q.ndim() != 2 || static_cast<std::size_t>(Q.shape(1)) != Joints())
+      Raise("_cpp_loop_seconds: Q must have shape (cycles, " + std::to_string(Joints()) + ")");
+    const auto n = static_cast<std::size_t>(Q.shape(0));
+    const double* rows = Q.data();
+    std::size_t sink = 0;
+    py::gil_scoped_release release;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < n; ++i)
+      sink += monitor_.Step(std::span<const double>(rows + i * Joints(), Joints())).events.size();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (sink == static_cast<std::size_t>(-1)) Raise("unreachable");
+    return std::chrono::duration<double>(t1 - t0).count();
+  }
+
   const Monitor& monitor() const { return monitor_; }
 
  private:
@@ -210,6 +228,8 @@ PYBIND11_MODULE(_octoguard, mod) {
            "One cycle. Returns {'cycle', 'pairs': [(a, b, gap_m, required_m)], 'events': [dict]}.")
       .def("run", &PyMonitor::Run, py::arg("Q"), py::arg("times") = py::none(),
            "Every row of Q (cycles x joints) in one call; returns numpy arrays per cycle and per pair.")
+      .def("_cpp_loop_seconds", &PyMonitor::CppLoopSeconds, py::arg("Q"),
+           "Seconds the plain C++ loop of Monitor::Step takes over Q's rows (the benchmark's reference).")
       .def("__repr__", [](const PyMonitor& m) {
         return "<octoguard.Monitor " + std::to_string(m.monitor().JointNames().size()) + " joints, " +
                std::to_string(m.monitor().PrimitiveNames().size()) + " primitives>";
