@@ -373,3 +373,21 @@ if(TARGET octoguard_python AND TARGET octoguard_cli AND OCTOGUARD_DEBIAN_PYTHON)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCTOGUARD=$<TARGET_FILE:octoguard_cli>"
     PASS_REGULAR_EXPRESSION "[0-9]+ passed" FAIL_REGULAR_EXPRESSION "[0-9]+ failed|error")
 endif()
+# The Python example (examples/gap_over_time.py): the README's plot, made again
+# and compared with the committed one byte for byte (its SVG is deterministic).
+if(TARGET octoguard_python AND OCTOGUARD_DEBIAN_PYTHON)
+  add_test(NAME python:example-plot-current
+    COMMAND ${CMAKE_COMMAND} -DPY=${OCTOGUARD_DEBIAN_PYTHON} -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/gap_over_time.py
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/task3-gap.svg -DWANT=${PROJECT_SOURCE_DIR}/docs/pictures/task3-gap.svg
+            -DPYTHONPATH=${PROJECT_BINARY_DIR}/python -P ${CMAKE_CURRENT_SOURCE_DIR}/python/example_check.cmake)
+  set_tests_properties(python:example-plot-current PROPERTIES LABELS python)
+endif()
+if(TARGET octoguard_python AND OCTOGUARD_DEBIAN_PYTHON)
+  # Negative control: a committed picture that differs is caught.
+  add_test(NAME python:negative:stale-plot-caught
+    COMMAND ${CMAKE_COMMAND} -DPY=${OCTOGUARD_DEBIAN_PYTHON} -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/gap_over_time.py
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/task3-gap-negative.svg
+            -DWANT=${PROJECT_SOURCE_DIR}/docs/pictures/task3-first-collision.svg
+            -DPYTHONPATH=${PROJECT_BINARY_DIR}/python -P ${CMAKE_CURRENT_SOURCE_DIR}/python/example_check.cmake)
+  set_tests_properties(python:negative:stale-plot-caught PROPERTIES LABELS python PASS_REGULAR_EXPRESSION "is stale")
+endif()
