@@ -27,7 +27,7 @@ PACKAGES=(
   python3-jsonschema python3-junitparser python3-jinja2  # bundle schema, JUnit merge, index.html
   chromium               # index.html opened headless by a test (screenshot in the bundle)
   graphviz python3-yaml  # the assurance case: its SVG (dot) and its gsn2x YAML (docs/safety.toml)
-  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib  # the Python module and its example (docs/python.md)
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib python3-hypothesis  # the Python module, its example and properties (docs/python.md)
 )
 
 missing=()

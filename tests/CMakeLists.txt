@@ -368,7 +368,7 @@ set_tests_properties(fuzz:clusterfuzzlite-build PROPERTIES LABELS cflite TIMEOUT
 # on the shipped scenarios, shapes, dtypes, owned memory and errors.
 if(TARGET octoguard_python AND TARGET octoguard_cli AND OCTOGUARD_DEBIAN_PYTHON)
   add_test(NAME python:module COMMAND ${OCTOGUARD_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
-           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+           ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
   set_tests_properties(python:module PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCTOGUARD=$<TARGET_FILE:octoguard_cli>"
     PASS_REGULAR_EXPRESSION "[0-9]+ passed" FAIL_REGULAR_EXPRESSION "[0-9]+ failed|error")
@@ -390,4 +390,15 @@ if(TARGET octoguard_python AND OCTOGUARD_DEBIAN_PYTHON)
             -DWANT=${PROJECT_SOURCE_DIR}/docs/pictures/task3-first-collision.svg
             -DPYTHONPATH=${PROJECT_BINARY_DIR}/python -P ${CMAKE_CURRENT_SOURCE_DIR}/python/example_check.cmake)
   set_tests_properties(python:negative:stale-plot-caught PROPERTIES LABELS python PASS_REGULAR_EXPRESSION "is stale")
+endif()
+# Hypothesis properties (tests/python/test_properties.py): the conservative
+# predicate against the exact oracle, the octree against the naive index,
+# each with its negative control; a planted bug becomes a case file that
+# octoguard reproduce replays. The example database lives in the build tree.
+if(TARGET octoguard_python AND TARGET octoguard_oracle AND TARGET octoguard_cli AND OCTOGUARD_DEBIAN_PYTHON)
+  add_test(NAME python:properties COMMAND ${OCTOGUARD_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python/test_properties.py)
+  set_tests_properties(python:properties PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCTOGUARD=$<TARGET_FILE:octoguard_cli>;OCTOGUARD_HYPOTHESIS_DB=${PROJECT_BINARY_DIR}/hypothesis;HYPOTHESIS_EXAMPLES=150"
+    PASS_REGULAR_EXPRESSION "[0-9]+ passed" FAIL_REGULAR_EXPRESSION "[0-9]+ failed|error")
 endif()

@@ -12,6 +12,10 @@ pybind11_add_module(octoguard_python MODULE octoguard_module.cpp)
 set_target_properties(octoguard_python PROPERTIES OUTPUT_NAME _octoguard
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/octoguard)
 target_link_libraries(octoguard_python PRIVATE octoguard::io)
+if(TARGET octoguard_oracle)  # the exact oracle and case files
+  target_link_libraries(octoguard_python PRIVATE octoguard::oracle)
+  target_compile_definitions(octoguard_python PRIVATE OCTOGUARD_PYTHON_ORACLE=1)
+endif()
 configure_file(octoguard/__init__.py ${PROJECT_BINARY_DIR}/python/octoguard/__init__.py COPYONLY)
 configure_file(octoguard/__init__.pyi ${PROJECT_BINARY_DIR}/python/octoguard/__init__.pyi COPYONLY)
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '', 'base': ''}).lstrip('/'))"

@@ -9,11 +9,21 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "octoguard/core/monitor.h"
 #include "octoguard/io/scene_file.h"
+#ifdef OCTOGUARD_PYTHON_ORACLE
+#include <fstream>
+#include <sstream>
+
+#include "case_file.h"
+#include "oracle.h"
+#endif
 
 namespace py = pybind11;
 using namespace octoguard;
@@ -181,6 +191,83 @@ class PyMonitor {
   Monitor monitor_;
 };
 
+Vec3 V3(const py::object& o, const char* what) {
+  auto a = o.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+  if (a.ndim() != 1 || a.shape(0) != 3) Raise(std::string(what) + " must be three numbers");
+  return Vec3(a.data()[0], a.data()[1], a.data()[2]);
+}
+
+py::array_t<double> Arr(const Vec3& v) {
+  py::array_t<double> a(3);
+  for (int k = 0; k < 3; ++k) a.mutable_data()[k] = v[k];
+  return a;
+}
+
+Primitive Made(Result<Primitive> r) {
+  if (!r) Raise(r.error().message);
+  return std::move(r).value();
+}
+
+// A direct index over primitives (the kernel's Index).
+class PyIndex {
+ public:
+  PyIndex(py::object origin, double edge, double min_edge, double buffer, const std::string& strategy, int split,
+          bool planted_skip_diagonal, py::object fat_margin_edges, bool optimizations_off) {
+    if (optimizations_off) {  // every optimization off, as a case file without "optimizations" reads
+      Optimizations& o = cfg_.optimizations;
+      o.redundant_test_elimination = o.direction_filter = o.inside_node_check = o.bbox_prefilter = false;
+      o.carry_unchanged = o.split_must_pay = o.candidate_cache = false;
+      o.moving_membership_weight = 1;  // the least a case file reads (split_must_pay off: unused)
+      o.fat_margin_edges = 0.0;
+      o.restructure_allowance = 0;
+    }
+    if (!fat_margin_edges.is_none()) cfg_.optimizations.fat_margin_edges = fat_margin_edges.cast<double>();
+    cfg_.origin_m = V3(origin, "origin");
+    cfg_.root_edge_m = edge;
+    cfg_.min_edge_m = min_edge;
+    cfg_.buffer_m = buffer;
+    cfg_.strategy = StrategyOf(strategy);
+    cfg_.split_threshold = split;
+    cfg_.planted_skip_diagonal_neighbours = planted_skip_diagonal;
+    auto ix = Index::Create(cfg_);
+    if (!ix) Raise(ix.error().message);
+    index_ = std::make_unique<Index>(std::move(ix).value());
+  }
+  int Add(const Primitive& p, bool moving) {
+    auto id = index_->Add(p, moving ? Mobility::kMoving : Mobility::kStatic);
+    if (!id) Raise(id.error().message);
+    shapes_.push_back({p, moving});
+    return id.value();
+  }
+  void SetCompatible(int a, int b) {
+    auto r = index_->SetCompatible(a, b);
+    if (!r) Raise(r.error().message);
+    compatible_.emplace_back(a, b);
+  }
+  // One step: {id: new unextended shape}; returns [(a, b, distance_m)] sorted.
+  py::list Step(const std::map<int, Primitive>& moves) {
+    std::vector<Move> mv;
+    for (const auto& [id, shape] : moves) mv.push_back(Move{id, shape});
+    steps_.push_back(mv);
+    const StepReport r = index_->Step(mv);
+    py::list out;
+    for (const PairHit& h : r.pairs) out.append(py::make_tuple(h.a, h.b, h.distance_m));
+    return out;
+  }
+  bool Validate() const { return index_->Validate(); }
+  const IndexConfig& config() const { return cfg_; }
+  const std::vector<std::pair<Primitive, bool>>& shapes() const { return shapes_; }
+  const std::vector<std::pair<int, int>>& compatible() const { return compatible_; }
+  const std::vector<std::vector<Move>>& steps() const { return steps_; }
+
+ private:
+  IndexConfig cfg_;
+  std::unique_ptr<Index> index_;
+  std::vector<std::pair<Primitive, bool>> shapes_;
+  std::vector<std::pair<int, int>> compatible_;
+  std::vector<std::vector<Move>> steps_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_octoguard, mod) {
@@ -212,6 +299,106 @@ PYBIND11_MODULE(_octoguard, mod) {
         return "<octoguard.Scene " + s.scene.source + ": " + std::to_string(s.scene.robots.size()) + " robot(s), " +
                std::to_string(s.scene.objects.size()) + " object(s)>";
       });
+
+  py::class_<Primitive>(mod, "Primitive", "A sphere, capsule or box, swept by its radius (metres, frame W).")
+      .def_property_readonly("kind", [](const Primitive& p) {
+        return p.kind == CoreKind::kBox ? "box" : p.kind == CoreKind::kSegment ? "capsule" : "sphere";
+      })
+      .def_property_readonly("a", [](const Primitive& p) { return Arr(p.a); })
+      .def_property_readonly("b", [](const Primitive& p) { return Arr(p.b); })
+      .def_property_readonly("radius", [](const Primitive& p) { return p.radius; })
+      .def_property_readonly("half", [](const Primitive& p) { return Arr(p.half); })
+      .def("__repr__", [](const Primitive& p) {
+        std::ostringstream o;
+        o << "<octoguard.Primitive " << (p.kind == CoreKind::kBox ? "box" : p.kind == CoreKind::kSegment ? "capsule" : "sphere")
+          << " a=(" << p.a.x() << ", " << p.a.y() << ", " << p.a.z() << ") r=" << p.radius << ">";
+        return o.str();
+      });
+  mod.def("sphere", [](py::object c, double r) { return Made(Primitive::Sphere(V3(c, "centre"), r)); }, py::arg("centre"),
+          py::arg("radius"));
+  mod.def("capsule", [](py::object a, py::object b, double r) { return Made(Primitive::Capsule(V3(a, "a"), V3(b, "b"), r)); },
+          py::arg("a"), py::arg("b"), py::arg("radius"));
+  mod.def("box", [](py::object c, py::object half, double r, py::object rotation) {
+    Mat3 R = Mat3::Identity();
+    if (!rotation.is_none()) {
+      auto m = rotation.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+      if (m.ndim() != 2 || m.shape(0) != 3 || m.shape(1) != 3) Raise("rotation must be a 3 x 3 matrix");
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) R(i, j) = m.at(i, j);
+    }
+    return Made(Primitive::Box(V3(c, "centre"), R, V3(half, "half"), r));
+  }, py::arg("centre"), py::arg("half"), py::arg("radius") = 0.0, py::arg("rotation") = py::none());
+  mod.def("may_be_within", [](const Primitive& a, const Primitive& b, double t) { return MayBeWithin(a, b, t); },
+          py::arg("a"), py::arg("b"), py::arg("threshold_m"),
+          "The kernel's conservative predicate (G6): never False when the exact distance is at most the threshold.");
+  mod.def("core_distance", [](const Primitive& a, const Primitive& b) { return ProximityOf(a, b, INFINITY, false).distance_m; },
+          py::arg("a"), py::arg("b"), "The kernel's estimate of the distance between the primitives (negative: overlapping).");
+#ifdef OCTOGUARD_PYTHON_ORACLE
+  mod.def("oracle_within", [](const Primitive& a, const Primitive& b, double t) { return oracle::Within(a, b, t); },
+          py::arg("a"), py::arg("b"), py::arg("threshold_m"),
+          "The exact oracle (CGAL): is the distance between the primitives at most the threshold?");
+  mod.def("oracle_distance", [](const Primitive& a, const Primitive& b) {
+    const auto d = oracle::CoreSquaredDistance(a, b);
+    py::dict out;
+    out["distance_m"] = std::sqrt(d.approx) - a.radius - b.radius;
+    out["core_squared_exact"] = d.exact;
+    return out;
+  }, py::arg("a"), py::arg("b"),
+     "The exact oracle's distance: the cores' squared distance as an exact rational, and the distance rounded.");
+#endif
+
+  py::class_<PyIndex>(mod, "Index", "The kernel's index over primitives, for direct use.")
+      .def(py::init<py::object, double, double, double, const std::string&, int, bool, py::object, bool>(), py::arg("origin"),
+           py::arg("edge"), py::arg("min_edge"), py::arg("buffer_m") = 0.0, py::arg("strategy") = "octree",
+           py::arg("split_threshold") = 10, py::arg("planted_skip_diagonal_neighbours") = false,
+           py::arg("fat_margin_edges") = py::none(), py::arg("optimizations_off") = false,
+           "fat_margin_edges: the membership margin in minimum edges (Optimizations; None: the default, 0: exact shapes).")
+      .def("add", &PyIndex::Add, py::arg("shape"), py::arg("moving") = false, "Adds a primitive; returns its id.")
+      .def("set_compatible", &PyIndex::SetCompatible, py::arg("a"), py::arg("b"))
+      .def("step", &PyIndex::Step, py::arg("moves"), "{id: new shape}; returns [(a, b, distance_m)], a < b, sorted.")
+      .def("validate", &PyIndex::Validate)
+#ifdef OCTOGUARD_PYTHON_ORACLE
+      .def("write_case", [](const PyIndex& ix, const std::string& path, const std::string& property, std::uint64_t seed) {
+        oracle::Case c;
+        c.property = property;
+        c.seed = seed;
+        c.config = ix.config();
+        c.prims = ix.shapes();
+        c.compatible = ix.compatible();
+        c.steps = ix.steps();
+        std::ofstream(path) << oracle::WriteCase(c);
+      }, py::arg("path"), py::arg("property") = "X1", py::arg("seed") = 0,
+         "Writes the index's set-up and every step so far as a case file (octoguard reproduce replays it).")
+#endif
+      ;
+
+#ifdef OCTOGUARD_PYTHON_ORACLE
+  py::class_<oracle::Case>(mod, "Case", "A counterexample case file (docs/formats.md, octoguard-case/1).")
+      .def_readonly("property", &oracle::Case::property)
+      .def_property_readonly("cycles", [](const oracle::Case& c) { return c.steps.size(); })
+      .def_property_readonly("primitives", [](const oracle::Case& c) { return c.prims.size(); })
+      .def("replay", [](const oracle::Case& c) -> py::object {
+        const auto d = oracle::Replay(c);
+        if (!d) return py::none();
+        py::dict out;
+        out["cycle"] = d->cycle;
+        out["what"] = d->what;
+        return out;
+      }, "The first divergence between the core and the exact oracle, or None.")
+      .def("shrink", [](const oracle::Case& c) { return oracle::Shrink(c); }, "A smaller case that diverges the same way.")
+      .def("to_json", [](const oracle::Case& c) { return oracle::WriteCase(c); })
+      .def("write", [](const oracle::Case& c, const std::string& path) { std::ofstream(path) << oracle::WriteCase(c); },
+           py::arg("path"));
+  mod.def("read_case", [](const std::string& path) {
+    std::ifstream f(path);
+    if (!f) Raise(path + ": cannot open the file");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    auto c = oracle::ParseCase(ss.str(), path);
+    if (!c) Raise(c.error().message);
+    return std::move(c).value();
+  }, py::arg("path"), "Reads a case file; raises octoguard.Error with the located message.");
+#endif
 
   mod.def("load_scene", [](const std::string& path) {
     auto s = LoadScene(path);

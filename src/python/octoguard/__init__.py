@@ -7,6 +7,14 @@ arrays in and out (docs/python.md).
     report = m.step(np.zeros(len(m.joint_names)))
     result = m.run(Q)          # Q: cycles x joints, one call
 """
-from ._octoguard import Error, Monitor, Scene, load_scene
+from . import _octoguard
+from ._octoguard import (Error, Index, Monitor, Primitive, Scene, box, capsule, core_distance, load_scene,
+                         may_be_within, sphere)
 
-__all__ = ["Error", "Monitor", "Scene", "load_scene"]
+__all__ = ["Error", "Index", "Monitor", "Primitive", "Scene", "box", "capsule", "core_distance", "load_scene",
+           "may_be_within", "sphere"]
+# The exact oracle and case files, where the build has the oracle (CGAL).
+HAS_ORACLE = hasattr(_octoguard, "oracle_within")
+if HAS_ORACLE:
+    from ._octoguard import Case, oracle_distance, oracle_within, read_case  # noqa: F401
+    __all__ += ["Case", "oracle_distance", "oracle_within", "read_case"]
