@@ -183,7 +183,8 @@ class Importer {
     if (auto e = Visit(*model, base, 0, Pose::Identity(), &out)) return *e;
     if (used_velocities_ != o_.joint_velocity.size()) {
       std::string unknown;
-      for (const auto& [name, v] : o_.joint_velocity) {
+      for (const auto& given : o_.joint_velocity) {  // no structured binding: clang 14 cannot capture one
+        const std::string& name = given.first;
         const bool found = std::any_of(robot.joints.begin(), robot.joints.end(), [&](const JointSpec& j) {
           return j.name == name || j.name == o_.prefix + name;
         });
