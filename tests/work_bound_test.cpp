@@ -180,3 +180,22 @@ TEST_CASE("X8 work bound: the scene's inputs follow the index's budgets and prim
     CHECK(ix.SceneWork(true).memberships_before == entries);
   }
 }
+
+TEST_CASE("X8 work bound: Total is the sum of every counted operation, each term once", "[work-bound]") {
+  // Each term a distinct power of two: a term left out, counted twice or
+  // subtracted gives another total (a survivor of the mutation sample: the
+  // sum's `+ neighbours` made `-`).
+  WorkBound b;
+  b.prim_node_tests = 1u << 0;
+  b.prim_prim_tests = 1u << 1;
+  b.decision_tests = 1u << 2;
+  b.neighbours = 1u << 3;
+  b.node_visits = 1u << 4;
+  b.restructurings = 1u << 5;
+  b.membership_changes = 1u << 6;
+  b.queue_pops = 1u << 7;
+  b.entry_reads = 1u << 8;
+  CHECK(b.Total() == (1u << 9) - 1);
+  b.neighbours = 0;
+  CHECK(b.Total() == (1u << 9) - 1 - (1u << 3));
+}
