@@ -11,6 +11,7 @@
 #include "octoguard/core/monitor.h"
 #include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
+#include "octoguard/io/timing.h"
 #include "octoguard/io/trace.h"
 
 using namespace octoguard;
@@ -1868,5 +1869,26 @@ TEST_CASE("K2: a joint without a usable velocity limit (NaN, infinite, 0) needs 
     r.joints[2].velocity = 1.0;  // every joint with a limit: the derived bound
     REQUIRE(DeriveSafetyBudget(s).ok());
     CHECK(DeriveSafetyBudget(s).value().robots[0].derived_speed_mps > 0);
+  }
+}
+
+TEST_CASE("SweepMotion: a joint without a usable velocity limit (NaN, infinite) sweeps at 0.5 rad/s", "[monitor][buffer]") {
+  auto scene = LoadScene(kPaper + "scene.json");
+  REQUIRE(scene.ok());
+  for (const double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 2.0}) {
+    INFO("velocity " << v);
+    Scene s = scene.value();
+    JointSpec& j = s.robots[0].joints[1];
+    j.velocity = v;
+    const auto rows = SweepMotion(s, 400);
+    REQUIRE(rows.size() == 400);
+    double fastest = 0;
+    for (std::size_t t = 0; t < rows.size(); ++t) {
+      for (const double x : rows[t]) REQUIRE(std::isfinite(x));
+      if (t > 0) fastest = std::max(fastest, std::abs(rows[t][1] - rows[t - 1][1]) / s.timing.cycle_s);
+    }
+    const double limit = std::isfinite(v) ? v : 0.5;
+    CHECK(fastest <= 0.9 * limit * (1 + 1e-6) + 1e-6);  // the sweep's 0.9 margin
+    CHECK(fastest > 0.5 * 0.9 * limit);                 // and it does move at about that speed
   }
 }

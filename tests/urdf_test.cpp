@@ -857,6 +857,28 @@ TEST_CASE("URDF REQ-URDF-6: published velocity limits, missing limits, '/' in na
     REQUIRE_FALSE(r);
     CHECK(r.error().message.find("a velocity was given for \"head_pan\", which is not a moving joint") != std::string::npos);
   }
+  SECTION("a velocity given by the prefixed name, by the URDF's name, or twice: each names the joint, the last holds") {
+    UrdfOptions o;
+    o.prefix = "p_";
+    o.joint_velocity = {{"p_j", 1.0}, {"j", 3.0}};
+    auto r = ImportUrdf(write("named.urdf", urdf("b", limit("0"))), o);
+    INFO((r ? "" : r.error().message));
+    REQUIRE(r);
+    CHECK(r.value().robot.joints[0].velocity == 3.0);
+    CHECK_FALSE(has_note(r.value(), "is not used for the speed bound"));
+    o.joint_velocity = {{"j", 3.0}, {"zz", 1.0}, {"p_j", 2.0}, {"yy", 1.0}};
+    auto bad = ImportUrdf(write("named2.urdf", urdf("b", limit("0"))), o);
+    REQUIRE_FALSE(bad);
+    CHECK(bad.error().message.find("a velocity was given for \"zz\", \"yy\", which is not a moving joint") != std::string::npos);
+  }
+  SECTION("a joint without a type is urdfdom's to refuse (the revolute-without-limit repair does not touch it)") {
+    std::string text = urdf("b", limit("1"));
+    text.replace(text.find(" type=\"revolute\""), std::string(" type=\"revolute\"").size(), "");
+    auto r = ImportUrdf(write("no_type.urdf", text), {});
+    REQUIRE_FALSE(r);
+    INFO(r.error().message);
+    CHECK(r.error().message.find("no_type.urdf: urdfdom refused") != std::string::npos);
+  }
   SECTION("a prismatic joint without <limit> has no bounded travel: refused (by urdfdom, or after it)") {
     auto r = ImportUrdf(write("prismatic_no_limit.urdf", urdf("b", "", "prismatic")), {});
     REQUIRE_FALSE(r);

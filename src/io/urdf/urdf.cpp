@@ -180,18 +180,13 @@ class Importer {
     const urdf::LinkConstSharedPtr base = model->getRoot();
     if (!base) return Error{path_ + ": the URDF has no root link"};
     robot.links.push_back(LinkSpec{LinkName(base->name), {}});
+    used_velocity_.assign(o_.joint_velocity.size(), 0);
     if (auto e = Visit(*model, base, 0, Pose::Identity(), &out)) return *e;
-    if (used_velocities_ != o_.joint_velocity.size()) {
-      std::string unknown;
-      for (const auto& given : o_.joint_velocity) {  // no structured binding: clang 14 cannot capture one
-        const std::string& name = given.first;
-        const bool found = std::any_of(robot.joints.begin(), robot.joints.end(), [&](const JointSpec& j) {
-          return j.name == name || j.name == o_.prefix + name;
-        });
-        if (!found) unknown += (unknown.empty() ? "\"" : ", \"") + name + "\"";
-      }
+    std::string unknown;
+    for (std::size_t g = 0; g < o_.joint_velocity.size(); ++g)
+      if (!used_velocity_[g]) unknown += (unknown.empty() ? "\"" : ", \"") + o_.joint_velocity[g].first + "\"";
+    if (!unknown.empty())
       return Error{path_ + ": a velocity was given for " + unknown + ", which is not a moving joint of the URDF"};
-    }
     if (auto e = NamePrimitives(&out)) return *e;
     if (auto e = FilterGroups(&out)) return *e;
     if (!o_.srdf.empty())
@@ -440,12 +435,15 @@ class Importer {
       // import wins; a file's absent, zero or placeholder value is no limit.
       const double file_velocity = no_limit ? std::numeric_limits<double>::quiet_NaN() : j->limits->velocity;
       js.velocity = file_velocity;
-      const auto given = std::find_if(o_.joint_velocity.begin(), o_.joint_velocity.end(),
-                                      [&](const auto& g) { return g.first == jname || g.first == j->name; });
-      if (given != o_.joint_velocity.end()) {
-        js.velocity = given->second;
-        ++used_velocities_;
-      } else if (!(file_velocity > 0) || !std::isfinite(file_velocity) || file_velocity >= (rev ? kPlaceholderRadS : kPlaceholderMS)) {
+      bool given = false;  // every entry naming this joint is used; the last one's value holds
+      for (std::size_t g = 0; g < o_.joint_velocity.size(); ++g) {
+        if (o_.joint_velocity[g].first != jname && o_.joint_velocity[g].first != j->name) continue;
+        js.velocity = o_.joint_velocity[g].second;
+        given = true;
+        used_velocity_[g] = 1;
+      }
+      if (!given &&
+          (!(file_velocity > 0) || !std::isfinite(file_velocity) || file_velocity >= (rev ? kPlaceholderRadS : kPlaceholderMS))) {
         js.velocity = std::numeric_limits<double>::quiet_NaN();
         out->notes.push_back("joint \"" + jname + "\": velocity limit " +
                              (!no_limit ? Num(file_velocity) + (rev ? " rad/s" : " m/s") : std::string("absent")) +
@@ -691,7 +689,7 @@ class Importer {
   std::vector<std::string> all_links_;
   std::map<std::string, urdf_detail::Mesh> meshes_;
   int notes_capsule_ = 0, notes_cylinder_ = 0;
-  std::size_t used_velocities_ = 0;  // joint_velocity entries that named a joint
+  std::vector<char> used_velocity_;  // per joint_velocity entry: it named a moving joint
 };
 
 }  // namespace
