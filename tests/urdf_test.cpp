@@ -857,7 +857,7 @@ TEST_CASE("URDF REQ-URDF-6: published velocity limits, missing limits, '/' in na
     REQUIRE_FALSE(r);
     CHECK(r.error().message.find("a velocity was given for \"head_pan\", which is not a moving joint") != std::string::npos);
   }
-  SECTION("a velocity given by the prefixed name, by the URDF's name, or twice: each names the joint, the last holds") {
+  SECTION("a velocity given by the prefixed name, by the URDF's name, or twice names the joint, and the last holds") {
     UrdfOptions o;
     o.prefix = "p_";
     o.joint_velocity = {{"p_j", 1.0}, {"j", 3.0}};

@@ -56,7 +56,7 @@ def test_conservative_predicate(a, b, t):
 
 
 def test_negative_conservative_predicate_with_a_smaller_threshold_is_caught():
-    @settings(BASE, phases=[Phase.generate, Phase.shrink], database=None)
+    @settings(BASE, phases=[Phase.generate, Phase.shrink], database=None, derandomize=True)
     @given(primitive(), primitive(), st.floats(0.0, 0.5))
     def broken(a, b, t):
         conservative(a, b, t, shrink=0.05)
@@ -127,7 +127,9 @@ def test_negative_planted_diagonal_skip_is_caught_and_reproduces(tmp_path):
     written as a case file, and replayed by octoguard reproduce to a divergence."""
     case = str(tmp_path / "hypothesis-x1.case.json")
 
-    @settings(BASE, max_examples=max(EXAMPLES, 400), database=None)
+    # Derandomized (the same examples on every run and machine) and with room
+    # to search: a negative control must not depend on the draw's luck.
+    @settings(BASE, max_examples=max(EXAMPLES, 2000), database=None, derandomize=True)
     @given(world())
     def broken(w):
         same_as_naive(w, planted=True, case_path=case, margin="off")  # the neighbour walk the bug lives in
