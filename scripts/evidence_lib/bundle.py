@@ -273,30 +273,20 @@ def verify(out, reqdata=None):
             return problems
     else:
         problems.append("requirements.toml: missing (the requirement set the bundle was judged by)")
-    sdata = None
-    own_safety = os.path.join(out, "safety.toml")
-    if os.path.exists(own_safety):
-        try:
-            sdata = safety.load(own_safety)
-        except (safety.SafetyError, ValueError) as e:
-            problems.append("safety.toml: %s" % e)
-            return problems
-    reviewed = None
-    own_reviewed = os.path.join(out, "reviewed.toml")
-    if os.path.exists(own_reviewed):
-        try:
-            reviewed = safety.load_reviewed(own_reviewed)
-        except ValueError as e:
-            problems.append("reviewed.toml: %s" % e)
-            return problems
-    tdata = None
-    own_techniques = os.path.join(out, "techniques.toml")
-    if os.path.exists(own_techniques):
-        try:
-            tdata = techniques.load(own_techniques)
-        except (techniques.TechniqueError, ValueError) as e:
-            problems.append("techniques.toml: %s" % e)
-            return problems
+    # The bundle's own copies of what it was judged by (a bundle made before a
+    # file existed has none: the repository's is used).
+    copies = {}
+    for name, load, errors in (("safety.toml", safety.load, (safety.SafetyError, ValueError)),
+                               ("reviewed.toml", safety.load_reviewed, (ValueError,)),
+                               ("techniques.toml", techniques.load, (techniques.TechniqueError, ValueError))):
+        path = os.path.join(out, name)
+        if os.path.exists(path):
+            try:
+                copies[name] = load(path)
+            except errors as e:
+                problems.append("%s: %s" % (name, e))
+                return problems
+    sdata, reviewed, tdata = (copies.get(n) for n in ("safety.toml", "reviewed.toml", "techniques.toml"))
     if reqdata is not None:
         again = copy.deepcopy(ev)
         v = verdict(again, reqdata, sdata, tdata, reviewed)

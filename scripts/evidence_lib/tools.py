@@ -12,6 +12,7 @@ import re
 import tomllib
 
 from . import requirements as rq
+from .source import code_mask
 
 TOML = os.path.join(rq.ROOT, "docs", "tools.toml")
 SCANNED = ("src/core", "src/io", "include/octoguard")
@@ -29,10 +30,9 @@ def load(path=TOML):
 
 
 def strip(text):
-    """Comments, string and character literals blanked, line breaks kept."""
-    def blank(m):
-        return re.sub(r"[^\n]", " ", m.group(0))
-    return re.sub(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\'', blank, text, flags=re.S)
+    """Comments, string and character literals blanked, line breaks kept: the
+    mutation tools' own reading of C++ (source.code_mask)."""
+    return code_mask(text)
 
 
 def _tokens(text):
