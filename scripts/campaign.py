@@ -18,6 +18,17 @@ anything failed. --json FILE writes the same results as JSON (the evidence
 bundle's property campaign, scripts/evidence.py); --out-dir moves
 build/campaign elsewhere.
 
+Hypothesis (the Python properties of tests/python/test_properties.py, where
+the build has the Python module): each round also runs them, every property
+but the negative controls, with --hypothesis-seed = the round's seed and
+--batch examples per property, their example database in
+OUT_DIR/hypothesis-db. Their counts (passing examples) and classes (the
+properties' hypothesis.event calls) are recorded under the names
+"hypothesis:P1", "hypothesis:X1" and "hypothesis:P5", with "engine":
+"hypothesis" (the rapidcheck properties have "engine": "rapidcheck"); a
+failing X1 example is written as a case file in OUT_DIR/cases.
+--no-hypothesis leaves them out.
+
 Sharding (campaigns past one machine): round r uses seed + r; --shard I/N
 runs only the rounds r with r mod N = I, so N shards (machines, or jobs of a
 CI matrix) draw disjoint seeds. --rounds R stops after the rounds r < R (with
@@ -43,6 +54,7 @@ def main():
     ap.add_argument("--rounds", type=int, help="stop after the rounds r < ROUNDS (of this shard)")
     ap.add_argument("--shard", help="I/N: run the rounds r with r mod N = I")
     ap.add_argument("--merge", nargs="+", metavar="JSON", help="merge shard results into --json")
+    ap.add_argument("--no-hypothesis", action="store_true", help="leave out the Hypothesis properties")
     a = ap.parse_args()
     if a.merge:
         if not a.json:
@@ -60,7 +72,8 @@ def main():
         subprocess.run(["bash", os.path.join(ROOT, "scripts", "setup.sh")], check=True)
         subprocess.run(["cmake", "--preset", "release"], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
         subprocess.run(["cmake", "--build", "--preset", "release", "--target", "octoguard_properties",
-                        "octoguard_oracle_properties"], cwd=ROOT, check=True)
+                        "octoguard_oracle_properties"]
+                       + ([] if a.no_hypothesis else ["octoguard_python"]), cwd=ROOT, check=True)
     out_dir = os.path.abspath(a.out_dir) if a.out_dir else os.path.join(ROOT, "build", "campaign")
     os.makedirs(os.path.join(out_dir, "failures"), exist_ok=True)
     env = dict(os.environ, OCTOGUARD_CASE_DIR=os.path.join(out_dir, "cases"))
@@ -72,6 +85,15 @@ def main():
         if p.returncode < 0 or not names:
             sys.exit("campaign: %s lists no property (exit %d): %s" % (exe, p.returncode, p.stderr[-400:]))
         UNITS += [(exe, n) for n in names]
+    # The Hypothesis properties: one unit, where the module is built.
+    pymod = os.path.join(a.build_dir, "python", "octoguard")
+    hypothesis = not a.no_hypothesis and os.path.isdir(pymod) and any(
+        f.startswith("_octoguard") for f in os.listdir(pymod))
+    if hypothesis:
+        UNITS.append((HYPOTHESIS, "tests/python/test_properties.py"))
+    elif not a.no_hypothesis:
+        print("campaign: no Python module in %s: the Hypothesis properties are left out" % pymod, flush=True)
+    engines = {}
     last_seconds = {}
     cases = collections.Counter()
     titles = collections.defaultdict(set)
@@ -98,6 +120,14 @@ def main():
         def run_unit(k):
             exe, name = UNITS[k]
             t = time.time()
+            if exe == HYPOTHESIS:
+                henv = dict(env, PYTHONPATH=os.path.join(a.build_dir, "python"), HYPOTHESIS_EXAMPLES=str(a.batch),
+                            OCTOGUARD_HYPOTHESIS_DB=os.path.join(out_dir, "hypothesis-db"))
+                p = subprocess.run([PYTHON, "-m", "pytest", "-q", "-p", "no:cacheprovider", os.path.join(ROOT, name),
+                                    "-k", "not negative", "--hypothesis-seed=%d" % seed, "--hypothesis-show-statistics"],
+                                   env=henv, capture_output=True, text=True, cwd=ROOT)
+                last_seconds[k] = time.time() - t
+                return k, p
             p = subprocess.run([exe, catch_spec(name)], env=env, capture_output=True, text=True)
             last_seconds[k] = time.time() - t
             return k, p
@@ -106,11 +136,29 @@ def main():
             done = dict(pool.map(run_unit, order))
         for k, (exe, name) in enumerate(UNITS):
             p = done[k]
+            if exe == HYPOTHESIS:
+                stats = parse_hypothesis(p.stdout)
+                for prop, st in stats.items():
+                    engines[prop] = "hypothesis"
+                    titles[prop].add(st["title"])
+                    cases[prop] += st["passing"]
+                    for c, n in st["classes"].items():
+                        classes[prop][c] += n
+                    if st["failing"]:
+                        failures.append((prop, seed))
+                if p.returncode != 0 or len(stats) != len(HYPOTHESIS_PROPERTIES):
+                    path = os.path.join(out_dir, "failures", "seed-%d-hypothesis.log" % seed)
+                    with open(path, "w") as f:
+                        f.write("%s\n%s%s" % (name, p.stdout, p.stderr))
+                    if not any(s == seed and pr.startswith("hypothesis:") for pr, s in failures):
+                        failures.append(("(see %s)" % path, seed))
+                continue
             prop = None
             for line in p.stdout.splitlines():
                 m = re.match(r"^- (.+)$", line)
                 if m:
                     prop = m.group(1).split(":")[0]
+                    engines[prop] = "rapidcheck"
                     titles[prop].add(m.group(1))
                     continue
                 m = re.match(r"^OK, passed (\d+) tests", line)
@@ -156,7 +204,8 @@ def main():
         before = set(os.listdir(os.path.join(out_dir, "cases"))) if os.path.isdir(os.path.join(out_dir, "cases")) else set()
         props = {}
         for prop in sorted(set(cases) | {p for p, _ in failures}):
-            props[prop] = {"title": "; ".join(sorted(titles[prop])) or prop, "cases": cases[prop],
+            props[prop] = {"title": "; ".join(sorted(titles[prop])) or prop, "engine": engines.get(prop, "rapidcheck"),
+                           "cases": cases[prop],
                            "classes": dict(classes[prop]),
                            "failures": [{"seed": s, "log": "see campaign failures"} for p, s in failures if p == prop]}
         res = {"complete": True, "seeds": seeds, "minutes": round((time.time() - start) / 60, 3),
@@ -167,6 +216,49 @@ def main():
             json.dump(res, f, indent=1)
         os.replace(a.json + ".tmp", a.json)
     return 1 if failures else 0
+
+
+HYPOTHESIS = "hypothesis"
+PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable  # Debian's, with its packages
+# Test function -> the campaign's name and title of each Hypothesis property.
+HYPOTHESIS_PROPERTIES = {
+    "test_conservative_predicate": ("hypothesis:P1", "P1 (Hypothesis): the conservative predicate against the exact oracle"),
+    "test_octree_equals_naive": ("hypothesis:X1", "X1 (Hypothesis): the octree equals the naive index under random steps"),
+    "test_buffer_complete_within_the_speed_bound": (
+        "hypothesis:P5", "P5 (Hypothesis): the derived buffer warns in time for motion within the speed bound"),
+}
+
+
+def parse_hypothesis(text):
+    """pytest --hypothesis-show-statistics output -> {name: {title, passing,
+    failing, classes}}: passing examples summed over the phases, each
+    event's share of the examples as a count."""
+    out, cur = {}, None
+    for line in text.splitlines():
+        m = re.match(r"^\S*::(test_\w+):\s*$", line)
+        if m:
+            cur = None
+            if m.group(1) in HYPOTHESIS_PROPERTIES:
+                name, title = HYPOTHESIS_PROPERTIES[m.group(1)]
+                cur = out.setdefault(name, {"title": title, "passing": 0, "failing": 0, "invalid": 0, "classes": {},
+                                            "_events": []})
+            continue
+        if cur is None:
+            continue
+        m = re.match(r"^\s*- (\d+) passing examples?, (\d+) failing examples?, (\d+) invalid examples?", line)
+        if m:
+            cur["passing"] += int(m.group(1))
+            cur["failing"] += int(m.group(2))
+            cur["invalid"] += int(m.group(3))
+            continue
+        m = re.match(r"^\s*\* ([\d.]+)%, (.+)$", line)
+        if m:
+            cur["_events"].append((float(m.group(1)), m.group(2).strip()))
+    for st in out.values():
+        total = st["passing"] + st["failing"] + st["invalid"]
+        for pct, ev in st.pop("_events"):
+            st["classes"][ev] = st["classes"].get(ev, 0) + round(pct * total / 100)
+    return out
 
 
 def catch_spec(name):
@@ -203,7 +295,8 @@ def merge(paths, out):
     props = {}
     for res in results:
         for name, pr in res["properties"].items():
-            m = props.setdefault(name, {"title": pr["title"], "cases": 0, "classes": collections.Counter(), "failures": []})
+            m = props.setdefault(name, {"title": pr["title"], "engine": pr.get("engine", "rapidcheck"), "cases": 0,
+                                        "classes": collections.Counter(), "failures": []})
             m["cases"] += pr["cases"]
             m["classes"].update(pr["classes"])
             m["failures"] += pr["failures"]

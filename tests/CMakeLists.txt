@@ -365,13 +365,35 @@ set_tests_properties(fuzz:clusterfuzzlite-build PROPERTIES LABELS cflite TIMEOUT
   PASS_REGULAR_EXPRESSION "build.sh built and packaged every fuzzer")
 
 # The Python module (docs/python.md): its reports against the command line's
-# on the shipped scenarios, shapes, dtypes, owned memory and errors.
+# on the shipped scenarios, shapes, dtypes, owned memory and errors. Under
+# OCTOGUARD_SANITIZE (the asan preset; .ci/run runs python:module there) the
+# module is instrumented and Debian's python3 is not: ASan's runtime is
+# preloaded, and its leak check is off (the interpreter keeps objects alive
+# at exit by design); every other check stays fatal.
+set(octoguard_py_san "")
+if(OCTOGUARD_SANITIZE)
+  # libstdc++ too: ASan's __cxa_throw interceptor needs the real one loaded
+  # before the module (python3 itself does not link libstdc++).
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE octoguard_libasan
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE octoguard_libstdcxx
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(octoguard_py_san ";LD_PRELOAD=${octoguard_libasan}:${octoguard_libstdcxx};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 if(TARGET octoguard_python AND TARGET octoguard_cli AND OCTOGUARD_DEBIAN_PYTHON)
   add_test(NAME python:module COMMAND ${OCTOGUARD_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
            ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
   set_tests_properties(python:module PROPERTIES LABELS python
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCTOGUARD=$<TARGET_FILE:octoguard_cli>"
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCTOGUARD=$<TARGET_FILE:octoguard_cli>${octoguard_py_san}"
     PASS_REGULAR_EXPRESSION "[0-9]+ passed" FAIL_REGULAR_EXPRESSION "[0-9]+ failed|error")
+endif()
+if(TARGET octoguard_python AND OCTOGUARD_SANITIZE AND OCTOGUARD_DEBIAN_PYTHON)
+  # Negative control of the ASan run: a view read after its owner is freed is fatal.
+  add_test(NAME python:negative:asan-catches-a-dangling-view COMMAND ${OCTOGUARD_DEBIAN_PYTHON} -c
+           "import octoguard._octoguard as m; print(m._planted_sum(m._planted_dangling_view()))")
+  set_tests_properties(python:negative:asan-catches-a-dangling-view PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LD_PRELOAD=${octoguard_libasan}:${octoguard_libstdcxx};ASAN_OPTIONS=detect_leaks=0"
+    PASS_REGULAR_EXPRESSION "AddressSanitizer: heap-use-after-free")  # exits 1, not by abort (ctest fails a signal)
 endif()
 # The Python example (examples/gap_over_time.py): the README's plot, made again
 # and compared with the committed one byte for byte (its SVG is deterministic).
@@ -399,6 +421,6 @@ if(TARGET octoguard_python AND TARGET octoguard_oracle AND TARGET octoguard_cli 
   add_test(NAME python:properties COMMAND ${OCTOGUARD_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
            ${CMAKE_CURRENT_SOURCE_DIR}/python/test_properties.py)
   set_tests_properties(python:properties PROPERTIES LABELS python
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCTOGUARD=$<TARGET_FILE:octoguard_cli>;OCTOGUARD_HYPOTHESIS_DB=${PROJECT_BINARY_DIR}/hypothesis;HYPOTHESIS_EXAMPLES=150"
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCTOGUARD=$<TARGET_FILE:octoguard_cli>;OCTOGUARD_HYPOTHESIS_DB=${PROJECT_BINARY_DIR}/hypothesis;HYPOTHESIS_EXAMPLES=150${octoguard_py_san}"
     PASS_REGULAR_EXPRESSION "[0-9]+ passed" FAIL_REGULAR_EXPRESSION "[0-9]+ failed|error")
 endif()

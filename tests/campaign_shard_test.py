@@ -52,6 +52,13 @@ def main():
     assert m["seeds"] == one["seeds"] == [4100, 4101], (m["seeds"], one["seeds"])
     assert m["rounds"] == one["rounds"] == 2
     assert sorted(m["properties"]) == sorted(one["properties"]) and m["properties"], sorted(m["properties"])
+    # Both engines, each property under its own: Hypothesis's where the build has the module.
+    engines = {pr.get("engine") for pr in one["properties"].values()}
+    assert "rapidcheck" in engines, engines
+    if os.path.isdir(os.path.join(BUILD, "python", "octoguard")):
+        hyp = sorted(k for k, pr in one["properties"].items() if pr.get("engine") == "hypothesis")
+        assert hyp == ["hypothesis:P1", "hypothesis:P5", "hypothesis:X1"], hyp
+        assert all(m["properties"][k]["engine"] == "hypothesis" for k in hyp)
     for name, pr in one["properties"].items():
         mp = m["properties"][name]
         assert pr["cases"] > 0, name

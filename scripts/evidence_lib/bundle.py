@@ -330,7 +330,8 @@ def merge(evs):
         P = e.get("properties", {})
         seeds.update(P.get("seeds", []))
         for k, p in P.get("properties", {}).items():
-            q = props.setdefault(k, {"title": p.get("title", k), "cases": 0, "classes": {}, "failures": []})
+            q = props.setdefault(k, {"title": p.get("title", k), "engine": p.get("engine", "rapidcheck"), "cases": 0,
+                                     "classes": {}, "failures": []})
             q["cases"] += p.get("cases", 0)
             for cl, n in p.get("classes", {}).items():
                 q["classes"][cl] = q["classes"].get(cl, 0) + n

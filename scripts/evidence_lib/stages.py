@@ -259,8 +259,21 @@ def parse_negatives(text):
     return out
 
 
+def parse_hypothesis_negatives(text):
+    """The lines "negative control NAME: falsified after N examples" that
+    tests/python/test_properties.py prints."""
+    out = []
+    for line in text.splitlines():
+        m = re.match(r"^negative control (.+): (falsified|NOT falsified) after (\d+) examples?$", line.strip())
+        if m:
+            out.append({"name": "negative " + m.group(1), "falsified": m.group(2) == "falsified",
+                        "after_cases": int(m.group(3)), "shrinks": 0})
+    return out
+
+
 def stage_properties(r, prof, seed):
-    build(r, "release", ["octoguard_properties", "octoguard_oracle_properties"], "build-properties.log")
+    build(r, "release", ["octoguard_properties", "octoguard_oracle_properties", "octoguard_python", "octoguard_cli"],
+          "build-properties.log")
     pdir = os.path.join(r.out, "properties")
     os.makedirs(pdir, exist_ok=True)
     cjson = os.path.join(pdir, "campaign.json")
@@ -286,6 +299,19 @@ def stage_properties(r, prof, seed):
             n["executable"] = exe
             n["log"] = "logs/" + log
         negs += found
+    # The Hypothesis properties' negative controls (tests/python/test_properties.py).
+    log = "negative-hypothesis.log"
+    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "build", "release", "python"),
+               OCTOGUARD=os.path.join(ROOT, "build", "release", "src", "cli", "octoguard"))
+    rc = r.run([PY, "-m", "pytest", "-q", "-s", "-p", "no:cacheprovider",
+                os.path.join(ROOT, "tests", "python", "test_properties.py"), "-k", "negative"], log, env=env, check=False)
+    found = parse_hypothesis_negatives(r.log_text(log))
+    if not found:
+        raise StageError("the Hypothesis negative controls reported nothing (exit %s, logs/%s)" % (rc, log))
+    for n in found:
+        n["executable"] = "hypothesis"
+        n["log"] = "logs/" + log
+    negs += found
     res = {"seeds": camp["seeds"], "minutes": camp["minutes"], "batch": camp["batch"], "rounds": camp["rounds"],
            "properties": camp["properties"], "negative_controls": negs, "progress": camp.get("progress", []),
            "case_files": camp.get("case_files", [])}

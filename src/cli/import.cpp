@@ -20,26 +20,6 @@ int Fail(const std::string& m) {
   return 2;
 }
 
-// The farthest any primitive can be from the base: along each link's path
-// to the root, joint offsets and prismatic travel, plus its extent.
-double Reach(const RobotSpec& r) {
-  std::vector<double> path(r.links.size(), 0.0);
-  for (std::size_t j = 0; j < r.joints.size(); ++j) {
-    const JointSpec& js = r.joints[j];
-    path[j + 1] = path[static_cast<std::size_t>(ParentLink(r, j))] + js.X_PJ.translation().norm() +
-                  (js.type == JointType::kPrismatic ? std::max(std::abs(js.lower), std::abs(js.upper)) : 0.0);
-  }
-  double reach = 0;
-  for (std::size_t l = 0; l < r.links.size(); ++l)
-    for (const LinkPrimitive& p : r.links[l].primitives) {
-      const Primitive& s = p.shape_L;
-      double e = std::max(s.a.norm(), s.b.norm()) + s.radius;
-      if (s.kind == CoreKind::kBox) e = s.a.norm() + s.half.norm() + s.radius;
-      reach = std::max(reach, path[l] + e);
-    }
-  return reach;
-}
-
 }  // namespace
 
 int RunImport(const ImportOptions& o) {
@@ -69,15 +49,7 @@ int RunImport(const ImportOptions& o) {
   auto imported = ImportUrdf(o.urdf, u);
   if (!imported) return Fail(imported.error().message);
   const UrdfRobot& r = imported.value();
-  Scene s;
-  s.timing.cycle_s = o.cycle_s;
-  // A root cube centred on the base that holds everything the robot can reach.
-  const double reach = Reach(r.robot) + 0.5;
-  s.edge_m = 1;
-  while (s.edge_m < 2 * reach) s.edge_m *= 2;
-  s.origin_m = Vec3::Constant(-s.edge_m / 2);
-  s.robots.push_back(r.robot);
-  s.compatible = r.compatible;
+  Scene s = SceneOfUrdf(r, o.cycle_s);
   s.source = o.out;
   std::size_t prims = 0;
   for (const LinkSpec& l : r.robot.links) prims += l.primitives.size();

@@ -16,6 +16,9 @@ if(TARGET octoguard_oracle)  # the exact oracle and case files
   target_link_libraries(octoguard_python PRIVATE octoguard::oracle)
   target_compile_definitions(octoguard_python PRIVATE OCTOGUARD_PYTHON_ORACLE=1)
 endif()
+if(OCTOGUARD_SANITIZE)  # the planted dangling view of the sanitizer build's negative control
+  target_compile_definitions(octoguard_python PRIVATE OCTOGUARD_PYTHON_PLANTED_VIEW=1)
+endif()
 configure_file(octoguard/__init__.py ${PROJECT_BINARY_DIR}/python/octoguard/__init__.py COPYONLY)
 configure_file(octoguard/__init__.pyi ${PROJECT_BINARY_DIR}/python/octoguard/__init__.pyi COPYONLY)
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '', 'base': ''}).lstrip('/'))"

@@ -8,6 +8,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -16,10 +18,13 @@
 #include <vector>
 
 #include "octoguard/core/monitor.h"
+#include "octoguard/io/picture.h"
+#include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
+#ifdef OCTOGUARD_HAVE_URDF
+#include "octoguard/io/urdf.h"
+#endif
 #ifdef OCTOGUARD_PYTHON_ORACLE
-#include <fstream>
-#include <sstream>
 
 #include "case_file.h"
 #include "oracle.h"
@@ -64,23 +69,59 @@ py::dict EventDict(const Monitor& m, const MonitorEvent& e) {
   return d;
 }
 
-// A scene as read from a file, kept with its path.
+// A scene as read from a file or imported from a URDF.
 struct PyScene {
   Scene scene;
+  std::vector<py::dict> fits;  // a URDF's mesh fits (load_urdf)
 };
+
+const char* KindName(const Primitive& p) {
+  return p.kind == CoreKind::kBox ? "box" : p.kind == CoreKind::kSegment ? "capsule" : "sphere";
+}
+
+// The scene's poses of movable objects, {name: 4 x 4 X_WO}, as ObjectPoses.
+std::vector<ObjectPose> PosesOf(const Monitor& m, const py::object& poses) {
+  std::vector<ObjectPose> out;
+  if (poses.is_none()) return out;
+  const auto movable = m.MovableObjects();
+  for (const auto& [key, value] : poses.cast<py::dict>()) {
+    const std::string name = key.cast<std::string>();
+    int object = -1;
+    for (const auto& [n, k] : movable)
+      if (n == name) object = k;
+    if (object < 0) {
+      std::string known;
+      for (const auto& [n, k] : movable) known += (known.empty() ? "" : ", ") + n;
+      Raise("step: poses[\"" + name + "\"]: no movable object of that name (movable: " + (known.empty() ? "none" : known) +
+            ")");
+    }
+    auto X = py::reinterpret_borrow<py::object>(value).cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+    if (X.ndim() != 2 || X.shape(0) != 4 || X.shape(1) != 4)
+      Raise("step: poses[\"" + name + "\"] must be a 4 x 4 homogeneous transform X_WO");
+    Pose P = Pose::Identity();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) P.linear()(i, j) = X.at(i, j);
+      P.translation()[i] = X.at(i, 3);
+    }
+    out.push_back(ObjectPose{object, P});
+  }
+  return out;
+}
 
 class PyMonitor {
  public:
-  PyMonitor(const PyScene& s, const std::string& index) : monitor_(Create(s.scene, index)) {}
+  PyMonitor(const PyScene& s, const std::string& index) : scene_(s.scene), monitor_(Create(s.scene, index)) {}
 
   std::size_t Joints() const { return monitor_.JointNames().size(); }
 
   // One cycle: q of shape (joints,); returns {"cycle", "pairs", "events"}.
-  py::dict Step(py::array_t<double, py::array::c_style | py::array::forcecast> q, py::object t) {
+  py::dict Step(py::array_t<double, py::array::c_style | py::array::forcecast> q, py::object poses, py::object t) {
     if (q.ndim() != 1 || static_cast<std::size_t>(q.shape(0)) != Joints())
       Raise("step: q must have shape (" + std::to_string(Joints()) + ",), one value per joint (Monitor.joint_names)");
     const double time = t.is_none() ? Monitor::kNoTime : t.cast<double>();
-    const CycleReport r = monitor_.Step(std::span<const double>(q.data(), Joints()), {}, time);
+    const std::vector<ObjectPose> X = PosesOf(monitor_, poses);
+    const CycleReport r = monitor_.Step(std::span<const double>(q.data(), Joints()), X, time);
+    Keep(r);
     py::list pairs, events;
     for (const MonitorEvent& e : r.events) {
       if (e.kind == MonitorEventKind::kImminentCollision)
@@ -123,6 +164,7 @@ class PyMonitor {
       for (std::size_t i = 0; i < n; ++i) {
         const CycleReport r = monitor_.Step(std::span<const double>(rows + i * Joints(), Joints()), {},
                                             t ? t[i] : Monitor::kNoTime);
+        Keep(r, i + 1 == n);
         std::int64_t k = 0, other = 0;
         double best = INFINITY;
         for (const MonitorEvent& e : r.events) {
@@ -161,6 +203,50 @@ class PyMonitor {
     return d;
   }
 
+  // The report hash of every event since the monitor was made (step and run
+  // alike): `octoguard run`'s "report hash" over the same cycles.
+  void Flush() const {
+    for (const auto& [cycle, e] : pending_) {
+      hash_.Update(FormatEventRecord(monitor_, cycle, e));
+      hash_.Update("\n");
+    }
+    pending_.clear();
+  }
+  std::string ReportHash() const {
+    Flush();
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash_.value()));
+    return text;
+  }
+
+  // The world after the last cycle as SVG (docs/formats.md, "Pictures"): the
+  // imminent pairs of that cycle highlighted, or the pair named.
+  std::string Render(bool octree, py::object pair, py::object path) {
+    int a = -1, b = -1;
+    if (!pair.is_none()) {
+      const auto ab = pair.cast<std::pair<std::string, std::string>>();
+      const auto& names = monitor_.PrimitiveNames();
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        if (names[k] == ab.first) a = static_cast<int>(k);
+        if (names[k] == ab.second) b = static_cast<int>(k);
+      }
+      if (a < 0 || b < 0) Raise("render: pair names no primitive: \"" + (a < 0 ? ab.first : ab.second) + "\" (Monitor.primitive_names)");
+    }
+    CycleReport r;
+    r.cycle = last_cycle_;
+    r.events = last_events_;
+    Picture pic = PictureOfMonitor(monitor_, scene_, cycles_ ? &r : nullptr, octree, a, b);
+    pic.title = cycles_ ? "cycle " + std::to_string(last_cycle_) : "before the first cycle";
+    pic.subtitle = scene_.source;
+    std::string svg = RenderSvg(pic);
+    if (!path.is_none()) {
+      const std::string file = path.cast<std::string>();
+      std::ofstream f(file, std::ios::binary);
+      if (!(f << svg)) Raise(file + ": cannot write the picture");
+    }
+    return svg;
+  }
+
   // The plain C++ loop over the same rows (Monitor::Step, nothing kept): the
   // reference run()'s overhead is measured against (bench/python_overhead.py).
   double CppLoopSeconds(py::array_t<double, py::array::c_style | py::array::forcecast> Q) {
@@ -181,6 +267,20 @@ class PyMonitor {
   const Monitor& monitor() const { return monitor_; }
 
  private:
+  // The hash and the last cycle's events (for render), as `octoguard run` keeps them.
+  // The events are hashed when the hash is asked for (the records'
+  // formatting would double run()'s cost per cycle), in their order; at most
+  // kPending are held, then hashed.
+  static constexpr std::size_t kPending = 1 << 20;
+  void Keep(const CycleReport& r, bool last = true) {
+    for (const MonitorEvent& e : r.events) pending_.emplace_back(r.cycle, e);
+    if (pending_.size() >= kPending) Flush();
+    ++cycles_;
+    if (!last) return;
+    last_cycle_ = r.cycle;
+    last_events_.assign(r.events.begin(), r.events.end());
+  }
+
   static Monitor Create(const Scene& s, const std::string& index) {
     MonitorOptions o;
     o.strategy = StrategyOf(index);
@@ -188,7 +288,13 @@ class PyMonitor {
     if (!m) Raise(m.error().message);
     return std::move(m).value();
   }
+  Scene scene_;
   Monitor monitor_;
+  mutable StreamHash hash_;
+  mutable std::vector<std::pair<std::uint64_t, MonitorEvent>> pending_;
+  std::uint64_t last_cycle_ = 0;
+  std::vector<MonitorEvent> last_events_;
+  std::size_t cycles_ = 0;
 };
 
 Vec3 V3(const py::object& o, const char* what) {
@@ -289,6 +395,46 @@ PYBIND11_MODULE(_octoguard, mod) {
           for (const JointSpec& j : r.joints) out.push_back(r.name + "/" + j.name);
         return out;
       }, "robot/joint for every joint, in the order of a trace's columns.")
+      .def_property_readonly("joints", [](const PyScene& s) {
+        py::list out;
+        for (const RobotSpec& r : s.scene.robots)
+          for (const JointSpec& j : r.joints) {
+            py::dict d;
+            d["name"] = r.name + "/" + j.name;
+            d["type"] = j.type == JointType::kPrismatic ? "prismatic" : "revolute";
+            d["lower"] = j.lower;
+            d["upper"] = j.upper;
+            d["velocity"] = std::isnan(j.velocity) ? py::object(py::none()) : py::object(py::float_(j.velocity));
+            out.append(d);
+          }
+        return out;
+      }, "Every joint: {'name', 'type', 'lower', 'upper' (rad or m), 'velocity' (rad/s or m/s; None: not known)}.")
+      .def_property_readonly("primitives", [](const PyScene& s) {
+        py::list out;
+        for (const RobotSpec& r : s.scene.robots)
+          for (const LinkSpec& l : r.links)
+            for (const LinkPrimitive& p : l.primitives) {
+              py::dict d;
+              d["name"] = p.name;
+              d["kind"] = KindName(p.shape_L);
+              d["owner"] = r.name + "/" + l.name;
+              d["moving"] = true;
+              out.append(d);
+            }
+        for (const SceneObject& o : s.scene.objects) {
+          py::dict d;
+          d["name"] = o.name;
+          d["kind"] = KindName(o.shape_O);
+          d["owner"] = py::none();
+          d["moving"] = o.movable;
+          out.append(d);
+        }
+        return out;
+      }, "Every primitive: {'name', 'kind', 'owner' (robot/link, None for an object), 'moving'}.")
+      .def_property_readonly("notes", [](const PyScene& s) { return s.scene.notes; },
+                             "What the reader approximated or ignored, a line each.")
+      .def_property_readonly("mesh_fits", [](const PyScene& s) { return s.fits; },
+                             "load_urdf: each mesh's primitive {'link', 'file', 'primitive', 'shape', 'vertices', 'volume_m3', 'slack_m'}.")
       .def_property_readonly("cycle_s", [](const PyScene& s) { return s.scene.timing.cycle_s; })
       .def_property_readonly("buffer_m", [](const PyScene& s) {
         auto b = DeriveSafetyBudget(s.scene);
@@ -301,9 +447,7 @@ PYBIND11_MODULE(_octoguard, mod) {
       });
 
   py::class_<Primitive>(mod, "Primitive", "A sphere, capsule or box, swept by its radius (metres, frame W).")
-      .def_property_readonly("kind", [](const Primitive& p) {
-        return p.kind == CoreKind::kBox ? "box" : p.kind == CoreKind::kSegment ? "capsule" : "sphere";
-      })
+      .def_property_readonly("kind", [](const Primitive& p) { return KindName(p); })
       .def_property_readonly("a", [](const Primitive& p) { return Arr(p.a); })
       .def_property_readonly("b", [](const Primitive& p) { return Arr(p.b); })
       .def_property_readonly("radius", [](const Primitive& p) { return p.radius; })
@@ -400,19 +544,82 @@ PYBIND11_MODULE(_octoguard, mod) {
   }, py::arg("path"), "Reads a case file; raises octoguard.Error with the located message.");
 #endif
 
+#ifdef OCTOGUARD_PYTHON_PLANTED_VIEW
+  // The sanitizer build's negative control (ctest
+  // python:negative:asan-catches-a-dangling-view): a view whose owner is
+  // freed, then read by the module's (instrumented) code, the defect the
+  // module's arrays must not have. ASan sees the reads of instrumented code
+  // only: numpy's own reads of such a view would pass unseen, which is why
+  // every array the module returns owns its memory (python:module checks
+  // OWNDATA).
+  mod.def("_planted_dangling_view", [] {
+    auto* rows = new std::vector<double>(8, 1.0);
+    py::array_t<double> view(static_cast<py::ssize_t>(rows->size()), rows->data(), py::none());  // no owner kept
+    delete rows;
+    return view;
+  });
+  mod.def("_planted_sum", [](py::array_t<double, py::array::c_style> a) {
+    double sum = 0;
+    for (py::ssize_t k = 0; k < a.size(); ++k) sum += a.data()[k];
+    return sum;
+  });
+#endif
   mod.def("load_scene", [](const std::string& path) {
     auto s = LoadScene(path);
     if (!s) Raise(s.error().message);
     return PyScene{std::move(s).value()};
   }, py::arg("path"), "Reads a scene file (docs/formats.md); raises octoguard.Error with the located message.");
 
+#ifdef OCTOGUARD_HAVE_URDF
+  mod.def("load_urdf", [](const std::string& path, const std::map<std::string, std::string>& packages, const std::string& srdf,
+                          const std::string& name, const std::string& prefix, double max_speed_mps,
+                          const std::map<std::string, double>& joint_velocity, double cycle_s) {
+    UrdfOptions u;
+    u.robot_name = name;
+    u.prefix = prefix;
+    u.srdf = srdf;
+    for (const auto& [k, v] : packages) u.packages.emplace_back(k, v);
+    for (const auto& [k, v] : joint_velocity) u.joint_velocity.emplace_back(k, v);
+    u.max_speed_mps = max_speed_mps;
+    if (!(cycle_s >= 1e-5 && cycle_s <= 10.0)) Raise("load_urdf: cycle_s must be in [1e-05, 10] s");
+    auto r = ImportUrdf(path, u);
+    if (!r) Raise(r.error().message);
+    PyScene out{SceneOfUrdf(r.value(), cycle_s), {}};
+    out.scene.source = path;
+    out.scene.notes = r.value().notes;
+    for (const MeshFit& f : r.value().fits) {
+      py::dict d;
+      d["link"] = f.link;
+      d["file"] = f.file;
+      d["primitive"] = f.primitive;
+      d["shape"] = f.shape;
+      d["vertices"] = f.vertices;
+      d["volume_m3"] = f.volume_m3;
+      d["slack_m"] = f.slack_m;
+      out.fits.push_back(d);
+    }
+    return out;
+  }, py::arg("path"), py::arg("packages") = std::map<std::string, std::string>{}, py::arg("srdf") = "",
+     py::arg("name") = "", py::arg("prefix") = "", py::arg("max_speed_mps") = 0.0,
+     py::arg("joint_velocity") = std::map<std::string, double>{}, py::arg("cycle_s") = 0.01,
+     "Imports a URDF (packages {name: folder}, an SRDF's disabled pairs) as a scene of that robot alone, as "
+     "`octoguard import` writes it; raises octoguard.Error with the located message.");
+#endif
+
   py::class_<PyMonitor>(mod, "Monitor", "The monitor of one scene: forward kinematics, the index, the imminent pairs.")
       .def(py::init<const PyScene&, const std::string&>(), py::arg("scene"), py::arg("index") = "octree")
       .def_property_readonly("joint_names", [](const PyMonitor& m) { return m.monitor().JointNames(); })
       .def_property_readonly("primitive_names", [](const PyMonitor& m) { return m.monitor().PrimitiveNames(); })
       .def_property_readonly("buffer_m", [](const PyMonitor& m) { return m.monitor().Budget().buffer_m; })
-      .def("step", &PyMonitor::Step, py::arg("q"), py::arg("t") = py::none(),
-           "One cycle. Returns {'cycle', 'pairs': [(a, b, gap_m, required_m)], 'events': [dict]}.")
+      .def("step", &PyMonitor::Step, py::arg("q"), py::arg("poses") = py::none(), py::arg("t") = py::none(),
+           "One cycle. poses: {movable object: 4 x 4 X_WO}. Returns {'cycle', 'pairs': [(a, b, gap_m, required_m)], "
+           "'events': [dict]}.")
+      .def_property_readonly("report_hash", &PyMonitor::ReportHash,
+                             "The report hash of every event so far, as `octoguard run` prints it for the same cycles.")
+      .def("render", &PyMonitor::Render, py::arg("octree") = false, py::arg("pair") = py::none(),
+           py::arg("path") = py::none(),
+           "The world after the last cycle as SVG text (written to path too when given): its imminent pairs "
+           "highlighted, or pair=(a, b); octree draws the leaves.")
       .def("run", &PyMonitor::Run, py::arg("Q"), py::arg("times") = py::none(),
            "Every row of Q (cycles x joints) in one call; returns numpy arrays per cycle and per pair.")
       .def("_cpp_loop_seconds", &PyMonitor::CppLoopSeconds, py::arg("Q"),

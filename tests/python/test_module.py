@@ -25,16 +25,20 @@ def trace(folder, name):
     return header, data
 
 
-def cli_pairs(folder, name):
+def cli_run(folder, name):
+    """The command line's imminent pairs and its summary (report hash)."""
     out = subprocess.run([CLI, "run", os.path.join(ROOT, "scenarios", folder, "scene.json"),
                           os.path.join(ROOT, "scenarios", folder, name), "--format", "jsonl", "--clock", "none"],
                          capture_output=True, text=True)
-    pairs = []
+    pairs, summary = [], None
     for line in out.stdout.splitlines():
         e = json.loads(line)
-        if e.get("kind") == "imminent-collision":
+        if e.get("summary"):
+            summary = e
+        elif e.get("kind") == "imminent-collision":
             pairs.append((e["cycle"], e["a"], e["b"], e["gap_m"], e["required_separation_m"]))
-    return pairs
+    assert summary is not None, out.stderr
+    return pairs, summary
 
 
 @pytest.mark.parametrize("folder,name", SCENARIOS)
@@ -47,9 +51,28 @@ def test_run_equals_the_command_line(folder, name):
     names = r["primitive_names"]
     mine = [(int(c), names[a], names[b], float(g), float(q))
             for c, (a, b), g, q in zip(r["pair_cycle"], r["pairs"], r["pair_gap_m"], r["pair_required_m"])]
-    theirs = cli_pairs(folder, name)
+    theirs, summary = cli_run(folder, name)
     assert mine == theirs  # the same pairs, cycles and distances, to the bit (JSON round-trips doubles)
     assert int(r["pair_count"].sum()) == len(theirs)
+    # The same report hash: every event, imminent or not, byte for byte.
+    assert m.report_hash == summary["report_hash"]
+    assert len(m.report_hash) == 16
+
+
+def test_report_hash_of_steps_equals_run_and_differs_on_another_trace():
+    scene = octoguard.load_scene(os.path.join(ROOT, "scenarios", "paper", "scene.json"))
+    _, data = trace("paper", "task2.csv")
+    m = octoguard.Monitor(scene)
+    for row in data:
+        m.step(row[1:], t=row[0])
+    whole = octoguard.Monitor(scene)
+    whole.run(data[:, 1:], times=data[:, 0])
+    assert m.report_hash == whole.report_hash
+    assert m.report_hash == m.report_hash  # asking twice changes nothing
+    # Negative control: one cycle fewer is another report, another hash.
+    short = octoguard.Monitor(scene)
+    short.run(data[:-1, 1:], times=data[:-1, 0])
+    assert m.report_hash != short.report_hash
 
 
 def test_step_equals_run_cycle_by_cycle():
@@ -84,6 +107,34 @@ def test_shapes_dtypes_and_owned_memory():
     r["min_gap_m"][0] = 1.0
     assert r["min_gap_m"][0] == 1.0 and r["min_gap_m"].flags["OWNDATA"]
     assert np.isfinite(r["min_gap_m"]).sum() + np.isinf(r["min_gap_m"]).sum() == 100
+
+
+def test_no_view_outlives_its_owner():
+    """Run under ASan in CI (.ci/run): a use after free here is fatal there."""
+    scene = octoguard.load_scene(os.path.join(ROOT, "scenarios", "paper", "scene.json"))
+    _, data = trace("paper", "task3.csv")
+    m = octoguard.Monitor(scene)
+    del scene  # the monitor keeps its own copy of the scene
+    gc.collect()
+    Q = data[:, 1:]  # a strided view: converted to a C-contiguous copy, not read in place
+    assert not Q.flags["C_CONTIGUOUS"]
+    before = Q.copy()
+    r = m.run(Q)
+    assert np.array_equal(Q, before)  # the input is never written
+    contiguous = octoguard.Monitor(octoguard.load_scene(os.path.join(ROOT, "scenarios", "paper", "scene.json")))
+    contiguous.run(np.ascontiguousarray(Q))
+    assert contiguous.report_hash == m.report_hash
+    svg = m.render()
+    assert "paper" in svg
+    p = octoguard.sphere(np.array([1.0, 2.0, 3.0]), 0.5)
+    a = p.a
+    del p
+    gc.collect()
+    assert a.tolist() == [1.0, 2.0, 3.0] and a.flags["OWNDATA"]  # a copy, not a view into the freed primitive
+    names = r["primitive_names"]
+    del m, r
+    gc.collect()
+    assert len(names) == 35 and all(isinstance(n, str) for n in names)
 
 
 def test_errors_are_located():
@@ -121,3 +172,99 @@ def test_input_faults_are_events_and_repr():
     assert repr(scene).startswith("<octoguard.Scene ") and "2 robot(s)" in repr(scene)
     assert repr(m) == "<octoguard.Monitor 14 joints, 35 primitives>"
     assert scene.buffer_m == pytest.approx(1.2 * 0.0254) and m.buffer_m == scene.buffer_m
+
+
+PANDA = os.path.join(ROOT, "scenarios", "robots", "franka_panda", "moveit_resources")
+
+
+def panda_urdf(**kw):
+    return octoguard.load_urdf(os.path.join(PANDA, "panda_description", "urdf", "panda.urdf"),
+                               packages={"moveit_resources_panda_description": os.path.join(PANDA, "panda_description")},
+                               srdf=os.path.join(PANDA, "panda_moveit_config", "config", "panda.srdf"), **kw)
+
+
+def test_load_urdf_equals_the_imported_scene_file(tmp_path):
+    scene = panda_urdf()
+    out = tmp_path / "panda.json"
+    subprocess.run([CLI, "import", os.path.join(PANDA, "panda_description", "urdf", "panda.urdf"),
+                    "--srdf", os.path.join(PANDA, "panda_moveit_config", "config", "panda.srdf"),
+                    "--package", "moveit_resources_panda_description=" + os.path.join(PANDA, "panda_description"),
+                    "-o", str(out)], check=True, capture_output=True)
+    written = octoguard.load_scene(str(out))
+    assert scene.robots == written.robots == ["panda"]
+    assert [j["name"] for j in scene.joints] == scene.joint_names == written.joint_names
+    assert scene.joints[0]["type"] == "revolute" and scene.joints[0]["velocity"] == pytest.approx(2.3925)
+    assert [p["name"] for p in scene.primitives] == [p["name"] for p in written.primitives]
+    assert scene.buffer_m == pytest.approx(written.buffer_m, rel=1e-12)
+    assert scene.mesh_fits and all(f["slack_m"] >= 0 and f["shape"] in ("box", "capsule", "sphere")
+                                   for f in scene.mesh_fits)
+    assert any("mimics" in n for n in scene.notes)
+    # The same reports over a sweep of every joint.
+    rng = np.random.default_rng(3)
+    lo = np.array([j["lower"] for j in scene.joints])
+    hi = np.array([j["upper"] for j in scene.joints])
+    Q = lo + (hi - lo) * np.linspace(0, 1, 200)[:, None] * rng.uniform(0.3, 1.0, len(lo))
+    ma, mb = octoguard.Monitor(scene), octoguard.Monitor(written)
+    a, b = ma.run(Q), mb.run(Q)
+    assert ma.report_hash == mb.report_hash and np.array_equal(a["pair_count"], b["pair_count"])
+
+
+def test_load_urdf_errors_are_located(tmp_path):
+    with pytest.raises(octoguard.Error, match="no-such.urdf"):
+        octoguard.load_urdf(str(tmp_path / "no-such.urdf"))
+    with pytest.raises(octoguard.Error, match="package"):
+        octoguard.load_urdf(os.path.join(PANDA, "panda_description", "urdf", "panda.urdf"))  # its package unknown
+    with pytest.raises(octoguard.Error, match="cycle_s"):
+        panda_urdf(cycle_s=0.0)
+
+
+def test_render_draws_the_last_cycle(tmp_path):
+    scene = octoguard.load_scene(os.path.join(ROOT, "scenarios", "paper", "scene.json"))
+    _, data = trace("paper", "task3.csv")
+    m = octoguard.Monitor(scene)
+    before = m.render()
+    assert "before the first cycle" in before and "highlight" not in before.split("</style>")[-1]
+    # Run up to the cycle with the most imminent pairs, and draw it.
+    k = int(np.argmax(octoguard.Monitor(scene).run(data[:, 1:], times=data[:, 0])["pair_count"]))
+    r = m.run(data[:k + 1, 1:], times=data[:k + 1, 0])
+    last = int(r["pair_count"][-1])
+    assert last >= 1
+    path = tmp_path / "last.svg"
+    svg = m.render(octree=True, path=str(path))
+    assert path.read_text() == svg and svg.lstrip().startswith(("<?xml", "<svg"))
+    assert "cycle %d" % k in svg
+    for view in ("view-top", "view-front", "view-side", "view-oblique"):
+        assert 'id="%s"' % view in svg
+    assert svg.count('class="pair"') == 4 * last  # every imminent pair of the last cycle, in each view
+    assert 'class="cell"' in svg
+    a, b = m.primitive_names[0], m.primitive_names[-1]
+    one = m.render(pair=(a, b))
+    assert one.count('class="pair"') == 4 and 'data-name="%s"' % a in one
+    with pytest.raises(octoguard.Error, match="pair names no primitive"):
+        m.render(pair=(a, "no/such"))
+
+
+def test_poses_move_a_movable_object(tmp_path):
+    with open(os.path.join(ROOT, "scenarios", "paper", "scene.json")) as f:
+        s = json.load(f)
+    s["objects"].append({"name": "tote", "pose": {"xyz_m": [2.5, 2.5, 1.5]},
+                         "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.05}, "movable": True})
+    p = tmp_path / "tote.json"
+    p.write_text(json.dumps(s))
+    scene = octoguard.load_scene(str(p))
+    assert {"name": "tote", "kind": "sphere", "owner": None, "moving": True} in scene.primitives
+    m = octoguard.Monitor(scene)
+    q = np.zeros(14)
+    assert not any("tote" in (a, b) for a, b, _, _ in m.step(q)["pairs"])
+    # Moved onto the floor's top face (z = -0.95 m) by a pose: it must warn against the floor.
+    X = np.eye(4)
+    X[:3, 3] = [2.5, 2.5, -0.95]
+    near = m.step(q, poses={"tote": X})
+    assert near["cycle"] == 1
+    assert [(a, b) for a, b, g, _ in near["pairs"] if "tote" in (a, b)] == [("floor", "tote")] or \
+        [(a, b) for a, b, g, _ in near["pairs"] if "tote" in (a, b)] == [("tote", "floor")]
+    assert all(g < 0 for a, b, g, _ in near["pairs"] if "tote" in (a, b))
+    with pytest.raises(octoguard.Error, match=r"no movable object of that name \(movable: tote\)"):
+        m.step(q, poses={"crate": X})
+    with pytest.raises(octoguard.Error, match="4 x 4"):
+        m.step(q, poses={"tote": np.eye(3)})

@@ -26,6 +26,7 @@
 
 #include "octoguard/core/result.h"
 #include "octoguard/core/robot.h"
+#include "octoguard/core/scene.h"
 
 namespace octoguard {
 
@@ -90,6 +91,14 @@ Result<UrdfRobot> ImportUrdf(const std::string& urdf_path, const UrdfOptions& op
 /// where relative mesh paths start (the fuzz target, tools that hold the
 /// text already).
 Result<UrdfRobot> ImportUrdfText(const std::string& text, const std::string& urdf_path, const UrdfOptions& options);
+
+/// The scene of one imported robot alone, as `octoguard import` writes it:
+/// the robot and its compatible pairs, a root cube centred on the world
+/// origin holding everything the robot can reach (joint offsets, prismatic
+/// travel and each primitive's extent, plus 0.5 m, rounded up to a power of
+/// two metres), timing.cycle_s = cycle_s and the other timing at its
+/// defaults.
+Scene SceneOfUrdf(const UrdfRobot& robot, double cycle_s);
 
 /// A URDF link name as a scene name: '%' -> "%25", '/' (octoguard's
 /// separator) -> "%2F"; the identity on names holding neither. UnescapeName
