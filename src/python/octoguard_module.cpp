@@ -501,6 +501,10 @@ PYBIND11_MODULE(_octoguard, mod) {
       .def("set_compatible", &PyIndex::SetCompatible, py::arg("a"), py::arg("b"))
       .def("step", &PyIndex::Step, py::arg("moves"), "{id: new shape}; returns [(a, b, distance_m)], a < b, sorted.")
       .def("validate", &PyIndex::Validate)
+      .def("__repr__", [](const PyIndex& ix) {
+        return "<octoguard.Index " + std::to_string(ix.shapes().size()) + " primitives, " +
+               std::to_string(ix.steps().size()) + " steps>";
+      })
 #ifdef OCTOGUARD_PYTHON_ORACLE
       .def("write_case", [](const PyIndex& ix, const std::string& path, const std::string& property, std::uint64_t seed) {
         oracle::Case c;
@@ -531,6 +535,10 @@ PYBIND11_MODULE(_octoguard, mod) {
       }, "The first divergence between the core and the exact oracle, or None.")
       .def("shrink", [](const oracle::Case& c) { return oracle::Shrink(c); }, "A smaller case that diverges the same way.")
       .def("to_json", [](const oracle::Case& c) { return oracle::WriteCase(c); })
+      .def("__repr__", [](const oracle::Case& c) {
+        return "<octoguard.Case " + c.property + ": " + std::to_string(c.prims.size()) + " primitives, " +
+               std::to_string(c.steps.size()) + " cycles>";
+      })
       .def("write", [](const oracle::Case& c, const std::string& path) { std::ofstream(path) << oracle::WriteCase(c); },
            py::arg("path"));
   mod.def("read_case", [](const std::string& path) {

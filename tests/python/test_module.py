@@ -171,6 +171,10 @@ def test_input_faults_are_events_and_repr():
     assert any(e["kind"] == "input-fault" and e["joint"] == "left/j4" for e in rep["events"])
     assert repr(scene).startswith("<octoguard.Scene ") and "2 robot(s)" in repr(scene)
     assert repr(m) == "<octoguard.Monitor 14 joints, 35 primitives>"
+    ix = octoguard.Index([-1, -1, -1], 2.0, 0.125)
+    ix.add(octoguard.sphere([0, 0, 0], 0.1), True)
+    ix.step({0: octoguard.sphere([0.01, 0, 0], 0.1)})
+    assert repr(ix) == "<octoguard.Index 1 primitives, 1 steps>"
     assert scene.buffer_m == pytest.approx(1.2 * 0.0254) and m.buffer_m == scene.buffer_m
 
 

@@ -179,6 +179,7 @@ def test_negative_planted_diagonal_skip_is_caught_and_reproduces(tmp_path):
     assert div is not None, "the written case does not diverge"
     # Hypothesis's own shrinking is off (it re-runs the index per candidate);
     # octoguard's shrinker makes the case small and keeps the divergence.
+    assert repr(c) == "<octoguard.Case X1: %d primitives, %d cycles>" % (c.primitives, c.cycles)
     small = c.shrink()
     assert small.replay() is not None and small.primitives <= c.primitives and small.cycles <= c.cycles
     if CLI:
