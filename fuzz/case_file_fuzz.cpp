@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "case_file.h"
+#include "replay.h"
 #include "fuzz_check.h"
 
 using namespace octoguard;

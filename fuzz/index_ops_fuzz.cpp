@@ -22,7 +22,7 @@
 #include "fuzz_check.h"
 #include "octoguard/core/index.h"
 #ifdef OCTOGUARD_FUZZ_HAVE_ORACLE
-#include "case_file.h"
+#include "replay.h"
 #endif
 
 using namespace octoguard;

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "case_file.h"
+#include "replay.h"
 #include "fuzz_bytes.h"
 #include "fuzz_check.h"
 #include "octoguard/core/monitor.h"

@@ -34,7 +34,8 @@
 #include "generators.h"
 #include "octoguard/core/index.h"
 #include "octoguard/core/monitor.h"
-#include "case_file.h"
+#include "replay.h"
+#include "shrink.h"
 #include "oracle.h"
 #include "support/random_world.h"
 

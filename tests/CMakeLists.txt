@@ -283,11 +283,11 @@ endif()
 # include/octoguard/core include the standard library, Eigen and the kernel's
 # own headers only, and never throw. The negative control runs the same check
 # over a planted tree (tests/layout/planted) and passes only when it finds all
-# seven planted violations.
+# ten planted violations (seven in the kernel, three in the file formats).
 add_test(NAME layout:kernel-boundary
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/kernel_boundary.cmake)
 add_test(NAME layout:kernel-boundary-catches-planted-violations
-  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layout/planted -DEXPECT=7
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layout/planted -DEXPECT=10
           -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/kernel_boundary.cmake)
 set_tests_properties(layout:kernel-boundary layout:kernel-boundary-catches-planted-violations PROPERTIES LABELS "unit;layout")
 # The target graph (checked at configure time in the top-level CMakeLists):

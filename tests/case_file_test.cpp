@@ -7,7 +7,8 @@
 #include <sstream>
 #include <string>
 
-#include "case_file.h"
+#include "replay.h"
+#include "shrink.h"
 
 using namespace octoguard;
 

@@ -43,7 +43,7 @@
 #include "octoguard/core/geometry.h"
 #include "octoguard/core/index.h"
 #ifdef OCTOGUARD_HAVE_ORACLE
-#include "case_file.h"
+#include "replay.h"
 #endif
 
 namespace {

@@ -2,7 +2,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "case_file.h"
+#include "replay.h"
+#include "shrink.h"
 #include "commands.h"
 #include "octoguard/io/picture.h"
 #include "octoguard/io/scene_file.h"

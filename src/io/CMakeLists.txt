@@ -1,5 +1,5 @@
 # File formats, target octoguard::io: the strict JSON reader, scene files,
-# joint-angle traces, event reports (docs/formats.md). Depends on the kernel,
+# joint-angle traces, event reports, case files (docs/formats.md). Depends on the kernel,
 # never the reverse.
 add_library(octoguard_io STATIC
   json.cpp          # strict JSON with located errors
@@ -10,6 +10,7 @@ add_library(octoguard_io STATIC
   report.cpp        # event text, JSON Lines, the report hash
   picture.cpp       # SVG pictures of a workspace (octoguard render)
   timing.cpp        # the cost model of the compute budget (octoguard budget, the benchmark)
+  case_file.cpp     # counterexample case files, read and written (replayed by src/oracle)
 )
 add_library(octoguard::io ALIAS octoguard_io)
 set_target_properties(octoguard_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)

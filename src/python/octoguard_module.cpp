@@ -26,7 +26,8 @@
 #endif
 #ifdef OCTOGUARD_PYTHON_ORACLE
 
-#include "case_file.h"
+#include "replay.h"
+#include "shrink.h"
 #include "oracle.h"
 #endif
 
