@@ -80,7 +80,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
         i, n = shard
         chosen = [m for k, m in enumerate(ms) if k % n == i and m["id"] not in eq]
         selection = "all %d mutants%s%s" % (len(ms), " of the files matching %r" % files if files else "",
-                                             "" if n == 1 else ", shard %d of %d (%d)" % (i + 1, n, len(chosen)))
+                                             "" if n == 1 else ", shard %d/%d (%d)" % (i, n, len(chosen)))
     mdir = os.path.join(r.out, "mutation")
     logdir = os.path.join(mdir, "logs")
     os.makedirs(logdir, exist_ok=True)
@@ -213,7 +213,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
                 "not_run": not_run, "kill_suite": "ctest " + " ".join(mutation.KILL_CTEST),
                 "suite_seconds_unmutated": round(baseline, 1), "suite_cap_seconds": round(cap, 1), "build_flags": flags,
                 "source_sha256": start_hash, "engine": engine, "files": files or "",
-                "shard": [shard[0] + 1, shard[1]] if not (prof["mutants"] or ids) else None, "chosen": len(chosen),
+                "shard": [shard[0], shard[1]] if not (prof["mutants"] or ids) else None, "chosen": len(chosen),
                 "engines": {e: sum(m.get("engine") == e for m in results) for e in ("schemata", "classic", "none")},
                 "survivors": [m["id"] for m in results if m["status"] == "survived"]})
     bundle.write_json(os.path.join(mdir, "mutants.json"), results)
@@ -367,7 +367,8 @@ def main():
     ap.add_argument("--stages", help="comma-separated subset of: " + ", ".join(STAGES) + " (a partial bundle fails)")
     ap.add_argument("--mutants", type=int, help="mutation: a fixed sample of this many (overrides the profile; 0: all)")
     ap.add_argument("--mutation-minutes", type=float, help="mutation: time budget in minutes (overrides the profile; 0: none)")
-    ap.add_argument("--mutation-shard", default="1/1", help="full profile: run shard I of N of the mutants (e.g. 2/8)")
+    ap.add_argument("--mutation-shard", default="0/1",
+                    help="full profile: run shard I of N of the mutants, 0 <= I < N (e.g. 1/8), as campaign.py --shard counts")
     ap.add_argument("--mutation-files", metavar="REGEX", help="mutation: only the mutants of the core's files matching REGEX")
     ap.add_argument("--mutation-engine", choices=("schemata", "classic"),
                     help="mutation: build every mutant into one schematized tree and choose each at run time (default of the "
@@ -392,11 +393,11 @@ def main():
         a.out = os.path.abspath(a.out)
     try:
         i, n = (int(x) for x in a.mutation_shard.split("/"))
-        if not 1 <= i <= n:
+        if not 0 <= i < n:
             raise ValueError
-        a.mutation_shard = (i - 1, n)
+        a.mutation_shard = (i, n)
     except ValueError:
-        ap.error("--mutation-shard must be I/N with 1 <= I <= N")
+        ap.error("--mutation-shard must be I/N with 0 <= I < N (shards count from 0, as campaign.py --shard)")
     reqdata = rq.load_or_report("evidence")
     if reqdata is None:
         return 2

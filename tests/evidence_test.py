@@ -262,10 +262,11 @@ def case_merge():
         def shard(i, n, ids, source="s" * 64, not_run=0):
             ms = [{"id": "src/core/a.cpp:%d:5:cmp" % k, "file": "src/core/a.cpp", "line": k, "operator": "cmp",
                    "status": "killed" if k % 3 else "survived", "engine": "schemata"} for k in ids]
-            rec = dict(bundle.mutation_summary(ms), selection="all 6 mutants, shard %d of %d (%d)" % (i, n, len(ids)),
+            rec = dict(bundle.mutation_summary(ms), selection="all 6 mutants, shard %d/%d (%d)" % (i, n, len(ids)),
                        source_sha256=source, not_run=not_run, population=6, files="", chosen=len(ids) + not_run)
-            if i == 1:
-                del rec["files"]  # a bundle made before the field: its shard read from the selection text
+            if i == 0:
+                del rec["files"]  # a record without the fields: its shard read from the selection text
+                rec.pop("shard", None)
             else:
                 rec["shard"] = [i, n]
             return rec
@@ -297,19 +298,19 @@ def case_merge():
             except Exception as e:  # noqa: BLE001 (jsonschema's ValidationError)
                 fail("the merged bundle does not follow the schema: %s" % getattr(e, "message", e))
             return merged["mutation"]
-        whole = merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3, 5]), stage_only=True)
+        whole = merged_mutation(shard(0, 2, [0, 2, 4]), shard(1, 2, [1, 3, 5]), stage_only=True)
         if (whole["killed"], whole["survived"], whole["shards_complete"], whole["survivors"]) != \
                 (4, 2, True, ["src/core/a.cpp:0:5:cmp", "src/core/a.cpp:3:5:cmp"]) or len(whole["parts"]) != 2 \
                 or whole["chosen"] != 6:
             fail("two shards of one run merged into %s" % {k: whole[k] for k in ("killed", "survived", "shards_complete", "survivors")})
-        half = merged_mutation(shard(1, 2, [0, 2, 4]), shard(1, 2, [0, 2, 4]))
+        half = merged_mutation(shard(0, 2, [0, 2, 4]), shard(0, 2, [0, 2, 4]))
         if half["shards_complete"] or half["killed"] != 2:
             fail("one shard twice was taken for a whole run: %s" % half)
-        stopped = merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3], not_run=1))
+        stopped = merged_mutation(shard(0, 2, [0, 2, 4]), shard(1, 2, [1, 3], not_run=1))
         if stopped["shards_complete"] or stopped["not_run"] != 1:
             fail("a shard that did not finish was taken for a whole run: %s" % stopped)
-        merged_mutation(shard(1, 2, [0, 2, 4]), shard(2, 2, [1, 3, 5], source="t" * 64), expect_fail="different core sources")
-        print("ok: merged cases %s, seeds %s; two commits refused; mutation shards 1/2 + 2/2 make a whole run (4 killed, "
+        merged_mutation(shard(0, 2, [0, 2, 4]), shard(1, 2, [1, 3, 5], source="t" * 64), expect_fail="different core sources")
+        print("ok: merged cases %s, seeds %s; two commits refused; mutation shards 0/2 + 1/2 make a whole run (4 killed, "
               "2 survived), one shard twice or a stopped shard do not, two sources are refused"
               % ({k: p["cases"] for k, p in sorted(me["properties"]["properties"].items())[:3]}, me["properties"]["seeds"]))
 
@@ -977,7 +978,35 @@ def case_import_circle():
           % (len(g), ", ".join(sorted(g["mutation"])), " -> ".join(pc[0])))
 
 
-CASES = {"mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
+def case_another_python_first():
+    """Another python3 first on the PATH, without the Debian packages (here:
+    a link to Debian's with site-packages off, -S): the scripts run again
+    under /usr/bin/python3 and work; the negative control (the re-run
+    already spent) stops with the packages to install, not a traceback."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as d:
+        other = os.path.join(d, "python3")
+        os.symlink("/usr/bin/python3", other)
+        env = {k: v for k, v in os.environ.items() if k != "OCTOGUARD_REEXEC"}
+        p = subprocess.run([other, "-S", os.path.join(ROOT, "scripts", "requirements.py"), "--check"],
+                           capture_output=True, text=True, env=env)
+        if p.returncode != 0 or "running" not in p.stderr or "is current" not in p.stdout:
+            fail("another python3 first: exit %d, %s %s" % (p.returncode, p.stdout[-300:], p.stderr[-600:]))
+        q = subprocess.run([other, "-S", os.path.join(ROOT, "scripts", "evidence.py"), "--help"],
+                           capture_output=True, text=True, env=env)
+        if q.returncode != 0 or "--profile" not in q.stdout:
+            fail("evidence.py --help under another python3: exit %d, %s" % (q.returncode, q.stderr[-600:]))
+        n = subprocess.run([other, "-S", os.path.join(ROOT, "scripts", "requirements.py"), "--check"],
+                           capture_output=True, text=True, env=dict(env, OCTOGUARD_REEXEC="1"))
+        if n.returncode == 0 or "Traceback" in n.stderr or "python3-junitparser" not in n.stderr \
+                or "scripts/setup.sh" not in n.stderr:
+            fail("negative control: without the re-run the script did not stop with the packages to install: "
+                 "exit %d, %s" % (n.returncode, n.stderr[-600:]))
+    print("ok: under another python3 the scripts ran again with /usr/bin/python3; without it they name the packages "
+          "(%s)" % n.stderr.strip().splitlines()[-1][:160])
+
+
+CASES = {"another-python-first": case_another_python_first, "mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser, "safety-trace": case_safety_trace, "case-structure": case_case_structure,

@@ -388,19 +388,19 @@ def merge(evs):
     return out
 
 
-SHARD_TEXT = re.compile(r"shard (\d+) of (\d+)")
+SHARD_TEXT = re.compile(r"shard (\d+)/(\d+)")
 
 
 def shard_of(mut):
-    """(I, N) of a mutation record's shard: its `shard` field, or for a
-    bundle made before the field, its selection text; None for a sample or a
-    list of named mutants."""
+    """(I, N) of a mutation record's shard, 0 <= I < N: its `shard` field,
+    or for a record without the field, its selection text ("shard I/N");
+    None for a sample or a list of named mutants."""
     if mut.get("shard"):
         return tuple(mut["shard"])
     mt = SHARD_TEXT.search(mut.get("selection", ""))
     if mt:
         return int(mt.group(1)), int(mt.group(2))
-    return (1, 1) if mut.get("selection", "").startswith("all ") else None
+    return (0, 1) if mut.get("selection", "").startswith("all ") else None
 
 
 def merge_mutation(muts):
@@ -421,7 +421,7 @@ def merge_mutation(muts):
         out["chosen"] = sum(m["chosen"] for m in muts)  # the mutants the parts set out to run, together
     ns = {s[1] for s in shards if s}
     files = {m.get("files", "") or "" for m in muts}
-    whole = None not in shards and len(ns) == 1 and sorted(s[0] for s in shards) == list(range(1, ns.pop() + 1)) \
+    whole = None not in shards and len(ns) == 1 and sorted(s[0] for s in shards) == list(range(ns.pop())) \
         and len(files) == 1
     out["shards_complete"] = bool(whole) and out["not_run"] == 0
     out["selection"] = "merged from %d runs: %s" % (len(muts), "; ".join(m.get("selection", "") for m in muts))
