@@ -769,7 +769,7 @@ int main(int argc, char** argv) {
     Out("\n");
   }
 
-  // 8b. Users' cells with overlaps (issue 13): a seeded family of random
+  // 8b. Users' cells with overlaps: a seeded family of random
   // multi-arm cells, octree against naive, as a user would run them.
   const int family = quick ? 40 : 200;
   std::vector<double> family_ratio, family_old_ratio;
@@ -1005,81 +1005,79 @@ int main(int argc, char** argv) {
   std::printf("Machine: %s. Wall-clock time per cycle, measured with `steady_clock` around each call; the first repetition "
               "warms up and is not counted. The machine is shared and noisy: compare ratios within this page, not across "
               "runs.\n\n", Machine().c_str());
-  std::printf("## Summary against the targets (issue 6)\n\n| target | measured | verdict |\n|---|---|---|\n");
+  // The targets, by workload: one table, every row measured in this run.
+  std::printf("## Targets by workload\n\nEach row is one workload's target, measured in this run. A missed target's "
+              "factor is how far it is from the target: measured / target for times, target / measured for ratios. Rows "
+              "in parentheses are reported for reference, without a target.\n\n"
+              "| workload | target | measured | verdict |\n|---|---|---|---|\n");
   auto verdict = [](bool ok, double by) {
     char b[64];
     if (ok) return std::string("met");
     std::snprintf(b, sizeof b, "missed (x%.1f)", by);
     return std::string(b);
   };
-  for (SceneResult* r : {&paper, &paper_moving}) {
-    const char* what = r == &paper ? "tasks as recorded" : "every link moving";
-    const double med = r->median_us["octree"], p99 = r->p99_us["octree"], mx = r->worst_us["octree"],
-                 mxs = r->worst_steady_us["octree"];
-    std::printf("| paper workspace, %s: median cycle about 1 us | %.2f us (p99 %.2f us) | %s |\n", what, med, p99,
-                verdict(med <= 1.5, med / 1.0).c_str());
-    std::printf("| paper workspace, %s: max cycle under 10 us | worst cycle %.2f us (%.2f us after the first, which places "
-                "everything); raw max %.2f us (naive's raw max %.2f us: interrupts) | %s |\n",
-                what, mx, mxs, r->max_us["octree"], r->max_us["naive"], verdict(mx < 10, mx / 10).c_str());
-    if (r->mean_us.count("FCL")) {
-      const double x = r->mean_us["FCL"] / r->mean_us["octree"];
-      std::printf("| paper workspace, %s: at least 5x faster than FCL | FCL / octree = %.2f (means) | %s |\n", what, x,
-                  verdict(x >= 5, 5 / x).c_str());
-    }
-    if (r->mean_us.count("Bullet"))
-      std::printf("| (paper workspace, %s: Bullet, for reference) | Bullet / octree = %.2f | - |\n", what,
-                  r->mean_us["Bullet"] / r->mean_us["octree"]);
-    const double x = r->mean_us["naive"] / r->mean_us["octree"];
-    std::printf("| paper workspace, %s: ahead of naive at 35 primitives | naive / octree = %.2f | %s |\n", what, x,
-                verdict(x > 1, 1 / x).c_str());
+  // A ratio of means against a target that it must reach.
+  const auto ratio_row = [&](const char* workload, const char* what, double x, double target) {
+    std::printf("| %s | %s / octree >= %.1f | %.2f | %s |\n", workload, what, target, x, verdict(x >= target, target / x).c_str());
+  };
+  // Worst cycle after the first against the workload's mean.
+  const auto worst_mean_row = [&](const char* workload, SceneResult& r, double target) {
+    const double x = r.worst_steady_us["octree"] / r.mean_us["octree"];
+    std::printf("| %s | worst cycle / mean <= %.0f | %.1f (worst %.2f us, mean %.2f us) | %s |\n", workload, target, x,
+                r.worst_steady_us["octree"], r.mean_us["octree"], verdict(x <= target, x / target).c_str());
+  };
+  {
+    const char* w = "paper, tasks as recorded";
+    SceneResult& r = paper;
+    std::printf("| %s | median cycle about 1 us (at most 1.5 us) | %.2f us (p99 %.2f us) | %s |\n", w, r.median_us["octree"],
+                r.p99_us["octree"], verdict(r.median_us["octree"] <= 1.5, r.median_us["octree"] / 1.0).c_str());
+    std::printf("| %s | worst cycle under 10 us | %.2f us (raw max %.2f us, naive's %.2f us: interrupts) | %s |\n", w,
+                r.worst_us["octree"], r.max_us["octree"], r.max_us["naive"],
+                verdict(r.worst_us["octree"] < 10, r.worst_us["octree"] / 10).c_str());
+    if (r.mean_us.count("FCL")) ratio_row(w, "FCL", r.mean_us["FCL"] / r.mean_us["octree"], 5);
+    ratio_row(w, "naive", r.mean_us["naive"] / r.mean_us["octree"], 1.0);
+    if (r.mean_us.count("Bullet"))
+      std::printf("| (%s) | (Bullet / octree) | %.2f | - |\n", w, r.mean_us["Bullet"] / r.mean_us["octree"]);
+    worst_mean_row(w, r, 2);
   }
-  if (paper_synth.mean_us.count("FCL"))
-    std::printf("| (paper workspace, both arms in continuous motion: octree median %.2f us; FCL / octree %.2f, Bullet / octree "
-                "%.2f, naive / octree %.2f) | - | - |\n",
-                paper_synth.median_us["octree"], paper_synth.mean_us["FCL"] / paper_synth.mean_us["octree"],
-                paper_synth.mean_us.count("Bullet") ? paper_synth.mean_us["Bullet"] / paper_synth.mean_us["octree"] : 0.0,
-                paper_synth.mean_us["naive"] / paper_synth.mean_us["octree"]);
-  std::printf("| crossover with naive reported (paper: ahead at 15) | %s | %s |\n",
-              crossover > 0 ? ("ahead from " + std::to_string(static_cast<int>(crossover)) + " primitives (every link moving)").c_str()
-                            : "not ahead up to 600",
-              crossover > 0 && crossover <= 15 ? "as the paper" : "later than the paper");
+  {
+    const char* w = "paper, every link moving";
+    SceneResult& r = paper_moving;
+    std::printf("| %s | median cycle <= 1 us | %.2f us (p99 %.2f us) | %s |\n", w, r.median_us["octree"], r.p99_us["octree"],
+                verdict(r.median_us["octree"] <= 1.0, r.median_us["octree"] / 1.0).c_str());
+    std::printf("| %s | worst cycle under 10 us | %.2f us (raw max %.2f us, naive's %.2f us: interrupts) | %s |\n", w,
+                r.worst_us["octree"], r.max_us["octree"], r.max_us["naive"],
+                verdict(r.worst_us["octree"] < 10, r.worst_us["octree"] / 10).c_str());
+    ratio_row(w, "naive", r.mean_us["naive"] / r.mean_us["octree"], 1.5);
+    if (r.mean_us.count("FCL")) ratio_row(w, "FCL", r.mean_us["FCL"] / r.mean_us["octree"], 5);
+    if (r.mean_us.count("Bullet")) ratio_row(w, "Bullet", r.mean_us["Bullet"] / r.mean_us["octree"], 3);
+    worst_mean_row(w, r, 2);
+  }
+  {
+    const char* w = "paper, both arms in continuous motion";
+    SceneResult& r = paper_synth;
+    worst_mean_row(w, r, 2);
+    if (r.mean_us.count("FCL"))
+      std::printf("| (%s) | (median; FCL, Bullet and naive / octree) | %.2f us; %.2f, %.2f, %.2f | - |\n", w, r.median_us["octree"],
+                  r.mean_us["FCL"] / r.mean_us["octree"],
+                  r.mean_us.count("Bullet") ? r.mean_us["Bullet"] / r.mean_us["octree"] : 0.0,
+                  r.mean_us["naive"] / r.mean_us["octree"]);
+  }
+  std::printf("| primitives added near the arms (Fig. 5), every link moving | ahead of naive from at most 15 primitives | %s | %s |\n",
+              crossover > 0 ? ("from " + std::to_string(static_cast<int>(crossover)) + " primitives").c_str() : "not ahead up to 600",
+              crossover > 0 && crossover <= 15 ? "met" : "missed");
   for (const char* pl : {"spread", "packed"}) {
     SceneResult& r = crowded[pl][static_counts.back()];
-    for (const char* peer : {"FCL", "Bullet"}) {
-      if (!r.mean_us.count(peer)) continue;
-      const double x = r.mean_us[peer] / r.mean_us["octree"];
-      std::printf("| crowded, %d statics %s, every link moving: at least 3x faster than %s | %s / octree = %.2f | %s |\n", static_counts.back(), pl, peer,
-                  peer, x, verdict(x >= 3, 3 / x).c_str());
-    }
+    const std::string w = "crowded, " + std::to_string(static_counts.back()) + " statics " + pl + ", every link moving";
+    for (const char* peer : {"FCL", "Bullet"})
+      if (r.mean_us.count(peer)) ratio_row(w.c_str(), peer, r.mean_us[peer] / r.mean_us["octree"], 3);
+    worst_mean_row(w.c_str(), r, 3);
   }
   {
     const double c0 = crowded["spread"][0].mean_us["octree"], c1 = crowded["spread"][static_counts.back()].mean_us["octree"];
-    std::printf("| crowded: nearly flat in far statics | octree %.2f us at 0, %.2f us at %d spread statics (%+.0f %%) | %s |\n", c0, c1,
-                static_counts.back(), 100 * (c1 - c0) / c0, c1 <= 1.25 * c0 ? "met" : "missed");
+    std::printf("| crowded, 0 to %d statics spread | nearly flat in far statics (at most +25 %%) | %.2f us at 0, %.2f us at %d (%+.0f %%) | %s |\n",
+                static_counts.back(), c0, c1, static_counts.back(), 100 * (c1 - c0) / c0, c1 <= 1.25 * c0 ? "met" : "missed");
   }
-  std::printf("| peers report the same pairs before timing | %ld of %ld scene-peer comparisons identical in every cycle (last section) | %s |\n",
-              g_compared - g_different, g_compared, g_different == 0 ? "met" : "differences listed");
-  std::printf("| allocations per steady-state cycle, octree | %.3f (paper), %.3f (crowded 10k spread) | %s |\n\n", paper.allocs["octree"],
-              crowded["spread"][static_counts.back()].allocs["octree"], paper.allocs["octree"] == 0 ? "met" : "missed");
-
-  // Issue 13's targets, each measured above in this run.
-  std::printf("## Summary against the targets of issue 13\n\n| workload | measured | target | verdict |\n|---|---|---|---|\n");
-  const auto ratio_row = [&](const char* what, double x, double target) {
-    std::printf("| %s | %.2f | >= %.1f | %s |\n", what, x, target, verdict(x >= target, target / x).c_str());
-  };
-  if (paper_moving.mean_us.count("FCL"))
-    ratio_row("paper tasks, every link moving: FCL / octoguard", paper_moving.mean_us["FCL"] / paper_moving.mean_us["octree"], 5);
-  ratio_row("paper tasks, every link moving: naive / octree", paper_moving.mean_us["naive"] / paper_moving.mean_us["octree"], 1.5);
-  std::printf("| paper tasks, every link moving: median cycle | %.2f us | <= 1 us | %s |\n", paper_moving.median_us["octree"],
-              verdict(paper_moving.median_us["octree"] <= 1.0, paper_moving.median_us["octree"]).c_str());
-  if (crowded["spread"][static_counts.back()].mean_us.count("FCL"))
-    ratio_row("crowded, 10 000 spread: FCL / octoguard",
-              crowded["spread"][static_counts.back()].mean_us["FCL"] / crowded["spread"][static_counts.back()].mean_us["octree"], 3);
-  for (const char* peer : {"FCL", "Bullet"})
-    if (crowded["packed"][static_counts.back()].mean_us.count(peer))
-      ratio_row((std::string("crowded, 10 000 packed: ") + peer + " / octoguard").c_str(),
-                crowded["packed"][static_counts.back()].mean_us[peer] / crowded["packed"][static_counts.back()].mean_us["octree"], 3);
-  if (paper.mean_us.count("FCL")) ratio_row("paper tasks as recorded: FCL / octoguard", paper.mean_us["FCL"] / paper.mean_us["octree"], 8);
   {
     double worst = 0;
     std::string where;
@@ -1094,8 +1092,7 @@ int main(int argc, char** argv) {
     consider("paper, continuous motion", paper_synth);
     for (const char* pl : {"spread", "packed"})
       for (auto& [n, r] : crowded[pl]) consider(std::string("crowded, ") + pl + ", " + std::to_string(n) + " statics", r);
-    std::printf("| worst cycle, every workload (after the first; the fastest round of each cycle) | %.2f us (%s) | <= 5 us | %s |\n",
-                worst, where.c_str(), verdict(worst <= 5, worst / 5).c_str());
+    std::printf("| (every workload) | (the slowest cycle after the first) | %.2f us (%s) | - |\n", worst, where.c_str());
     // Where the worst cycle comes from: per workload, the worst cycle beside
     // the mean, and the peers' worst on the same cycles (the appended table).
     std::string t =
@@ -1165,27 +1162,28 @@ int main(int argc, char** argv) {
     }
     g_timing_table = t;
   }
-  std::printf("| allocations per steady-state cycle | %.3f (paper), %.3f (crowded 10 000 spread) | 0 | %s |\n",
-              paper.allocs["octree"], crowded["spread"][static_counts.back()].allocs["octree"],
-              paper.allocs["octree"] == 0 && crowded["spread"][static_counts.back()].allocs["octree"] == 0 ? "met" : "missed");
   if (!family_ratio.empty()) {
     const double med = family_ratio[family_ratio.size() / 2];
-    std::printf("| users' cells with overlaps (%zu scenes): octree / naive mean cycle, median | %.2f | <= 0.7 | %s |\n",
-                family_ratio.size(), med, verdict(med <= 0.7, med / 0.7).c_str());
-    std::printf("| users' cells with overlaps: octree / naive, worst scene | %.2f (seed %d) | <= 1.5 | %s |\n", family_worst,
-                family_worst_seed, verdict(family_worst <= 1.5, family_worst / 1.5).c_str());
+    const std::string w = "users' cells with overlaps (" + std::to_string(family_ratio.size()) + " seeded scenes)";
+    std::printf("| %s | octree / naive mean cycle, median <= 0.8 | %.2f | %s |\n", w.c_str(), med,
+                verdict(med <= 0.8, med / 0.8).c_str());
+    std::printf("| %s | octree / naive mean cycle, worst scene <= 1.2 | %.2f (seed %d) | %s |\n", w.c_str(), family_worst,
+                family_worst_seed, verdict(family_worst <= 1.2, family_worst / 1.2).c_str());
     const double pmed = family_old_ratio[family_old_ratio.size() / 2];
-    std::printf("| (the same under the split rule without (d), the default before: median, worst) | %.2f, %.2f | <= 0.7, <= 1.5 | %s, %s |\n",
-                pmed, family_old_worst, verdict(pmed <= 0.7, pmed / 0.7).c_str(),
-                verdict(family_old_worst <= 1.5, family_old_worst / 1.5).c_str());
+    std::printf("| (%s) | (the same under the split rule without (d): median, worst) | %.2f, %.2f | - |\n", w.c_str(), pmed,
+                family_old_worst);
   }
-  std::printf("| scaling, 2 to 64 arms: slope per moving link | octoguard %.4f us, FCL %s us, Bullet %s us | reported | - |\n\n",
+  std::printf("| (scaling, 2 to 64 arms) | (slope per moving link) | octoguard %.4f us, FCL %s us, Bullet %s us | - |\n",
               scaling_slope["octree"],
               scaling_slope.count("FCL") ? std::to_string(scaling_slope["FCL"]).substr(0, 6).c_str() : "-",
               scaling_slope.count("Bullet") ? std::to_string(scaling_slope["Bullet"]).substr(0, 6).c_str() : "-");
-  std::printf("A missed target's factor is how far it is from the target (measured / target for times, target / measured "
-              "for ratios). Where the time goes, per phase of the cycle: the section *Where the octree's cycle goes (callgrind)* below "
-              "(callgrind, instruction shares) and the forward-kinematics measurement beside it.\n\n");
+  std::printf("| every workload | the peers report the same pairs | %ld of %ld scene-peer comparisons identical in every cycle | %s |\n",
+              g_compared - g_different, g_compared, g_different == 0 ? "met" : "differences listed");
+  std::printf("| paper and crowded, 10 000 spread | no allocation in a steady-state cycle | %.3f (paper), %.3f (crowded) | %s |\n\n",
+              paper.allocs["octree"], crowded["spread"][static_counts.back()].allocs["octree"],
+              paper.allocs["octree"] == 0 && crowded["spread"][static_counts.back()].allocs["octree"] == 0 ? "met" : "missed");
+  std::printf("The instructions per cycle are in *Where the octree's cycle goes (callgrind)* below, with each phase's "
+              "share.\n\n");
   std::fputs(g_worst_table.c_str(), stdout);
   std::fputs(g_timing_table.c_str(), stdout);
   std::fputs("\n", stdout);

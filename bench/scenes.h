@@ -54,7 +54,7 @@ Motion Dithered(const Motion& m, double amp = 1e-9);
 /// at q = 0 when phase = 0; `phase` offsets the robots (robot k: k * phase).
 Motion AllJointsMoving(const Scene& scene, int cycles, double amplitude_rad, double speed_fraction, double phase);
 
-/// One scene of a seeded family of users' cells (issue 13): 1-4 arms of 3-7
+/// One scene of a seeded family of users' cells: 1-4 arms of 3-7
 /// capsule links whose consecutive links overlap at every joint, 5-30 static
 /// boxes, capsules and spheres near the arms, a third of them overlapping the
 /// one before and some at an arm's base; cycles of 1-10 ms; N = 2, 4 or 10

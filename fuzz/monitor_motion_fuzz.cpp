@@ -1,4 +1,4 @@
-// libFuzzer target: the monitor's motion (issue 11, item 2). The bytes choose
+// libFuzzer target: the monitor's motion. The bytes choose
 // one to four arms (1 to 8 links; capsules, boxes and spheres; revolute and
 // prismatic joints with limits, a speed bound of 0.25 to 2 m/s), static
 // objects, the timing, and a joint

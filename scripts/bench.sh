@@ -49,11 +49,24 @@ if [ -d build/release/python/octoguard ]; then
   PYTHONPATH=build/release/python /usr/bin/python3 bench/python_overhead.py "${extra[@]}" >> "$out.tmp"
 fi
 if [ -f docs/bench/notes.md ]; then cat docs/bench/notes.md >> "$out.tmp"; fi
-# The commit measured, under the page's first line.
+# The page: its title, the guide to the workloads and tables
+# (docs/bench/guide.md, by hand), the commit measured, then the generated
+# part; prose lines wrapped (scripts/mdwrap.py), tables kept whole.
 commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
 if ! git diff --quiet HEAD -- src include bench 2>/dev/null; then commit="$commit with uncommitted changes to src, include or bench"; fi
-awk -v c="Measured on commit $commit, $(date -u +%Y-%m-%d)." 'NR==3 {print; print ""; print c; next} {print}' "$out.tmp" > "$out.tmp2"
+{
+  head -n 1 "$out.tmp"
+  echo
+  cat docs/bench/guide.md
+  echo
+  echo "## The run"
+  echo
+  echo "Measured on commit $commit, $(date -u +%Y-%m-%d)."
+  echo
+  tail -n +3 "$out.tmp"
+} > "$out.tmp2"
 rm "$out.tmp"
+/usr/bin/python3 scripts/mdwrap.py "$out.tmp2"
 mv "$out.tmp2" "$out"
 if command -v gnuplot >/dev/null; then
   (cd docs/bench && gnuplot ../../bench/plots.gp)

@@ -55,8 +55,8 @@ for size, label in sizes:
 print("\n## Memory against trace length\n")
 print("`scripts/bench_memory.py` (run by `scripts/bench.sh`): the paper's task 3 padded to each length with")
 print("`octoguard interpolate --cycles`, then replayed with `octoguard run -q`; the peak resident set size")
-print("of each process (GNU `time`, `%M`). Both stream, so memory is flat in trace length; before issue 15 the reader")
-print("held the whole trace (a 1 GB trace took 2.2 GB).\n")
+print("of each process (GNU `time`, `%M`). Both stream the trace row by row, so memory is flat in trace")
+print("length.\n")
 print("| trace | bytes | cycles | `run` peak RSS | `run` time | `interpolate` peak RSS | `interpolate` time |")
 print("|---|---|---|---|---|---|---|")
 for label, actual, cycles, rss_r, t_r, rss_i, t_i in rows:

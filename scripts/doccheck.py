@@ -4,6 +4,8 @@
     scripts/doccheck.py links                every relative link and anchor resolves
     scripts/doccheck.py commands OCTOGUARD   every `octoguard ...` command line parses
                                              against the real command's options
+    scripts/doccheck.py manual               the pages read as a manual: no tracker
+                                             words, an opening, no overlong line
 
 Pages: README.md, CHANGELOG.md, docs/*.md, proofs/*.md. A link is relative
 when it names no scheme (http:, https:, mailto:); it must name a file or
@@ -12,7 +14,21 @@ folder that exists, and its #anchor a heading of the Markdown page it names
 repeats). A repository path in a code span (`docs/formats.md`,
 `scripts/bench.sh`) must exist too. A command line is `octoguard SUB ...` in a code span or block; SUB
 must be a subcommand of the built command and each --option one of SUB's
-(from `octoguard SUB --help`). Exit 1 with every problem listed. With
+(from `octoguard SUB --help`).
+
+The manual check, over README.md, docs/*.md and proofs/*.md (CHANGELOG.md
+keeps the history and is exempt from the first rule):
+- no tracker words: "issue N", "issue #N", "#N" after "issue(s)", a stop
+  ("this stop", "stop N", "last stop"), "session", a run letter ("run A" to
+  "run G"); an upstream project's issue (llvm #109940, FCL #568) is not ours
+  and is allowed;
+- each page opens, after its title (and a generated page's comment), with a
+  paragraph: what it is for and who reads it, not a table, code or heading;
+- no Markdown line outside a generated table runs past 300 characters (a
+  generated table: a table row between "<!-- ...:begin" and "...:end -->"
+  markers, or on a page that says it is generated in its first five lines).
+
+Exit 1 with every problem listed. With
 --pages FILE..., only those pages (the negative controls use it). Runs with
 Debian's python3, standard library only."""
 import argparse
@@ -141,9 +157,65 @@ def check_commands(files, exe):
     return problems, seen
 
 
+TRACKER = re.compile(r"\bissues?\s+#?\d+|(?<![\w-])(?:this|last|next|that|earlier|previous)\s+stops?\b|\bstops?\s+\d+\b"
+                     r"|\bsessions?\b|(?-i:\b[Rr]uns?\s+[A-G]\b)(?![\w-])", re.IGNORECASE)
+MAX_LINE = 300
+
+
+def generated_page(lines):
+    return any("generated" in l.lower() and ("do not edit" in l.lower() or "scripts/" in l) for l in lines[:5])
+
+
+def check_manual(files):
+    problems = []
+    for path in files:
+        rel = os.path.relpath(path, ROOT)
+        with open(path, encoding="utf-8") as f:
+            lines = f.read().split("\n")
+        changelog = os.path.basename(path) == "CHANGELOG.md"
+        gen_page = generated_page(lines)
+        in_gen = in_code = False
+        for ln, line in enumerate(lines, 1):
+            if re.search(r"<!--.*:begin\b", line):
+                in_gen = True
+            if line.startswith("```"):
+                in_code = not in_code
+            if not changelog:
+                for m in TRACKER.finditer(line):
+                    problems.append("%s:%d: tracker words %r: say what holds now; history goes in CHANGELOG.md"
+                                    % (rel, ln, m.group(0)))
+            table_row = line.lstrip().startswith("|")
+            if len(line) > MAX_LINE and not ((in_gen or gen_page) and table_row):
+                problems.append("%s:%d: a line of %d characters (at most %d outside a generated table)"
+                                % (rel, ln, len(line), MAX_LINE))
+            if re.search(r":end\b.*-->", line):
+                in_gen = False
+        # The opening: the first block after the title (and a leading comment) is prose.
+        k = 0
+        while k < len(lines) and (not lines[k].strip() or lines[k].lstrip().startswith("<!--")
+                                  or (k > 0 and lines[k - 1].lstrip().startswith("<!--") and "-->" not in lines[k - 1]
+                                      and not lines[k].startswith("#"))):
+            k += 1
+        if k >= len(lines) or not lines[k].startswith("# "):
+            problems.append("%s:1: the page does not start with a title (# ...)" % rel)
+            continue
+        k += 1
+        while k < len(lines) and not lines[k].strip():
+            k += 1
+        first = lines[k] if k < len(lines) else ""
+        if not first or first.lstrip()[:1] in ("#", "|", "`", "<", "-", "*", ">", "!") or first.startswith("    "):
+            problems.append("%s:%d: the page opens with %r, not with a paragraph saying what it is for and who reads it"
+                            % (rel, k + 1, first[:40]))
+    return problems
+
+
+def manual_pages():
+    return [p for p in pages() if os.path.basename(p) != "CHANGELOG.md"] + [os.path.join(ROOT, "CHANGELOG.md")]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("what", choices=("links", "commands"))
+    ap.add_argument("what", choices=("links", "commands", "manual"))
     ap.add_argument("octoguard", nargs="?")
     ap.add_argument("--pages", nargs="+")
     a = ap.parse_args()
@@ -151,6 +223,9 @@ def main():
     if a.what == "links":
         problems, n = check_links(files), len(files)
         summary = "every relative link and anchor of %d pages resolves" % n
+    elif a.what == "manual":
+        problems = check_manual(files)
+        summary = "%d pages read as a manual: no tracker words, each opens with its purpose, no overlong line" % len(files)
     else:
         if not a.octoguard:
             ap.error("commands needs the octoguard executable")

@@ -124,7 +124,7 @@ if(TARGET octoguard_cli)
               -DWAYPOINTS=${paper}/task${n}.waypoints.csv -DOUT=${CMAKE_CURRENT_BINARY_DIR}/task${n}.csv
               -DCYCLES=${cycles} -DEXPECTED=${paper}/task${n}.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/interpolate_check.cmake)
   endforeach()
-  # Hostile input, end to end (issue 15): tests/cli_hostile.sh names each case.
+  # Hostile input, end to end: tests/cli_hostile.sh names each case.
   foreach(c IN ITEMS deadline budget attached-twice import-velocity unknown-subcommand scene-and-trace-swapped jsonl-hostile-names trace-time
                      first-pose-overlap-and-check interpolate-bad-holds interpolate-duplicate-column
                      interpolate-missing-folder interpolate-write-fails run-output-closed reproduce-bad-config reproduce-kind-change
@@ -272,6 +272,15 @@ if(OCTOGUARD_DEBIAN_PYTHON)
     set_tests_properties(docs:commands docs:commands-planted-good PROPERTIES LABELS docs)
   endif()
   set_tests_properties(docs:links docs:links-planted-good docs:negative:broken-link-anchor-and-path-caught PROPERTIES LABELS docs)
+  # The pages read as a manual: no tracker words, each opens with its
+  # purpose, no overlong line outside a generated table; a planted notebook
+  # page has each fault once (and two upstream issue numbers that are allowed).
+  add_test(NAME docs:manual COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/doccheck.py manual)
+  add_test(NAME docs:negative:tracker-words-opening-and-long-lines-caught COMMAND ${OCTOGUARD_DEBIAN_PYTHON}
+    ${PROJECT_SOURCE_DIR}/scripts/doccheck.py manual --pages ${CMAKE_CURRENT_SOURCE_DIR}/inputs/docs/planted-notebook.md)
+  set_tests_properties(docs:negative:tracker-words-opening-and-long-lines-caught PROPERTIES
+    PASS_REGULAR_EXPRESSION "tracker words 'this stop'.*tracker words 'Run C'.*a line of [0-9]+ characters.*a line of [0-9]+ characters.*opens with '\\| a table.*7 problem")
+  set_tests_properties(docs:manual docs:negative:tracker-words-opening-and-long-lines-caught PROPERTIES LABELS docs)
   # Every requirement's text, goals and hazards are as reviewed (docs/reviewed.toml).
   add_test(NAME evidence:requirements-reviewed
     COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/requirements.py --outdated)

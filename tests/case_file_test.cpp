@@ -1,4 +1,4 @@
-// Case files are read as strictly as scenes (issue 15): every malformed or
+// Case files are read as strictly as scenes: every malformed or
 // out-of-range field is refused with its JSON path and line, never truncated,
 // cast or ignored and then reported as agreeing.
 #include <catch2/catch.hpp>

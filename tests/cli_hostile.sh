@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end checks of the command line against hostile input (issue 15).
+# End-to-end checks of the command line against hostile input.
 #   tests/cli_hostile.sh OCTOGUARD SOURCE_DIR WORK_DIR CASE
 # Each CASE runs the command as a user would and checks the exit code and
 # the words of the message; it prints what it saw and exits non-zero when a

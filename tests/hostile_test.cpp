@@ -1,4 +1,4 @@
-// Bounded resources and hostile input (issue 15): every test here is an input
+// Bounded resources and hostile input: every test here is an input
 // of a class that once made octoguard crash, grow without bound, break its
 // own output format or accept bad input without a word. Resources are
 // asserted as counts (nodes, pool sizes), never as wall time.

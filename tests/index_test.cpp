@@ -215,7 +215,7 @@ TEST_CASE("compatible pairs: each bad id is refused on its own", "[index][errors
 }
 
 TEST_CASE("a compatible pair cleared warns again at once, carried pairs or not", "[index][compatible]") {
-  // Issue 11: the index_ops operations set and clear compatibility.
+  // The index_ops operations set and clear compatibility.
   for (const Strategy st : kAllStrategies) {
     for (const bool carry : {false, true}) {
       INFO(ToString(st) << ", carry_unchanged " << carry);

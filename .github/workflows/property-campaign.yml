@@ -1,4 +1,4 @@
-# Property campaigns past one machine (issue 11): a matrix of N shards, each a
+# Property campaigns past one machine: a matrix of N shards, each a
 # disjoint set of rapidcheck seeds (scripts/campaign.py --shard I/N), and a
 # merge job that adds their results (scripts/campaign.py --merge). The same
 # commands run on one machine: see docs/campaigns.md, "Sharded campaigns".
