@@ -1892,3 +1892,118 @@ TEST_CASE("SweepMotion: a joint without a usable velocity limit (NaN, infinite) 
     CHECK(fastest > 0.5 * 0.9 * limit);                 // and it does move at about that speed
   }
 }
+
+// What each input fault does to the world (docs/formats.md, "Input faults"),
+// shown by the primitives' shapes and the index's leaves before and after the
+// step: a value the monitor cannot use changes nothing but the event; a value
+// it can still use is used and reported.
+namespace {
+
+struct WorldState {
+  std::vector<Primitive> shapes;
+  std::vector<std::pair<Cell, std::vector<PrimId>>> leaves;
+};
+
+WorldState WorldOf(const Monitor& m) {
+  WorldState w;
+  for (PrimId id = 0; id < m.index().NumPrimitives(); ++id) w.shapes.push_back(m.index().Shape(id));
+  w.leaves = m.index().Leaves();
+  return w;
+}
+
+bool SameWorld(const WorldState& x, const WorldState& y) {
+  if (x.shapes.size() != y.shapes.size() || x.leaves.size() != y.leaves.size()) return false;
+  for (std::size_t i = 0; i < x.shapes.size(); ++i) {
+    const Primitive &p = x.shapes[i], &q = y.shapes[i];
+    if (p.kind != q.kind || p.a != q.a || p.b != q.b || p.R != q.R || p.half != q.half || p.radius != q.radius) return false;
+  }
+  for (std::size_t i = 0; i < x.leaves.size(); ++i)
+    if (x.leaves[i].first.lo != y.leaves[i].first.lo || x.leaves[i].first.edge != y.leaves[i].first.edge ||
+        x.leaves[i].second != y.leaves[i].second)
+      return false;
+  return true;
+}
+
+int Faults(const CycleReport& r) {
+  int n = 0;
+  for (const MonitorEvent& e : r.events) n += e.kind == MonitorEventKind::kInputFault;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("M3: an input the monitor cannot use changes nothing but its event: the shapes and the index stay as they were",
+          "[monitor][faults]") {
+  auto m = Monitor::Create(Parse(kTwoLink)).value();
+  const std::vector<double> q0{0.2, -0.1};
+  (void)m.Step(q0);
+  const WorldState before = WorldOf(m);
+  // The check can see a change: a usable step moves the arm (then back).
+  const std::vector<double> q1{0.21, -0.1};
+  (void)m.Step(q1);
+  CHECK_FALSE(SameWorld(before, WorldOf(m)));
+  (void)m.Step(q0);
+  REQUIRE(SameWorld(before, WorldOf(m)));
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  SECTION("a NaN joint angle") {
+    const CycleReport r = m.Step(std::vector<double>{nan, -0.1});
+    CHECK(Faults(r) == 1);
+    CHECK(SameWorld(before, WorldOf(m)));
+  }
+  SECTION("an infinite joint angle, the other joint of the robot changed") {
+    const CycleReport r = m.Step(std::vector<double>{0.2, -inf});
+    CHECK(Faults(r) == 1);
+    CHECK(SameWorld(before, WorldOf(m)));
+    const CycleReport r2 = m.Step(std::vector<double>{0.25, inf});  // the robot keeps its whole pose
+    CHECK(Faults(r2) == 1);
+    CHECK(SameWorld(before, WorldOf(m)));
+  }
+  SECTION("a step with the wrong number of values") {
+    CHECK(Faults(m.Step(std::vector<double>{0.3})) == 1);
+    CHECK(Faults(m.Step(std::vector<double>{0.3, 0.1, 0.0})) == 1);
+    CHECK(SameWorld(before, WorldOf(m)));
+  }
+  SECTION("an object pose for an unknown or a fixed object, or not a rigid motion") {
+    Pose moved = Pose::Identity();
+    moved.translation() = Vec3(1.4, 1.0, 0.5);
+    Pose scaled = moved;
+    scaled.linear() = 2.0 * Mat3::Identity();
+    Pose nan_pose = moved;
+    nan_pose.translation().y() = nan;
+    for (const ObjectPose& p : {ObjectPose{-1, moved}, ObjectPose{2, moved}, ObjectPose{1, moved}, ObjectPose{0, scaled},
+                                ObjectPose{0, nan_pose}}) {
+      CAPTURE(p.object);
+      CHECK(Faults(m.Step(q0, {&p, 1})) == 1);
+      CHECK(SameWorld(before, WorldOf(m)));  // the crate and the wall where they were
+    }
+    const ObjectPose ok{0, moved};  // a usable pose does move the crate
+    CHECK(Faults(m.Step(q0, {&ok, 1})) == 0);
+    CHECK_FALSE(SameWorld(before, WorldOf(m)));
+  }
+}
+
+TEST_CASE("M3: a joint beyond its limit is used and reported: the robot is where its joints put it", "[monitor][faults]") {
+  // The same motion through a scene whose limits hold it: the shapes agree
+  // bit for bit, and only the first scene reports the joint.
+  const std::string wide = [] {
+    std::string t = kTwoLink;
+    for (std::size_t at = t.find("\"upper\": 3"); at != std::string::npos; at = t.find("\"upper\": 3", at + 1))
+      t.replace(at, 10, "\"upper\": 4");
+    return t;
+  }();
+  REQUIRE(wide != std::string(kTwoLink));
+  auto m = Monitor::Create(Parse(kTwoLink)).value();
+  auto w = Monitor::Create(Parse(wide)).value();
+  for (double v = 2.9; v <= 3.2; v += 0.002) {  // within the speed bound, past the limit of 3 rad
+    const std::vector<double> q{v, 0.0};
+    const CycleReport r = m.Step(q);
+    (void)w.Step(q);
+    CAPTURE(v);
+    bool reported = false;
+    for (const MonitorEvent& e : r.events)
+      reported = reported || (e.kind == MonitorEventKind::kInputFault && std::string(e.detail) == "joint beyond its limit" &&
+                              e.joint == 0 && e.value == v && e.bound == 3.0);
+    CHECK(reported == (v > 3.0 + 1e-9));
+    CHECK(SameWorld(WorldOf(m), WorldOf(w)));
+  }
+}
