@@ -374,6 +374,29 @@ add_test(NAME fuzz:clusterfuzzlite-build
 set_tests_properties(fuzz:clusterfuzzlite-build PROPERTIES LABELS cflite TIMEOUT 2400
   PASS_REGULAR_EXPRESSION "build.sh built and packaged every fuzzer")
 
+# The whole-arm showcase scenes' pictures in the README are current (drawn
+# again by octoguard render and compared byte for byte); the negative control
+# compares one scene's drawing with the other's picture.
+if(TARGET octoguard_cli)
+  foreach(spec "two_iiwa;707;two-iiwa-closest" "panda_ur10e;717;panda-ur10e-closest")
+    list(GET spec 0 folder)
+    list(GET spec 1 cycle)
+    list(GET spec 2 picture)
+    add_test(NAME picture:showcase-${folder}-current
+      COMMAND ${CMAKE_COMMAND} -DOG=$<TARGET_FILE:octoguard_cli> -DSCENE=scenarios/${folder}/scene.json
+              -DTRACE=scenarios/${folder}/shared.csv -DCYCLE=${cycle}
+              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${picture}.svg -DWANT=${PROJECT_SOURCE_DIR}/docs/pictures/${picture}.svg
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/picture_current.cmake)
+    set_tests_properties(picture:showcase-${folder}-current PROPERTIES LABELS picture WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
+  add_test(NAME picture:negative:stale-showcase-caught
+    COMMAND ${CMAKE_COMMAND} -DOG=$<TARGET_FILE:octoguard_cli> -DSCENE=scenarios/two_iiwa/scene.json
+            -DTRACE=scenarios/two_iiwa/shared.csv -DCYCLE=708
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/two-iiwa-negative.svg -DWANT=${PROJECT_SOURCE_DIR}/docs/pictures/two-iiwa-closest.svg
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/picture_current.cmake)
+  set_tests_properties(picture:negative:stale-showcase-caught PROPERTIES LABELS picture PASS_REGULAR_EXPRESSION "is stale"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
 # The Python module (docs/python.md): its reports against the command line's
 # on the shipped scenarios, shapes, dtypes, owned memory and errors. Under
 # OCTOGUARD_SANITIZE (the asan preset; .ci/run runs python:module there) the

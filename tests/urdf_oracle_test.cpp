@@ -87,35 +87,40 @@ TEST_CASE("URDF REQ-URDF-2: every mesh vertex lies inside its primitive, exactly
 
 namespace {
 
-// Replays the dual-arm scenario; the first cycle where the monitor's
-// imminent pairs differ from the exact oracle's, or -1. `drop_after` (a
-// negative control) drops the monitor's reports from that cycle on.
-int FirstMismatch(std::size_t* cycles_with_pairs, std::size_t* pairs, std::size_t* rows, int drop_after = -1) {
-  const std::string dir = std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/dual_iiwa/";
+// Replays a scenario; the first cycle where the monitor's imminent pairs
+// differ from the exact oracle's, or -1. `drop_after` (a negative control)
+// drops the monitor's reports from that cycle on. A primitive moves when a
+// robot or a movable object carries it; the others are static.
+int FirstMismatch(const std::string& folder, const std::string& trace_file, std::size_t* cycles_with_pairs,
+                  std::size_t* pairs, std::size_t* rows, int drop_after = -1, std::size_t* cross_robot = nullptr) {
+  const std::string dir = std::string(OCTOGUARD_SOURCE_DIR) + "/scenarios/" + folder + "/";
   auto scene = LoadScene(dir + "scene.json");
   INFO((scene ? "" : scene.error().message));
   REQUIRE(scene);
   auto monitor = Monitor::Create(scene.value());
   REQUIRE(monitor);
   Monitor& m = monitor.value();
-  auto trace = LoadTrace(dir + "approach.csv", m.JointNames(), m.MovableObjects());
+  auto trace = LoadTrace(dir + trace_file, m.JointNames(), m.MovableObjects());
   INFO((trace ? "" : trace.error().message));
   REQUIRE(trace);
   *rows = trace.value().rows();
   const Index& ix = m.index();
+  std::unique_ptr<bool[]> moving(new bool[ix.NumPrimitives()]);
+  for (int id = 0; id < ix.NumPrimitives(); ++id) {
+    moving[id] = true;
+    for (const SceneObject& o : scene.value().objects)
+      if (o.name == m.PrimitiveName(id) && !o.movable) moving[id] = false;
+  }
+  const auto robot_of = [&](int id) { return m.PrimitiveName(id).substr(0, m.PrimitiveName(id).find('/')); };
   for (std::size_t t = 0; t < trace.value().rows(); ++t) {
     const CycleReport r = m.Step(trace.value().joints[t], {}, trace.value().time_s[t]);
     std::vector<std::pair<int, int>> reported;
     for (const MonitorEvent& e : r.events) {
-      REQUIRE(e.kind == MonitorEventKind::kImminentCollision);  // no fault, no speed event in this trace
+      REQUIRE(e.kind == MonitorEventKind::kImminentCollision);  // no fault, no speed event in these traces
       if (drop_after < 0 || static_cast<int>(t) < drop_after) reported.emplace_back(e.a, e.b);
     }
     std::vector<Primitive> shapes;
-    std::unique_ptr<bool[]> moving(new bool[ix.NumPrimitives()]);
-    for (int id = 0; id < ix.NumPrimitives(); ++id) {
-      shapes.push_back(ix.Shape(id));
-      moving[id] = true;  // both link_7s move
-    }
+    for (int id = 0; id < ix.NumPrimitives(); ++id) shapes.push_back(ix.Shape(id));
     auto exact = oracle::ImminentPairs(shapes, std::span<const bool>(moving.get(), shapes.size()),
                                        [&](int a, int b) { return ix.IsCompatible(a, b); });
     std::sort(reported.begin(), reported.end());
@@ -123,6 +128,11 @@ int FirstMismatch(std::size_t* cycles_with_pairs, std::size_t* pairs, std::size_
     if (reported != exact) return static_cast<int>(t);
     *cycles_with_pairs += !exact.empty();
     *pairs += exact.size();
+    if (cross_robot) {
+      bool cross = false;
+      for (const auto& [a, b] : exact) cross = cross || (moving[a] && moving[b] && robot_of(a) != robot_of(b));
+      *cross_robot += cross;
+    }
   }
   return -1;
 }
@@ -131,7 +141,7 @@ int FirstMismatch(std::size_t* cycles_with_pairs, std::size_t* pairs, std::size_
 
 TEST_CASE("URDF REQ-URDF-5: the dual-arm iiwa scenario's report matches the exact oracle at every cycle", "[urdf][oracle]") {
   std::size_t cycles_with_pairs = 0, pairs = 0, rows = 0;
-  CHECK(FirstMismatch(&cycles_with_pairs, &pairs, &rows) == -1);
+  CHECK(FirstMismatch("dual_iiwa", "approach.csv", &cycles_with_pairs, &pairs, &rows) == -1);
   INFO(cycles_with_pairs << " of " << rows << " cycles with imminent pairs");
   // The arms do come within the buffer, and part again.
   CHECK(cycles_with_pairs > 100);
@@ -140,5 +150,27 @@ TEST_CASE("URDF REQ-URDF-5: the dual-arm iiwa scenario's report matches the exac
   // Negative control: a monitor that stops reporting at cycle 800 (inside the
   // approach) is caught there.
   std::size_t c2 = 0, p2 = 0, r2 = 0;
-  CHECK(FirstMismatch(&c2, &p2, &r2, 800) == 800);
+  CHECK(FirstMismatch("dual_iiwa", "approach.csv", &c2, &p2, &r2, 800) == 800);
+}
+
+TEST_CASE("URDF REQ-URDF-5: the whole-arm showcase scenes match the exact oracle at every cycle", "[urdf][oracle]") {
+  // Two iiwa14 arms (the primitive collision model, every link) sharing a
+  // table; a Panda (MoveIt's description and SRDF) and a UR10e sharing a
+  // table with boxes on it. Each trace is made by octoguard interpolate from
+  // its waypoints; the arms come within the buffer of each other and part.
+  for (const char* folder : {"two_iiwa", "panda_ur10e"}) {
+    CAPTURE(folder);
+    std::size_t cycles_with_pairs = 0, pairs = 0, rows = 0, cross = 0;
+    CHECK(FirstMismatch(folder, "shared.csv", &cycles_with_pairs, &pairs, &rows, -1, &cross) == -1);
+    INFO(cycles_with_pairs << " of " << rows << " cycles with imminent pairs, " << cross << " between the two robots");
+    CHECK(cross > 40);       // the robots come within the buffer of each other
+    CHECK(cross < rows / 4);  // and part again
+    CHECK(pairs > cycles_with_pairs);  // whole arms: several pairs at once
+    // Negative control: a monitor that stops reporting halfway is caught at
+    // the first cycle with a pair after that.
+    std::size_t c2 = 0, p2 = 0, r2 = 0;
+    const int drop = static_cast<int>(rows / 2);
+    const int at = FirstMismatch(folder, "shared.csv", &c2, &p2, &r2, drop);
+    CHECK(at >= drop);
+  }
 }
