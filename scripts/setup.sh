@@ -26,6 +26,7 @@ PACKAGES=(
   clang-19 llvm-19 libclang-rt-19-dev  # MC/DC coverage (-fcoverage-mcdc, llvm-cov-19)
   python3-jsonschema python3-junitparser python3-jinja2  # bundle schema, JUnit merge, index.html
   chromium               # index.html opened headless by a test (screenshot in the bundle)
+  libjs-three            # three.js, inlined in the replay pages (octoguard view; docs/formats.md)
   graphviz python3-yaml  # the assurance case: its SVG (dot) and its gsn2x YAML (docs/safety.toml)
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib python3-hypothesis  # the Python module, its example and properties (docs/python.md)
 )

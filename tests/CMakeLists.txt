@@ -397,6 +397,18 @@ if(TARGET octoguard_cli)
   set_tests_properties(picture:negative:stale-showcase-caught PROPERTIES LABELS picture PASS_REGULAR_EXPRESSION "is stale"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+# The replay pages (octoguard view, run --view, reproduce --view) in headless
+# Chromium: console, the highlighted pair's pixels, a scrub, the keyboard, a
+# case's divergence; the negative control breaks each on purpose.
+if(TARGET octoguard_cli AND TARGET octoguard_exhaustive AND OCTOGUARD_DEBIAN_PYTHON AND OCTOGUARD_THREE_DIR)
+  add_test(NAME view:replay-pages-in-chromium COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py
+           $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay)
+  add_test(NAME view:negative:broken-pages-caught COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py
+           $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay-negative negative)
+  set_tests_properties(view:replay-pages-in-chromium PROPERTIES LABELS picture TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS view")
+  set_tests_properties(view:negative:broken-pages-caught PROPERTIES LABELS picture TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "negative controls: 5 of 5 caught")
+endif()
 # The Python module (docs/python.md): its reports against the command line's
 # on the shipped scenarios, shapes, dtypes, owned memory and errors. Under
 # OCTOGUARD_SANITIZE (the asan preset; .ci/run runs python:module there) the

@@ -28,6 +28,8 @@ struct RunOptions {
   bool quiet = false;  ///< summary only
   std::string pictures;  ///< a folder: an SVG of the first cycle of each new imminent pair
   std::string clock = "steady";  ///< the deadline check's clock (M6): steady, or none
+  std::string view;              ///< an interactive replay page (HTML) of the run
+  bool view_only = false;        ///< `octoguard view`: the page, a line, exit 0
 };
 int RunTrace(const RunOptions& o);
 
@@ -57,7 +59,8 @@ struct ImportOptions {
 /// Writes the scene equivalent to a robot entry {"urdf": ...} (ImportUrdf).
 int RunImport(const ImportOptions& o);
 
-int RunReproduce(const std::string& case_path, const std::string& shrink_out, const std::string& picture = "");
+int RunReproduce(const std::string& case_path, const std::string& shrink_out, const std::string& picture,
+                 const std::string& view);
 
 struct BudgetOptions {
   std::string scene, trace;

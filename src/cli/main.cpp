@@ -28,7 +28,14 @@ int main(int argc, char** argv) {
                       "The clock of the deadline check: steady (each cycle's computation against timing.compute_budget_s, "
                       "or the cycle when none is declared) or none (no deadline check)")
       ->check(CLI::IsMember({"steady", "none"}));
+  run_cmd->add_option("--view", run.view, "Also write an interactive replay page (HTML, three.js inlined) of the run");
   run_cmd->footer("Exit code: 0 no event, 1 an imminent collision or a fault was seen, 2 bad usage or input.");
+  octoguard::cli::RunOptions view;
+  auto* view_cmd = app.add_subcommand("view", "Write an interactive replay page of a trace: one HTML file, offline");
+  view_cmd->add_option("scene", view.scene, "Scene file (JSON, docs/formats.md)")->required()->check(CLI::ExistingFile);
+  view_cmd->add_option("trace", view.trace, "Trace file (CSV, docs/formats.md)")->required()->check(CLI::ExistingFile);
+  view_cmd->add_option("-o,--out", view.view, "The page to write (HTML)")->required();
+  view_cmd->footer("Exit code: 0 written, 2 bad usage or input. The page: docs/formats.md, \"Replay pages\".");
 
   octoguard::cli::InterpolateOptions ip;
   auto* ip_cmd = app.add_subcommand("interpolate", "Make a trace from waypoints by joint-space interpolation within the speed bound");
@@ -96,6 +103,8 @@ int main(int argc, char** argv) {
   rp_cmd->add_option("--shrink", shrink_out, "Minimize the case while it still diverges and write it here");
   std::string picture;
   rp_cmd->add_option("--picture", picture, "SVG of the divergence: the primitives, their leaves, the exact distance");
+  std::string rp_view;
+  rp_cmd->add_option("--view", rp_view, "An interactive replay page (HTML) of the case up to its divergence, marked");
   rp_cmd->footer("Exit code: 0 the core and the oracle agree, 1 they diverge, 2 bad usage or input.");
 #endif
 
@@ -121,6 +130,12 @@ int main(int argc, char** argv) {
   }
   if (*selfcheck) return octoguard::cli::RunSelfCheck(verbose);
   if (*run_cmd) return octoguard::cli::RunTrace(run);
+  if (*view_cmd) {
+    view.view_only = true;
+    view.quiet = true;
+    view.clock = "none";
+    return octoguard::cli::RunTrace(view);
+  }
   if (*ip_cmd) return octoguard::cli::RunInterpolate(ip);
   if (*ck_cmd) return octoguard::cli::RunCheck(ck);
   if (*rd_cmd) return octoguard::cli::RunRender(rd);
@@ -129,7 +144,7 @@ int main(int argc, char** argv) {
   if (*im_cmd) return octoguard::cli::RunImport(im);
 #endif
 #ifdef OCTOGUARD_HAVE_ORACLE
-  if (*rp_cmd) return octoguard::cli::RunReproduce(case_path, shrink_out, picture);
+  if (*rp_cmd) return octoguard::cli::RunReproduce(case_path, shrink_out, picture, rp_view);
 #endif
   return 2;
 }

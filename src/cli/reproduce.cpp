@@ -6,6 +6,7 @@
 #include "shrink.h"
 #include "commands.h"
 #include "octoguard/io/picture.h"
+#include "octoguard/io/replay_page.h"
 #include "octoguard/io/scene_file.h"
 
 namespace octoguard::cli {
@@ -61,9 +62,71 @@ bool WritePicture(const oracle::Divergence& d, const std::string& case_path, con
   return WriteWhole(out, RenderSvg(pic));
 }
 
+// The case's cycles as a replay page, up to its divergence (or its end),
+// the divergence marked: its primitives, the leaf that lacks one, the exact
+// distance. The shapes are the case's own (unextended); the leaves are known
+// at the divergence.
+bool WriteView(const oracle::Case& c, const oracle::Divergence* d, const std::string& case_path, const std::string& out) {
+  ReplayPage page;
+  std::vector<Primitive> cur;
+  std::vector<bool> gone;
+  for (const auto& [p, mv] : c.prims) {
+    cur.push_back(p);
+    gone.push_back(false);
+    page.moving.push_back(mv);
+    page.extension_m.push_back(mv ? c.config.buffer_m : 0.0);
+  }
+  const std::size_t end = d && d->cycle >= 0 ? std::min<std::size_t>(static_cast<std::size_t>(d->cycle) + 1, c.steps.size())
+                                             : c.steps.size();
+  for (std::size_t t = 0; t < end && page.frames.size() < kReplayMaxFrames; ++t) {
+    if (t < c.ops.size())
+      for (const oracle::CaseOp& op : c.ops[t]) {
+        if (op.kind == oracle::CaseOp::Kind::kAdd) {
+          cur.push_back(op.shape);
+          gone.push_back(false);
+          page.moving.push_back(op.moving);
+          page.extension_m.push_back(op.moving ? c.config.buffer_m : 0.0);
+        } else if (op.kind == oracle::CaseOp::Kind::kRemove && op.a >= 0 && op.a < static_cast<int>(cur.size())) {
+          gone[static_cast<std::size_t>(op.a)] = true;
+        }
+      }
+    for (const Move& m : c.steps[t])
+      if (m.id >= 0 && m.id < static_cast<int>(cur.size())) cur[static_cast<std::size_t>(m.id)] = m.shape;
+    ReplayFrame f;
+    f.cycle = t;
+    f.shapes = cur;
+    f.hidden = gone;
+    if (d && static_cast<std::size_t>(d->cycle) == t) f.leaves = d->cells;
+    page.frames.push_back(std::move(f));
+  }
+  for (std::size_t i = 0; i < cur.size(); ++i) page.names.push_back("primitive " + std::to_string(i));
+  page.cycles = c.steps.size();
+  page.title = "counterexample " + case_path + " (property " + c.property + ")";
+  page.subtitle = "The case's cycles replayed up to " + std::string(d ? "its first divergence" : "its end") + ".";
+  if (d) {
+    ReplayDivergence v;
+    v.cycle = static_cast<std::uint64_t>(std::max(d->cycle, 0));
+    v.a = d->a;
+    v.b = d->b;
+    v.leaf = d->leaf;
+    v.what = d->what;
+    v.exact_squared = d->exact_squared;
+    page.divergence = v;
+    ReplayEvent e;
+    e.cycle = v.cycle;
+    e.kind = "divergence";
+    e.a = d->a;
+    e.b = d->b;
+    e.text = "cycle " + std::to_string(v.cycle) + "  first divergence: " + d->what;
+    page.events.push_back(e);
+  }
+  return WriteWhole(out, RenderReplayHtml(page));
+}
+
 }  // namespace
 
-int RunReproduce(const std::string& case_path, const std::string& shrink_out, const std::string& picture) {
+int RunReproduce(const std::string& case_path, const std::string& shrink_out, const std::string& picture,
+                 const std::string& view) {
   auto text = ReadFile(case_path);
   if (!text) {
     std::fprintf(stderr, "octoguard: %s\n", text.error().message.c_str());
@@ -80,6 +143,17 @@ int RunReproduce(const std::string& case_path, const std::string& shrink_out, co
               c.value().config.buffer_m, c.value().config.speed_guard ? "on" : "off");
   Sizes("size", c.value());
   const auto d = oracle::Replay(c.value());
+  if (!view.empty()) {
+    if (!ReplayPagesAvailable()) {
+      std::fprintf(stderr, "octoguard: --view: this build has no three.js to inline (Debian's libjs-three: run scripts/setup.sh)\n");
+      return 2;
+    }
+    if (!WriteView(c.value(), d ? &*d : nullptr, case_path, view)) {
+      std::fprintf(stderr, "octoguard: %s: cannot write the replay page\n", view.c_str());
+      return 2;
+    }
+    std::printf("replay page written to %s\n", view.c_str());
+  }
   if (!d) {
     std::printf(c.value().property == "X1" ? "agree: the index and the reference agree at every cycle\n"
                                            : "agree: the core and the exact oracle agree at every cycle\n");

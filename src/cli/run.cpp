@@ -16,7 +16,10 @@
 #include <map>
 #include <vector>
 
+#include <memory>
+
 #include "commands.h"
+#include "octoguard/io/replay_page.h"
 #include "octoguard/core/monitor.h"
 #include "octoguard/io/clock.h"
 #include "octoguard/io/picture.h"
@@ -92,6 +95,12 @@ int RunTrace(const RunOptions& o) {
   auto reader = TraceReader::Open(o.trace, m.JointNames(), m.MovableObjects());
   if (!reader) return Fail(reader.error().message);
   TraceReader& t = reader.value();
+  std::unique_ptr<ReplayRecorder> recorder;
+  if (!o.view.empty()) {
+    if (!ReplayPagesAvailable())
+      return Fail("--view: this build has no three.js to inline (Debian's libjs-three: run scripts/setup.sh, then cmake again)");
+    recorder = std::make_unique<ReplayRecorder>(m, scene.value().timing.cycle_s);
+  }
   const bool json = o.format == "jsonl";
   const double cycle_s = scene.value().timing.cycle_s;
 
@@ -123,6 +132,7 @@ int RunTrace(const RunOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     const CycleReport r = m.Step(row.joints, poses, t.has_time() ? row.time_s : Monitor::kNoTime);
     times.Add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    if (recorder) recorder->Record(r);
     if (cycles == 0) t0 = t.has_time() ? row.time_s : 0.0;
     ++cycles;
     // The time of this cycle: the trace's own stamp, else cycles of the scene's period.
@@ -132,7 +142,8 @@ int RunTrace(const RunOptions& o) {
       ++counts[e.kind];
       hash.Update(FormatEventRecord(m, r.cycle, e));
       hash.Update("\n");
-      if (!o.quiet) std::printf("%s\n", json ? FormatEventJson(m, r.cycle, e).c_str() : FormatEventText(m, r.cycle, e).c_str());
+      if (!o.quiet && !o.view_only)
+        std::printf("%s\n", json ? FormatEventJson(m, r.cycle, e).c_str() : FormatEventText(m, r.cycle, e).c_str());
       if (e.kind == MonitorEventKind::kImminentCollision && first_cycle < 0) {
         first_cycle = static_cast<long>(r.cycle);
         first_time = now_s;
@@ -171,6 +182,15 @@ int RunTrace(const RunOptions& o) {
                    overlapping_at_start, overlapping_at_start == 1 ? "" : "s", overlapping_at_start == 1 ? "s" : "",
                    o.scene.c_str());
     if (stop) break;
+  }
+  if (recorder) {
+    const ReplayPage page = recorder->Finish(o.trace + " through " + o.scene, o.scene + ", " + o.trace + ":");
+    const std::string html = RenderReplayHtml(page);
+    if (!WriteWhole(o.view, html)) return Fail(o.view + ": cannot write the replay page");
+    std::fprintf(o.view_only ? stdout : stderr, "octoguard: replay page %s: %zu of %zu cycles, %zu events, %.1f MB\n",
+                 o.view.c_str(), page.frames.size(), static_cast<std::size_t>(page.cycles), page.events.size(),
+                 static_cast<double>(html.size()) / 1e6);
+    if (o.view_only) return 0;
   }
   const TreeStats st = m.index().Stats();
   const SafetyBudget& b = m.Budget();

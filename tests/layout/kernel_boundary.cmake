@@ -87,8 +87,9 @@ endfunction()
 
 # The I/O boundary: the file formats (src/io/**, include/octoguard/io/*)
 # depend on the kernel, never on the exact oracle or the command: no CGAL or
-# GMP header, and of octoguard's own only octoguard/core/..., octoguard/io/...
-# and private headers of src/io (the case file format is here; its replay and
+# GMP header, and of octoguard's own only octoguard/core/..., octoguard/io/...,
+# the headers src/io/CMakeLists.txt generates (generated/...) and private
+# headers of src/io (the case file format is here; its replay and
 # shrinking are in src/oracle).
 function(_octoguard_io_file_errors file out)
   set(errs "")
@@ -106,7 +107,7 @@ function(_octoguard_io_file_errors file out)
         if(inc MATCHES "^(CGAL|gmp|mpfr|boost/multiprecision)")
           set(ok FALSE)
         endif()
-      elseif(NOT inc MATCHES "^octoguard/(core|io)/[A-Za-z0-9_]+\\.h$")
+      elseif(NOT inc MATCHES "^octoguard/(core|io)/[A-Za-z0-9_]+\\.h$" AND NOT inc MATCHES "^generated/[A-Za-z0-9_]+\\.h$")
         get_filename_component(target "${dir}/${inc}" ABSOLUTE)
         string(FIND "${target}" "/src/io/" at)
         if(NOT EXISTS "${target}" OR at EQUAL -1)
