@@ -408,6 +408,14 @@ if(TARGET octoguard_cli AND TARGET octoguard_exhaustive AND OCTOGUARD_DEBIAN_PYT
   set_tests_properties(view:replay-pages-in-chromium PROPERTIES LABELS picture TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS view")
   set_tests_properties(view:negative:broken-pages-caught PROPERTIES LABELS picture TIMEOUT 300
     PASS_REGULAR_EXPRESSION "negative controls: 5 of 5 caught")
+  # The showcase scenes' pages linked from the README are current.
+  add_test(NAME view:showcase-pages-current COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py
+           $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay-current current)
+  add_test(NAME view:negative:stale-showcase-page-caught COMMAND ${OCTOGUARD_DEBIAN_PYTHON}
+           ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay-current-neg
+           current-negative)
+  set_tests_properties(view:showcase-pages-current PROPERTIES LABELS picture)
+  set_tests_properties(view:negative:stale-showcase-page-caught PROPERTIES LABELS picture PASS_REGULAR_EXPRESSION "is stale")
 endif()
 # The Python module (docs/python.md): its reports against the command line's
 # on the shipped scenarios, shapes, dtypes, owned memory and errors. Under

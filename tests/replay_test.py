@@ -143,10 +143,40 @@ def broken(page, work, name, old, new):
     return out
 
 
+def page_data(path):
+    """A page's own part: its data block and its script, without three.js
+    (which is Debian's and may change with the package)."""
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    data = re.search(r'<script id="replay-data" type="application/json">(.*?)</script>', text, re.S)
+    return data.group(1) if data else None, text[text.rfind("<script>"):]
+
+
+def check_current(og, work, negative):
+    """The showcase pages of docs/replays/ are current: octoguard view writes
+    the same data and script again (run in the source tree, so the paths in
+    the titles are the same). The negative control compares one scene's page
+    with the other's."""
+    pairs = [("two_iiwa", "two_iiwa"), ("panda_ur10e", "panda_ur10e")]
+    if negative:
+        pairs = [("two_iiwa", "panda_ur10e")]
+    for scene, committed in pairs:
+        out = os.path.join(work, scene + ".html")
+        subprocess.run([og, "view", "scenarios/%s/scene.json" % scene, "scenarios/%s/shared.csv" % scene, "-o", out],
+                       check=True, capture_output=True, cwd=ROOT)
+        if page_data(out) != page_data(os.path.join(ROOT, "docs", "replays", committed + ".html")):
+            print("docs/replays/%s.html is stale: octoguard view writes it otherwise now" % committed)
+            return 1
+        print("ok: docs/replays/%s.html is current" % committed)
+    return 0
+
+
 def main():
     og, work = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     negative = len(sys.argv) > 3 and sys.argv[3] == "negative"
     os.makedirs(work, exist_ok=True)
+    if len(sys.argv) > 3 and sys.argv[3].startswith("current"):
+        return check_current(og, work, sys.argv[3] == "current-negative")
     page, case_page = write_pages(og, work)
     if not negative:
         print("ok: " + check_console(page))

@@ -280,7 +280,8 @@ std::string RenderReplayHtml(const ReplayPage& page) {
        "padding:6px;box-sizing:border-box}\n#events{list-style:none;padding:0;margin:0;font-size:12px}"
        "#events li{cursor:pointer;padding:1px 2px}#events li:hover{background:#eef}\n"
        "#events li.imminent-collision{color:#b01010}.div{color:#c05000;font-weight:bold}"
-       "#replay-state{display:none}\n</style></head><body>\n<div id=\"bar\"><h1>" +
+       "#replay-state{display:none}#tip{position:fixed;display:none;background:#ffe;border:1px solid #998;"
+       "padding:1px 4px;font-size:12px;pointer-events:none}\n</style></head><body>\n<div id=\"bar\"><h1>" +
        XmlEscape(page.title) + "</h1><span id=\"cycle\"></span> <button id=\"play\">play</button> speed "
        "<select id=\"speed\"><option>0.25</option><option>0.5</option><option selected>1</option><option>2</option>"
        "<option>4</option></select> <input id=\"timeline\" type=\"range\" min=\"0\" value=\"0\"> <label><input id=\"leaves\" "
@@ -288,7 +289,7 @@ std::string RenderReplayHtml(const ReplayPage& page) {
        "0 orbit, o leaves, b buffers</span></div>\n<div id=\"main\"><div id=\"view\"></div><div id=\"side\"><p>" +
        XmlEscape(page.subtitle) + "</p><h2 style=\"font-size:13px\">This cycle</h2><div id=\"now\"></div>"
        "<h2 style=\"font-size:13px\">Events (click to go)</h2><ul id=\"events\"></ul></div></div>\n"
-       "<pre id=\"replay-state\"></pre>\n<script id=\"replay-data\" type=\"application/json\">" +
+       "<div id=\"tip\"></div><pre id=\"replay-state\"></pre>\n<script id=\"replay-data\" type=\"application/json\">" +
        ScriptSafe(d) + "</script>\n<script>/* three.js (Debian libjs-three), inlined with its licence:\n" + licence +
        "\n*/\n" + ScriptSafe(three) + "\n</script>\n<script>\n" + ScriptSafe(orbit) + "\n</script>\n<script>\n" +
        ScriptSafe(kReplayPageJs) + "\n</script>\n</body></html>\n";

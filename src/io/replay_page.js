@@ -186,6 +186,26 @@
     document.getElementById("replay-state").textContent = JSON.stringify(st);
   }
 
+  // The name of the primitive under the mouse (robot/link, or the object's).
+  var ray = new THREE.Raycaster(), mouse = new THREE.Vector2(), tip = document.getElementById("tip");
+  renderer.domElement.addEventListener("mousemove", function (ev) {
+    var rect = renderer.domElement.getBoundingClientRect();
+    mouse.set((ev.clientX - rect.left) / W * 2 - 1, -((ev.clientY - rect.top) / H) * 2 + 1);
+    ray.setFromCamera(mouse, camera);
+    var bodies = prims.filter(function (g) { return g.visible; }).map(function (g) { return g.children[0]; });
+    var hit = ray.intersectObjects(bodies, true)[0];
+    var g = hit ? hit.object : null;
+    while (g && g.userData.name === undefined) g = g.parent;
+    if (g) {
+      tip.textContent = g.userData.name;
+      tip.style.left = (ev.clientX + 12) + "px";
+      tip.style.top = (ev.clientY + 12) + "px";
+      tip.style.display = "block";
+    } else {
+      tip.style.display = "none";
+    }
+  });
+
   // The events list: click one to go to its cycle.
   var list = document.getElementById("events");
   var shown = D.events.slice(0, 2000);
