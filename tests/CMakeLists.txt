@@ -14,6 +14,7 @@ add_executable(octoguard_unit_tests
   ${PROJECT_SOURCE_DIR}/bench/scenes.cpp
   hostile_test.cpp
   compat_headers_test.cpp
+  case_format_test.cpp
 )
 target_link_libraries(octoguard_unit_tests PRIVATE octoguard::io octoguard_catch_main Catch2::Catch2
   nlohmann_json::nlohmann_json octoguard_warnings)

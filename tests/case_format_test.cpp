@@ -1,0 +1,86 @@
+// Case files are read as strictly as scenes: every malformed or
+// out-of-range field is refused with its JSON path and line, never truncated,
+// cast or ignored and then reported as agreeing. The format alone
+// (octoguard/io/case_file.h), without the exact oracle: these run in every
+// build, the coverage and MC/DC trees included.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "octoguard/io/case_file.h"
+#include "support/case_text.h"
+
+using namespace octoguard;
+using namespace octoguard::test;
+
+TEST_CASE("case files: every silent acceptance of before is a located error now", "[case][hostile]") {
+  CHECK_THAT(Err(With(R"({"id": 0,)", R"({"id": -5,)")), Catch::Contains("steps[0][0].id (line 13): -5 is outside [0, 1]"));
+  CHECK_THAT(Err(With(R"({"id": 0,)", R"({"id": 0.5,)")), Catch::Contains("steps[0][0].id (line 13): 0.5 is not a whole number"));
+  CHECK_THAT(Err(With(R"({"id": 0,)", R"({"id": 2,)")), Catch::Contains("steps[0][0].id (line 13): 2 is outside [0, 1]"));
+  CHECK_THAT(Err(With(R"("compatible": [])", R"("compatible": [[0, 9]])")),
+             Catch::Contains("compatible[0][1] (line 11): 9 is outside [0, 1]"));
+  CHECK_THAT(Err(With(R"("compatible": [])", R"("compatible": [[0, "x"]])")),
+             Catch::Contains("compatible[0][1] (line 11): expected a number, got a string"));
+  CHECK_THAT(Err(With(R"("compatible": [])", R"("compatible": [0])")), Catch::Contains("compatible[0] (line 11): expected a pair"));
+  CHECK_THAT(Err(With(R"("steps": [
+    [)", R"("steps": [
+    {"a": 1}, [)")), Catch::Contains("steps[0].a (line 13): unknown key \"a\" (expected one of: ops, moves)"));
+  CHECK_THAT(Err(With(R"("steps": [
+    [)", R"("steps": [
+    5, [)")), Catch::Contains("steps[0] (line 13): expected an array of moves"));
+  CHECK_THAT(Err(With(R"("seed": 7,)", R"("seed": 7, "colour": "red",)")), Catch::Contains("case.colour (line 4): unknown key \"colour\""));
+  CHECK_THAT(Err(With(R"("speed_guard": true)", R"("speed_guard": true, "gaurd": 1)")),
+             Catch::Contains("config.gaurd (line 6): unknown key"));
+  CHECK_THAT(Err(With(R"("radius": "0x1p-3"}},
+    {"moving": false)", R"("radius": "0x1p-3", "colour": 1}},
+    {"moving": false)")), Catch::Contains("primitives[0].shape.colour (line 8): unknown key"));
+  CHECK_THAT(Err(With(R"("split_threshold": 1,)", R"("split_threshold": 1e300,)")),
+             Catch::Contains("config.split_threshold (line 6): 1e+300 is outside [1, 10000]"));
+  CHECK_THAT(Err(With(R"("seed": 7,)", R"("seed": -1,)")), Catch::Contains("seed (line 4): -1 is outside [0, 9.007199255e+15]"));
+  CHECK_THAT(Err(With(R"("speed_guard": true)", R"("speed_guard": 1)")), Catch::Contains("config.speed_guard (line 6): expected true or false"));
+  CHECK_THAT(Err(With(R"({"moving": true,)", R"({"moving": "yes",)")), Catch::Contains("primitives[0].moving (line 8): expected true or false"));
+  CHECK_THAT(Err(With(R"("property": "P4",)", R"("property": "P9",)")), Catch::Contains("property (line 3): expected P3, P4, P6 or X1"));
+  CHECK_THAT(Err(With(R"("radius": "0x1p-3"}},
+    {"moving": false)", R"("radius": "big"}},
+    {"moving": false)")), Catch::Contains("primitives[0].shape.radius (line 8): \"big\" is not a number"));
+  CHECK_THAT(Err(With(R"("kind": "sphere", "a": ["0x1p-1", "0x0p+0")", R"("kind": "sphere", "b": [0, 0, 0], "a": ["0x1p-1", "0x0p+0")")),
+             Catch::Contains("primitives[0].shape.b (line 8): \"b\" does not apply to a sphere"));
+}
+
+TEST_CASE("case files: an invalid configuration is bad input naming the field, not a divergence", "[case][hostile]") {
+  CHECK_THAT(Err(With(R"("min_edge_m": "0x1p+0")", R"("min_edge_m": "0x1.8p+0")")),
+             Catch::Contains("config (line 5): index min_edge_m must be root_edge_m / 2^k"));
+  CHECK_THAT(Err(With(R"("root_edge_m": "0x1p+3")", R"("root_edge_m": "0x1.8p+3")")),
+             Catch::Contains("config (line 5): index root_edge_m must be a power of two"));
+  CHECK_THAT(Err(With(R"("a": ["0x1p+0", "0x0p+0", "0x0p+0"])", R"("a": ["0x1p+4", "0x0p+0", "0x0p+0"])")),
+             Catch::Contains("primitives[1] (line 9): primitive (extended) is not inside the workspace cube"));
+}
+
+TEST_CASE("case files: a bad operation is a located error", "[case][ops][hostile]") {
+  CHECK_THAT(OpsErr(R"({"remove": 1})", R"({"remove": 3})"), Catch::Contains("steps[2].ops[0].remove (line 17): 3 is outside [0, 2]"));
+  CHECK_THAT(OpsErr(R"({"remove": 1})", R"({"remove": 1, "add": 2})"),
+             Catch::Contains("steps[2].ops[0] (line 17): expected an object with one of add, remove"));
+  CHECK_THAT(OpsErr(R"({"remove": 1})", R"({"rename": 1})"), Catch::Contains("steps[2].ops[0].rename (line 17): unknown key"));
+  CHECK_THAT(OpsErr(R"({"compatible": [0, 2]})", R"({"compatible": [2, 2]})"),
+             Catch::Contains("steps[1].ops[1].compatible (line 15): a primitive is not paired with itself"));
+  CHECK_THAT(OpsErr(R"({"split_threshold": 3})", R"({"split_threshold": 0})"),
+             Catch::Contains("steps[1].ops[2].split_threshold (line 15): 0 is outside [1, 10000]"));
+  CHECK_THAT(OpsErr(R"("a": ["0x1p+0", "0x1p-2", "0x0p+0"])", R"("a": ["0x1p+3", "0x1p-2", "0x0p+0"])"),
+             Catch::Contains("steps[1].ops[0].add (line 14): primitive (extended) is not inside the workspace cube"));
+  CHECK_THAT(OpsErr(R"({"incompatible": [0, 2]})", R"({"incompatible": [0]})"),
+             Catch::Contains("steps[2].ops[1].incompatible (line 17): expected a pair [id, id]"));
+  CHECK_THAT(OpsErr(R"({"ops": [{"remove": 1}, {"incompatible": [0, 2]}],)", R"({"ops": [{"remove": 1}, {"incompatible": [0, 2]}], "colour": 1,)"),
+             Catch::Contains("steps[2].colour (line 17): unknown key"));
+  CHECK_THAT(OpsErr(R"("grid_cells": 4)", R"("grid_cells": 0)"), Catch::Contains("config.grid_cells (line 6): 0 is outside [1, 512]"));
+  // A move keeps the primitive's kind, for an initial primitive and for one
+  // an operation added (it was replayed and reported as a divergence).
+  CHECK_THAT(OpsErr(R"([{"id": 0, "shape": {"kind": "sphere", "a": ["0x1.2p-1", "0x0p+0", "0x0p+0"], "radius": "0x1p-3"}}])",
+                    R"([{"id": 0, "shape": {"kind": "capsule", "a": ["0x1.2p-1", "0x0p+0", "0x0p+0"], "b": ["0x1.2p-1", "0x1p-3", "0x0p+0"], "radius": "0x1p-3"}}])"),
+             Catch::Contains("steps[0][0].shape (line 13): primitive 0 is a sphere: a move keeps a primitive's kind (it cannot become a capsule)"));
+  CHECK_THAT(OpsErr(R"("moves": [{"id": 2, "shape": {"kind": "capsule", "a": ["0x1p+0", "0x1p-3", "0x0p+0"], "b": ["0x1p+0", "0x1p-1", "0x0p+0"], "radius": "0x1p-4"}}]})",
+                    R"("moves": [{"id": 2, "shape": {"kind": "sphere", "a": ["0x1p+0", "0x1p-3", "0x0p+0"], "radius": "0x1p-4"}}]})"),
+             Catch::Contains("primitive 2 is a capsule: a move keeps a primitive's kind (it cannot become a sphere)"));
+  // A move may name the primitive added in its own cycle, not one added later.
+  CHECK_THAT(OpsErr(R"([{"id": 0, "shape": {"kind": "sphere", "a": ["0x1.2p-1")", R"([{"id": 2, "shape": {"kind": "sphere", "a": ["0x1.2p-1")"),
+             Catch::Contains("steps[0][0].id (line 13): 2 is outside [0, 1]"));
+}
