@@ -401,14 +401,24 @@ endif()
 # The replay pages (octoguard view, run --view, reproduce --view) in headless
 # Chromium: console, the highlighted pair's pixels, a scrub, the keyboard, a
 # case's divergence; the negative control breaks each on purpose.
-if(TARGET octoguard_cli AND TARGET octoguard_exhaustive AND OCTOGUARD_DEBIAN_PYTHON AND OCTOGUARD_THREE_DIR)
+if(TARGET octoguard_cli AND OCTOGUARD_DEBIAN_PYTHON AND OCTOGUARD_THREE_DIR)
   add_test(NAME view:replay-pages-in-chromium COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py
-           $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay)
+           $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay trace)
   add_test(NAME view:negative:broken-pages-caught COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py
-           $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay-negative negative)
+           $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay-negative trace-negative)
   set_tests_properties(view:replay-pages-in-chromium PROPERTIES LABELS picture TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS view")
   set_tests_properties(view:negative:broken-pages-caught PROPERTIES LABELS picture TIMEOUT 300
-    PASS_REGULAR_EXPRESSION "negative controls: 5 of 5 caught")
+    PASS_REGULAR_EXPRESSION "negative controls: 4 of 4 caught")
+  if(TARGET octoguard_oracle)  # reproduce is built with the exact oracle
+    add_test(NAME view:case-page-in-chromium COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py
+             $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay-case case)
+    add_test(NAME view:negative:unmarked-divergence-caught COMMAND ${OCTOGUARD_DEBIAN_PYTHON}
+             ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay-case-negative
+             case-negative)
+    set_tests_properties(view:case-page-in-chromium PROPERTIES LABELS picture TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS view case")
+    set_tests_properties(view:negative:unmarked-divergence-caught PROPERTIES LABELS picture TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "negative controls: 1 of 1 caught")
+  endif()
   # The showcase scenes' pages linked from the README are current.
   add_test(NAME view:showcase-pages-current COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py
            $<TARGET_FILE:octoguard_cli> ${CMAKE_CURRENT_BINARY_DIR}/replay-current current)

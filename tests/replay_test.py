@@ -2,20 +2,24 @@
 """The replay pages in headless Chromium (ctest view:*; docs/formats.md,
 "Replay pages").
 
-    replay_test.py OCTOGUARD WORK [negative]
+    replay_test.py OCTOGUARD WORK [trace|trace-negative|case|case-negative|current|current-negative]
 
-Writes the paper's task 3 as a page (octoguard view) and checks, each in a
-Chromium of its own (WebGL through SwiftShader):
+trace: writes the paper's task 3 as a page (octoguard view, and octoguard
+run --view) and checks, each in a Chromium of its own (WebGL through
+SwiftShader):
   - the console stays free of messages (the page writes none);
   - at the first imminent cycle (302) the screenshot shows the highlight
     colour where the page's projection puts the pair's primitives;
   - at another cycle (a scrub back to cycle 100, before it) the same pixels differ;
   - two ArrowRight keys step the cycle shown from 302 to 304;
-  - a case's page (octoguard reproduce --view) starts at its divergence and
-    marks it.
-With "negative", each check runs against a page broken on purpose (a script
-that throws, another highlight colour, a scrub that goes nowhere, keys that
-do nothing, a divergence left unmarked) and must fail. Standard library
+case (a build with the exact oracle): a case's page (octoguard reproduce
+--view of tests/inputs/planted-diagonal-skip.case.json) starts at its
+divergence and marks it.
+current: the showcase pages of docs/replays/ are current.
+The -negative modes run each check against a page broken on purpose (a
+script that throws, another highlight colour, a scrub that goes nowhere,
+keys that do nothing, a divergence left unmarked; another scene's page) and
+must fail. Standard library
 only: the screenshot is decoded by tests/picture_test.py's PNG reader."""
 import json
 import os
@@ -119,18 +123,26 @@ def check_case(case_page):
     return "the case's page starts at its divergence, cycle %d, and marks it" % st["divergence"]
 
 
-def write_pages(og, work):
-    page = os.path.join(work, "task3.html")
-    subprocess.run([og, "view", os.path.join(ROOT, "scenarios/paper/scene.json"),
-                    os.path.join(ROOT, "scenarios/paper/task3.csv"), "-o", page], check=True, capture_output=True)
-    case = os.path.join(work, "planted.case.json")
-    ex = os.path.join(os.path.dirname(os.path.dirname(og)), "..", "tests", "octoguard_exhaustive")
+def write_trace_pages(og, work):
+    """The paper's task 3 by `octoguard view`, and by `octoguard run --view`."""
+    page, run_page = os.path.join(work, "task3.html"), os.path.join(work, "task3-run.html")
+    scene, trace = os.path.join(ROOT, "scenarios/paper/scene.json"), os.path.join(ROOT, "scenarios/paper/task3.csv")
+    subprocess.run([og, "view", scene, trace, "-o", page], check=True, capture_output=True)
+    r = subprocess.run([og, "run", scene, trace, "--quiet", "--clock", "none", "--view", run_page], capture_output=True,
+                       text=True)
+    if r.returncode != 1 or not os.path.exists(run_page) or "report hash" not in r.stdout:
+        raise AssertionError("run --view: exit %d, %s" % (r.returncode, r.stderr[-300:]))
+    return page, run_page
+
+
+def write_case_page(og, work):
+    """`octoguard reproduce --view` of the planted bug's case (tests/inputs)."""
+    case = os.path.join(ROOT, "tests", "inputs", "planted-diagonal-skip.case.json")
     case_page = os.path.join(work, "case.html")
-    subprocess.run([os.path.abspath(ex), "--bound", "quick", "--planted", "--case-out", case], capture_output=True)
     r = subprocess.run([og, "reproduce", case, "--view", case_page], capture_output=True, text=True)
     if r.returncode != 1 or not os.path.exists(case_page):
         raise AssertionError("reproduce --view: exit %d %s" % (r.returncode, r.stderr[-300:]))
-    return page, case_page
+    return case_page
 
 
 def broken(page, work, name, old, new):
@@ -173,34 +185,44 @@ def check_current(og, work, negative):
 
 def main():
     og, work = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    negative = len(sys.argv) > 3 and sys.argv[3] == "negative"
+    mode = sys.argv[3] if len(sys.argv) > 3 else "trace"
     os.makedirs(work, exist_ok=True)
-    if len(sys.argv) > 3 and sys.argv[3].startswith("current"):
-        return check_current(og, work, sys.argv[3] == "current-negative")
-    page, case_page = write_pages(og, work)
-    if not negative:
+    if mode.startswith("current"):
+        return check_current(og, work, mode == "current-negative")
+    if mode == "case":
+        print("ok: " + check_case(write_case_page(og, work)))
+        print("PASS view case")
+        return 0
+    if mode == "trace":
+        page, run_page = write_trace_pages(og, work)
         print("ok: " + check_console(page))
         points, msg = check_highlight(page, work)
         print("ok: " + msg)
         print("ok: " + check_scrub(page, work, points))
         print("ok: " + check_keys(page))
-        print("ok: " + check_case(case_page))
+        print("ok (run --view): " + check_console(run_page))
+        print("ok (run --view): " + check_highlight(run_page, work)[1])
+        print("ok (run --view): " + check_keys(run_page))
         print("PASS view")
         return 0
-    _, msg = check_highlight(page, work)  # the good page passes; its points are the scrub's reference
-    points, _ = check_highlight(page, work)
-    controls = [
-        ("a script that throws", lambda: check_console(broken(page, work, "throws", "(function () {\n  \"use strict\";",
-                                                               "(function () {\n  \"use strict\"; null.planted();"))),
-        ("another highlight colour", lambda: check_highlight(broken(page, work, "colour", "HIGHLIGHT = 0xe0201b",
-                                                                    "HIGHLIGHT = 0x3b7ddd"), work)),
-        ("a scrub that goes nowhere", lambda: check_scrub(broken(page, work, "scrub", "function show(idx) {",
-                                                                 "function show(idx) { idx = 302;"), work, points)),
-        ("keys that do nothing", lambda: check_keys(broken(page, work, "keys", "if (key === \"ArrowRight\") show(k + 1);",
-                                                           "if (key === \"ArrowRight\") {}"))),
-        ("a divergence left unmarked", lambda: check_case(broken(case_page, work, "unmarked", "\"divergence\":{",
-                                                                 "\"divergence_unmarked\":{"))),
-    ]
+    if mode == "case-negative":
+        case_page = write_case_page(og, work)
+        check_case(case_page)  # the good page passes
+        controls = [("a divergence left unmarked", lambda: check_case(broken(case_page, work, "unmarked", "\"divergence\":{",
+                                                                             "\"divergence_unmarked\":{")))]
+    else:
+        page, _ = write_trace_pages(og, work)
+        points, _ = check_highlight(page, work)  # the good page passes; its points are the scrub's reference
+        controls = [
+            ("a script that throws", lambda: check_console(broken(page, work, "throws", "(function () {\n  \"use strict\";",
+                                                                   "(function () {\n  \"use strict\"; null.planted();"))),
+            ("another highlight colour", lambda: check_highlight(broken(page, work, "colour", "HIGHLIGHT = 0xe0201b",
+                                                                        "HIGHLIGHT = 0x3b7ddd"), work)),
+            ("a scrub that goes nowhere", lambda: check_scrub(broken(page, work, "scrub", "function show(idx) {",
+                                                                     "function show(idx) { idx = 302;"), work, points)),
+            ("keys that do nothing", lambda: check_keys(broken(page, work, "keys", "if (key === \"ArrowRight\") show(k + 1);",
+                                                               "if (key === \"ArrowRight\") {}"))),
+        ]
     caught = 0
     for name, run in controls:
         try:
