@@ -101,11 +101,13 @@ endif()
 # The command line, end to end.
 if(TARGET octoguard_cli)
   set(paper ${PROJECT_SOURCE_DIR}/scenarios/paper)
-  add_test(NAME cli:run:task1 COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task1.csv)
-  add_test(NAME cli:run:task2 COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task2.csv --stop-at-first)
+  # --clock none: a machine under load must not turn a report into a deadline (cli:hostile:deadline tests that).
+  add_test(NAME cli:run:task1 COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task1.csv --clock none)
+  add_test(NAME cli:run:task2 COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task2.csv --stop-at-first --clock none)
   set_tests_properties(cli:run:task2 PROPERTIES
     PASS_REGULAR_EXPRESSION "first imminent collision: cycle 133 .*left/link7 <-> table_front/top")
-  add_test(NAME cli:run:task3:jsonl COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task3.csv --format jsonl -q --index grid)
+  add_test(NAME cli:run:task3:jsonl COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task3.csv --format jsonl -q --index grid
+           --clock none)
   set_tests_properties(cli:run:task3:jsonl PROPERTIES
     PASS_REGULAR_EXPRESSION "\"first_collision_cycle\":302,.*\"report_hash\":\"3cab858b210e2135\"")
   add_test(NAME cli:run:bad-trace COMMAND octoguard_cli run ${paper}/scene.json ${paper}/task1.waypoints.csv)
@@ -160,7 +162,7 @@ if(TARGET octoguard_cli AND TARGET octoguard_urdf)
   set_tests_properties(cli:import:missing-package PROPERTIES LABELS cli
     PASS_REGULAR_EXPRESSION "panda.urdf:[0-9]+: link \"panda_link0\", <collision> 0: \"package://moveit_resources_panda_description/meshes/collision/link0.stl\": package \"moveit_resources_panda_description\" has no folder")
   set(dual ${PROJECT_SOURCE_DIR}/scenarios/dual_iiwa)
-  add_test(NAME cli:run:dual-iiwa COMMAND octoguard_cli run ${dual}/scene.json ${dual}/approach.csv --format jsonl -q)
+  add_test(NAME cli:run:dual-iiwa COMMAND octoguard_cli run ${dual}/scene.json ${dual}/approach.csv --format jsonl -q --clock none)
   set_tests_properties(cli:run:dual-iiwa PROPERTIES LABELS cli
     PASS_REGULAR_EXPRESSION "\"imminent_collision\":235,.*\"first_collision_cycle\":736,.*\"report_hash\":\"d49a634b85c09e78\"")
   add_test(NAME cli:interpolate:dual-iiwa

@@ -29,7 +29,7 @@ case $case in
     expect 1 'events: imminent-collision 0, .*, deadline [1-9][0-9]*$' out.txt
     "$og" run tight.json "$paper/task1.csv" --clock none >none.txt 2>&1; rc=$?
     expect 0 'events: imminent-collision 0, .*, deadline 0$' none.txt
-    "$og" run "$paper/scene.json" "$paper/task1.csv" --format jsonl -q >paper.jsonl 2>&1; rc=$?
+    "$og" run "$paper/scene.json" "$paper/task1.csv" --format jsonl -q --clock none >paper.jsonl 2>&1; rc=$?
     expect 0 '"deadline":0,' paper.jsonl ;;
   budget)  # the compute budget: the bound per operation, the cost model, prediction >= measured (X8, M6)
     python3 - "$paper/scene.json" tight.json <<'PY'
@@ -68,7 +68,7 @@ box = s["objects"][-1]["name"]
 s["attachments"] = [{"object": box, "robot": "left", "link": "link7"}, {"object": box, "robot": "right", "link": "link7"}]
 json.dump(s, open(sys.argv[2], "w"), indent=1)
 PY
-    "$og" run twice.json "$paper/task1.csv" >out.txt 2>&1; rc=$?
+    "$og" run twice.json "$paper/task1.csv" --clock none >out.txt 2>&1; rc=$?
     expect 2 'twice.json: attachments\[1\]\.object.*is attached twice: attachments\[0\] attaches it to "left/link7" and this entry to "right/link7"' out.txt ;;
   import-velocity)  # a URDF's placeholder velocity: imported with a note, the scene refused until a bound is given
     cat >r.urdf <<'XML'
@@ -99,7 +99,7 @@ XML
     expect 2 'this looks like a CSV trace: the order is' out.txt ;;
   jsonl-hostile-names)
     printf 'time_s,arm "one" \\ \xc3\xa9/j1\n0,0\n0.01,0.004\n0.02,0.008\n' >hostile.csv
-    "$og" run "$inputs/hostile-names.json" hostile.csv --format jsonl >out.jsonl 2>err.txt; rc=$?
+    "$og" run "$inputs/hostile-names.json" hostile.csv --format jsonl --clock none >out.jsonl 2>err.txt; rc=$?
     expect 1 '"summary":true' out.jsonl
     python3 - out.jsonl <<'PY' || { echo "FAIL [$case]: the JSON Lines output does not parse as UTF-8 JSON"; fail=1; }
 import json, sys
@@ -121,7 +121,7 @@ PY
     expect 1 'gap -?[0-9.]+ m, required separation [0-9.]+ m' out.txt ;;
   first-pose-overlap-and-check)
     printf 'arm/j1,arm/j2,arm/j3\n0,0,0\n0.001,0,0\n' >still.csv
-    "$og" run "$inputs/always-overlap.json" still.csv >out.txt 2>err.txt; rc=$?
+    "$og" run "$inputs/always-overlap.json" still.csv --clock none >out.txt 2>err.txt; rc=$?
     expect 1 'note: 1 incompatible pair already overlaps in the first pose' err.txt
     "$og" check "$inputs/always-overlap.json" --samples 200 >check.txt 2>&1; rc=$?
     expect 1 '"compatible": \[\["arm/l1", "arm/l3"\]\]' check.txt
@@ -145,7 +145,7 @@ PY
     (trap '' XFSZ; ulimit -f 1; exec "$og" interpolate "$paper/scene.json" "$paper/task3.waypoints.csv" -o big.csv) >out.txt 2>&1; rc=$?
     expect 2 'big.csv: writing the trace failed: File too large' out.txt ;;
   run-output-closed)
-    "$og" run "$paper/scene.json" "$paper/task1.csv" >&- 2>out.txt; rc=$?
+    "$og" run "$paper/scene.json" "$paper/task1.csv" --clock none >&- 2>out.txt; rc=$?
     expect 2 'writing the report failed' out.txt ;;
   reproduce-bad-config)
     sed 's/"min_edge_m": "0x1p+0"/"min_edge_m": "0x1.8p+0"/' "$src/tests/regression/guard-off-P3-with-guard.json" >bad.json
@@ -172,7 +172,7 @@ PY
     expect 0 'interpolate: 3 waypoints -> 1000000 cycles' out.txt
     size=$(stat -c %s big.csv 2>/dev/null || echo 0)
     [ "$size" -gt 100000000 ] || { echo "FAIL [$case]: trace is only $size bytes"; fail=1; }
-    (ulimit -v 40000; exec "$og" run "$paper/scene.json" big.csv -q) >out.txt 2>&1; rc=$?
+    (ulimit -v 40000; exec "$og" run "$paper/scene.json" big.csv -q --clock none) >out.txt 2>&1; rc=$?
     expect 1 'summary: 1000000 cycles' out.txt
     echo "trace $size bytes replayed under a 40 MB address-space limit"
     rm -f big.csv ;;

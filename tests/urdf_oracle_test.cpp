@@ -119,10 +119,28 @@ int FirstMismatch(const std::string& folder, const std::string& trace_file, std:
       REQUIRE(e.kind == MonitorEventKind::kImminentCollision);  // no fault, no speed event in these traces
       if (drop_after < 0 || static_cast<int>(t) < drop_after) reported.emplace_back(e.a, e.b);
     }
-    std::vector<Primitive> shapes;
-    for (int id = 0; id < ix.NumPrimitives(); ++id) shapes.push_back(ix.Shape(id));
-    auto exact = oracle::ImminentPairs(shapes, std::span<const bool>(moving.get(), shapes.size()),
-                                       [&](int a, int b) { return ix.IsCompatible(a, b); });
+    // The exact oracle decides every pair that a bounding-sphere test (plain
+    // geometry, independent of the kernel, with a margin far above its
+    // rounding) cannot show to be apart.
+    std::vector<std::pair<int, int>> exact;
+    const int n = ix.NumPrimitives();
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        if ((!moving[a] && !moving[b]) || ix.IsCompatible(a, b)) continue;
+        const Primitive &pa = ix.Shape(a), &pb = ix.Shape(b);
+        const auto sphere = [](const Primitive& p, Vec3* c) {
+          if (p.kind == CoreKind::kBox) {
+            *c = p.a;
+            return p.half.norm() + p.radius;
+          }
+          *c = 0.5 * (p.a + p.b);
+          return 0.5 * (p.b - p.a).norm() + p.radius;
+        };
+        Vec3 ca, cb;
+        const double ra = sphere(pa, &ca), rb = sphere(pb, &cb);
+        if ((ca - cb).norm() > ra + rb + 1e-6) continue;  // certainly apart
+        if (oracle::Within(pa, pb, 0.0)) exact.emplace_back(a, b);
+      }
     std::sort(reported.begin(), reported.end());
     std::sort(exact.begin(), exact.end());
     if (reported != exact) return static_cast<int>(t);
