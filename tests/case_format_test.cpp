@@ -84,3 +84,52 @@ TEST_CASE("case files: a bad operation is a located error", "[case][ops][hostile
   CHECK_THAT(OpsErr(R"([{"id": 0, "shape": {"kind": "sphere", "a": ["0x1.2p-1")", R"([{"id": 2, "shape": {"kind": "sphere", "a": ["0x1.2p-1")"),
              Catch::Contains("steps[0][0].id (line 13): 2 is outside [0, 1]"));
 }
+
+TEST_CASE("case files: a vector is exactly three numbers: two, four and a number alone are refused", "[case][hostile]") {
+  // Found by the mutation sample (case_file.cpp, the vector check's `||`
+  // made `&&` survived): no test gave an array of the wrong length.
+  const std::string three = R"("a": ["0x1p-1", "0x0p+0", "0x0p+0"])";
+  CHECK_THAT(Err(With(three, R"("a": ["0x1p-1", "0x0p+0"])")), Catch::Contains("primitives[0].shape.a (line 8): expected 3 numbers"));
+  CHECK_THAT(Err(With(three, R"("a": ["0x1p-1", "0x0p+0", "0x0p+0", "0x0p+0"])")),
+             Catch::Contains("primitives[0].shape.a (line 8): expected 3 numbers"));
+  CHECK_THAT(Err(With(three, R"("a": "0x1p-1")")), Catch::Contains("primitives[0].shape.a (line 8): expected 3 numbers"));
+  CHECK(Err(kCase) == "(no error)");
+}
+
+TEST_CASE("case files: the writer's text reads back to the same case, operations included, byte for byte", "[case]") {
+  // The format alone: written, read, written again (the replay of these
+  // cases is tested beside the exact oracle, tests/case_file_test.cpp).
+  for (const char* text : {kCase, kOpsCase}) {
+    auto c = ParseCase(text, "case.json");
+    REQUIRE(c.ok());
+    const std::string once = WriteCase(c.value());
+    auto again = ParseCase(once, "again.json");
+    REQUIRE(again.ok());
+    CHECK(WriteCase(again.value()) == once);
+    CHECK(again.value().steps.size() == c.value().steps.size());
+    CHECK(again.value().NumMoves() == c.value().NumMoves());
+    CHECK(again.value().NumOps() == c.value().NumOps());
+    CHECK(again.value().prims.size() == c.value().prims.size());
+  }
+  auto ops = ParseCase(kOpsCase, "ops.json");
+  REQUIRE(ops.ok());
+  CHECK(ops.value().ops[1][0].kind == CaseOp::Kind::kAdd);
+  CHECK(ops.value().ops[2][0].kind == CaseOp::Kind::kRemove);
+  // Every switch and budget of the configuration round-trips too.
+  Case c = ParseCase(kCase, "case.json").value();
+  c.config.optimizations.split_must_pay = true;
+  c.config.optimizations.moving_membership_weight = 7;
+  c.config.optimizations.fat_margin_edges = 0.25;
+  c.config.node_budget = 64;
+  c.config.entry_budget = 4096;
+  c.config.strategy = Strategy::kGrid;
+  const std::string once = WriteCase(c);
+  auto back = ParseCase(once, "back.json");
+  REQUIRE(back.ok());
+  CHECK(WriteCase(back.value()) == once);
+  CHECK(back.value().config.optimizations.moving_membership_weight == 7);
+  CHECK(back.value().config.optimizations.fat_margin_edges == 0.25);
+  CHECK(back.value().config.node_budget == 64);
+  CHECK(back.value().config.entry_budget == 4096);
+  CHECK(back.value().config.strategy == Strategy::kGrid);
+}

@@ -2007,3 +2007,20 @@ TEST_CASE("M3: a joint beyond its limit is used and reported: the robot is where
     CHECK(SameWorld(WorldOf(m), WorldOf(w)));
   }
 }
+
+TEST_CASE("scene files: an object's speed bound is written only when it has one, and reads back", "[scene][output]") {
+  // Found by the mutation sample (scene_writer.cpp, `max_speed_mps > 0`
+  // made `>=` survived): no test wrote an object without a speed bound.
+  Scene s = Parse(kTwoLink);
+  REQUIRE(s.objects.size() == 2);
+  REQUIRE(s.objects[0].max_speed_mps == 0.0);  // the crate: the robots' largest, by default
+  const std::string plain = WriteScene(s);
+  CHECK(plain.find("max_speed_mps\": 0") == std::string::npos);
+  s.objects[0].max_speed_mps = 0.75;
+  const std::string with = WriteScene(s);
+  CHECK(with.find("\"movable\": true, \"max_speed_mps\": 0.75") != std::string::npos);
+  auto again = ParseScene(with, "again.json");
+  REQUIRE(again.ok());
+  CHECK(again.value().objects[0].max_speed_mps == 0.75);
+  CHECK(WriteScene(again.value()) == with);
+}
