@@ -152,10 +152,6 @@ void ReplayRecorder::Record(const CycleReport& r) {
     has_event_.push_back(event);
     if (!event) ++quiet_frames_;
     if (quiet_frames_ > kReplayFramesWithoutEvents) Thin();
-    last_kept_ = true;
-  } else {
-    last_ = FrameOfMonitor(m_, r.cycle);
-    last_kept_ = false;
   }
 }
 
@@ -176,7 +172,9 @@ void ReplayRecorder::Thin() {
 }
 
 ReplayPage ReplayRecorder::Finish(const std::string& title, const std::string& subtitle) {
-  if (!last_kept_ && !page_.frames.empty() && last_.cycle > page_.frames.back().cycle) page_.frames.push_back(last_);
+  // The last cycle, kept or not: the monitor is still in its state.
+  if (!page_.frames.empty() && page_.frames.back().cycle + 1 != page_.cycles)
+    page_.frames.push_back(FrameOfMonitor(m_, page_.cycles - 1));
   page_.title = title;
   page_.subtitle = subtitle + " " + std::to_string(page_.frames.size()) + " of " + std::to_string(page_.cycles) +
                    " cycles shown (every cycle with an event" + (cut_ ? ", up to the frame limit" : "") + ", and one in " +

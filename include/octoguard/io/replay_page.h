@@ -83,7 +83,8 @@ class ReplayRecorder {
   ReplayRecorder(const Monitor& m, double cycle_s);
   /// After each Monitor::Step, with its report.
   void Record(const CycleReport& r);
-  /// The page; `title` and `subtitle` head it.
+  /// The page; `title` and `subtitle` head it. Called with the monitor still
+  /// in the state of its last cycle (that cycle is always shown).
   ReplayPage Finish(const std::string& title, const std::string& subtitle);
 
  private:
@@ -93,8 +94,7 @@ class ReplayRecorder {
   std::uint64_t stride_ = 1;
   std::size_t quiet_frames_ = 0;  // kept frames without an event
   std::vector<bool> has_event_;   // per kept frame
-  ReplayFrame last_;
-  bool last_kept_ = false, cut_ = false;
+  bool cut_ = false;
   std::size_t total_events_ = 0;
 };
 
