@@ -397,7 +397,7 @@ if(TARGET octoguard_cli)
             -DTRACE=scenarios/two_iiwa/shared.csv -DCYCLE=708
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/two-iiwa-negative.svg -DWANT=${PROJECT_SOURCE_DIR}/docs/pictures/two-iiwa-closest.svg
             -P ${CMAKE_CURRENT_SOURCE_DIR}/picture_current.cmake)
-  set_tests_properties(picture:negative:stale-showcase-caught PROPERTIES LABELS picture PASS_REGULAR_EXPRESSION "is stale"
+  set_tests_properties(picture:negative:stale-showcase-caught PROPERTIES LABELS picture PASS_REGULAR_EXPRESSION "stale picture:"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 # The replay pages (octoguard view, run --view, reproduce --view) in headless
@@ -477,7 +477,7 @@ if(TARGET octoguard_python AND OCTOGUARD_DEBIAN_PYTHON)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/task3-gap-negative.svg
             -DWANT=${PROJECT_SOURCE_DIR}/docs/pictures/task3-first-collision.svg
             -DPYTHONPATH=${PROJECT_BINARY_DIR}/python -P ${CMAKE_CURRENT_SOURCE_DIR}/python/example_check.cmake)
-  set_tests_properties(python:negative:stale-plot-caught PROPERTIES LABELS python PASS_REGULAR_EXPRESSION "is stale")
+  set_tests_properties(python:negative:stale-plot-caught PROPERTIES LABELS python PASS_REGULAR_EXPRESSION "stale picture:")
 endif()
 # Hypothesis properties (tests/python/test_properties.py): the conservative
 # predicate against the exact oracle, the octree against the naive index,

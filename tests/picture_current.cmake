@@ -8,6 +8,8 @@ if(NOT rc EQUAL 0)
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT} ${WANT} RESULT_VARIABLE same)
 if(NOT same EQUAL 0)
-  message(FATAL_ERROR "${WANT} is stale: octoguard render draws it otherwise now (${OUT})")
+  # The marker comes first: CMake wraps a FATAL_ERROR message at word boundaries,
+  # so a phrase later in it can be split by a line break when the paths are long.
+  message(FATAL_ERROR "stale picture: ${WANT}: octoguard render draws it otherwise now (${OUT})")
 endif()
 message("${WANT} is current")

@@ -6,7 +6,7 @@ if(NOT rc EQUAL 0)
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT} ${WANT} RESULT_VARIABLE same)
 if(NOT same EQUAL 0)
-  message(FATAL_ERROR "${WANT} is stale: the example now draws ${OUT}; regenerate it with "
+  message(FATAL_ERROR "stale picture: ${WANT}: the example now draws ${OUT}; regenerate it with "
                       "PYTHONPATH=build/release/python /usr/bin/python3 examples/gap_over_time.py")
 endif()
 message(STATUS "the example's plot equals ${WANT}: ${out}")
