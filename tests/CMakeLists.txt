@@ -153,6 +153,15 @@ if(TARGET octoguard_cli AND TARGET octoguard_urdf)
             -o ${CMAKE_CURRENT_BINARY_DIR}/panda-imported.json)
   set_tests_properties(cli:import:panda-moveit PROPERTIES LABELS cli
     PASS_REGULAR_EXPRESSION "robot \"panda\", 10 links .fixed joints merged., 9 joints, 11 primitives, 34 compatible pairs(.|\n)*mimics(.|\n)*written to")
+  # A cover of up to 16 primitives per link (--fit-max-primitives): each mesh
+  # reports its primitive count and slack, and one over its target says so.
+  add_test(NAME cli:import:panda-cover
+    COMMAND octoguard_cli import ${panda_dir}/panda_description/urdf/panda.urdf
+            --srdf ${panda_dir}/panda_moveit_config/config/panda.srdf
+            --package moveit_resources_panda_description=${panda_dir}/panda_description
+            --fit-max-primitives 16 --fit-slack 0.01 -o ${CMAKE_CURRENT_BINARY_DIR}/panda-cover.json)
+  set_tests_properties(cli:import:panda-cover PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "link0.stl: 600 vertices -> [0-9]+ primitives panda/panda_link0/panda_link0_p1 \\.\\. panda/panda_link0/panda_link0_p[0-9]+, volume [0-9.e-]+ m\\^3, slack 0\\.0[0-9]+ m \\(over the target 0\\.0100 m within 16 primitives\\)")
   # The written scene is a scene: `octoguard check` reads it and samples it.
   add_test(NAME cli:import:panda-moveit-checks COMMAND octoguard_cli check ${CMAKE_CURRENT_BINARY_DIR}/panda-imported.json --samples 50)
   set_tests_properties(cli:import:panda-moveit-checks PROPERTIES LABELS cli DEPENDS cli:import:panda-moveit

@@ -33,19 +33,30 @@ double PlainDistance(const Primitive& p, const Vec3& x) {
 
 }  // namespace
 
-TEST_CASE("URDF REQ-URDF-2: every mesh vertex lies inside its primitive, exactly, and each fit reports its slack",
-          "[urdf][oracle]") {
+// Every part of every mesh's fit holds every vertex it names, exactly, and
+// the parts together name every vertex of the mesh (with one part per mesh,
+// the single fit; with up to 16 per link, the cover, whose cut points are
+// checked too). Returns the fits checked and the vertices they hold.
+std::pair<std::size_t, std::size_t> CheckFits(const RobotCase& rc, int max_primitives) {
   std::size_t fits = 0, vertices = 0;
-  for (const RobotCase& rc : AllRobots()) {
-    const UrdfRobot r = Import(rc, true);
-    for (const MeshFit& f : r.fits) {
-      INFO(rc.label << ": " << f.file << " -> " << f.primitive);
+  const UrdfRobot r = Import(rc, true, max_primitives);
+  for (const MeshFit& f : r.fits) {
+    INFO(rc.label << ": " << f.file << " in " << f.parts.size() << " part(s), slack " << f.slack_m);
+    REQUIRE(!f.parts.empty());
+    CHECK(static_cast<int>(f.parts.size()) <= f.max_parts);
+    CHECK(f.max_parts <= max_primitives);
+    CHECK(f.met == (f.slack_m <= f.target_m));
+    CHECK(f.slack_m >= 0);
+    CHECK(f.slack_m < 0.15);  // a swept-sphere fit of an arm link: centimetres, not decimetres
+    REQUIRE(f.vertices_L.size() >= f.vertices);
+    std::vector<char> held(f.vertices_L.size(), 0);
+    for (const MeshPart& part : f.parts) {
+      INFO(part.primitive);
       const LinkPrimitive* lp = nullptr;
       for (const LinkSpec& l : r.robot.links)
         for (const LinkPrimitive& p : l.primitives)
-          if (p.name == f.primitive) lp = &p;
+          if (p.name == part.primitive) lp = &p;
       REQUIRE(lp);
-      REQUIRE(f.vertices_L.size() == f.vertices);
       // Inside, judged independently: a plain double distance settles the
       // vertices deeper than 1e-9 m (its rounding is ~1e-16 m), the exact
       // oracle every other one.
@@ -53,7 +64,8 @@ TEST_CASE("URDF REQ-URDF-2: every mesh vertex lies inside its primitive, exactly
         Primitive core = shape;
         core.radius = 0;
         std::size_t out = 0;
-        for (const Vec3& v : f.vertices_L) {
+        for (int i : part.vertices) {
+          const Vec3& v = f.vertices_L[i];
           if (PlainDistance(shape, v) < shape.radius - 1e-9) continue;
           Primitive pt;
           pt.a = pt.b = v;
@@ -62,7 +74,7 @@ TEST_CASE("URDF REQ-URDF-2: every mesh vertex lies inside its primitive, exactly
         }
         return out;
       };
-      const std::size_t outside = outside_of(lp->shape_L, false);
+      CHECK(outside_of(lp->shape_L, false) == 0);
       // Negative control: the primitive shrunk by 0.1 % about its centre leaves
       // some vertex out (the fit is tight, and the check can fail).
       Primitive shrunk = lp->shape_L;
@@ -71,18 +83,37 @@ TEST_CASE("URDF REQ-URDF-2: every mesh vertex lies inside its primitive, exactly
       shrunk.b = mid + 0.999 * (shrunk.b - mid);
       shrunk.half *= 0.999;
       shrunk.radius *= 0.999;
-      const std::size_t outside_shrunk = outside_of(shrunk, true);
-      CHECK(outside == 0);
-      CHECK(outside_shrunk > 0);
-      CHECK(f.slack_m >= 0);
-      CHECK(f.slack_m < 0.15);  // a swept-sphere fit of an arm link: centimetres, not decimetres
-      ++fits;
-      vertices += f.vertices;
+      CHECK(outside_of(shrunk, true) > 0);
+      for (int i : part.vertices) held[i] = 1;
     }
+    CHECK(std::count(held.begin(), held.end(), 0) == 0);
+    ++fits;
+    vertices += f.vertices;
+  }
+  return {fits, vertices};
+}
+
+TEST_CASE("URDF REQ-URDF-2: every mesh vertex lies inside its primitive, exactly, and each fit reports its slack",
+          "[urdf][oracle]") {
+  std::size_t fits = 0, vertices = 0;
+  for (const RobotCase& rc : AllRobots()) {
+    const auto [n, v] = CheckFits(rc, 1);
+    fits += n;
+    vertices += v;
   }
   CHECK(fits == 22);
   INFO(vertices << " vertices");
   CHECK(vertices > 60000);
+}
+
+TEST_CASE("URDF REQ-URDF-2: a cover of up to 16 primitives per link holds every vertex and every cut point, exactly",
+          "[urdf][oracle]") {
+  // The three arms with mesh collision models (the dual iiwa's polytopes and
+  // the Drake Panda's are the same meshes again).
+  std::size_t fits = 0;
+  for (const RobotCase& rc : AllRobots())
+    if (rc.label == "iiwa14 primitive" || rc.label == "panda moveit" || rc.label == "ur10e") fits += CheckFits(rc, 16).first;
+  CHECK(fits == 2 + 11 + 7);
 }
 
 namespace {

@@ -36,11 +36,12 @@ inline std::vector<RobotCase> AllRobots() {
   };
 }
 
-inline UrdfRobot Import(const RobotCase& rc, bool keep_vertices = false) {
+inline UrdfRobot Import(const RobotCase& rc, bool keep_vertices = false, int fit_max_primitives = 1) {
   UrdfOptions o;
   o.packages = rc.packages;
   o.srdf = rc.srdf;
   o.keep_mesh_vertices = keep_vertices;
+  o.fit_max_primitives = fit_max_primitives;
   auto r = ImportUrdf(rc.urdf, o);
   INFO(rc.label << ": " << (r ? "" : r.error().message));
   REQUIRE(r);

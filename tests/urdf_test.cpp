@@ -259,6 +259,74 @@ TEST_CASE("URDF REQ-URDF-3: the scene's \"urdf\" robot and `octoguard import`'s 
   CHECK(worst <= 1e-12);
 }
 
+// A scene's "urdf" robot asks for a cover with fit_max_primitives and
+// fit_slack_m: the same robot as ImportUrdf with those options, a link's
+// parts named after it (_p1, _p2, ...), every part of one link compatible
+// with the others (one link), and the SRDF's pairs spread to every part.
+// Bad values are located errors.
+TEST_CASE("URDF REQ-URDF-2: a scene's urdf robot takes the cover's options, and its parts keep the link's compatibility",
+          "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
+  fs::create_directories(dir);
+  const auto scene = [&](const std::string& extra) {
+    const std::string path = (dir / "panda_cover.json").string();
+    std::ofstream(path) << R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+      "robots": [{"urdf": ")" << kPandaMoveit << R"(panda_description/urdf/panda.urdf", "srdf": ")" << kPandaSrdf
+                            << R"(", "packages": {"moveit_resources_panda_description": ")" << kPandaMoveit
+                            << R"(panda_description"}, "name": "arm")" << extra << "}]}";
+    return LoadScene(path);
+  };
+  auto single = scene("");
+  auto cover = scene(R"(, "fit_max_primitives": 4, "fit_slack_m": 0.005)");
+  INFO((cover ? "" : cover.error().message));
+  REQUIRE(single);
+  REQUIRE(cover);
+  const RobotSpec& rs = single.value().robots.at(0);
+  const RobotSpec& rc = cover.value().robots.at(0);
+  std::size_t ns = 0, nc = 0;
+  for (std::size_t l = 0; l < rc.links.size(); ++l) {
+    ns += rs.links[l].primitives.size();
+    nc += rc.links[l].primitives.size();
+    CHECK(rc.links[l].primitives.size() <= 4 * std::max<std::size_t>(1, rs.links[l].primitives.size()));
+  }
+  CHECK(nc > ns);
+  CHECK(rc.links[1].primitives.at(0).name == "arm/panda_link1/panda_link1_p1");
+  CHECK(rc.links[1].primitives.at(1).name == "arm/panda_link1/panda_link1_p2");
+  // The SRDF disables link1 against link3 (panda.srdf): every part of one
+  // against every part of the other is a compatible pair.
+  const auto& comp = cover.value().compatible;
+  std::size_t l1l3 = 0;
+  for (const auto& [a, b] : comp)
+    l1l3 += a.rfind("arm/panda_link1/", 0) == 0 && b.rfind("arm/panda_link3/", 0) == 0;
+  CHECK(l1l3 == rc.links[1].primitives.size() * rc.links[3].primitives.size());
+  // A monitor of the cover: no two parts of one link warn (the kernel's own
+  // rule for one link).
+  auto m = Monitor::Create(cover.value());
+  INFO((m ? "" : m.error().message));
+  REQUIRE(m);
+  std::vector<double> home(rc.joints.size(), 0.0);
+  home[3] = -1.5;  // panda_joint4's range excludes 0
+  home[5] = 1.5;
+  Monitor& mon = m.value();
+  const CycleReport r = mon.Step(home);
+  std::size_t imminent = 0;
+  for (const MonitorEvent& e : r.events) {
+    if (e.kind != MonitorEventKind::kImminentCollision) continue;
+    const std::string a(mon.PrimitiveName(e.a)), b(mon.PrimitiveName(e.b));
+    INFO(a << " <-> " << b);
+    CHECK(a.substr(0, a.rfind('/')) != b.substr(0, b.rfind('/')));
+    ++imminent;
+  }
+  INFO(imminent << " imminent pairs at this pose");
+  CHECK(imminent <= r.counters.prim_prim_tests);  // each one a pair the narrow phase tested
+  auto bad = scene(R"(, "fit_slack_m": -0.01)");
+  REQUIRE_FALSE(bad);
+  CHECK_THAT(bad.error().message, Catch::Contains("robots[0].fit_slack_m"));
+  auto bad2 = scene(R"(, "fit_max_primitives": 0)");
+  REQUIRE_FALSE(bad2);
+  CHECK_THAT(bad2.error().message, Catch::Contains("robots[0].fit_max_primitives"));
+}
+
 TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and the line, nothing half-loaded", "[urdf]") {
   const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
   const auto write = FileWriter(dir);
@@ -740,6 +808,67 @@ TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive
   CHECK(gap < 0.05);
 }
 
+// A mesh no one primitive fits closely: an L of two bars (0.6 x 0.1 x 0.1 m
+// and 0.1 x 0.5 x 0.1 m), as a closed box mesh each. Its best single
+// primitive reaches half a metre past it; a cover of a few parts reaches
+// under 2 cm past it (the triangles are cut to 2 cm, twice the target, and a
+// part's box holds whole pieces across its cut), each part holding every
+// corner of its triangles, the long triangles cut first (the bars' faces
+// are 0.6 m long).
+namespace {
+void AddBox(const Vec3& lo, const Vec3& hi, std::vector<Vec3>* v, std::vector<std::array<int, 3>>* t) {
+  const int b = static_cast<int>(v->size());
+  for (int k = 0; k < 8; ++k) v->push_back(Vec3(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()));
+  for (const auto& f : std::vector<std::array<int, 3>>{{0, 1, 3}, {0, 3, 2}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                                                        {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 3, 7}, {1, 7, 5}})
+    t->push_back({b + f[0], b + f[1], b + f[2]});
+}
+double PlainDistanceTo(const Primitive& p, const Vec3& x) {
+  Primitive pt;
+  pt.a = pt.b = x;
+  Primitive core = p;
+  core.radius = 0;
+  return CoreDistance(pt, core).upper;
+}
+}  // namespace
+
+TEST_CASE("URDF REQ-URDF-2: a mesh no one primitive fits is covered by several within the slack target", "[urdf]") {
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  AddBox(Vec3(0, 0, 0), Vec3(0.6, 0.1, 0.1), &v, &t);
+  AddBox(Vec3(0, 0.1, 0), Vec3(0.1, 0.6, 0.1), &v, &t);
+  const double single = urdf_detail::Slack(urdf_detail::FitPrimitive(v).shape, v, t);
+  INFO("single primitive slack " << single);
+  CHECK(single > 0.1);
+  // One part allowed: the single fit, nothing cut.
+  const urdf_detail::Cover one = urdf_detail::FitCover(v, t, 0.01, 1);
+  REQUIRE(one.parts.size() == 1);
+  CHECK(one.points.size() == v.size());
+  CHECK(one.slack_m == Approx(single));
+  CHECK(one.parts[0].fit.shape.radius == urdf_detail::FitPrimitive(v).shape.radius);
+  // Up to 8: under 2 cm, and every triangle's corners (cut pieces included) in its part.
+  const urdf_detail::Cover cover = urdf_detail::FitCover(v, t, 0.01, 8);
+  INFO("cover of " << cover.parts.size() << " parts, slack " << cover.slack_m);
+  CHECK(cover.parts.size() >= 2);
+  CHECK(cover.parts.size() <= 8);
+  CHECK(cover.slack_m < 0.02);
+  CHECK(cover.slack_m < single / 20);
+  CHECK(cover.points.size() > v.size());  // the 0.6 m faces were cut
+  std::vector<char> held(cover.points.size(), 0);
+  for (const urdf_detail::Part& part : cover.parts)
+    for (int i : part.vertices) {
+      CHECK(PlainDistanceTo(part.fit.shape, cover.points[i]) <= part.fit.shape.radius);
+      held[i] = 1;
+    }
+  for (std::size_t i = 0; i < v.size(); ++i) CHECK(held[i]);  // every mesh vertex is some part's
+  // Negative control: a target of 0 within 3 parts is not met, and the
+  // cover says so by its slack (the best it found, above the target).
+  const urdf_detail::Cover tight = urdf_detail::FitCover(v, t, 0.0, 3);
+  CHECK(tight.parts.size() <= 3);
+  CHECK(tight.slack_m > 0.0);
+  CHECK(tight.slack_m < single);
+}
+
 // The URDF import's public structs start from the values its header
 // documents (the full mutation run: each default could be changed unseen).
 TEST_CASE("API defaults: the URDF import's options and results start from their documented values", "[urdf][api]") {
@@ -751,13 +880,23 @@ TEST_CASE("API defaults: the URDF import's options and results start from their 
   CHECK(o.X_WB.matrix() == Pose::Identity().matrix());
   CHECK(o.max_speed_mps == 0.0);
   CHECK_FALSE(o.keep_mesh_vertices);
+  CHECK(o.fit_slack_m == 0.01);
+  CHECK(o.fit_max_primitives == 1);
   const MeshFit f;
   CHECK(f.collision == 0);
-  CHECK(std::string(f.shape).empty());
+  CHECK(f.parts.empty());
   CHECK(f.vertices == 0u);
   CHECK(f.volume_m3 == 0.0);
   CHECK(f.slack_m == 0.0);
+  CHECK(f.target_m == 0.0);
+  CHECK(f.max_parts == 1);
+  CHECK(f.met);
   CHECK(f.vertices_L.empty());
+  const MeshPart mp;
+  CHECK(mp.primitive.empty());
+  CHECK(std::string(mp.shape).empty());
+  CHECK(mp.volume_m3 == 0.0);
+  CHECK(mp.vertices.empty());
   const UrdfLinkFrame lf;
   CHECK(lf.link == 0);
   CHECK(lf.X_LU.matrix() == Pose::Identity().matrix());

@@ -54,6 +54,8 @@ struct ImportOptions {
   std::vector<std::string> packages;  ///< NAME=DIR
   std::vector<std::string> joint_velocity;  ///< NAME=V (rad/s or m/s)
   double max_speed_mps = 0.0;  ///< the robot's speed bound (0: derived)
+  double fit_slack_m = 0.01;   ///< UrdfOptions::fit_slack_m
+  int fit_max_primitives = 1;  ///< UrdfOptions::fit_max_primitives
   double cycle_s = 0.01;
 };
 /// Writes the scene equivalent to a robot entry {"urdf": ...} (ImportUrdf).

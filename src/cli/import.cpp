@@ -46,6 +46,8 @@ int RunImport(const ImportOptions& o) {
     u.joint_velocity.emplace_back(p.substr(0, eq), v);
   }
   u.max_speed_mps = o.max_speed_mps;
+  u.fit_slack_m = o.fit_slack_m;
+  u.fit_max_primitives = o.fit_max_primitives;
   auto imported = ImportUrdf(o.urdf, u);
   if (!imported) return Fail(imported.error().message);
   const UrdfRobot& r = imported.value();
@@ -55,9 +57,18 @@ int RunImport(const ImportOptions& o) {
   for (const LinkSpec& l : r.robot.links) prims += l.primitives.size();
   std::printf("import %s: robot \"%s\", %zu links (fixed joints merged), %zu joints, %zu primitives, %zu compatible pairs\n",
               o.urdf.c_str(), r.robot.name.c_str(), r.robot.links.size(), r.robot.joints.size(), prims, r.compatible.size());
-  for (const MeshFit& f : r.fits)
-    std::printf("  mesh %s: %zu vertices -> %s %s, volume %.6g m^3, slack %.4f m\n", f.file.c_str(), f.vertices, f.shape,
-                f.primitive.c_str(), f.volume_m3, f.slack_m);
+  for (const MeshFit& f : r.fits) {
+    const MeshPart& first = f.parts.front();
+    if (f.parts.size() == 1)
+      std::printf("  mesh %s: %zu vertices -> %s %s", f.file.c_str(), f.vertices, first.shape, first.primitive.c_str());
+    else
+      std::printf("  mesh %s: %zu vertices -> %zu primitives %s .. %s", f.file.c_str(), f.vertices, f.parts.size(),
+                  first.primitive.c_str(), f.parts.back().primitive.c_str());
+    std::printf(", volume %.6g m^3, slack %.4f m", f.volume_m3, f.slack_m);
+    if (!f.met)
+      std::printf(" (over the target %.4f m within %d primitives)", f.target_m, f.max_parts);
+    std::printf("\n");
+  }
   for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
   // Written whole to a temporary name, then renamed: no half-written scene.
   if (!WriteWhole(o.out, WriteScene(s))) return Fail(o.out + ": cannot write the file");

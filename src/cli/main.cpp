@@ -91,6 +91,14 @@ int main(int argc, char** argv) {
                      "joint whose file value is absent, 0 or a placeholder");
   im_cmd->add_option("--max-speed", im.max_speed_mps, "The robot's speed bound in m/s, written as its max_speed_mps")
       ->check(CLI::Range(1e-9, 1e9));
+  im_cmd->add_option("--fit-slack", im.fit_slack_m,
+                     "The slack a mesh's cover aims at, in m (default 0.01): a mesh whose one primitive reaches further "
+                     "beyond it is covered by several")
+      ->check(CLI::Range(0.0, 10.0));
+  im_cmd->add_option("--fit-max-primitives", im.fit_max_primitives,
+                     "The most primitives the meshes of one URDF link are covered by (default 1: one primitive per mesh; "
+                     "e.g. 16 for a cover within --fit-slack)")
+      ->check(CLI::Range(1, 1000));
   im_cmd->add_option("--cycle", im.cycle_s, "timing.cycle_s of the scene written (s)")->check(CLI::Range(1e-5, 10.0));
   im_cmd->add_option("-o,--out", im.out, "Scene file to write")->required();
   im_cmd->footer("Exit code: 0 written, 2 bad usage or input.");

@@ -315,7 +315,8 @@ class SceneReader {
   // A robot read from a URDF (docs/formats.md, "Robots from URDF"): the
   // files are relative to the scene file's folder.
   std::optional<Error> UrdfRobotEntry(const std::string& rp, const Value& rv) {
-    if (auto e = r_.Object(rp, rv, {"name", "base", "max_speed_mps", "urdf", "srdf", "packages", "prefix", "joint_velocity"}))
+    if (auto e = r_.Object(rp, rv, {"name", "base", "max_speed_mps", "urdf", "srdf", "packages", "prefix", "joint_velocity", "fit_slack_m",
+                               "fit_max_primitives"}))
       return *e;
 #ifdef OCTOGUARD_HAVE_URDF
     namespace fs = std::filesystem;
@@ -352,6 +353,14 @@ class SceneReader {
         o.joint_velocity.emplace_back(jv->keys[k], v);
       }
     }
+    if (const Value* fv = rv.Find("fit_slack_m")) {
+      OG_TRY(v, r_.Number(rp + ".fit_slack_m", *fv, 0, 10, "the mesh covers' slack target, in m"));
+      o.fit_slack_m = v;
+    }
+    if (const Value* fv = rv.Find("fit_max_primitives")) {
+      OG_TRY(v, r_.Integer(rp + ".fit_max_primitives", *fv, 1, 1000, "the most primitives per link's meshes"));
+      o.fit_max_primitives = static_cast<int>(v);
+    }
     auto imported = ImportUrdf(in_dir(urdf), o);
     if (!imported) return r_.Err(rp + ".urdf", *uv, imported.error().message);
     UrdfRobot& u = imported.value();
@@ -364,8 +373,13 @@ class SceneReader {
     for (auto& c : u.compatible) s_.compatible.push_back(std::move(c));
     for (auto& n : u.notes) s_.notes.push_back(u.robot.name + ": " + n);
     for (const MeshFit& f : u.fits)
-      s_.notes.push_back(u.robot.name + ": mesh " + f.file + " (" + std::to_string(f.vertices) + " vertices) -> " + f.shape + " " +
-                         f.primitive + ", slack " + Num(f.slack_m) + " m");
+      s_.notes.push_back(u.robot.name + ": mesh " + f.file + " (" + std::to_string(f.vertices) + " vertices) -> " +
+                         (f.parts.size() == 1 ? std::string(f.parts[0].shape) + " " + f.parts[0].primitive
+                                              : std::to_string(f.parts.size()) + " primitives " + f.parts[0].primitive +
+                                                    " .. " + f.parts.back().primitive) +
+                         ", slack " + Num(f.slack_m) + " m" +
+                         (f.met ? "" : " (over the target " + Num(f.target_m) + " m within " + std::to_string(f.max_parts) +
+                                           " primitives)"));
     s_.robots.push_back(std::move(u.robot));
     return std::nullopt;
 #else

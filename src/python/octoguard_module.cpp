@@ -582,8 +582,11 @@ PYBIND11_MODULE(_octoguard, mod) {
 #ifdef OCTOGUARD_HAVE_URDF
   mod.def("load_urdf", [](const std::string& path, const std::map<std::string, std::string>& packages, const std::string& srdf,
                           const std::string& name, const std::string& prefix, double max_speed_mps,
-                          const std::map<std::string, double>& joint_velocity, double cycle_s) {
+                          const std::map<std::string, double>& joint_velocity, double cycle_s, double fit_slack_m,
+                          int fit_max_primitives) {
     UrdfOptions u;
+    u.fit_slack_m = fit_slack_m;
+    u.fit_max_primitives = fit_max_primitives;
     u.robot_name = name;
     u.prefix = prefix;
     u.srdf = srdf;
@@ -600,17 +603,27 @@ PYBIND11_MODULE(_octoguard, mod) {
       py::dict d;
       d["link"] = f.link;
       d["file"] = f.file;
-      d["primitive"] = f.primitive;
-      d["shape"] = f.shape;
+      py::list parts;
+      for (const MeshPart& p : f.parts) {
+        py::dict pd;
+        pd["primitive"] = p.primitive;
+        pd["shape"] = p.shape;
+        pd["volume_m3"] = p.volume_m3;
+        parts.append(pd);
+      }
+      d["parts"] = parts;
       d["vertices"] = f.vertices;
       d["volume_m3"] = f.volume_m3;
       d["slack_m"] = f.slack_m;
+      d["target_m"] = f.target_m;
+      d["met"] = f.met;
       out.fits.push_back(d);
     }
     return out;
   }, py::arg("path"), py::arg("packages") = std::map<std::string, std::string>{}, py::arg("srdf") = "",
      py::arg("name") = "", py::arg("prefix") = "", py::arg("max_speed_mps") = 0.0,
      py::arg("joint_velocity") = std::map<std::string, double>{}, py::arg("cycle_s") = 0.01,
+     py::arg("fit_slack_m") = 0.01, py::arg("fit_max_primitives") = 1,
      "Imports a URDF (packages {name: folder}, an SRDF's disabled pairs) as a scene of that robot alone, as "
      "`octoguard import` writes it; raises octoguard.Error with the located message.");
 #endif

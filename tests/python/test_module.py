@@ -200,8 +200,15 @@ def test_load_urdf_equals_the_imported_scene_file(tmp_path):
     assert scene.joints[0]["type"] == "revolute" and scene.joints[0]["velocity"] == pytest.approx(2.3925)
     assert [p["name"] for p in scene.primitives] == [p["name"] for p in written.primitives]
     assert scene.buffer_m == pytest.approx(written.buffer_m, rel=1e-12)
-    assert scene.mesh_fits and all(f["slack_m"] >= 0 and f["shape"] in ("box", "capsule", "sphere")
-                                   for f in scene.mesh_fits)
+    assert scene.mesh_fits and all(f["slack_m"] >= 0 and len(f["parts"]) == 1 and f["met"] == (f["slack_m"] <= 0.01)
+                                   and f["parts"][0]["shape"] in ("box", "capsule", "sphere") for f in scene.mesh_fits)
+    assert sorted(f["parts"][0]["primitive"] for f in scene.mesh_fits) == sorted(p["name"] for p in scene.primitives)
+    # A cover of up to 16 primitives per link: more primitives, less slack.
+    covered = octoguard.load_urdf(os.path.join(PANDA, "panda_description", "urdf", "panda.urdf"),
+                                  packages={"moveit_resources_panda_description": os.path.join(PANDA, "panda_description")},
+                                  fit_max_primitives=16)
+    assert len(covered.primitives) > len(scene.primitives)
+    assert all(1 <= len(c["parts"]) <= 16 and c["slack_m"] <= f["slack_m"] + 1e-6 for c, f in zip(covered.mesh_fits, scene.mesh_fits))
     assert any("mimics" in n for n in scene.notes)
     # The same reports over a sweep of every joint.
     rng = np.random.default_rng(3)

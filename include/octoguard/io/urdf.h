@@ -11,12 +11,16 @@
 //   cylinder (radius r, length l) -> the capsule with the same axis, radius
 //                                 and core length l (adds two caps of r)
 //   Drake <capsule>            -> capsule (exact)
-//   mesh (OBJ, STL, DAE, scaled) -> the smallest of a capsule (on each
-//                                 principal axis), a box (principal axes and
-//                                 the link's axes) and a sphere that contains
-//                                 every vertex; its radius is raised until
-//                                 the kernel's certified distance bound
-//                                 shows every vertex inside (MeshFit).
+//   mesh (OBJ, STL, DAE, scaled) -> a cover of up to fit_max_primitives
+//                                 primitives: its triangles split into
+//                                 parts, each held whole by the smallest of a
+//                                 capsule (on each principal axis), a box
+//                                 (principal axes and the link's axes) and a
+//                                 sphere, its radius raised until the
+//                                 kernel's certified distance bound shows
+//                                 every vertex of the part inside; parts are
+//                                 split until the cover's slack is within
+//                                 fit_slack_m (MeshFit).
 #pragma once
 
 #include <string>
@@ -44,23 +48,45 @@ struct UrdfOptions {
   /// 100 rad/s or 10 m/s) its limit. Each must name a moving joint.
   std::vector<std::pair<std::string, double>> joint_velocity;
   bool keep_mesh_vertices = false;  ///< MeshFit::vertices_L, for tests
+  /// The slack a mesh's cover aims at (m, >= 0): a mesh whose one primitive
+  /// reaches further beyond it is covered by several.
+  double fit_slack_m = 0.01;
+  /// The most primitives the meshes of one URDF link are covered by (>= 1;
+  /// shared evenly among the link's meshes, at least one each). 1 (the
+  /// default) gives the single smallest primitive of each mesh; a cover is
+  /// asked for (docs/formats.md, "Fits within a slack target").
+  int fit_max_primitives = 1;
 };
 
-/// One mesh collision and the primitive that replaced it.
+/// One primitive of a mesh's cover.
+struct MeshPart {
+  std::string primitive;   ///< the primitive's full name
+  const char* shape = "";  ///< "capsule", "box" or "sphere"
+  double volume_m3 = 0.0;
+  /// Indices into MeshFit::vertices_L of the vertices this primitive holds:
+  /// the corners of its part of the triangles (with keep_mesh_vertices).
+  std::vector<int> vertices;
+};
+
+/// One mesh collision and the primitives that replaced it.
 struct MeshFit {
   std::string link;        ///< the URDF link (with the prefix)
   int collision = 0;       ///< index of the <collision> in that link
   std::string file;        ///< the resolved mesh file
-  std::string primitive;   ///< the primitive's full name
-  const char* shape = "";  ///< "capsule", "box" or "sphere"
+  std::vector<MeshPart> parts;  ///< the cover, in order (consecutive parts are neighbours)
   std::size_t vertices = 0;
-  double volume_m3 = 0.0;  ///< of the primitive
-  /// How far the primitive reaches beyond the mesh: the largest distance
-  /// from a point of the primitive's surface (sampled) to the mesh's
-  /// triangles. The primitive contains the mesh, so this is the one-sided
+  double volume_m3 = 0.0;  ///< the parts' volumes added
+  /// How far the cover reaches beyond the mesh: the largest distance from a
+  /// sampled point of a part's surface that no other part holds to the
+  /// mesh's triangles. The cover contains the mesh, so this is the one-sided
   /// Hausdorff distance (as sampled; the true one is at least this).
   double slack_m = 0.0;
-  std::vector<Vec3> vertices_L;  ///< every vertex in the link frame (with keep_mesh_vertices)
+  double target_m = 0.0;   ///< the slack aimed at (UrdfOptions::fit_slack_m)
+  int max_parts = 1;       ///< the most parts this mesh was allowed
+  bool met = true;         ///< slack_m <= target_m
+  /// Every vertex in the link frame, then the points that cut its long
+  /// triangles (with keep_mesh_vertices; MeshPart::vertices index these).
+  std::vector<Vec3> vertices_L;
 };
 
 /// Where a URDF link went: fixed joints are merged into their parent.

@@ -38,4 +38,29 @@ Fit FitPrimitive(std::span<const Vec3> vertices);
 /// the mesh's triangles (to its vertices when it has no triangles).
 double Slack(const Primitive& p, std::span<const Vec3> vertices, std::span<const std::array<int, 3>> triangles);
 
+/// One primitive of a mesh's cover and the vertices it holds.
+struct Part {
+  Fit fit;                   ///< contains every vertex of `vertices` (certified, as FitPrimitive)
+  std::vector<int> vertices; ///< indices into Cover::points: the corners of the part's triangles
+};
+
+/// A cover of a mesh by at most `max_parts` primitives (docs/formats.md,
+/// "Fits within a slack target"). The triangles are split into parts, each
+/// held whole by its own primitive (so the union holds every triangle, and
+/// every vertex); the part with the largest slack is split in two across one
+/// of its principal axes, at the split that leaves the least volume, until
+/// every part is within `target_m` or `max_parts` is reached.
+struct Cover {
+  std::vector<Part> parts;
+  /// The mesh's vertices, then the points that cut its long triangles (the
+  /// parts' vertices index these).
+  std::vector<Vec3> points;
+  /// The cover's slack: the largest distance from a sampled point of a
+  /// part's surface that no other part holds to the mesh's triangles.
+  double slack_m = 0.0;
+};
+/// @pre !vertices.empty(), all finite; max_parts >= 1; triangles index vertices.
+Cover FitCover(std::span<const Vec3> vertices, std::span<const std::array<int, 3>> triangles, double target_m,
+               int max_parts);
+
 }  // namespace octoguard::urdf_detail

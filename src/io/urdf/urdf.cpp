@@ -177,6 +177,11 @@ class Importer {
       return Error{path_ + ": robot name \"" + robot.name + "\": " + why + " (give another with the robot's \"name\")"};
     robot.X_WB = o_.X_WB;
     robot.max_speed_mps = o_.max_speed_mps;
+    if (!(o_.fit_slack_m >= 0) || !std::isfinite(o_.fit_slack_m))
+      return Error{path_ + ": the fit's slack target " + Num(o_.fit_slack_m) + " m is not a finite number >= 0"};
+    if (o_.fit_max_primitives < 1)
+      return Error{path_ + ": at most " + std::to_string(o_.fit_max_primitives) +
+                   " primitives per link: a link's meshes need at least one"};
     const urdf::LinkConstSharedPtr base = model->getRoot();
     if (!base) return Error{path_ + ": the URDF has no root link"};
     robot.links.push_back(LinkSpec{LinkName(base->name), {}});
@@ -469,6 +474,10 @@ class Importer {
     const LinkXml& lx = xml_.links[u->name];
     const std::string uname = LinkName(u->name);
     std::size_t next_urdfdom = 0;
+    // The link's primitive budget, shared evenly among its meshes.
+    int meshes = 0;
+    for (const auto& c : u->collision_array) meshes += c && c->geometry && c->geometry->type == urdf::Geometry::MESH;
+    const int mesh_budget = std::max(1, o_.fit_max_primitives / std::max(1, meshes));
     for (std::size_t k = 0; k < lx.collisions.size(); ++k) {
       const CollisionXml& cx = lx.collisions[k];
       const std::string where = At(cx.line) + ": link \"" + uname + "\", <collision> " + std::to_string(k);
@@ -478,6 +487,7 @@ class Importer {
       pend.kept = kept;
       pend.count_in_link = lx.collisions.size();
       Result<Primitive> prim = Error{""};
+      std::vector<Primitive> cover;  // a mesh's parts
       if (cx.drake_capsule) {
         const Pose X = X_KU * cx.X_UC;
         prim = Primitive::Capsule(X * Vec3(0, 0, -cx.length / 2), X * Vec3(0, 0, cx.length / 2), cx.radius);
@@ -528,29 +538,45 @@ class Importer {
             for (const Vec3& v : v_K)
               if (v.cwiseAbs().maxCoeff() > kMaxLength)
                 return Error{where + ": mesh " + file.value() + " reaches more than 100 m from the link (is it in millimetres? use scale)"};
-            const urdf_detail::Fit f = urdf_detail::FitPrimitive(v_K);
-            fit.shape = f.kind;
+            const urdf_detail::Cover fc =
+                urdf_detail::FitCover(v_K, mesh.value()->triangles, o_.fit_slack_m, mesh_budget);
             fit.vertices = v_K.size();
-            fit.volume_m3 = f.volume_m3;
-            fit.slack_m = urdf_detail::Slack(f.shape, v_K, mesh.value()->triangles);
-            if (o_.keep_mesh_vertices) fit.vertices_L = std::move(v_K);
+            for (const urdf_detail::Part& part : fc.parts) {
+              MeshPart mp;
+              mp.shape = part.fit.kind;
+              mp.volume_m3 = part.fit.volume_m3;
+              if (o_.keep_mesh_vertices) mp.vertices = part.vertices;
+              fit.volume_m3 += part.fit.volume_m3;
+              fit.parts.push_back(std::move(mp));
+              cover.push_back(part.fit.shape);
+            }
+            fit.slack_m = fc.slack_m;
+            fit.target_m = o_.fit_slack_m;
+            fit.max_parts = mesh_budget;
+            fit.met = fc.slack_m <= o_.fit_slack_m;
+            if (o_.keep_mesh_vertices) fit.vertices_L = fc.points;
             pend.fit = static_cast<int>(out->fits.size());
             out->fits.push_back(std::move(fit));
-            prim = f.shape;
+            prim = cover.front();
             break;
           }
         }
       }
       if (!prim) return Error{where + ": " + prim.error().message};
-      // Within the scene file's ranges, so that the robot can be written as a
-      // scene and read back (a fuzz finding: fixed joints' offsets add up).
-      const Primitive& p = prim.value();
-      const auto far = [](const Vec3& v) { return !(v.cwiseAbs().maxCoeff() <= kMaxLength); };
-      if (far(p.a) || far(p.b) || far(p.half))
-        return Error{where + ": the shape reaches more than 100 m from its link's frame (lengths are in metres)"};
-      if (!(p.radius <= 10.0)) return Error{where + ": a radius of " + Num(p.radius) + " m, over 10 m (lengths are in metres)"};
-      pend.shape = p;
-      pending_.push_back(pend);
+      if (cover.empty()) cover.push_back(prim.value());
+      pend.parts = static_cast<int>(cover.size());
+      for (std::size_t j = 0; j < cover.size(); ++j) {
+        // Within the scene file's ranges, so that the robot can be written as
+        // a scene and read back (a fuzz finding: fixed joints' offsets add up).
+        const Primitive& p = cover[j];
+        const auto far = [](const Vec3& v) { return !(v.cwiseAbs().maxCoeff() <= kMaxLength); };
+        if (far(p.a) || far(p.b) || far(p.half))
+          return Error{where + ": the shape reaches more than 100 m from its link's frame (lengths are in metres)"};
+        if (!(p.radius <= 10.0)) return Error{where + ": a radius of " + Num(p.radius) + " m, over 10 m (lengths are in metres)"};
+        pend.shape = p;
+        pend.part = static_cast<int>(j);
+        pending_.push_back(pend);
+      }
     }
     return std::nullopt;
   }
@@ -583,6 +609,7 @@ class Importer {
                               : p.count_in_link == 1 ? p.urdf_link
                                                      : p.urdf_link + "_" + std::to_string(p.collision);
           if (!NameIssue(label, "").empty()) label = p.urdf_link + "_" + std::to_string(p.collision);
+          if (p.parts > 1) label += "_p" + std::to_string(p.part + 1);  // a mesh cover's parts, 1-based
           const std::string base = label;
           for (int n = 2; used.count(label); ++n) label = base + "_" + std::to_string(n);
           used.insert(label);
@@ -590,7 +617,7 @@ class Importer {
         }
         link.primitives.push_back({full, p.shape});
         prim_names_[p.urdf_link].push_back(full);
-        if (p.fit >= 0) out->fits[p.fit].primitive = full;
+        if (p.fit >= 0) out->fits[p.fit].parts[p.part].primitive = full;
       }
     }
     return std::nullopt;
@@ -677,6 +704,7 @@ class Importer {
   struct Pending {
     std::string urdf_link, label;
     int collision = 0, kept = 0, fit = -1;
+    int part = 0, parts = 1;  // a mesh cover's part and its number of parts
     std::size_t count_in_link = 1;
     Primitive shape;
   };

@@ -40,7 +40,8 @@ class PrimitiveInfo(TypedDict):
 
 def load_scene(path: str) -> Scene: ...
 def load_urdf(path: str, packages: dict[str, str] = ..., srdf: str = "", name: str = "", prefix: str = "",
-              max_speed_mps: float = 0.0, joint_velocity: dict[str, float] = ..., cycle_s: float = 0.01) -> Scene: ...
+              max_speed_mps: float = 0.0, joint_velocity: dict[str, float] = ..., cycle_s: float = 0.01,
+              fit_slack_m: float = 0.01, fit_max_primitives: int = 1) -> Scene: ...
 
 class StepReport(TypedDict):
     cycle: int
