@@ -561,9 +561,9 @@ Cover FitCover(std::span<const Vec3> mesh_v, std::span<const std::array<int, 3>>
       }
       if (!(hi > lo)) continue;
       for (const double q : {1.0 / 3, 0.5, 2.0 / 3}) {
-        const double cut = lo + q * (hi - lo);
+        const double plane = lo + q * (hi - lo);
         std::vector<int> a, b;
-        for (int e : g) (axis.dot(centroid[e]) <= cut ? a : b).push_back(e);
+        for (int e : g) (axis.dot(centroid[e]) <= plane ? a : b).push_back(e);
         if (a.empty() || b.empty()) continue;
         Part pa = MakePart(v, elems, a, cut), pb = MakePart(v, elems, b, cut);
         const std::vector<double> two = PartSlacks({pa, pb}, dist, mesh_v, tri);
