@@ -16,6 +16,12 @@ if(fcl_FOUND)
   target_link_libraries(octoguard_bench PRIVATE octoguard_peer_fcl)
   target_compile_definitions(octoguard_bench PRIVATE OCTOGUARD_HAVE_FCL=1)
   message(STATUS "octoguard: benchmark peer FCL ${fcl_VERSION}")
+  # The fitted collision models' false alarms against the meshes (FCL's mesh BVH).
+  if(TARGET octoguard_urdf)
+    add_executable(octoguard_false_alarm false_alarm.cpp)
+    target_link_libraries(octoguard_false_alarm PRIVATE octoguard_urdf octoguard::io fcl octoguard_warnings)
+    target_include_directories(octoguard_false_alarm PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+  endif()
 endif()
 
 # Bullet's double-precision build (Debian ships it beside the float one).

@@ -17,6 +17,9 @@ done
 bash scripts/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target octoguard_bench octoguard_cli
+if cmake --build --preset release --target help | grep -q octoguard_false_alarm; then
+  cmake --build --preset release --target octoguard_false_alarm
+fi
 # The Python module, when this tree builds it (bench/python_overhead.py).
 if cmake --build --preset release --target help | grep -q octoguard_python; then
   cmake --build --preset release --target octoguard_python
@@ -47,6 +50,10 @@ python3 scripts/bench_memory.py ./build/release/src/cli/octoguard build/release/
 if [ -d build/release/python/octoguard ]; then
   echo "bench: the Python module against the C++ loop"
   PYTHONPATH=build/release/python /usr/bin/python3 bench/python_overhead.py "${extra[@]}" >> "$out.tmp"
+fi
+if [ -x ./build/release/bench/octoguard_false_alarm ]; then
+  echo "bench: false alarms of the fitted models against the meshes (FCL)"
+  ./build/release/bench/octoguard_false_alarm "${extra[@]}" >> "$out.tmp"
 fi
 if [ -f docs/bench/notes.md ]; then cat docs/bench/notes.md >> "$out.tmp"; fi
 # The page: its title, the guide to the workloads and tables
