@@ -471,6 +471,9 @@ int main(int argc, char** argv) {
   std::printf("| robot | model | primitives | largest mesh slack (m) | clearance (m) | configurations, fitted | "
               "configurations, meshes | ratio | pairs ratio | pairs ratio <= 1.5 | mesh pairs the fitted model warns "
               "for | cycle (us) |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|\n");
+  // Each row at the monitor's clearance, and the same configurations at
+  // contact (clearance 0), printed after as a second table.
+  std::string contact;
   for (const RobotRow& row : rows) {
     for (const int maxp : {1, 16}) {
       const Model m = Import(row, maxp);
@@ -483,33 +486,48 @@ int main(int argc, char** argv) {
         return 2;
       }
       const double clearance = 2 * budget.value().buffer_m;
-      std::mt19937_64 rng(1);
       const std::vector<int> elem = ElementOf(m, els);
-      int fitted = 0, meshes = 0;
-      long fitted_pairs = 0, mesh_pairs = 0, both = 0;
-      std::vector<Pose> X(m.robot.robot.links.size());
-      for (int k = 0; k < samples; ++k) {
-        const std::vector<double> q = RandomQ(m.robot.robot, rng);
-        Forward(m.robot.robot, q, X);
-        const auto fp = FittedPairs(m, elem, X, clearance);
-        const auto mp = MeshPairs(m, els, X, clearance);
-        fitted += !fp.empty();
-        meshes += !mp.empty();
-        fitted_pairs += static_cast<long>(fp.size());
-        mesh_pairs += static_cast<long>(mp.size());
-        for (const auto& p : mp) both += fp.count(p) > 0;
-      }
       double slack = 0;
       for (const MeshFit& f : m.robot.fits) slack = std::max(slack, f.slack_m);
       const auto ratio_of = [](double a, double b) { return b > 0 ? a / b : (a > 0 ? INFINITY : 1.0); };
-      const double ratio = ratio_of(fitted, meshes), pair_ratio = ratio_of(double(fitted_pairs), double(mesh_pairs));
-      std::printf("| %s | %s | %zu | %.4f | %.4f | %.1f %% | %.1f %% | %.2f | %.2f | %s | %ld of %ld | %.1f |\n", row.label,
-                  maxp == 1 ? "one primitive per mesh" : "cover, up to 16 per link", m.prims.size(), slack, clearance,
-                  100.0 * fitted / samples, 100.0 * meshes / samples, ratio, pair_ratio,
-                  pair_ratio <= 1.5 ? "met" : "**missed**", both, mesh_pairs, CycleMicros(m, cycles));
-      std::fflush(stdout);
+      const char* model = maxp == 1 ? "one primitive per mesh" : "cover, up to 16 per link";
+      for (const double c : {clearance, 0.0}) {
+        std::mt19937_64 rng(1);
+        int fitted = 0, meshes = 0;
+        long fitted_pairs = 0, mesh_pairs = 0, both = 0;
+        std::vector<Pose> X(m.robot.robot.links.size());
+        for (int k = 0; k < samples; ++k) {
+          const std::vector<double> q = RandomQ(m.robot.robot, rng);
+          Forward(m.robot.robot, q, X);
+          const auto fp = FittedPairs(m, elem, X, c);
+          const auto mp = MeshPairs(m, els, X, c);
+          fitted += !fp.empty();
+          meshes += !mp.empty();
+          fitted_pairs += static_cast<long>(fp.size());
+          mesh_pairs += static_cast<long>(mp.size());
+          for (const auto& p : mp) both += fp.count(p) > 0;
+        }
+        const double ratio = ratio_of(fitted, meshes), pair_ratio = ratio_of(double(fitted_pairs), double(mesh_pairs));
+        if (c > 0) {
+          std::printf("| %s | %s | %zu | %.4f | %.4f | %.1f %% | %.1f %% | %.2f | %.2f | %s | %ld of %ld | %.1f |\n", row.label,
+                      model, m.prims.size(), slack, c, 100.0 * fitted / samples, 100.0 * meshes / samples, ratio, pair_ratio,
+                      pair_ratio <= 1.5 ? "met" : "**missed**", both, mesh_pairs, CycleMicros(m, cycles));
+          std::fflush(stdout);
+        } else {
+          char line[512];
+          std::snprintf(line, sizeof line, "| %s | %s | %.1f %% | %.1f %% | %.2f | %ld | %ld | %.2f | %ld of %ld |\n", row.label,
+                        model, 100.0 * fitted / samples, 100.0 * meshes / samples, ratio, fitted_pairs, mesh_pairs,
+                        pair_ratio, both, mesh_pairs);
+          contact += line;
+        }
+      }
     }
   }
+  std::printf("\nThe same configurations at contact (clearance 0: the fitted primitives overlap, the URDF's geometry "
+              "touches), for reference; no target.\n\n| robot | model | configurations, fitted | configurations, "
+              "meshes | ratio | pairs, fitted | pairs, meshes | pairs ratio | mesh pairs the fitted model warns for "
+              "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n%s",
+              contact.c_str());
   std::printf("\nThe two whole-arm showcase scenes over their traces (every %d-th row), the same measure per row: the scene's own "
               "robots (re-imported from their entries, one primitive per mesh and a cover of up to 16 per link), its "
               "static objects, its compatible pairs (by link), the clearance twice the buffer between moving primitives "
