@@ -528,7 +528,7 @@ int main(int argc, char** argv) {
               "meshes | ratio | pairs, fitted | pairs, meshes | pairs ratio | mesh pairs the fitted model warns for "
               "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n%s",
               contact.c_str());
-  std::printf("\nThe two whole-arm showcase scenes over their traces (every %d-th row), the same measure per row: the scene's own "
+  std::printf("\nThe two whole-arm showcase scenes over their traces (one row in %d), the same measure per row: the scene's own "
               "robots (re-imported from their entries, one primitive per mesh and a cover of up to 16 per link), its "
               "static objects, its compatible pairs (by link), the clearance twice the buffer between moving primitives "
               "and the buffer against a static one.\n\n", stride);

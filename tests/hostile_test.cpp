@@ -14,6 +14,7 @@
 #include "octoguard/io/json.h"
 #include "octoguard/core/monitor.h"
 #include "octoguard/io/picture.h"
+#include "octoguard/io/replay_page.h"
 #include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
 #include "octoguard/io/waypoints.h"
@@ -533,6 +534,61 @@ TEST_CASE("report text: lines are escaped and a value without a unit has no trai
   CHECK(FormatEventText(m, r.cycle, e) == text);
   e.unit = "rad";
   CHECK_THAT(FormatEventText(m, r.cycle, e), Catch::EndsWith("wrong number of joint positions (2 rad)"));
+}
+
+TEST_CASE("report text: an event's subject is its joint, else its primitive (the first one too), else a dash",
+          "[hostile][output]") {
+  // Found by mutation analysis (report.cpp: the primitive test `e.a >= 0`
+  // made `e.a > 0` survived: an event on primitive 0 would have read "-").
+  Monitor m = Monitor::Create(MustParse(ArmScene(0.002, 2, ""))).value();
+  MonitorEvent e;
+  e.kind = MonitorEventKind::kOutsideWorkspace;
+  e.detail = "outside the workspace";
+  e.a = 0;
+  CHECK(FormatEventText(m, 7, e) == "cycle 7  outside-workspace  " + EscapeLine(m.PrimitiveName(0)) + "  outside the workspace");
+  e.a = 1;
+  CHECK_THAT(FormatEventText(m, 7, e), Catch::Contains("  " + m.PrimitiveName(1) + "  "));
+  e.a = -1;
+  CHECK(FormatEventText(m, 7, e) == "cycle 7  outside-workspace  -  outside the workspace");
+  e.joint = 0;
+  CHECK(FormatEventText(m, 7, e) == "cycle 7  outside-workspace  " + m.JointNames().at(0) + "  outside the workspace");
+}
+
+TEST_CASE("replay pages: a run with an event in every cycle is cut at the frame limit, and its page says so",
+          "[hostile][output]") {
+  // Found by mutation analysis (replay_page.cpp: dropping `cut_ = cut_ ||
+  // event` survived: the page's subtitle would not have said that event
+  // cycles were left out past the frame limit).
+  // The arm's first link goes through a static sphere: an imminent pair
+  // every cycle.
+  Monitor m = Monitor::Create(MustParse(ArmScene(
+                                  0.002, 2,
+                                  R"({"name": "post", "pose": {"xyz_m": [0.25, 0, 0.3]}, "shape": {"type": "sphere", )"
+                                  R"("center_m": [0, 0, 0], "radius_m": 0.05}})")))
+                  .value();
+  ReplayRecorder rec(m, 0.002);
+  const std::vector<double> home = {0.0, 0.0, 0.0};
+  const std::size_t cycles = kReplayMaxFrames + 50;
+  for (std::size_t c = 0; c < cycles; ++c) {
+    const CycleReport r = m.Step(home);
+    REQUIRE(r.Any(MonitorEventKind::kImminentCollision));
+    rec.Record(r);
+  }
+  const ReplayPage page = rec.Finish("t", "s");
+  CHECK(page.frames.size() <= kReplayMaxFrames + 1);  // the last cycle is always shown
+  CHECK(page.frames.back().cycle == cycles - 1);
+  CHECK_THAT(page.subtitle, Catch::Contains("every cycle with an event, up to the frame limit"));
+  // Under the limit the page does not say it.
+  Monitor m2 = Monitor::Create(MustParse(ArmScene(
+                                   0.002, 2,
+                                   R"({"name": "post", "pose": {"xyz_m": [0.25, 0, 0.3]}, "shape": {"type": "sphere", )"
+                                   R"("center_m": [0, 0, 0], "radius_m": 0.05}})")))
+                   .value();
+  ReplayRecorder rec2(m2, 0.002);
+  for (int c = 0; c < 100; ++c) rec2.Record(m2.Step(home));
+  const ReplayPage short_page = rec2.Finish("t", "s");
+  CHECK(short_page.frames.size() == 100);
+  CHECK_THAT(short_page.subtitle, !Catch::Contains("up to the frame limit"));
 }
 
 TEST_CASE("waypoints: blank lines of spaces and tabs and carriage returns and comments are skipped", "[hostile][waypoints]") {
