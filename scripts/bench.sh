@@ -53,7 +53,7 @@ if [ -d build/release/python/octoguard ]; then
 fi
 if [ -x ./build/release/bench/octoguard_false_alarm ]; then
   echo "bench: false alarms of the fitted models against the meshes (FCL)"
-  ./build/release/bench/octoguard_false_alarm "${extra[@]}" >> "$out.tmp"
+  { echo; ./build/release/bench/octoguard_false_alarm "${extra[@]}"; } >> "$out.tmp"
 fi
 if [ -f docs/bench/notes.md ]; then cat docs/bench/notes.md >> "$out.tmp"; fi
 # The page: its title, the guide to the workloads and tables

@@ -459,6 +459,12 @@ TEST_CASE("pictures: markup is escaped and control characters XML forbids become
   only_good.pairs.resize(1);
   CHECK(pair_groups(svg) > 0);
   CHECK(pair_groups(svg) == pair_groups(RenderSvg(only_good)));  // one per view, the bad pairs in none
+  // A pair given second-first (b = 0, as `render --pair` may name it) is
+  // drawn the same. Found by mutation analysis (picture.cpp: the guard's
+  // `pp.b < 0` made `pp.b <= 0` survived).
+  Picture reversed = only_good;
+  reversed.pairs[0] = {1, 0, 0.8, 0.0, ""};
+  CHECK(pair_groups(RenderSvg(reversed)) == pair_groups(RenderSvg(only_good)));
   // A monitor's picture shows the pair asked for only when both are named.
   const Scene scene = MustParse(ArmScene(
       0.002, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
