@@ -59,6 +59,12 @@ if(TARGET octoguard_urdf)
   target_compile_definitions(octoguard_urdf_tests PRIVATE OCTOGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     OCTOGUARD_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   target_include_directories(octoguard_urdf_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)  # urdf/mesh.h
+  # urdfdom's log handler (console_bridge): the import must leave it as it found it.
+  find_package(console_bridge QUIET)
+  if(TARGET console_bridge::console_bridge)
+    target_link_libraries(octoguard_urdf_tests PRIVATE console_bridge::console_bridge)
+    target_compile_definitions(octoguard_urdf_tests PRIVATE OCTOGUARD_HAVE_CONSOLE_BRIDGE=1)
+  endif()
   catch_discover_tests(octoguard_urdf_tests TEST_PREFIX "urdf:" PROPERTIES LABELS urdf TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "No.test.cases.matched")
   if(TARGET octoguard_oracle)

@@ -17,6 +17,9 @@
 #include <set>
 #include <sstream>
 
+#ifdef OCTOGUARD_HAVE_CONSOLE_BRIDGE
+#include <console_bridge/console.h>
+#endif
 #include "octoguard/core/monitor.h"
 #include "octoguard/io/scene_file.h"
 #include "octoguard/io/urdf.h"
@@ -326,6 +329,26 @@ TEST_CASE("URDF REQ-URDF-2: a scene's urdf robot takes the cover's options, and 
   REQUIRE_FALSE(bad2);
   CHECK_THAT(bad2.error().message, Catch::Contains("robots[0].fit_max_primitives"));
 }
+
+#ifdef OCTOGUARD_HAVE_CONSOLE_BRIDGE
+// The import captures urdfdom's messages with its own console_bridge handler
+// and restores the one it found. Found by mutation analysis (urdf.cpp:
+// dropping restorePreviousOutputHandler survived: the process's handler
+// would have pointed at the import's capture, a dead local, afterwards).
+TEST_CASE("URDF REQ-URDF-4: an import leaves urdfdom's log handler as it found it", "[urdf]") {
+  console_bridge::OutputHandler* const before = console_bridge::getOutputHandler();
+  REQUIRE(before != nullptr);
+  for (const RobotCase& rc : AllRobots())
+    if (rc.label == "panda moveit") (void)Import(rc);
+  CHECK(console_bridge::getOutputHandler() == before);
+  // And after a URDF that urdfdom itself refuses (a joint without a type).
+  auto bad = ImportUrdfText(R"(<robot name="r"><link name="a"/><link name="b"/>)"
+                            R"(<joint name="j"><parent link="a"/><child link="b"/></joint></robot>)",
+                            "bad.urdf", UrdfOptions{});
+  CHECK_FALSE(bad);
+  CHECK(console_bridge::getOutputHandler() == before);
+}
+#endif
 
 TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and the line, nothing half-loaded", "[urdf]") {
   const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
