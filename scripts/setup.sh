@@ -12,7 +12,7 @@ PACKAGES=(
   catch2                 # unit tests (v2)
   clang libclang-rt-14-dev  # libFuzzer targets
   nlohmann-json3-dev     # scene files, reports
-  liburdfdom-dev libtinyxml2-dev libassimp-dev  # robots from URDF/SRDF and their meshes (octoguard::urdf)
+  liburdfdom-dev libconsole-bridge-dev libtinyxml2-dev libassimp-dev  # robots from URDF/SRDF and their meshes (octoguard::urdf); console_bridge: urdfdom's log handler, checked by the URDF tests
   libcli11-dev           # command line
   libbenchmark-dev       # benchmarks
   python3                # benchmark shares, campaign script

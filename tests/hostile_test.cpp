@@ -567,11 +567,10 @@ TEST_CASE("replay pages: a run with an event in every cycle is cut at the frame 
   // cycles were left out past the frame limit).
   // The arm's first link goes through a static sphere: an imminent pair
   // every cycle.
-  Monitor m = Monitor::Create(MustParse(ArmScene(
-                                  0.002, 2,
-                                  R"({"name": "post", "pose": {"xyz_m": [0.25, 0, 0.3]}, "shape": {"type": "sphere", )"
-                                  R"("center_m": [0, 0, 0], "radius_m": 0.05}})")))
-                  .value();
+  const Scene through_post = MustParse(ArmScene(
+      0.002, 2,
+      R"({"name": "post", "pose": {"xyz_m": [0.25, 0, 0.3]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.05}})"));
+  Monitor m = Monitor::Create(through_post).value();
   ReplayRecorder rec(m, 0.002);
   const std::vector<double> home = {0.0, 0.0, 0.0};
   const std::size_t cycles = kReplayMaxFrames + 50;
@@ -585,11 +584,7 @@ TEST_CASE("replay pages: a run with an event in every cycle is cut at the frame 
   CHECK(page.frames.back().cycle == cycles - 1);
   CHECK_THAT(page.subtitle, Catch::Contains("every cycle with an event, up to the frame limit"));
   // Under the limit the page does not say it.
-  Monitor m2 = Monitor::Create(MustParse(ArmScene(
-                                   0.002, 2,
-                                   R"({"name": "post", "pose": {"xyz_m": [0.25, 0, 0.3]}, "shape": {"type": "sphere", )"
-                                   R"("center_m": [0, 0, 0], "radius_m": 0.05}})")))
-                   .value();
+  Monitor m2 = Monitor::Create(through_post).value();
   ReplayRecorder rec2(m2, 0.002);
   for (int c = 0; c < 100; ++c) rec2.Record(m2.Step(home));
   const ReplayPage short_page = rec2.Finish("t", "s");

@@ -440,13 +440,17 @@ std::vector<Vec3> UniquePoints(std::span<const Vec3> v, const std::vector<int>& 
 
 // Elements are triangles, and a vertex no triangle uses is an element alone
 // ({i, i, i}); a part is a list of elements, and holds their corners.
-Part MakePart(std::span<const Vec3> v, const std::vector<std::array<int, 3>>& elems, const std::vector<int>& ids, bool cut) {
+// A part of the elements `ids`: their corners, and the fit to `points` (the
+// corners' unique points when not given), with kMidpointMargin when a
+// triangle was cut.
+Part MakePart(std::span<const Vec3> v, const std::vector<std::array<int, 3>>& elems, const std::vector<int>& ids, bool cut,
+              std::span<const Vec3> points = {}) {
   Part part;
   for (int e : ids)
     for (int k = 0; k < 3; ++k) part.vertices.push_back(elems[e][k]);
   std::sort(part.vertices.begin(), part.vertices.end());
   part.vertices.erase(std::unique(part.vertices.begin(), part.vertices.end()), part.vertices.end());
-  part.fit = FitPrimitive(UniquePoints(v, part.vertices));
+  part.fit = points.empty() ? FitPrimitive(UniquePoints(v, part.vertices)) : FitPrimitive(points);
   if (cut) {
     part.fit.shape.radius += kMidpointMargin;
     part.fit.volume_m3 = Volume(part.fit.shape);
@@ -512,12 +516,7 @@ Cover FitCover(std::span<const Vec3> mesh_v, std::span<const std::array<int, 3>>
   const bool cut = v.size() > mesh_v.size();  // a triangle was cut: the parts gain kMidpointMargin
   // The whole mesh's part is fitted to the vertices as the file lists them
   // (the single fit, bit for bit; a cut point lies in their hull).
-  std::vector<Part> parts{MakePart(v, elems, groups[0], cut)};
-  parts[0].fit = FitPrimitive(mesh_v);
-  if (cut) {
-    parts[0].fit.shape.radius += kMidpointMargin;
-    parts[0].fit.volume_m3 = Volume(parts[0].fit.shape);
-  }
+  std::vector<Part> parts{MakePart(v, elems, groups[0], cut, mesh_v)};
   std::vector<char> final_part{0};
   double best_slack = INFINITY;
   for (;;) {
