@@ -29,7 +29,7 @@ import time
 import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from evidence_lib import browser, bundle, diff, gsn, html, mutation, safety, schemata, techniques  # noqa: E402
+from evidence_lib import browser, bundle, diff, gsn, html, mutation, mutation_record, safety, schemata, techniques  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 from evidence_lib import stages as st  # noqa: E402
 
@@ -288,8 +288,41 @@ def run_stages(a, out):
                 cov["mcdc"] = res
         else:
             ev[name] = res
+    ev["mutation_records"] = full_run_records()
     ev["_commands"] = r.commands
     return ev
+
+
+def full_run_records():
+    """The recorded full mutation runs judged against the current source
+    (mutation_record.py), one summary per scope the case argues."""
+    out = {}
+    for scope in mutation_record.SCOPES:
+        try:
+            out[scope] = mutation_record.judge(mutation_record.load(), scope)
+        except (OSError, ValueError, KeyError, mutation_record.RecordError) as e:
+            out[scope] = {"scope": scope, "status": "fail", "detail": "the records in docs/mutation-runs cannot be read: "
+                          "%s: %s" % (type(e).__name__, e)}
+    return out
+
+
+def record_run(d, rejudged, name):
+    """docs/mutation-runs/NAME.json from a merged full run's bundle d and the
+    --mutant bundles that judged its survivors again."""
+    evs = []
+    for x in [d, *rejudged]:
+        problems = bundle.verify(x)
+        if problems:
+            raise mutation_record.RecordError("%s does not verify: %s" % (x, problems[0]))
+        with open(os.path.join(x, "evidence.json")) as f:
+            evs.append(json.load(f))
+    rec = mutation_record.record(evs[0], evs[1:])
+    os.makedirs(mutation_record.RUNS, exist_ok=True)
+    path = os.path.join(mutation_record.RUNS, name + ".json")
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(rec, f, indent=1, sort_keys=True)
+        f.write("\n")
+    return path, rec
 
 
 def finish(ev, out, commands, reqdata, extra_manifest=None, req_path=rq.TOML):
@@ -384,6 +417,11 @@ def main():
     ap.add_argument("--diff", nargs=2, metavar=("A", "B"),
                     help="compare bundle B with bundle A: a Markdown summary (requirements, coverage, MC/DC, mutation "
                          "score, timing, tests added, lost or failing) on standard output")
+    ap.add_argument("--record-run", metavar="DIR", help="write docs/mutation-runs/NAME.json from the merged bundle of a "
+                    "full mutation run (with --rejudged and --record-name)")
+    ap.add_argument("--rejudged", nargs="*", default=[], metavar="DIR",
+                    help="with --record-run: bundles of --mutant runs that judged the run's survivors again")
+    ap.add_argument("--record-name", default="file-formats", help="with --record-run: the record's file name")
     ap.add_argument("--write-docs", metavar="DIR", help="rewrite the results section of docs/evidence.md from a bundle")
     ap.add_argument("--note", default="", help="with --write-docs: a remark printed with the results (e.g. how it was run)")
     ap.add_argument("--sil", type=int, choices=(1, 2, 3, 4), help="the technique matrix's IEC 61508-3 SIL (default: docs/techniques.toml's, 2)")
@@ -420,6 +458,17 @@ def main():
             ev = json.load(f)
         print("evidence: verify: %s: every hash, the schema and the verdict check out (the bundle's verdict: %s)"
               % (a.verify, "PASS" if ev["verdict"]["pass"] else "FAIL"))
+        return 0
+    if a.record_run:
+        try:
+            path, rec = record_run(a.record_run, a.rejudged, a.record_name)
+        except (OSError, ValueError, mutation_record.RecordError) as e:
+            print("evidence: record-run: %s" % e, file=sys.stderr)
+            return 1
+        s = mutation_record.judge([dict(rec, name=a.record_name)], next(iter(mutation_record.SCOPES)))
+        print("evidence: wrote %s (%d mutants of %d files, commit %s); against the current source: %s: %s"
+              % (os.path.relpath(path, rq.ROOT), len(rec["mutants"]), len(rec["sources"]), rec["commit"][:12], s["status"],
+                 s["detail"]))
         return 0
     if a.write_docs:
         problems = bundle.verify(a.write_docs)

@@ -239,7 +239,8 @@ if(OCTOGUARD_DEBIAN_PYTHON)
       equivalents-current=equivalents-current safety-trace=safety-trace case-structure=case-structure
       case-inherited=case-inherited case-html-in-chromium=case-browser technique-matrix=techniques
       outdated-until-reviewed=outdated diff-counts=diff no-import-circle=import-circle
-      scripts-under-another-python3=another-python-first)
+      scripts-under-another-python3=another-python-first mutation-record-judged=mutation-record
+      mutation-record-current=mutation-record-current)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)
@@ -260,7 +261,7 @@ if(OCTOGUARD_DEBIAN_PYTHON)
   # broken on purpose, the tool records, and the known problems' exposure.
   foreach(qcase IN ITEMS failing-test-fails-the-verdict orphaned-requirement-fails changed-byte-fails-verify
                          dangling-case-link-fails changed-requirement-is-outdated unjustified-technique-fails
-                         tool-records known-problems)
+                         tool-records known-problems changed-source-stales-mutation-record)
     add_test(NAME qualification:${qcase}
       COMMAND ${OCTOGUARD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/qualification.py ${qcase} ${PROJECT_BINARY_DIR})
     set_tests_properties(qualification:${qcase} PROPERTIES LABELS "evidence;qualification"

@@ -21,7 +21,7 @@ import tomllib
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from evidence_lib import browser, bundle, gsn, html, mutation, safety  # noqa: E402
+from evidence_lib import browser, bundle, gsn, html, mutation, mutation_record, safety  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 
 REQ = rq.load()
@@ -64,7 +64,9 @@ def synthetic(seed=1, cases=10):
                      "tables": [{"heading": gsn.TIMING_HEADING, "columns": ["workload", "measured worst us",
                                                                            "predicted, per cycle us", gsn.TIMING_COLUMN],
                                  "rows": [["paper, every link moving", "3.4", "11.3", "yes"],
-                                          ["crowded, spread", "40.0", "90.0", "yes"]]}]}}
+                                          ["crowded, spread", "40.0", "90.0", "yes"]]}]},
+          "mutation_records": {gsn.MUTATION_SCOPE: {"scope": gsn.MUTATION_SCOPE, "status": "pass", "score": 1.0,
+                                                    "detail": "a synthetic full run: every mutant killed"}}}
     return ev
 
 
@@ -1006,7 +1008,106 @@ def case_another_python_first():
           "(%s)" % n.stderr.strip().splitlines()[-1][:160])
 
 
-CASES = {"another-python-first": case_another_python_first, "mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
+def case_mutation_record():
+    """The full mutation run's record against the source (mutation_record.py):
+    pass with every file judged, the score at the goal and every survivor
+    disposed of; stale when a file changed, until a later record judges that
+    file again; fail below the goal or with a survivor left; missing without
+    a record. record() refuses a shard, a dirty tree and a run left unfinished.
+    In the case, a stale record opens its solution, the wrong-model goals and
+    the top goal, and the verdict fails."""
+    import hashlib
+    with tempfile.TemporaryDirectory() as root:
+        os.makedirs(os.path.join(root, "src", "io"))
+        files = ["src/io/a.cpp", "src/io/b.cpp"]
+        for f in files:
+            with open(os.path.join(root, f), "w") as fh:
+                fh.write("// %s\n" % f)
+        sha = lambda f: hashlib.sha256(open(os.path.join(root, f), "rb").read()).hexdigest()  # noqa: E731
+        ms = [{"id": "%s:%d:1:cmp" % (files[k % 2], k), "file": files[k % 2]} for k in range(100)]
+        status = ["killed"] * 100
+        status[3], status[4], status[5] = "survived", "survived", "stillborn"
+        rec = {"name": "run", "commit": "c" * 40, "made": "2026-12-24T00:00:00+00:00", "sources": {f: sha(f) for f in files},
+               "mutants": [{"id": m["id"], "status": st, "killed_by": "t"} for m, st in zip(ms, status)],
+               "rejudged": [{"id": ms[3]["id"], "status": "killed", "killed_by": "unit:new", "commit": "d" * 40}]}
+        eq = {ms[4]["id"]: {"argument": "same bits"}}
+        j = lambda recs, e=eq: mutation_record.judge(recs, root=root, mutants=ms, eq=e)  # noqa: E731
+        good = j([rec])
+        want = 97 / (97 + 2 - 1)
+        if good["status"] != "pass" or abs(good["score"] - want) > 1e-6 or good["killed"] != 97 or good["undisposed"]:
+            fail("a complete record does not pass with score %.4f: %s" % (want, good))
+        checks = []
+        left = j([rec], {})
+        if left["status"] != "fail" or left["undisposed"] != [ms[4]["id"]]:
+            fail("a survivor neither killed again nor argued left the record passing: %s" % left)
+        checks.append("a survivor left: " + left["detail"])
+        low = dict(rec, mutants=[dict(m, status="survived") if k < 10 else m for k, m in enumerate(rec["mutants"])])
+        lw = j([low], {})
+        if lw["status"] != "fail" or lw["score"] >= mutation_record.GOAL:
+            fail("a score below the goal passed: %s" % lw)
+        checks.append("below the goal: " + lw["detail"])
+        if j([])["status"] != "missing":
+            fail("no record is not missing")
+        checks.append("no record: missing")
+        with open(os.path.join(root, files[1]), "a") as fh:
+            fh.write("// changed\n")
+        st_ = j([rec])
+        if st_["status"] != "stale" or st_["stale_files"] != [files[1]]:
+            fail("a changed file left the record current: %s" % st_)
+        checks.append("a changed file: " + st_["detail"])
+        again = {"name": "b-again", "commit": "e" * 40, "made": "2026-12-25T00:00:00+00:00", "sources": {files[1]: sha(files[1])},
+                 "mutants": [dict(m, status="killed") if m["id"] == ms[3]["id"] else m for m in rec["mutants"]
+                             if m["id"].startswith(files[1])], "rejudged": []}
+        sup = j([rec, again])
+        if sup["status"] != "pass" or sup["runs"] != ["b-again@eeeeeeeeeeee", "run@cccccccccccc"]:
+            fail("a later run of the changed file does not supersede the older run for that file: %s" % sup)
+        checks.append("judged again: pass from " + ", ".join(sup["runs"]))
+    # record() refuses what is not one whole, clean, finished run.
+    head = subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
+    one = {"profile": "full", "commit": head, "dirty": False, "made": "x",
+           "mutation": {"mutants": [{"id": "src/io/json.cpp:1:1:cmp", "file": "src/io/json.cpp", "status": "killed"}],
+                        "not_run": 0, "shard": [0, 1], "files": "src/io/"}}
+    r = mutation_record.record(one)
+    if list(r["sources"]) != ["src/io/json.cpp"] or len(r["sources"]["src/io/json.cpp"]) != 64:
+        fail("record() does not hash the run's files as committed: %s" % r["sources"])
+    for what, edit in (("a shard", lambda e: e["mutation"].update(shard=[0, 2])),
+                       ("a dirty tree", lambda e: e.update(dirty=True)),
+                       ("an unfinished run", lambda e: e["mutation"].update(not_run=3)),
+                       ("a quick sample", lambda e: e.update(profile="quick"))):
+        e = copy.deepcopy(one)
+        edit(e)
+        try:
+            mutation_record.record(e)
+            fail("record() took %s" % what)
+        except mutation_record.RecordError as x:
+            checks.append("record() refuses %s (%s)" % (what, x))
+    # In the case and the verdict.
+    ev = synthetic()
+    ev["mutation_records"][gsn.MUTATION_SCOPE] = {"scope": gsn.MUTATION_SCOPE, "status": "stale", "detail": st_["detail"]}
+    ev2, v2, n2 = _case(ev)
+    opened = [i for i in ("Sn_mutation_io", "G_mutation_io", "G_SG-5", "G_HZ-4", "G_top") if not n2[i]["open"]]
+    if opened or v2["pass"] or not any("Sn_mutation_io" in x for x in v2["reasons"]):
+        fail("a stale record left %s supported or the verdict passing: %s" % (opened, v2["reasons"][:3]))
+    none = synthetic()
+    none.pop("mutation_records")
+    _, v3, n3 = _case(none)
+    if n3["Sn_mutation_io"]["status"] != "missing" or v3["pass"]:
+        fail("a bundle without the record left the branch supported")
+    print("ok: a complete record passes (score %.4f: 97 killed of 98 non-equivalent); %d controls caught: %s; a stale record "
+          "opens Sn_mutation_io, G_mutation_io, G_SG-5, G_HZ-4 and G_top, and the verdict fails; without one it is missing"
+          % (good["score"], len(checks), "; ".join(checks)))
+
+
+def case_mutation_record_current():
+    """The shipped records judge every file of the file formats on the current
+    source: the branch of the case that every bundle builds is supported."""
+    s = mutation_record.judge(mutation_record.load())
+    if s["status"] != "pass":
+        fail("the full mutation record of the file formats is %s: %s" % (s["status"], s["detail"]))
+    print("ok: %s (%d files, %d mutants in the current source)" % (s["detail"], s["files"], s["population"]))
+
+
+CASES = {"mutation-record": case_mutation_record, "mutation-record-current": case_mutation_record_current, "another-python-first": case_another_python_first, "mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser, "safety-trace": case_safety_trace, "case-structure": case_case_structure,

@@ -23,7 +23,7 @@ ROOT = os.path.abspath(os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import evidence_test as et  # noqa: E402
-from evidence_lib import bundle, gsn, safety, stages, techniques, tools  # noqa: E402
+from evidence_lib import bundle, gsn, mutation_record, safety, stages, techniques, tools  # noqa: E402
 from evidence_lib import requirements as rq  # noqa: E402
 
 DATA = tools.load()
@@ -147,6 +147,34 @@ def dangling():
     run("dangling-case-link-fails", check, Broken(gsn, "check", lambda nodes: []))
 
 
+def stale_mutation_record():
+    root = tempfile.mkdtemp()
+    try:
+        f = "src/io/a.cpp"
+        os.makedirs(os.path.join(root, "src", "io"))
+        with open(os.path.join(root, f), "w") as fh:
+            fh.write("int a;\n")
+        judged_sha = mutation_record._sha(os.path.join(root, f))
+        rec = {"name": "run", "commit": "c" * 40, "made": "x", "sources": {f: judged_sha}, "rejudged": [],
+               "mutants": [{"id": "%s:1:%d:cmp" % (f, k), "status": "killed", "killed_by": "t"} for k in range(20)]}
+        ms = [{"id": m["id"], "file": f} for m in rec["mutants"]]
+        with open(os.path.join(root, f), "a") as fh:
+            fh.write("int b;\n")  # changed after the run
+
+        def check():
+            s = mutation_record.judge([rec], root=root, mutants=ms, eq={})
+            e = et.synthetic()
+            e["mutation_records"] = {gsn.MUTATION_SCOPE: s}
+            v = bundle.verdict(e, et.REQ)
+            shown = s["status"] == "stale" and s["stale_files"] == [f] and not v["pass"] and \
+                any("Sn_mutation_io" in r for r in v["reasons"])
+            return shown, "record %s (%s), verdict %s" % (s["status"], s["detail"], "PASS" if v["pass"] else "FAIL")
+        # The broken tool hashes the file as it was judged, whatever it holds now.
+        run("changed-source-stales-mutation-record", check, Broken(mutation_record, "_sha", lambda path: judged_sha))
+    finally:
+        shutil.rmtree(root)
+
+
 def outdated():
     changed = copy.deepcopy(et.REQ)
     changed["requirement"][0]["text"] += " (changed)"
@@ -237,7 +265,8 @@ def known_problems():
 CASES = {"failing-test-fails-the-verdict": failing_test, "orphaned-requirement-fails": orphaned,
          "changed-byte-fails-verify": changed_byte, "dangling-case-link-fails": dangling,
          "changed-requirement-is-outdated": outdated, "unjustified-technique-fails": unjustified,
-         "tool-records": records, "known-problems": known_problems}
+         "tool-records": records, "known-problems": known_problems,
+         "changed-source-stales-mutation-record": stale_mutation_record}
 
 if __name__ == "__main__":
     if len(sys.argv) not in (2, 3) or sys.argv[1] not in CASES:

@@ -27,6 +27,8 @@ def _metrics(ev):
             "MC/DC decisions %": _pct((mc.get("decisions") or {}).get("percent")),
             "mutation score": _pct(mut.get("score") * 100 if isinstance(mut.get("score"), (int, float)) else None),
             "mutants killed": mut.get("killed"), "mutants survived": mut.get("survived"),
+            **{"full mutation run of the %s" % k: "%s %s" % (r.get("status"), "%.2f %%" % (100 * r["score"]) if isinstance(
+                r.get("score"), (int, float)) else "") for k, r in (ev.get("mutation_records") or {}).items()},
             "tests": len(ev.get("tests", {}).get("cases", [])),
             "open solutions": (ev.get("case") or {}).get("open_solutions"),
             "open techniques": len((ev.get("techniques") or {}).get("open", []))

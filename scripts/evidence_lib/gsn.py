@@ -10,7 +10,10 @@ A solution is an item of the bundle (a test pattern, a property, a fuzz
 target, an obligation, a negative control) with its status and the SHA-256
 of its record. The late-warning goal's timing branch has a solution of its
 own: the bundle's timing table, in which the work bound's predicted worst
-cycle must exceed the measured worst on every workload.
+cycle must exceed the measured worst on every workload. The wrong-model
+goal's mutation branch has one too: the full mutation run of the file
+formats recorded in docs/mutation-runs, judged against the current source
+(mutation_record.py) and copied into the bundle as mutation_records.
 
 Status: a solution that failed, is missing from the bundle or is stale is
 open; a goal or strategy is open when anything it rests on is open
@@ -35,6 +38,7 @@ from . import safety
 
 TIMING_HEADING = "The work bound's predicted worst cycle against the measured one"
 TIMING_COLUMN = "prediction >= worst"
+MUTATION_SCOPE = "file formats"  # mutation_record.SCOPES: the scope the wrong-model branch rests on
 
 
 def kind_of(nid):
@@ -124,6 +128,19 @@ def build(ev, reqdata, sdata):
         add("Sn_timing", "timing: %s" % TIMING_HEADING, status=status, detail=detail,
             hash=_hash(record) if record is not None else "")
         nodes["G_SG-3"]["supportedBy"].insert(0, "G_timing")
+    # The wrong-model branch: the file formats judged by a full mutation run.
+    if "SG-5" in goals:
+        rec = (ev.get("mutation_records") or {}).get(MUTATION_SCOPE)
+        if rec:
+            status, detail = rec["status"], rec["detail"]
+        else:
+            status, detail = "missing", "this bundle carries no full mutation record of the %s" % MUTATION_SCOPE
+        add("G_mutation_io", "The file formats' readers and writers (src/io, include/octoguard/io) are judged by a full "
+            "mutation run on the current source: at least 95 % of the non-equivalent mutants killed, and every survivor "
+            "killed when judged again or argued equivalent.", supportedBy=["Sn_mutation_io"])
+        add("Sn_mutation_io", "mutation: the full run of the %s (docs/mutation-runs)" % MUTATION_SCOPE, status=status,
+            detail=detail, hash=_hash(rec) if rec else "")
+        nodes["G_SG-5"]["supportedBy"].insert(0, "G_mutation_io")
     for r in reqdata.get("requirement", []):
         j = judged.get(r["id"])
         sup = []
