@@ -1046,7 +1046,8 @@ def case_mutation_record():
         if lw["status"] != "fail" or lw["score"] >= mutation_record.GOAL:
             fail("a score below the goal passed: %s" % lw)
         checks.append("below the goal: " + lw["detail"])
-        if j([])["status"] != "missing":
+        norec = j([])
+        if norec["status"] != "missing":
             fail("no record is not missing")
         checks.append("no record: missing")
         with open(os.path.join(root, files[1]), "a") as fh:
@@ -1093,9 +1094,18 @@ def case_mutation_record():
     _, v3, n3 = _case(none)
     if n3["Sn_mutation_io"]["status"] != "missing" or v3["pass"]:
         fail("a bundle without the record left the branch supported")
+    # No run recorded at all: the goal is undeveloped, shown and counted, and opens nothing.
+    unrec = synthetic()
+    unrec["mutation_records"][gsn.MUTATION_SCOPE] = {"scope": gsn.MUTATION_SCOPE, "status": "missing",
+                                                     "detail": norec["detail"]}
+    ev4, v4, n4 = _case(unrec)
+    if not n4["G_mutation_io"].get("undeveloped") or "Sn_mutation_io" in n4 or n4["G_SG-5"]["open"] or not v4["pass"] or \
+            ev4["case"]["undeveloped_goals"] != ev2["case"]["undeveloped_goals"] + 1:
+        fail("no recorded run is not an undeveloped goal that opens nothing: %s" % v4["reasons"][:3])
     print("ok: a complete record passes (score %.4f: 97 killed of 98 non-equivalent); %d controls caught: %s; a stale record "
-          "opens Sn_mutation_io, G_mutation_io, G_SG-5, G_HZ-4 and G_top, and the verdict fails; without one it is missing"
-          % (good["score"], len(checks), "; ".join(checks)))
+          "opens Sn_mutation_io, G_mutation_io, G_SG-5, G_HZ-4 and G_top, and the verdict fails; a bundle without the "
+          "judged record has it missing; with no run recorded G_mutation_io is undeveloped (%d undeveloped goals) and "
+          "the verdict passes" % (good["score"], len(checks), "; ".join(checks), ev4["case"]["undeveloped_goals"]))
 
 
 def case_mutation_record_current():

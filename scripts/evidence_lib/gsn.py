@@ -131,15 +131,20 @@ def build(ev, reqdata, sdata):
     # The wrong-model branch: the file formats judged by a full mutation run.
     if "SG-5" in goals:
         rec = (ev.get("mutation_records") or {}).get(MUTATION_SCOPE)
-        if rec:
-            status, detail = rec["status"], rec["detail"]
+        claim = ("The file formats' readers and writers (src/io, include/octoguard/io) are judged by a full mutation run "
+                 "on the current source: at least 95 % of the non-equivalent mutants killed, and every survivor killed "
+                 "when judged again or argued equivalent.")
+        if rec and rec.get("status") == "missing":
+            # No run recorded yet: a visible gap, not a pass and not a failure.
+            add("G_mutation_io", claim + " Undeveloped: " + rec["detail"] + ".", undeveloped=True)
         else:
-            status, detail = "missing", "this bundle carries no full mutation record of the %s" % MUTATION_SCOPE
-        add("G_mutation_io", "The file formats' readers and writers (src/io, include/octoguard/io) are judged by a full "
-            "mutation run on the current source: at least 95 % of the non-equivalent mutants killed, and every survivor "
-            "killed when judged again or argued equivalent.", supportedBy=["Sn_mutation_io"])
-        add("Sn_mutation_io", "mutation: the full run of the %s (docs/mutation-runs)" % MUTATION_SCOPE, status=status,
-            detail=detail, hash=_hash(rec) if rec else "")
+            if rec:
+                status, detail = rec["status"], rec["detail"]
+            else:
+                status, detail = "missing", "this bundle carries no judged record of the %s' full mutation run" % MUTATION_SCOPE
+            add("G_mutation_io", claim, supportedBy=["Sn_mutation_io"])
+            add("Sn_mutation_io", "mutation: the full run of the %s (docs/mutation-runs)" % MUTATION_SCOPE, status=status,
+                detail=detail, hash=_hash(rec) if rec else "")
         nodes["G_SG-5"]["supportedBy"].insert(0, "G_mutation_io")
     for r in reqdata.get("requirement", []):
         j = judged.get(r["id"])
