@@ -714,6 +714,63 @@ TEST_CASE("JSON: the nesting limit, raw UTF-8 kept byte for byte, exponents with
   CHECK_THAT(cut.error().message, Catch::Contains("bad \\u escape"));
 }
 
+TEST_CASE("JSON: \\u escapes at each UTF-8 length boundary, the value and nesting limits exactly, the end of the text, space before a colon", "[hostile][json]") {
+  // Found by the full mutation run of the file formats: no test decoded a \u
+  // escape at the first code point of a 2- or 3-byte UTF-8 sequence, parsed
+  // a document of exactly kMaxValues values, or read the message of a string
+  // whose \u escape's four digits end the text.
+  const auto str = [](const std::string& body) {
+    auto v = json::Parse("\"" + body + "\"");
+    return v.ok() ? v.value().string : "error: " + v.error().message;
+  };
+  CHECK(str(R"(\u007F)") == "\x7F");              // the last 1-byte one
+  CHECK(str(R"(\u0080)") == "\xC2\x80");          // the first 2-byte one
+  CHECK(str(R"(\u07FF)") == "\xDF\xBF");          // the last 2-byte one
+  CHECK(str(R"(\u0800)") == "\xE0\xA0\x80");      // the first 3-byte one
+  CHECK(str(R"(\uFFFF)") == "\xEF\xBF\xBF");      // the last 3-byte one
+  // Exactly the limit: the array and kMaxValues - 1 numbers.
+  std::string many = "[";
+  for (std::size_t i = 0; i + 2 < json::kMaxValues; ++i) many += "0,";
+  many += "0]";
+  const auto v = json::Parse(many);
+  INFO((v.ok() ? std::string() : v.error().message));
+  REQUIRE(v.ok());
+  CHECK(v.value().array.size() == json::kMaxValues - 1);
+  // The four digits are there and well formed: the string is what is cut short.
+  for (const char* cut : {"\"\\u0041", "\"\\uD83D\\uDE00", "[\"a\\u00e9"}) {
+    INFO(cut);
+    const auto c = json::Parse(cut);
+    REQUIRE_FALSE(c.ok());
+    CHECK_THAT(c.error().message, Catch::Contains("unterminated string"));
+  }
+  // The nesting limit counts objects as it counts arrays.
+  const auto objects = [](int n) {
+    std::string t;
+    for (int k = 1; k < n; ++k) t += "{\"a\":";
+    t += "{}";
+    return t + std::string(static_cast<std::size_t>(n - 1), '}');
+  };
+  CHECK(json::Parse(objects(65)).ok());
+  const auto deep = json::Parse(objects(66));
+  REQUIRE_FALSE(deep.ok());
+  CHECK_THAT(deep.error().message, Catch::Contains("nesting deeper than 64 levels"));
+  // A number that ends the text ends where the text does, even when the
+  // memory after the view holds more digits (a file's buffer, a fuzzer's input).
+  const char digits[] = "1234";
+  const auto two = json::Parse(std::string_view(digits, 2));
+  REQUIRE(two.ok());
+  CHECK(two.value().number == 12.0);
+  const auto neg = json::Parse(std::string_view("-0.5e1999", 4));
+  REQUIRE(neg.ok());
+  CHECK(neg.value().number == -0.5);
+  // White space between a key and its colon (RFC 8259 allows it anywhere between tokens).
+  const auto spaced = json::Parse("{\"a\" : 1, \"b\"\n\t:2}");
+  INFO((spaced.ok() ? std::string() : spaced.error().message));
+  REQUIRE(spaced.ok());
+  REQUIRE(spaced.value().Find("b"));
+  CHECK(spaced.value().Find("b")->number == 2.0);
+}
+
 TEST_CASE("JSON Reader: a number at each bound is in range, a bool is only a bool, empty containers may hold space", "[hostile][json]") {
   // Found by the full mutation run of json.cpp: no test read a number equal
   // to its upper bound, none called Reader::Bool, none read "{ }", and none

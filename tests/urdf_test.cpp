@@ -892,6 +892,88 @@ TEST_CASE("URDF REQ-URDF-2: a mesh no one primitive fits is covered by several w
   CHECK(tight.slack_m < single);
 }
 
+namespace {
+
+// Everything an import yields, as text: the scene `octoguard import` writes
+// (every number at 17 digits), the compatible pairs, the link frames, the
+// notes, and each mesh fit with its parts, slack, volume and the vertices
+// (cut points included) each part holds. The kernel and the file formats
+// are built without FMA contraction (CMakeLists.txt), so this text is the
+// same in every build of the tests.
+std::string ImportText(const UrdfRobot& r) {
+  std::ostringstream out;
+  out.precision(17);
+  out << WriteScene(SceneOfUrdf(r, 0.01));
+  for (const auto& [a, b] : r.compatible) out << "compatible " << a << " " << b << "\n";
+  for (const UrdfLinkFrame& f : r.frames) out << "frame " << f.urdf_link << " " << f.link << " " << f.X_LU.matrix() << "\n";
+  for (const std::string& n : r.notes) out << "note " << n << "\n";
+  for (const MeshFit& f : r.fits) {
+    out << "fit " << f.link << " " << f.collision << " " << fs::path(f.file).filename().string() << " " << f.vertices << " "
+        << f.volume_m3 << " " << f.slack_m << " " << f.target_m << " " << f.max_parts << " " << f.met << "\n";
+    for (const MeshPart& p : f.parts) {
+      out << " part " << p.primitive << " " << p.shape << " " << p.volume_m3 << " " << p.vertices.size();
+      for (int i : p.vertices) out << " " << i;
+      out << "\n";
+    }
+    for (const Vec3& v : f.vertices_L) out << " v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  }
+  return out.str();
+}
+
+std::string Fnv1a(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+}  // namespace
+
+// The imports of the shared robots, single fits and covers, are pinned to
+// the ones recorded here. The properties above hold for many covers; this
+// says the import is the one that was reviewed (its figures are in
+// docs/formats.md and the false-alarm benchmark), so a change to the fit,
+// the cover's splits or the reader shows here first. A deliberate change
+// records the new lines this test prints.
+TEST_CASE("URDF REQ-URDF-2: the shared robots import to the recorded scenes, fits and covers", "[urdf]") {
+  const std::map<std::string, std::string> recorded = {
+      {"iiwa14 primitive / 1", "2 fits, 2 parts, 3178308 bytes, fnv1a 6afc30c0d5108bb6"},
+      {"iiwa14 primitive / 16", "2 fits, 20 parts, 3436586 bytes, fnv1a 4440f8ea883e1fd3"},
+      {"iiwa14 spheres / 1", "0 fits, 0 parts, 7534 bytes, fnv1a 0aeac88c12ae11a0"},
+      {"dual iiwa14 / 1", "2 fits, 2 parts, 59652 bytes, fnv1a 2df087f50ea280c8"},
+      {"dual iiwa14 / 16", "2 fits, 32 parts, 113661 bytes, fnv1a e5718db3e01d8db9"},
+      {"panda moveit / 1", "11 fits, 11 parts, 513903 bytes, fnv1a 842f070367d7db95"},
+      {"panda moveit / 16", "11 fits, 139 parts, 3436383 bytes, fnv1a e3dccd436e7a78d5"},
+      {"panda drake / 1", "0 fits, 0 parts, 188899 bytes, fnv1a 73b38bc003031e4b"},
+      {"ur10e / 1", "7 fits, 7 parts, 1864204 bytes, fnv1a a6b4a9ded8c83545"},
+      {"ur10e / 16", "7 fits, 110 parts, 8305546 bytes, fnv1a 3c90eb47faaa9c30"},
+  };
+  std::map<std::string, std::string> got;
+  std::string lines;  // what to record after a deliberate change
+  for (const RobotCase& rc : AllRobots())
+    for (int parts : {1, 16}) {
+      if (parts > 1 && rc.meshes == 0) continue;
+      const UrdfRobot r = Import(rc, true, parts);
+      const std::string text = ImportText(r);
+      const std::string key = rc.label + " / " + std::to_string(parts);
+      std::size_t n_parts = 0;
+      for (const MeshFit& f : r.fits) n_parts += f.parts.size();
+      got[key] = std::to_string(r.fits.size()) + " fits, " + std::to_string(n_parts) + " parts, " +
+                 std::to_string(text.size()) + " bytes, fnv1a " + Fnv1a(text);
+      lines += "      {\"" + key + "\", \"" + got[key] + "\"},\n";
+    }
+  INFO("this build's imports:\n" << lines);
+  CHECK(got.size() == 10);
+  CHECK(got == recorded);
+  // Negative control: one digit of one part's volume changes the hash.
+  UrdfRobot r = Import(AllRobots()[0], true, 1);
+  const std::string before = Fnv1a(ImportText(r));
+  REQUIRE_FALSE(r.fits.empty());
+  r.fits[0].parts[0].volume_m3 = std::nextafter(r.fits[0].parts[0].volume_m3, 1.0);
+  CHECK(Fnv1a(ImportText(r)) != before);
+}
+
 // The URDF import's public structs start from the values its header
 // documents (the full mutation run: each default could be changed unseen).
 TEST_CASE("API defaults: the URDF import's options and results start from their documented values", "[urdf][api]") {
