@@ -714,7 +714,7 @@ TEST_CASE("JSON: the nesting limit, raw UTF-8 kept byte for byte, exponents with
   CHECK_THAT(cut.error().message, Catch::Contains("bad \\u escape"));
 }
 
-TEST_CASE("JSON: \\u escapes at each UTF-8 length boundary, the value and nesting limits exactly, the end of the text, space before a colon", "[hostile][json]") {
+TEST_CASE("JSON: unicode escapes at each UTF-8 length boundary, the value and nesting limits exactly, the end of the text, space before a colon", "[hostile][json]") {
   // Found by the full mutation run of the file formats: no test decoded a \u
   // escape at the first code point of a 2- or 3-byte UTF-8 sequence, parsed
   // a document of exactly kMaxValues values, or read the message of a string
