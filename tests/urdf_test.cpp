@@ -917,7 +917,11 @@ std::string ImportText(const UrdfRobot& r) {
     }
     for (const Vec3& v : f.vertices_L) out << " v " << v.x() << " " << v.y() << " " << v.z() << "\n";
   }
-  return out.str();
+  // The checkout's path (in notes that name a file) is not part of the import.
+  std::string text = out.str();
+  const std::string root = OCTOGUARD_SOURCE_DIR;
+  for (std::size_t at = text.find(root); at != std::string::npos; at = text.find(root, at)) text.replace(at, root.size(), "$SOURCE");
+  return text;
 }
 
 std::string Fnv1a(const std::string& text) {
@@ -943,9 +947,9 @@ TEST_CASE("URDF REQ-URDF-2: the shared robots import to the recorded scenes, fit
       {"iiwa14 spheres / 1", "0 fits, 0 parts, 7534 bytes, fnv1a 0aeac88c12ae11a0"},
       {"dual iiwa14 / 1", "2 fits, 2 parts, 59652 bytes, fnv1a 2df087f50ea280c8"},
       {"dual iiwa14 / 16", "2 fits, 32 parts, 113661 bytes, fnv1a e5718db3e01d8db9"},
-      {"panda moveit / 1", "11 fits, 11 parts, 513903 bytes, fnv1a 842f070367d7db95"},
-      {"panda moveit / 16", "11 fits, 139 parts, 3436383 bytes, fnv1a e3dccd436e7a78d5"},
-      {"panda drake / 1", "0 fits, 0 parts, 188899 bytes, fnv1a 73b38bc003031e4b"},
+      {"panda moveit / 1", "11 fits, 11 parts, 513900 bytes, fnv1a ed60a4edc3c208ae"},
+      {"panda moveit / 16", "11 fits, 139 parts, 3436380 bytes, fnv1a b6e32a6d4c895c08"},
+      {"panda drake / 1", "0 fits, 0 parts, 188896 bytes, fnv1a 0506369d1c341f5c"},
       {"ur10e / 1", "7 fits, 7 parts, 1864204 bytes, fnv1a a6b4a9ded8c83545"},
       {"ur10e / 16", "7 fits, 110 parts, 8305546 bytes, fnv1a 3c90eb47faaa9c30"},
   };
