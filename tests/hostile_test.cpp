@@ -6,8 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -523,6 +526,29 @@ TEST_CASE("pictures: a box is drawn with its corners where they are", "[hostile]
   CHECK(at_vertex >= 3);
 }
 
+TEST_CASE("pictures: a box's outline names each corner of its hull once", "[hostile][picture]") {
+  // Found by the full mutation run of the file formats: the hull's closing
+  // point (Andrew's chain ends where it started) could be written twice
+  // unseen. An axis-aligned cube is a square in the three views along the
+  // axes and a hexagon in the oblique one.
+  Picture pic;
+  pic.shapes.push_back({"box", Primitive::Box(Vec3(0, 0, 0), Mat3::Identity(), Vec3::Constant(0.25)).value(),
+                        PictureShape::Role::kStatic, 0.0});
+  const std::string svg = RenderSvg(pic);
+  std::vector<std::size_t> corners;
+  for (std::size_t at = svg.find("points=\""); at != std::string::npos; at = svg.find("points=\"", at + 1)) {
+    const std::size_t b = at + 8;
+    std::istringstream in(svg.substr(b, svg.find('"', b) - b));
+    std::vector<std::string> pts;
+    for (std::string q; in >> q;) pts.push_back(q);
+    INFO(svg.substr(b, svg.find('"', b) - b));
+    CHECK(std::set<std::string>(pts.begin(), pts.end()).size() == pts.size());
+    corners.push_back(pts.size());
+  }
+  std::sort(corners.begin(), corners.end());
+  CHECK(corners == std::vector<std::size_t>{4, 4, 4, 6});
+}
+
 TEST_CASE("report text: lines are escaped and a value without a unit has no trailing space", "[hostile][output]") {
   // Found by MC/DC (report.cpp: DEL and a unit absent or empty were never
   // decided on their own).
@@ -763,6 +789,13 @@ TEST_CASE("JSON: unicode escapes at each UTF-8 length boundary, the value and ne
   const auto neg = json::Parse(std::string_view("-0.5e1999", 4));
   REQUIRE(neg.ok());
   CHECK(neg.value().number == -0.5);
+  // A raw control character in a string is refused, the newline and every other one below 0x20.
+  for (const char* raw : {"\"a\tb\"", "\"a\x01b\"", "\"a\x1f\"", "\"a\nb\""}) {
+    INFO(raw);
+    const auto c = json::Parse(raw);
+    REQUIRE_FALSE(c.ok());
+    CHECK_THAT(c.error().message, Catch::Contains("control character in a string"));
+  }
   // White space between a key and its colon (RFC 8259 allows it anywhere between tokens).
   const auto spaced = json::Parse("{\"a\" : 1, \"b\"\n\t:2}");
   INFO((spaced.ok() ? std::string() : spaced.error().message));
