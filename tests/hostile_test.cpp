@@ -549,6 +549,31 @@ TEST_CASE("pictures: a box's outline names each corner of its hull once", "[host
   CHECK(corners == std::vector<std::size_t>{4, 4, 4, 6});
 }
 
+TEST_CASE("pictures: far shapes are drawn first, equal depths keep their order, an empty picture shows the unit cube", "[hostile][picture]") {
+  // Found by the full mutation run of the file formats: no test read the
+  // painter's order, its stability, or the world drawn when there is nothing.
+  const auto sphere = [](const char* name, Vec3 c) {
+    return PictureShape{name, Primitive::Sphere(c, 0.1).value(), PictureShape::Role::kStatic, 0.0};
+  };
+  Picture pic;
+  pic.shapes = {sphere("near", Vec3(0, 0, 0.5)), sphere("twin1", Vec3(-0.5, 0, 0)), sphere("twin2", Vec3(0.5, 0, 0)),
+                sphere("far", Vec3(0, 0, -0.5))};
+  const std::string svg = RenderSvg(pic);
+  const std::size_t top = svg.find("clip-path=\"url(#clip-top)\""), front = svg.find("clip-path=\"url(#clip-front)\"");
+  REQUIRE(top != std::string::npos);
+  REQUIRE(front != std::string::npos);
+  const std::string in_top = svg.substr(top, front - top);  // the top view looks down z: far is z = -0.5
+  const auto at = [&](const char* name) { return in_top.find(std::string("data-name=\"") + name + "\""); };
+  REQUIRE(at("far") != std::string::npos);
+  CHECK(at("far") < at("twin1"));
+  CHECK(at("twin1") < at("twin2"));  // the same depth: the order they were given in
+  CHECK(at("twin2") < at("near"));
+  // Nothing to draw: the world is the cube from -1 to 1 m, padded, and the
+  // scale bar (the nicest length that fits the oblique view's scale) says 1 m.
+  const std::string empty = RenderSvg(Picture{});
+  CHECK_THAT(empty, Catch::Contains(">1 m (every view)</text>"));
+}
+
 TEST_CASE("report text: lines are escaped and a value without a unit has no trailing space", "[hostile][output]") {
   // Found by MC/DC (report.cpp: DEL and a unit absent or empty were never
   // decided on their own).
