@@ -574,6 +574,36 @@ TEST_CASE("pictures: far shapes are drawn first, equal depths keep their order, 
   CHECK_THAT(empty, Catch::Contains(">1 m (every view)</text>"));
 }
 
+TEST_CASE("pictures: the pair of shape 0 is listed, a point is drawn 0.75 px wide, a thin box's outline is opaque", "[hostile][picture]") {
+  // Found by the full mutation run of the file formats: no pair in a test
+  // named the first shape, no test read a point's drawn radius, and none drew
+  // a box whose rounded edge is under half a pixel.
+  Picture pic;
+  pic.shapes.push_back({"first", Primitive::Sphere(Vec3(0, 0, 0), 0.0).value(), PictureShape::Role::kStatic, 0.0});
+  pic.shapes.push_back({"second", Primitive::Sphere(Vec3(0.5, 0, 0), 0.1).value(), PictureShape::Role::kStatic, 0.0});
+  pic.pairs.push_back({0, 1, 0.4, 0.1, ""});
+  const std::string svg = RenderSvg(pic);
+  CHECK_THAT(svg, Catch::Contains("first &#8596; second: gap 0.400000 m"));
+  CHECK_THAT(svg, Catch::Contains("r=\"0.75\""));  // the point, at its least drawn radius
+  // A box whose radius is 0.4 px on the page: under half a pixel, so its outline is drawn opaque.
+  const auto box = [](double radius) {
+    Picture b;
+    b.shapes.push_back({"box", Primitive::Box(Vec3(0, 0, 0), Mat3::Identity(), Vec3::Constant(0.25), radius).value(),
+                        PictureShape::Role::kStatic, 0.0});
+    return RenderSvg(b);
+  };
+  const auto width = [](const std::string& svg_text) {  // the first polygon's stroke width: 2 x radius x scale
+    const std::size_t at = svg_text.find("stroke-width=\"", svg_text.find("<polygon"));
+    return std::stod(svg_text.substr(at + 14));
+  };
+  const double rho = 0.01, scale = width(box(rho)) / (2 * rho);
+  const std::string thin = box(0.4 / scale);
+  INFO(thin.substr(thin.find("<polygon"), 300));
+  CHECK(width(thin) == Approx(0.8).margin(0.05));  // the box's radius moves the world a little
+  CHECK_THAT(thin, Catch::Contains("stroke-opacity=\"0.9\""));
+  CHECK_THAT(box(rho), Catch::Contains("stroke-opacity=\"0.55\""));  // 2 x 0.01 m x scale is well over a pixel
+}
+
 TEST_CASE("report text: lines are escaped and a value without a unit has no trailing space", "[hostile][output]") {
   // Found by MC/DC (report.cpp: DEL and a unit absent or empty were never
   // decided on their own).
