@@ -604,6 +604,37 @@ TEST_CASE("pictures: the pair of shape 0 is listed, a point is drawn 0.75 px wid
   CHECK_THAT(box(rho), Catch::Contains("stroke-opacity=\"0.55\""));  // 2 x 0.01 m x scale is well over a pixel
 }
 
+TEST_CASE("pictures: the scale bar is the longest 1, 2 or 5 x 10^k m that fits 150 px, from 1 mm to 5 km", "[hostile][picture]") {
+  // Found by the full mutation run of the file formats: no test read the
+  // scale bar's length against the scale it is drawn at.
+  const std::vector<double> nice = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5,
+                                    10, 20, 50, 100, 200, 500, 1000, 2000, 5000};
+  int checked = 0;
+  for (double size : {0.003, 0.02, 0.07, 0.3, 1.0, 3.0, 8.0, 40.0, 200.0, 900.0, 4000.0, 20000.0}) {
+    Picture pic;
+    pic.shapes.push_back({"box", Primitive::Box(Vec3(0, 0, 0), Mat3::Identity(), Vec3::Constant(size / 2)).value(),
+                          PictureShape::Role::kStatic, 0.0});
+    const std::string svg = RenderSvg(pic);
+    const std::size_t g = svg.find("<g id=\"scale-bar\">");
+    REQUIRE(g != std::string::npos);
+    const auto number_after = [&](const std::string& key) {
+      const std::size_t at = svg.find(key, g);
+      return std::stod(svg.substr(at + key.size()));
+    };
+    const double length_px = number_after("x2=\"") - number_after("x1=\"");
+    const std::size_t text = svg.find("text-anchor=\"end\">", g) + 18;
+    const double bar_m = std::stod(svg.substr(text));
+    INFO("world " << size << " m: bar " << bar_m << " m, " << length_px << " px");
+    const auto at = std::find_if(nice.begin(), nice.end(), [&](double v) { return std::abs(v - bar_m) < 1e-9 * v; });
+    REQUIRE(at != nice.end());
+    const double px_per_m = length_px / bar_m;
+    CHECK(length_px <= 150.01);
+    if (at + 1 != nice.end()) CHECK(*(at + 1) * px_per_m > 149.99);  // the next nice length would not fit
+    ++checked;
+  }
+  CHECK(checked == 12);
+}
+
 TEST_CASE("report text: lines are escaped and a value without a unit has no trailing space", "[hostile][output]") {
   // Found by MC/DC (report.cpp: DEL and a unit absent or empty were never
   // decided on their own).
