@@ -610,7 +610,8 @@ TEST_CASE("pictures: the scale bar is the longest 1, 2 or 5 x 10^k m that fits 1
   const std::vector<double> nice = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5,
                                     10, 20, 50, 100, 200, 500, 1000, 2000, 5000};
   int checked = 0;
-  for (double size : {0.003, 0.02, 0.07, 0.3, 1.0, 3.0, 8.0, 40.0, 200.0, 900.0, 4000.0, 20000.0}) {
+  // 0.8323 m: 0.5 m would be 150.5 px, just over the limit.
+  for (double size : {0.003, 0.02, 0.07, 0.3, 0.8323, 1.0, 3.0, 8.0, 40.0, 200.0, 900.0, 4000.0, 20000.0}) {
     Picture pic;
     pic.shapes.push_back({"box", Primitive::Box(Vec3(0, 0, 0), Mat3::Identity(), Vec3::Constant(size / 2)).value(),
                           PictureShape::Role::kStatic, 0.0});
@@ -632,7 +633,26 @@ TEST_CASE("pictures: the scale bar is the longest 1, 2 or 5 x 10^k m that fits 1
     if (at + 1 != nice.end()) CHECK(*(at + 1) * px_per_m > 149.99);  // the next nice length would not fit
     ++checked;
   }
-  CHECK(checked == 12);
+  CHECK(checked == 13);
+}
+
+TEST_CASE("replay pages: the stride keeps at most kReplayFramesWithoutEvents frames, the fewest cycles skipped", "[hostile][replay]") {
+  // Found by the full mutation run of the file formats: no test read the
+  // stride of a run longer than the frame limit.
+  const std::uint64_t n = kReplayFramesWithoutEvents;
+  CHECK(ReplayStride(0) == 1);
+  CHECK(ReplayStride(1) == 1);
+  CHECK(ReplayStride(n) == 1);
+  CHECK(ReplayStride(n + 1) == 2);
+  CHECK(ReplayStride(2 * n) == 2);
+  CHECK(ReplayStride(2 * n + 1) == 3);
+  CHECK(ReplayStride(10 * n) == 10);
+  for (std::uint64_t cycles : std::vector<std::uint64_t>{n - 1, n + 7, 3 * n + 1, 123456}) {
+    INFO(cycles);
+    const std::uint64_t k = ReplayStride(cycles);
+    CHECK((cycles + k - 1) / k <= n);                      // at most n frames kept
+    CHECK((k == 1 || (cycles + k - 2) / (k - 1) > n));     // a smaller stride would keep more
+  }
 }
 
 TEST_CASE("report text: lines are escaped and a value without a unit has no trailing space", "[hostile][output]") {
