@@ -297,9 +297,11 @@ def full_run_records():
     """The recorded full mutation runs judged against the current source
     (mutation_record.py), one summary per scope the case argues."""
     out = {}
+    records = None
     for scope in mutation_record.SCOPES:
         try:
-            out[scope] = mutation_record.judge(mutation_record.load(), scope)
+            records = mutation_record.load() if records is None else records
+            out[scope] = mutation_record.judge(records, scope)
         except (OSError, ValueError, KeyError, mutation_record.RecordError) as e:
             out[scope] = {"scope": scope, "status": "fail", "detail": "the records in docs/mutation-runs cannot be read: "
                           "%s: %s" % (type(e).__name__, e)}

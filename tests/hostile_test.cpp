@@ -855,6 +855,10 @@ TEST_CASE("JSON: unicode escapes at each UTF-8 length boundary, the value and ne
     auto v = json::Parse("\"" + body + "\"");
     return v.ok() ? v.value().string : "error: " + v.error().message;
   };
+  const auto error_of = [](std::string_view text) {  // the message of a refused document ("" when it parses)
+    auto v = json::Parse(text);
+    return v.ok() ? std::string() : v.error().message;
+  };
   CHECK(str(R"(\u007F)") == "\x7F");              // the last 1-byte one
   CHECK(str(R"(\u0080)") == "\xC2\x80");          // the first 2-byte one
   CHECK(str(R"(\u07FF)") == "\xDF\xBF");          // the last 2-byte one
@@ -871,9 +875,7 @@ TEST_CASE("JSON: unicode escapes at each UTF-8 length boundary, the value and ne
   // The four digits are there and well formed: the string is what is cut short.
   for (const char* cut : {"\"\\u0041", "\"\\uD83D\\uDE00", "[\"a\\u00e9"}) {
     INFO(cut);
-    const auto c = json::Parse(cut);
-    REQUIRE_FALSE(c.ok());
-    CHECK_THAT(c.error().message, Catch::Contains("unterminated string"));
+    CHECK_THAT(error_of(cut), Catch::Contains("unterminated string"));
   }
   // The nesting limit counts objects as it counts arrays.
   const auto objects = [](int n) {
@@ -883,9 +885,7 @@ TEST_CASE("JSON: unicode escapes at each UTF-8 length boundary, the value and ne
     return t + std::string(static_cast<std::size_t>(n - 1), '}');
   };
   CHECK(json::Parse(objects(65)).ok());
-  const auto deep = json::Parse(objects(66));
-  REQUIRE_FALSE(deep.ok());
-  CHECK_THAT(deep.error().message, Catch::Contains("nesting deeper than 64 levels"));
+  CHECK_THAT(error_of(objects(66)), Catch::Contains("nesting deeper than 64 levels"));
   // A number that ends the text ends where the text does, even when the
   // memory after the view holds more digits (a file's buffer, a fuzzer's input).
   const char digits[] = "1234";
@@ -898,9 +898,7 @@ TEST_CASE("JSON: unicode escapes at each UTF-8 length boundary, the value and ne
   // A raw control character in a string is refused, the newline and every other one below 0x20.
   for (const char* raw : {"\"a\tb\"", "\"a\x01b\"", "\"a\x1f\"", "\"a\nb\""}) {
     INFO(raw);
-    const auto c = json::Parse(raw);
-    REQUIRE_FALSE(c.ok());
-    CHECK_THAT(c.error().message, Catch::Contains("control character in a string"));
+    CHECK_THAT(error_of(raw), Catch::Contains("control character in a string"));
   }
   // White space between a key and its colon (RFC 8259 allows it anywhere between tokens).
   const auto spaced = json::Parse("{\"a\" : 1, \"b\"\n\t:2}");
