@@ -55,8 +55,9 @@ def unchanged_since(start_hash, when):
                             "coverage no longer name the same lines; run it again on an unchanged checkout" % when)
 
 
-def stage_mutation(r, prof, seed, shard, ids=None, files=None):
+def stage_mutation(r, prof, seed, shard, ids=None, files=None, resume=()):
     start_hash = mutation.source_hash()
+    hashes = mutation.file_hashes()
     ms = mutation.all_mutants()
     for k, m in enumerate(ms):
         m["number"] = k + 1  # the schema's switch value: the mutant's place in the whole population
@@ -84,6 +85,10 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
     mdir = os.path.join(r.out, "mutation")
     logdir = os.path.join(mdir, "logs")
     os.makedirs(logdir, exist_ok=True)
+    # What a later run needs to resume this one (--mutation-resume).
+    bundle.write_json(os.path.join(mdir, "run.json"), {"commit": st.commit_info()[0], "source_sha256": start_hash,
+                                                       "file_sha256": hashes, "files": files or "",
+                                                       "shard": list(shard), "selection": selection})
     t0 = time.time()
     engine = prof.get("mutation_engine", "classic")
     flags = mutation.SCHEMATA_FLAGS if engine == "schemata" else mutation.MUTATION_FLAGS
@@ -115,8 +120,21 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
         say("mutation: per-test coverage of %d tests in %.0f s (%d without a profile, %d not in the coverage tree)"
             % (cov["tests"], time.time() - t0, len(cov["no_profile"]), len(cov["absent"])))
         unchanged_since(start_hash, "before the per-test coverage was read")
+    carried = {}
+    if resume:
+        try:
+            carried = mutation.carried_kills(resume, chosen, numbers if numbers is not None else mutation.kill_tests(bdir),
+                                             hashes, logdir)
+        except ValueError as e:
+            raise st.StageError(str(e))
+        say("mutation: %d kills carried from the stopped runs in %s" % (len(carried), ", ".join(resume)))
+        with open(os.path.join(mdir, "progress.jsonl"), "a") as pf:
+            for res in carried.values():
+                pf.write(json.dumps(res) + "\n")
     plan = []
     for m in chosen:
+        if m["id"] in carried:
+            continue
         if cov is None:
             plan.append((m, "all", None))
         else:
@@ -149,7 +167,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
                            "seconds": round(time.time() - t0, 1), "log": "logs/mutation-schemata-build.log"})
         say("mutation: schemata hold %d of %d mutants (built in %.0f s, the unswitched suite passed in %.0f s); %d go to the "
             "classic runner" % (len(held), len(switch), t1 - t0, time.time() - t1, len(switch) - len(held)))
-    results = {}
+    results = dict(carried)
     deadline = time.time() + 60 * prof["mutation_minutes"] if prof["mutation_minutes"] else None
     # the switched mutants first (nothing to build), then the classic ones
     passes = [True, False] if held else [False]
@@ -215,6 +233,7 @@ def stage_mutation(r, prof, seed, shard, ids=None, files=None):
                 "source_sha256": start_hash, "engine": engine, "files": files or "",
                 "shard": [shard[0], shard[1]] if not (prof["mutants"] or ids) else None, "chosen": len(chosen),
                 "engines": {e: sum(m.get("engine") == e for m in results) for e in ("schemata", "classic", "none")},
+                "carried": {"mutants": len(carried), "commits": sorted({c["carried_from"]["commit"] for c in carried.values()})},
                 "survivors": [m["id"] for m in results if m["status"] == "survived"]})
     bundle.write_json(os.path.join(mdir, "mutants.json"), results)
     return out
@@ -262,7 +281,7 @@ def run_stages(a, out):
             elif name == "mcdc":
                 res = st.stage_mcdc(r, prof)
             elif name == "mutation":
-                res = stage_mutation(r, prof, a.seed, a.mutation_shard, a.mutant, a.mutation_files)
+                res = stage_mutation(r, prof, a.seed, a.mutation_shard, a.mutant, a.mutation_files, a.mutation_resume or ())
             else:
                 res = st.stage_timing(r, prof)
             status, msg = "pass", ""
@@ -404,6 +423,9 @@ def main():
     ap.add_argument("--mutation-minutes", type=float, help="mutation: time budget in minutes (overrides the profile; 0: none)")
     ap.add_argument("--mutation-shard", default="0/1",
                     help="full profile: run shard I of N of the mutants, 0 <= I < N (e.g. 1/8), as campaign.py --shard counts")
+    ap.add_argument("--mutation-resume", action="append", metavar="DIR",
+                    help="mutation: carry the kills of the stopped run whose --out was DIR, for the files unchanged since "
+                         "(repeatable); its survivors and timed-out kills are judged again")
     ap.add_argument("--mutation-files", metavar="REGEX", help="mutation: only the mutants of the core's files matching REGEX")
     ap.add_argument("--mutation-engine", choices=("schemata", "classic"),
                     help="mutation: build every mutant into one schematized tree and choose each at run time (default of the "

@@ -1117,7 +1117,66 @@ def case_mutation_record_current():
     print("ok: %s (%d files, %d mutants in the current source)" % (s["detail"], s["files"], s["population"]))
 
 
-CASES = {"mutation-record": case_mutation_record, "mutation-record-current": case_mutation_record_current, "another-python-first": case_another_python_first, "mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
+def case_mutation_resume():
+    """A stopped mutation run resumed (--mutation-resume, mutation.carried_kills):
+    a kill by a failing test of an unchanged file is carried, with its log;
+    a kill by timeout, a kill in a file changed since, a kill by a test no
+    longer in the suite, a mutant whose text changed, and a survivor are
+    judged again. The negative controls: each of those, offered as a kill,
+    is refused."""
+    tmp = tempfile.mkdtemp(prefix="octoguard-resume-")
+    try:
+        old = os.path.join(tmp, "old")
+        os.makedirs(os.path.join(old, "mutation", "logs"))
+        hashes = {"src/io/a.cpp": "1" * 64, "src/io/b.cpp": "2" * 64}
+        base = {"file": "src/io/a.cpp", "column": 3, "operator": "cmp", "from": "<", "to": "<=", "source": "x < y"}
+        chosen = [dict(base, id="a:%d" % k, line=k) for k in range(1, 7)] + [dict(base, id="b:1", line=1, file="src/io/b.cpp")]
+        rows, logs = [], {}
+        def row(i, status, killer, how, **kw):
+            m = dict(next(c for c in chosen if c["id"] == i), **kw)
+            log = "logs/%s.log" % i.replace(":", "_")
+            logs[log] = " 1/3 Test  #7: %s ...........   %s    0.10 sec\n" % (killer, how)
+            rows.append(dict(m, status=status, killed_by=killer, seconds=0.1, engine="schemata", log=log))
+        row("a:1", "killed", "unit:kills", "***Failed")              # carried
+        row("a:2", "killed", "unit:kills", "***Timeout")             # a timeout: again
+        row("a:3", "survived", "", "Passed")                         # a survivor: again
+        row("a:4", "killed", "unit:gone", "***Failed")               # its killer left the suite: again
+        row("a:5", "killed", "unit:kills", "***Failed", source="x < z")  # its text changed: again
+        row("b:1", "killed", "unit:kills", "***Exception: SegFault")  # its file changed since: again
+        for log, text in logs.items():
+            with open(os.path.join(old, "mutation", log), "w") as f:
+                f.write(text)
+        with open(os.path.join(old, "mutation", "progress.jsonl"), "w") as f:
+            f.writelines(json.dumps(r) + "\n" for r in rows)
+        with open(os.path.join(old, "mutation", "run.json"), "w") as f:
+            json.dump({"commit": "c0ffee", "file_sha256": dict(hashes, **{"src/io/b.cpp": "3" * 64})}, f)
+        logdir = os.path.join(tmp, "new", "mutation", "logs")
+        os.makedirs(logdir)
+        got = mutation.carried_kills([old], chosen, {"unit:kills": 7}, hashes, logdir)
+        if sorted(got) != ["a:1"]:
+            fail("carried %s, expected only a:1 (the others must be judged again)" % sorted(got))
+        c = got["a:1"]
+        if c["carried_from"]["commit"] != "c0ffee" or not os.path.isfile(os.path.join(tmp, "new", "mutation", c["log"])):
+            fail("the carried kill does not name its run or lost its log: %s" % c)
+        # The negative controls: the run.json that matches b.cpp carries b:1, a
+        # suite that still has unit:gone carries a:4: the checks are what refuse them.
+        with open(os.path.join(old, "mutation", "run.json"), "w") as f:
+            json.dump({"commit": "c0ffee", "file_sha256": hashes}, f)
+        got = mutation.carried_kills([old], chosen, {"unit:kills": 7, "unit:gone": 8}, hashes, logdir)
+        if sorted(got) != ["a:1", "a:4", "b:1"]:
+            fail("the negative controls carried %s, expected a:1, a:4 and b:1" % sorted(got))
+        try:
+            mutation.carried_kills([os.path.join(tmp, "none")], chosen, {}, hashes, logdir)
+            fail("a directory with no stopped run was resumed")
+        except ValueError:
+            pass
+    finally:
+        shutil.rmtree(tmp)
+    print("ok: a failing test's kill of an unchanged file is carried; timeouts, survivors, changed files and texts, "
+          "and killers gone from the suite are judged again")
+
+
+CASES = {"mutation-resume": case_mutation_resume, "mutation-record": case_mutation_record, "mutation-record-current": case_mutation_record_current, "another-python-first": case_another_python_first, "mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,
          "failing-test": case_failing_test, "stage-error": case_stage_error,
          "negative-not-falsified": case_negative_not_falsified, "verify": case_verify_tampering, "merge": case_merge,
          "browser": case_browser, "safety-trace": case_safety_trace, "case-structure": case_case_structure,

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -634,6 +635,129 @@ TEST_CASE("pictures: the scale bar is the longest 1, 2 or 5 x 10^k m that fits 1
     ++checked;
   }
   CHECK(checked == 13);
+}
+
+TEST_CASE("pictures: a pair's witnesses are its cores' points when the shapes touch or overlap, else its surfaces' points", "[hostile][picture]") {
+  // Found by the full mutation run of the file formats: no test read where
+  // a pair's dashed line ends. Two spheres on the x axis, in the top view
+  // (x right): the line ends at the centres when the spheres overlap or
+  // just touch, else on the surfaces, each a radius in from its centre.
+  const auto ends = [](double ra, double rb, double gap_x) {
+    Picture pic;
+    pic.shapes.push_back({"a", Primitive::Sphere(Vec3(0, 0, 0), ra).value(), PictureShape::Role::kStatic, 0.0});
+    pic.shapes.push_back({"b", Primitive::Sphere(Vec3(gap_x, 0, 0), rb).value(), PictureShape::Role::kStatic, 0.0});
+    pic.pairs.push_back({0, 1, std::max(0.0, gap_x - ra - rb), 0.0, ""});
+    const std::string svg = RenderSvg(pic);
+    const auto number_after = [&](std::size_t from, const std::string& key) {
+      const std::size_t at = svg.find(key, from);
+      REQUIRE(at != std::string::npos);
+      return std::stod(svg.substr(at + key.size()));
+    };
+    const std::size_t top = svg.find("clip-path=\"url(#clip-top)\"");
+    REQUIRE(top != std::string::npos);
+    const std::size_t line = svg.find("<g class=\"pair\"><line", top);
+    const double ca = number_after(svg.find("data-name=\"a\"", top), "cx=\""),
+                 cb = number_after(svg.find("data-name=\"b\"", top), "cx=\"");
+    return std::array<double, 4>{number_after(line, "x1=\""), number_after(line, "x2=\""), ca, cb};
+  };
+  const auto overlap = ends(0.3, 0.3, 0.5);
+  CHECK(overlap[0] == Approx(overlap[2]).margin(0.011));
+  CHECK(overlap[1] == Approx(overlap[3]).margin(0.011));
+  const auto touch = ends(0.25, 0.25, 0.5);  // 0.25 + 0.25 is 0.5 exactly
+  CHECK(touch[0] == Approx(touch[2]).margin(0.011));
+  CHECK(touch[1] == Approx(touch[3]).margin(0.011));
+  const auto points = ends(0.0, 0.0, 0.0);  // two points at one place: no direction, and no NaN
+  CHECK(std::isfinite(points[0]));
+  CHECK(points[0] == Approx(points[2]).margin(0.011));
+  const auto apart = ends(0.1, 0.2, 1.0);
+  const double px_per_m = (apart[3] - apart[2]) / 1.0;
+  CHECK(apart[0] == Approx(apart[2] + 0.1 * px_per_m).margin(0.011));
+  CHECK(apart[1] == Approx(apart[3] - 0.2 * px_per_m).margin(0.011));
+}
+
+TEST_CASE("pictures: a world under 0.1 m is padded by 5 mm, and a huge gap is written in full", "[hostile][picture]") {
+  // Found by the full mutation run of the file formats: no test drew a
+  // world smaller than 0.1 m, whose pad is 5 % of 0.1 m rather than of the
+  // world, and a gap of 1e300 m was cut at 31 characters.
+  const auto drawn_radius = [](double r) {  // a sphere of radius r, alone: its drawn radius in px
+    Picture pic;
+    pic.shapes.push_back({"s", Primitive::Sphere(Vec3(0, 0, 0), r).value(), PictureShape::Role::kStatic, 0.0});
+    const std::string svg = RenderSvg(pic);
+    const std::size_t at = svg.find(" r=\"", svg.find("data-name=\"s\""));
+    REQUIRE(at != std::string::npos);
+    return std::stod(svg.substr(at + 4));
+  };
+  // The sphere's share of the padded world: r / (2r + 2 pad), pad = 0.05 max(0.1, 2r).
+  const double small = drawn_radius(0.01), big = drawn_radius(0.1);
+  CHECK(small / big == Approx((0.01 / 0.03) / (0.1 / 0.22)).epsilon(2e-3));
+  Picture pic;
+  pic.shapes.push_back({"a", Primitive::Sphere(Vec3(0, 0, 0), 0.1).value(), PictureShape::Role::kStatic, 0.0});
+  pic.shapes.push_back({"b", Primitive::Sphere(Vec3(1, 0, 0), 0.1).value(), PictureShape::Role::kStatic, 0.0});
+  pic.pairs.push_back({0, 1, 1e300, 2e300, ""});
+  const std::string svg = RenderSvg(pic);
+  const std::string key = "a &#8596; b: gap ";
+  const std::size_t at = svg.find(key);
+  REQUIRE(at != std::string::npos);
+  const std::string gap = svg.substr(at + key.size(), svg.find(" m,", at) - at - key.size());
+  CHECK(gap.size() == 301 + 7);  // 301 digits, the point and 6 decimals
+  CHECK(std::stod(gap) == 1e300);
+  char clearance[400];
+  std::snprintf(clearance, sizeof clearance, "%.6f", 2e300);
+  CHECK_THAT(svg, Catch::Contains(std::string("required clearance ") + clearance + " m"));
+}
+
+TEST_CASE("pictures: at exactly 150 px the 1 m scale bar fits, and a rounded edge of exactly half a pixel is not thin", "[hostile][picture]") {
+  // Found by the full mutation run of the file formats: both limits are
+  // inclusive ("fits 150 px", "under half a pixel"), and no test drew a
+  // picture on either. A skeleton segment 2.727272727272727 m long along x: padded
+  // by 5 % each side, the top view is 3 m wide, so the scale is exactly
+  // 450 px / 3 m = 150 px/m (the bar's drawn length below shows it).
+  const double length = 2.727272727272727;
+  const auto with_box = [&](double radius) {
+    Picture pic;
+    pic.skeleton.emplace_back(Vec3(-length / 2, 0, 0), Vec3(length / 2, 0, 0));  // its bounds are its ends, exactly
+    if (radius >= 0)
+      pic.shapes.push_back({"box", Primitive::Box(Vec3(0, 0, 0), Mat3::Identity(), Vec3::Constant(0.1), radius).value(),
+                            PictureShape::Role::kStatic, 0.0});
+    return RenderSvg(pic);
+  };
+  const std::string svg = with_box(-1);
+  const std::size_t g = svg.find("<g id=\"scale-bar\">");
+  REQUIRE(g != std::string::npos);
+  const auto number_after = [&](const std::string& text, std::size_t from, const std::string& key) {
+    const std::size_t at = text.find(key, from);
+    REQUIRE(at != std::string::npos);
+    return std::stod(text.substr(at + key.size()));
+  };
+  const double bar_px = number_after(svg, g, "x2=\"") - number_after(svg, g, "x1=\"");
+  CHECK(bar_px == Approx(150.0).margin(0.011));
+  CHECK_THAT(svg.substr(g), Catch::Contains(">1 m (every view)</text>"));
+  // A box whose radius is half a pixel at 150 px/m, to the last bit.
+  double rho = 0.5 / 150.0;
+  while (rho * 150.0 > 0.5) rho = std::nextafter(rho, 0.0);
+  while (rho * 150.0 < 0.5) rho = std::nextafter(rho, 1.0);
+  REQUIRE(rho * 150.0 == 0.5);
+  const std::string half = with_box(rho);
+  const std::size_t box = half.find("<polygon", half.find("data-name=\"box\""));
+  REQUIRE(box != std::string::npos);
+  CHECK(number_after(half, box, "stroke-width=\"") == Approx(1.0).margin(0.011));  // the scale is still 150 px/m
+  CHECK(half.substr(box, half.find("/>", box) - box).find("stroke-opacity=\"0.55\"") != std::string::npos);
+}
+
+TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
+  // Found by the full mutation run of the file formats: a 32-byte buffer cut
+  // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.
+  ReplayPage page;
+  ReplayEvent e;
+  e.kind = "imminent-collision";
+  e.gap_m = 1e35;
+  e.required_m = -0.25;
+  page.events.push_back(e);
+  const std::string html = RenderReplayHtml(page);
+  char big[400];
+  std::snprintf(big, sizeof big, "%.0f", 1e35);
+  CHECK(std::string(big).size() == 35);  // the double nearest 1e35 is 99999999999999996863366107917975552
+  CHECK_THAT(html, Catch::Contains(std::string("\"gap\":") + big + ",\"required\":-0.25,"));
 }
 
 TEST_CASE("replay pages: the stride keeps at most kReplayFramesWithoutEvents frames, the fewest cycles skipped", "[hostile][replay]") {

@@ -417,6 +417,9 @@ def merge_mutation(muts):
     out["parts"] = [{"selection": m.get("selection", ""), "shard": list(s) if s else None, "not_run": m.get("not_run", 0),
                      "chosen": m.get("chosen")} for m, s in zip(muts, shards)]
     out["not_run"] = sum(m.get("not_run", 0) for m in muts)
+    if any(m.get("carried") for m in muts):  # kills carried from stopped runs (--mutation-resume)
+        out["carried"] = {"mutants": sum(m.get("carried", {}).get("mutants", 0) for m in muts),
+                          "commits": sorted({c for m in muts for c in m.get("carried", {}).get("commits", [])})}
     if all(isinstance(m.get("chosen"), int) for m in muts):
         out["chosen"] = sum(m["chosen"] for m in muts)  # the mutants the parts set out to run, together
     ns = {s[1] for s in shards if s}

@@ -603,3 +603,58 @@ def source_hash():
         with open(os.path.join(ROOT, f), "rb") as fh:
             h.update(f.encode() + b"\0" + fh.read())
     return h.hexdigest()
+
+
+def file_hashes():
+    """sha256 of each file the runner can mutate, as it is in the checkout."""
+    out = {}
+    for f in core_files():
+        with open(os.path.join(ROOT, f), "rb") as fh:
+            out[f] = hashlib.sha256(fh.read()).hexdigest()
+    return out
+
+
+def carried_kills(dirs, chosen, numbers, hashes, logdir):
+    """The kills an earlier, stopped run left (--mutation-resume DIR: its
+    mutation/run.json and progress.jsonl) that this run need not judge
+    again. A kill is carried only when the mutant's file is byte for byte
+    the file judged then (its sha256 in run.json), the mutant is one this
+    run chose, with the same text, the test that killed it is still in the
+    kill suite, and that test failed rather than ran out of time (a run
+    frozen or starved of the machine ends tests by timeout: those mutants
+    are judged again). Survivors are always judged again: the kill suite
+    may have grown. The carried kill keeps its log, copied into this run's
+    logs, and names the commit and run it came from."""
+    by_id = {m["id"]: m for m in chosen}
+    out = {}
+    for d in dirs:
+        mdir = os.path.join(d, "mutation")
+        try:
+            with open(os.path.join(mdir, "run.json"), encoding="utf-8") as f:
+                info = json.load(f)
+            with open(os.path.join(mdir, "progress.jsonl"), encoding="utf-8") as f:
+                rows = [json.loads(line) for line in f if line.strip()]
+        except (OSError, ValueError) as e:
+            raise ValueError("--mutation-resume %s: no stopped run to resume there (%s)" % (d, e))
+        for res in rows:
+            m = by_id.get(res.get("id"))
+            if res.get("status") != "killed" or m is None or res["id"] in out:
+                continue
+            if any(res.get(k) != m[k] for k in ("file", "line", "column", "from", "to", "source")):
+                continue
+            if info.get("file_sha256", {}).get(m["file"]) != hashes.get(m["file"]) or res.get("killed_by") not in numbers:
+                continue
+            log = os.path.join(mdir, res.get("log", ""))
+            try:
+                with open(log, encoding="utf-8", errors="replace") as f:
+                    text = f.read()
+            except OSError:
+                continue
+            how = [mt.group(2) for mt in FAILED_LINE.finditer(text) if mt.group(1).strip() == res["killed_by"]]
+            if not how or how[0] == "Timeout":
+                continue
+            dest = os.path.join(logdir, os.path.basename(log))
+            shutil.copyfile(log, dest)
+            out[res["id"]] = dict(res, log=os.path.relpath(dest, os.path.dirname(logdir)),
+                                  carried_from={"commit": info.get("commit", ""), "run": os.path.abspath(d)})
+    return out

@@ -28,13 +28,13 @@ std::array<View, 4> Views() {
 }
 
 std::string F(double x) {
-  char b[32];
+  char b[320];  // "%.6f" of -DBL_MAX is 317 characters: no double is cut short
   std::snprintf(b, sizeof b, "%.2f", x);
   return b;
 }
 
 std::string G(double x, const char* fmt = "%.4g") {
-  char b[32];
+  char b[320];  // "%.6f" of -DBL_MAX is 317 characters: no double is cut short
   std::snprintf(b, sizeof b, fmt, x);
   return b;
 }
@@ -146,7 +146,7 @@ std::string Shape(const Panel& pn, const PictureShape& s) {
   return head + body + "</g>\n";
 }
 
-// The closest points of the two shapes' surfaces (of their cores when they overlap).
+// The closest points of the two shapes' surfaces (of their cores when they touch or overlap).
 std::pair<Vec3, Vec3> Witness(const Primitive& a, const Primitive& b) {
   const DistanceResult d = CoreDistance(a, b);
   Vec3 pa = d.p_WA, pb = d.p_WB;

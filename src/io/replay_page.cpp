@@ -38,7 +38,7 @@ void Num(std::string* out, double v) {
     *out += "0";
     return;
   }
-  char b[32];
+  char b[320];  // "%.5f" of -DBL_MAX is 316 characters: no double is cut short
   std::snprintf(b, sizeof b, "%.5f", v);
   std::string s(b);
   if (s.find('.') != std::string::npos) {
