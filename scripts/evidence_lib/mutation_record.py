@@ -55,8 +55,11 @@ def record(ev, rejudged=(), root=mutation.ROOT):
     if ev.get("dirty"):
         raise RecordError("the run was made on a dirty tree")
     files = sorted({m["file"] for m in mut["mutants"]})
-    mutants = [{"id": m["id"], "status": m["status"], "killed_by": m.get("killed_by", "")} for m in
-               sorted(mut["mutants"], key=lambda m: m["id"])]
+    # A kill carried from a stopped run (--mutation-resume) names the commit
+    # it was judged on: the file was byte for byte the same there.
+    mutants = [dict({"id": m["id"], "status": m["status"], "killed_by": m.get("killed_by", "")},
+                    **({"carried_from": m["carried_from"]["commit"]} if m.get("carried_from") else {}))
+               for m in sorted(mut["mutants"], key=lambda m: m["id"])]
     survivors = {m["id"] for m in mutants if m["status"] == "survived"}
     later = []
     for r in rejudged:
@@ -68,6 +71,7 @@ def record(ev, rejudged=(), root=mutation.ROOT):
             "selection": mut.get("selection", ""), "population": mut.get("population", len(mutants)),
             "source_sha256": mut.get("source_sha256", ""), "parts": [x.get("selection", "") for x in mut.get("parts", [])],
             "sources": {f: _git_sha(root, ev["commit"], f) for f in files},
+            "carried": mut.get("carried", {"mutants": 0, "commits": []}),
             "mutants": mutants, "rejudged": sorted(later, key=lambda x: x["id"])}
 
 
