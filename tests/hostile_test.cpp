@@ -477,6 +477,10 @@ TEST_CASE("pictures: markup is escaped and control characters XML forbids become
   CHECK(PictureOfMonitor(m, scene, nullptr, true, 0, 3).pairs.size() == 1);
   CHECK(PictureOfMonitor(m, scene, nullptr, true, 0, -1).pairs.empty());
   CHECK(PictureOfMonitor(m, scene, nullptr, true, -1, 3).pairs.empty());
+  // Named second-first, with shape 0 second: the same pair, smaller index first.
+  const Picture back = PictureOfMonitor(m, scene, nullptr, true, 3, 0);
+  REQUIRE(back.pairs.size() == 1);
+  CHECK((back.pairs[0].a == 0 && back.pairs[0].b == 3));
 }
 
 TEST_CASE("JSON: a vector is exactly three numbers: shorter, longer and non-arrays are refused", "[hostile][json]") {
@@ -569,6 +573,16 @@ TEST_CASE("pictures: far shapes are drawn first, equal depths keep their order, 
   CHECK(at("far") < at("twin1"));
   CHECK(at("twin1") < at("twin2"));  // the same depth: the order they were given in
   CHECK(at("twin2") < at("near"));
+  // Depths one bit apart are told apart: the midpoints' z, halved exactly,
+  // stay one bit apart (a third of each would round to one number).
+  const double z1 = (1.5 + std::ldexp(1.0, -52)) / 2, z2 = (1.5 + std::ldexp(1.0, -51)) / 2;
+  REQUIRE(z1 < z2);
+  Picture close;
+  close.shapes = {sphere("higher", Vec3(0, 0, z2)), sphere("lower", Vec3(0, 0, z1))};
+  const std::string close_svg = RenderSvg(close);
+  const std::size_t close_top = close_svg.find("clip-path=\"url(#clip-top)\"");
+  REQUIRE(close_top != std::string::npos);
+  CHECK(close_svg.find("data-name=\"lower\"", close_top) < close_svg.find("data-name=\"higher\"", close_top));
   // Nothing to draw: the world is the cube from -1 to 1 m, padded, and the
   // scale bar (the nicest length that fits the oblique view's scale) says 1 m.
   const std::string empty = RenderSvg(Picture{});
@@ -585,6 +599,9 @@ TEST_CASE("pictures: the pair of shape 0 is listed, a point is drawn 0.75 px wid
   pic.pairs.push_back({0, 1, 0.4, 0.1, ""});
   const std::string svg = RenderSvg(pic);
   CHECK_THAT(svg, Catch::Contains("first &#8596; second: gap 0.400000 m"));
+  Picture back = pic;  // given second-first, shape 0 second: listed so
+  back.pairs[0] = {1, 0, 0.4, 0.1, ""};
+  CHECK_THAT(RenderSvg(back), Catch::Contains("second &#8596; first: gap 0.400000 m"));
   CHECK_THAT(svg, Catch::Contains("r=\"0.75\""));  // the point, at its least drawn radius
   // A box whose radius is 0.4 px on the page: under half a pixel, so its outline is drawn opaque.
   const auto box = [](double radius) {

@@ -76,7 +76,7 @@ std::string Hull(const Panel& pn, const std::array<Vec3, 8>& pts) {
     while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
     h[k++] = p[i - 1];
   }
-  h.resize(k > 1 ? k - 1 : k);
+  h.resize(k - 1);  // the chain's last point is its first; k >= 2, the lower chain's first two points
   std::string s;
   for (const auto& [x, y] : h) s += (s.empty() ? "" : " ") + F(x) + "," + F(y);
   return s;
@@ -252,7 +252,7 @@ std::string RenderSvg(const Picture& pic) {
       o += "<polygon class=\"cell\" points=\"" + Hull(pn, Corners(c.lo + Vec3::Constant(c.edge / 2), Mat3::Identity(),
                                                                     Vec3::Constant(c.edge / 2))) +
            "\" fill=\"none\" stroke=\"#bbb\" stroke-width=\"0.5\"/>\n";
-    // Far shapes first (painter's order along the view direction).
+    // Far shapes first (painter's order along the view direction, by twice each midpoint's depth: no rounding).
     std::vector<int> order(pic.shapes.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     // Leaves and static shapes under the moving ones, the pair shown on top.
@@ -266,8 +266,8 @@ std::string RenderSvg(const Picture& pic) {
         }
         return 0;
       };
-      const auto depth = [&](int i) { return ((pic.shapes[i].shape.a + pic.shapes[i].shape.b) / 2).dot(pn.view.w); };
-      return layer(a) != layer(b) ? layer(a) < layer(b) : depth(a) < depth(b);
+      const auto depth = [&](int i) { return (pic.shapes[i].shape.a + pic.shapes[i].shape.b).dot(pn.view.w); };
+      return std::make_pair(layer(a), depth(a)) < std::make_pair(layer(b), depth(b));
     });
     for (const auto& [p, q] : pic.skeleton)
       o += "<line class=\"skeleton\" x1=\"" + F(pn.X(p)) + "\" y1=\"" + F(pn.Y(p)) + "\" x2=\"" + F(pn.X(q)) + "\" y2=\"" +
