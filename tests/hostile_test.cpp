@@ -10,6 +10,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -759,6 +762,51 @@ TEST_CASE("pictures: at exactly 150 px the 1 m scale bar fits, and a rounded edg
   REQUIRE(box != std::string::npos);
   CHECK(number_after(half, box, "stroke-width=\"") == Approx(1.0).margin(0.011));  // the scale is still 150 px/m
   CHECK(half.substr(box, half.find("/>", box) - box).find("stroke-opacity=\"0.55\"") != std::string::npos);
+}
+
+TEST_CASE("replay pages: the recorder keeps the scene's cycle and counts every event of the run", "[hostile][replay]") {
+  // Found by the full mutation run of the file formats: every recorded run
+  // had the default cycle of 0.01 s, and no test read the page's count of
+  // the run's events.
+  const Scene scene = MustParse(ArmScene(
+      0.004, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
+  Monitor m = Monitor::Create(scene).value();
+  (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
+  ReplayRecorder rec(m, 0.004);
+  MonitorEvent e;
+  e.kind = MonitorEventKind::kImminentCollision;
+  e.a = 0;
+  e.b = 3;
+  const std::vector<MonitorEvent> two = {e, e};
+  CycleReport r;
+  r.cycle = 0;
+  r.events = two;
+  rec.Record(r);
+  r.cycle = 1;
+  r.events = {};
+  rec.Record(r);
+  const ReplayPage page = rec.Finish("t", "s");
+  CHECK(page.cycle_s == 0.004);
+  CHECK(page.cycles == 2);
+  CHECK_THAT(page.subtitle, Catch::Contains("2 of the run's 2 events"));
+}
+
+TEST_CASE("replay pages: they can be written only where both three.js files are", "[hostile][replay]") {
+  // Found by the full mutation run of the file formats: no test saw a build
+  // whose three.js directory lacks a file.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("octoguard-three-" + std::to_string(std::random_device{}()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "examples" / "js" / "controls");
+  CHECK_FALSE(ReplayPagesAvailableIn(""));
+  CHECK_FALSE(ReplayPagesAvailableIn(dir.string()));
+  std::ofstream(dir / "three.min.js") << "// three\n";
+  CHECK_FALSE(ReplayPagesAvailableIn(dir.string()));
+  std::ofstream(dir / "examples" / "js" / "controls" / "OrbitControls.js") << "// controls\n";
+  CHECK(ReplayPagesAvailableIn(dir.string()));
+  fs::remove(dir / "three.min.js");
+  CHECK_FALSE(ReplayPagesAvailableIn(dir.string()));
+  fs::remove_all(dir);
 }
 
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {

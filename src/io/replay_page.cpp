@@ -99,10 +99,12 @@ std::uint64_t ReplayStride(std::uint64_t cycles) {
   return std::max<std::uint64_t>(1, (cycles + kReplayFramesWithoutEvents - 1) / kReplayFramesWithoutEvents);
 }
 
-bool ReplayPagesAvailable() {
-  return !std::string(kThreeDir).empty() && std::ifstream(std::string(kThreeDir) + "/three.min.js").good() &&
-         std::ifstream(std::string(kThreeDir) + "/examples/js/controls/OrbitControls.js").good();
+bool ReplayPagesAvailableIn(const std::string& three_dir) {
+  return !three_dir.empty() && std::ifstream(three_dir + "/three.min.js").good() &&
+         std::ifstream(three_dir + "/examples/js/controls/OrbitControls.js").good();
 }
+
+bool ReplayPagesAvailable() { return ReplayPagesAvailableIn(kThreeDir); }
 
 ReplayFrame FrameOfMonitor(const Monitor& m, std::uint64_t cycle) {
   ReplayFrame f;

@@ -66,6 +66,9 @@ std::uint64_t ReplayStride(std::uint64_t cycles);
 
 /// Whether the page can be written (this build has three.js to inline).
 bool ReplayPagesAvailable();
+/// Whether `three_dir` holds the two three.js files a page inlines
+/// (three.min.js and examples/js/controls/OrbitControls.js); false for "".
+bool ReplayPagesAvailableIn(const std::string& three_dir);
 
 /// The monitor's world after a cycle as a frame (every primitive's shape and
 /// the leaves that hold one).
