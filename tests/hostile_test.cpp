@@ -809,6 +809,35 @@ TEST_CASE("replay pages: they can be written only where both three.js files are"
   fs::remove_all(dir);
 }
 
+TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the first and the last", "[hostile][replay]") {
+  // Found by the full mutation run of the file formats: no test recorded a
+  // quiet run long enough to be thinned, so keeping every quiet cycle
+  // between thinnings went unseen.
+  const Scene scene = MustParse(ArmScene(
+      0.01, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
+  Monitor m = Monitor::Create(scene).value();
+  (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
+  ReplayRecorder rec(m, 0.01);
+  const std::uint64_t n = kReplayFramesWithoutEvents, cycles = 3 * n + 7;
+  CycleReport r;
+  for (std::uint64_t c = 0; c < cycles; ++c) {
+    r.cycle = c;
+    rec.Record(r);
+  }
+  const ReplayPage page = rec.Finish("t", "s");
+  REQUIRE(page.frames.size() >= 3);
+  CHECK(page.frames.front().cycle == 0);
+  CHECK(page.frames.back().cycle == cycles - 1);
+  const std::uint64_t stride = page.frames[1].cycle;  // the first kept after cycle 0
+  CHECK(stride == 4);  // doubled twice: more than n quiet frames at 1 and at 2
+  for (std::size_t k = 1; k + 1 < page.frames.size(); ++k) {
+    INFO("frame " << k << " is cycle " << page.frames[k].cycle);
+    CHECK(page.frames[k].cycle % stride == 0);
+  }
+  CHECK(page.frames.size() <= n + 2);
+  CHECK_THAT(page.subtitle, Catch::Contains("one in 4 of the others"));
+}
+
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: a 32-byte buffer cut
   // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.
