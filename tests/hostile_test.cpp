@@ -818,24 +818,66 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
   Monitor m = Monitor::Create(scene).value();
   (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
   ReplayRecorder rec(m, 0.01);
-  const std::uint64_t n = kReplayFramesWithoutEvents, cycles = 3 * n + 7;
+  const std::uint64_t n = kReplayFramesWithoutEvents, cycles = 3 * n + 7, loud = 5;  // cycle 5 has an event
+  MonitorEvent e;
+  e.kind = MonitorEventKind::kImminentCollision;
+  e.a = 0;
+  e.b = 3;
+  const std::vector<MonitorEvent> one = {e};
   CycleReport r;
   for (std::uint64_t c = 0; c < cycles; ++c) {
     r.cycle = c;
+    r.events = c == loud ? std::span<const MonitorEvent>(one) : std::span<const MonitorEvent>();
     rec.Record(r);
   }
   const ReplayPage page = rec.Finish("t", "s");
-  REQUIRE(page.frames.size() >= 3);
-  CHECK(page.frames.front().cycle == 0);
-  CHECK(page.frames.back().cycle == cycles - 1);
-  const std::uint64_t stride = page.frames[1].cycle;  // the first kept after cycle 0
-  CHECK(stride == 4);  // doubled twice: more than n quiet frames at 1 and at 2
-  for (std::size_t k = 1; k + 1 < page.frames.size(); ++k) {
-    INFO("frame " << k << " is cycle " << page.frames[k].cycle);
-    CHECK(page.frames[k].cycle % stride == 0);
-  }
-  CHECK(page.frames.size() <= n + 2);
+  // Doubled twice (more than n quiet frames at stride 1 and at 2): the
+  // multiples of 4, the event's cycle, which outlives both thinnings, and the last.
+  const std::uint64_t stride = 4;
+  std::vector<std::uint64_t> expected;
+  for (std::uint64_t c = 0; c < cycles; ++c)
+    if (c % stride == 0 || c == loud || c == cycles - 1) expected.push_back(c);
+  std::vector<std::uint64_t> kept;
+  for (const ReplayFrame& f : page.frames) kept.push_back(f.cycle);
+  CHECK(kept == expected);
+  CHECK(page.events.size() == 1);
   CHECK_THAT(page.subtitle, Catch::Contains("one in 4 of the others"));
+  // The limit is "more than n quiet frames": a run of n cycles is not thinned, one of n + 1 is.
+  for (const std::uint64_t run : {n, n + 1}) {
+    ReplayRecorder short_rec(m, 0.01);
+    CycleReport q;
+    for (std::uint64_t c = 0; c < run; ++c) {
+      q.cycle = c;
+      short_rec.Record(q);
+    }
+    const ReplayPage sp = short_rec.Finish("t", "s");
+    INFO(run << " cycles: " << sp.frames.size() << " frames");
+    CHECK(sp.frames.size() == (run == n ? n : n / 2 + 1));  // n + 1 cycles: 0, 2, ..., n, and the last
+  }
+}
+
+TEST_CASE("replay pages: a page holding exactly kReplayMaxEvents events says it is at the limit", "[hostile][replay]") {
+  // Found by the full mutation run of the file formats: no test filled the
+  // page's events to the limit.
+  const Scene scene = MustParse(ArmScene(
+      0.01, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
+  Monitor m = Monitor::Create(scene).value();
+  (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
+  MonitorEvent e;
+  e.kind = MonitorEventKind::kImminentCollision;
+  e.a = 0;
+  e.b = 3;
+  for (const std::size_t count : {kReplayMaxEvents - 1, kReplayMaxEvents, kReplayMaxEvents + 1}) {
+    const std::vector<MonitorEvent> events(count, e);
+    ReplayRecorder rec(m, 0.01);
+    CycleReport r;
+    r.events = events;
+    rec.Record(r);
+    const ReplayPage page = rec.Finish("t", "s");
+    INFO(count << " events");
+    CHECK(page.events.size() == std::min(count, kReplayMaxEvents));
+    CHECK((page.subtitle.find("up to the limit") != std::string::npos) == (count >= kReplayMaxEvents));
+  }
 }
 
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
