@@ -880,6 +880,36 @@ TEST_CASE("replay pages: a page holding exactly kReplayMaxEvents events says it 
   }
 }
 
+TEST_CASE("replay pages: a page without a cycle plays at 0.01 s, and a primitive without a shape is a point", "[hostile][replay]") {
+  // Found by the full mutation run of the file formats: every page a test
+  // wrote had a cycle, and a first frame holding every primitive.
+  const auto data = [](double cycle_s, std::size_t shapes, bool frames) {
+    ReplayPage page;
+    page.names = {"a", "b"};
+    page.cycle_s = cycle_s;
+    if (frames) {
+      ReplayFrame f;
+      for (std::size_t i = 0; i < shapes; ++i)
+        f.shapes.push_back(Primitive::Box(Vec3(1, 2, 3), Mat3::Identity(), Vec3(0.1, 0.2, 0.3), 0.05).value());
+      page.frames.push_back(f);
+    }
+    return RenderReplayHtml(page);
+  };
+  CHECK_THAT(data(0.0, 2, true), Catch::Contains("\"cycle_s\":0.01,"));
+  CHECK_THAT(data(-1.0, 2, true), Catch::Contains("\"cycle_s\":0.01,"));
+  CHECK_THAT(data(0.5, 2, true), Catch::Contains("\"cycle_s\":0.5,"));
+  CHECK_THAT(data(2.0, 2, true), Catch::Contains("\"cycle_s\":2,"));
+  // No frame: both are points at the origin, and so are the bounds.
+  const std::string none = data(0.01, 0, false);
+  CHECK_THAT(none, Catch::Contains("\"bounds\":[[0,0,0],[0,0,0]],\"primitives\":[{\"name\":\"a\",\"kind\":\"sphere\",\"radius\":0,"));
+  CHECK_THAT(none, Catch::Contains("{\"name\":\"b\",\"kind\":\"sphere\",\"radius\":0,"));
+  // A first frame with one shape: the second name has none.
+  const std::string one = data(0.01, 1, true);
+  CHECK_THAT(one, Catch::Contains("{\"name\":\"a\",\"kind\":\"box\",\"radius\":0.05,\"half\":[0.1,0.2,0.3]"));
+  CHECK_THAT(one, Catch::Contains("{\"name\":\"b\",\"kind\":\"sphere\",\"radius\":0,\"half\":[0,0,0]"));
+  CHECK_THAT(one, Catch::Contains("\"bounds\":[[0.85,1.75,2.65],[1.15,2.25,3.35]]"));
+}
+
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: a 32-byte buffer cut
   // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.

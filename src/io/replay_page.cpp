@@ -190,7 +190,7 @@ std::string RenderReplayHtml(const ReplayPage& page) {
   // The data: the primitives, each kept frame's placements, the events.
   std::string d = "{\"title\":" + JsonQuote(page.title) + ",\"cycles\":" + std::to_string(page.cycles) + ",\"cycle_s\":";
   Num(&d, page.cycle_s > 0 ? page.cycle_s : 0.01);
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);  // no shape: zero, below
   for (const ReplayFrame& f : page.frames)
     for (const Primitive& p : f.shapes) {
       const Aabb b = BoundsOf(p);
