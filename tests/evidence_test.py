@@ -13,6 +13,7 @@ import concurrent.futures
 import copy
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -422,8 +423,18 @@ def case_mutants_apply():
         fail("a mutant that does not match its source was applied")
     except ValueError:
         pass
-    print("ok: all %d mutants of %d files apply and change their source; a mismatched one is refused"
-          % (len(ms), len(texts)))
+    # A statement that declares through a macro of the OG_TRY family is never
+    # dropped (the schema's block would hide the name it declares and fail
+    # the whole file's schema); a plain call beside it is.
+    declaring = [m["id"] for m in ms if m["operator"] == "drop" and re.match(r"\s*OG_\w*TRY\b", m["source"])]
+    if declaring:
+        fail("drops of declaring macros: %s" % ", ".join(declaring[:3]))
+    sample = mutation.mutants_of("sample.cpp", "int f() {\n  OG_CASE_TRY(x, g(1));\n  h(x);\n  return x;\n}\n")
+    drops = [m["line"] for m in sample if m["operator"] == "drop"]
+    if drops != [3]:
+        fail("the sample's drops are on lines %s, expected line 3 alone (h(x);)" % drops)
+    print("ok: all %d mutants of %d files apply and change their source; a mismatched one is refused; no declaring "
+          "macro is dropped" % (len(ms), len(texts)))
 
 
 def stale_equivalents(entries, mutants):

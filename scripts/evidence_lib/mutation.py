@@ -134,7 +134,12 @@ def mutants_of(rel, text=None):
                 rep = str(int(tok) + 1)
             out.append(("const", ln, mt.start(), tok, rep))
         st = STATEMENT.match(m)
-        if st and not DECL_START.match(m) and "{" not in m and "}" not in m and not re.match(r"\s*OG_TRY", m):
+        # A statement that declares (a declaration, or a macro of the OG_TRY
+        # family, which declares its first argument) is not dropped: the
+        # classic runner would find it stillborn, and the schema's block
+        # around it would hide the name from the lines after, failing the
+        # whole file's schema (case_file.cpp's OG_CASE_TRY did).
+        if st and not DECL_START.match(m) and "{" not in m and "}" not in m and not re.match(r"\s*OG_\w*TRY\b", m):
             # The statement as written: the masked line has its string
             # literals blanked (same length), so take the span from the source.
             col = len(st.group(1))
