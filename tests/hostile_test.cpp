@@ -910,6 +910,33 @@ TEST_CASE("replay pages: a page without a cycle plays at 0.01 s, and a primitive
   CHECK_THAT(one, Catch::Contains("\"bounds\":[[0.85,1.75,2.65],[1.15,2.25,3.35]]"));
 }
 
+TEST_CASE("replay pages: per-primitive lists shorter than the names are read as static, unextended, absent", "[hostile][replay]") {
+  // Found by the full mutation run of the file formats: no page a test wrote
+  // had a `moving`, `extension_m` or first frame shorter than its names.
+  ReplayPage page;
+  page.names = {"a", "b"};
+  page.moving = {true};  // b: not listed, so static
+  const Primitive box = Primitive::Box(Vec3(1, 2, 3), Mat3::Identity(), Vec3(0.1, 0.2, 0.3), 0.05).value();
+  ReplayFrame f1, f2;
+  f1.cycle = 0;
+  f1.shapes = {box};  // b is in no first frame: a later placement is written, not "as in the first"
+  f2.cycle = 1;
+  f2.shapes = {box, box};
+  page.frames = {f1, f2};
+  const std::string html = RenderReplayHtml(page);
+  CHECK_THAT(html, Catch::Contains("{\"name\":\"b\",\"kind\":\"sphere\",\"radius\":0,\"half\":[0,0,0],\"moving\":false,\"extension\":0}"));
+  CHECK_THAT(html, Catch::Contains("\"moving\":true,\"extension\":0}"));  // a: no extension listed
+  CHECK_THAT(html, Catch::Contains("{\"cycle\":0,\"shapes\":[[1,2,3,1,0,0,0],null]"));
+  CHECK_THAT(html, Catch::Contains("{\"cycle\":1,\"shapes\":[[1,2,3,1,0,0,0],[1,2,3,1,0,0,0]]"));
+  // b listed as static, but absent from the first frame: still placed, not "as in the first frame" (0).
+  page.moving = {true, false};
+  const std::string listed = RenderReplayHtml(page);
+  CHECK_THAT(listed, Catch::Contains("{\"cycle\":1,\"shapes\":[[1,2,3,1,0,0,0],[1,2,3,1,0,0,0]]"));
+  // A static that is in the first frame is written as 0 after it.
+  page.frames[0].shapes = {box, box};
+  CHECK_THAT(RenderReplayHtml(page), Catch::Contains("{\"cycle\":1,\"shapes\":[[1,2,3,1,0,0,0],0]"));
+}
+
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: a 32-byte buffer cut
   // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.
