@@ -932,9 +932,18 @@ TEST_CASE("replay pages: per-primitive lists shorter than the names are read as 
   page.moving = {true, false};
   const std::string listed = RenderReplayHtml(page);
   CHECK_THAT(listed, Catch::Contains("{\"cycle\":1,\"shapes\":[[1,2,3,1,0,0,0],[1,2,3,1,0,0,0]]"));
-  // A static that is in the first frame is written as 0 after it.
+  // A static that is in the first frame is written as 0 after it; one not
+  // listed in `moving` is placed in every frame.
   page.frames[0].shapes = {box, box};
   CHECK_THAT(RenderReplayHtml(page), Catch::Contains("{\"cycle\":1,\"shapes\":[[1,2,3,1,0,0,0],0]"));
+  page.moving = {true};
+  CHECK_THAT(RenderReplayHtml(page), Catch::Contains("{\"cycle\":1,\"shapes\":[[1,2,3,1,0,0,0],[1,2,3,1,0,0,0]]"));
+  // Hidden in the first frame (a case's removed primitive): null there, and placed after it.
+  page.moving = {true, false};
+  page.frames[0].hidden = {false, true};
+  const std::string hidden = RenderReplayHtml(page);
+  CHECK_THAT(hidden, Catch::Contains("{\"cycle\":0,\"shapes\":[[1,2,3,1,0,0,0],null]"));
+  CHECK_THAT(hidden, Catch::Contains("{\"cycle\":1,\"shapes\":[[1,2,3,1,0,0,0],[1,2,3,1,0,0,0]]"));
 }
 
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {

@@ -271,7 +271,6 @@ std::string RenderReplayHtml(const ReplayPage& page) {
   for (std::size_t at = licence.find("*/"); at != std::string::npos; at = licence.find("*/", at)) licence.replace(at, 2, "* /");
 
   std::string h;
-  h.reserve(d.size() + three.size() + orbit.size() + 32768);
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + XmlEscape(page.title) +
        "</title>\n<style>\nbody{margin:0;font:13px sans-serif;color:#222;overflow:hidden}\n"
        "#bar{height:60px;padding:6px 10px;box-sizing:border-box;border-bottom:1px solid #ccc}\n"
