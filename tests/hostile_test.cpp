@@ -946,6 +946,24 @@ TEST_CASE("replay pages: per-primitive lists shorter than the names are read as 
   CHECK_THAT(hidden, Catch::Contains("{\"cycle\":1,\"shapes\":[[1,2,3,1,0,0,0],[1,2,3,1,0,0,0]]"));
 }
 
+TEST_CASE("files are read whole, whatever their size against the reader's 64 KiB chunks", "[hostile][json]") {
+  // Found by the full mutation run of the file formats: no test read a file
+  // whose last chunk is one byte, which a `gcount() > 1` would have dropped.
+  namespace fs = std::filesystem;
+  const fs::path path = fs::temp_directory_path() / ("octoguard-read-" + std::to_string(std::random_device{}()) + ".txt");
+  for (const std::size_t size : {std::size_t{0}, std::size_t{1}, std::size_t{65535}, std::size_t{65536},
+                                 std::size_t{65537}, std::size_t{2 * 65536 + 1}}) {
+    std::string text(size, 'x');
+    for (std::size_t i = 0; i < size; ++i) text[i] = static_cast<char>('a' + i % 26);
+    std::ofstream(path, std::ios::binary) << text;
+    const auto got = ReadFile(path.string());
+    INFO(size << " bytes");
+    REQUIRE(got.ok());
+    CHECK(got.value() == text);
+  }
+  fs::remove(path);
+}
+
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: a 32-byte buffer cut
   // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.

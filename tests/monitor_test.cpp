@@ -710,6 +710,17 @@ TEST_CASE("the canonical record names every event kind with its subject, detail 
     CHECK_THAT(FormatEventText(m, fast.cycle, e), Catch::Contains("> bound"));
   }
   CHECK(speed);
+  // Outside the workspace and over the index's budget: the subject and the
+  // detail, nothing more. Found by the full mutation run of the file formats
+  // (no test wrote the record of either).
+  for (const MonitorEventKind kind : {MonitorEventKind::kOutsideWorkspace, MonitorEventKind::kIndexBudget}) {
+    MonitorEvent e;
+    e.kind = kind;
+    e.a = 0;
+    e.detail = "the detail";
+    CHECK(FormatEventRecord(m, 9, e) ==
+          "cycle 9  " + std::string(ToString(kind)) + "  " + m.PrimitiveName(0) + "  the detail");
+  }
 }
 
 TEST_CASE("every event kind and strategy has its documented name, unknown strategies are refused", "[monitor][names]") {
