@@ -964,6 +964,31 @@ TEST_CASE("files are read whole, whatever their size against the reader's 64 KiB
   fs::remove(path);
 }
 
+TEST_CASE("limits: a file of exactly the document limit is read, one byte more is refused, and a box's rpy stays within 2 pi", "[hostile][json]") {
+  // Found by the full mutation run of the file formats: no test read a file
+  // of exactly kMaxDocumentBytes, nor a box primitive's rpy past -2 pi.
+  namespace fs = std::filesystem;
+  const fs::path path = fs::temp_directory_path() / ("octoguard-limit-" + std::to_string(std::random_device{}()) + ".txt");
+  std::ofstream(path, std::ios::binary) << std::string(kMaxDocumentBytes, ' ');
+  const auto exact = ReadFile(path.string());
+  REQUIRE(exact.ok());
+  CHECK(exact.value().size() == kMaxDocumentBytes);
+  std::ofstream(path, std::ios::binary) << std::string(kMaxDocumentBytes + 1, ' ');
+  const auto over = ReadFile(path.string());
+  REQUIRE_FALSE(over.ok());
+  CHECK_THAT(over.error().message, Catch::Contains("the file is larger than 16 MiB"));
+  fs::remove(path);
+  const auto box = [](const char* rpy) {
+    return ArmScene(0.002, 2, std::string(R"({"name": "box", "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1], "rpy_rad": )") +
+                                  rpy + "}}");
+  };
+  for (const char* bad : {"[-6.3, 0, 0]", "[0, 6.3, 0]", "[0, 0, -7]"}) {
+    INFO(bad);
+    CHECK_THAT(ParseError(box(bad)), Catch::Contains(".rpy_rad"));
+  }
+  CHECK(ParseError(box("[-6.28, 6.28, 0]")) == "(no error)");
+}
+
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: a 32-byte buffer cut
   // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.
