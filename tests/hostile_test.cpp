@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -987,6 +988,34 @@ TEST_CASE("limits: a file of exactly the document limit is read, one byte more i
     CHECK_THAT(ParseError(box(bad)), Catch::Contains(".rpy_rad"));
   }
   CHECK(ParseError(box("[-6.28, 6.28, 0]")) == "(no error)");
+}
+
+TEST_CASE("limits: a bounded scene number is read at its bound and refused just past it", "[hostile][json]") {
+  // Found by the full mutation run of the file formats: the bounds of the
+  // workspace, the cycle and a radius were tested far past them only.
+  const std::string base =
+      ArmScene(0.002, 2, R"({"name": "ball", "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.1}})");
+  struct Bound {
+    const char* from;
+    const char* at;
+    const char* past;
+    const char* field;
+  };
+  const Bound bounds[] = {
+      {R"("origin_m": [-4, -4, -4])", R"("origin_m": [-1000, -4, 1000])", R"("origin_m": [-4, -4, 1000.5])", "workspace.origin_m"},
+      {R"("origin_m": [-4, -4, -4])", R"("origin_m": [-1000, -4, 1000])", R"("origin_m": [-1000.5, -4, -4])", "workspace.origin_m"},
+      {R"("edge_m": 8)", R"("edge_m": 1000)", R"("edge_m": 1000.5)", "workspace.edge_m"},
+      {R"("cycle_s": 0.002)", R"("cycle_s": 10)", R"("cycle_s": 10.5)", "timing.cycle_s"},
+      {R"("radius_m": 0.1)", R"("radius_m": 10)", R"("radius_m": 10.5)", "radius_m"},
+  };
+  for (const Bound& b : bounds) {
+    const std::size_t at = base.find(b.from);
+    REQUIRE(at != std::string::npos);
+    const auto with = [&](const char* text) { return std::string(base).replace(at, std::strlen(b.from), text); };
+    INFO(b.at << " / " << b.past);
+    CHECK(ParseError(with(b.at)) == "(no error)");
+    CHECK_THAT(ParseError(with(b.past)), Catch::Contains(b.field));
+  }
 }
 
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
