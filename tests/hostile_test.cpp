@@ -993,8 +993,10 @@ TEST_CASE("limits: a file of exactly the document limit is read, one byte more i
 TEST_CASE("limits: a bounded scene number is read at its bound and refused just past it", "[hostile][json]") {
   // Found by the full mutation run of the file formats: the bounds of the
   // workspace, the cycle and a radius were tested far past them only.
-  const std::string base =
-      ArmScene(0.002, 2, R"({"name": "ball", "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.1}})");
+  const std::string base = ArmScene(
+      0.002, 2,
+      R"({"name": "ball", "pose": {"xyz_m": [1, 1, 1], "rpy_rad": [0, 0, 0]}, "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.1}},)"
+      R"({"name": "slab", "shape": {"type": "box", "center_m": [2, 2, 2], "half_extents_m": [0.1, 0.1, 0.1]}})");
   struct Bound {
     const char* from;
     const char* at;
@@ -1007,6 +1009,20 @@ TEST_CASE("limits: a bounded scene number is read at its bound and refused just 
       {R"("edge_m": 8)", R"("edge_m": 1000)", R"("edge_m": 1000.5)", "workspace.edge_m"},
       {R"("cycle_s": 0.002)", R"("cycle_s": 10)", R"("cycle_s": 10.5)", "timing.cycle_s"},
       {R"("radius_m": 0.1)", R"("radius_m": 10)", R"("radius_m": 10.5)", "radius_m"},
+      {R"("edge_m": 8)", R"("edge_m": 0.001)", R"("edge_m": 0.0009)", "workspace.edge_m"},
+      {R"("xyz_m": [1, 1, 1])", R"("xyz_m": [100, -100, 1])", R"("xyz_m": [100.5, 1, 1])", ".xyz_m"},
+      {R"("xyz_m": [1, 1, 1])", R"("xyz_m": [100, -100, 1])", R"("xyz_m": [1, -100.5, 1])", ".xyz_m"},
+      {R"("rpy_rad": [0, 0, 0])", R"("rpy_rad": [6.283185307179586, -6.283185307179586, 0])", R"("rpy_rad": [6.3, 0, 0])", ".rpy_rad"},
+      {R"("rpy_rad": [0, 0, 0])", R"("rpy_rad": [6.283185307179586, -6.283185307179586, 0])", R"("rpy_rad": [0, -6.3, 0])", ".rpy_rad"},
+      {R"("center_m": [0, 0, 0])", R"("center_m": [100, -100, 0])", R"("center_m": [0, 0, -100.5])", ".center_m"},
+      {R"("center_m": [2, 2, 2])", R"("center_m": [100, -100, 2])", R"("center_m": [100.5, 2, 2])", ".center_m"},
+      {R"("half_extents_m": [0.1, 0.1, 0.1])", R"("half_extents_m": [100, 0, 0.1])", R"("half_extents_m": [100.5, 0.1, 0.1])", ".half_extents_m"},
+      {R"("b_m": [0.5, 0, 0])", R"("b_m": [100, -100, 0])", R"("b_m": [100.5, 0, 0])", ".b_m"},
+      {R"("a_m": [0, 0, 0], "b_m": [0.4, 0, 0])", R"("a_m": [-100, 100, 0], "b_m": [0.4, 0, 0])", R"("a_m": [-100.5, 0, 0], "b_m": [0.4, 0, 0])", ".a_m"},
+      {R"("max_speed_mps": 1.0)", R"("max_speed_mps": 20)", R"("max_speed_mps": 20.5)", "max_speed_mps"},
+      {R"("max_speed_mps": 1.0)", R"("max_speed_mps": 0.000001)", R"("max_speed_mps": 0.0000009)", "max_speed_mps"},
+      {R"("axis": [0, 0, 1])", R"("axis": [0, 0, 1000])", R"("axis": [0, 0, 1000.5])", ".axis"},
+      {R"("axis": [0, 0, 1])", R"("axis": [0, 0, -1000])", R"("axis": [0, 0, -1000.5])", ".axis"},
   };
   for (const Bound& b : bounds) {
     const std::size_t at = base.find(b.from);
