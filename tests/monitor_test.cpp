@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
@@ -721,6 +722,22 @@ TEST_CASE("the canonical record names every event kind with its subject, detail 
     CHECK(FormatEventRecord(m, 9, e) ==
           "cycle 9  " + std::string(ToString(kind)) + "  " + m.PrimitiveName(0) + "  the detail");
   }
+  // A cycle over its deadline: no subject, the detail, the time and the budget.
+  MonitorEvent late;
+  late.kind = MonitorEventKind::kDeadline;
+  late.detail = "over the budget";
+  late.value = 0.0012;
+  late.bound = 0.001;
+  CHECK(FormatEventRecord(m, 9, late) == "cycle 9  " + std::string(ToString(late.kind)) + "  -  over the budget: 0.0012 > 0.001");
+  // Any number is written whole (a 64-byte buffer cut "%.6f" of 1e70 short).
+  MonitorEvent far;
+  far.kind = MonitorEventKind::kImminentCollision;
+  far.a = 0;
+  far.b = 1;
+  far.distance_m = 1e70;
+  char whole[400];
+  std::snprintf(whole, sizeof whole, "%.6f", 1e70);
+  CHECK_THAT(FormatEventRecord(m, 9, far), Catch::Contains(std::string("distance ") + whole + " m"));
 }
 
 TEST_CASE("every event kind and strategy has its documented name, unknown strategies are refused", "[monitor][names]") {

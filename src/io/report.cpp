@@ -7,7 +7,7 @@ namespace octoguard {
 namespace {
 
 std::string Fmt(const char* f, double x) {
-  char b[64];
+  char b[320];  // "%.6f" of -DBL_MAX is 317 characters: no double is cut short
   std::snprintf(b, sizeof b, f, x);
   return b;
 }
