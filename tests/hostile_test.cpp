@@ -1043,6 +1043,12 @@ TEST_CASE("limits: a bounded scene number is read at its bound and refused just 
       {R"("split_threshold": 2)", R"("split_threshold": 2, "entry_budget": 67108864)", R"("split_threshold": 2, "entry_budget": 67108865)", "octree.entry_budget"},
       {R"("objects": [)", R"("buffer_m": 10, "objects": [)", R"("buffer_m": 10.5, "objects": [)", "buffer_m"},
       {R"("objects": [)", R"("buffer_m": 0, "objects": [)", R"("buffer_m": -0.5, "objects": [)", "buffer_m"},
+      {R"("lower": -3)", R"("lower": -12.566370614359172)", R"("lower": -12.6)", ".lower"},
+      {R"("upper": 3)", R"("upper": 12.566370614359172)", R"("upper": 12.6)", ".upper"},
+      {R"("velocity": 1})", R"("velocity": 1000000000})", R"("velocity": 1500000000})", ".velocity"},
+      {R"("velocity": 1})", R"("velocity": 0.000000001})", R"("velocity": 0.0000000009})", ".velocity"},
+      {R"({"name": "ball", )", R"({"name": "ball", "movable": true, "max_speed_mps": 20, )", R"({"name": "ball", "movable": true, "max_speed_mps": 20.5, )", ".max_speed_mps"},
+      {R"({"name": "ball", )", R"({"name": "ball", "movable": true, "max_speed_mps": 0, )", R"({"name": "ball", "movable": true, "max_speed_mps": -0.5, )", ".max_speed_mps"},
   };
   for (const Bound& b : bounds) {
     const std::size_t at = base.find(b.from);
