@@ -429,12 +429,14 @@ def case_mutants_apply():
     declaring = [m["id"] for m in ms if m["operator"] == "drop" and re.match(r"\s*OG_\w*TRY\b", m["source"])]
     if declaring:
         fail("drops of declaring macros: %s" % ", ".join(declaring[:3]))
-    sample = mutation.mutants_of("sample.cpp", "int f() {\n  OG_CASE_TRY(x, g(1));\n  h(x);\n  return x;\n}\n")
+    # Nor is the last line of a statement written over two (it would not compile alone).
+    sample = mutation.mutants_of("sample.cpp", "int f() {\n  OG_CASE_TRY(x, g(1));\n  h(x);\n  x = x +\n      k(x);\n"
+                                               "  return x;\n}\n")
     drops = [m["line"] for m in sample if m["operator"] == "drop"]
     if drops != [3]:
         fail("the sample's drops are on lines %s, expected line 3 alone (h(x);)" % drops)
     print("ok: all %d mutants of %d files apply and change their source; a mismatched one is refused; no declaring "
-          "macro is dropped" % (len(ms), len(texts)))
+          "macro and no statement's continuation line is dropped" % (len(ms), len(texts)))
 
 
 def stale_equivalents(entries, mutants):

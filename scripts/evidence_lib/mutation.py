@@ -101,6 +101,17 @@ def core_files():
     return files
 
 
+def _starts_statement(mlines, ln):
+    """Whether masked line ln (1-based) starts a statement: the code line
+    before it ends one (;, a brace, a control statement's ), a label's :, an
+    else) or is a preprocessor line, or there is none."""
+    for k in range(ln - 2, -1, -1):
+        prev = mlines[k].split("//")[0].rstrip()
+        if prev.strip():
+            return prev.lstrip().startswith("#") or bool(re.search(r"[;{}):]$|\belse$", prev))
+    return True
+
+
 def mutants_of(rel, text=None):
     """The mutants of one file (relative to the repository), or of `text`
     named rel."""
@@ -139,7 +150,10 @@ def mutants_of(rel, text=None):
         # classic runner would find it stillborn, and the schema's block
         # around it would hide the name from the lines after, failing the
         # whole file's schema (case_file.cpp's OG_CASE_TRY did).
-        if st and not DECL_START.match(m) and "{" not in m and "}" not in m and not re.match(r"\s*OG_\w*TRY\b", m):
+        # Nor is a line that continues the statement of the lines above it
+        # (the one before does not end one): dropping it would not compile.
+        if st and not DECL_START.match(m) and "{" not in m and "}" not in m and not re.match(r"\s*OG_\w*TRY\b", m) \
+                and _starts_statement(mlines, ln):
             # The statement as written: the masked line has its string
             # literals blanked (same length), so take the span from the source.
             col = len(st.group(1))
