@@ -1060,6 +1060,43 @@ TEST_CASE("limits: a bounded scene number is read at its bound and refused just 
   }
 }
 
+TEST_CASE("scene files: each field a message may cite keeps its line, and the octree's fields their values", "[hostile][json]") {
+  // Found by the full mutation run of the file formats: no test read the
+  // lines the reader records (Scene::lines, for messages about values
+  // derived from a field), nor a split threshold other than the test scenes' own.
+  const std::string text = R"({
+  "workspace": {
+    "origin_m": [-4, -4, -4],
+    "edge_m": 8},
+  "octree": {
+    "split_threshold": 7,
+    "min_edge_m": 0.05,
+    "node_budget": 5000,
+    "entry_budget": 90000},
+  "timing": {
+    "cycle_s": 0.004,
+    "compute_budget_s": 0.003},
+  "objects": [{"name": "ball", "shape": {"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.1}}]})";
+  const Scene scene = MustParse(text);
+  const auto line_of = [&](const std::string& key) {
+    const std::size_t at = text.find("\"" + key + "\"");
+    REQUIRE(at != std::string::npos);
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  };
+  for (const auto& [path, key] : std::vector<std::pair<std::string, std::string>>{
+           {"workspace.origin_m", "origin_m"}, {"workspace.edge_m", "edge_m"}, {"octree.split_threshold", "split_threshold"},
+           {"octree.min_edge_m", "min_edge_m"}, {"octree.node_budget", "node_budget"}, {"octree.entry_budget", "entry_budget"},
+           {"timing.cycle_s", "cycle_s"}, {"timing.compute_budget_s", "compute_budget_s"}}) {
+    INFO(path);
+    CHECK(scene.LineOf(path) == line_of(key));
+  }
+  CHECK(scene.LineOf("buffer_m") == 0);  // not set: no line
+  CHECK(scene.split_threshold == 7);
+  CHECK(scene.min_edge_m == 0.05);
+  CHECK(scene.node_budget == 5000);
+  CHECK(scene.entry_budget == 90000);
+}
+
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: a 32-byte buffer cut
   // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.
