@@ -819,7 +819,8 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
   Monitor m = Monitor::Create(scene).value();
   (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
   ReplayRecorder rec(m, 0.01);
-  const std::uint64_t n = kReplayFramesWithoutEvents, cycles = 3 * n + 7, loud = 5;  // cycle 5 has an event
+  // Cycle 5 has an event, and so has 3n + 5, after both thinnings, off the stride of 4.
+  const std::uint64_t n = kReplayFramesWithoutEvents, cycles = 3 * n + 7, loud = 5, late = 3 * n + 5;
   MonitorEvent e;
   e.kind = MonitorEventKind::kImminentCollision;
   e.a = 0;
@@ -828,7 +829,7 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
   CycleReport r;
   for (std::uint64_t c = 0; c < cycles; ++c) {
     r.cycle = c;
-    r.events = c == loud ? std::span<const MonitorEvent>(one) : std::span<const MonitorEvent>();
+    r.events = c == loud || c == late ? std::span<const MonitorEvent>(one) : std::span<const MonitorEvent>();
     rec.Record(r);
   }
   const ReplayPage page = rec.Finish("t", "s");
@@ -837,11 +838,11 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
   const std::uint64_t stride = 4;
   std::vector<std::uint64_t> expected;
   for (std::uint64_t c = 0; c < cycles; ++c)
-    if (c % stride == 0 || c == loud || c == cycles - 1) expected.push_back(c);
+    if (c % stride == 0 || c == loud || c == late || c == cycles - 1) expected.push_back(c);
   std::vector<std::uint64_t> kept;
   for (const ReplayFrame& f : page.frames) kept.push_back(f.cycle);
   CHECK(kept == expected);
-  CHECK(page.events.size() == 1);
+  CHECK(page.events.size() == 2);
   CHECK_THAT(page.subtitle, Catch::Contains("one in 4 of the others"));
   // The limit is "more than n quiet frames": a run of n cycles is not thinned, one of n + 1 is.
   for (const std::uint64_t run : {n, n + 1}) {
@@ -1097,6 +1098,17 @@ TEST_CASE("scene files: each field a message may cite keeps its line, and the oc
   CHECK(scene.entry_budget == 90000);
 }
 
+TEST_CASE("report text: a comment-safe text breaks every star-slash and keeps the rest", "[hostile][output]") {
+  // Found by the full mutation run of the file formats: the replay page's
+  // licence note has no "*/" on Debian, so no test broke one.
+  CHECK(CommentSafe("") == "");
+  CHECK(CommentSafe("no comment end") == "no comment end");
+  CHECK(CommentSafe("a */ b") == "a * / b");
+  CHECK(CommentSafe("*/*/") == "* /* /");
+  CHECK(CommentSafe("**//") == "** //");
+  CHECK(CommentSafe("x*/") == "x* /");
+}
+
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: a 32-byte buffer cut
   // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.
@@ -1192,6 +1204,11 @@ TEST_CASE("replay pages: a run with an event in every cycle is cut at the frame 
   CHECK(page.frames.size() <= kReplayMaxFrames + 1);  // the last cycle is always shown
   CHECK(page.frames.back().cycle == cycles - 1);
   CHECK_THAT(page.subtitle, Catch::Contains("every cycle with an event, up to the frame limit"));
+  // The events kept are those of the cycles shown, no others.
+  std::set<std::uint64_t> shown;
+  for (const ReplayFrame& f : page.frames) shown.insert(f.cycle);
+  REQUIRE_FALSE(page.events.empty());
+  for (const ReplayEvent& e : page.events) CHECK(shown.count(e.cycle) == 1);
   // Under the limit the page does not say it.
   Monitor m2 = Monitor::Create(through_post).value();
   ReplayRecorder rec2(m2, 0.002);

@@ -268,7 +268,7 @@ std::string RenderReplayHtml(const ReplayPage& page) {
   const std::string three = ReadAll(dir + "/three.min.js"), orbit = ReadAll(dir + "/examples/js/controls/OrbitControls.js");
   std::string licence = ReadAll("/usr/share/doc/libjs-three/copyright");
   if (licence.empty()) licence = "three.js: MIT licence, https://github.com/mrdoob/three.js/blob/dev/LICENSE";
-  for (std::size_t at = licence.find("*/"); at != std::string::npos; at = licence.find("*/", at)) licence.replace(at, 2, "* /");
+  licence = CommentSafe(licence);
 
   std::string h;
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + XmlEscape(page.title) +

@@ -54,6 +54,12 @@ std::string JsonQuote(std::string_view s) {
   return o + "\"";
 }
 
+std::string CommentSafe(std::string_view s) {
+  std::string o(s);
+  for (std::size_t at = o.find("*/"); at != std::string::npos; at = o.find("*/", at)) o.replace(at, 2, "* /");
+  return o;
+}
+
 std::string EscapeLine(std::string_view s) {
   std::string o;
   for (const char c : s) {

@@ -28,6 +28,10 @@ std::string JsonQuote(std::string_view s);
 /// \xNN, and the backslash doubled; nothing else changes.
 std::string EscapeLine(std::string_view s);
 
+/// s with every "*/" written "* /": text that may stand inside a /* */
+/// comment (a replay page's licence note, for one).
+std::string CommentSafe(std::string_view s);
+
 /// FNV-1a over bytes; Update continues a running hash.
 class StreamHash {
  public:
