@@ -68,6 +68,25 @@ std::string ArmScene(double cycle_s, int n, const std::string& statics, const st
   "objects": [)" + statics + "]}";
 }
 
+// The 3-link arm beside a box, one cycle stepped at home: the monitor the
+// replay recorder's tests record from, and an imminent pair of it (arm link
+// 0 and the box, primitive 3) to put in their hand-made cycles.
+Monitor BoxArmMonitor(double cycle_s) {
+  const Scene scene = MustParse(ArmScene(
+      cycle_s, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
+  Monitor m = Monitor::Create(scene).value();
+  (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
+  return m;
+}
+
+MonitorEvent ArmBoxPair() {
+  MonitorEvent e;
+  e.kind = MonitorEventKind::kImminentCollision;
+  e.a = 0;
+  e.b = 3;
+  return e;
+}
+
 // n spheres of radius r around (x, 0, z), each overlapping every other one.
 std::string OverlappingSpheres(int n, double x, double z, double r) {
   std::string out;
@@ -769,15 +788,9 @@ TEST_CASE("replay pages: the recorder keeps the scene's cycle and counts every e
   // Found by the full mutation run of the file formats: every recorded run
   // had the default cycle of 0.01 s, and no test read the page's count of
   // the run's events.
-  const Scene scene = MustParse(ArmScene(
-      0.004, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
-  Monitor m = Monitor::Create(scene).value();
-  (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
+  Monitor m = BoxArmMonitor(0.004);
   ReplayRecorder rec(m, 0.004);
-  MonitorEvent e;
-  e.kind = MonitorEventKind::kImminentCollision;
-  e.a = 0;
-  e.b = 3;
+  const MonitorEvent e = ArmBoxPair();
   const std::vector<MonitorEvent> two = {e, e};
   CycleReport r;
   r.cycle = 0;
@@ -814,17 +827,11 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
   // Found by the full mutation run of the file formats: no test recorded a
   // quiet run long enough to be thinned, so keeping every quiet cycle
   // between thinnings went unseen.
-  const Scene scene = MustParse(ArmScene(
-      0.01, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
-  Monitor m = Monitor::Create(scene).value();
-  (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
+  Monitor m = BoxArmMonitor(0.01);
   ReplayRecorder rec(m, 0.01);
   // Cycle 5 has an event, and so has 3n + 5, after both thinnings, off the stride of 4.
   const std::uint64_t n = kReplayFramesWithoutEvents, cycles = 3 * n + 7, loud = 5, late = 3 * n + 5;
-  MonitorEvent e;
-  e.kind = MonitorEventKind::kImminentCollision;
-  e.a = 0;
-  e.b = 3;
+  const MonitorEvent e = ArmBoxPair();
   const std::vector<MonitorEvent> one = {e};
   CycleReport r;
   for (std::uint64_t c = 0; c < cycles; ++c) {
@@ -861,14 +868,8 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
 TEST_CASE("replay pages: a page holding exactly kReplayMaxEvents events says it is at the limit", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: no test filled the
   // page's events to the limit.
-  const Scene scene = MustParse(ArmScene(
-      0.01, 2, R"({"name": "box", "pose": {"xyz_m": [1, 0, 0.3]}, "shape": {"type": "box", "half_extents_m": [0.1, 0.1, 0.1]}})"));
-  Monitor m = Monitor::Create(scene).value();
-  (void)m.Step(std::vector<double>{0.0, 0.0, 0.0});
-  MonitorEvent e;
-  e.kind = MonitorEventKind::kImminentCollision;
-  e.a = 0;
-  e.b = 3;
+  Monitor m = BoxArmMonitor(0.01);
+  const MonitorEvent e = ArmBoxPair();
   for (const std::size_t count : {kReplayMaxEvents - 1, kReplayMaxEvents, kReplayMaxEvents + 1}) {
     const std::vector<MonitorEvent> events(count, e);
     ReplayRecorder rec(m, 0.01);
