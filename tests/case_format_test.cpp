@@ -120,6 +120,7 @@ TEST_CASE("case files: the writer's text reads back to the same case, operations
   c.config.optimizations.split_must_pay = true;
   c.config.optimizations.moving_membership_weight = 7;
   c.config.optimizations.fat_margin_edges = 0.25;
+  c.config.optimizations.restructure_allowance = 1000000;
   c.config.node_budget = 64;
   c.config.entry_budget = 4096;
   c.config.strategy = Strategy::kGrid;
@@ -129,7 +130,28 @@ TEST_CASE("case files: the writer's text reads back to the same case, operations
   CHECK(WriteCase(back.value()) == once);
   CHECK(back.value().config.optimizations.moving_membership_weight == 7);
   CHECK(back.value().config.optimizations.fat_margin_edges == 0.25);
+  CHECK(back.value().config.optimizations.restructure_allowance == 1000000);
   CHECK(back.value().config.node_budget == 64);
   CHECK(back.value().config.entry_budget == 4096);
   CHECK(back.value().config.strategy == Strategy::kGrid);
+}
+
+TEST_CASE("case files: the restructure allowance is a whole number in [0, 1000000], both ends included", "[case][hostile]") {
+  // Found by the mutation run: no test gave a case an allowance, so moving
+  // either end of its range, or dropping its assignment, survived.
+  const std::string at = R"("speed_guard": true)";
+  const auto allowance = [&](const std::string& n) {
+    return With(at, R"("speed_guard": true, "optimizations": {"restructure_allowance": )" + n + "}");
+  };
+  for (const char* n : {"0", "7", "1000000"}) {
+    INFO(n);
+    auto c = ParseCase(allowance(n), "case.json");
+    REQUIRE(c.ok());
+    CHECK(c.value().config.optimizations.restructure_allowance == std::stoi(n));
+  }
+  CHECK_THAT(Err(allowance("-1")),
+             Catch::Contains("config.optimizations.restructure_allowance (line 6): -1 is outside [0, 1000000]"));
+  CHECK_THAT(Err(allowance("1000001")),
+             Catch::Contains("config.optimizations.restructure_allowance (line 6): 1000001 is outside [0, 1000000]"));
+  CHECK_THAT(Err(allowance("2.5")), Catch::Contains("config.optimizations.restructure_allowance (line 6): 2.5 is not a whole number"));
 }

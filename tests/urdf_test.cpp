@@ -418,6 +418,24 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
       {"child_without_link.urdf",
        head + links + "<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child/></joint>\n</robot>\n",
        "child_without_link.urdf:5: joint \"j\" needs <parent link=...> and <child link=...>"},
+      // A word and a number past the double's range in an origin: std::stod
+      // throws, and the throw is a refusal, not a zero (found by the mutation
+      // run: no test gave an origin a word, so `return false` in ParseTriple's
+      // catch made `return true` survived).
+      {"word_in_origin.urdf",
+       head + links +
+           "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n<origin xyz=\"0 zz 0\"/>"
+           "<limit velocity=\"1\"/></joint>\n</robot>\n",
+       "word_in_origin.urdf:6: joint \"j\", <origin>: xyz and rpy must be three finite numbers each"},
+      {"huge_in_origin.urdf",
+       head + links +
+           "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n<origin rpy=\"0 0 1e999\"/>"
+           "<limit velocity=\"1\"/></joint>\n</robot>\n",
+       "huge_in_origin.urdf:6: joint \"j\", <origin>: xyz and rpy must be three finite numbers each"},
+      // Two links without a parent: the error names the first two roots, each
+      // once (found by the mutation run: no test had two roots).
+      {"two_roots.urdf", head + links + "<link name=\"c\"/>\n" + joint + "</robot>\n",
+       "two_roots.urdf: 2 links have no parent (\"a\", \"c\"...): a URDF has one root"},
   };
   for (const Bad& b : bad) {
     INFO(b.name);
@@ -892,6 +910,43 @@ TEST_CASE("URDF REQ-URDF-2: a mesh no one primitive fits is covered by several w
   CHECK(tight.slack_m < single);
 }
 
+TEST_CASE("URDF REQ-URDF-2: a cover ends when no part it may split can be split", "[urdf]") {
+  // Found by the mutation run: no test asked for a slack no part can meet,
+  // so the two places that mark a part as final (one element; elements that
+  // no plane separates) were never run, and dropping either survived (the
+  // split would pick the same part for ever).
+  SECTION("parts of one triangle each") {
+    // Two small triangles 1 m apart: too short to be cut (the edge limit is
+    // 1/64 of the extent), neither fitted exactly, so a target of 0 is not
+    // met, and each ends as a part of its own.
+    std::vector<Vec3> v = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0),
+                           Vec3(1, 0, 0), Vec3(1.01, 0, 0), Vec3(1, 0.01, 0)};
+    std::vector<std::array<int, 3>> t = {{0, 1, 2}, {3, 4, 5}};
+    const urdf_detail::Cover cover = urdf_detail::FitCover(v, t, 0.0, 4);
+    REQUIRE(cover.parts.size() == 2);
+    CHECK(cover.points.size() == v.size());  // nothing cut
+    CHECK(cover.slack_m > 0.0);
+    for (const urdf_detail::Part& part : cover.parts) CHECK(part.vertices.size() == 3);
+  }
+  SECTION("two triangles of one centroid") {
+    // Two triangles whose centroids are both exactly the origin (a
+    // hexagram), and a vertex no triangle uses 4 m away: the first split
+    // parts the vertex from the triangles, and no plane parts the triangles.
+    const double s = 1.0 / 64, h = 1.0 / 128;
+    std::vector<Vec3> v = {Vec3(s, 0, 0), Vec3(-h, s, 0), Vec3(-h, -s, 0), Vec3(-s, 0, 0), Vec3(h, -s, 0), Vec3(h, s, 0),
+                           Vec3(4, 0, 0)};
+    std::vector<std::array<int, 3>> t = {{0, 1, 2}, {3, 4, 5}};
+    const urdf_detail::Cover cover = urdf_detail::FitCover(v, t, 0.0, 4);
+    REQUIRE(cover.parts.size() == 2);
+    CHECK(cover.points.size() == v.size());
+    CHECK(cover.slack_m > 0.0);
+    std::vector<std::size_t> sizes;
+    for (const urdf_detail::Part& part : cover.parts) sizes.push_back(part.vertices.size());
+    std::sort(sizes.begin(), sizes.end());
+    CHECK(sizes == std::vector<std::size_t>{1, 6});
+  }
+}
+
 namespace {
 
 // Everything an import yields, as text: the scene `octoguard import` writes
@@ -1025,6 +1080,37 @@ TEST_CASE("URDF meshes: a missing or unreadable mesh file is an error naming it"
   const auto g = urdf_detail::LoadMesh(garbage);
   REQUIRE_FALSE(g);
   CHECK_THAT(g.error().message, Catch::StartsWith(garbage + ": "));
+}
+
+TEST_CASE("URDF meshes: a file:// URI names an absolute path, read as a plain path is", "[urdf]") {
+  // Found by the mutation run: no test named a mesh by a file:// URI, so
+  // dropping the URI's `file://` (or one byte more of it) survived.
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_file_uri";
+  const auto write = FileWriter(dir);
+  const std::string mesh = write("tetra.obj", "v 0 0 0\nv 0.2 0 0\nv 0 0.1 0\nv 0 0 0.05\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  const auto robot = [&](const std::string& filename) {
+    return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\"/>\n<link name=\"b\">\n<collision><geometry><mesh "
+           "filename=\"" + filename + "\"/></geometry></collision></link>\n<joint name=\"j\" type=\"revolute\"><parent "
+           "link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" "
+           "effort=\"1\"/></joint>\n</robot>\n";
+  };
+  REQUIRE(fs::path(mesh).is_absolute());
+  auto by_uri = ImportUrdf(write("uri.urdf", robot("file://" + mesh)), {});
+  INFO((by_uri ? "" : by_uri.error().message));
+  REQUIRE(by_uri);
+  auto by_path = ImportUrdf(write("path.urdf", robot(mesh)), {});
+  REQUIRE(by_path);
+  REQUIRE(by_uri.value().robot.links.size() == by_path.value().robot.links.size());
+  CHECK(ImportText(by_uri.value()) == ImportText(by_path.value()));
+  // The mesh fitted is the file the URI names: its 4 faces read, each with
+  // its own 3 corners (as the OBJ reader gives them).
+  REQUIRE(by_uri.value().fits.size() == 1);
+  CHECK(by_uri.value().fits[0].file == mesh);
+  CHECK(by_uri.value().fits[0].vertices == 12);
+  // A file:// URI of a file that is not there: an error naming the path.
+  auto missing = ImportUrdf(write("missing_uri.urdf", robot("file://" + (dir / "gone.obj").string())), {});
+  REQUIRE_FALSE(missing);
+  CHECK_THAT(missing.error().message, Catch::Contains((dir / "gone.obj").string()));
 }
 
 // What published files hold (docs/formats.md, "Velocity limits" and
