@@ -122,6 +122,25 @@ std::vector<std::pair<int, int>> Imminent(const CycleReport& r) {
 
 }  // namespace
 
+TEST_CASE("scene names: a link's primitives are named robot/link, robot/link/INDEX when it has several, or by their own name", "[hostile]") {
+  // Found by the mutation run: no scene had a link of several unnamed
+  // primitives, so dropping the index from their names survived.
+  std::string text = ArmScene(0.01, 2, "");
+  const std::string one = R"({"type": "capsule", "a_m": [0, 0, 0], "b_m": [0.4, 0, 0], "radius_m": 0.05})";
+  const std::string l2 = R"("primitives": [)" + one + "]";
+  const auto at = text.find(l2);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, l2.size(), R"("primitives": [)" + one + ", " + one + ", " +
+                                 R"({"name": "tip", "type": "sphere", "center_m": [0.4, 0, 0], "radius_m": 0.05}])");
+  const Scene s = MustParse(text);
+  REQUIRE(s.robots.at(0).links.at(1).primitives.size() == 1);
+  CHECK(s.robots[0].links[1].primitives[0].name == "arm/l1");
+  REQUIRE(s.robots[0].links.at(2).primitives.size() == 3);
+  CHECK(s.robots[0].links[2].primitives[0].name == "arm/l2/0");
+  CHECK(s.robots[0].links[2].primitives[1].name == "arm/l2/1");
+  CHECK(s.robots[0].links[2].primitives[2].name == "arm/l2/tip");
+}
+
 TEST_CASE("X7: two overlapping boxes with N = 1 (the 274-byte scene) set up in one node", "[hostile][budget]") {
   // Before the split rule this subdivided the overlap to the minimum edge and
   // ended in std::bad_alloc after 38 s and 3 GB.
@@ -606,6 +625,24 @@ TEST_CASE("pictures: far shapes are drawn first, equal depths keep their order, 
   const std::size_t close_top = close_svg.find("clip-path=\"url(#clip-top)\"");
   REQUIRE(close_top != std::string::npos);
   CHECK(close_svg.find("data-name=\"lower\"", close_top) < close_svg.find("data-name=\"higher\"", close_top));
+  // Layers before depth: a leaf under a static shape, under a moving one,
+  // under the pair shown, each of them nearer than the one above it (found
+  // by the mutation run: no test drew a leaf beside another shape, so
+  // putting leaves on the static shapes' layer survived).
+  Picture layered;
+  layered.shapes = {
+      {"pair", Primitive::Sphere(Vec3(0, 0, -0.6), 0.1).value(), PictureShape::Role::kHighlight, 0.0},
+      {"moving", Primitive::Sphere(Vec3(0, 0, -0.2), 0.1).value(), PictureShape::Role::kMoving, 0.0},
+      {"static", Primitive::Sphere(Vec3(0, 0, 0.2), 0.1).value(), PictureShape::Role::kStatic, 0.0},
+      {"leaf", Primitive::Box(Vec3(0, 0, 0.6), Mat3::Identity(), Vec3::Constant(0.1), 0.0).value(), PictureShape::Role::kLeaf, 0.0}};
+  const std::string layered_svg = RenderSvg(layered);
+  const std::size_t layered_top = layered_svg.find("clip-path=\"url(#clip-top)\"");
+  REQUIRE(layered_top != std::string::npos);
+  const auto drawn = [&](const char* name) { return layered_svg.find(std::string("data-name=\"") + name + "\"", layered_top); };
+  REQUIRE(drawn("leaf") != std::string::npos);
+  CHECK(drawn("leaf") < drawn("static"));
+  CHECK(drawn("static") < drawn("moving"));
+  CHECK(drawn("moving") < drawn("pair"));
   // Nothing to draw: the world is the cube from -1 to 1 m, padded, and the
   // scale bar (the nicest length that fits the oblique view's scale) says 1 m.
   const std::string empty = RenderSvg(Picture{});

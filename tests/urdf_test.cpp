@@ -1205,6 +1205,31 @@ TEST_CASE("URDF REQ-URDF-6: published velocity limits, missing limits, '/' in na
     REQUIRE_FALSE(bad);
     CHECK(bad.error().message.find("a velocity was given for \"zz\", \"yy\", which is not a moving joint") != std::string::npos);
   }
+  SECTION("a scene's URDF entry gives joints their velocity, each in [1e-9, 1e9], both ends included") {
+    // Found by the mutation run: no test gave a velocity in a scene, so the
+    // scene reader's loop over "joint_velocity" and its range never ran.
+    const std::string robot = write("scene_velocity.urdf", urdf("b", limit("0")));
+    const auto scene = [&](const std::string& velocity) {
+      return LoadScene(write("scene_velocity.json", R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+ "robots": [{"urdf": ")" + robot + R"(", "joint_velocity": )" + velocity + "}]}"));
+    };
+    for (const char* v : {"2.5", "1e-9", "1e9"}) {
+      INFO(v);
+      auto sc = scene(std::string("{\"j\": ") + v + "}");
+      INFO((sc ? "" : sc.error().message));
+      REQUIRE(sc);
+      CHECK(sc.value().robots.at(0).joints.at(0).velocity == std::stod(v));
+    }
+    for (const char* v : {"0", "9e-10", "1.5e9"}) {
+      INFO(v);
+      auto sc = scene(std::string("{\"j\": ") + v + "}");
+      REQUIRE_FALSE(sc);
+      CHECK_THAT(sc.error().message, Catch::Contains("robots[0].joint_velocity.j (line 2)") && Catch::Contains("is outside [1e-09, 1000000000]"));
+    }
+    auto list = scene("[2.5]");
+    REQUIRE_FALSE(list);
+    CHECK_THAT(list.error().message, Catch::Contains("robots[0].joint_velocity (line 2): expected an object {\"joint\": velocity"));
+  }
   SECTION("a joint without a type is urdfdom's to refuse (the revolute-without-limit repair does not touch it)") {
     std::string text = urdf("b", limit("1"));
     text.replace(text.find(" type=\"revolute\""), std::string(" type=\"revolute\"").size(), "");
