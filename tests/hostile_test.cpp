@@ -19,12 +19,14 @@
 #include <string>
 #include <vector>
 
+#include "octoguard/io/case_file.h"
 #include "octoguard/io/json.h"
 #include "octoguard/core/monitor.h"
 #include "octoguard/io/picture.h"
 #include "octoguard/io/replay_page.h"
 #include "octoguard/io/report.h"
 #include "octoguard/io/scene_file.h"
+#include "octoguard/io/timing.h"
 #include "octoguard/io/waypoints.h"
 #include "octoguard/io/trace.h"
 
@@ -1534,4 +1536,54 @@ TEST_CASE("API defaults: every public file-format struct starts from its documen
   CHECK(wj.velocity == 0.0);
   CHECK(wj.reach_m == 0.0);
   CHECK(wj.robot == 0);
+  // The case file's, the replay page's and the timing model's structs (found
+  // by listing the mutants of the headers: none of these defaults was read).
+  const CaseOp op;
+  CHECK(op.kind == CaseOp::Kind::kAdd);
+  CHECK_FALSE(op.moving);
+  CHECK(op.a == -1);
+  CHECK(op.b == -1);
+  CHECK(op.n == 0);
+  const Case cs;
+  CHECK(cs.property == "P4");
+  CHECK(cs.seed == 0u);
+  CHECK(cs.prims.empty());
+  CHECK(cs.steps.empty());
+  const ReplayEvent ev;
+  CHECK(ev.cycle == 0u);
+  CHECK(ev.kind.empty());
+  CHECK(ev.a == -1);
+  CHECK(ev.b == -1);
+  CHECK(ev.gap_m == 0.0);
+  CHECK(ev.required_m == 0.0);
+  CHECK(ev.text.empty());
+  const ReplayFrame fr;
+  CHECK(fr.cycle == 0u);
+  CHECK(fr.shapes.empty());
+  CHECK(fr.leaves.empty());
+  CHECK(fr.hidden.empty());
+  const ReplayDivergence dv;
+  CHECK(dv.cycle == 0u);
+  CHECK(dv.a == -1);
+  CHECK(dv.b == -1);
+  CHECK_FALSE(dv.leaf.has_value());
+  const ReplayPage pg;
+  CHECK(pg.frames.empty());
+  CHECK(pg.events.empty());
+  CHECK_FALSE(pg.divergence.has_value());
+  CHECK(pg.cycles == 0u);
+  CHECK(pg.cycle_s == 0.01);
+  const TimingModel tm;
+  CHECK(tm.cycles == 0u);
+  CHECK(tm.rounds == 0);
+  CHECK(tm.fixed_units == 0u);
+  CHECK(tm.fixed_s == 0.0);
+  CHECK(tm.cost_per_unit_s == 0.0);
+  CHECK(tm.mean_s == 0.0);
+  CHECK(tm.worst_s == 0.0);
+  CHECK(tm.predicted_step_s == 0.0);
+  CHECK(tm.predicted_scene_s == 0.0);
+  CHECK(tm.predicted_fallback_s == 0.0);
+  CHECK(tm.peak_nodes == 0);
+  CHECK(tm.peak_memberships == 0);
 }

@@ -1064,6 +1064,14 @@ TEST_CASE("API defaults: the URDF import's options and results start from their 
   const UrdfLinkFrame lf;
   CHECK(lf.link == 0);
   CHECK(lf.X_LU.matrix() == Pose::Identity().matrix());
+  // The mesh fitter's own results (src/io/urdf/mesh.h).
+  const urdf_detail::Fit fit;
+  CHECK(std::string(fit.kind).empty());
+  CHECK(fit.volume_m3 == 0.0);
+  const urdf_detail::Cover cover;
+  CHECK(cover.parts.empty());
+  CHECK(cover.points.empty());
+  CHECK(cover.slack_m == 0.0);
 }
 
 // A mesh file that is missing, or that assimp cannot read, is a clear error
