@@ -1587,3 +1587,38 @@ TEST_CASE("API defaults: every public file-format struct starts from its documen
   CHECK(tm.peak_nodes == 0);
   CHECK(tm.peak_memberships == 0);
 }
+
+TEST_CASE("limits: each file-format limit is the number docs/formats.md gives for it", "[hostile][docs]") {
+  // The tests of each limit read it from its constant, so a constant changed
+  // would move its test along with it: this test holds each constant to the
+  // number the manual states (found by listing the header mutants).
+  std::ifstream in(std::string(OCTOGUARD_SOURCE_DIR) + "/docs/formats.md");
+  REQUIRE(in);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string docs = text.str();
+  // 1 000 000, as the manual groups digits.
+  const auto grouped = [](std::uint64_t n) {
+    std::string s = std::to_string(n);
+    for (int at = static_cast<int>(s.size()) - 3; at > 0; at -= 3) s.insert(static_cast<std::size_t>(at), " ");
+    return s;
+  };
+  REQUIRE((kMaxDocumentBytes & ((std::size_t{1} << 20) - 1)) == 0);  // a whole number of MiB
+  REQUIRE(kMaxHoldS == static_cast<double>(static_cast<std::uint64_t>(kMaxHoldS)));  // whole seconds
+  const std::vector<std::string> stated = {
+      "the\n  file is larger than " + std::to_string(kMaxDocumentBytes >> 20) + " MiB\"",
+      "JSON values in one document: limit: " + grouped(json::kMaxValues) + " ",
+      "\"file:line: the line is longer than " + std::to_string(kMaxCsvLineBytes) + " bytes\"",
+      "`hold_s`: limit: [0, " + std::to_string(static_cast<std::uint64_t>(kMaxHoldS)) + "] s",
+      "whenever more than " + grouped(kReplayFramesWithoutEvents) + " of them are kept",
+      "At most " + grouped(kReplayMaxFrames) + " cycles are kept",
+      "at most " + grouped(kReplayMaxEvents) + ";",
+  };
+  for (const std::string& s : stated) {
+    INFO(s);
+    CHECK(docs.find(s) != std::string::npos);
+  }
+  // Negative control: a limit one more than its constant is not stated.
+  CHECK(docs.find("\"file:line: the line is longer than " + std::to_string(kMaxCsvLineBytes + 1) + " bytes\"") == std::string::npos);
+  CHECK(docs.find("JSON values in one document: limit: " + grouped(json::kMaxValues + 1) + " ") == std::string::npos);
+}
