@@ -155,3 +155,111 @@ TEST_CASE("case files: the restructure allowance is a whole number in [0, 100000
              Catch::Contains("config.optimizations.restructure_allowance (line 6): 1000001 is outside [0, 1000000]"));
   CHECK_THAT(Err(allowance("2.5")), Catch::Contains("config.optimizations.restructure_allowance (line 6): 2.5 is not a whole number"));
 }
+
+// Found by the full mutation run of the file formats on ae5dfe7: the case
+// file's meaning without "optimizations", each switch written alone, the
+// budgets' range, the compatible pairs, the kinds of operations, and the
+// JSON path of a cycle's moves were each read by no test.
+TEST_CASE("case files: a case without optimizations keeps the switches of the format, every other default written when it differs",
+          "[case]") {
+  const Case plain = ParseCase(kCase, "case.json").value();
+  const Optimizations& op = plain.config.optimizations;
+  const Optimizations index_default;
+  // The format's meaning, not the index's defaults (which differ here).
+  CHECK_FALSE(op.split_must_pay);
+  CHECK(op.fat_margin_edges == 0.0);
+  CHECK_FALSE(op.candidate_cache);
+  CHECK(op.restructure_allowance == 0);
+  CHECK(index_default.candidate_cache);
+  CHECK(index_default.restructure_allowance != 0);
+  CHECK(plain.NumMoves() == 1);
+  CHECK(plain.NumOps() == 0);
+  const Case ops = ParseCase(kOpsCase, "ops.json").value();
+  CHECK(ops.NumMoves() == 3);
+  CHECK(ops.NumOps() == 5);
+  // Each switch alone differing from the format's default is written, and
+  // read back to the same value.
+  const std::vector<std::pair<const char*, void (*)(Optimizations&)>> one = {
+      {"redundant_test_elimination", [](Optimizations& o) { o.redundant_test_elimination = false; }},
+      {"direction_filter", [](Optimizations& o) { o.direction_filter = false; }},
+      {"inside_node_check", [](Optimizations& o) { o.inside_node_check = false; }},
+      {"bbox_prefilter", [](Optimizations& o) { o.bbox_prefilter = false; }},
+      {"carry_unchanged", [](Optimizations& o) { o.carry_unchanged = false; }},
+      {"split_must_pay", [](Optimizations& o) { o.split_must_pay = true; }},
+      {"moving_membership_weight", [](Optimizations& o) { o.moving_membership_weight = 3; }},
+      {"fat_margin_edges", [](Optimizations& o) { o.fat_margin_edges = 0.5; }},
+      {"candidate_cache", [](Optimizations& o) { o.candidate_cache = true; }},
+      {"restructure_allowance", [](Optimizations& o) { o.restructure_allowance = 9; }},
+  };
+  for (const auto& [name, set] : one) {
+    INFO(name);
+    Case c = plain;
+    set(c.config.optimizations);
+    const std::string text = WriteCase(c);
+    CHECK_THAT(text, Catch::Contains("\"optimizations\": {"));
+    auto back = ParseCase(text, "back.json");
+    REQUIRE(back.ok());
+    Optimizations want = c.config.optimizations, got = back.value().config.optimizations;
+    CHECK(got.redundant_test_elimination == want.redundant_test_elimination);
+    CHECK(got.direction_filter == want.direction_filter);
+    CHECK(got.inside_node_check == want.inside_node_check);
+    CHECK(got.bbox_prefilter == want.bbox_prefilter);
+    CHECK(got.carry_unchanged == want.carry_unchanged);
+    CHECK(got.split_must_pay == want.split_must_pay);
+    CHECK(got.moving_membership_weight == want.moving_membership_weight);
+    CHECK(got.fat_margin_edges == want.fat_margin_edges);
+    CHECK(got.candidate_cache == want.candidate_cache);
+    CHECK(got.restructure_allowance == want.restructure_allowance);
+  }
+  // Nothing differs: no "optimizations" written (the file of before).
+  CHECK_THAT(WriteCase(plain), !Catch::Contains("optimizations"));
+  // The writer writes the budgets it is given, 1 included (which the index
+  // then refuses, named: the file says what the case held).
+  Case tiny = plain;
+  tiny.config.node_budget = 1;
+  tiny.config.entry_budget = 1;
+  CHECK_THAT(WriteCase(tiny), Catch::Contains("\"node_budget\": 1, \"entry_budget\": 1"));
+}
+
+TEST_CASE("case files: speed_guard, budgets in [0, 2^26], compatible pairs, operation kinds and the moves' path are read as written",
+          "[case][hostile]") {
+  const std::string guard = R"("speed_guard": true)";
+  auto off = ParseCase(With(guard, R"("speed_guard": false)"), "case.json");
+  REQUIRE(off.ok());
+  CHECK_FALSE(off.value().config.speed_guard);
+  // A budget of 0 is the default (none); past 2^26 it is refused by the reader.
+  auto zero = ParseCase(With(guard, R"("speed_guard": true, "node_budget": 0, "entry_budget": 0)"), "case.json");
+  REQUIRE(zero.ok());
+  CHECK(zero.value().config.node_budget == 0);
+  CHECK_THAT(Err(With(guard, R"("speed_guard": true, "node_budget": 67108865)")),
+             Catch::Contains("config.node_budget (line 6): 67108865 is outside [0, 67108864]"));
+  CHECK_THAT(Err(With(guard, R"("speed_guard": true, "entry_budget": -1)")),
+             Catch::Contains("config.entry_budget (line 6): -1 is outside [0, 67108864]"));
+  // The compatible pairs are the case's.
+  auto paired = ParseCase(With(R"("compatible": [])", R"("compatible": [[1, 0]])"), "case.json");
+  REQUIRE(paired.ok());
+  REQUIRE(paired.value().compatible.size() == 1);
+  CHECK(paired.value().compatible[0] == std::pair<int, int>(1, 0));
+  // Each operation keeps its kind and operands.
+  const Case ops = ParseCase(kOpsCase, "ops.json").value();
+  REQUIRE(ops.ops.size() == 3);
+  REQUIRE(ops.ops[1].size() == 3);
+  CHECK(ops.ops[1][0].kind == CaseOp::Kind::kAdd);
+  CHECK(ops.ops[1][0].moving);
+  CHECK(ops.ops[1][1].kind == CaseOp::Kind::kCompatible);
+  CHECK(ops.ops[1][1].a == 0);
+  CHECK(ops.ops[1][1].b == 2);
+  CHECK(ops.ops[1][2].kind == CaseOp::Kind::kSplitThreshold);
+  CHECK(ops.ops[1][2].n == 3);
+  REQUIRE(ops.ops[2].size() == 2);
+  CHECK(ops.ops[2][1].kind == CaseOp::Kind::kClearCompatible);
+  // A move of a cycle with operations is named by its path under "moves".
+  CHECK_THAT(OpsErr(R"("moves": [{"id": 0, "shape": {"kind": "sphere", "a": ["0x1.4p-1")",
+                    R"("moves": [{"id": 7, "shape": {"kind": "sphere", "a": ["0x1.4p-1")"),
+             Catch::Contains("steps[2].moves[0].id (line 18): 7 is outside [0, 2]"));
+  // "half" and "R" belong to a box only, "b" to a capsule only.
+  CHECK_THAT(Err(With(R"("kind": "sphere", "a": ["0x1p-1", "0x0p+0")", R"("kind": "sphere", "half": [1, 1, 1], "a": ["0x1p-1", "0x0p+0")")),
+             Catch::Contains("primitives[0].shape.half (line 8): \"half\" does not apply to a sphere"));
+  CHECK_THAT(Err(With(R"("kind": "sphere", "a": ["0x1p-1", "0x0p+0")", R"("kind": "sphere", "R": [1, 0, 0], "a": ["0x1p-1", "0x0p+0")")),
+             Catch::Contains("primitives[0].shape.R (line 8): \"R\" does not apply to a sphere"));
+}
