@@ -902,6 +902,22 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
     INFO(run << " cycles: " << sp.frames.size() << " frames");
     CHECK(sp.frames.size() == (run == n ? n : n / 2 + 1));  // n + 1 cycles: 0, 2, ..., n, and the last
   }
+  // The second thinning counts the quiet frames the first one kept (0, 2,
+  // ..., n: n / 2 + 1 of them), so it comes at cycle 2n: a run of 2n - 1
+  // cycles is still at stride 2, one of 2n + 1 at 4 (found by the mutation
+  // run on ae5dfe7: the count restarting at 1 thinned one frame early).
+  for (const std::uint64_t run : {2 * n - 1, 2 * n + 1}) {
+    ReplayRecorder long_rec(m, 0.01);
+    CycleReport q;
+    for (std::uint64_t c = 0; c < run; ++c) {
+      q.cycle = c;
+      long_rec.Record(q);
+    }
+    const ReplayPage lp = long_rec.Finish("t", "s");
+    INFO(run << " cycles: " << lp.frames.size() << " frames, " << lp.subtitle);
+    CHECK_THAT(lp.subtitle, Catch::Contains(run < 2 * n ? "one in 2 of the others" : "one in 4 of the others"));
+    CHECK(lp.frames.size() == (run < 2 * n ? n : n / 2 + 1));  // 0, 2, ..., 2n - 2; or 0, 4, ..., 2n
+  }
 }
 
 TEST_CASE("replay pages: a page holding exactly kReplayMaxEvents events says it is at the limit", "[hostile][replay]") {
