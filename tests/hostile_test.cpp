@@ -918,6 +918,28 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
     CHECK_THAT(lp.subtitle, Catch::Contains(run < 2 * n ? "one in 2 of the others" : "one in 4 of the others"));
     CHECK(lp.frames.size() == (run < 2 * n ? n : n / 2 + 1));  // 0, 2, ..., 2n - 2; or 0, 4, ..., 2n
   }
+  // An event just after the first thinning (cycle n + 1, off the stride of
+  // 2) keeps its frame through the second: the frames and their event flags
+  // stay one list (found by the mutation run on ae5dfe7: leaving the flags
+  // unshortened after a thinning misread this frame as quiet and dropped it).
+  {
+    ReplayRecorder ev_rec(m, 0.01);
+    const std::uint64_t run = 2 * n + 40, at = n + 1;
+    CycleReport q;
+    for (std::uint64_t c = 0; c < run; ++c) {
+      q.cycle = c;
+      q.events = c == at ? std::span<const MonitorEvent>(one) : std::span<const MonitorEvent>();
+      ev_rec.Record(q);
+    }
+    const ReplayPage ep = ev_rec.Finish("t", "s");
+    std::vector<std::uint64_t> want, got;
+    for (std::uint64_t c = 0; c < run; ++c)
+      if (c % 4 == 0 || c == at || c == run - 1) want.push_back(c);
+    for (const ReplayFrame& f : ep.frames) got.push_back(f.cycle);
+    CHECK(got == want);
+    REQUIRE(ep.events.size() == 1);
+    CHECK(ep.events[0].cycle == at);
+  }
 }
 
 TEST_CASE("replay pages: a page holding exactly kReplayMaxEvents events says it is at the limit", "[hostile][replay]") {
