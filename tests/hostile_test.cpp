@@ -124,6 +124,22 @@ std::vector<std::pair<int, int>> Imminent(const CycleReport& r) {
 
 }  // namespace
 
+TEST_CASE("scene files: each name of a compatible pair must name a primitive, the first as the second", "[hostile]") {
+  // Found by the mutation run on ae5dfe7: no test gave an unknown name as
+  // the first of a pair, so checking only the second survived.
+  const std::string ball = R"({"name": "ball", "shape": {"type": "sphere", "center_m": [1, 1, 1], "radius_m": 0.1}})";
+  const std::string base = ArmScene(0.01, 2, ball);
+  const auto with_pair = [&](const std::string& pair) {
+    std::string t = base;
+    t.insert(t.size() - 1, R"(, "compatible": [)" + pair + "]");
+    return t;
+  };
+  CHECK(ParseError(with_pair(R"(["arm/l1", "ball"])")) == "(no error)");
+  CHECK(MustParse(with_pair(R"(["arm/l1", "ball"])")).compatible.size() == 1);
+  CHECK_THAT(ParseError(with_pair(R"(["nobody", "ball"])")), Catch::Contains("compatible[0][0]") && Catch::Contains("no primitive named \"nobody\""));
+  CHECK_THAT(ParseError(with_pair(R"(["ball", "nobody"])")), Catch::Contains("compatible[0][1]") && Catch::Contains("no primitive named \"nobody\""));
+}
+
 TEST_CASE("scene names: a link's primitives are named robot/link, robot/link/INDEX when it has several, or by their own name", "[hostile]") {
   // Found by the mutation run: no scene had a link of several unnamed
   // primitives, so dropping the index from their names survived.
@@ -1170,6 +1186,12 @@ TEST_CASE("scene files: each field a message may cite keeps its line, and the oc
     CHECK(scene.LineOf(path) == line_of(key));
   }
   CHECK(scene.LineOf("buffer_m") == 0);  // not set: no line
+  CHECK_FALSE(scene.buffer_m.has_value());
+  // A buffer fixed by hand is the scene's (found by the mutation run on
+  // ae5dfe7: no test read the value of a top-level buffer_m).
+  const Scene fixed = MustParse(std::string(text).insert(1, "\"buffer_m\": 0.05,"));
+  REQUIRE(fixed.buffer_m.has_value());
+  CHECK(*fixed.buffer_m == 0.05);
   CHECK(scene.split_threshold == 7);
   CHECK(scene.min_edge_m == 0.05);
   CHECK(scene.node_budget == 5000);
