@@ -1209,6 +1209,26 @@ TEST_CASE("report text: a comment-safe text breaks every star-slash and keeps th
   CHECK(CommentSafe("x*/") == "x* /");
 }
 
+TEST_CASE("replay pages: three.js's licence is carried in one comment, whatever its text holds", "[hostile][replay]") {
+  // Found by the mutation run on ae5dfe7: the installed licence holds no
+  // "*/", so dropping the page's CommentSafe went unseen; the comment's text
+  // is now made by one function a test can give any text.
+  CHECK(ThreeLicenceComment("") == "three.js: MIT licence, https://github.com/mrdoob/three.js/blob/dev/LICENSE");
+  CHECK(ThreeLicenceComment("Copyright 2010 */ mrdoob") == "Copyright 2010 * / mrdoob");
+  CHECK(ThreeLicenceComment("plain") == "plain");
+  // The page's comment is the installed file's, closed where the page closes it.
+  std::ifstream in("/usr/share/doc/libjs-three/copyright");
+  std::stringstream text;
+  if (in) text << in.rdbuf();
+  const std::string html = RenderReplayHtml(ReplayPage{});
+  const std::string open = "inlined with its licence:\n";
+  const std::size_t at = html.find(open);
+  REQUIRE(at != std::string::npos);
+  const std::size_t end = html.find("*/", at);
+  REQUIRE(end != std::string::npos);
+  CHECK(html.substr(at + open.size(), end - at - open.size()) == ThreeLicenceComment(text.str()) + "\n");
+}
+
 TEST_CASE("replay pages: a number is written in full however large, trailing zeros dropped", "[hostile][replay]") {
   // Found by the full mutation run of the file formats: a 32-byte buffer cut
   // a number of more than 31 characters short: 1e35 m was written as about 1e30 m.

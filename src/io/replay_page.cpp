@@ -106,6 +106,11 @@ bool ReplayPagesAvailableIn(const std::string& three_dir) {
 
 bool ReplayPagesAvailable() { return ReplayPagesAvailableIn(kThreeDir); }
 
+std::string ThreeLicenceComment(std::string_view licence_text) {
+  if (licence_text.empty()) return "three.js: MIT licence, https://github.com/mrdoob/three.js/blob/dev/LICENSE";
+  return CommentSafe(licence_text);
+}
+
 ReplayFrame FrameOfMonitor(const Monitor& m, std::uint64_t cycle) {
   ReplayFrame f;
   f.cycle = cycle;
@@ -266,9 +271,7 @@ std::string RenderReplayHtml(const ReplayPage& page) {
 
   const std::string dir(kThreeDir);
   const std::string three = ReadAll(dir + "/three.min.js"), orbit = ReadAll(dir + "/examples/js/controls/OrbitControls.js");
-  std::string licence = ReadAll("/usr/share/doc/libjs-three/copyright");
-  if (licence.empty()) licence = "three.js: MIT licence, https://github.com/mrdoob/three.js/blob/dev/LICENSE";
-  licence = CommentSafe(licence);
+  const std::string licence = ThreeLicenceComment(ReadAll("/usr/share/doc/libjs-three/copyright"));
 
   std::string h;
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + XmlEscape(page.title) +

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "octoguard/core/geometry.h"
@@ -73,6 +74,12 @@ bool ReplayPagesAvailableIn(const std::string& three_dir);
 /// The monitor's world after a cycle as a frame (every primitive's shape and
 /// the leaves that hold one).
 ReplayFrame FrameOfMonitor(const Monitor& m, std::uint64_t cycle);
+
+/// The text of the comment that carries three.js's licence into a page:
+/// `licence_text` (the installed Debian copyright file, as the page reads
+/// it) made comment-safe (CommentSafe, report.h), or a line naming the MIT
+/// licence and where it is published when the text is empty.
+std::string ThreeLicenceComment(std::string_view licence_text);
 
 /// The HTML document; every number with 5 decimals.
 std::string RenderReplayHtml(const ReplayPage& page);
