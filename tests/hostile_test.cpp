@@ -140,6 +140,20 @@ TEST_CASE("scene files: each name of a compatible pair must name a primitive, th
   CHECK_THAT(ParseError(with_pair(R"(["ball", "nobody"])")), Catch::Contains("compatible[0][1]") && Catch::Contains("no primitive named \"nobody\""));
 }
 
+TEST_CASE("scene files: a robot's joints are one fewer than its links, and the message counts both", "[hostile]") {
+  // Found by the mutation run on ae5dfe7: no test read the count of joints
+  // the message asks for.
+  std::string text = ArmScene(0.01, 2, "");
+  const std::string last = R"(,
+               {"name": "j3")";
+  const auto at = text.find(last);
+  REQUIRE(at != std::string::npos);
+  const auto end = text.find("}]}]", at);
+  REQUIRE(end != std::string::npos);
+  text.erase(at, end + 1 - at);  // j3 gone: 4 links, 2 joints
+  CHECK_THAT(ParseError(text), Catch::Contains("robots[0].joints (line 9): a robot of 4 links needs 3 joints, got 2"));
+}
+
 TEST_CASE("scene names: a link's primitives are named robot/link, robot/link/INDEX when it has several, or by their own name", "[hostile]") {
   // Found by the mutation run: no scene had a link of several unnamed
   // primitives, so dropping the index from their names survived.

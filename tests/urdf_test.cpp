@@ -328,6 +328,32 @@ TEST_CASE("URDF REQ-URDF-2: a scene's urdf robot takes the cover's options, and 
   auto bad2 = scene(R"(, "fit_max_primitives": 0)");
   REQUIRE_FALSE(bad2);
   CHECK_THAT(bad2.error().message, Catch::Contains("robots[0].fit_max_primitives"));
+  // The scene's slack target is the import's (found by the mutation run on
+  // ae5dfe7: dropping it left the default 0.01 m, and no test told): a
+  // looser 0.05 m makes the cover ImportUrdf makes with it, of fewer parts
+  // than 0.005 m's.
+  auto loose = scene(R"(, "fit_max_primitives": 4, "fit_slack_m": 0.05)");
+  INFO((loose ? "" : loose.error().message));
+  REQUIRE(loose);
+  UrdfOptions o;
+  o.robot_name = "arm";
+  o.srdf = kPandaSrdf;
+  o.packages = {{"moveit_resources_panda_description", kPandaMoveit + "panda_description"}};
+  o.fit_max_primitives = 4;
+  o.fit_slack_m = 0.05;
+  auto direct = ImportUrdf(kPandaMoveit + "panda_description/urdf/panda.urdf", o);
+  INFO((direct ? "" : direct.error().message));
+  REQUIRE(direct);
+  const RobotSpec& rl = loose.value().robots.at(0);
+  REQUIRE(rl.links.size() == direct.value().robot.links.size());
+  std::size_t nl = 0;
+  for (std::size_t l = 0; l < rl.links.size(); ++l) {
+    REQUIRE(rl.links[l].primitives.size() == direct.value().robot.links[l].primitives.size());
+    for (std::size_t p = 0; p < rl.links[l].primitives.size(); ++p)
+      CHECK(rl.links[l].primitives[p].shape_L.radius == direct.value().robot.links[l].primitives[p].shape_L.radius);
+    nl += rl.links[l].primitives.size();
+  }
+  CHECK(nl < nc);
 }
 
 #ifdef OCTOGUARD_HAVE_CONSOLE_BRIDGE
@@ -1237,6 +1263,20 @@ TEST_CASE("URDF REQ-URDF-6: published velocity limits, missing limits, '/' in na
     auto list = scene("[2.5]");
     REQUIRE_FALSE(list);
     CHECK_THAT(list.error().message, Catch::Contains("robots[0].joint_velocity (line 2): expected an object {\"joint\": velocity"));
+    // The cover's options have their ranges too: at most 1000 parts per
+    // mesh, a slack of at most 10 m (on this robot of one sphere, a range
+    // moved is seen at once, not after a long import).
+    const auto fit = [&](const std::string& extra) {
+      return LoadScene(write("scene_fit.json", R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8}, "timing": {"cycle_s": 0.01},
+ "robots": [{"urdf": ")" + robot + R"(", "joint_velocity": {"j": 1})" + extra + "}]}"));
+    };
+    CHECK(fit(R"(, "fit_max_primitives": 1000, "fit_slack_m": 10)"));
+    auto many = fit(R"(, "fit_max_primitives": 1001)");
+    REQUIRE_FALSE(many);
+    CHECK_THAT(many.error().message, Catch::Contains("robots[0].fit_max_primitives (line 2): 1001 is outside [1, 1000]"));
+    auto wide = fit(R"(, "fit_slack_m": 10.5)");
+    REQUIRE_FALSE(wide);
+    CHECK_THAT(wide.error().message, Catch::Contains("robots[0].fit_slack_m (line 2): 10.5 is outside [0, 10]"));
   }
   SECTION("a joint without a type is urdfdom's to refuse (the revolute-without-limit repair does not touch it)") {
     std::string text = urdf("b", limit("1"));
