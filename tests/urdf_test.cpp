@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -295,6 +296,17 @@ TEST_CASE("URDF REQ-URDF-2: a scene's urdf robot takes the cover's options, and 
   CHECK(nc > ns);
   CHECK(rc.links[1].primitives.at(0).name == "arm/panda_link1/panda_link1_p1");
   CHECK(rc.links[1].primitives.at(1).name == "arm/panda_link1/panda_link1_p2");
+  // Each mesh's note names its fit: one primitive by its shape and name, a
+  // cover by its count and its first and last parts (found by the mutation
+  // run on ae5dfe7: no test read these notes).
+  const auto noted = [](const Scene& sc, const std::string& pattern) {
+    const std::regex rx(pattern);
+    return std::any_of(sc.notes.begin(), sc.notes.end(), [&](const std::string& n) { return std::regex_search(n, rx); });
+  };
+  CHECK(noted(single.value(), R"(^arm: mesh \S*link1\.\w+ \(\d+ vertices\) -> (capsule|box|sphere) arm/panda_link1, slack )"));
+  const std::string parts = std::to_string(rc.links[1].primitives.size());
+  CHECK(noted(cover.value(), "^arm: mesh \\S*link1\\.\\w+ \\(\\d+ vertices\\) -> " + parts +
+                                 " primitives arm/panda_link1/panda_link1_p1 \\.\\. arm/panda_link1/panda_link1_p" + parts + ", slack "));
   // The SRDF disables link1 against link3 (panda.srdf): every part of one
   // against every part of the other is a compatible pair.
   const auto& comp = cover.value().compatible;
