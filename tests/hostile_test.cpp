@@ -1132,6 +1132,9 @@ TEST_CASE("limits: a bounded scene number is read at its bound and refused just 
       {R"("max_speed_mps": 1.0)", R"("max_speed_mps": 0.000001)", R"("max_speed_mps": 0.0000009)", "max_speed_mps"},
       {R"("axis": [0, 0, 1])", R"("axis": [0, 0, 1000])", R"("axis": [0, 0, 1000.5])", ".axis"},
       {R"("axis": [0, 0, 1])", R"("axis": [0, 0, -1000])", R"("axis": [0, 0, -1000.5])", ".axis"},
+      // The shortest axis: a norm of exactly 1e-9 is a direction, under it zero
+      // (found by the mutation run on ae5dfe7: `<` made `<=` survived).
+      {R"("axis": [0, 0, 1])", R"("axis": [0, 0, 1e-9])", R"("axis": [0, 0, 9.9e-10])", "the axis must not be zero"},
       {R"("cycle_s": 0.002)", R"("cycle_s": 0.00001)", R"("cycle_s": 0.000009)", "timing.cycle_s"},
       {R"("latency_s": 0.002)", R"("latency_s": 10)", R"("latency_s": 10.5)", "timing.latency_s"},
       {R"("latency_s": 0.002)", R"("latency_s": 0)", R"("latency_s": -0.5)", "timing.latency_s"},
