@@ -1719,3 +1719,40 @@ TEST_CASE("limits: each file-format limit is the number docs/formats.md gives fo
   CHECK(docs.find("\"file:line: the line is longer than " + std::to_string(kMaxCsvLineBytes + 1) + " bytes\"") == std::string::npos);
   CHECK(docs.find("JSON values in one document: limit: " + grouped(json::kMaxValues + 1) + " ") == std::string::npos);
 }
+
+TEST_CASE("scene files: an axis of unit length to 4 ulps is kept bit for bit, any other is normalized", "[hostile][json]") {
+  // Found by the mutation run on ae5dfe7: no scene had an axis that is not
+  // of unit length, nor one at the 4-ulp boundary of being kept.
+  const std::string text = ArmScene(0.01, 2, "");
+  const std::string unit = R"("axis": [0, 0, 1])";
+  const auto axis_of = [&](const std::string& axis) {
+    std::string t = text;
+    const auto at = t.find(unit);
+    REQUIRE(at != std::string::npos);
+    t.replace(at, unit.size(), "\"axis\": " + axis);
+    return MustParse(t).robots.at(0).joints.at(0).axis_J;
+  };
+  const double eps = std::numeric_limits<double>::epsilon();
+  CHECK(axis_of("[0, 0, 1.0000000000000009]") == Vec3(0, 0, 1 + 4 * eps));  // 1 + 4 ulps: kept
+  CHECK(axis_of("[0, 0, 1.0000000000000011]") == Vec3(0, 0, 1));            // 1 + 5 ulps: normalized
+  CHECK(axis_of("[0, 0, 2]") == Vec3(0, 0, 1));
+  CHECK(axis_of("[0, 3, 4]") == Vec3(0, 0.6, 0.8));
+}
+
+TEST_CASE("scene files: a rotation 1.5e-12 rad from the gimbal lock keeps its roll and yaw as roll-pitch-yaw", "[hostile][json]") {
+  // Found by the mutation run on ae5dfe7: no test wrote a pose this near the
+  // lock, where the general formula still holds (cos(pitch) > 1e-12).
+  const double roll = 0.3, pitch = M_PI / 2 - 1.5e-12, yaw = 0.2;
+  const Mat3 R = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
+                  Eigen::AngleAxisd(roll, Vec3::UnitX())).toRotationMatrix();
+  REQUIRE(std::hypot(R(0, 0), R(1, 0)) > 1e-12);
+  REQUIRE(std::hypot(R(0, 0), R(1, 0)) < 2e-12);
+  const Vec3 rpy = RpyFromRotation(R);
+  CHECK(std::abs(rpy.x() - roll) < 1e-3);
+  CHECK(std::abs(rpy.y() - pitch) < 1e-9);
+  CHECK(std::abs(rpy.z() - yaw) < 1e-3);
+  // At the lock itself only roll - yaw is defined: roll is 0.
+  const Mat3 L = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()) *
+                  Eigen::AngleAxisd(roll, Vec3::UnitX())).toRotationMatrix();
+  CHECK(RpyFromRotation(L).x() == 0.0);
+}
