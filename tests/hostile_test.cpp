@@ -1156,6 +1156,8 @@ TEST_CASE("limits: a bounded scene number is read at its bound and refused just 
       {R"("objects": [)", R"("buffer_m": 10, "objects": [)", R"("buffer_m": 10.5, "objects": [)", "buffer_m"},
       {R"("objects": [)", R"("buffer_m": 0, "objects": [)", R"("buffer_m": -0.5, "objects": [)", "buffer_m"},
       {R"("lower": -3)", R"("lower": -12.566370614359172)", R"("lower": -12.6)", ".lower"},
+      // A range of one position (lower == upper) is a range; lower above upper is not.
+      {R"("lower": -3)", R"("lower": 3)", R"("lower": 3.5)", "is below lower limit"},
       {R"("upper": 3)", R"("upper": 12.566370614359172)", R"("upper": 12.6)", ".upper"},
       {R"("velocity": 1})", R"("velocity": 1000000000})", R"("velocity": 1500000000})", ".velocity"},
       {R"("velocity": 1})", R"("velocity": 0.000000001})", R"("velocity": 0.0000000009})", ".velocity"},

@@ -586,6 +586,24 @@ TEST_CASE("a scene file's attachments: checked when read, and the object follows
   Scene s = Parse(with);
   REQUIRE(s.attachments.size() == 1);
   CHECK(s.attachments[0].object == "crate");
+  // An object attached in the file is movable though the file does not say
+  // so (found by the mutation run on ae5dfe7: no attached object lacked
+  // "movable": true, so dropping the rule survived).
+  {
+    std::string unsaid = with;
+    const std::string flag = R"("name": "crate", "movable": true, )";
+    const auto at = unsaid.find(flag);
+    REQUIRE(at != std::string::npos);
+    unsaid.replace(at, flag.size(), R"("name": "crate", )");
+    const Scene u = Parse(unsaid);
+    const auto crate_it = std::find_if(u.objects.begin(), u.objects.end(), [](const SceneObject& o) { return o.name == "crate"; });
+    REQUIRE(crate_it != u.objects.end());
+    CHECK(crate_it->movable);
+    const Scene plain = Parse(Mutated(flag, R"("name": "crate", )"));
+    const auto still = std::find_if(plain.objects.begin(), plain.objects.end(), [](const SceneObject& o) { return o.name == "crate"; });
+    REQUIRE(still != plain.objects.end());
+    CHECK_FALSE(still->movable);  // not attached, not said: static
+  }
   auto m = Monitor::Create(s).value();
   const int crate = static_cast<int>(std::find(m.PrimitiveNames().begin(), m.PrimitiveNames().end(), "crate") -
                                      m.PrimitiveNames().begin());
