@@ -235,6 +235,22 @@ TEST_CASE("case files: speed_guard, budgets in [0, 2^26], compatible pairs, oper
              Catch::Contains("config.node_budget (line 6): 67108865 is outside [0, 67108864]"));
   CHECK_THAT(Err(With(guard, R"("speed_guard": true, "entry_budget": -1)")),
              Catch::Contains("config.entry_budget (line 6): -1 is outside [0, 67108864]"));
+  // A budget too small for the case's shapes is the replay's to show (a
+  // budget refusal), not bad input: the shapes are checked without budgets.
+  auto tight = ParseCase(With(guard, R"("speed_guard": true, "entry_budget": 1)"), "case.json");
+  INFO((tight.ok() ? "" : tight.error().message));
+  REQUIRE(tight.ok());
+  CHECK(tight.value().config.entry_budget == 1);
+  // One primitive is named by id 0; with none, no id names anything.
+  const std::string second = R"(,
+    {"moving": false, "shape": {"kind": "sphere", "a": ["0x1p+0", "0x0p+0", "0x0p+0"], "radius": "0x1p-3"}})";
+  const std::string one = With(second, "");
+  auto single = ParseCase(one, "case.json");
+  INFO((single.ok() ? "" : single.error().message));
+  REQUIRE(single.ok());
+  CHECK(single.value().prims.size() == 1);
+  CHECK_THAT(Err(Edited(one, R"({"moving": true, "shape": {"kind": "sphere", "a": ["0x1p-1", "0x0p+0", "0x0p+0"], "radius": "0x1p-3"}})", "")),
+             Catch::Contains("steps[0][0].id (line 12): there are no primitives to name"));
   // The compatible pairs are the case's.
   auto paired = ParseCase(With(R"("compatible": [])", R"("compatible": [[1, 0]])"), "case.json");
   REQUIRE(paired.ok());

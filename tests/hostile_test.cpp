@@ -1757,4 +1757,13 @@ TEST_CASE("scene files: a rotation 1.5e-12 rad from the gimbal lock keeps its ro
   const Mat3 L = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()) *
                   Eigen::AngleAxisd(roll, Vec3::UnitX())).toRotationMatrix();
   CHECK(RpyFromRotation(L).x() == 0.0);
+  // The lock's boundary: cos(pitch) of exactly 1e-12 is the lock (roll 0),
+  // a matrix a rounding away from a rotation (R(0, 0) = 1e-12, R(1, 0) = 0).
+  Mat3 B = R;
+  B(0, 0) = 1e-12;
+  B(1, 0) = 0.0;
+  REQUIRE(std::hypot(B(0, 0), B(1, 0)) == 1e-12);
+  CHECK(RpyFromRotation(B).x() == 0.0);
+  B(0, 0) = std::nextafter(1e-12, 1.0);
+  CHECK(std::abs(RpyFromRotation(B).x() - roll) < 1e-3);
 }
