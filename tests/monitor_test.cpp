@@ -2070,3 +2070,112 @@ TEST_CASE("scene files: an object's speed bound is written only when it has one,
   CHECK(again.value().objects[0].max_speed_mps == 0.75);
   CHECK(WriteScene(again.value()) == with);
 }
+
+// Found by the mutation run on ae5dfe7: no test read the sweep's values, its
+// range or the work-unit sum, and CalibrateTiming ran in no test. Only what
+// does not depend on the machine's speed is asserted: counts, the motion,
+// and the model's own relations between the times it measured.
+TEST_CASE("SweepMotion: each joint follows the documented sweep, within its limits, at 90 % of its speed", "[monitor][timing]") {
+  Scene s = Parse(kTwoLink);
+  REQUIRE(s.robots.size() == 1);
+  REQUIRE(s.robots[0].joints.size() >= 2);
+  s.robots[0].joints[0].velocity = 0.8;
+  s.robots[0].joints[1].velocity = 0.0;  // not positive: 0.5 rad/s
+  CHECK(SweepMotion(s, 0).empty());
+  CHECK(SweepMotion(s, -3).empty());
+  const int cycles = 3000;
+  const auto rows = SweepMotion(s, cycles);
+  REQUIRE(rows.size() == static_cast<std::size_t>(cycles));
+  const double dt = s.timing.cycle_s;
+  std::size_t k = 0;
+  for (const JointSpec& j : s.robots[0].joints) {
+    INFO("joint " << k);
+    const double lo = std::isfinite(j.lower) ? j.lower : -M_PI, hi = std::isfinite(j.upper) ? j.upper : M_PI;
+    const double mid = (lo + hi) / 2, amp = 0.95 * std::min((hi - lo) / 2, M_PI);
+    const double v = j.velocity > 0 && std::isfinite(j.velocity) ? j.velocity : 0.5;
+    const double w = amp > 0 ? 0.9 * v / amp : 0.0;
+    double top = -INFINITY, bottom = INFINITY, fastest = 0;
+    for (std::size_t t = 0; t < rows.size(); ++t) {
+      REQUIRE(rows[t].size() == s.robots[0].joints.size());
+      const double x = rows[t][k];
+      const double want = std::clamp(mid + amp * std::sin(w * dt * static_cast<double>(t) + 0.7 * static_cast<double>(k)) +
+                                         (t % 2 ? 1e-9 : -1e-9), lo, hi);
+      if (std::abs(x - want) > 1e-12) FAIL("cycle " << t << ": " << x << ", the sweep gives " << want);
+      REQUIRE(x >= lo);
+      REQUIRE(x <= hi);
+      top = std::max(top, x);
+      bottom = std::min(bottom, x);
+      if (t > 0) fastest = std::max(fastest, std::abs(x - rows[t - 1][k]) / dt);
+    }
+    // Over a whole period (3000 cycles hold one): the sweep's range and speed.
+    if (2 * M_PI / (w * dt) < cycles) {
+      CHECK(std::abs((top - bottom) - 2 * amp) < 1e-3);
+      CHECK(std::abs((top + bottom) / 2 - mid) < 1e-3);
+      CHECK(fastest <= 0.9 * v * (1 + 1e-6) + 2e-9 / dt);
+      CHECK(fastest >= 0.99 * 0.9 * v);
+    }
+    ++k;
+  }
+  // A joint of one position (lower == upper) stays there.
+  Scene fixed = s;
+  fixed.robots[0].joints[0].lower = fixed.robots[0].joints[0].upper = 0.25;
+  for (const auto& row : SweepMotion(fixed, 10)) CHECK(row[0] == 0.25);
+}
+
+TEST_CASE("timing: a cycle's work units are its counted operations and the fixed units, summed", "[monitor][timing]") {
+  Counters c;
+  c.prim_node_tests = 1;
+  c.prim_prim_tests = 2;
+  c.decision_tests = 4;
+  c.neighbours = 8;
+  c.node_visits = 16;
+  c.splits = 32;
+  c.merges = 64;
+  c.membership_changes = 128;
+  c.queue_pops = 256;
+  c.entry_reads = 512;
+  c.bbox_rejections = 1 << 20;  // not a unit of work of its own: part of the tests counted
+  c.reinsertions = 1 << 21;
+  CHECK(WorkUnits(c, 1024) == 2047u);
+  CHECK(WorkUnits(Counters{}, 7) == 7u);
+}
+
+TEST_CASE("timing: CalibrateTiming counts the cycles, the rounds and the peaks, and its model covers every cycle it measured",
+          "[monitor][timing]") {
+  const Scene s = Parse(kTwoLink);
+  const auto rows = SweepMotion(s, 40);
+  const TimingModel tm = CalibrateTiming(s, MonitorOptions{}, rows, 2);
+  CHECK(tm.rounds == 2);
+  CHECK(tm.cycles == rows.size() - 1);  // the first cycle places everything: set-up
+  auto probe = Monitor::Create(s);
+  REQUIRE(probe);
+  const WorkInputs work = probe.value().index().SceneWork(false);
+  CHECK(tm.fixed_units == probe.value().JointNames().size() + static_cast<std::uint64_t>(work.movers));
+  CHECK(tm.scene_work.primitives == work.primitives);
+  CHECK(tm.peak_nodes >= 1);
+  CHECK(tm.peak_memberships >= tm.scene_work.primitives);  // each primitive in at least one leaf
+  // The times are the machine's; their relations are the model's.
+  CHECK(tm.fixed_s > 0);
+  CHECK(tm.fixed_s <= tm.mean_s);
+  CHECK(tm.mean_s <= tm.worst_s);
+  CHECK(tm.cost_per_unit_s >= 0);
+  CHECK(tm.predicted_scene_s ==
+        tm.fixed_s + tm.cost_per_unit_s * static_cast<double>(tm.scene_bound.Total() + tm.fixed_units));
+  CHECK(tm.predicted_fallback_s >= tm.predicted_scene_s);
+  CHECK(tm.predicted_step_s >= tm.fixed_s);
+  // Two motions: their cycles are added; a motion of one row adds none; one of two rows adds one.
+  const TimingModel two = CalibrateTiming(s, MonitorOptions{}, {rows, {rows[0]}, {rows[0], rows[1]}}, 1);
+  CHECK(two.cycles == rows.size() - 1 + 1);
+  CHECK(two.rounds == 1);
+  CHECK(two.peak_nodes >= 1);
+  // No round, or a scene the monitor refuses: nothing measured.
+  const TimingModel none = CalibrateTiming(s, MonitorOptions{}, rows, 0);
+  CHECK(none.cycles == 0u);
+  CHECK(none.rounds == 0);
+  CHECK(none.fixed_s == 0.0);
+  Scene bad = s;
+  bad.timing.cycle_s = -1;
+  const TimingModel refused = CalibrateTiming(bad, MonitorOptions{}, rows, 2);
+  CHECK(refused.cycles == 0u);
+  CHECK(refused.rounds == 2);
+}

@@ -44,7 +44,13 @@ TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
 
 /// Every joint sweeping its range (at most one turn) at 90 % of its
 /// velocity limit, with a 1 nrad dither so that every link changes every
-/// cycle: the calibration motion when no trace is given.
+/// cycle: the calibration motion when no trace is given. Joint k (counted
+/// over the robots in order) at cycle t of the scene's cycle dt is
+/// clamp(mid + amp sin(w t dt + 0.7 k) + d, lo, hi), with [lo, hi] its
+/// limits ([-pi, pi] for an infinite one), mid = (lo + hi) / 2, amp = 0.95
+/// min((hi - lo) / 2, pi), w = 0.9 v / amp (0 when amp is 0), v its velocity
+/// limit (0.5 when it is not positive and finite), d = -1e-9 at even t and
+/// +1e-9 at odd. No rows for cycles <= 0.
 std::vector<std::vector<double>> SweepMotion(const Scene& scene, int cycles);
 
 }  // namespace octoguard
