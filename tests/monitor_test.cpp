@@ -2179,3 +2179,69 @@ TEST_CASE("timing: CalibrateTiming counts the cycles, the rounds and the peaks, 
   CHECK(refused.cycles == 0u);
   CHECK(refused.rounds == 2);
 }
+
+TEST_CASE("timing: from the clock it is given, CalibrateTiming's t0, c and every prediction are the model's arithmetic",
+          "[monitor][timing]") {
+  // With a scripted clock the times are known, so every number of the model
+  // can be computed beside it (found by the mutation run on ae5dfe7: with
+  // the machine's clock no test could check the fit, so a work bound less
+  // the fixed units, a first cycle left out of c, or a prediction without
+  // the fixed units all survived).
+  const Scene s = Parse(kTwoLink);
+  const auto rows = SweepMotion(s, 12);
+  const int rounds = 2;
+  // Step k takes an exact binary fraction of a second; round 1 is faster on
+  // even cycles, and the first cycle measured (row 1) is the slowest, so it
+  // sets c.
+  std::vector<double> d;
+  for (int round = 0; round < rounds; ++round)
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      d.push_back(r == 1 ? 0.0625 : static_cast<double>(1 + (r * 7) % 5) / 1024 - (round == 1 && r % 2 == 0 ? 1.0 / 4096 : 0.0));
+  std::size_t calls = 0;
+  const TimingClock clock = [&] {
+    const std::size_t k = calls / 2;
+    const double t = 100.0 + static_cast<double>(k) + (calls % 2 ? d.at(k) : 0.0);
+    ++calls;
+    return t;
+  };
+  const TimingModel tm = CalibrateTiming(s, MonitorOptions{}, {rows}, rounds, clock);
+  CHECK(calls == 2 * d.size());
+  // The same cycles beside it: fastest round, work units and step bounds.
+  Monitor m = Monitor::Create(s).value();
+  const std::uint64_t fixed = m.JointNames().size() + static_cast<std::uint64_t>(m.index().SceneWork(false).movers);
+  const WorkBound fallback = BoundWork(m.index().SceneWork(true));
+  REQUIRE(tm.fixed_units == fixed);
+  std::vector<double> fastest;
+  std::vector<std::uint64_t> units, bound;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const CycleReport rep = m.Step(rows[r]);
+    if (r == 0) continue;
+    fastest.push_back(std::min(d[r], d[rows.size() + r]));
+    units.push_back(WorkUnits(rep.counters, fixed));
+    bound.push_back(BoundWork(m.index().LastStepWork()).Total() + fixed);
+  }
+  REQUIRE(tm.cycles == fastest.size());
+  const double t0 = *std::min_element(fastest.begin(), fastest.end());
+  double c = 0, worst = 0, sum = 0;
+  for (std::size_t i = 0; i < fastest.size(); ++i) {
+    c = std::max(c, (fastest[i] - t0) / static_cast<double>(units[i]));
+    worst = std::max(worst, fastest[i]);
+    sum += fastest[i];
+  }
+  REQUIRE(c > 0);
+  REQUIRE(c == (fastest[0] - t0) / static_cast<double>(units[0]));  // the first cycle measured sets c
+  const auto model = [&](std::uint64_t w) { return t0 + c * static_cast<double>(w); };
+  CHECK(tm.fixed_s == t0);
+  CHECK(tm.cost_per_unit_s == Approx(c).epsilon(1e-12));
+  CHECK(tm.worst_s == worst);
+  CHECK(tm.mean_s == Approx(sum / static_cast<double>(fastest.size())).epsilon(1e-12));
+  CHECK(tm.predicted_step_s == Approx(model(*std::max_element(bound.begin(), bound.end()))).epsilon(1e-12));
+  CHECK(tm.predicted_scene_s == Approx(model(tm.scene_bound.Total() + fixed)).epsilon(1e-12));
+  CHECK(tm.predicted_fallback_s == Approx(model(fallback.Total() + fixed)).epsilon(1e-12));
+  // The model covers every cycle it measured: t <= t0 + c W.
+  for (std::size_t i = 0; i < fastest.size(); ++i) CHECK(fastest[i] <= model(units[i]) * (1 + 1e-12));
+  // The steady clock reads forward.
+  const double a = SteadySeconds(), b = SteadySeconds();
+  CHECK(b >= a);
+  CHECK(a > 0);
+}

@@ -37,8 +37,18 @@ TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
   return CalibrateTiming(scene, options, std::vector<std::vector<std::vector<double>>>{rows}, rounds);
 }
 
+double SteadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
                             const std::vector<std::vector<std::vector<double>>>& motions, int rounds) {
+  return CalibrateTiming(scene, options, motions, rounds, SteadySeconds);
+}
+
+TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
+                            const std::vector<std::vector<std::vector<double>>>& motions, int rounds,
+                            const TimingClock& clock) {
   TimingModel tm;
   tm.rounds = rounds;
   auto probe = Monitor::Create(scene, options);
@@ -62,9 +72,9 @@ TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
     for (int round = 0; round < rounds; ++round) {
       Monitor m = Monitor::Create(scene, options).value();
       for (std::size_t r = 0; r < rows.size(); ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = clock();
         const CycleReport rep = m.Step(rows[r]);
-        const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double sec = clock() - t0;
         if (round == 0) {
           const TreeStats st = m.index().Stats();
           tm.peak_nodes = std::max<std::int64_t>(tm.peak_nodes, st.nodes);

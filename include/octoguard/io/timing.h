@@ -1,10 +1,12 @@
 // Timing evidence for the compute budget (docs/safety-buffer.md, "The
 // compute budget"): a scene's work bound of one cycle (contract X8,
 // proofs/work-bound.md) times this machine's measured cost per work unit.
-// Used by `octoguard budget` and the benchmark. Reads the steady clock.
+// Used by `octoguard budget` and the benchmark. Reads the steady clock, or
+// the clock a caller gives (a test's, to check the model's arithmetic).
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "octoguard/core/monitor.h"
@@ -41,6 +43,16 @@ TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
 /// cycle, which places everything, left out), fitted as one model.
 TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
                             const std::vector<std::vector<std::vector<double>>>& motions, int rounds);
+
+/// A clock in seconds: CalibrateTiming reads it just before and just after
+/// each Monitor::Step, and the difference is that cycle's time.
+using TimingClock = std::function<double()>;
+/// The steady clock, in seconds (what the overloads above read).
+double SteadySeconds();
+/// The same as the one above, timed by `clock`.
+TimingModel CalibrateTiming(const Scene& scene, const MonitorOptions& options,
+                            const std::vector<std::vector<std::vector<double>>>& motions, int rounds,
+                            const TimingClock& clock);
 
 /// Every joint sweeping its range (at most one turn) at 90 % of its
 /// velocity limit, with a 1 nrad dither so that every link changes every
