@@ -2081,6 +2081,8 @@ TEST_CASE("SweepMotion: each joint follows the documented sweep, within its limi
   REQUIRE(s.robots[0].joints.size() >= 2);
   s.robots[0].joints[0].velocity = 0.8;
   s.robots[0].joints[1].velocity = 0.0;  // not positive: 0.5 rad/s
+  s.robots[0].joints[1].lower = -1.0;    // off centre, and a sweep under 1 rad
+  s.robots[0].joints[1].upper = 0.5;
   CHECK(SweepMotion(s, 0).empty());
   CHECK(SweepMotion(s, -3).empty());
   const int cycles = 3000;
@@ -2244,4 +2246,27 @@ TEST_CASE("timing: from the clock it is given, CalibrateTiming's t0, c and every
   const double a = SteadySeconds(), b = SteadySeconds();
   CHECK(b >= a);
   CHECK(a > 0);
+}
+
+TEST_CASE("WriteScene: budgets of 1, a robot's speed under 1 m/s and every attachment are written back", "[monitor][scene]") {
+  // Found by the mutation run on ae5dfe7: no scene written in a test had a
+  // budget of 1, a robot speed under 1 m/s, or an attachment.
+  std::string text = Mutated(R"("objects": [)", R"("attachments": [{"object": "crate", "robot": "arm", "link": "l2"}],
+  "objects": [)");
+  const std::string name = R"("name": "arm", )";
+  const auto at = text.find(name);
+  REQUIRE(at != std::string::npos);
+  text.insert(at + name.size(), R"("max_speed_mps": 0.5, )");
+  Scene s = Parse(text);
+  s.node_budget = 1;
+  s.entry_budget = 1;
+  const Scene back = Parse(WriteScene(s));
+  CHECK(back.node_budget == 1);
+  CHECK(back.entry_budget == 1);
+  REQUIRE(back.robots.size() == 1);
+  CHECK(back.robots[0].max_speed_mps == 0.5);
+  REQUIRE(back.attachments.size() == 1);
+  CHECK(back.attachments[0].object == "crate");
+  CHECK(back.attachments[0].robot == "arm");
+  CHECK(back.attachments[0].link == "l2");
 }
