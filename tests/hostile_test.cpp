@@ -1767,3 +1767,60 @@ TEST_CASE("scene files: a rotation 1.5e-12 rad from the gimbal lock keeps its ro
   B(0, 0) = std::nextafter(1e-12, 1.0);
   CHECK(std::abs(RpyFromRotation(B).x() - roll) < 1e-3);
 }
+
+TEST_CASE("trace lines: an empty line is one empty field, a leading comma an empty first field", "[hostile][trace]") {
+  // Found by the mutation run on ae5dfe7: no test split a line that starts
+  // with its separator, nor an empty one.
+  std::vector<std::string_view> f;
+  SplitCsv("", &f);
+  CHECK(f == std::vector<std::string_view>{""});
+  SplitCsv(",a", &f);
+  CHECK(f == std::vector<std::string_view>{"", "a"});
+  SplitCsv(" x ,\ty\r", &f);
+  CHECK(f == std::vector<std::string_view>{"x", "y"});
+}
+
+TEST_CASE("trace lines: a line source moved into another goes on where it was", "[hostile][trace]") {
+  // Found by the mutation run on ae5dfe7: no test move-assigned a line
+  // source part way through, so dropping its position survived.
+  LineSource a = LineSource::OfText("l1\nl2\nl3\n", "a.csv");
+  std::string_view line;
+  REQUIRE(a.Next(&line).value());
+  CHECK(line == "l1");
+  LineSource b = LineSource::OfText("other\n", "b.csv");
+  b = std::move(a);
+  REQUIRE(b.Next(&line).value());
+  CHECK(line == "l2");
+  CHECK(b.line_no() == 2);
+  REQUIRE(b.Next(&line).value());
+  CHECK(line == "l3");
+  CHECK_FALSE(b.Next(&line).value());
+  // A file's source, moved part way, reads on from the file.
+  const std::string path = std::string(OCTOGUARD_BINARY_DIR) + "/moved-lines.csv";
+  std::ofstream(path) << "f1\n\xEF\xBB\xBF" "f2\nf3\n";  // a byte-order mark only at the file's start is one
+  auto opened = LineSource::OpenFile(path);
+  REQUIRE(opened.ok());
+  LineSource c = std::move(opened.value());
+  REQUIRE(c.Next(&line).value());
+  CHECK(line == "f1");
+  LineSource d = LineSource::OfText("", "d.csv");
+  d = std::move(c);
+  REQUIRE(d.Next(&line).value());
+  CHECK(line == "\xEF\xBB\xBF" "f2");
+  REQUIRE(d.Next(&line).value());
+  CHECK(line == "f3");
+  CHECK(d.line_no() == 3);
+  CHECK_FALSE(d.Next(&line).value());  // the end, where the file ends
+  // Its errors still name its file.
+  const std::string long_path = std::string(OCTOGUARD_BINARY_DIR) + "/moved-long-line.csv";
+  std::ofstream(long_path) << "ok\n" << std::string(kMaxCsvLineBytes + 1, 'x') << "\n";
+  auto long_opened = LineSource::OpenFile(long_path);
+  REQUIRE(long_opened.ok());
+  LineSource e = std::move(long_opened.value());
+  REQUIRE(e.Next(&line).value());
+  LineSource g = LineSource::OfText("", "g.csv");
+  g = std::move(e);
+  auto too_long = g.Next(&line);
+  REQUIRE_FALSE(too_long.ok());
+  CHECK_THAT(too_long.error().message, Catch::StartsWith(long_path + ":2: the line is longer than"));
+}
