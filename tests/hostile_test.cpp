@@ -1824,3 +1824,27 @@ TEST_CASE("trace lines: a line source moved into another goes on where it was", 
   REQUIRE_FALSE(too_long.ok());
   CHECK_THAT(too_long.error().message, Catch::StartsWith(long_path + ":2: the line is longer than"));
 }
+
+TEST_CASE("trace lines: a text's last line needs no newline, and the end stays the end", "[hostile][trace]") {
+  // Found by the mutation run on ae5dfe7: no test read a text whose last
+  // line has no newline, nor asked for a line after the end.
+  for (const char* text : {"a\nb", "a\nb\n"}) {
+    INFO(text);
+    LineSource src = LineSource::OfText(text, "t.csv");
+    std::string_view line;
+    REQUIRE(src.Next(&line).value());
+    CHECK(line == "a");
+    REQUIRE(src.Next(&line).value());
+    CHECK(line == "b");
+    for (int k = 0; k < 3; ++k) CHECK_FALSE(src.Next(&line).value());
+    CHECK(src.line_no() == 2);
+  }
+  LineSource one = LineSource::OfText("only", "t.csv");
+  std::string_view line;
+  REQUIRE(one.Next(&line).value());
+  CHECK(line == "only");
+  CHECK_FALSE(one.Next(&line).value());
+  LineSource none = LineSource::OfText("", "t.csv");
+  CHECK_FALSE(none.Next(&line).value());
+  CHECK_FALSE(none.Next(&line).value());
+}
