@@ -1848,3 +1848,30 @@ TEST_CASE("trace lines: a text's last line needs no newline, and the end stays t
   CHECK_FALSE(none.Next(&line).value());
   CHECK_FALSE(none.Next(&line).value());
 }
+
+TEST_CASE("trace lines: a line of exactly the limit is read, from a file and from text, one byte more is refused", "[hostile][trace]") {
+  // Found by the mutation run on ae5dfe7: no test read a line of exactly
+  // kMaxCsvLineBytes, so the file reader's `>` made `>=` survived.
+  const std::string at_limit(kMaxCsvLineBytes, 'x'), past(kMaxCsvLineBytes + 1, 'x');
+  const std::string path = std::string(OCTOGUARD_BINARY_DIR) + "/limit-line.csv";
+  std::string_view line;
+  std::ofstream(path, std::ios::binary) << at_limit << "\n" << "next\n";
+  auto file = LineSource::OpenFile(path);
+  REQUIRE(file.ok());
+  auto first = file.value().Next(&line);
+  REQUIRE(first.ok());
+  CHECK(line.size() == kMaxCsvLineBytes);
+  REQUIRE(file.value().Next(&line).value());
+  CHECK(line == "next");
+  std::ofstream(path, std::ios::binary) << past << "\n";
+  auto over = LineSource::OpenFile(path);
+  REQUIRE(over.ok());
+  CHECK_FALSE(over.value().Next(&line).ok());
+  const std::string text = at_limit + "\n";
+  LineSource t = LineSource::OfText(text, "t.csv");
+  REQUIRE(t.Next(&line).ok());
+  CHECK(line.size() == kMaxCsvLineBytes);
+  const std::string text_past = past + "\n";
+  LineSource tp = LineSource::OfText(text_past, "t.csv");
+  CHECK_FALSE(tp.Next(&line).ok());
+}
