@@ -1847,6 +1847,12 @@ TEST_CASE("trace lines: a text's last line needs no newline, and the end stays t
   LineSource none = LineSource::OfText("", "t.csv");
   CHECK_FALSE(none.Next(&line).value());
   CHECK_FALSE(none.Next(&line).value());
+  // A byte-order mark is skipped at the start only: on a later line it is data.
+  LineSource marked = LineSource::OfText("\xEF\xBB\xBFx\n\xEF\xBB\xBFy\n", "t.csv");
+  REQUIRE(marked.Next(&line).value());
+  CHECK(line == "x");
+  REQUIRE(marked.Next(&line).value());
+  CHECK(line == "\xEF\xBB\xBFy");
 }
 
 TEST_CASE("trace lines: a line of exactly the limit is read, from a file and from text, one byte more is refused", "[hostile][trace]") {
