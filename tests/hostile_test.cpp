@@ -897,38 +897,45 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
   // quiet run long enough to be thinned, so keeping every quiet cycle
   // between thinnings went unseen.
   Monitor m = BoxArmMonitor(0.01);
-  ReplayRecorder rec(m, 0.01);
+  const std::uint64_t n = kReplayFramesWithoutEvents;
+  const std::vector<MonitorEvent> one = {ArmBoxPair()};
+  // A run of `cycles` cycles recorded, one event in each cycle of `loud`.
+  const auto record = [&](std::uint64_t cycles, const std::vector<std::uint64_t>& loud) {
+    ReplayRecorder rec(m, 0.01);
+    CycleReport r;
+    for (std::uint64_t c = 0; c < cycles; ++c) {
+      r.cycle = c;
+      const bool has = std::find(loud.begin(), loud.end(), c) != loud.end();
+      r.events = has ? std::span<const MonitorEvent>(one) : std::span<const MonitorEvent>();
+      rec.Record(r);
+    }
+    return rec.Finish("t", "s");
+  };
+  // The cycles a page shows, and the ones it should: the multiples of the
+  // stride, the cycles with an event, and the last.
+  const auto shown = [](const ReplayPage& page) {
+    std::vector<std::uint64_t> kept;
+    for (const ReplayFrame& f : page.frames) kept.push_back(f.cycle);
+    return kept;
+  };
+  const auto expected = [](std::uint64_t cycles, std::uint64_t stride, const std::vector<std::uint64_t>& loud) {
+    std::vector<std::uint64_t> want;
+    for (std::uint64_t c = 0; c < cycles; ++c)
+      if (c % stride == 0 || std::find(loud.begin(), loud.end(), c) != loud.end() || c == cycles - 1) want.push_back(c);
+    return want;
+  };
   // Cycle 5 has an event, and so has 3n + 5, after both thinnings, off the stride of 4.
-  const std::uint64_t n = kReplayFramesWithoutEvents, cycles = 3 * n + 7, loud = 5, late = 3 * n + 5;
-  const MonitorEvent e = ArmBoxPair();
-  const std::vector<MonitorEvent> one = {e};
-  CycleReport r;
-  for (std::uint64_t c = 0; c < cycles; ++c) {
-    r.cycle = c;
-    r.events = c == loud || c == late ? std::span<const MonitorEvent>(one) : std::span<const MonitorEvent>();
-    rec.Record(r);
-  }
-  const ReplayPage page = rec.Finish("t", "s");
+  const std::uint64_t cycles = 3 * n + 7;
+  const std::vector<std::uint64_t> loud = {5, 3 * n + 5};
+  const ReplayPage page = record(cycles, loud);
   // Doubled twice (more than n quiet frames at stride 1 and at 2): the
   // multiples of 4, the event's cycle, which outlives both thinnings, and the last.
-  const std::uint64_t stride = 4;
-  std::vector<std::uint64_t> expected;
-  for (std::uint64_t c = 0; c < cycles; ++c)
-    if (c % stride == 0 || c == loud || c == late || c == cycles - 1) expected.push_back(c);
-  std::vector<std::uint64_t> kept;
-  for (const ReplayFrame& f : page.frames) kept.push_back(f.cycle);
-  CHECK(kept == expected);
+  CHECK(shown(page) == expected(cycles, 4, loud));
   CHECK(page.events.size() == 2);
   CHECK_THAT(page.subtitle, Catch::Contains("one in 4 of the others"));
   // The limit is "more than n quiet frames": a run of n cycles is not thinned, one of n + 1 is.
   for (const std::uint64_t run : {n, n + 1}) {
-    ReplayRecorder short_rec(m, 0.01);
-    CycleReport q;
-    for (std::uint64_t c = 0; c < run; ++c) {
-      q.cycle = c;
-      short_rec.Record(q);
-    }
-    const ReplayPage sp = short_rec.Finish("t", "s");
+    const ReplayPage sp = record(run, {});
     INFO(run << " cycles: " << sp.frames.size() << " frames");
     CHECK(sp.frames.size() == (run == n ? n : n / 2 + 1));  // n + 1 cycles: 0, 2, ..., n, and the last
   }
@@ -937,13 +944,7 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
   // cycles is still at stride 2, one of 2n + 1 at 4 (found by the mutation
   // run on ae5dfe7: the count restarting at 1 thinned one frame early).
   for (const std::uint64_t run : {2 * n - 1, 2 * n + 1}) {
-    ReplayRecorder long_rec(m, 0.01);
-    CycleReport q;
-    for (std::uint64_t c = 0; c < run; ++c) {
-      q.cycle = c;
-      long_rec.Record(q);
-    }
-    const ReplayPage lp = long_rec.Finish("t", "s");
+    const ReplayPage lp = record(run, {});
     INFO(run << " cycles: " << lp.frames.size() << " frames, " << lp.subtitle);
     CHECK_THAT(lp.subtitle, Catch::Contains(run < 2 * n ? "one in 2 of the others" : "one in 4 of the others"));
     CHECK(lp.frames.size() == (run < 2 * n ? n : n / 2 + 1));  // 0, 2, ..., 2n - 2; or 0, 4, ..., 2n
@@ -952,24 +953,11 @@ TEST_CASE("replay pages: a long quiet run keeps one cycle in the stride, the fir
   // 2) keeps its frame through the second: the frames and their event flags
   // stay one list (found by the mutation run on ae5dfe7: leaving the flags
   // unshortened after a thinning misread this frame as quiet and dropped it).
-  {
-    ReplayRecorder ev_rec(m, 0.01);
-    const std::uint64_t run = 2 * n + 40, at = n + 1;
-    CycleReport q;
-    for (std::uint64_t c = 0; c < run; ++c) {
-      q.cycle = c;
-      q.events = c == at ? std::span<const MonitorEvent>(one) : std::span<const MonitorEvent>();
-      ev_rec.Record(q);
-    }
-    const ReplayPage ep = ev_rec.Finish("t", "s");
-    std::vector<std::uint64_t> want, got;
-    for (std::uint64_t c = 0; c < run; ++c)
-      if (c % 4 == 0 || c == at || c == run - 1) want.push_back(c);
-    for (const ReplayFrame& f : ep.frames) got.push_back(f.cycle);
-    CHECK(got == want);
-    REQUIRE(ep.events.size() == 1);
-    CHECK(ep.events[0].cycle == at);
-  }
+  const std::uint64_t run = 2 * n + 40, at = n + 1;
+  const ReplayPage ep = record(run, {at});
+  CHECK(shown(ep) == expected(run, 4, {at}));
+  REQUIRE(ep.events.size() == 1);
+  CHECK(ep.events[0].cycle == at);
 }
 
 TEST_CASE("replay pages: a page holding exactly kReplayMaxEvents events says it is at the limit", "[hostile][replay]") {
