@@ -424,8 +424,9 @@ def main():
     ap.add_argument("--mutation-shard", default="0/1",
                     help="full profile: run shard I of N of the mutants, 0 <= I < N (e.g. 1/8), as campaign.py --shard counts")
     ap.add_argument("--mutation-resume", action="append", metavar="DIR",
-                    help="mutation: carry the kills of the stopped run whose --out was DIR, for the files unchanged since "
-                         "(repeatable); its survivors and timed-out kills are judged again")
+                    help="mutation: carry the kills of the stopped run whose --out was DIR, or of a file that "
+                         "--keep-stopped wrote, for the files unchanged since (repeatable); its survivors and timed-out "
+                         "kills are judged again")
     ap.add_argument("--mutation-files", metavar="REGEX", help="mutation: only the mutants of the core's files matching REGEX")
     ap.add_argument("--mutation-engine", choices=("schemata", "classic"),
                     help="mutation: build every mutant into one schematized tree and choose each at run time (default of the "
@@ -446,6 +447,10 @@ def main():
     ap.add_argument("--rejudged", nargs="*", default=[], metavar="DIR",
                     help="with --record-run: bundles of --mutant runs that judged the run's survivors again")
     ap.add_argument("--record-name", default="file-formats", help="with --record-run: the record's file name")
+    ap.add_argument("--keep-stopped", nargs="+", metavar="DIR",
+                    help="keep the kills of stopped full mutation runs (their bundle directories) with the source, in "
+                         "docs/mutation-runs/stopped/NAME.json (NAME from --record-name), for --mutation-resume on another "
+                         "machine")
     ap.add_argument("--write-docs", metavar="DIR", help="rewrite the results section of docs/evidence.md from a bundle")
     ap.add_argument("--note", default="", help="with --write-docs: a remark printed with the results (e.g. how it was run)")
     ap.add_argument("--sil", type=int, choices=(1, 2, 3, 4), help="the technique matrix's IEC 61508-3 SIL (default: docs/techniques.toml's, 2)")
@@ -493,6 +498,19 @@ def main():
         print("evidence: wrote %s (%d mutants of %d files, commit %s); against the current source: %s: %s"
               % (os.path.relpath(path, rq.ROOT), len(rec["mutants"]), len(rec["sources"]), rec["commit"][:12], s["status"],
                  s["detail"]))
+        return 0
+    if a.keep_stopped:
+        try:
+            kept = mutation.keep_stopped(a.keep_stopped)
+        except ValueError as e:
+            print("evidence: keep-stopped: %s" % e, file=sys.stderr)
+            return 1
+        os.makedirs(mutation.STOPPED, exist_ok=True)
+        path = os.path.join(mutation.STOPPED, a.record_name + ".json")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(mutation.stopped_text(kept))
+        print("evidence: wrote %s: %s" % (os.path.relpath(path, rq.ROOT), "; ".join(
+            "%d kills of %d verdicts on %s" % (len(p["kills"]), p["judged"], p["commit"][:12]) for p in kept["parts"])))
         return 0
     if a.write_docs:
         problems = bundle.verify(a.write_docs)

@@ -1183,10 +1183,38 @@ def case_mutation_resume():
             fail("a directory with no stopped run was resumed")
         except ValueError:
             pass
+        # The same run kept with the source (--keep-stopped): the same rules,
+        # read from the file alone, with the old directory gone.
+        kept = mutation.keep_stopped([old])
+        if sorted(k["id"] for k in kept["parts"][0]["kills"]) != ["a:1", "a:4", "a:5", "b:1"]:
+            fail("kept %s, expected the kills by a failing test (a:1, a:4, a:5, b:1)" % kept["parts"][0]["kills"])
+        path = os.path.join(tmp, "kept.json")
+        with open(path, "w") as f:
+            f.write(mutation.stopped_text(kept))
+        with open(path) as f:
+            if json.load(f) != kept:
+                fail("the kept file does not read back as what was kept")
+        shutil.rmtree(old)
+        for numbers, sha_b, want in (({"unit:kills": 7}, "2" * 64, ["a:1", "b:1"]),
+                                     ({"unit:kills": 7, "unit:gone": 8}, "2" * 64, ["a:1", "a:4", "b:1"]),
+                                     ({"unit:kills": 7}, "3" * 64, ["a:1"])):
+            got = mutation.carried_kills([path], chosen, numbers, dict(hashes, **{"src/io/b.cpp": sha_b}), logdir)
+            if sorted(got) != want:
+                fail("from the kept file carried %s, expected %s" % (sorted(got), want))
+        with open(os.path.join(tmp, "new", "mutation", got["a:1"]["log"])) as f:
+            if "Test  #7: unit:kills" not in f.read():
+                fail("the kill carried from the kept file lost its failing line")
+        with open(path, "w") as f:
+            json.dump({"format": "something else", "parts": []}, f)
+        try:
+            mutation.carried_kills([path], chosen, {}, hashes, logdir)
+            fail("a file of another format was resumed")
+        except ValueError:
+            pass
     finally:
         shutil.rmtree(tmp)
-    print("ok: a failing test's kill of an unchanged file is carried; timeouts, survivors, changed files and texts, "
-          "and killers gone from the suite are judged again")
+    print("ok: a failing test's kill of an unchanged file is carried, from the run's directory or from the file kept with "
+          "the source; timeouts, survivors, changed files and texts, and killers gone from the suite are judged again")
 
 
 CASES = {"mutation-resume": case_mutation_resume, "mutation-record": case_mutation_record, "mutation-record-current": case_mutation_record_current, "another-python-first": case_another_python_first, "mutants-apply": case_mutants_apply, "equivalents-current": case_equivalents_current, "mutation-test-numbers": case_mutation_test_numbers, "mutation-schemata": case_mutation_schemata, "mutation-selection": case_mutation_selection, "orphaned": case_orphaned, "failing-property": case_failing_property, "unknown-id": case_unknown_id,

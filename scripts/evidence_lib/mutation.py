@@ -633,47 +633,154 @@ def file_hashes():
     return out
 
 
+STOPPED = os.path.join(ROOT, "docs", "mutation-runs", "stopped")
+STOPPED_FORMAT = "octoguard-stopped-mutation-run/1"
+
+
+def identity(m):
+    """A short fingerprint of what mutant m changes (file, line, column, the
+    text replaced and the replacement, the original line): a kill kept in a
+    stopped-run file carries only to a mutant with the same fingerprint."""
+    key = json.dumps([m.get(k) for k in ("file", "line", "column", "from", "to", "source")])
+    return hashlib.sha256(key.encode()).hexdigest()[:16]
+
+
+def _failure(text, killer):
+    """The first line of a ctest log that names test `killer` failing, and
+    how it failed (Failed, Exception, Timeout, ...): (line, how) or None."""
+    for mt in FAILED_LINE.finditer(text):
+        if mt.group(1).strip() == killer:
+            start = text.rfind("\n", 0, mt.start()) + 1
+            end = text.find("\n", mt.end())
+            return text[start:end if end >= 0 else len(text)].strip(), mt.group(2)
+    return None
+
+
+def _stopped_dir(d):
+    """(run.json, rows with each kill's failing line) of a stopped run's
+    bundle directory d."""
+    mdir = os.path.join(d, "mutation")
+    with open(os.path.join(mdir, "run.json"), encoding="utf-8") as f:
+        info = json.load(f)
+    with open(os.path.join(mdir, "progress.jsonl"), encoding="utf-8") as f:
+        rows = [json.loads(line) for line in f if line.strip()]
+    for res in rows:
+        if res.get("status") != "killed":
+            continue
+        try:
+            with open(os.path.join(mdir, res.get("log", "")), encoding="utf-8", errors="replace") as f:
+                res["failure"] = _failure(f.read(), res.get("killed_by", ""))
+        except OSError:
+            res["failure"] = None
+    return info, rows
+
+
+def keep_stopped(dirs):
+    """A stopped run's kills in a form kept with the source
+    (docs/mutation-runs/stopped/NAME.json, scripts/evidence.py
+    --keep-stopped): a run takes several sittings, and a machine that is
+    replaced between them loses its bundle directories. Per run directory:
+    its commit, the SHA-256 of each file with a kept kill, and per kill the
+    mutant's id and fingerprint, the test that killed it and that test's
+    line of the log. Only kills by a failing test are kept (the rules of
+    carried_kills: a timeout is judged again); survivors are not kept, as
+    they are always judged again."""
+    parts = []
+    for d in dirs:
+        try:
+            info, rows = _stopped_dir(d)
+        except (OSError, ValueError) as e:
+            raise ValueError("--keep-stopped %s: no stopped run there (%s)" % (d, e))
+        kills = {}
+        for res in rows:
+            f = res.get("failure")
+            if res.get("status") != "killed" or not f or f[1] == "Timeout":
+                continue
+            kills[res["id"]] = {"id": res["id"], "file": res["file"], "identity": identity(res), "killed_by": res["killed_by"],
+                                "failure_line": f[0], "engine": res.get("engine", ""),
+                                "judged_on": res.get("carried_from", {}).get("commit", info.get("commit", ""))}
+        files = sorted({k["file"] for k in kills.values()})
+        parts.append({"commit": info.get("commit", ""), "selection": info.get("selection", ""), "files": info.get("files", ""),
+                      "file_sha256": {f: info.get("file_sha256", {}).get(f, "") for f in files},
+                      "judged": len(rows), "kills": [kills[i] for i in sorted(kills)]})
+    return {"format": STOPPED_FORMAT, "parts": parts}
+
+
+def stopped_text(kept):
+    """keep_stopped's result as the file's text: one kill a line, so that a
+    later sitting's file differs from the last by the lines it adds."""
+    lines = ['{"format": %s, "parts": [' % json.dumps(kept["format"])]
+    for k, part in enumerate(kept["parts"]):
+        head = {x: part[x] for x in sorted(part) if x != "kills"}
+        lines.append(("," if k else "") + json.dumps(head, sort_keys=True)[:-1] + ', "kills": [')
+        lines += [("," if j else "") + json.dumps(x, sort_keys=True) for j, x in enumerate(part["kills"])]
+        lines.append("]}")
+    return "\n".join(lines) + "\n]}\n"
+
+
+def _stopped_file(path):
+    """The parts of a kept stopped-run file, as (info, rows) pairs shaped like
+    a run directory's."""
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    if data.get("format") != STOPPED_FORMAT:
+        raise ValueError("%s is not a %s file" % (path, STOPPED_FORMAT))
+    out = []
+    for part in data["parts"]:
+        info = {"commit": part.get("commit", ""), "file_sha256": part.get("file_sha256", {})}
+        rows = [dict(k, status="killed", failure=(k.get("failure_line", ""), (FAILED_LINE.search(k.get("failure_line", "")) or
+                                                                              [None] * 3)[2]))
+                for k in part.get("kills", [])]
+        out.append((info, rows))
+    return out
+
+
 def carried_kills(dirs, chosen, numbers, hashes, logdir):
-    """The kills an earlier, stopped run left (--mutation-resume DIR: its
-    mutation/run.json and progress.jsonl) that this run need not judge
-    again. A kill is carried only when the mutant's file is byte for byte
-    the file judged then (its sha256 in run.json), the mutant is one this
-    run chose, with the same text, the test that killed it is still in the
-    kill suite, and that test failed rather than ran out of time (a run
-    frozen or starved of the machine ends tests by timeout: those mutants
-    are judged again). Survivors are always judged again: the kill suite
-    may have grown. The carried kill keeps its log, copied into this run's
-    logs, and names the commit and run it came from."""
+    """The kills an earlier, stopped run left that this run need not judge
+    again (--mutation-resume: a bundle directory with mutation/run.json and
+    progress.jsonl, or a stopped-run file kept with the source,
+    keep_stopped). A kill is carried only when the mutant's file is byte for
+    byte the file judged then (its sha256), the mutant is one this run
+    chose, with the same text, the test that killed it is still in the kill
+    suite, and that test failed rather than ran out of time (a run frozen
+    or starved of the machine ends tests by timeout: those mutants are
+    judged again). Survivors are always judged again: the kill suite may
+    have grown. The carried kill keeps its log (from a kept file: the
+    failing test's line of it), copied into this run's logs, and names the
+    commit and run it came from."""
     by_id = {m["id"]: m for m in chosen}
     out = {}
     for d in dirs:
-        mdir = os.path.join(d, "mutation")
+        kept = os.path.isfile(d)
         try:
-            with open(os.path.join(mdir, "run.json"), encoding="utf-8") as f:
-                info = json.load(f)
-            with open(os.path.join(mdir, "progress.jsonl"), encoding="utf-8") as f:
-                rows = [json.loads(line) for line in f if line.strip()]
-        except (OSError, ValueError) as e:
+            parts = _stopped_file(d) if kept else [_stopped_dir(d)]
+        except (OSError, ValueError, KeyError) as e:
             raise ValueError("--mutation-resume %s: no stopped run to resume there (%s)" % (d, e))
-        for res in rows:
-            m = by_id.get(res.get("id"))
-            if res.get("status") != "killed" or m is None or res["id"] in out:
-                continue
-            if any(res.get(k) != m[k] for k in ("file", "line", "column", "from", "to", "source")):
-                continue
-            if info.get("file_sha256", {}).get(m["file"]) != hashes.get(m["file"]) or res.get("killed_by") not in numbers:
-                continue
-            log = os.path.join(mdir, res.get("log", ""))
-            try:
-                with open(log, encoding="utf-8", errors="replace") as f:
-                    text = f.read()
-            except OSError:
-                continue
-            how = [mt.group(2) for mt in FAILED_LINE.finditer(text) if mt.group(1).strip() == res["killed_by"]]
-            if not how or how[0] == "Timeout":
-                continue
-            dest = os.path.join(logdir, os.path.basename(log))
-            shutil.copyfile(log, dest)
-            out[res["id"]] = dict(res, log=os.path.relpath(dest, os.path.dirname(logdir)),
-                                  carried_from={"commit": info.get("commit", ""), "run": os.path.abspath(d)})
+        for info, rows in parts:
+            for res in rows:
+                m = by_id.get(res.get("id"))
+                if res.get("status") != "killed" or m is None or res["id"] in out:
+                    continue
+                if kept:
+                    if res.get("identity") != identity(m):
+                        continue
+                elif any(res.get(k) != m[k] for k in ("file", "line", "column", "from", "to", "source")):
+                    continue
+                if info.get("file_sha256", {}).get(m["file"]) != hashes.get(m["file"]) or res.get("killed_by") not in numbers:
+                    continue
+                f = res.get("failure")
+                if not f or f[1] in (None, "Timeout"):
+                    continue
+                name = re.sub(r"[^\w.-]", "_", m["id"]) + ".log"
+                dest = os.path.join(logdir, name)
+                if kept:
+                    with open(dest, "w", encoding="utf-8") as fh:
+                        fh.write("mutation: a kill carried from %s (judged on commit %s); the failing test's line of its "
+                                 "log:\n%s\n" % (os.path.relpath(d, ROOT), res.get("judged_on", info["commit"]), f[0]))
+                    res = dict(m, status="killed", killed_by=res["killed_by"], engine=res.get("engine", ""), seconds=0.0)
+                else:
+                    shutil.copyfile(os.path.join(d, "mutation", res["log"]), dest)
+                    res = {k: v for k, v in res.items() if k != "failure"}
+                out[m["id"]] = dict(res, log=os.path.relpath(dest, os.path.dirname(logdir)),
+                                    carried_from={"commit": info.get("commit", ""), "run": os.path.abspath(d)})
     return out
