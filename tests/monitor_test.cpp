@@ -2270,3 +2270,31 @@ TEST_CASE("WriteScene: budgets of 1, a robot's speed under 1 m/s and every attac
   CHECK(back.attachments[0].robot == "arm");
   CHECK(back.attachments[0].link == "l2");
 }
+
+TEST_CASE("WriteScene: a revolute joint with one limit infinite is never written as a continuous joint", "[monitor][scene]") {
+  // The format holds a revolute joint with both limits or a continuous one
+  // with neither. A Scene built in code may hold one limit infinite: the
+  // writer writes that limit as it is, and the file is refused on read
+  // (an infinity is no JSON number), rather than read back silently
+  // without the finite limit. Found by the mutation run on ae5dfe7
+  // (the continuous test's && as ||).
+  Scene s = Parse(kTwoLink);
+  REQUIRE(s.robots[0].joints.size() == 2);
+  JointSpec& j = s.robots[0].joints[0];
+  for (const bool lower_infinite : {true, false}) {
+    j.lower = lower_infinite ? -std::numeric_limits<double>::infinity() : -3.0;
+    j.upper = lower_infinite ? 3.0 : std::numeric_limits<double>::infinity();
+    const std::string text = WriteScene(s);
+    INFO(text);
+    CHECK(text.find("\"continuous\"") == std::string::npos);
+    CHECK(text.find(lower_infinite ? "\"upper\": 3" : "\"lower\": -3") != std::string::npos);
+    CHECK_FALSE(ParseScene(text, "one-limit.json").ok());
+  }
+  // Both infinite: the continuous joint, read back without limits.
+  j.lower = -std::numeric_limits<double>::infinity();
+  j.upper = std::numeric_limits<double>::infinity();
+  const Scene back = Parse(WriteScene(s));
+  CHECK(std::isinf(back.robots[0].joints[0].lower));
+  CHECK(std::isinf(back.robots[0].joints[0].upper));
+  CHECK(back.robots[0].joints[1].upper == 3.0);
+}
