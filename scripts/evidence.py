@@ -446,7 +446,7 @@ def main():
                     "full mutation run (with --rejudged and --record-name)")
     ap.add_argument("--rejudged", nargs="*", default=[], metavar="DIR",
                     help="with --record-run: bundles of --mutant runs that judged the run's survivors again")
-    ap.add_argument("--record-name", default="file-formats", help="with --record-run: the record's file name")
+    ap.add_argument("--record-name", default="file-formats", help="with --record-run or --keep-stopped: the file name")
     ap.add_argument("--keep-stopped", nargs="+", metavar="DIR",
                     help="keep the kills of stopped full mutation runs (their bundle directories) with the source, in "
                          "docs/mutation-runs/stopped/NAME.json (NAME from --record-name), for --mutation-resume on another "
