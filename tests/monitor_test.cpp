@@ -370,6 +370,67 @@ TEST_CASE("bad trace input gets a clear, located error", "[monitor][errors]") {
   CHECK(t.value().object_poses[0][0][1] == 2.0);
 }
 
+TEST_CASE("trace header: each column has its role and the header errors name the column", "[monitor][errors]") {
+  // Found by the full mutation run of the file formats on b229243: no test
+  // read an object's columns before the joints', left out one pose field at
+  // a time, or checked the header errors' column numbers and hints.
+  const std::vector<std::string> joints{"arm/j1", "arm/j2"};
+  const std::vector<std::pair<std::string, int>> objects{{"crate", 0}};
+  const auto err = [&](const std::string& text) {
+    auto t = ParseTrace(text, "t.csv", joints, objects);
+    return t.ok() ? std::string("(no error)") : t.error().message;
+  };
+  const char* fields[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
+  // An object's six columns first, the joints after: each value where its
+  // header puts it, and no object value taken for a joint.
+  std::string header, row;
+  for (int k = 0; k < 6; ++k) {
+    header += std::string("crate.") + fields[k] + ",";
+    row += std::to_string(k + 1) + ",";
+  }
+  auto t = ParseTrace(header + "arm/j1,arm/j2\n" + row + "0.25,-0.5\n", "t.csv", joints, objects);
+  REQUIRE(t.ok());
+  REQUIRE(t.value().object_poses.size() == 1);
+  REQUIRE(t.value().object_poses[0].size() == 1);
+  for (int k = 0; k < 6; ++k) CHECK(t.value().object_poses[0][0][static_cast<std::size_t>(k)] == k + 1.0);
+  CHECK(t.value().joints[0] == std::vector<double>{0.25, -0.5});
+  // The joints first, an object's columns after them (of four joints, so
+  // that an object column taken for any joint index up to 3 is seen).
+  const std::vector<std::string> four{"arm/j1", "arm/j2", "arm/j3", "arm/j4"};
+  t = ParseTrace("arm/j1,arm/j2,arm/j3,arm/j4," + header.substr(0, header.size() - 1) + "\n0.1,0.2,0.3,0.4," +
+                     row.substr(0, row.size() - 1) + "\n",
+                 "t.csv", four, objects);
+  REQUIRE(t.ok());
+  CHECK(t.value().joints[0] == std::vector<double>{0.1, 0.2, 0.3, 0.4});
+  for (int k = 0; k < 6; ++k) CHECK(t.value().object_poses[0][0][static_cast<std::size_t>(k)] == k + 1.0);
+  // Each pose field left out in turn is the one the error names.
+  for (int miss = 0; miss < 6; ++miss) {
+    std::string h = "arm/j1,arm/j2", r = "0,0";
+    for (int k = 0; k < 6; ++k)
+      if (k != miss) {
+        h += std::string(",crate.") + fields[k];
+        r += ",0";
+      }
+    CHECK_THAT(err(h + "\n" + r + "\n"),
+               Catch::Contains(std::string("object \"crate\" needs all six pose columns; missing .") + fields[miss]));
+  }
+  // A field that is no pose field, of a movable object: not taken for one.
+  CHECK_THAT(err("arm/j1,arm/j2,crate.speed\n0,0,0\n"),
+             Catch::Contains("t.csv:1: column \"crate.speed\": the scene has no joint of that name (expected robot/joint, "
+                             "e.g. \"arm/j1\", or time_s, or object.x_m ...)"));
+  // Every joint needs its column, the first one too.
+  CHECK_THAT(err("time_s,arm/j2\n0,0\n"), Catch::Contains("t.csv:1: no column for joint \"arm/j1\""));
+  // An empty or repeated name, located by column.
+  CHECK_THAT(err("arm/j1,,arm/j2\n0,0,0\n"), Catch::Contains("t.csv:1: column 2 has no name"));
+  CHECK_THAT(err("arm/j1,arm/j1,arm/j2\n0,0,0\n"), Catch::Contains("t.csv:1: column \"arm/j1\" appears twice"));
+  // A header that looks like JSON (a brace or a quote) gets the hint; any
+  // other unknown name does not.
+  const std::string hint = "this looks like JSON";
+  CHECK_THAT(err("{format\n0\n"), Catch::Contains(hint));
+  CHECK_THAT(err("\"format\n0\n"), Catch::Contains(hint));
+  CHECK_THAT(err("format\n0\n"), !Catch::Contains(hint) && Catch::Contains("no joint of that name"));
+}
+
 TEST_CASE("M3: input faults are reported and never corrupt the index", "[monitor][faults]") {
   auto m = Monitor::Create(Parse(kTwoLink)).value();
   std::vector<double> q{0.0, 0.0};
