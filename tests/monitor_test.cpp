@@ -394,6 +394,10 @@ TEST_CASE("trace header: each column has its role and the header errors name the
   REQUIRE(t.value().object_poses[0].size() == 1);
   for (int k = 0; k < 6; ++k) CHECK(t.value().object_poses[0][0][static_cast<std::size_t>(k)] == k + 1.0);
   CHECK(t.value().joints[0] == std::vector<double>{0.25, -0.5});
+  CHECK(t.value().source == "t.csv");
+  CHECK(t.value().object_ids == std::vector<int>{0});
+  CHECK_FALSE(t.value().has_time);
+  CHECK(t.value().time_s == std::vector<double>{0.0});
   // The joints first, an object's columns after them (of four joints, so
   // that an object column taken for any joint index up to 3 is seen).
   const std::vector<std::string> four{"arm/j1", "arm/j2", "arm/j3", "arm/j4"};
@@ -429,6 +433,22 @@ TEST_CASE("trace header: each column has its role and the header errors name the
   CHECK_THAT(err("{format\n0\n"), Catch::Contains(hint));
   CHECK_THAT(err("\"format\n0\n"), Catch::Contains(hint));
   CHECK_THAT(err("format\n0\n"), !Catch::Contains(hint) && Catch::Contains("no joint of that name"));
+  CHECK(err("arm/j1,arm/j2\n") == "t.csv: the trace has a header but no rows");
+  // The object's index in the scene is the one the caller gave.
+  const std::vector<std::pair<std::string, int>> third{{"crate", 3}};
+  auto o = ParseTrace(header + "arm/j1,arm/j2\n" + row + "0,0\n", "t.csv", joints, third);
+  REQUIRE(o.ok());
+  CHECK(o.value().object_ids == std::vector<int>{3});
+  // A row read without a time column has time 0, also in a row object that
+  // held a time before (the streaming reader fills every field).
+  auto reader = TraceReader::FromText("arm/j1,arm/j2\n0,0\n", "t.csv", joints, {});
+  REQUIRE(reader.ok());
+  TraceRow r;
+  r.time_s = 5.0;
+  auto more = reader.value().Next(&r);
+  REQUIRE(more.ok());
+  CHECK(more.value());
+  CHECK(r.time_s == 0.0);
 }
 
 TEST_CASE("M3: input faults are reported and never corrupt the index", "[monitor][faults]") {
