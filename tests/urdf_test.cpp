@@ -1128,6 +1128,51 @@ TEST_CASE("URDF meshes: a missing or unreadable mesh file is an error naming it"
   CHECK_THAT(g.error().message, Catch::StartsWith(garbage + ": "));
 }
 
+TEST_CASE("URDF meshes: a node's transform in the mesh file moves its points by every entry of the matrix", "[urdf]") {
+  // Found by the full mutation run of the file formats on b229243: no mesh
+  // of a test had a node transform with off-diagonal entries, so a sign
+  // changed in the transform's first row survived. A Collada node with a
+  // general affine <matrix> (row-major; each entry distinct) moves the
+  // four corners of a tetrahedron to M p.
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_node_matrix";
+  const auto write = FileWriter(dir);
+  const std::string mesh = write(
+      "tetra.dae",
+      "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+      "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+      "<asset><unit name=\"meter\" meter=\"1\"/><up_axis>Z_UP</up_axis></asset>\n"
+      "<library_geometries><geometry id=\"g\"><mesh>\n"
+      "<source id=\"p\"><float_array id=\"pa\" count=\"12\">0 0 0 1 0 0 0 1 0 0 0 1</float_array>\n"
+      "<technique_common><accessor source=\"#pa\" count=\"4\" stride=\"3\"><param name=\"X\" type=\"float\"/>"
+      "<param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
+      "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
+      "<triangles count=\"4\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p>"
+      "</triangles>\n</mesh></geometry></library_geometries>\n"
+      "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\">"
+      "<matrix>0.5 -1 0.75 0.125 1.5 0.25 -0.5 0.375 -0.25 2 1.25 0.625 0 0 0 1</matrix>"
+      "<instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes>\n"
+      "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n");
+  const auto m = urdf_detail::LoadMesh(mesh);
+  INFO((m ? "" : m.error().message));
+  REQUIRE(m);
+  Eigen::Matrix4d M;
+  M << 0.5, -1, 0.75, 0.125, 1.5, 0.25, -0.5, 0.375, -0.25, 2, 1.25, 0.625, 0, 0, 0, 1;
+  std::vector<Vec3> want;
+  for (const Vec3& p : {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)})
+    want.push_back((M * p.homogeneous()).head<3>());
+  const auto near = [](const Vec3& a, const Vec3& b) { return (a - b).norm() < 1e-9; };
+  REQUIRE_FALSE(m.value().vertices.empty());
+  CHECK(m.value().triangles.size() == 4);
+  for (const Vec3& v : m.value().vertices) {
+    INFO(v.transpose());
+    CHECK(std::any_of(want.begin(), want.end(), [&](const Vec3& w) { return near(v, w); }));
+  }
+  for (const Vec3& w : want) {
+    INFO(w.transpose());
+    CHECK(std::any_of(m.value().vertices.begin(), m.value().vertices.end(), [&](const Vec3& v) { return near(v, w); }));
+  }
+}
+
 TEST_CASE("URDF meshes: a file:// URI names an absolute path, read as a plain path is", "[urdf]") {
   // Found by the mutation run: no test named a mesh by a file:// URI, so
   // dropping the URI's `file://` (or one byte more of it) survived.
