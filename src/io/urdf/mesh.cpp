@@ -11,17 +11,18 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
 
 namespace octoguard::urdf_detail {
 namespace {
 
 void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, Mesh* out) {
   const aiMatrix4x4 X = parent * node->mTransformation;
-  for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-    const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
+  // assimp's arrays read through spans of their stated sizes: no index to run past an end.
+  for (const unsigned mesh_index : std::span(node->mMeshes, node->mNumMeshes)) {
+    const aiMesh* m = scene->mMeshes[mesh_index];
     const int base = static_cast<int>(out->vertices.size());
-    for (unsigned i = 0; i < m->mNumVertices; ++i) {
-      const aiVector3D& p = m->mVertices[i];
+    for (const aiVector3D& p : std::span(m->mVertices, m->mNumVertices)) {
       // The node transform in double: a 4x4 affine map of the file's points.
       Vec3 v;
       v.x() = double(X.a1) * p.x + double(X.a2) * p.y + double(X.a3) * p.z + double(X.a4);
@@ -29,14 +30,13 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
       v.z() = double(X.c1) * p.x + double(X.c2) * p.y + double(X.c3) * p.z + double(X.c4);
       out->vertices.push_back(v);
     }
-    for (unsigned f = 0; f < m->mNumFaces; ++f) {
-      const aiFace& face = m->mFaces[f];
+    for (const aiFace& face : std::span(m->mFaces, m->mNumFaces)) {
       if (face.mNumIndices != 3) continue;  // points and lines carry no area; their vertices are kept
       out->triangles.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
                                 base + static_cast<int>(face.mIndices[2])});
     }
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c) Collect(scene, node->mChildren[c], X, out);
+  for (const aiNode* child : std::span(node->mChildren, node->mNumChildren)) Collect(scene, child, X, out);
 }
 
 // Smallest enclosing circle (Welzl, iterative with a shuffle: expected linear).
