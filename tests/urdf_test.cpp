@@ -402,6 +402,11 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
   };
   const std::vector<Bad> bad = {
       {"malformed.urdf", head + "<link name=\"a\">\n</robot>\n", "malformed.urdf:3: malformed XML"},
+      // Line 1 is a line like any other; an error with no line (an empty
+      // document) names none, not ":0". Found by the full mutation run of
+      // the file formats on 91f96b5 (Line()'s `line > 0` as `>= 0`, `> 1`).
+      {"one_line.urdf", "<robot name=\"r\"><link/></robot>\n", "one_line.urdf:1: <link> without a name"},
+      {"empty.urdf", "", "empty.urdf: malformed XML"},
       {"missing_mesh.urdf",
        head + "<link name=\"a\"/>\n<link name=\"b\">\n<collision><geometry><mesh filename=\"nope.stl\"/></geometry></collision></link>\n" +
            joint + "</robot>\n",
