@@ -1121,6 +1121,37 @@ TEST_CASE("API defaults: the URDF import's options and results start from their 
 // naming the file, never a crash. Found by the quick mutation sample of
 // 6a4b1ae: LoadMesh's `!scene || !scene->mRootNode` made `&&` (which reads
 // through a null scene) survived, as no test had given it an unreadable file.
+TEST_CASE("URDF REQ-URDF-4: a URDF is read whole up to its last byte and up to exactly 16 MiB", "[urdf]") {
+  // Found by the full mutation run of the file formats on 91f96b5: no URDF
+  // of a test ended one byte into a 64 KiB read chunk (the last partial
+  // chunk's `gcount() > 0` as `> 1` survived) or was exactly at the limit
+  // (`text.size() > kLimit` as `>=`). A comment pads a one-link robot to the
+  // size wanted; the file ends in the `>` of `</robot>`, so a byte lost there
+  // leaves malformed XML.
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_sizes";
+  const auto write = FileWriter(dir);
+  const auto padded = [](std::size_t size) {
+    const std::string head = "<?xml version=\"1.0\"?>\n<robot name=\"r\"><link name=\"a\"/><!--", tail = "--></robot>";
+    REQUIRE(size > head.size() + tail.size());
+    return head + std::string(size - head.size() - tail.size(), 'x') + tail;
+  };
+  for (const std::size_t size : {std::size_t{65536} + 1, std::size_t{16} << 20}) {
+    INFO(size);
+    const std::string text = padded(size);
+    REQUIRE(text.size() == size);
+    const std::string path = write("size" + std::to_string(size) + ".urdf", text);
+    REQUIRE(fs::file_size(path) == size);
+    auto r = ImportUrdf(path, {});
+    INFO((r ? "" : r.error().message));
+    REQUIRE(r);
+    CHECK(r.value().robot.links.size() == 1);
+  }
+  // One byte past the limit is refused.
+  auto big = ImportUrdf(write("too_big.urdf", padded((std::size_t{16} << 20) + 1)), {});
+  REQUIRE_FALSE(big);
+  CHECK_THAT(big.error().message, Catch::Contains("the file is larger than 16 MiB"));
+}
+
 TEST_CASE("URDF meshes: a missing or unreadable mesh file is an error naming it", "[urdf]") {
   const std::string missing = "/nonexistent/octoguard/mesh.stl";
   const auto m = urdf_detail::LoadMesh(missing);
