@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <regex>
@@ -1206,6 +1207,27 @@ TEST_CASE("URDF meshes: a node's transform in the mesh file moves its points by 
   for (const Vec3& w : want) {
     INFO(w.transpose());
     CHECK(std::any_of(m.value().vertices.begin(), m.value().vertices.end(), [&](const Vec3& v) { return near(v, w); }));
+  }
+}
+
+TEST_CASE("URDF REQ-URDF-4: the fit's slack target is a finite number of at least 0", "[urdf]") {
+  // Found by the full mutation run of the file formats on 91f96b5: no test
+  // gave the import a slack target of 0, a negative one or an infinite one
+  // (the check's `>= 0` as `> 0` and its `||` as `&&` survived).
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_slack";
+  const std::string path = FileWriter(dir)(
+      "r.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\"><link name=\"a\"/></robot>\n");
+  UrdfOptions o;
+  o.fit_slack_m = 0.0;
+  auto zero = ImportUrdf(path, o);
+  INFO((zero ? "" : zero.error().message));
+  CHECK(zero);
+  for (const double bad : {-0.01, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    INFO(bad);
+    o.fit_slack_m = bad;
+    auto r = ImportUrdf(path, o);
+    REQUIRE_FALSE(r);
+    CHECK_THAT(r.error().message, Catch::Contains("m is not a finite number >= 0"));
   }
 }
 
