@@ -346,13 +346,23 @@ TEST_CASE("bad scene input gets a clear, located error", "[monitor][errors]") {
   CHECK_THAT(LoadScene("/no/such/scene.json").error().message, Catch::Contains("/no/such/scene.json: cannot open the file"));
 }
 
+namespace {
+
+// The trace tests' joints and movable object, and the message of the first
+// error ParseTrace finds in a text of them ("(no error)" when it reads).
+const std::vector<std::string> kArmJoints{"arm/j1", "arm/j2"};
+const std::vector<std::pair<std::string, int>> kCrate{{"crate", 0}};
+std::string TraceError(const std::string& text) {
+  auto t = ParseTrace(text, "t.csv", kArmJoints, kCrate);
+  return t.ok() ? std::string("(no error)") : t.error().message;
+}
+
+}  // namespace
+
 TEST_CASE("bad trace input gets a clear, located error", "[monitor][errors]") {
-  const std::vector<std::string> joints{"arm/j1", "arm/j2"};
-  const std::vector<std::pair<std::string, int>> objects{{"crate", 0}};
-  const auto err = [&](const std::string& text) {
-    auto t = ParseTrace(text, "t.csv", joints, objects);
-    return t.ok() ? std::string("(no error)") : t.error().message;
-  };
+  const auto& joints = kArmJoints;
+  const auto& objects = kCrate;
+  const auto err = TraceError;
   CHECK(ParseTrace("time_s,arm/j1,arm/j2\n0,0.1,0.2\n0.01,0.1,0.3\n", "t.csv", joints, objects).value().rows() == 2);
   CHECK_THAT(err("time_s,arm/j1,arm/j3\n0,0,0\n"), Catch::Contains("t.csv:1: column \"arm/j3\": the scene has no joint of that name"));
   CHECK_THAT(err("time_s,arm/j1\n0,0\n"), Catch::Contains("t.csv:1: no column for joint \"arm/j2\""));
@@ -374,12 +384,9 @@ TEST_CASE("trace header: each column has its role and the header errors name the
   // Found by the full mutation run of the file formats on b229243: no test
   // read an object's columns before the joints', left out one pose field at
   // a time, or checked the header errors' column numbers and hints.
-  const std::vector<std::string> joints{"arm/j1", "arm/j2"};
-  const std::vector<std::pair<std::string, int>> objects{{"crate", 0}};
-  const auto err = [&](const std::string& text) {
-    auto t = ParseTrace(text, "t.csv", joints, objects);
-    return t.ok() ? std::string("(no error)") : t.error().message;
-  };
+  const auto& joints = kArmJoints;
+  const auto& objects = kCrate;
+  const auto err = TraceError;
   const char* fields[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
   // An object's six columns first, the joints after: each value where its
   // header puts it, and no object value taken for a joint.

@@ -728,9 +728,10 @@ def _stopped_file(path):
     out = []
     for part in data["parts"]:
         info = {"commit": part.get("commit", ""), "file_sha256": part.get("file_sha256", {})}
-        rows = [dict(k, status="killed", failure=(k.get("failure_line", ""), (FAILED_LINE.search(k.get("failure_line", "")) or
-                                                                              [None] * 3)[2]))
-                for k in part.get("kills", [])]
+        rows = []
+        for k in part.get("kills", []):
+            how = FAILED_LINE.search(k.get("failure_line", ""))
+            rows.append(dict(k, status="killed", failure=(k.get("failure_line", ""), how.group(2) if how else None)))
         out.append((info, rows))
     return out
 
