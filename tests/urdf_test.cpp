@@ -389,6 +389,30 @@ TEST_CASE("URDF REQ-URDF-4: an import leaves urdfdom's log handler as it found i
 }
 #endif
 
+// urdfdom's refusal is reported with what urdfdom said: its warnings and
+// errors, joined in order, and not its debug chatter. urdfdom 3 logs an
+// undefined visual material as a warning (and goes on), then a joint limit
+// without an effort as an error (and refuses). Found by mutation analysis (urdf.cpp: the capture's
+// level test as > instead of >=, and the capture never installed, survived).
+TEST_CASE("URDF REQ-URDF-4: urdfdom's refusal carries its warnings and errors, not its debug messages", "[urdf]") {
+  auto r = ImportUrdfText(R"(<robot name="r"><link name="a"><visual><geometry><sphere radius="0.1"/></geometry>)"
+                          R"(<material name="nowhere"/></visual></link><link name="b"/>)"
+                          R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>)"
+                          R"(<limit lower="-1" upper="1" velocity="1"/></joint></robot>)",
+                          "no_effort.urdf", UrdfOptions{});
+  REQUIRE_FALSE(r);
+  const std::string& m = r.error().message;
+  INFO(m);
+  CHECK(m.rfind("no_effort.urdf: urdfdom refused the URDF: ", 0) == 0);
+  const std::size_t warn = m.find("material 'nowhere' undefined");
+  const std::size_t error = m.find("joint limit: no effort");
+  CHECK(warn != std::string::npos);
+  CHECK(error != std::string::npos);
+  CHECK(warn < error);
+  CHECK(m.find("no reason given") == std::string::npos);
+  CHECK(m.find("successfully added") == std::string::npos);  // urdfdom's debug level
+}
+
 TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and the line, nothing half-loaded", "[urdf]") {
   const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
   const auto write = FileWriter(dir);
@@ -569,6 +593,16 @@ TEST_CASE("URDF REQ-URDF-4: each condition of each size, limit, origin and SRDF 
        "<origin> needs three numbers in xyz and rpy"},
       {"capsule_rpy_two", robot("<origin rpy=\"1 2\"/><geometry><capsule radius=\"0.1\" length=\"0.5\"/></geometry>", good_joint),
        "<origin> needs three numbers in xyz and rpy"},
+      // A number with a word after it, first or last: all three must be
+      // whole numbers (found by mutation analysis: reading from the second,
+      // or taking a part-read word, survived).
+      {"capsule_xyz_word", robot("<origin xyz=\"1x 0 0\"/><geometry><capsule radius=\"0.1\" length=\"0.5\"/></geometry>", good_joint),
+       "<origin> needs three numbers in xyz and rpy"},
+      {"capsule_rpy_tail", robot("<origin rpy=\"0 0 1rad\"/><geometry><capsule radius=\"0.1\" length=\"0.5\"/></geometry>", good_joint),
+       "<origin> needs three numbers in xyz and rpy"},
+      {"origin_xyz_word", robot("<origin xyz=\"0.1m 0 0\"/>" + sphere, good_joint), corigin},
+      {"joint_xyz_word", robot(sphere, joint("revolute", "<origin xyz=\"1x 0 0\"/>" + axis + limit("-1", "1", "1"))), jorigin},
+      {"box_word", robot("<geometry><box size=\"1cm 1 1\"/></geometry>", good_joint), box},
       {"joint_xyz_two", robot(sphere, joint("revolute", "<origin xyz=\"1 2\"/>" + axis + limit("-1", "1", "1"))), jorigin},
       {"joint_rpy_two", robot(sphere, joint("revolute", "<origin rpy=\"1 2\"/>" + axis + limit("-1", "1", "1"))), jorigin},
       {"joint_rpy_nan", robot(sphere, joint("revolute", "<origin rpy=\"0 nan 0\"/>" + axis + limit("-1", "1", "1"))), jorigin},
@@ -706,7 +740,7 @@ TEST_CASE("URDF: Drake's <capsule>, mimic joints, continuous joints and fixed-jo
   std::ofstream(p) << R"(<?xml version="1.0"?>
 <robot name="r" xmlns:drake="http://drake.mit.edu">
   <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
-  <link name="arm"><collision><origin xyz="0 0 0.25"/><geometry><capsule radius="0.05" length="0.4"/></geometry></collision>
+  <link name="arm"><collision><origin xyz="0.01 -0.02 0.25"/><geometry><capsule radius="0.05" length="0.4"/></geometry></collision>
     <collision><geometry><cylinder radius="0.04" length="0.1"/></geometry></collision></link>
   <link name="tool"><collision><geometry><sphere radius="0.03"/></geometry></collision></link>
   <link name="f1"/><link name="f2"/>
@@ -730,11 +764,12 @@ TEST_CASE("URDF: Drake's <capsule>, mimic joints, continuous joints and fixed-jo
   CHECK((prims[2].shape_L.a - Vec3(0, 0, 0.5)).norm() < 1e-15);
   CHECK(prims[0].shape_L.kind == CoreKind::kSegment);
   CHECK((prims[0].shape_L.b - prims[0].shape_L.a).norm() == Approx(0.4));
-  // At its <origin> (0.25 m up), along z: ends at z = 0.05 and 0.45 (found by
-  // mutation analysis: the capsule's origin dropped survived).
+  // At its <origin> (0.01 m along x, -0.02 m along y, 0.25 m up), along z:
+  // ends at z = 0.05 and 0.45 (found by mutation analysis: the capsule's
+  // origin dropped survived, and so did its x left unread).
   CHECK(prims[0].shape_L.radius == 0.05);
-  CHECK((prims[0].shape_L.a - Vec3(0, 0, 0.05)).norm() < 1e-15);
-  CHECK((prims[0].shape_L.b - Vec3(0, 0, 0.45)).norm() < 1e-15);
+  CHECK((prims[0].shape_L.a - Vec3(0.01, -0.02, 0.05)).norm() < 1e-15);
+  CHECK((prims[0].shape_L.b - Vec3(0.01, -0.02, 0.45)).norm() < 1e-15);
   // The cylinder (length 0.1, radius 0.04, about the link's z axis) is the
   // capsule of its axis, radius and core length: ends at z = -0.05 and +0.05.
   CHECK(prims[1].shape_L.kind == CoreKind::kSegment);
