@@ -952,6 +952,107 @@ double PlainDistanceTo(const Primitive& p, const Vec3& x) {
 }
 }  // namespace
 
+// The distance the slack measures, checked on its own: a primitive of one
+// point (radius 0) has that point as every surface sample, so its slack is
+// the point's distance to the mesh. That distance must be the least
+// distance to any triangle (to any vertex when there are none), whatever
+// region of a triangle is nearest (a vertex, an edge, the face) and however
+// the bounding-box tree splits the triangles. The reference here is a
+// different formula: the nearest of the three edges, and the foot on the
+// plane when it lies inside the triangle. Found when this test was written:
+// a triangle with a repeated corner gave 0/0 there, a NaN that the minimum
+// skipped, so the slack missed it; and three corners on a line were
+// measured to their corners only.
+namespace {
+double SegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+double ReferenceTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  double d = std::min({SegmentDistance(p, a, b), SegmentDistance(p, b, c), SegmentDistance(p, c, a)});
+  const Vec3 n = (b - a).cross(c - a);
+  if (n.squaredNorm() > 1e-24) {
+    const Vec3 u = n.normalized();
+    const Vec3 q = p - u.dot(p - a) * u;
+    if ((b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 && (a - c).cross(q - c).dot(n) >= 0)
+      d = std::min(d, std::abs(u.dot(p - a)));
+  }
+  return d;
+}
+double PointSlack(const Vec3& x, const std::vector<Vec3>& v, const std::vector<std::array<int, 3>>& t) {
+  Primitive pt;
+  pt.a = pt.b = x;
+  pt.radius = 0;
+  return urdf_detail::Slack(pt, v, t);
+}
+}  // namespace
+
+TEST_CASE("URDF REQ-URDF-2: the slack's distance to a mesh is the least distance to its triangles", "[urdf]") {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), wide(-1.0, 2.0), tiny(-0.05, 0.05);
+  const auto point = [&](std::uniform_real_distribution<double>& u) { return Vec3(u(rng), u(rng), u(rng)); };
+  // One triangle, a point in each of its seven regions (three vertices,
+  // three edges, the face), on both sides of its plane.
+  const std::vector<Vec3> one = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  const std::vector<std::array<int, 3>> face = {{0, 1, 2}};
+  const std::vector<std::pair<Vec3, double>> regions = {
+      {Vec3(-0.3, -0.4, 0.0), 0.5},                     // beyond vertex a
+      {Vec3(1.3, -0.4, 0.0), 0.5},                      // beyond vertex b
+      {Vec3(-0.4, 1.3, 0.0), 0.5},                      // beyond vertex c
+      {Vec3(0.5, -0.2, 0.0), 0.2},                      // beyond edge ab
+      {Vec3(-0.2, 0.5, 0.0), 0.2},                      // beyond edge ca
+      {Vec3(0.7, 0.7, 0.0), std::sqrt(0.08)},           // beyond edge bc
+      {Vec3(0.2, 0.3, 0.4), 0.4},                       // above the face
+      {Vec3(0.2, 0.3, -0.4), 0.4},                      // below it
+      {Vec3(1.3, -0.4, 1.2), 1.3},                      // beyond b, off the plane
+      {Vec3(0.7, 0.7, -0.3), std::sqrt(0.08 + 0.09)}};  // beyond bc, off the plane
+  for (const auto& [x, d] : regions) {
+    INFO("point " << x.transpose());
+    CHECK(std::abs(PointSlack(x, one, face) - d) < 1e-12);
+    CHECK(std::abs(ReferenceTriangleDistance(x, one[0], one[1], one[2]) - d) < 1e-12);
+  }
+  // The same triangle with its corners in each order: the same distances.
+  for (const std::array<int, 3>& order : std::vector<std::array<int, 3>>{{1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}})
+    for (const auto& [x, d] : regions) CHECK(std::abs(PointSlack(x, one, {order}) - d) < 1e-12);
+  // Soups of up to 60 random triangles (the tree splits above 8), with
+  // degenerate ones (a repeated corner, three collinear corners), and points
+  // anywhere around them or just off a vertex, an edge or a face.
+  int checked = 0;
+  for (int round = 0; round < 40; ++round) {
+    std::vector<Vec3> v;
+    std::vector<std::array<int, 3>> t;
+    const int n = std::uniform_int_distribution<int>(1, 60)(rng);
+    for (int k = 0; k < n; ++k) {
+      const Vec3 a = point(unit), b = k % 7 == 3 ? a : point(unit), c = k % 11 == 5 ? Vec3((a + b) / 2) : point(unit);
+      const int i = static_cast<int>(v.size());
+      v.insert(v.end(), {a, b, c});
+      t.push_back({i, i + 1, i + 2});
+    }
+    for (int q = 0; q < 30; ++q) {
+      const std::array<int, 3>& tq = t[std::uniform_int_distribution<std::size_t>(0, t.size() - 1)(rng)];
+      Vec3 x;
+      switch (q % 4) {
+        case 0: x = point(wide); break;
+        case 1: x = v[tq[0]] + point(tiny); break;
+        case 2: x = (v[tq[0]] + v[tq[1]]) / 2 + point(tiny); break;
+        default: x = (v[tq[0]] + v[tq[1]] + v[tq[2]]) / 3 + point(tiny); break;
+      }
+      double want = INFINITY;
+      for (const auto& tr : t) want = std::min(want, ReferenceTriangleDistance(x, v[tr[0]], v[tr[1]], v[tr[2]]));
+      INFO("round " << round << ", " << n << " triangles, point " << x.transpose() << ", want " << want);
+      CHECK(std::abs(PointSlack(x, v, t) - want) < 1e-12);
+      // Without triangles, the distance to the nearest vertex.
+      double vertex = INFINITY;
+      for (const Vec3& y : v) vertex = std::min(vertex, (x - y).norm());
+      CHECK(std::abs(PointSlack(x, v, {}) - vertex) < 1e-12);
+      ++checked;
+    }
+  }
+  CHECK(checked == 1200);
+}
+
 TEST_CASE("URDF REQ-URDF-2: a mesh no one primitive fits is covered by several within the slack target", "[urdf]") {
   std::vector<Vec3> v;
   std::vector<std::array<int, 3>> t;
@@ -1082,10 +1183,10 @@ TEST_CASE("URDF REQ-URDF-2: the shared robots import to the recorded scenes, fit
       {"dual iiwa14 / 1", "2 fits, 2 parts, 59652 bytes, fnv1a 2df087f50ea280c8"},
       {"dual iiwa14 / 16", "2 fits, 32 parts, 113661 bytes, fnv1a e5718db3e01d8db9"},
       {"panda moveit / 1", "11 fits, 11 parts, 513900 bytes, fnv1a ed60a4edc3c208ae"},
-      {"panda moveit / 16", "11 fits, 139 parts, 3436380 bytes, fnv1a b6e32a6d4c895c08"},
+      {"panda moveit / 16", "11 fits, 139 parts, 3436380 bytes, fnv1a 7fce0e913a068222"},
       {"panda drake / 1", "0 fits, 0 parts, 188896 bytes, fnv1a 0506369d1c341f5c"},
       {"ur10e / 1", "7 fits, 7 parts, 1864204 bytes, fnv1a a6b4a9ded8c83545"},
-      {"ur10e / 16", "7 fits, 110 parts, 8305546 bytes, fnv1a 3c90eb47faaa9c30"},
+      {"ur10e / 16", "7 fits, 110 parts, 8305546 bytes, fnv1a 074d7cb6b19deabd"},
   };
   std::map<std::string, std::string> got;
   std::string lines;  // what to record after a deliberate change

@@ -158,9 +158,23 @@ bool CapsuleOn(const Vec3& d, const Vec3& c, std::span<const Vec3> v, Primitive*
   return true;
 }
 
+double PointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double l2 = ab.squaredNorm();
+  return (p - (a + (l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0) * ab)).norm();
+}
+
 // Point-triangle distance (Ericson, Real-Time Collision Detection, 5.1.5).
+// A triangle whose angle at a has a sine of at most 1e-12 (a repeated
+// corner, three corners on a line, a sliver) is measured as its three edges:
+// each of its points lies within 1e-12 of |ac| of them. The regions below
+// divide by its edges' lengths and its area: a repeated corner gave 0/0, a
+// NaN that the minimum over the triangles skipped.
 double PointTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double area2 = ab.cross(ac).squaredNorm();
+  if (!(area2 > 1e-24 * ab.squaredNorm() * ac.squaredNorm()))
+    return std::min({PointSegment(p, a, b), PointSegment(p, b, c), PointSegment(p, c, a)});
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return ap.norm();
   const Vec3 bp = p - b;
@@ -176,9 +190,7 @@ double PointTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
     return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double den = va + vb + vc;
-  if (!(std::abs(den) > 0)) return std::min({ap.norm(), bp.norm(), cp.norm()});  // degenerate triangle
-  return (p - (a + ab * (vb / den) + ac * (vc / den))).norm();
+  return (p - (a + ab * (vb / area2) + ac * (vc / area2))).norm();  // va + vb + vc is area2
 }
 
 // Points on a unit sphere (Fibonacci lattice).
