@@ -857,6 +857,33 @@ TEST_CASE("URDF REQ-URDF-3: two robots from one URDF in one scene, told apart by
   CHECK(t.error().message.find("duplicate robot name \"a\"") != std::string::npos);
 }
 
+// A capsule whose cross-section's smallest enclosing circle is held by two
+// points, a diameter, and not by three: every other point lies inside that
+// circle, and a cluster on one side moves the points' centroid off the axis
+// (the circle is found in coordinates about the centroid). The fit is the
+// capsule of that circle. Found by mutation analysis (mesh.cpp: the
+// two-point circle's centre and radius mutated survived, as every test's
+// circles were held by three points or centred on the centroid).
+TEST_CASE("URDF REQ-URDF-2: a capsule whose cross-section is held by a diameter fits to that circle", "[urdf]") {
+  const Vec3 c(0.3, -0.2, 0.1);
+  std::vector<Vec3> v;
+  for (int i = 0; i <= 4; ++i)
+    for (int k = 0; k < 24; ++k) {
+      const double phi = 2 * M_PI * (k + 0.5) / 24;
+      v.push_back(c + Vec3(0.099 * std::cos(phi), 0.099 * std::sin(phi), 0.25 * i));
+    }
+  const double a = 20 * M_PI / 180;
+  v.push_back(c + Vec3(0.1 * std::cos(a), 0.1 * std::sin(a), 0.5));
+  v.push_back(c - Vec3(0.1 * std::cos(a), 0.1 * std::sin(a), -0.5));
+  for (int i = 0; i < 40; ++i) v.push_back(c + Vec3(0.06 + 0.001 * (i % 5), 0.02 - 0.001 * (i % 3), 0.025 * i));
+  const urdf_detail::Fit f = urdf_detail::FitPrimitive(v);
+  INFO(f.kind << " radius " << f.shape.radius << " core " << f.shape.a.transpose() << " to " << f.shape.b.transpose());
+  REQUIRE(std::string(f.kind) == "capsule");
+  CHECK(f.shape.radius == Approx(0.1).epsilon(1e-6));
+  for (const Vec3& end : {f.shape.a, f.shape.b}) CHECK((end - c).head<2>().norm() < 1e-7);
+  CHECK((f.shape.b - f.shape.a).normalized().cross(Vec3::UnitZ()).norm() < 1e-7);
+}
+
 TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive is known", "[urdf]") {
   // Points on a tilted cylinder (radius 0.1 m, length 0.6 m): the fit is the
   // capsule of that radius (its caps past the ends) or a box no larger.
