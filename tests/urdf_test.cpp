@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -1217,8 +1218,14 @@ TEST_CASE("URDF REQ-URDF-2: the shared robots import to the recorded scenes, fit
   };
   std::map<std::string, std::string> got;
   std::string lines;  // what to record after a deliberate change
-  for (const RobotCase& rc : AllRobots())
-    for (int parts : {1, 16}) {
+  // The single fits first (an import of seconds), then the covers (of up to
+  // a minute in the mutation analysis' build): the first import that differs
+  // ends the test, so a changed fit is seen in seconds. After a deliberate
+  // change, set OCTOGUARD_RECORD_IMPORTS=1 to go on past a difference and
+  // print every line.
+  const bool record = std::getenv("OCTOGUARD_RECORD_IMPORTS") != nullptr;
+  for (int parts : {1, 16})
+    for (const RobotCase& rc : AllRobots()) {
       if (parts > 1 && rc.meshes == 0) continue;
       const UrdfRobot r = Import(rc, true, parts);
       const std::string text = ImportText(r);
@@ -1228,8 +1235,14 @@ TEST_CASE("URDF REQ-URDF-2: the shared robots import to the recorded scenes, fit
       got[key] = std::to_string(r.fits.size()) + " fits, " + std::to_string(n_parts) + " parts, " +
                  std::to_string(text.size()) + " bytes, fnv1a " + Fnv1a(text);
       lines += "      {\"" + key + "\", \"" + got[key] + "\"},\n";
+      INFO("this build's imports so far:\n" << lines);
+      const auto want = recorded.find(key);
+      REQUIRE(want != recorded.end());
+      if (record)
+        CHECK(got[key] == want->second);
+      else
+        REQUIRE(got[key] == want->second);
     }
-  INFO("this build's imports:\n" << lines);
   CHECK(got.size() == 10);
   CHECK(got == recorded);
   // Negative control: one digit of one part's volume changes the hash.
