@@ -1202,7 +1202,7 @@ std::string Fnv1a(const std::string& text) {
 // says the import is the one that was reviewed (its figures are in
 // docs/formats.md and the false-alarm benchmark), so a change to the fit,
 // the cover's splits or the reader shows here first. A deliberate change
-// records the new lines this test prints.
+// records the new lines this test prints with OCTOGUARD_RECORD_IMPORTS=1.
 TEST_CASE("URDF REQ-URDF-2: the shared robots import to the recorded scenes, fits and covers", "[urdf]") {
   const std::map<std::string, std::string> recorded = {
       {"iiwa14 primitive / 1", "2 fits, 2 parts, 3178308 bytes, fnv1a 6afc30c0d5108bb6"},
