@@ -885,6 +885,37 @@ TEST_CASE("URDF REQ-URDF-2: a capsule whose cross-section is held by a diameter 
   CHECK((f.shape.b - f.shape.a).normalized().cross(Vec3::UnitZ()).norm() < 1e-7);
 }
 
+// A capsule whose cross-section's smallest circle is held by three points,
+// each of them needed: without any one, the circle of the others is smaller.
+// The fit shuffles the points before Welzl's loop, so the same points are
+// given in 100 orders, and in some the needed point comes first. Every order
+// must give the capsule of that circle. Found by mutation analysis (mesh.cpp:
+// the loops that check the points before the newest one, started at the
+// second point, survived: the first point was left out of the circle, and
+// the fit grew its radius to hold it).
+TEST_CASE("URDF REQ-URDF-2: a capsule held by three points of its cross-section fits to their circle in any order", "[urdf]") {
+  const Vec3 c(-0.2, 0.1, 0.3);
+  std::vector<Vec3> v;
+  for (int i = 0; i <= 4; ++i)
+    for (int k = 0; k < 16; ++k) {
+      const double phi = 2 * M_PI * (k + 0.5) / 16;
+      v.push_back(c + Vec3(0.09 * std::cos(phi), 0.09 * std::sin(phi), 0.25 * i));
+    }
+  // An acute triangle on the circle of radius 0.1 (angles 10, 130 and 250
+  // degrees), at mid-length only.
+  for (const double deg : {10.0, 130.0, 250.0})
+    v.push_back(c + Vec3(0.1 * std::cos(deg * M_PI / 180), 0.1 * std::sin(deg * M_PI / 180), 0.5));
+  std::mt19937_64 rng(7);
+  for (int order = 0; order < 100; ++order) {
+    std::shuffle(v.begin(), v.end(), rng);
+    const urdf_detail::Fit f = urdf_detail::FitPrimitive(v);
+    INFO("order " << order << ": " << f.kind << " radius " << f.shape.radius);
+    REQUIRE(std::string(f.kind) == "capsule");
+    CHECK(f.shape.radius == Approx(0.1).epsilon(1e-6));
+    for (const Vec3& end : {f.shape.a, f.shape.b}) CHECK((end - c).head<2>().norm() < 1e-7);
+  }
+}
+
 TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive is known", "[urdf]") {
   // Points on a tilted cylinder (radius 0.1 m, length 0.6 m): the fit is the
   // capsule of that radius (its caps past the ends) or a box no larger.
