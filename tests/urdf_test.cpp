@@ -1266,14 +1266,13 @@ TEST_CASE("URDF REQ-URDF-2: the shared robots import to the recorded scenes, fit
       got[key] = std::to_string(r.fits.size()) + " fits, " + std::to_string(n_parts) + " parts, " +
                  std::to_string(text.size()) + " bytes, fnv1a " + Fnv1a(text);
       lines += "      {\"" + key + "\", \"" + got[key] + "\"},\n";
+      if (record) continue;
       INFO("this build's imports so far:\n" << lines);
       const auto want = recorded.find(key);
       REQUIRE(want != recorded.end());
-      if (record)
-        CHECK(got[key] == want->second);
-      else
-        REQUIRE(got[key] == want->second);
+      REQUIRE(got[key] == want->second);
     }
+  INFO("this build's imports:\n" << lines);
   CHECK(got.size() == 10);
   CHECK(got == recorded);
   // Negative control: one digit of one part's volume changes the hash.
