@@ -916,6 +916,62 @@ TEST_CASE("URDF REQ-URDF-2: a capsule held by three points of its cross-section 
   }
 }
 
+// Points on a ball of radius 25/32 m about the origin: eight on its equator
+// (a lattice circle, so the enclosing circle is found without rounding) and
+// its two poles. The fit is the ball: the sphere about the origin, or the
+// capsule of no length whose caps are that sphere, and its kind names its
+// shape. With the poles at 25/32 m every capsule is shorter than its caps;
+// with the poles at the capsule's radius, 25/32 (1 + 1e-9) m (the circle's
+// radius widened as the fit widens it), the capsule on the poles' axis has
+// caps that meet exactly, and it is the least ball. Found by mutation
+// analysis (mesh.cpp: a short capsule returned as a capsule left its
+// primitive unset, a default sphere about the origin that won as a
+// "capsule"; and caps that meet exactly taken as too short dropped the
+// least ball, which survived).
+TEST_CASE("URDF REQ-URDF-2: points on a ball fit that ball and a fit's kind names its shape", "[urdf]") {
+  const auto cloud = [](double pole, bool inner) {
+    std::vector<Vec3> v;
+    for (const auto& [x, y] : {std::pair{24.0, 7.0}, std::pair{15.0, 20.0}})
+      for (const double sx : {-1.0, 1.0})
+        for (const double sy : {-1.0, 1.0}) v.push_back(Vec3(sx * x, sy * y, 0) / 32);
+    v.push_back(Vec3(0, 0, pole));
+    v.push_back(Vec3(0, 0, -pole));
+    // Six points inside, below the equator: the centroid, where the sphere
+    // candidate's search starts, moves to z = -1/64 (16 points, every
+    // coordinate a short binary fraction: no rounding), off the ball's centre.
+    if (inner)
+      for (const Vec3& x : {Vec3(0.125, 0, -0.0625), Vec3(-0.125, 0, -0.0625), Vec3(0, 0.125, -0.0625),
+                            Vec3(0, -0.125, -0.0625), Vec3(0.0625, 0, 0), Vec3(-0.0625, 0, 0)})
+        v.push_back(x);
+    return v;
+  };
+  const auto named = [](const urdf_detail::Fit& f) {
+    const std::string k = f.kind;
+    return (k == "sphere" && f.shape.kind == CoreKind::kPoint) || (k == "capsule" && f.shape.kind == CoreKind::kSegment) ||
+           (k == "box" && f.shape.kind == CoreKind::kBox);
+  };
+  const double R = 25.0 / 32;
+  const urdf_detail::Fit fs = urdf_detail::FitPrimitive(cloud(R, false));
+  INFO(fs.kind << " radius " << fs.shape.radius << " at " << fs.shape.a.transpose());
+  CHECK(named(fs));
+  CHECK(std::string(fs.kind) == "sphere");
+  CHECK(fs.shape.radius >= R);
+  CHECK(fs.shape.radius <= 1.02 * R);
+  const double r = R * (1 + 1e-9);
+  const urdf_detail::Fit fp = urdf_detail::FitPrimitive(cloud(r, true));
+  INFO(fp.kind << " radius " << fp.shape.radius << " core " << fp.shape.a.transpose() << " to " << fp.shape.b.transpose());
+  CHECK(named(fp));
+  CHECK(fp.shape.radius >= r);
+  CHECK(fp.volume_m3 <= 4.0 / 3.0 * M_PI * r * r * r * (1 + 1e-9));
+  // Balls stretched and squashed along the poles, with one point off the
+  // axes: whatever wins names its shape.
+  for (const double s : {0.5, 1.0, 2.0}) {
+    std::vector<Vec3> v = cloud(s * R, true);
+    v.push_back(Vec3(0.1, 0.2, 0.3));
+    CHECK(named(urdf_detail::FitPrimitive(v)));
+  }
+}
+
 TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive is known", "[urdf]") {
   // Points on a tilted cylinder (radius 0.1 m, length 0.6 m): the fit is the
   // capsule of that radius (its caps past the ends) or a box no larger.
