@@ -1131,6 +1131,23 @@ TEST_CASE("URDF REQ-URDF-2: the slack's distance to a mesh is the least distance
   // The same triangle with its corners in each order: the same distances.
   for (const std::array<int, 3>& order : std::vector<std::array<int, 3>>{{1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}})
     for (const auto& [x, d] : regions) CHECK(std::abs(PointSlack(x, one, {order}) - d) < 1e-12);
+  // Needles: one edge 1e-7 of the other's length, at a right angle to it
+  // (the short edge first, then the other), so each needle's sine is 1, far
+  // above the 1e-12 at which a triangle is measured as its edges. Points on
+  // and just off its face, halfway along it: the face is 2.5e-8 m from its
+  // edges there, and the distance is to the face. Found by mutation analysis
+  // (mesh.cpp: the degeneracy test's |ab|^2 |ac|^2 with either factor
+  // divided instead measured the needles as their edges, and survived).
+  for (const bool short_first : {true, false}) {
+    const Vec3 a(0, 0, 0), s(1e-7, 0, 0), l(0, 1, 0);
+    const std::vector<Vec3> needle = short_first ? std::vector<Vec3>{a, s, l} : std::vector<Vec3>{a, l, s};
+    for (const double z : {0.0, 1e-8, -1e-8}) {
+      const Vec3 x(0.25e-7, 0.5, z);
+      INFO((short_first ? "ab" : "ac") << " short, point " << x.transpose());
+      CHECK(std::abs(PointSlack(x, needle, face) - std::abs(z)) < 1e-12);
+      CHECK(std::abs(ReferenceTriangleDistance(x, needle[0], needle[1], needle[2]) - std::abs(z)) < 1e-12);
+    }
+  }
   // Soups of up to 60 random triangles (the tree splits above 8), with
   // degenerate ones (a repeated corner, three collinear corners), and points
   // anywhere around them or just off a vertex, an edge or a face.
