@@ -1096,6 +1096,28 @@ double ReferenceTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, co
   }
   return d;
 }
+// The same distance in long double (a 64-bit significand): the plane's
+// distance when the foot is inside and the sine at a is over 1e-10, else the
+// nearest edge's; either is within about 1e-10 of the triangle's size.
+long double LongTriangleDistance(const Vec3& p64, const Vec3& a64, const Vec3& b64, const Vec3& c64) {
+  using V = Eigen::Matrix<long double, 3, 1>;
+  const V p = p64.cast<long double>(), a = a64.cast<long double>(), b = b64.cast<long double>(), c = c64.cast<long double>();
+  const auto segment = [&](const V& s, const V& e) {
+    const V se = e - s;
+    const long double l2 = se.squaredNorm();
+    const long double t = l2 > 0 ? std::clamp((p - s).dot(se) / l2, 0.0L, 1.0L) : 0.0L;
+    return (p - (s + t * se)).norm();
+  };
+  long double d = std::min({segment(a, b), segment(b, c), segment(c, a)});
+  const V n = (b - a).cross(c - a);
+  if (n.norm() > 1e-10L * (b - a).norm() * (c - a).norm()) {
+    const V u = n / n.norm();
+    const V q = p - u.dot(p - a) * u;
+    if ((b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 && (a - c).cross(q - c).dot(n) >= 0)
+      d = std::min(d, std::abs(u.dot(p - a)));
+  }
+  return d;
+}
 double PointSlack(const Vec3& x, const std::vector<Vec3>& v, const std::vector<std::array<int, 3>>& t) {
   Primitive pt;
   pt.a = pt.b = x;
@@ -1148,6 +1170,33 @@ TEST_CASE("URDF REQ-URDF-2: the slack's distance to a mesh is the least distance
       CHECK(std::abs(ReferenceTriangleDistance(x, needle[0], needle[1], needle[2]) - std::abs(z)) < 1e-12);
     }
   }
+  // Slivers: triangles of about 0.1 m whose angle at a has a sine from 0.1
+  // down to 1e-14, and 0; points with their foot in the triangle or around
+  // it, on its plane and up to 1 mm off it. The distance is within 2e-9 m of
+  // the long double one. Found when this check was written: Ericson's
+  // barycentric regions, which the slack used, were off by 1e-4 m at a sine
+  // of 1e-7 and by metres at 1e-9 (their rounding grows as 1 / sin^2).
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  int slivers = 0;
+  for (const double sine : {1e-1, 1e-3, 1e-5, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 1e-11, 1e-14, 0.0})
+    for (int k = 0; k < 100; ++k) {
+      const Vec3 a = 0.1 * point(wide);
+      const Vec3 u = Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      const Vec3 w = Vec3(gauss(rng), gauss(rng), gauss(rng)).cross(u).normalized();
+      const Vec3 b = a + 0.1 * (0.5 + 0.5 * unit(rng)) * u;
+      const Vec3 c = a + 0.1 * (0.2 + 0.8 * unit(rng)) * u + 0.1 * sine * w;
+      double s = unit(rng), t = unit(rng);
+      if (s + t > 1) s = 1 - s, t = 1 - t;
+      if (k % 2) s = 3 * s - 1, t = 3 * t - 1;  // around the triangle, not only in it
+      const double off = std::array<double, 4>{0.0, 1e-9, 1e-6, 1e-3}[k % 4];
+      const Vec3 x = a + s * (b - a) + t * (c - a) + off * u.cross(w);
+      const std::vector<Vec3> tri = {a, b, c};
+      const double want = static_cast<double>(LongTriangleDistance(x, a, b, c));
+      INFO("sine " << sine << ", point " << k << ": want " << want);
+      CHECK(std::abs(PointSlack(x, tri, face) - want) < 2e-9);
+      ++slivers;
+    }
+  CHECK(slivers == 1100);
   // Soups of up to 60 random triangles (the tree splits above 8), with
   // degenerate ones (a repeated corner, three collinear corners), and points
   // anywhere around them or just off a vertex, an edge or a face.
@@ -1310,15 +1359,15 @@ std::string Fnv1a(const std::string& text) {
 TEST_CASE("URDF REQ-URDF-2: the shared robots import to the recorded scenes, fits and covers", "[urdf]") {
   const std::map<std::string, std::string> recorded = {
       {"iiwa14 primitive / 1", "2 fits, 2 parts, 3178308 bytes, fnv1a 6afc30c0d5108bb6"},
-      {"iiwa14 primitive / 16", "2 fits, 20 parts, 3436586 bytes, fnv1a 4440f8ea883e1fd3"},
+      {"iiwa14 primitive / 16", "2 fits, 20 parts, 3436586 bytes, fnv1a 8072a266d6ae4cee"},
       {"iiwa14 spheres / 1", "0 fits, 0 parts, 7534 bytes, fnv1a 0aeac88c12ae11a0"},
-      {"dual iiwa14 / 1", "2 fits, 2 parts, 59652 bytes, fnv1a 2df087f50ea280c8"},
+      {"dual iiwa14 / 1", "2 fits, 2 parts, 59652 bytes, fnv1a 51910e5cbdda01dc"},
       {"dual iiwa14 / 16", "2 fits, 32 parts, 113661 bytes, fnv1a e5718db3e01d8db9"},
-      {"panda moveit / 1", "11 fits, 11 parts, 513900 bytes, fnv1a ed60a4edc3c208ae"},
-      {"panda moveit / 16", "11 fits, 139 parts, 3436380 bytes, fnv1a 7fce0e913a068222"},
+      {"panda moveit / 1", "11 fits, 11 parts, 513899 bytes, fnv1a a3f8e695b331ba80"},
+      {"panda moveit / 16", "11 fits, 139 parts, 3436379 bytes, fnv1a 438b847279add166"},
       {"panda drake / 1", "0 fits, 0 parts, 188896 bytes, fnv1a 0506369d1c341f5c"},
-      {"ur10e / 1", "7 fits, 7 parts, 1864204 bytes, fnv1a a6b4a9ded8c83545"},
-      {"ur10e / 16", "7 fits, 110 parts, 8305546 bytes, fnv1a 074d7cb6b19deabd"},
+      {"ur10e / 1", "7 fits, 7 parts, 1864204 bytes, fnv1a 50e6afab5806a9d3"},
+      {"ur10e / 16", "7 fits, 110 parts, 8305545 bytes, fnv1a 55fe25fcb46147c2"},
   };
   std::map<std::string, std::string> got;
   std::string lines;  // what to record after a deliberate change

@@ -164,33 +164,33 @@ double PointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
   return (p - (a + (l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0) * ab)).norm();
 }
 
-// Point-triangle distance (Ericson, Real-Time Collision Detection, 5.1.5).
-// A triangle whose angle at a has a sine of at most 1e-12 (a repeated
-// corner, three corners on a line, a sliver) is measured as its three edges:
-// each of its points lies within 1e-12 of |ac| of them. The regions below
-// divide by its edges' lengths and its area: a repeated corner gave 0/0, a
-// NaN that the minimum over the triangles skipped.
+// Point-triangle distance. The foot of p on the triangle's plane lies in the
+// triangle when each edge, turned about the normal n = ab x ac, has p on its
+// inner side: the distance is then p's to the plane, |n . ap| / |n|, and
+// otherwise the nearest edge's. The normal is rounded by about 1e-16 of
+// |ab| |ac|, so the distance to the plane is off by about 1e-16 / sin of
+// |ap|, where sin is the sine of the angle at a. (Ericson's barycentric
+// regions, Real-Time Collision Detection 5.1.5, divide by |n|^2 instead and
+// lose about 1e-16 / sin^2: on slivers of sine 1e-7 they were off by a
+// millimetre, of sine 1e-9 by metres.) A triangle whose sine is at most 1e-8
+// (a repeated corner, three corners on a line, a sliver) is measured as its
+// three edges: each of its points lies within 1e-8 of |ac| of them. So the
+// distance is within about 1e-8 of the triangle's size, either way, and no
+// division by a zero length or area is made (a repeated corner once gave
+// 0/0, a NaN that the minimum over the triangles skipped).
 double PointTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double area2 = ab.cross(ac).squaredNorm();
-  if (!(area2 > 1e-24 * ab.squaredNorm() * ac.squaredNorm()))
-    return std::min({PointSegment(p, a, b), PointSegment(p, b, c), PointSegment(p, c, a)});
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.norm();
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  return (p - (a + ab * (vb / area2) + ac * (vc / area2))).norm();  // va + vb + vc is area2
+  const Vec3 n = ab.cross(ac);
+  const double area2 = n.squaredNorm();
+  if (area2 > 1e-16 * ab.squaredNorm() * ac.squaredNorm()) {
+    const Vec3 bc = c - b, bp = p - b, cp = p - c;
+    // Inside each edge: a to b, b to c, and c to a (whose direction is -ac).
+    const bool inside = n.dot(ab.cross(ap)) >= 0 && n.dot(bc.cross(bp)) >= 0 && n.dot(ac.cross(cp)) <= 0;
+    if (inside) return std::abs(n.dot(ap)) / std::sqrt(area2);
+  }
+  // Outside (or a sliver): the nearest point of the triangle is on an edge,
+  // and each edge's distance is exact to a few roundings of its length.
+  return std::min({PointSegment(p, a, b), PointSegment(p, b, c), PointSegment(p, c, a)});
 }
 
 // Points on a unit sphere (Fibonacci lattice).
