@@ -129,9 +129,9 @@ Primitive BoxOn(const Mat3& R, std::span<const Vec3> v) {
   return p;
 }
 
-// The capsule on direction d: the axis through the centre of the smallest
-// circle enclosing the points' projections, its radius that circle's, and
-// the shortest segment whose caps still hold every point.
+// The capsule's core on direction d: on the axis through the centre of the
+// smallest circle enclosing the points' projections, the shortest segment
+// whose caps of that circle's radius (widened by 1e-9) hold every point.
 bool CapsuleOn(const Vec3& d, const Vec3& c, std::span<const Vec3> v, Primitive* out) {
   Vec3 e1 = d.unitOrthogonal();
   const Vec3 e2 = d.cross(e1);
@@ -154,7 +154,7 @@ bool CapsuleOn(const Vec3& d, const Vec3& c, std::span<const Vec3> v, Primitive*
   out->kind = CoreKind::kSegment;
   out->a = base + s0 * d;
   out->b = base + s1 * d;
-  out->radius = r;
+  // The radius is Certified's (out is a fresh primitive, of radius 0).
   return true;
 }
 
