@@ -160,8 +160,8 @@ bool CapsuleOn(const Vec3& d, const Vec3& c, std::span<const Vec3> v, Primitive*
 
 double PointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
-  const double l2 = ab.squaredNorm();
-  return (p - (a + (l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0) * ab)).norm();
+  const double l2 = ab.squaredNorm();  // 0 for a point (or a segment under 1.5e-162 m)
+  return l2 > 0 ? (p - (a + std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) * ab)).norm() : (p - a).norm();
 }
 
 // Point-triangle distance. The foot of p on the triangle's plane lies in the
