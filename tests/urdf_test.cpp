@@ -1170,6 +1170,16 @@ TEST_CASE("URDF REQ-URDF-2: the slack's distance to a mesh is the least distance
       CHECK(std::abs(ReferenceTriangleDistance(x, needle[0], needle[1], needle[2]) - std::abs(z)) < 1e-12);
     }
   }
+  // A thin triangle just above the sliver limit (a sine of 1.2e-8), in the
+  // plane z = 0 with an edge on the x axis, so its normal and the distance to
+  // its plane are exact: a point on its face is at 0 m, one 1e-9 m off it at
+  // 1e-9 m, while its nearest edge is 5e-9 m away. Found by mutation analysis
+  // (mesh.cpp: the sliver limit's 1e-16 doubled measured it as its edges).
+  const std::vector<Vec3> thin = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1.2e-8, 0)};
+  for (const double z : {0.0, 1e-9, -1e-9}) {
+    INFO("thin triangle, point 1e-9 m off: " << z);
+    CHECK(std::abs(PointSlack(Vec3(0.9, 5e-9, z), thin, face) - std::abs(z)) < 1e-15);
+  }
   // Slivers: triangles of about 0.1 m whose angle at a has a sine from 0.1
   // down to 1e-14, and 0; points with their foot in the triangle or around
   // it, on its plane and up to 1 mm off it. The distance is within 2e-9 m of
