@@ -590,6 +590,14 @@ TEST_CASE("URDF REQ-URDF-4: each condition of each size, limit, origin and SRDF 
       {"origin_rpy_two", robot("<origin rpy=\"1 2\"/>" + sphere, good_joint), corigin},
       {"origin_xyz_nan", robot("<origin xyz=\"0 nan 0\"/>" + sphere, good_joint), corigin},
       {"origin_rpy_nan", robot("<origin rpy=\"0 nan 0\"/>" + sphere, good_joint), corigin},
+      // Drake's capsule: its radius and length are sizes like any other, and
+      // it needs both.
+      {"capsule_radius_zero", robot("<geometry><capsule radius=\"0\" length=\"0.5\"/></geometry>", good_joint), sizes},
+      {"capsule_length_zero", robot("<geometry><capsule radius=\"0.1\" length=\"0\"/></geometry>", good_joint), sizes},
+      {"capsule_no_radius", robot("<geometry><capsule length=\"0.5\"/></geometry>", good_joint),
+       "<capsule> needs a positive radius and a length"},
+      {"capsule_no_length", robot("<geometry><capsule radius=\"0.1\"/></geometry>", good_joint),
+       "<capsule> needs a positive radius and a length"},
       {"capsule_xyz_two", robot("<origin xyz=\"1 2\"/><geometry><capsule radius=\"0.1\" length=\"0.5\"/></geometry>", good_joint),
        "<origin> needs three numbers in xyz and rpy"},
       {"capsule_rpy_two", robot("<origin rpy=\"1 2\"/><geometry><capsule radius=\"0.1\" length=\"0.5\"/></geometry>", good_joint),
@@ -677,6 +685,16 @@ TEST_CASE("URDF REQ-URDF-4: each condition of each size, limit, origin and SRDF 
   auto rs = ImportUrdf(urdf, ok);
   INFO((rs ? "" : rs.error().message));
   CHECK(rs);
+  // At most 0 primitives per link (or fewer) is refused, 1 imports (found by
+  // mutation analysis: the bound's 1 as 0 let 0 through and survived).
+  for (const int n : {0, -1, 1}) {
+    UrdfOptions o;
+    o.fit_max_primitives = n;
+    auto r = ImportUrdf(urdf, o);
+    INFO(n << " primitives per link: " << (r ? "imported" : r.error().message));
+    CHECK(bool(r) == (n == 1));
+    if (!r) CHECK(r.error().message.find("primitives per link: a link's meshes need at least one") != std::string::npos);
+  }
 }
 
 TEST_CASE("URDF REQ-URDF-3: Drake's collision filter groups make their members compatible with the groups they ignore", "[urdf]") {
