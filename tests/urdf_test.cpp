@@ -739,9 +739,13 @@ TEST_CASE("URDF REQ-URDF-3: Drake's collision filter groups make their members c
       {"<drake:collision_filter_group name=\"g\"><drake:member/></drake:collision_filter_group>\n", "<drake:member> without its attribute"},
       {"<drake:collision_filter_group name=\"g\"><drake:member link=\"zz\"/></drake:collision_filter_group>\n",
        "<drake:member link=\"zz\">: no such link"},
+      // The group's errors name its line, the eighth (found by mutation
+      // analysis: the group's line left unset survived).
       {"<drake:collision_filter_group name=\"g\"><drake:member link=\"a\"/><drake:ignored_collision_filter_group name=\"h\"/>"
        "</drake:collision_filter_group>\n",
-       "<drake:ignored_collision_filter_group name=\"h\">: no such group"},
+       "bad2.urdf:8: <drake:ignored_collision_filter_group name=\"h\">: no such group"},
+      {"<drake:collision_filter_group><drake:member link=\"a\"/></drake:collision_filter_group>\n",
+       "bad3.urdf:8: <drake:collision_filter_group> without a name"},
   };
   int k = 0;
   for (const auto& [groups, expect] : bad) {
