@@ -445,6 +445,16 @@ TEST_CASE("URDF REQ-URDF-4: bad input is refused with the file, the element and 
        head + links + joint +
            "<joint name=\"k\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/><limit velocity=\"1\"/></joint>\n</robot>\n",
        "loop.urdf: the joints form a kinematic loop (joint \"k\" (line 6), joint \"j\" (line 5))"},
+      // A loop beside the tree, not through its root: found walking up from
+      // b, and named from the link where the walk passed the number of links
+      // (found by mutation analysis: the walk's count started at 1 named the
+      // loop from b, and survived).
+      {"side_loop.urdf",
+       head + "<link name=\"r\"/>\n<link name=\"a\"/>\n<link name=\"b\"/>\n<link name=\"c\"/>\n" +
+           "<joint name=\"j\" type=\"revolute\"><parent link=\"r\"/><child link=\"a\"/><limit velocity=\"1\"/></joint>\n" +
+           "<joint name=\"jb\" type=\"revolute\"><parent link=\"c\"/><child link=\"b\"/><limit velocity=\"1\"/></joint>\n" +
+           "<joint name=\"jc\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/><limit velocity=\"1\"/></joint>\n</robot>\n",
+       "side_loop.urdf: the joints form a kinematic loop (joint \"jc\" (line 9), joint \"jb\" (line 8))"},
       {"nan_origin.urdf",
        head + links +
            "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n<origin xyz=\"0 nan 0\"/>"
