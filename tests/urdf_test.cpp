@@ -766,6 +766,37 @@ TEST_CASE("URDF REQ-URDF-3: Drake's collision filter groups make their members c
   }
 }
 
+// A link's child joints are visited in the file's order, so its children's
+// kernel links are numbered that way; on one line (a minified URDF) too,
+// where their line numbers are equal, and where urdfdom's own order (by
+// name) differs. Found by mutation analysis: the children were sorted by
+// line only, and the sort's < as <= survived.
+TEST_CASE("URDF REQ-URDF-1: a link's child joints keep the file's order, on one line too", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
+  fs::create_directories(dir);
+  const std::string ball = "<collision><geometry><sphere radius=\"0.1\"/></geometry></collision>";
+  const auto joint = [](const std::string& j, const std::string& child) {
+    return "<joint name=\"" + j + "\" type=\"revolute\"><parent link=\"base\"/><child link=\"" + child +
+           "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>";
+  };
+  for (const std::string sep : {"", "\n"}) {
+    const std::string p = (dir / (sep.empty() ? "one_line_children.urdf" : "lines_children.urdf")).string();
+    std::ofstream(p) << "<?xml version=\"1.0\"?>\n<robot name=\"r\">" + sep + "<link name=\"base\">" + ball + "</link>" + sep +
+                            "<link name=\"zz\">" + ball + "</link>" + sep + "<link name=\"mm\">" + ball + "</link>" + sep +
+                            "<link name=\"aa\">" + ball + "</link>" + sep + joint("j_z", "zz") + sep + joint("j_a", "aa") + sep +
+                            joint("j_m", "mm") + sep + "</robot>\n";
+    auto r = ImportUrdf(p, {});
+    INFO(p << ": " << (r ? "" : r.error().message));
+    REQUIRE(r);
+    std::vector<std::string> order;
+    for (const UrdfLinkFrame& f : r.value().frames) order.push_back(f.urdf_link);
+    CHECK(order == std::vector<std::string>{"base", "zz", "aa", "mm"});
+    std::vector<std::string> joints;
+    for (const JointSpec& j : r.value().robot.joints) joints.push_back(j.name);
+    CHECK(joints == std::vector<std::string>{"j_z", "j_a", "j_m"});
+  }
+}
+
 TEST_CASE("URDF: Drake's <capsule>, mimic joints, continuous joints and fixed-joint merging", "[urdf]") {
   const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
   fs::create_directories(dir);

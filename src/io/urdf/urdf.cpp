@@ -119,7 +119,7 @@ struct LinkXml {
 };
 
 struct JointXml {
-  int line = 0;
+  int line = 0, order = 0;  // its line, and its place among the file's joints (a line may hold several)
   std::string parent, child;
   bool no_limit = false;  // a revolute joint without <limit>: given one for urdfdom, imported without limits
 };
@@ -274,7 +274,7 @@ class Importer {
         if (!name) return Error{At(e->GetLineNum()) + ": <joint> without a name"};
         if (xml_.joints.count(name)) return Error{At(e->GetLineNum()) + ": joint \"" + std::string(name) + "\" is defined twice"};
         JointXml& jx = xml_.joints[name];
-        jx.line = e->GetLineNum();
+        jx.line = e->GetLineNum(); jx.order = static_cast<int>(xml_.joints.size());  // the file order
         const tinyxml2::XMLElement* p = e->FirstChildElement("parent");
         const tinyxml2::XMLElement* c = e->FirstChildElement("child");
         if (!p || !p->Attribute("link") || !c || !c->Attribute("link"))
@@ -378,7 +378,7 @@ class Importer {
     if (auto e = Collisions(u, kept, X_KU, out)) return *e;
     // Children in the file's order.
     std::vector<urdf::JointSharedPtr> kids = u->child_joints;
-    std::sort(kids.begin(), kids.end(), [&](const auto& a, const auto& b) { return xml_.joints[a->name].line < xml_.joints[b->name].line; });
+    std::sort(kids.begin(), kids.end(), [&](const auto& a, const auto& b) { return xml_.joints[a->name].order < xml_.joints[b->name].order; });
     for (const urdf::JointSharedPtr& j : kids) {
       const int line = xml_.joints[j->name].line;
       const std::string jname = o_.prefix + j->name;
