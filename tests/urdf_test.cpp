@@ -243,6 +243,16 @@ TEST_CASE("URDF REQ-URDF-3: the scene's \"urdf\" robot and `octoguard import`'s 
   REQUIRE(ra.joints.size() == rb.joints.size());
   CHECK(a.value().compatible == b.value().compatible);
   CHECK(a.value().compatible.size() > 30);  // the SRDF's pairs
+  // Joint by joint the same fields, a serial chain's parent marked -1 in
+  // both (found by mutation analysis: the import naming the previous link
+  // by its index instead survived, as every reader resolves either form).
+  for (std::size_t j = 0; j < ra.joints.size(); ++j) {
+    INFO("joint " << ra.joints[j].name);
+    CHECK(ra.joints[j].name == rb.joints[j].name);
+    CHECK(ra.joints[j].parent_link == rb.joints[j].parent_link);
+    CHECK(ra.joints[j].parent_link == (ra.joints[j].name == "panda_finger_joint2" ? 7 : -1));  // the hand
+    CHECK(ra.joints[j].type == rb.joints[j].type);
+  }
   std::mt19937_64 rng(7);
   std::vector<Pose> xa(ra.links.size()), xb(rb.links.size());
   double worst = 0;
@@ -627,6 +637,9 @@ TEST_CASE("URDF REQ-URDF-4: each condition of each size, limit, origin and SRDF 
       {"joint_rpy_nan", robot(sphere, joint("revolute", "<origin rpy=\"0 nan 0\"/>" + axis + limit("-1", "1", "1"))), jorigin},
       {"lower_beyond", robot(sphere, joint("revolute", axis + limit("-20", "1", "1"))), lim},
       {"upper_beyond", robot(sphere, joint("revolute", axis + limit("-1", "20", "1"))), lim},
+      // Just past 4 pi rad (found by mutation analysis: 5 pi survived).
+      {"lower_past_4pi", robot(sphere, joint("revolute", axis + limit("-13", "1", "1"))), lim},
+      {"upper_past_4pi", robot(sphere, joint("revolute", axis + limit("-1", "13", "1"))), lim},
       {"unordered", robot(sphere, joint("revolute", axis + limit("1", "-1", "1"))), lim},
       {"prismatic_beyond", robot(sphere, joint("prismatic", axis + limit("0", "200", "1"))), lim},
       {"far_end", robot("<origin xyz=\"0 0 60\"/><geometry><cylinder radius=\"0.1\" length=\"100\"/></geometry>", good_joint),
@@ -661,6 +674,10 @@ TEST_CASE("URDF REQ-URDF-4: each condition of each size, limit, origin and SRDF 
       {"at_bounds", robot("<geometry><box size=\"0 100 1\"/></geometry>", joint("revolute", axis + limit("-12.5", "12.5", "50")))},
       {"prismatic_at_bounds", robot("<geometry><cylinder radius=\"0.1\" length=\"100\"/></geometry>",
                                     joint("prismatic", axis + limit("-100", "100", "20")))},
+      // A joint's origin exactly 100 m away, and a range of one position
+      // (found by mutation analysis: the bounds made strict survived).
+      {"joint_origin_at_bound", robot(sphere, joint("revolute", "<origin xyz=\"0 -100 0\"/>" + axis + limit("-1", "1", "1")))},
+      {"one_position", robot(sphere, joint("revolute", axis + limit("0.5", "0.5", "1")))},
   };
   for (const auto& [name, text] : good) {
     auto r = ImportUrdf(write(name + ".urdf", text), {});
