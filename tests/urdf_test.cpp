@@ -1361,6 +1361,48 @@ TEST_CASE("URDF REQ-URDF-2: a mesh no one primitive fits is covered by several w
   CHECK(tight.slack_m < single);
 }
 
+// A link's primitive budget (fit_max_primitives) is shared evenly among its
+// meshes, and a shape that is not a mesh takes none of it: a link with two
+// L-shaped meshes and a sphere, at 4, 5 and 1 primitives, allows each mesh 2,
+// 2 and 1 parts. Found by mutation analysis: counting the shapes that are not
+// meshes instead gave each mesh the whole budget, and survived (no shared
+// robot has a link of two meshes).
+TEST_CASE("URDF REQ-URDF-2: a link's meshes share its primitive budget evenly", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test_budget";
+  const auto write = FileWriter(dir);
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  AddBox(Vec3(0, 0, 0), Vec3(0.6, 0.1, 0.1), &v, &t);
+  AddBox(Vec3(0, 0.1, 0), Vec3(0.1, 0.6, 0.1), &v, &t);
+  std::ostringstream stl;
+  stl.precision(17);
+  stl << "solid l\n";
+  for (const auto& tr : t) {
+    stl << "facet normal 0 0 0\nouter loop\n";
+    for (int k = 0; k < 3; ++k) stl << "vertex " << v[tr[k]].x() << " " << v[tr[k]].y() << " " << v[tr[k]].z() << "\n";
+    stl << "endloop\nendfacet\n";
+  }
+  stl << "endsolid l\n";
+  write("l.stl", stl.str());
+  const std::string urdf = write("two_meshes.urdf",
+                                 "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\">"
+                                 "<collision><geometry><mesh filename=\"l.stl\"/></geometry></collision>"
+                                 "<collision><origin xyz=\"0 0 0.5\"/><geometry><mesh filename=\"l.stl\"/></geometry></collision>"
+                                 "<collision><geometry><sphere radius=\"0.05\"/></geometry></collision></link>\n</robot>\n");
+  for (const auto& [budget, each] : {std::pair{4, 2}, std::pair{5, 2}, std::pair{1, 1}}) {
+    UrdfOptions o;
+    o.fit_max_primitives = budget;
+    auto r = ImportUrdf(urdf, o);
+    INFO(budget << " primitives: " << (r ? "" : r.error().message));
+    REQUIRE(r);
+    REQUIRE(r.value().fits.size() == 2);
+    for (const MeshFit& f : r.value().fits) {
+      CHECK(f.max_parts == each);
+      CHECK(static_cast<int>(f.parts.size()) <= each);
+    }
+  }
+}
+
 TEST_CASE("URDF REQ-URDF-2: a cover ends when no part it may split can be split", "[urdf]") {
   // Found by the mutation run: no test asked for a slack no part can meet,
   // so the two places that mark a part as final (one element; elements that
