@@ -1367,6 +1367,61 @@ TEST_CASE("waypoints: blank lines of spaces and tabs and carriage returns and co
   CHECK(clean.size() > 2);  // interpolated between the two
 }
 
+// Found by mutation analysis (waypoints.cpp): a number read past its field
+// (the range's end as first - size), a number with a word after it taken,
+// the cut at 1 cycle ignored, a missing first column or a missing hold_s
+// column read as column 0, a hold of 1 s where none is given, hold_s in the
+// first column ignored, and positions and holds exactly at their limits
+// refused, all survived.
+TEST_CASE("waypoints: numbers and columns and holds and limits and the cycle cut at their edges", "[hostile][waypoints]") {
+  const Scene scene = MustParse(ArmScene(0.002, 2, ""));
+  const auto rows = [&](std::string_view text, long cycles, std::vector<std::vector<double>>* out) {
+    LineSource in = LineSource::OfText(text, "w.csv");
+    return InterpolateWaypoints(scene, in, "w.csv", cycles, [&](double, const std::vector<double>& q) { out->push_back(q); });
+  };
+  const auto ok = [&](const std::string& text, long cycles = 0) {
+    std::vector<std::vector<double>> out;
+    auto r = rows(text, cycles, &out);
+    INFO(text << (r ? std::string() : r.error().message));
+    REQUIRE(r);
+    CHECK(r.value().rows == static_cast<long>(out.size()));
+    return out;
+  };
+  const auto refused = [&](const std::string& text) {
+    std::vector<std::vector<double>> out;
+    auto r = rows(text, 0, &out);
+    REQUIRE_FALSE(r);
+    return r.error().message;
+  };
+  const std::string head = "arm/j1,arm/j2,arm/j3,hold_s\n";
+  const auto base = ok(head + "0,0,0,0\n0.1,0,0,0\n");
+  REQUIRE(base.size() > 2);
+  // The last field is read to the end of its line and no further: here the
+  // text goes on, past the line's end, with a digit that would make 05.
+  const std::string longer = head + "0,0,0,0\n0.1,0,0,05";
+  {
+    std::vector<std::vector<double>> out;
+    auto r = rows(std::string_view(longer).substr(0, longer.size() - 1), 0, &out);
+    INFO((r ? std::string() : r.error().message));
+    REQUIRE(r);
+    CHECK(out == base);
+  }
+  CHECK_THAT(refused(head + "0,0,0,0\n1x,0,0,0\n"), Catch::Contains("arm/j1 = \"1x\" is not a joint position"));
+  // No hold_s column: no holds, the same rows; hold_s first: the same holds.
+  CHECK(ok("arm/j1,arm/j2,arm/j3\n0,0,0\n0.1,0,0\n") == base);
+  const auto held = ok(head + "0,0,0,0.02\n0.1,0,0,0\n");
+  CHECK(held.size() == base.size() + 10);  // 0.02 s of 0.002 s cycles
+  CHECK(ok("hold_s,arm/j1,arm/j2,arm/j3\n0.02,0,0,0\n0,0.1,0,0\n") == held);
+  // Every joint needs its column, the first one too.
+  CHECK_THAT(refused("arm/j2,arm/j3,hold_s\n0,0,0\n"), Catch::Contains("no column for joint \"arm/j1\""));
+  // Positions at their limits, and the longest hold, are taken.
+  CHECK(ok(head + "-3,-2,-2,0\n3,2,2,0\n").size() > 2);
+  CHECK(ok(head + "0,0,0,86400\n", 5).size() == 5);
+  CHECK_THAT(refused(head + "0,0,0,86400.5\n"), Catch::Contains("is not a pause in seconds"));
+  // A cut at one cycle writes one row.
+  CHECK(ok(head + "0,0,0,0\n0.1,0,0,0\n", 1).size() == 1);
+}
+
 TEST_CASE("JSON: a value built in code has line 0 and a parsed one its 1-based line", "[hostile][json]") {
   // Found by mutation analysis (json.h: `int line = 0` made 1 survived).
   const json::Value made;

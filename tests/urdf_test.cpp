@@ -788,7 +788,7 @@ TEST_CASE("URDF REQ-URDF-3: Drake's collision filter groups make their members c
 // where their line numbers are equal, and where urdfdom's own order (by
 // name) differs. Found by mutation analysis: the children were sorted by
 // line only, and the sort's < as <= survived.
-TEST_CASE("URDF REQ-URDF-1: a link's child joints keep the file's order, on one line too", "[urdf]") {
+TEST_CASE("URDF REQ-URDF-1: a link's child joints keep the file's order on one line too", "[urdf]") {
   const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
   fs::create_directories(dir);
   const std::string ball = "<collision><geometry><sphere radius=\"0.1\"/></geometry></collision>";
