@@ -1420,6 +1420,21 @@ TEST_CASE("waypoints: numbers and columns and holds and limits and the cycle cut
   CHECK_THAT(refused(head + "0,0,0,86400.5\n"), Catch::Contains("is not a pause in seconds"));
   // A cut at one cycle writes one row.
   CHECK(ok(head + "0,0,0,0\n0.1,0,0,0\n", 1).size() == 1);
+  // A prismatic joint moves its points one metre per metre: 0.5 m at the
+  // robot's 1 m/s bound takes 0.5 s, 1 % more, in 0.01 s cycles: 51 after
+  // the first row (found by mutation analysis: 2 m per metre survived).
+  const Scene slide = MustParse(R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8},
+  "timing": {"cycle_s": 0.01, "latency_s": 0.002, "braking_s": 0.02},
+  "robots": [{"name": "s", "max_speed_mps": 1.0,
+    "links": [{"name": "base"}, {"name": "carriage", "primitives": [{"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.05}]}],
+    "joints": [{"name": "x", "type": "prismatic", "parent": "base", "child": "carriage", "axis": [1, 0, 0],
+                "lower": 0, "upper": 1, "velocity": 100}]}], "objects": []})");
+  std::vector<std::vector<double>> slid;
+  LineSource in = LineSource::OfText("s/x\n0\n0.5\n", "slide.csv");
+  auto r = InterpolateWaypoints(slide, in, "slide.csv", 0, [&](double, const std::vector<double>& q) { slid.push_back(q); });
+  INFO((r ? std::string() : r.error().message));
+  REQUIRE(r);
+  CHECK(slid.size() == 52);
 }
 
 TEST_CASE("JSON: a value built in code has line 0 and a parsed one its 1-based line", "[hostile][json]") {
