@@ -1435,6 +1435,47 @@ TEST_CASE("waypoints: numbers and columns and holds and limits and the cycle cut
   INFO((r ? std::string() : r.error().message));
   REQUIRE(r);
   CHECK(slid.size() == 52);
+  // A segment of exactly 2^53 cycles is refused, one of just under it made
+  // (cut here at 3 rows): a prismatic joint's velocity limit is chosen, to
+  // the last bit, so that 100 m needs that many cycles of 1e-5 s, about
+  // 1.1e-9 m/s (found by mutation analysis: the bound's < as <=, and 2^54,
+  // survived).
+  const double two53 = 9007199254740992.0;
+  const auto cycles_at = [](double v) { return std::ceil((100.0 / v) * 1.01 / 1e-5); };
+  const auto speed_for = [&](double want) {
+    double v = 100.0 * 1.01 / (want * 1e-5);
+    for (int k = 0; k < 100000 && cycles_at(v) != want; ++k)
+      v = std::nextafter(v, cycles_at(v) > want ? INFINITY : 0.0);
+    return v;
+  };
+  const double at53 = speed_for(two53);
+  double below53 = at53;  // the next faster limits, until the segment needs fewer cycles
+  while (cycles_at(below53) >= two53) below53 = std::nextafter(below53, INFINITY);
+  REQUIRE(cycles_at(at53) == two53);
+  REQUIRE(cycles_at(below53) < two53);
+  REQUIRE(cycles_at(below53) > two53 - 16);
+  for (const double v : {at53, below53}) {
+    const double want = cycles_at(v);
+    char speed[40];
+    std::snprintf(speed, sizeof speed, "%.17g", v);
+    const Scene slow = MustParse(std::string(R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8},
+  "timing": {"cycle_s": 1e-5, "latency_s": 0.002, "braking_s": 0.02},
+  "robots": [{"name": "s", "max_speed_mps": 20,
+    "links": [{"name": "base"}, {"name": "carriage", "primitives": [{"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.05}]}],
+    "joints": [{"name": "x", "type": "prismatic", "parent": "base", "child": "carriage", "axis": [1, 0, 0],
+                "lower": 0, "upper": 100, "velocity": )") + speed + R"(}]}], "objects": []})");
+    std::vector<std::vector<double>> made;
+    LineSource wl = LineSource::OfText("s/x\n0\n100\n", "slow.csv");
+    auto w = InterpolateWaypoints(slow, wl, "slow.csv", 3, [&](double, const std::vector<double>& q) { made.push_back(q); });
+    INFO(speed << " m/s: " << (w ? "made" : w.error().message));
+    if (want == two53) {
+      REQUIRE_FALSE(w);
+      CHECK_THAT(w.error().message, Catch::Contains("needs more than 2^53 cycles"));
+    } else {
+      REQUIRE(w);
+      CHECK(made.size() == 3);
+    }
+  }
 }
 
 TEST_CASE("JSON: a value built in code has line 0 and a parsed one its 1-based line", "[hostile][json]") {
