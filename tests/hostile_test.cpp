@@ -1530,6 +1530,7 @@ TEST_CASE("raw UTF-8 at each limit, error columns, and whether a trace has a tim
   // Found by mutation analysis: the decoder's three refusals were only ever
   // seen together, no test read an error's column, and no test asked a
   // trace whether it had time stamps.
+  CHECK(json::Utf8Length("") == 0);  // no sequence at the start of nothing (names.h: 0 as 1 survived)
   CHECK(json::Utf8Length("\xF4\x8F\xBF\xBF") == 4);   // U+10FFFF, the last code point
   CHECK(json::Utf8Length("\xF4\x90\x80\x80") == 0);   // U+110000: too large
   CHECK(json::Utf8Length("\xED\x9F\xBF") == 3);       // U+D7FF, below the surrogates
