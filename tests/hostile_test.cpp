@@ -1423,12 +1423,17 @@ TEST_CASE("waypoints: numbers and columns and holds and limits and the cycle cut
   // A prismatic joint moves its points one metre per metre: 0.5 m at the
   // robot's 1 m/s bound takes 0.5 s, 1 % more, in 0.01 s cycles: 51 after
   // the first row (found by mutation analysis: 2 m per metre survived).
-  const Scene slide = MustParse(R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8},
-  "timing": {"cycle_s": 0.01, "latency_s": 0.002, "braking_s": 0.02},
-  "robots": [{"name": "s", "max_speed_mps": 1.0,
+  // A one-joint slide along x: its cycle, speed bound, travel and velocity limit.
+  const auto slide_scene = [](const std::string& cycle_s, const std::string& speed, const std::string& upper,
+                              const std::string& velocity) {
+    return MustParse(R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8},
+  "timing": {"cycle_s": )" + cycle_s + R"(, "latency_s": 0.002, "braking_s": 0.02},
+  "robots": [{"name": "s", "max_speed_mps": )" + speed + R"(,
     "links": [{"name": "base"}, {"name": "carriage", "primitives": [{"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.05}]}],
     "joints": [{"name": "x", "type": "prismatic", "parent": "base", "child": "carriage", "axis": [1, 0, 0],
-                "lower": 0, "upper": 1, "velocity": 100}]}], "objects": []})");
+                "lower": 0, "upper": )" + upper + R"(, "velocity": )" + velocity + "}]}], \"objects\": []}");
+  };
+  const Scene slide = slide_scene("0.01", "1.0", "1", "100");
   std::vector<std::vector<double>> slid;
   LineSource in = LineSource::OfText("s/x\n0\n0.5\n", "slide.csv");
   auto r = InterpolateWaypoints(slide, in, "slide.csv", 0, [&](double, const std::vector<double>& q) { slid.push_back(q); });
@@ -1458,12 +1463,7 @@ TEST_CASE("waypoints: numbers and columns and holds and limits and the cycle cut
     const double want = cycles_at(v);
     char speed[40];
     std::snprintf(speed, sizeof speed, "%.17g", v);
-    const Scene slow = MustParse(std::string(R"({"workspace": {"origin_m": [-4, -4, -4], "edge_m": 8},
-  "timing": {"cycle_s": 1e-5, "latency_s": 0.002, "braking_s": 0.02},
-  "robots": [{"name": "s", "max_speed_mps": 20,
-    "links": [{"name": "base"}, {"name": "carriage", "primitives": [{"type": "sphere", "center_m": [0, 0, 0], "radius_m": 0.05}]}],
-    "joints": [{"name": "x", "type": "prismatic", "parent": "base", "child": "carriage", "axis": [1, 0, 0],
-                "lower": 0, "upper": 100, "velocity": )") + speed + R"(}]}], "objects": []})");
+    const Scene slow = slide_scene("1e-5", "20", "100", speed);
     std::vector<std::vector<double>> made;
     LineSource wl = LineSource::OfText("s/x\n0\n100\n", "slow.csv");
     auto w = InterpolateWaypoints(slow, wl, "slow.csv", 3, [&](double, const std::vector<double>& q) { made.push_back(q); });
