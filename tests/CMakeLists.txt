@@ -4,7 +4,10 @@ add_library(octoguard_catch_main OBJECT catch_main.cpp)
 target_link_libraries(octoguard_catch_main PUBLIC Catch2::Catch2 PRIVATE octoguard_sanitize)
 
 find_package(nlohmann_json 3 REQUIRED)
+# ends_test.cpp first: its tests are the first numbered (they end a hang at
+# once, and ctest runs tests in their numbered order).
 add_executable(octoguard_unit_tests
+  ends_test.cpp
   geometry_test.cpp
   index_test.cpp
   monitor_test.cpp
