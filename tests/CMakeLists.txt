@@ -22,6 +22,9 @@ add_executable(octoguard_unit_tests
 target_link_libraries(octoguard_unit_tests PRIVATE octoguard::io octoguard_catch_main Catch2::Catch2
   nlohmann_json::nlohmann_json octoguard_warnings)
 target_include_directories(octoguard_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET octoguard_urdf)
+  target_include_directories(octoguard_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)  # urdf/mesh.h (ends_test.cpp)
+endif()
 # The kernel's arithmetic, as the production libraries compile it: the
 # certificate test writes the proof's formulas out again and compares the
 # bounds bit for bit, so a fused multiply-add here and not there would differ.

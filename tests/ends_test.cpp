@@ -24,7 +24,9 @@
 #include "octoguard/io/trace.h"
 #include "octoguard/io/waypoints.h"
 #ifdef OCTOGUARD_HAVE_URDF
+#include <random>
 #include "octoguard/io/urdf.h"
+#include "urdf/mesh.h"
 #endif
 
 using namespace octoguard;
@@ -241,6 +243,29 @@ TEST_CASE("ends: a URDF file is read to its end, one over the reader's piece inc
     INFO((r ? std::string() : r.error().message));
     REQUIRE(r);
     CHECK(r.value().robot.joints.size() == 1);
+  }
+}
+
+TEST_CASE("ends: a fit of 3 000 vertices, the smallest enclosing circle in expected linear time", "[ends][urdf]") {
+  // Welzl's circle restarts at each point outside the circle so far: with
+  // the points shuffled that is expected linear work, and cubic when the
+  // test "inside" fails on points that are inside (found by mutation: the
+  // circle's tolerance made 0 held the imports of the robots for 300 s).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> v;
+  for (int i = 0; i < 3000; ++i) {
+    const double a = 2 * M_PI * u(rng), z = 0.3 * u(rng);
+    v.emplace_back(0.05 * std::cos(a), 0.05 * std::sin(a), z);
+  }
+  const auto fit = Ends("FitPrimitive", [&] { return urdf_detail::FitPrimitive(v); });
+  CHECK(std::string(fit.kind) == "capsule");
+  CHECK(fit.shape.radius <= 0.05 * (1 + 1e-6));
+  CHECK(fit.shape.radius >= 0.05);
+  for (const Vec3& x : v) {
+    Primitive pt;
+    pt.a = pt.b = x;
+    REQUIRE(CoreDistance(pt, fit.shape).lower <= fit.shape.radius);
   }
 }
 #endif
