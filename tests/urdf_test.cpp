@@ -867,6 +867,39 @@ TEST_CASE("URDF: Drake's <capsule>, mimic joints, continuous joints and fixed-jo
 }
 
 
+// Found by the full mutation run of the file formats on 4b4d0a8: the
+// capsule's note dropped survived.
+TEST_CASE("URDF: Drake's <capsule> and a cylinder are each noted once, however many the robot has", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
+  fs::create_directories(dir);
+  const auto notes_of = [&](const std::string& name, const std::string& collisions) {
+    const std::string p = (dir / name).string();
+    std::ofstream(p) << "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:drake=\"http://drake.mit.edu\">\n"
+                        "<link name=\"a\">" + collisions + "</link>\n</robot>\n";
+    auto r = ImportUrdf(p, {});
+    INFO(name << (r ? "" : r.error().message));
+    REQUIRE(r);
+    return r.value().notes;
+  };
+  const auto count = [](const std::vector<std::string>& notes, const std::string& start) {
+    return std::count_if(notes.begin(), notes.end(), [&](const std::string& n) { return n.rfind(start, 0) == 0; });
+  };
+  const std::string capsule = "<collision><geometry><capsule radius=\"0.05\" length=\"0.4\"/></geometry></collision>";
+  const std::string cylinder = "<collision><geometry><cylinder radius=\"0.04\" length=\"0.1\"/></geometry></collision>";
+  const std::string sphere = "<collision><geometry><sphere radius=\"0.03\"/></geometry></collision>";
+  const std::string kCapsuleNote = "Drake's <capsule> collision geometry read as a capsule (exact)";
+  const std::string kCylinderNote = "cylinders are imported as capsules of the same axis, radius and core length";
+  const auto one = notes_of("one_each.urdf", capsule + cylinder);
+  CHECK(count(one, kCapsuleNote) == 1);
+  CHECK(count(one, kCylinderNote) == 1);
+  const auto three = notes_of("three_each.urdf", capsule + cylinder + capsule + cylinder + capsule + cylinder);
+  CHECK(count(three, kCapsuleNote) == 1);
+  CHECK(count(three, kCylinderNote) == 1);
+  const auto none = notes_of("none.urdf", sphere);
+  CHECK(count(none, kCapsuleNote) == 0);
+  CHECK(count(none, kCylinderNote) == 0);
+}
+
 TEST_CASE("URDF REQ-URDF-1: the derived speed bound of every imported robot holds under finite differences", "[urdf]") {
   std::mt19937_64 rng(11);
   for (const RobotCase& rc : AllRobots()) {
