@@ -900,6 +900,46 @@ TEST_CASE("URDF: Drake's <capsule> and a cylinder are each noted once, however m
   CHECK(count(none, kCylinderNote) == 0);
 }
 
+// Found by the full mutation run of the file formats on 4b4d0a8: a
+// collision's name left unread, and a box's half extents as a third of its
+// size, survived (no test looked at a URDF box's size).
+TEST_CASE("URDF REQ-URDF-1: a box is its size about its origin, and a link's primitives are named by their collisions", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_test";
+  fs::create_directories(dir);
+  const std::string p = (dir / "named.urdf").string();
+  std::ofstream(p) << R"(<?xml version="1.0"?>
+<robot name="r">
+  <link name="a">
+    <collision name="plate"><origin xyz="0.1 0.2 0.3"/><geometry><box size="0.2 0.4 0.06"/></geometry></collision>
+    <collision><geometry><sphere radius="0.03"/></geometry></collision>
+    <collision name="knob"><geometry><sphere radius="0.01"/></geometry></collision>
+  </link>
+  <link name="b"><collision name="only"><geometry><box size="1 2 3"/></geometry></collision></link>
+  <joint name="j" type="fixed"><parent link="a"/><child link="c"/></joint>
+  <link name="c"/>
+  <joint name="k" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+</robot>
+)";
+  auto r = ImportUrdf(p, {});
+  INFO((r ? "" : r.error().message));
+  REQUIRE(r);
+  const RobotSpec& rb = r.value().robot;
+  REQUIRE(rb.links.size() == 2);
+  REQUIRE(rb.links[0].primitives.size() == 3);
+  const auto& plate = rb.links[0].primitives[0];
+  CHECK(plate.name == "r/a/plate");
+  CHECK(rb.links[0].primitives[1].name == "r/a/a_1");  // no name: the link's, and the collision's index
+  CHECK(rb.links[0].primitives[2].name == "r/a/knob");
+  REQUIRE(plate.shape_L.kind == CoreKind::kBox);
+  CHECK(plate.shape_L.half == Vec3(0.1, 0.2, 0.03));
+  CHECK((plate.shape_L.a - Vec3(0.1, 0.2, 0.3)).norm() < 1e-15);
+  CHECK(plate.shape_L.radius == 0);
+  // A link's only primitive is named by the link alone.
+  REQUIRE(rb.links[1].primitives.size() == 1);
+  CHECK(rb.links[1].primitives[0].name == "r/b");
+  CHECK(rb.links[1].primitives[0].shape_L.half == Vec3(0.5, 1, 1.5));
+}
+
 TEST_CASE("URDF REQ-URDF-1: the derived speed bound of every imported robot holds under finite differences", "[urdf]") {
   std::mt19937_64 rng(11);
   for (const RobotCase& rc : AllRobots()) {
