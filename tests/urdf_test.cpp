@@ -1795,6 +1795,33 @@ TEST_CASE("URDF meshes: a file:// URI names an absolute path, read as a plain pa
   CHECK_THAT(missing.error().message, Catch::Contains((dir / "gone.obj").string()));
 }
 
+// Found by the full mutation run of the file formats on 4b4d0a8: a fit's
+// collision index left at 0 survived (every mesh of the shared robots is
+// its link's first collision).
+TEST_CASE("URDF meshes: a fit names its link and the index of its <collision> there", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_fit_index";
+  const auto write = FileWriter(dir);
+  const std::string mesh = write("tetra.obj", "v 0 0 0\nv 0.2 0 0\nv 0 0.1 0\nv 0 0 0.05\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  const std::string m = "<collision><geometry><mesh filename=\"" + mesh + "\"/></geometry></collision>";
+  const std::string ball = "<collision><geometry><sphere radius=\"0.03\"/></geometry></collision>";
+  auto r = ImportUrdf(write("index.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\">" + m +
+                                              "</link>\n<link name=\"b\">" + ball + ball + m + ball + m +
+                                              "</link>\n<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/>"
+                                              "<child link=\"b\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" "
+                                              "velocity=\"1\" effort=\"1\"/></joint>\n</robot>\n"),
+                      {});
+  INFO((r ? "" : r.error().message));
+  REQUIRE(r);
+  const auto& fits = r.value().fits;
+  REQUIRE(fits.size() == 3);
+  CHECK(fits[0].link == "a");
+  CHECK(fits[0].collision == 0);
+  CHECK(fits[1].link == "b");
+  CHECK(fits[1].collision == 2);
+  CHECK(fits[2].link == "b");
+  CHECK(fits[2].collision == 4);
+}
+
 // What published files hold (docs/formats.md, "Velocity limits" and
 // "Names"): each class that was refused now imports, as its rule says.
 TEST_CASE("URDF REQ-URDF-6: published velocity limits, missing limits, '/' in names and empty package names", "[urdf]") {
