@@ -1194,6 +1194,17 @@ TEST_CASE("URDF REQ-URDF-2: the mesh fit is tight on shapes whose best primitive
   const double gap = urdf_detail::Slack(own, ball, {});
   CHECK(gap > 0);
   CHECK(gap < 0.05);
+  // The samples are the documented lattice (docs/formats.md, "Fits"): a
+  // sphere whose vertices are its own 600 samples has no slack. Found by
+  // the full mutation run on 4b4d0a8: the samples as c - r d (the lattice's
+  // mirror image) survived.
+  std::vector<Vec3> lattice;
+  for (int i = 0; i < 600; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / 600, rr = std::sqrt(1 - z * z), phi = M_PI * (3 - std::sqrt(5.0)) * i;
+    lattice.push_back(c + 0.25 * Vec3(rr * std::cos(phi), rr * std::sin(phi), z));
+  }
+  CHECK(urdf_detail::Slack(own, lattice, {}) < 1e-15);
+  CHECK(urdf_detail::Slack(own, std::vector<Vec3>(lattice.begin(), lattice.begin() + 599), {}) > 0.01);  // one left out: its gap
 }
 
 // A mesh no one primitive fits closely: an L of two bars (0.6 x 0.1 x 0.1 m
@@ -1793,6 +1804,31 @@ TEST_CASE("URDF meshes: a file:// URI names an absolute path, read as a plain pa
   auto missing = ImportUrdf(write("missing_uri.urdf", robot("file://" + (dir / "gone.obj").string())), {});
   REQUIRE_FALSE(missing);
   CHECK_THAT(missing.error().message, Catch::Contains((dir / "gone.obj").string()));
+}
+
+// Found by the full mutation run of the file formats on 4b4d0a8: the mesh
+// vertices' limit as `>=` survived (no test had a mesh at or past 100 m).
+TEST_CASE("URDF meshes: a vertex 100 m from its link imports, one just past it is refused with a hint at millimetres", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_far_mesh";
+  const auto write = FileWriter(dir);
+  const auto robot = [&](const std::string& x, const std::string& scale) {
+    const std::string mesh = write("far_" + x + ".obj", "v 0 0 0\nv " + x + " 0 0\nv 0 0.1 0\nv 0 0 0.05\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+    return write("far_" + x + "_" + scale + ".urdf",
+                 "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\">\n<collision><geometry><mesh filename=\"" +
+                     mesh + "\" scale=\"" + scale + " " + scale + " " + scale + "\"/></geometry></collision></link>\n</robot>\n");
+  };
+  // 100 and the next float above it (assimp reads OBJ vertices as floats).
+  auto at = ImportUrdf(robot("100", "1"), {});
+  INFO((at ? "" : at.error().message));
+  REQUIRE(at);
+  REQUIRE(at.value().fits.size() == 1);
+  auto past = ImportUrdf(robot("100.00001", "1"), {});
+  REQUIRE_FALSE(past);
+  CHECK_THAT(past.error().message, Catch::Contains("reaches more than 100 m from the link (is it in millimetres? use scale)"));
+  // The same vertex in millimetres, scaled.
+  auto mm = ImportUrdf(robot("100.00001", "0.001"), {});
+  INFO((mm ? "" : mm.error().message));
+  CHECK(mm);
 }
 
 // Found by the full mutation run of the file formats on 4b4d0a8: a fit's
