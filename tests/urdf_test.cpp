@@ -1806,6 +1806,47 @@ TEST_CASE("URDF meshes: a file:// URI names an absolute path, read as a plain pa
   CHECK_THAT(missing.error().message, Catch::Contains((dir / "gone.obj").string()));
 }
 
+// Found by the full mutation run of the file formats on 4b4d0a8: a cover
+// met only below its target (`<` for `<=`) survived, and so did a zero
+// capsule core's axis taken as its normalized zero vector.
+TEST_CASE("URDF meshes: a cover whose slack equals its target meets it, and a capsule of no length is sampled as a sphere", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_met";
+  const auto write = FileWriter(dir);
+  const std::string mesh = write("tetra.obj", "v 0 0 0\nv 0.2 0 0\nv 0 0.1 0\nv 0 0 0.05\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  const std::string urdf = write("met.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\">\n<collision><geometry>"
+                                             "<mesh filename=\"" + mesh + "\"/></geometry></collision></link>\n</robot>\n");
+  auto first = ImportUrdf(urdf, {});
+  INFO((first ? "" : first.error().message));
+  REQUIRE(first);
+  REQUIRE(first.value().fits.size() == 1);
+  const double slack = first.value().fits[0].slack_m;
+  REQUIRE(slack > 0);
+  for (const double target : {slack, std::nextafter(slack, 0.0)}) {
+    UrdfOptions o;
+    o.fit_slack_m = target;
+    auto r = ImportUrdf(urdf, o);
+    REQUIRE(r);
+    REQUIRE(r.value().fits.size() == 1);
+    const MeshFit& f = r.value().fits[0];
+    CHECK(f.slack_m == slack);  // one primitive either way: the same fit
+    CHECK(f.target_m == target);
+    CHECK(f.met == (target == slack));
+  }
+  // A capsule whose core has no length has the sphere's surface: its
+  // slack is finite and within the samples' spacing of the sphere's.
+  const Vec3 c(0.05, 0.02, 0.01);
+  const std::vector<Vec3> v = {Vec3(0, 0, 0), Vec3(0.2, 0, 0), Vec3(0, 0.1, 0), Vec3(0, 0, 0.05)};
+  const std::vector<std::array<int, 3>> t = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
+  const Primitive ball = Primitive::Sphere(c, 0.2).value();
+  const Primitive stub = Primitive::Capsule(c, c, 0.2).value();
+  REQUIRE(stub.kind == CoreKind::kSegment);
+  const double s_ball = urdf_detail::Slack(ball, v, t), s_stub = urdf_detail::Slack(stub, v, t);
+  INFO(s_ball << " " << s_stub);
+  CHECK(std::isfinite(s_stub));
+  CHECK(s_stub >= s_ball);
+  CHECK(s_stub <= s_ball + 0.2 * 0.15);
+}
+
 // Found by the full mutation run of the file formats on 4b4d0a8: the mesh
 // vertices' limit as `>=` survived (no test had a mesh at or past 100 m).
 TEST_CASE("URDF meshes: a vertex 100 m from its link imports, one just past it is refused with a hint at millimetres", "[urdf]") {
