@@ -1806,6 +1806,50 @@ TEST_CASE("URDF meshes: a file:// URI names an absolute path, read as a plain pa
   CHECK_THAT(missing.error().message, Catch::Contains((dir / "gone.obj").string()));
 }
 
+// Found by the full mutation run of the file formats on 4b4d0a8: a shape's
+// 100 m and a radius's 10 m each refused when met exactly (`<` for `<=`)
+// survived.
+TEST_CASE("URDF REQ-URDF-4: a shape exactly 100 m from its link and a radius of exactly 10 m import, the next double past either is refused", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_edges";
+  const auto write = FileWriter(dir);
+  const auto robot = [&](const std::string& name, const std::string& x, const std::string& radius) {
+    return ImportUrdf(write(name + ".urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\">\n<collision><origin xyz=\"" +
+                                                x + " 0 0\"/><geometry><sphere radius=\"" + radius +
+                                                "\"/></geometry></collision></link>\n</robot>\n"),
+                      {});
+  };
+  auto at = robot("at_100", "100", "0.1");
+  INFO((at ? "" : at.error().message));
+  REQUIRE(at);
+  CHECK(at.value().robot.links[0].primitives.at(0).shape_L.a == Vec3(100, 0, 0));
+  auto past = robot("past_100", "100.00000000000001", "0.1");
+  REQUIRE_FALSE(past);
+  CHECK_THAT(past.error().message, Catch::Contains("the shape reaches more than 100 m from its link's frame"));
+  auto ten = robot("radius_10", "0", "10");
+  INFO((ten ? "" : ten.error().message));
+  REQUIRE(ten);
+  CHECK(ten.value().robot.links[0].primitives.at(0).shape_L.radius == 10);
+  auto over = robot("radius_past_10", "0", "10.000000000000002");
+  REQUIRE_FALSE(over);
+  CHECK_THAT(over.error().message, Catch::Contains("m, over 10 m (lengths are in metres)"));
+}
+
+// Found by the full mutation run on 4b4d0a8: a lattice point at right
+// angles to a capsule's core given to the cap at a (`>` for `>=`) survived.
+// The cap at b takes the points d with d.u >= 0 (docs/formats.md, "Fits"):
+// for a core along y the lattice's first point (phi = 0) has d.u = 0.
+TEST_CASE("URDF meshes: a capsule's cap at b samples the lattice's points at right angles to its core", "[urdf]") {
+  const double r = 0.1, L = 0.2, K = 10;
+  const Primitive cap = Primitive::Capsule(Vec3(0, 0, 0), Vec3(0, L, 0), r).value();
+  const double z0 = 1 - 1.0 / 600;
+  const Vec3 d0(std::sqrt(1 - z0 * z0), 0, z0);
+  // One vertex far along -d0: of every sample, b + r d0 is the farthest
+  // from it (the side's rings and the other lattice points are nearer).
+  const std::vector<Vec3> q = {-K * d0};
+  const double want = (cap.b + r * d0 - q[0]).norm();
+  CHECK(urdf_detail::Slack(cap, q, {}) == Approx(want).epsilon(1e-14));
+}
+
 // Found by the full mutation run of the file formats on 4b4d0a8: a cover
 // met only below its target (`<` for `<=`) survived, and so did a zero
 // capsule core's axis taken as its normalized zero vector.
