@@ -1850,6 +1850,22 @@ TEST_CASE("URDF meshes: a capsule's cap at b samples the lattice's points at rig
   CHECK(urdf_detail::Slack(cap, q, {}) == Approx(want).epsilon(1e-14));
 }
 
+// Found by the full mutation run on 4b4d0a8: the side's rings stopping one
+// short of b (`<` for `<=`) survived. The side is sampled by 17 rings, at
+// a + (i/16)(b - a) for i = 0..16, of 32 points r (cos phi e1 + sin phi e2)
+// with e1 = u.unitOrthogonal() (docs/formats.md, "Fits").
+TEST_CASE("URDF meshes: a capsule's side is sampled up to the ring at b", "[urdf]") {
+  const double r = 0.1, L = 0.2, K = 10;
+  const Vec3 a(0, 0, 0), b(0, 0, L), u = Vec3::UnitZ(), e1 = u.unitOrthogonal();
+  const Primitive cap = Primitive::Capsule(a, b, r).value();
+  // One vertex level with a, far along -e1: the ring at b's point b + r e1
+  // is the farthest sample (the lower rings are nearer along the core, the
+  // cap's lattice points lie off e1).
+  const std::vector<Vec3> q = {a - K * e1};
+  const double want = (b + r * e1 - q[0]).norm();
+  CHECK(urdf_detail::Slack(cap, q, {}) == Approx(want).epsilon(1e-14));
+}
+
 // Found by the full mutation run of the file formats on 4b4d0a8: a cover
 // met only below its target (`<` for `<=`) survived, and so did a zero
 // capsule core's axis taken as its normalized zero vector.
