@@ -938,6 +938,25 @@ TEST_CASE("URDF REQ-URDF-1: a box is its size about its origin, and a link's pri
   REQUIRE(rb.links[1].primitives.size() == 1);
   CHECK(rb.links[1].primitives[0].name == "r/b");
   CHECK(rb.links[1].primitives[0].shape_L.half == Vec3(0.5, 1, 1.5));
+  // Collisions of one name are told apart by _2, _3, ... in order (the
+  // first free suffix from 2 on: found by the same run, which started at 3
+  // or forgot the names already given).
+  const std::string q = (dir / "same_names.urdf").string();
+  std::ofstream(q) << "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\">\n"
+                      "<collision name=\"pin\"><geometry><sphere radius=\"0.01\"/></geometry></collision>\n"
+                      "<collision name=\"pin\"><geometry><sphere radius=\"0.02\"/></geometry></collision>\n"
+                      "<collision name=\"pin_2\"><geometry><sphere radius=\"0.03\"/></geometry></collision>\n"
+                      "<collision name=\"pin\"><geometry><sphere radius=\"0.04\"/></geometry></collision>\n"
+                      "</link>\n</robot>\n";
+  auto same = ImportUrdf(q, {});
+  INFO((same ? "" : same.error().message));
+  REQUIRE(same);
+  const auto& pins = same.value().robot.links.at(0).primitives;
+  REQUIRE(pins.size() == 4);
+  CHECK(pins[0].name == "r/a/pin");
+  CHECK(pins[1].name == "r/a/pin_2");
+  CHECK(pins[2].name == "r/a/pin_2_2");  // its own name was taken
+  CHECK(pins[3].name == "r/a/pin_3");
 }
 
 TEST_CASE("URDF REQ-URDF-1: the derived speed bound of every imported robot holds under finite differences", "[urdf]") {
@@ -1806,6 +1825,53 @@ TEST_CASE("URDF meshes: a file:// URI names an absolute path, read as a plain pa
   CHECK_THAT(missing.error().message, Catch::Contains((dir / "gone.obj").string()));
 }
 
+// Found by the full mutation run of the file formats on 4b4d0a8: the
+// reach's start at 1 m, the root link's primitives left out, a capsule's or
+// a box's extent less its radius or its half-diagonal, a box measured as a
+// capsule and a path subtracted, all survived (the robots' workspaces are
+// powers of two well above their reach).
+TEST_CASE("URDF REQ-URDF-3: the imported scene's workspace is the smallest power of two of at least twice the reach plus 1 m", "[urdf]") {
+  const fs::path dir = fs::path(OCTOGUARD_BINARY_DIR) / "urdf_workspace";
+  const auto write = FileWriter(dir);
+  // A root link and a child 0.3 m along x, each with one shape.
+  const auto edge_of = [&](const std::string& name, const std::string& root, const std::string& child, double rounding = 0) {
+    auto r = ImportUrdf(write(name + ".urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\">" + root +
+                                                  "</link>\n<link name=\"b\">" + child + "</link>\n<joint name=\"j\" type=\"revolute\">"
+                                                  "<origin xyz=\"0.3 0 0\"/><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/>"
+                                                  "<limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>\n</robot>\n"),
+                      {});
+    INFO(name << (r ? "" : r.error().message));
+    REQUIRE(r);
+    // A mesh's fitted box may be rounded; a URDF <box> is not.
+    for (LinkPrimitive& lp : r.value().robot.links.back().primitives) lp.shape_L.radius += rounding;
+    const Scene s = SceneOfUrdf(r.value(), 0.01);
+    CHECK(s.origin_m == Vec3::Constant(-s.edge_m / 2));
+    return s.edge_m;
+  };
+  const auto sphere = [](double x, double radius) {
+    return "<collision><origin xyz=\"" + std::to_string(x) + " 0 0\"/><geometry><sphere radius=\"" + std::to_string(radius) +
+           "\"/></geometry></collision>";
+  };
+  const std::string small = sphere(0, 0.01);
+  // reach = the farthest extent (the child's path 0.3 m, then its shape);
+  // the edge is the first power of two from 1 m that is >= 2 (reach + 0.5).
+  CHECK(edge_of("tiny", small, small) == 2);  // reach 0.31: 1.62 -> 2
+  CHECK(edge_of("at_2", small, sphere(0.15, 0.05)) == 2);  // reach exactly 0.5: 2 -> 2
+  CHECK(edge_of("past_2", small, sphere(0.15, 0.0501)) == 4);  // just past: 4
+  // The root link's own shapes count, and a shape's radius.
+  CHECK(edge_of("root_far", sphere(1.2, 0.1), small) == 4);  // reach 1.3: 3.6 -> 4
+  CHECK(edge_of("root_radius", sphere(1.2, 0.35), small) == 8);  // reach 1.55: 4.1 -> 8
+  // A capsule (cylinder) reaches its farther end plus its radius.
+  CHECK(edge_of("cylinder", small, "<collision><origin xyz=\"0.5 0 0\" rpy=\"0 1.5707963267948966 0\"/><geometry><cylinder "
+                                   "radius=\"0.3\" length=\"1\"/></geometry></collision>") == 8);  // 0.3 + 1 + 0.3 = 1.6: 4.2 -> 8
+  // A box reaches its centre's distance plus its half-diagonal.
+  CHECK(edge_of("box", small, "<collision><origin xyz=\"0.5 0 0\"/><geometry><box size=\"1.2 1.6 0\"/></geometry></collision>") ==
+        8);  // 0.3 + 0.5 + 1.0 = 1.8: 4.6 -> 8
+  // A rounded box reaches its radius further.
+  CHECK(edge_of("rounded_box", small, "<collision><origin xyz=\"0.1 0 0\"/><geometry><box size=\"0.6 0.8 0\"/></geometry></collision>",
+                0.7) == 8);  // 0.3 + 0.1 + 0.5 + 0.7 = 1.6: 4.2 -> 8 (less the radius, 0.2: 1.4 -> 2)
+}
+
 // Found by the full mutation run of the file formats on 4b4d0a8: a shape's
 // 100 m and a radius's 10 m each refused when met exactly (`<` for `<=`)
 // survived.
@@ -1864,6 +1930,83 @@ TEST_CASE("URDF meshes: a capsule's side is sampled up to the ring at b", "[urdf
   const std::vector<Vec3> q = {a - K * e1};
   const double want = (b + r * e1 - q[0]).norm();
   CHECK(urdf_detail::Slack(cap, q, {}) == Approx(want).epsilon(1e-14));
+  // And from the ring at a (the first ring skipped survived too): level
+  // with b, the ring at a's point a + r e1 is the farthest.
+  const std::vector<Vec3> p = {b - K * e1};
+  CHECK(urdf_detail::Slack(cap, p, {}) == Approx((a + r * e1 - p[0]).norm()).epsilon(1e-14));
+}
+
+namespace {
+// The slack's samples of a primitive's surface as docs/formats.md ("Fits")
+// states them, written out again.
+std::vector<Vec3> DocumentedSamples(const Primitive& p) {
+  std::vector<Vec3> lattice, out;
+  for (int i = 0; i < 600; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / 600, rr = std::sqrt(1 - z * z), phi = M_PI * (3 - std::sqrt(5.0)) * i;
+    lattice.emplace_back(rr * std::cos(phi), rr * std::sin(phi), z);
+  }
+  if (p.kind == CoreKind::kPoint) {
+    for (const Vec3& d : lattice) out.push_back(p.a + p.radius * d);
+  } else if (p.kind == CoreKind::kSegment) {
+    const Vec3 ax = p.b - p.a, u = ax.normalized(), e1 = u.unitOrthogonal(), e2 = u.cross(e1);
+    for (const Vec3& d : lattice) out.push_back((d.dot(u) >= 0 ? p.b : p.a) + p.radius * d);
+    for (int i = 0; i <= 16; ++i)
+      for (int k = 0; k < 32; ++k)
+        out.push_back(p.a + ax * (i / 16.0) + p.radius * (std::cos(2 * M_PI * k / 32) * e1 + std::sin(2 * M_PI * k / 32) * e2));
+  } else {
+    for (int f = 0; f < 3; ++f)
+      for (const int sign : {-1, 1})
+        for (int i = 0; i <= 10; ++i)
+          for (int j = 0; j <= 10; ++j) {
+            Vec3 l;
+            l[f] = sign * (p.half[f] + p.radius);
+            l[(f + 1) % 3] = p.half[(f + 1) % 3] * (2 * i / 10.0 - 1);
+            l[(f + 2) % 3] = p.half[(f + 2) % 3] * (2 * j / 10.0 - 1);
+            out.push_back(p.a + p.R * l);
+          }
+  }
+  return out;
+}
+}  // namespace
+
+// The slack is the largest distance from the documented samples, for a
+// sphere, a capsule and a rounded box: from one vertex all around each (the
+// farthest sample is then on a cap, a rim or a corner), and from a few
+// vertices inside each (then any sample may be the farthest from them all).
+TEST_CASE("URDF meshes: the slack is the largest distance from the documented samples of each shape", "[urdf]") {
+  const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const std::vector<Primitive> shapes = {Primitive::Sphere(Vec3(0.1, -0.2, 0.3), 0.15).value(),
+                                         Primitive::Capsule(Vec3(0.1, 0, 0), Vec3(-0.2, 0.3, 0.25), 0.07).value(),
+                                         Primitive::Box(Vec3(0.05, 0.1, -0.1), R, Vec3(0.2, 0.1, 0.05), 0.02).value()};
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const Primitive& p : shapes) {
+    const std::vector<Vec3> samples = DocumentedSamples(p);
+    const Vec3 mid = (p.a + p.b) / 2;
+    for (int n = 0; n < 240; ++n) {
+      std::vector<Vec3> v;
+      if (n < 60) {
+        v.push_back(p.a + (0.3 + 2.0 * (n % 3)) * Vec3(g(rng), g(rng), g(rng)).normalized());
+      } else {  // 2 to 7 vertices, each a sample pulled a random part of the way to the core's middle
+        for (int k = 0; k < 2 + n % 6; ++k) {
+          const Vec3& s = samples[static_cast<std::size_t>(unit(rng) * static_cast<double>(samples.size())) % samples.size()];
+          v.push_back(mid + (0.2 + 0.7 * unit(rng)) * (s - mid));
+        }
+      }
+      double want = 0;
+      for (const Vec3& x : samples) {
+        double d = INFINITY;
+        for (const Vec3& y : v) d = std::min(d, (x - y).norm());
+        want = std::max(want, d);
+      }
+      INFO("kind " << static_cast<int>(p.kind) << " trial " << n);
+      // Bit for bit: the same samples, computed by the same operations, and
+      // the distance to a lone vertex is |x - y| (a mirror image of a ring or
+      // of a box's grid, equal as a set, differs in the last bits).
+      CHECK(urdf_detail::Slack(p, v, {}) == want);
+    }
+  }
 }
 
 // Found by the full mutation run of the file formats on 4b4d0a8: a cover
