@@ -2302,3 +2302,106 @@ TEST_CASE("URDF REQ-URDF-6: published velocity limits, missing limits, '/' in na
     CHECK(read.value().robots[0].joints[0].velocity == 60.0);
   }
 }
+
+// Found by the full mutation run of the file formats on 2340634: the sphere
+// candidate's steps (199 of them, a step of 1/(k + 2), the last farthest
+// vertex at a tie) survived. docs/formats.md states the steps, so the
+// sphere's centre is checked bit for bit against them.
+TEST_CASE("URDF meshes: the sphere candidate's centre is the documented 200 steps from the centroid, ties to the first vertex",
+          "[urdf]") {
+  // Three points of the equator and the poles: the centroid is exactly the
+  // origin, and the first step's farthest vertex is a tie of (1, 0, 0) and
+  // the poles (every squared distance exactly 1).
+  const double h = std::sqrt(3.0) / 2;
+  const std::vector<Vec3> v = {Vec3(1, 0, 0), Vec3(-0.5, h, 0), Vec3(-0.5, -h, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& x : v) c += x;
+  c /= static_cast<double>(v.size());
+  REQUIRE(c == Vec3::Zero());
+  Vec3 s = c;
+  for (int k = 1; k <= 200; ++k) {
+    std::size_t far = 0;
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if ((v[i] - s).squaredNorm() > (v[far] - s).squaredNorm()) far = i;
+    if (k == 1) CHECK(far == 0);  // the first of the tied vertices
+    s += (v[far] - s) / (k + 1.0);
+  }
+  const urdf_detail::Fit f = urdf_detail::FitPrimitive(v);
+  INFO(f.kind << " radius " << f.shape.radius << " at " << f.shape.a.transpose() << " expected " << s.transpose());
+  REQUIRE(std::string(f.kind) == "sphere");
+  CHECK(f.shape.a == s);
+  CHECK(f.shape.b == s);
+  for (const Vec3& x : v) CHECK((x - s).norm() <= f.shape.radius);
+}
+
+// Found by the same run: capsules on the first principal axis and the
+// frame's x axis left out survived (every test's capsule lay on another).
+TEST_CASE("URDF meshes: a capsule is fitted on the frame's x axis when the principal axes lean off it", "[urdf]") {
+  // A cylinder of radius 0.05 m along x from -0.3 to 0.3, and two more
+  // points on its surface near opposite ends, on opposite sides: the
+  // principal axis leans off x, the capsule on x holds them all at 0.05.
+  std::vector<Vec3> v;
+  for (int i = 0; i <= 12; ++i)
+    for (int k = 0; k < 16; ++k) {
+      const double phi = 2 * M_PI * k / 16;
+      v.push_back(Vec3(-0.3 + 0.05 * i, 0.05 * std::cos(phi), 0.05 * std::sin(phi)));
+    }
+  for (int j = 0; j < 6; ++j) {
+    v.push_back(Vec3(0.3, 0.05, 0));
+    v.push_back(Vec3(-0.3, -0.05, 0));
+  }
+  const urdf_detail::Fit f = urdf_detail::FitPrimitive(v);
+  const Vec3 d = (f.shape.b - f.shape.a).normalized();
+  INFO(f.kind << " radius " << f.shape.radius << " core " << f.shape.a.transpose() << " to " << f.shape.b.transpose());
+  REQUIRE(std::string(f.kind) == "capsule");
+  CHECK(std::abs(d.x()) == 1.0);
+  CHECK(f.shape.radius == Approx(0.05).epsilon(1e-6));
+}
+
+// Found by the full mutation run of the file formats on 2340634: the
+// slack's tree split with std::nth_element's middle before the range
+// (`begin() - mid`) survived. On most orders that call only reorders the
+// range, and the tree stays valid; on an order that exhausts the
+// introselect's depth limit, libstdc++ falls back to a heap selection that
+// starts at the middle, outside the range. An adversary in the manner of
+// McIlroy's ("A killer adversary for quicksort", 1999) finds such an order:
+// it answers each comparison so that every pivot is among the largest
+// elements left, so a selection that keeps the left part (as one with the
+// middle at or before the range's start does) shrinks by few elements per
+// partition. The tree built on that order must still give the least
+// distance to the points.
+TEST_CASE("URDF meshes: the slack's tree gives the least distance on an order that defeats the median-of-three pivot",
+          "[urdf]") {
+  constexpr int n = 64;
+  std::vector<int> val(n, -1);  // -1: not yet fixed, below every fixed value
+  int next = n - 1, candidate = -1;
+  const auto cmp = [&](int x, int y) {
+    if (val[x] < 0 && val[y] < 0) val[x == candidate ? x : y] = next--;
+    if (val[x] < 0) candidate = x;
+    else if (val[y] < 0) candidate = y;
+    return val[x] < val[y];
+  };
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::nth_element(order.begin(), order.begin(), order.end(), cmp);
+  for (int& x : val)
+    if (x < 0) x = next--;
+  REQUIRE(next == -1);  // each of 0 .. n - 1 once
+  // Points along x (the widest axis, where the tree splits) in that order,
+  // a little off the axis so that no two are the same point.
+  std::vector<Vec3> v;
+  for (int i = 0; i < n; ++i) v.push_back(Vec3(0.01 * val[i], 0.001 * (i % 3), 0.001 * (i % 5)));
+  const Primitive ball = Primitive::Sphere(Vec3(0.3, 0.05, -0.02), 0.1).value();
+  const Primitive cap = Primitive::Capsule(Vec3(-0.1, 0, 0), Vec3(0.7, 0.02, 0), 0.03).value();
+  for (const Primitive& p : {ball, cap}) {
+    // The slack by its definition: the largest over the documented samples
+    // of the least distance to a point, here with every point tried.
+    double want = 0;
+    for (const Vec3& x : DocumentedSamples(p)) {
+      double best = INFINITY;
+      for (const Vec3& y : v) best = std::min(best, (x - y).norm());
+      want = std::max(want, best);
+    }
+    CHECK(urdf_detail::Slack(p, v, {}) == want);
+  }
+}
