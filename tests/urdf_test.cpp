@@ -2405,3 +2405,45 @@ TEST_CASE("URDF meshes: the slack's tree gives the least distance on an order th
     CHECK(urdf_detail::Slack(p, v, {}) == want);
   }
 }
+
+// Found by the full mutation run of the file formats on 18583c0: the
+// candidates' comparison as `<=` survived (no test had candidates of equal
+// volume). docs/formats.md: of candidates of equal volume the first in the
+// stated order wins, so a fit is the same on every machine and every run.
+TEST_CASE("URDF meshes: of candidates of equal volume the first wins, so a mesh of one point fits a box", "[urdf]") {
+  // Every candidate of a single point is that point with the same certified
+  // radius: the first, the box on the principal axes, wins.
+  const std::vector<Vec3> v(3, Vec3(0.1, -0.2, 0.3));
+  const urdf_detail::Fit f = urdf_detail::FitPrimitive(v);
+  INFO(f.kind << " radius " << f.shape.radius);
+  CHECK(std::string(f.kind) == "box");
+  CHECK(f.shape.kind == CoreKind::kBox);
+  CHECK(f.shape.a == v[0]);
+  CHECK(f.shape.half == Vec3::Zero());
+  CHECK(f.shape.radius >= 0);
+  CHECK(f.shape.radius < 1e-12);
+}
+
+// Found by the same run: the winding number's start (1 for 0), its solid
+// angles weighed 3 for 2, and its threshold 2 / pi for 2 pi survived. Only
+// an open mesh tells them apart: a closed one's winding number is 0 or 1.
+TEST_CASE("URDF meshes: a cover's point over an open plate is outside it, however much of the sky the plate fills", "[urdf]") {
+  // A flat plate 1 m square (two triangles, their normals up) and a vertex
+  // no triangle uses, 5 cm under its middle, on the side the faces look
+  // away from. The cover splits the vertex off the plate; the vertex is 5 cm
+  // from the plate, which fills 5.72 of the 4 pi steradians around it (its
+  // signed solid angle, positive on that side): less than half, so it is
+  // outside, and its part's slack is 5 cm. Each mutant above counts it
+  // inside and reports a slack near 0.
+  const double h = 0.05;
+  const std::vector<Vec3> v = {Vec3(-0.5, -0.5, 0), Vec3(0.5, -0.5, 0), Vec3(0.5, 0.5, 0), Vec3(-0.5, 0.5, 0), Vec3(0, 0, -h)};
+  const std::vector<std::array<int, 3>> t = {{0, 1, 2}, {0, 2, 3}};
+  // The solid angle, as in docs/formats.md's winding number: 4 asin(a^2 / (a^2 + h^2)) for a square of half-side a.
+  const double omega = 4 * std::asin(0.25 / (0.25 + h * h));
+  REQUIRE(omega > 5.7);
+  REQUIRE(omega < 2 * M_PI);
+  const urdf_detail::Cover c = urdf_detail::FitCover(v, t, 1e-4, 3);
+  INFO(c.parts.size() << " parts, slack " << c.slack_m);
+  CHECK(c.parts.size() >= 2);
+  CHECK(c.slack_m == Approx(h).epsilon(1e-6));
+}
