@@ -2447,3 +2447,122 @@ TEST_CASE("URDF meshes: a cover's point over an open plate is outside it, howeve
   CHECK(c.parts.size() >= 2);
   CHECK(c.slack_m == Approx(h).epsilon(1e-6));
 }
+
+namespace {
+// The cover's slack by its definition in docs/formats.md, from the parts a
+// cover returns: the largest distance to the mesh's triangles from a
+// documented sample of a part's surface that no other part holds (its
+// point strictly within that part's radius less 1e-9 m, by the kernel's
+// certified upper bound) and, when there are two parts or more, that is
+// outside the mesh: its generalized winding number (the triangles' signed
+// solid angles, van Oosterom and Strackee's formula, added) below 1/2.
+double ReferenceSolidAngle(const Vec3& x, const std::vector<Vec3>& v, const std::vector<std::array<int, 3>>& t) {
+  double omega = 0;
+  for (const auto& tr : t) {
+    const Vec3 a = v[tr[0]] - x, b = v[tr[1]] - x, cc = v[tr[2]] - x;
+    const double la = a.norm(), lb = b.norm(), lc = cc.norm();
+    const double num = a.dot(b.cross(cc));
+    const double den = la * lb * lc + a.dot(b) * lc + b.dot(cc) * la + cc.dot(a) * lb;
+    omega += 2 * std::atan2(num, den);
+  }
+  return omega;
+}
+
+double ReferenceCoverSlack(const urdf_detail::Cover& c, const std::vector<Vec3>& v, const std::vector<std::array<int, 3>>& t) {
+  const auto winding_at_least_half = [&](const Vec3& x) { return ReferenceSolidAngle(x, v, t) >= 2 * M_PI; };
+  double worst = 0;
+  for (std::size_t i = 0; i < c.parts.size(); ++i)
+    for (const Vec3& x : DocumentedSamples(c.parts[i].fit.shape)) {
+      bool held = false;
+      for (std::size_t j = 0; j < c.parts.size(); ++j) {
+        if (j == i) continue;
+        Primitive core = c.parts[j].fit.shape;
+        core.radius = 0;
+        if (CoreDistance(Primitive::Sphere(x, 0).value(), core).upper < c.parts[j].fit.shape.radius - 1e-9) held = true;
+      }
+      if (held || (c.parts.size() > 1 && winding_at_least_half(x))) continue;
+      double d = INFINITY;
+      for (const auto& tr : t) d = std::min(d, ReferenceTriangleDistance(x, v[tr[0]], v[tr[1]], v[tr[2]]));
+      worst = std::max(worst, d);
+    }
+  return worst;
+}
+}  // namespace
+
+// Found by the full mutation run of the file formats on 18583c0: the cover
+// slack's condition with `&&` for `||` (every slack 0) and the winding
+// number's threshold 3 pi for 2 pi survived: no test recomputed a cover's
+// slack. Here it is recomputed from the parts for one part and for several,
+// on a closed box and on a box without its lid (where points inside, near
+// the opening, see between 2 pi and 3 pi of the sky filled by the mesh).
+TEST_CASE("URDF meshes: a cover's slack is the documented largest distance from its parts' samples, open mesh or closed",
+          "[urdf]") {
+  // A box 0.4 x 0.3 x 0.2 m about the origin, each face two triangles with
+  // their normals out; `lid` false leaves out the face at z = +0.1.
+  const auto box = [](bool lid, std::vector<Vec3>* v, std::vector<std::array<int, 3>>* t) {
+    for (int k = 0; k < 8; ++k) v->push_back(Vec3(k & 1 ? 0.2 : -0.2, k & 2 ? 0.15 : -0.15, k & 4 ? 0.1 : -0.1));
+    // faces as corner quadruples, counter-clockwise seen from outside
+    const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (int f = 0; f < 6; ++f) {
+      if (!lid && f == 1) continue;
+      t->push_back({faces[f][0], faces[f][1], faces[f][2]});
+      t->push_back({faces[f][0], faces[f][2], faces[f][3]});
+    }
+  };
+  for (const bool lid : {true, false})
+    for (const int max_parts : {1, 2, 4}) {
+      std::vector<Vec3> v;
+      std::vector<std::array<int, 3>> t;
+      box(lid, &v, &t);
+      const urdf_detail::Cover c = urdf_detail::FitCover(v, t, 1e-3, max_parts);
+      const double want = ReferenceCoverSlack(c, v, t);
+      INFO("lid " << lid << ", up to " << max_parts << " parts: " << c.parts.size() << " parts, slack " << c.slack_m
+                  << ", recomputed " << want);
+      CHECK(c.slack_m == Approx(want).epsilon(1e-9).margin(1e-12));
+      if (max_parts == 1) {
+        REQUIRE(c.parts.size() == 1);
+        CHECK(c.slack_m == urdf_detail::Slack(c.parts[0].fit.shape, v, t));
+        if (!lid) CHECK(c.slack_m > 0.1);  // the open face's middle, 0.15 m from the nearest wall
+      }
+    }
+  // A triangle soup may hold a face twice (meshes do): its winding number
+  // then reaches past 1/2 where one copy's does not. A square 1 m across
+  // whose middle is dented 5 cm down, each of its four triangles twice,
+  // their normals down (so that the sky above is filled with a positive
+  // sign), and a vertex no triangle uses 5 cm over the middle.
+  const auto soup = [](double dent, double over) {
+    std::vector<Vec3> v = {Vec3(-0.5, -0.5, 0), Vec3(0.5, -0.5, 0), Vec3(0.5, 0.5, 0), Vec3(-0.5, 0.5, 0), Vec3(0, 0, -dent),
+                           Vec3(0, 0, over)};
+    std::vector<std::array<int, 3>> t;
+    for (int copy = 0; copy < 2; ++copy)
+      for (int k = 0; k < 4; ++k) t.push_back({k, 4, (k + 1) % 4});
+    return std::pair{v, t};
+  };
+  {
+    // One part, a box from the dent to the vertex: its top's middle is 10 cm
+    // from the mesh and its corners 5 cm. That middle sees the soup fill
+    // more than half the sky, but a cover of one part counts every sample:
+    // its slack is the middle's.
+    const auto [v, t] = soup(0.05, 0.05);
+    REQUIRE(ReferenceSolidAngle(Vec3(0, 0, 0.05), v, t) > 2 * M_PI);
+    const urdf_detail::Cover c = urdf_detail::FitCover(v, t, 1e-3, 1);
+    INFO("one part: slack " << c.slack_m);
+    REQUIRE(c.parts.size() == 1);
+    CHECK(c.slack_m == Approx(ReferenceCoverSlack(c, v, t)).epsilon(1e-9));
+    CHECK(c.slack_m > 0.09);
+  }
+  {
+    // Flat, and the vertex 20 cm over it: the soup fills 8.3 of the 4 pi
+    // steradians around it (between 2 pi and 3 pi), so the vertex is inside
+    // by the winding number, and a cover that splits it off leaves it out.
+    const auto [v, t] = soup(0.0, 0.2);
+    const double omega = ReferenceSolidAngle(Vec3(0, 0, 0.2), v, t);
+    REQUIRE(omega > 2 * M_PI);
+    REQUIRE(omega < 3 * M_PI);
+    const urdf_detail::Cover c = urdf_detail::FitCover(v, t, 1e-3, 3);
+    INFO(c.parts.size() << " parts: slack " << c.slack_m);
+    CHECK(c.parts.size() >= 2);
+    CHECK(c.slack_m == Approx(ReferenceCoverSlack(c, v, t)).epsilon(1e-9).margin(1e-12));
+    CHECK(c.slack_m < 0.01);
+  }
+}
