@@ -2566,3 +2566,123 @@ TEST_CASE("URDF meshes: a cover's slack is the documented largest distance from 
     CHECK(c.slack_m < 0.01);
   }
 }
+
+namespace {
+// The cut points of a cover as docs/formats.md states the cutting, done
+// again: with more than one part allowed, every triangle whose longest edge
+// (the first of the longest, in the order ab, bc, ca) is longer than
+// max(2 target, extent / 64) has that edge halved at its midpoint and both
+// halves cut again, while the pieces made so far are at most 200 000.
+// Returns the cut points (sorted), from the triangles taken last first.
+std::vector<Vec3> DocumentedCuts(const std::vector<Vec3>& v0, const std::vector<std::array<int, 3>>& t, double target) {
+  std::vector<Vec3> v = v0;
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (const Vec3& x : v0) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  const double edge = std::max(2 * target, (hi - lo).norm() / 64);
+  std::vector<std::array<int, 3>> todo(t.begin(), t.end());
+  std::size_t kept = 0;
+  while (!todo.empty()) {
+    const std::array<int, 3> tr = todo.back();
+    todo.pop_back();
+    int k = 0;
+    double longest = 0;
+    for (int e = 0; e < 3; ++e) {
+      const double len = (v[tr[(e + 1) % 3]] - v[tr[e]]).norm();
+      if (len > longest) longest = len, k = e;
+    }
+    if (longest <= edge || kept + todo.size() > 200000) {
+      ++kept;
+      continue;
+    }
+    const int a = tr[k], b = tr[(k + 1) % 3], c = tr[(k + 2) % 3];
+    v.push_back((v[a] + v[b]) / 2);
+    const int m = static_cast<int>(v.size()) - 1;
+    todo.push_back({a, m, c});
+    todo.push_back({m, b, c});
+  }
+  std::vector<Vec3> cuts(v.begin() + static_cast<std::ptrdiff_t>(v0.size()), v.end());
+  const auto less = [](const Vec3& p, const Vec3& q) { return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3); };
+  std::sort(cuts.begin(), cuts.end(), less);
+  return cuts;
+}
+
+std::vector<Vec3> CoverCuts(const urdf_detail::Cover& c, std::size_t vertices) {
+  std::vector<Vec3> cuts(c.points.begin() + static_cast<std::ptrdiff_t>(vertices), c.points.end());
+  const auto less = [](const Vec3& p, const Vec3& q) { return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3); };
+  std::sort(cuts.begin(), cuts.end(), less);
+  return cuts;
+}
+}  // namespace
+
+// Found by the full mutation run of the file formats on 18583c0: the
+// extent as hi + lo, 1/64 as 1/65, and a triangle at exactly the cut length
+// cut again (`<` for `<=`) survived: no test looked at the cut points.
+TEST_CASE("URDF meshes: a cover's triangles are cut as documented, and one exactly at the cut length is not cut", "[urdf]") {
+  // A triangle whose longest edge is 1 m: with a target of 0.5 m (cut length
+  // 1 m) it is not cut; with a target just under, it is.
+  const std::vector<Vec3> one = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 0.25, 0)};
+  const std::vector<std::array<int, 3>> t1 = {{0, 1, 2}};
+  const urdf_detail::Cover at = urdf_detail::FitCover(one, t1, 0.5, 2);
+  CHECK(at.points.size() == one.size());
+  const urdf_detail::Cover under = urdf_detail::FitCover(one, t1, std::nextafter(0.5, 0.0), 2);
+  CHECK(under.points.size() == one.size() + 1);  // its 1 m edge halved once: the halves' edges are at most 0.56 m
+  // The cut points of a mesh off the origin (so the extent is hi - lo, not
+  // hi + lo), with the extent's 1/64 setting the cut length, and with the
+  // target setting it; one part allowed cuts nothing.
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  for (int k = 0; k < 8; ++k) v.push_back(Vec3(k & 1 ? 3.4 : 3.0, k & 2 ? 2.3 : 2.0, k & 4 ? 1.2 : 1.0));
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    t.push_back({f[0], f[1], f[2]});
+    t.push_back({f[0], f[2], f[3]});
+  }
+  for (const double target : {1e-4, 0.02, 0.05}) {
+    const urdf_detail::Cover c = urdf_detail::FitCover(v, t, target, 2);
+    const std::vector<Vec3> want = DocumentedCuts(v, t, target);
+    INFO("target " << target << ": " << c.points.size() - v.size() << " cut points, documented " << want.size());
+    CHECK(!want.empty());
+    CHECK(CoverCuts(c, v.size()) == want);
+  }
+  CHECK(urdf_detail::FitCover(v, t, 1e-4, 1).points.size() == v.size());
+  // A small triangle whose longest edge, 9.95 mm, is just under 1/64 of the
+  // extent a vertex no triangle uses sets (0.64 m): it is not cut.
+  const std::vector<Vec3> small = {Vec3(0, 0, 0), Vec3(0.0099, 0, 0), Vec3(0, 0.001, 0), Vec3(0.64, 0, 0)};
+  const std::vector<std::array<int, 3>> ts = {{0, 1, 2}};
+  REQUIRE((small[1] - small[2]).norm() < 0.64 / 64);
+  REQUIRE((small[1] - small[2]).norm() > 0.6400008 / 65);
+  CHECK(urdf_detail::FitCover(small, ts, 1e-4, 2).points.size() == small.size());
+  CHECK(DocumentedCuts(small, ts, 1e-4).empty());
+}
+
+// Found by the same run: the cap on the pieces at 200 001, or reached at
+// 200 000 (`>=` for `>`), survived. 100 triangles, each about 2 m long, cut
+// to 1/64 of the extent would make about 250 000 pieces: the cap ends the
+// cutting after exactly 200 002 - 100 cuts.
+TEST_CASE("URDF meshes: a cover cuts its triangles into at most 200 002 pieces", "[urdf]") {
+  std::vector<Vec3> v = {Vec3(0, 0, 1)};
+  std::vector<std::array<int, 3>> t;
+  for (int k = 0; k < 100; ++k) {
+    const double phi = M_PI * k / 100;
+    v.push_back(Vec3(std::cos(phi), std::sin(phi), 0));
+    v.push_back(Vec3(-std::cos(phi), -std::sin(phi), 0));
+    t.push_back({0, 2 * k + 1, 2 * k + 2});
+  }
+  const urdf_detail::Cover c = urdf_detail::FitCover(v, t, 1e-4, 2);
+  CHECK(c.points.size() - v.size() == 200002 - t.size());
+  CHECK(CoverCuts(c, v.size()) == DocumentedCuts(v, t, 1e-4));
+}
+
+// Found by the same run: the vertices no triangle uses counted from the
+// second (the first left out) survived. A cover holds every vertex.
+TEST_CASE("URDF meshes: a cover's parts hold every vertex, the first one too when no triangle uses it", "[urdf]") {
+  const std::vector<Vec3> v = {Vec3(0.2, 0.9, 0.4), Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.1)};
+  const std::vector<std::array<int, 3>> t = {{1, 2, 3}, {2, 4, 3}};
+  for (const int max_parts : {1, 2, 4}) {
+    const urdf_detail::Cover c = urdf_detail::FitCover(v, t, 1e-3, max_parts);
+    std::set<int> held;
+    for (const auto& p : c.parts) held.insert(p.vertices.begin(), p.vertices.end());
+    INFO("up to " << max_parts << " parts");
+    for (int i = 0; i < static_cast<int>(v.size()); ++i) CHECK(held.count(i) == 1);
+  }
+}
