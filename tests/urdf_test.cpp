@@ -2686,3 +2686,57 @@ TEST_CASE("URDF meshes: a cover's parts hold every vertex, the first one too whe
     for (int i = 0; i < static_cast<int>(v.size()); ++i) CHECK(held.count(i) == 1);
   }
 }
+
+// Found by the full mutation run of the file formats on 18583c0: a cover
+// kept on a tie of slack (`<=` for `<`, the most parts among equals) and one
+// within its target only below it (`<` for `<=`) survived.
+TEST_CASE("URDF meshes: a cover stops at a slack equal to its target, and keeps the fewest parts among equal slacks",
+          "[urdf]") {
+  // A box 0.4 x 0.3 x 0.2 m (closed, or without its lid at z = +0.1) and a
+  // vertex no triangle uses, at x = `far`.
+  const auto mesh = [](bool lid, double far, std::vector<Vec3>* v, std::vector<std::array<int, 3>>* t) {
+    for (int k = 0; k < 8; ++k) v->push_back(Vec3(k & 1 ? 0.2 : -0.2, k & 2 ? 0.15 : -0.15, k & 4 ? 0.1 : -0.1));
+    const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (int f = 0; f < 6; ++f) {
+      if (!lid && f == 1) continue;
+      t->push_back({faces[f][0], faces[f][1], faces[f][2]});
+      t->push_back({faces[f][0], faces[f][2], faces[f][3]});
+    }
+    v->push_back(Vec3(far, 0, 0));
+  };
+  {
+    // Two such boxes 1.5 m apart. A target as large as the one-primitive
+    // fit's slack (the gap between them) is longer than every edge, so
+    // nothing is cut and the first cover is that fit, bit for bit: with its
+    // slack as the target, the cover stops there, although a box for each
+    // would leave under 1 cm.
+    std::vector<Vec3> v, w;
+    std::vector<std::array<int, 3>> t, u;
+    mesh(true, 0, &v, &t);
+    mesh(true, 0, &w, &u);
+    v.pop_back();
+    w.pop_back();
+    for (auto& tr : u) t.push_back({tr[0] + 8, tr[1] + 8, tr[2] + 8});
+    for (const Vec3& x : w) v.push_back(x + Vec3(1.5, 0, 0));
+    const double one = urdf_detail::FitCover(v, t, 0.0, 1).slack_m;
+    const urdf_detail::Cover at = urdf_detail::FitCover(v, t, one, 4);
+    INFO("one part: slack " << one << "; " << at.parts.size() << " parts at that target");
+    REQUIRE(one > 0.5);
+    CHECK(at.parts.size() == 1);
+    CHECK(at.slack_m == one);
+    CHECK(urdf_detail::FitCover(v, t, std::nextafter(one, 0.0), 4).slack_m < 0.01);
+  }
+  {
+    // The vertex 1.5 m away, the box open: split off, the vertex's part
+    // holds the cover's slack at its distance from the box, 1.3 m, however
+    // the box's part (of more slack than the target) is split after it. Of
+    // the covers of equal slack the one of fewest parts is kept.
+    std::vector<Vec3> v;
+    std::vector<std::array<int, 3>> t;
+    mesh(false, 1.5, &v, &t);
+    const urdf_detail::Cover c = urdf_detail::FitCover(v, t, 1e-6, 6);
+    INFO(c.parts.size() << " parts, slack " << c.slack_m);
+    CHECK(c.slack_m == Approx(1.3).epsilon(1e-6));
+    CHECK(c.parts.size() == 2);
+  }
+}
