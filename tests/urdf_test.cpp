@@ -2740,3 +2740,24 @@ TEST_CASE("URDF meshes: a cover stops at a slack equal to its target, and keeps 
     CHECK(c.parts.size() == 2);
   }
 }
+
+// Found by the full mutation run of the file formats on 18583c0: a split
+// with one side empty taken (`&&` for `||`) survived. A side is empty only
+// when a plane rounds onto the far end: two vertices one unit in the last
+// place apart (1.5 and the next double), whose plane at two thirds rounds
+// to the second. The cover must skip that plane, not fit a part of nothing.
+TEST_CASE("URDF meshes: a cover of two vertices a rounding apart skips a plane that leaves one side empty", "[urdf]") {
+  const double x1 = std::nextafter(1.5, 2.0);
+  const std::vector<Vec3> v = {Vec3(1.5, 0, 0), Vec3(x1, 0, 0)};
+  REQUIRE(1.5 + 2.0 / 3 * (x1 - 1.5) == x1);  // the plane at two thirds is the far end
+  const urdf_detail::Cover c = urdf_detail::FitCover(v, {}, 0.0, 2);
+  INFO(c.parts.size() << " parts, slack " << c.slack_m);
+  REQUIRE(!c.parts.empty());
+  std::set<int> held;
+  for (const auto& p : c.parts) {
+    CHECK(!p.vertices.empty());
+    held.insert(p.vertices.begin(), p.vertices.end());
+  }
+  CHECK(held == std::set<int>{0, 1});
+  CHECK(c.slack_m < 1e-9);
+}
