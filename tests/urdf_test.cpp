@@ -2761,3 +2761,33 @@ TEST_CASE("URDF meshes: a cover of two vertices a rounding apart skips a plane t
   CHECK(held == std::set<int>{0, 1});
   CHECK(c.slack_m < 1e-9);
 }
+
+// Found by the full mutation run of the file formats on 18583c0: an element
+// exactly on a split plane sent to the far side (`<` for `<=`) survived.
+TEST_CASE("URDF meshes: an element exactly on a split plane goes with the elements below it", "[urdf]") {
+  // Vertices no triangle uses, on the x axis: a dense run L from 0 to 0.98,
+  // M = 1 (the middle of 0 to 2, the plane at a half), two at 1.3 and 1.33,
+  // and a dense run R from 1.4 to 2. The principal axis is x, so the plane
+  // at a half is x = 1 exactly, and M goes with the elements below it, L:
+  // that split is the best, each part's gaps at most 7 cm. M sent above it
+  // leaves a 30 cm gap in the upper part.
+  std::vector<Vec3> v;
+  for (int i = 0; i <= 49; ++i) v.push_back(Vec3(0.02 * i, 0, 0));
+  const int m = static_cast<int>(v.size());
+  v.push_back(Vec3(1, 0, 0));
+  const int r1 = static_cast<int>(v.size());
+  v.push_back(Vec3(1.3, 0, 0));
+  v.push_back(Vec3(1.33, 0, 0));
+  for (int i = 0; i <= 30; ++i) v.push_back(Vec3(1.4 + 0.02 * i, 0, 0));
+  v.back() = Vec3(2, 0, 0);
+  const urdf_detail::Cover c = urdf_detail::FitCover(v, {}, 1e-3, 2);
+  REQUIRE(c.parts.size() == 2);
+  const auto holds = [&](const urdf_detail::Part& p, int i) {
+    return std::find(p.vertices.begin(), p.vertices.end(), i) != p.vertices.end();
+  };
+  const int near = holds(c.parts[0], 0) ? 0 : 1;
+  INFO("slack " << c.slack_m);
+  CHECK(holds(c.parts[near], m));
+  CHECK(holds(c.parts[1 - near], r1));
+  CHECK(c.slack_m < 0.04);
+}
