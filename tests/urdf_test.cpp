@@ -2449,6 +2449,20 @@ TEST_CASE("URDF meshes: a cover's point over an open plate is outside it, howeve
 }
 
 namespace {
+// A box of half-extents h about c as a mesh appended to v and t: each face
+// two triangles, counter-clockwise seen from outside (normals out); `lid`
+// false leaves out the face at z = c.z + h.z.
+void AppendBoxMesh(const Vec3& c, const Vec3& h, bool lid, std::vector<Vec3>* v, std::vector<std::array<int, 3>>* t) {
+  const int o = static_cast<int>(v->size());
+  for (int k = 0; k < 8; ++k) v->push_back(c + Vec3(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z()));
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int f = 0; f < 6; ++f) {
+    if (!lid && f == 1) continue;
+    t->push_back({o + faces[f][0], o + faces[f][1], o + faces[f][2]});
+    t->push_back({o + faces[f][0], o + faces[f][2], o + faces[f][3]});
+  }
+}
+
 // The cover's slack by its definition in docs/formats.md, from the parts a
 // cover returns: the largest distance to the mesh's triangles from a
 // documented sample of a part's surface that no other part holds (its
@@ -2497,17 +2511,10 @@ double ReferenceCoverSlack(const urdf_detail::Cover& c, const std::vector<Vec3>&
 // the opening, see between 2 pi and 3 pi of the sky filled by the mesh).
 TEST_CASE("URDF meshes: a cover's slack is the documented largest distance from its parts' samples, open mesh or closed",
           "[urdf]") {
-  // A box 0.4 x 0.3 x 0.2 m about the origin, each face two triangles with
-  // their normals out; `lid` false leaves out the face at z = +0.1.
+  // A box 0.4 x 0.3 x 0.2 m about the origin; `lid` false leaves out the
+  // face at z = +0.1.
   const auto box = [](bool lid, std::vector<Vec3>* v, std::vector<std::array<int, 3>>* t) {
-    for (int k = 0; k < 8; ++k) v->push_back(Vec3(k & 1 ? 0.2 : -0.2, k & 2 ? 0.15 : -0.15, k & 4 ? 0.1 : -0.1));
-    // faces as corner quadruples, counter-clockwise seen from outside
-    const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (int f = 0; f < 6; ++f) {
-      if (!lid && f == 1) continue;
-      t->push_back({faces[f][0], faces[f][1], faces[f][2]});
-      t->push_back({faces[f][0], faces[f][2], faces[f][3]});
-    }
+    AppendBoxMesh(Vec3::Zero(), Vec3(0.2, 0.15, 0.1), lid, v, t);
   };
   for (const bool lid : {true, false})
     for (const int max_parts : {1, 2, 4}) {
@@ -2631,12 +2638,7 @@ TEST_CASE("URDF meshes: a cover's triangles are cut as documented, and one exact
   // target setting it; one part allowed cuts nothing.
   std::vector<Vec3> v;
   std::vector<std::array<int, 3>> t;
-  for (int k = 0; k < 8; ++k) v.push_back(Vec3(k & 1 ? 3.4 : 3.0, k & 2 ? 2.3 : 2.0, k & 4 ? 1.2 : 1.0));
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    t.push_back({f[0], f[1], f[2]});
-    t.push_back({f[0], f[2], f[3]});
-  }
+  AppendBoxMesh(Vec3(3.2, 2.15, 1.1), Vec3(0.2, 0.15, 0.1), true, &v, &t);
   for (const double target : {1e-4, 0.02, 0.05}) {
     const urdf_detail::Cover c = urdf_detail::FitCover(v, t, target, 2);
     const std::vector<Vec3> want = DocumentedCuts(v, t, target);
@@ -2695,13 +2697,7 @@ TEST_CASE("URDF meshes: a cover stops at a slack equal to its target, and keeps 
   // A box 0.4 x 0.3 x 0.2 m (closed, or without its lid at z = +0.1) and a
   // vertex no triangle uses, at x = `far`.
   const auto mesh = [](bool lid, double far, std::vector<Vec3>* v, std::vector<std::array<int, 3>>* t) {
-    for (int k = 0; k < 8; ++k) v->push_back(Vec3(k & 1 ? 0.2 : -0.2, k & 2 ? 0.15 : -0.15, k & 4 ? 0.1 : -0.1));
-    const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (int f = 0; f < 6; ++f) {
-      if (!lid && f == 1) continue;
-      t->push_back({faces[f][0], faces[f][1], faces[f][2]});
-      t->push_back({faces[f][0], faces[f][2], faces[f][3]});
-    }
+    AppendBoxMesh(Vec3::Zero(), Vec3(0.2, 0.15, 0.1), lid, v, t);
     v->push_back(Vec3(far, 0, 0));
   };
   {
@@ -2710,14 +2706,10 @@ TEST_CASE("URDF meshes: a cover stops at a slack equal to its target, and keeps 
     // nothing is cut and the first cover is that fit, bit for bit: with its
     // slack as the target, the cover stops there, although a box for each
     // would leave under 1 cm.
-    std::vector<Vec3> v, w;
-    std::vector<std::array<int, 3>> t, u;
-    mesh(true, 0, &v, &t);
-    mesh(true, 0, &w, &u);
-    v.pop_back();
-    w.pop_back();
-    for (auto& tr : u) t.push_back({tr[0] + 8, tr[1] + 8, tr[2] + 8});
-    for (const Vec3& x : w) v.push_back(x + Vec3(1.5, 0, 0));
+    std::vector<Vec3> v;
+    std::vector<std::array<int, 3>> t;
+    AppendBoxMesh(Vec3::Zero(), Vec3(0.2, 0.15, 0.1), true, &v, &t);
+    AppendBoxMesh(Vec3(1.5, 0, 0), Vec3(0.2, 0.15, 0.1), true, &v, &t);
     const double one = urdf_detail::FitCover(v, t, 0.0, 1).slack_m;
     const urdf_detail::Cover at = urdf_detail::FitCover(v, t, one, 4);
     INFO("one part: slack " << one << "; " << at.parts.size() << " parts at that target");
