@@ -2470,6 +2470,9 @@ void AppendBoxMesh(const Vec3& c, const Vec3& h, bool lid, std::vector<Vec3>* v,
 // certified upper bound) and, when there are two parts or more, that is
 // outside the mesh: its generalized winding number (the triangles' signed
 // solid angles, van Oosterom and Strackee's formula, added) below 1/2.
+// The triangles' signed solid angles added, written operation for operation
+// as InsideMesh writes them, so that a point whose winding number is 1/2 up
+// to rounding (a box's open face) rounds the same way here and there.
 double ReferenceSolidAngle(const Vec3& x, const std::vector<Vec3>& v, const std::vector<std::array<int, 3>>& t) {
   double omega = 0;
   for (const auto& tr : t) {
