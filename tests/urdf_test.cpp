@@ -1967,6 +1967,18 @@ std::vector<Vec3> DocumentedSamples(const Primitive& p) {
   }
   return out;
 }
+
+// The largest over the samples of the least distance to a point of v: the
+// slack of a mesh with no triangles, by its definition.
+double LargestLeastDistance(const std::vector<Vec3>& samples, const std::vector<Vec3>& v) {
+  double worst = 0;
+  for (const Vec3& x : samples) {
+    double d = INFINITY;
+    for (const Vec3& y : v) d = std::min(d, (x - y).norm());
+    worst = std::max(worst, d);
+  }
+  return worst;
+}
 }  // namespace
 
 // The slack is the largest distance from the documented samples, for a
@@ -1994,12 +2006,7 @@ TEST_CASE("URDF meshes: the slack is the largest distance from the documented sa
           v.push_back(mid + (0.2 + 0.7 * unit(rng)) * (s - mid));
         }
       }
-      double want = 0;
-      for (const Vec3& x : samples) {
-        double d = INFINITY;
-        for (const Vec3& y : v) d = std::min(d, (x - y).norm());
-        want = std::max(want, d);
-      }
+      const double want = LargestLeastDistance(samples, v);
       INFO("kind " << static_cast<int>(p.kind) << " trial " << n);
       // Bit for bit: the same samples, computed by the same operations, and
       // the distance to a lone vertex is |x - y| (a mirror image of a ring or
@@ -2396,13 +2403,7 @@ TEST_CASE("URDF meshes: the slack's tree gives the least distance on an order th
   for (const Primitive& p : {ball, cap}) {
     // The slack by its definition: the largest over the documented samples
     // of the least distance to a point, here with every point tried.
-    double want = 0;
-    for (const Vec3& x : DocumentedSamples(p)) {
-      double best = INFINITY;
-      for (const Vec3& y : v) best = std::min(best, (x - y).norm());
-      want = std::max(want, best);
-    }
-    CHECK(urdf_detail::Slack(p, v, {}) == want);
+    CHECK(urdf_detail::Slack(p, v, {}) == LargestLeastDistance(DocumentedSamples(p), v));
   }
 }
 
@@ -2578,6 +2579,15 @@ TEST_CASE("URDF meshes: a cover's slack is the documented largest distance from 
 }
 
 namespace {
+// The points of p from index `first` on, in lexicographic order.
+std::vector<Vec3> SortedFrom(const std::vector<Vec3>& p, std::size_t first) {
+  std::vector<Vec3> out(p.begin() + static_cast<std::ptrdiff_t>(first), p.end());
+  std::sort(out.begin(), out.end(), [](const Vec3& a, const Vec3& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  return out;
+}
+
 // The cut points of a cover as docs/formats.md states the cutting, done
 // again: with more than one part allowed, every triangle whose longest edge
 // (the first of the longest, in the order ab, bc, ca) is longer than
@@ -2610,18 +2620,10 @@ std::vector<Vec3> DocumentedCuts(const std::vector<Vec3>& v0, const std::vector<
     todo.push_back({a, m, c});
     todo.push_back({m, b, c});
   }
-  std::vector<Vec3> cuts(v.begin() + static_cast<std::ptrdiff_t>(v0.size()), v.end());
-  const auto less = [](const Vec3& p, const Vec3& q) { return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3); };
-  std::sort(cuts.begin(), cuts.end(), less);
-  return cuts;
+  return SortedFrom(v, v0.size());
 }
 
-std::vector<Vec3> CoverCuts(const urdf_detail::Cover& c, std::size_t vertices) {
-  std::vector<Vec3> cuts(c.points.begin() + static_cast<std::ptrdiff_t>(vertices), c.points.end());
-  const auto less = [](const Vec3& p, const Vec3& q) { return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3); };
-  std::sort(cuts.begin(), cuts.end(), less);
-  return cuts;
-}
+std::vector<Vec3> CoverCuts(const urdf_detail::Cover& c, std::size_t vertices) { return SortedFrom(c.points, vertices); }
 }  // namespace
 
 // Found by the full mutation run of the file formats on 18583c0: the
