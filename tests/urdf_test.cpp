@@ -5,6 +5,7 @@
 // import` give the same robot; bad input is refused with the file, the
 // element and the line. The exact-oracle checks are in urdf_oracle_test.cpp.
 #include <tinyxml2.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -2486,24 +2487,35 @@ double ReferenceSolidAngle(const Vec3& x, const std::vector<Vec3>& v, const std:
   return omega;
 }
 
-double ReferenceCoverSlack(const urdf_detail::Cover& c, const std::vector<Vec3>& v, const std::vector<std::array<int, 3>>& t) {
+// The same slack of a list of parts' primitives. A mesh without triangles
+// (vertices alone) is measured to its nearest vertex, as the fit measures it.
+double ReferenceSlackOf(const std::vector<Primitive>& parts, const std::vector<Vec3>& v,
+                        const std::vector<std::array<int, 3>>& t) {
   const auto winding_at_least_half = [&](const Vec3& x) { return ReferenceSolidAngle(x, v, t) >= 2 * M_PI; };
   double worst = 0;
-  for (std::size_t i = 0; i < c.parts.size(); ++i)
-    for (const Vec3& x : DocumentedSamples(c.parts[i].fit.shape)) {
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    for (const Vec3& x : DocumentedSamples(parts[i])) {
       bool held = false;
-      for (std::size_t j = 0; j < c.parts.size(); ++j) {
+      for (std::size_t j = 0; j < parts.size(); ++j) {
         if (j == i) continue;
-        Primitive core = c.parts[j].fit.shape;
+        Primitive core = parts[j];
         core.radius = 0;
-        if (CoreDistance(Primitive::Sphere(x, 0).value(), core).upper < c.parts[j].fit.shape.radius - 1e-9) held = true;
+        if (CoreDistance(Primitive::Sphere(x, 0).value(), core).upper < parts[j].radius - 1e-9) held = true;
       }
-      if (held || (c.parts.size() > 1 && winding_at_least_half(x))) continue;
+      if (held || (parts.size() > 1 && winding_at_least_half(x))) continue;
       double d = INFINITY;
       for (const auto& tr : t) d = std::min(d, ReferenceTriangleDistance(x, v[tr[0]], v[tr[1]], v[tr[2]]));
+      if (t.empty())
+        for (const Vec3& p : v) d = std::min(d, (x - p).norm());
       worst = std::max(worst, d);
     }
   return worst;
+}
+
+double ReferenceCoverSlack(const urdf_detail::Cover& c, const std::vector<Vec3>& v, const std::vector<std::array<int, 3>>& t) {
+  std::vector<Primitive> shapes;
+  for (const auto& p : c.parts) shapes.push_back(p.fit.shape);
+  return ReferenceSlackOf(shapes, v, t);
 }
 }  // namespace
 
@@ -2787,4 +2799,111 @@ TEST_CASE("URDF meshes: an element exactly on a split plane goes with the elemen
   CHECK(holds(c.parts[near], m));
   CHECK(holds(c.parts[1 - near], r1));
   CHECK(c.slack_m < 0.04);
+}
+
+namespace {
+// A cover's first split of a cloud of vertices (no triangles), as
+// docs/formats.md states it, done again: each vertex is an element whose
+// centroid is (x + x + x) / 3; the planes cross the principal axes of the
+// centroids (the eigenvectors of their scatter matrix about their mean, as
+// Eigen's SelfAdjointEigenSolver returns them, the least eigenvalue first) at
+// a third, a half and two thirds of the centroids' extent along the axis; a
+// side is the elements at or below the plane, the other those above; each
+// side is fitted to its points; a split costs its two parts' slack plus
+// `weight` times the cube root of their volumes added; the first split of
+// least cost is taken, its side below the plane as the first part.
+struct DocumentedSplit {
+  std::vector<int> below, above;  // sorted vertex indices
+  double slack = INFINITY;        // the two parts' slack
+};
+
+// `last_of_equals` takes the last split of least cost instead (a negative
+// control: the tests count the clouds where that choice differs).
+DocumentedSplit DocumentedFirstSplit(const std::vector<Vec3>& v, double weight, bool last_of_equals = false) {
+  const std::size_t n = v.size();
+  std::vector<Vec3> centroid(n);
+  for (std::size_t i = 0; i < n; ++i) centroid[i] = (v[i] + v[i] + v[i]) / 3;
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& x : centroid) c += x;
+  c /= static_cast<double>(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& x : centroid) cov += (x - c) * (x - c).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const auto fit = [&](const std::vector<int>& idx) {
+    std::vector<Vec3> pts;
+    for (int i : idx) pts.push_back(v[i]);
+    return urdf_detail::FitPrimitive(SortedFrom(pts, 0));
+  };
+  DocumentedSplit best;
+  double best_cost = INFINITY;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 axis = eig.eigenvectors().col(k);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Vec3& x : centroid) lo = std::min(lo, axis.dot(x)), hi = std::max(hi, axis.dot(x));
+    if (!(hi > lo)) continue;
+    for (const double q : {1.0 / 3, 0.5, 2.0 / 3}) {
+      const double plane = lo + q * (hi - lo);
+      DocumentedSplit s;
+      for (std::size_t i = 0; i < n; ++i) (axis.dot(centroid[i]) <= plane ? s.below : s.above).push_back(static_cast<int>(i));
+      if (s.below.empty() || s.above.empty()) continue;
+      const urdf_detail::Fit a = fit(s.below), b = fit(s.above);
+      s.slack = ReferenceSlackOf({a.shape, b.shape}, v, {});
+      const double cost = s.slack + weight * std::cbrt(a.volume_m3 + b.volume_m3);
+      if (cost < best_cost || (last_of_equals && cost == best_cost)) best_cost = cost, best = s;
+    }
+  }
+  return best;
+}
+}  // namespace
+
+// Found by the full mutation run of the file formats on 18583c0: the split's
+// volume weight 2e-3 for 1e-3, and a tie between two splits taken by the
+// later (`<=` for `<`), survived: no test recomputed a split. Here the first
+// split of random clouds of 2 to 15 vertices (flat, thin or round) is
+// recomputed as documented and compared with the cover of at most two parts
+// (kept when its slack is less than the single fit's). The counts check that
+// the clouds tell the documented rule from those two: some clouds split
+// otherwise with the weight 2e-3, and some tie two splits that are the same
+// parts in the other order.
+TEST_CASE("URDF meshes: a cloud's first split is the documented one: least slack plus 1e-3 of the parts' volume's cube root, "
+          "the first of equals",
+          "[urdf]") {
+  std::mt19937 gen(20261225);
+  const auto unit = [&] { return 2.0 * static_cast<double>(gen()) / 4294967296.0 - 1; };  // [-1, 1)
+  int compared = 0, weight_decides = 0, order_decides = 0;
+  // The first 400 clouds of the sequence, and two later ones (found by a
+  // search) where the weight 2e-3 splits otherwise: that takes a slack
+  // nearly equal between two splits, which is rare.
+  for (int cloud = 0; cloud <= 2889; ++cloud) {
+    const int n = 2 + static_cast<int>(gen() % 14);
+    const double flat = std::array<double, 3>{0.0, 0.2, 1.0}[gen() % 3];
+    std::vector<Vec3> v;
+    for (int i = 0; i < n; ++i) {
+      const double x = unit(), y = unit(), z = unit();
+      v.emplace_back(x, y, flat * z);
+    }
+    if (cloud >= 400 && cloud != 644 && cloud != 2889) continue;
+    const DocumentedSplit want = DocumentedFirstSplit(v, 1e-3);
+    const double single = ReferenceSlackOf({urdf_detail::FitPrimitive(v).shape}, v, {});
+    if (want.below.empty() || std::abs(want.slack - single) < 1e-9) continue;  // no split, or a near tie of 1 and 2 parts
+    const urdf_detail::Cover c = urdf_detail::FitCover(v, {}, 0.0, 2);
+    INFO("cloud " << cloud << " of " << n << " vertices: the documented split's slack " << want.slack << ", the single fit's "
+                  << single << "; the cover's " << c.slack_m << " in " << c.parts.size() << " parts");
+    ++compared;
+    if (want.slack > single) {
+      CHECK(c.parts.size() == 1);
+      continue;
+    }
+    REQUIRE(c.parts.size() == 2);
+    CHECK(c.parts[0].vertices == want.below);
+    CHECK(c.parts[1].vertices == want.above);
+    CHECK(c.slack_m == Approx(want.slack).epsilon(1e-9).margin(1e-12));
+    const DocumentedSplit heavier = DocumentedFirstSplit(v, 2e-3);
+    if (heavier.below != want.below && heavier.below != want.above) ++weight_decides;
+    if (DocumentedFirstSplit(v, 1e-3, true).below != want.below) ++order_decides;
+  }
+  INFO(compared << " clouds compared");
+  CHECK(compared > 390);
+  CHECK(weight_decides == 2);
+  CHECK(order_decides > 10);
 }
