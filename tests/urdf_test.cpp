@@ -2907,3 +2907,52 @@ TEST_CASE("URDF meshes: a cloud's first split is the documented one: least slack
   CHECK(weight_decides == 2);
   CHECK(order_decides > 10);
 }
+
+// Found by the full mutation run of the file formats on 18583c0: the slack's
+// search for a part that holds a sample started at the second part (`j = 1`),
+// so that the first part held nothing of the others, and survived: in the
+// covers tested the point a part holds of another was never the farthest.
+// Here it is: two clouds of vertices on unit spheres 1.2 m apart, each
+// without its points inside the other sphere. Each sphere's lens inside the
+// other is empty of vertices, its middle about 0.9 m from the nearest; the
+// two parts are fitted to the spheres' vertices, and each holds the other's
+// lens.
+TEST_CASE("URDF meshes: a part's samples that the first part holds are not counted in the cover's slack", "[urdf]") {
+  const int n = 2000;
+  const Vec3 centre[2] = {Vec3::Zero(), Vec3(1.2, 0, 0)};
+  std::vector<Vec3> v;
+  std::vector<int> sphere;
+  for (int s = 0; s < 2; ++s)
+    for (int i = 0; i < n; ++i) {
+      const double z = 1 - 2 * (i + 0.5) / n, rr = std::sqrt(1 - z * z), phi = M_PI * (3 - std::sqrt(5.0)) * i;
+      const Vec3 p = centre[s] + Vec3(z, rr * std::cos(phi), rr * std::sin(phi));
+      if ((p - centre[1 - s]).norm() < 1) continue;
+      v.push_back(p);
+      sphere.push_back(s);
+    }
+  const double single = ReferenceSlackOf({urdf_detail::FitPrimitive(v).shape}, v, {});
+  const urdf_detail::Cover c = urdf_detail::FitCover(v, {}, 0.1, 2);
+  INFO(v.size() << " vertices; one part's slack " << single << "; the cover's " << c.slack_m << " in " << c.parts.size()
+                 << " parts");
+  REQUIRE(c.parts.size() == 2);
+  CHECK(c.slack_m == Approx(ReferenceCoverSlack(c, v, {})).epsilon(1e-9));
+  CHECK(c.slack_m < 0.1);
+  CHECK(c.slack_m < single);
+  for (const auto& p : c.parts) {
+    std::set<int> of;
+    for (int i : p.vertices) of.insert(sphere[i]);
+    CHECK(of.size() == 1);  // each part one sphere's vertices
+  }
+  // The negative control: the lens counted, as it is when no part holds it.
+  std::vector<Primitive> shapes = {c.parts[0].fit.shape, c.parts[1].fit.shape};
+  double lens = 0;
+  for (const Vec3& x : DocumentedSamples(shapes[1])) {
+    Primitive core = shapes[0];
+    core.radius = 0;
+    if (CoreDistance(Primitive::Sphere(x, 0).value(), core).upper >= shapes[0].radius - 1e-9) continue;
+    double d = INFINITY;
+    for (const Vec3& p : v) d = std::min(d, (x - p).norm());
+    lens = std::max(lens, d);
+  }
+  CHECK(lens > 0.5);
+}
