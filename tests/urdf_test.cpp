@@ -2956,3 +2956,50 @@ TEST_CASE("URDF meshes: a part's samples that the first part holds are not count
   }
   CHECK(lens > 0.5);
 }
+
+// Listed among the mutants the full run of the file formats had still to
+// judge: the cut cover's radius margin (1e-9 m, docs/formats.md) and the
+// fit's structs' starting values were read by no test.
+TEST_CASE("URDF meshes: a cut cover's parts are their points' fits with 1e-9 m more radius, an uncut one's exactly the fits",
+          "[urdf]") {
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  AppendBoxMesh(Vec3(0.1, -0.2, 0.3), Vec3(0.2, 0.15, 0.1), true, &v, &t);
+  AppendBoxMesh(Vec3(0.6, 0.1, 0.3), Vec3(0.1, 0.1, 0.25), true, &v, &t);
+  const std::size_t n = v.size();
+  // A part's fit as docs/formats.md states it: to the unique points of its
+  // triangles' corners (the first part, the whole mesh, to the vertices as
+  // given), plus 1e-9 m of radius when a triangle was cut.
+  const auto fit_of = [n](const urdf_detail::Cover& c, const urdf_detail::Part& p, bool first) {
+    if (first) return urdf_detail::FitPrimitive(std::vector<Vec3>(c.points.begin(), c.points.begin() + n));
+    std::vector<Vec3> pts;
+    for (int i : p.vertices) pts.push_back(c.points[i]);
+    pts = SortedFrom(pts, 0);
+    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+    return urdf_detail::FitPrimitive(pts);
+  };
+  for (const int max_parts : {1, 3}) {
+    const urdf_detail::Cover c = urdf_detail::FitCover(v, t, 1e-3, max_parts);  // two boxes: two parts
+    const bool cut = c.points.size() > v.size();
+    INFO("up to " << max_parts << " parts: " << c.parts.size() << " parts, " << c.points.size() << " points");
+    CHECK(cut == (max_parts > 1));
+    CHECK(c.parts.size() == (max_parts > 1 ? 2u : 1u));
+    for (std::size_t i = 0; i < c.parts.size(); ++i) {
+      const urdf_detail::Fit want = fit_of(c, c.parts[i], c.parts.size() == 1);
+      const Primitive& got = c.parts[i].fit.shape;
+      CHECK(got.a == want.shape.a);
+      CHECK(got.b == want.shape.b);
+      CHECK(got.radius == want.shape.radius + (cut ? 1e-9 : 0.0));
+      CHECK(std::string(c.parts[i].fit.kind) == want.kind);
+    }
+  }
+  const urdf_detail::Fit fit;
+  CHECK(std::string(fit.kind).empty());
+  CHECK(fit.volume_m3 == 0.0);
+  const urdf_detail::Part part;
+  CHECK(part.vertices.empty());
+  const urdf_detail::Cover cover;
+  CHECK(cover.parts.empty());
+  CHECK(cover.points.empty());
+  CHECK(cover.slack_m == 0.0);
+}
