@@ -3003,3 +3003,41 @@ TEST_CASE("URDF meshes: a cut cover's parts are their points' fits with 1e-9 m m
   CHECK(cover.points.empty());
   CHECK(cover.slack_m == 0.0);
 }
+
+// Listed among the mutants the full run of the file formats had still to
+// judge: the import's public structs' starting values, as include/octoguard/
+// io/urdf.h documents them, were read by no test.
+TEST_CASE("URDF API defaults: the import's options and reports start from their documented values", "[urdf][api]") {
+  const UrdfOptions o;
+  CHECK(o.robot_name.empty());
+  CHECK(o.prefix.empty());
+  CHECK(o.packages.empty());
+  CHECK(o.srdf.empty());
+  CHECK(o.X_WB.matrix() == Pose::Identity().matrix());
+  CHECK(o.max_speed_mps == 0.0);  // 0: derived from the joints' limits
+  CHECK(o.joint_velocity.empty());
+  CHECK_FALSE(o.keep_mesh_vertices);
+  CHECK(o.fit_slack_m == 0.01);
+  CHECK(o.fit_max_primitives == 1);
+  const MeshPart part;
+  CHECK(part.primitive.empty());
+  CHECK(std::string(part.shape).empty());
+  CHECK(part.volume_m3 == 0.0);
+  CHECK(part.vertices.empty());
+  const MeshFit fit;
+  CHECK(fit.link.empty());
+  CHECK(fit.collision == 0);
+  CHECK(fit.file.empty());
+  CHECK(fit.parts.empty());
+  CHECK(fit.vertices == 0u);
+  CHECK(fit.volume_m3 == 0.0);
+  CHECK(fit.slack_m == 0.0);
+  CHECK(fit.target_m == 0.0);
+  CHECK(fit.max_parts == 1);
+  CHECK(fit.met);
+  CHECK(fit.vertices_L.empty());
+  const UrdfLinkFrame frame;
+  CHECK(frame.urdf_link.empty());
+  CHECK(frame.link == 0);
+  CHECK(frame.X_LU.matrix() == Pose::Identity().matrix());
+}
