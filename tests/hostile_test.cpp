@@ -551,6 +551,10 @@ TEST_CASE("pictures: markup is escaped and control characters XML forbids become
   CHECK(PictureOfMonitor(m, scene, nullptr, true, 0, 3).pairs.size() == 1);
   CHECK(PictureOfMonitor(m, scene, nullptr, true, 0, -1).pairs.empty());
   CHECK(PictureOfMonitor(m, scene, nullptr, true, -1, 3).pairs.empty());
+  // pair_b left out is -1, as documented: no pair is asked for (listed among
+  // the mutants the full run of the file formats had still to judge).
+  CHECK(PictureOfMonitor(m, scene, nullptr, true, 0).pairs.empty());
+  CHECK(PictureOfMonitor(m, scene, nullptr, true).pairs.empty());
   // Named second-first, with shape 0 second: the same pair, smaller index first.
   const Picture back = PictureOfMonitor(m, scene, nullptr, true, 3, 0);
   REQUIRE(back.pairs.size() == 1);
