@@ -2144,6 +2144,10 @@ TEST_CASE("URDF REQ-URDF-6: published velocity limits, missing limits, '/' in na
         {"placeholder100.urdf", limit("100"), "revolute", "velocity limit 100 rad/s is not used"},
         {"prismatic_placeholder.urdf", "<limit lower=\"0\" upper=\"0.1\" velocity=\"30\" effort=\"1\"/>", "prismatic",
          "velocity limit 30 m/s is not used"},
+        // Exactly 10 m/s, the prismatic placeholder's threshold (listed among
+        // the mutants the full run of the file formats had still to judge).
+        {"prismatic_placeholder10.urdf", "<limit lower=\"0\" upper=\"0.1\" velocity=\"10\" effort=\"1\"/>", "prismatic",
+         "velocity limit 10 m/s is not used"},
         {"continuous_no_limit.urdf", "", "continuous", "velocity limit absent is not used for the speed bound (not a limit)"},
         {"revolute_no_limit.urdf", "", "revolute", "has no <limit>: imported without position limits"},
     };
