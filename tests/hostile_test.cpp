@@ -1545,6 +1545,11 @@ TEST_CASE("raw UTF-8 at each limit, error columns, and whether a trace has a tim
   CHECK(json::Utf8Length("\xE0\x9F\xBF") == 0);       // overlong 3-byte form of U+07FF
   CHECK(json::Utf8Length("\xF0\x8F\xBF\xBF") == 0);   // overlong 4-byte form of U+FFFF
   CHECK(json::Utf8Length("\xC2\x80") == 2);           // U+0080, the first 2-byte one
+  // A sequence cut short by the end of the text (listed among the mutants
+  // the full run of the file formats had still to judge).
+  CHECK(json::Utf8Length("\xC3") == 0);
+  CHECK(json::Utf8Length("\xF0\x9F\x98") == 0);
+  CHECK_THAT(json::NameProblem("ab\xC3", ""), Catch::Contains("valid UTF-8 (offset 2)"));
   // The column counts from the start of the line the error is on.
   const auto v = json::Parse("{\n  \"a\": 1,\n  \"b\": tru\n}");
   REQUIRE_FALSE(v.ok());
