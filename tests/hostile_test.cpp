@@ -1550,6 +1550,11 @@ TEST_CASE("raw UTF-8 at each limit, error columns, and whether a trace has a tim
   CHECK(json::Utf8Length("\xC3") == 0);
   CHECK(json::Utf8Length("\xF0\x9F\x98") == 0);
   CHECK_THAT(json::NameProblem("ab\xC3", ""), Catch::Contains("valid UTF-8 (offset 2)"));
+  // A name's length limit, 256 bytes, met exactly (found by the full run of
+  // the file formats: `>=` for `>` survived).
+  CHECK(json::NameProblem(std::string(256, 'a')).empty());
+  CHECK(json::NameProblem(std::string(254, 'a') + "\xC3\xA9").empty());  // 256 bytes, the last two one character
+  CHECK(json::NameProblem(std::string(257, 'a')) == "a name is at most 256 bytes, this one has 257");
   // The column counts from the start of the line the error is on.
   const auto v = json::Parse("{\n  \"a\": 1,\n  \"b\": tru\n}");
   REQUIRE_FALSE(v.ok());
