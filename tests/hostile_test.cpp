@@ -1555,6 +1555,12 @@ TEST_CASE("raw UTF-8 at each limit, error columns, and whether a trace has a tim
   CHECK(json::NameProblem(std::string(256, 'a')).empty());
   CHECK(json::NameProblem(std::string(254, 'a') + "\xC3\xA9").empty());  // 256 bytes, the last two one character
   CHECK(json::NameProblem(std::string(257, 'a')) == "a name is at most 256 bytes, this one has 257");
+  // The first byte is checked as every other (found by the full run of the
+  // file formats: the scan from offset 1 survived).
+  CHECK(json::NameProblem("\x01" "a") == "a name may not hold control characters (byte 0x01 at offset 0)");
+  CHECK(json::NameProblem("\xFF" "a") == "a name must be valid UTF-8 (offset 0)");
+  CHECK(json::NameProblem("/a", "/") == "a name here may not contain '/'");
+  CHECK(json::NameProblem("\xC3\xA9t\xC3\xA9").empty());  // "été": a 2-byte character first
   // The column counts from the start of the line the error is on.
   const auto v = json::Parse("{\n  \"a\": 1,\n  \"b\": tru\n}");
   REQUIRE_FALSE(v.ok());
