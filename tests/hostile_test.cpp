@@ -1561,6 +1561,16 @@ TEST_CASE("raw UTF-8 at each limit, error columns, and whether a trace has a tim
   CHECK(json::NameProblem("\xFF" "a") == "a name must be valid UTF-8 (offset 0)");
   CHECK(json::NameProblem("/a", "/") == "a name here may not contain '/'");
   CHECK(json::NameProblem("\xC3\xA9t\xC3\xA9").empty());  // "été": a 2-byte character first
+  // The rest of the rules at their edges: spaces inside but not at either
+  // end, 0x1F and 0x7F (DEL) refused, 0x20 and 0x7E allowed (listed among
+  // the mutants the full run of the file formats had still to judge).
+  CHECK(json::NameProblem("") == "a name may not be empty");
+  CHECK(json::NameProblem("a b").empty());
+  CHECK(json::NameProblem(" a") == "a name may not begin or end with a space");
+  CHECK(json::NameProblem("a ") == "a name may not begin or end with a space");
+  CHECK(json::NameProblem("a\x1f") == "a name may not hold control characters (byte 0x1f at offset 1)");
+  CHECK(json::NameProblem("a\x7f") == "a name may not hold control characters (byte 0x7f at offset 1)");
+  CHECK(json::NameProblem("a~").empty());
   // The column counts from the start of the line the error is on.
   const auto v = json::Parse("{\n  \"a\": 1,\n  \"b\": tru\n}");
   REQUIRE_FALSE(v.ok());
