@@ -1651,10 +1651,13 @@ TEST_CASE("API defaults: the URDF import's options and results start from their 
   CHECK(o.srdf.empty());
   CHECK(o.X_WB.matrix() == Pose::Identity().matrix());
   CHECK(o.max_speed_mps == 0.0);
+  CHECK(o.joint_velocity.empty());
   CHECK_FALSE(o.keep_mesh_vertices);
   CHECK(o.fit_slack_m == 0.01);
   CHECK(o.fit_max_primitives == 1);
   const MeshFit f;
+  CHECK(f.link.empty());
+  CHECK(f.file.empty());
   CHECK(f.collision == 0);
   CHECK(f.parts.empty());
   CHECK(f.vertices == 0u);
@@ -1670,6 +1673,7 @@ TEST_CASE("API defaults: the URDF import's options and results start from their 
   CHECK(mp.volume_m3 == 0.0);
   CHECK(mp.vertices.empty());
   const UrdfLinkFrame lf;
+  CHECK(lf.urdf_link.empty());
   CHECK(lf.link == 0);
   CHECK(lf.X_LU.matrix() == Pose::Identity().matrix());
   // The mesh fitter's own results (src/io/urdf/mesh.h).
@@ -2962,8 +2966,8 @@ TEST_CASE("URDF meshes: a part's samples that the first part holds are not count
 }
 
 // Listed among the mutants the full run of the file formats had still to
-// judge: the cut cover's radius margin (1e-9 m, docs/formats.md) and the
-// fit's structs' starting values were read by no test.
+// judge: the cut cover's radius margin (1e-9 m, docs/formats.md) was read
+// by no test.
 TEST_CASE("URDF meshes: a cut cover's parts are their points' fits with 1e-9 m more radius, an uncut one's exactly the fits",
           "[urdf]") {
   std::vector<Vec3> v;
@@ -2997,51 +3001,4 @@ TEST_CASE("URDF meshes: a cut cover's parts are their points' fits with 1e-9 m m
       CHECK(std::string(c.parts[i].fit.kind) == want.kind);
     }
   }
-  const urdf_detail::Fit fit;
-  CHECK(std::string(fit.kind).empty());
-  CHECK(fit.volume_m3 == 0.0);
-  const urdf_detail::Part part;
-  CHECK(part.vertices.empty());
-  const urdf_detail::Cover cover;
-  CHECK(cover.parts.empty());
-  CHECK(cover.points.empty());
-  CHECK(cover.slack_m == 0.0);
-}
-
-// Listed among the mutants the full run of the file formats had still to
-// judge: the import's public structs' starting values, as include/octoguard/
-// io/urdf.h documents them, were read by no test.
-TEST_CASE("URDF API defaults: the import's options and reports start from their documented values", "[urdf][api]") {
-  const UrdfOptions o;
-  CHECK(o.robot_name.empty());
-  CHECK(o.prefix.empty());
-  CHECK(o.packages.empty());
-  CHECK(o.srdf.empty());
-  CHECK(o.X_WB.matrix() == Pose::Identity().matrix());
-  CHECK(o.max_speed_mps == 0.0);  // 0: derived from the joints' limits
-  CHECK(o.joint_velocity.empty());
-  CHECK_FALSE(o.keep_mesh_vertices);
-  CHECK(o.fit_slack_m == 0.01);
-  CHECK(o.fit_max_primitives == 1);
-  const MeshPart part;
-  CHECK(part.primitive.empty());
-  CHECK(std::string(part.shape).empty());
-  CHECK(part.volume_m3 == 0.0);
-  CHECK(part.vertices.empty());
-  const MeshFit fit;
-  CHECK(fit.link.empty());
-  CHECK(fit.collision == 0);
-  CHECK(fit.file.empty());
-  CHECK(fit.parts.empty());
-  CHECK(fit.vertices == 0u);
-  CHECK(fit.volume_m3 == 0.0);
-  CHECK(fit.slack_m == 0.0);
-  CHECK(fit.target_m == 0.0);
-  CHECK(fit.max_parts == 1);
-  CHECK(fit.met);
-  CHECK(fit.vertices_L.empty());
-  const UrdfLinkFrame frame;
-  CHECK(frame.urdf_link.empty());
-  CHECK(frame.link == 0);
-  CHECK(frame.X_LU.matrix() == Pose::Identity().matrix());
 }
