@@ -246,7 +246,7 @@ if(OCTOGUARD_DEBIAN_PYTHON)
       case-inherited=case-inherited case-html-in-chromium=case-browser technique-matrix=techniques
       outdated-until-reviewed=outdated diff-counts=diff no-import-circle=import-circle
       scripts-under-another-python3=another-python-first mutation-record-judged=mutation-record
-      mutation-resume-carries-kills=mutation-resume)
+      mutation-resume-carries-kills=mutation-resume mutation-record-current=mutation-record-current)
   foreach(pair IN LISTS evidence_cases)
     string(REPLACE "=" ";" pc ${pair})
     list(GET pc 0 tname)
